@@ -1,0 +1,64 @@
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "axis_agent/axis_memory.h"
+#include "axis_agent/learning_law.h"
+#include "core/scenario.h"
+
+namespace dlc {
+
+/// What one axis did in one repetition.
+struct AxisRepetitionReport {
+  int rep = 0;   ///< 1-based
+  int axis = 0;  ///< 0-based
+  double max_abs_error = 0.0;  ///< max_k |e(k)|, k = 1..p
+  double rms_error = 0.0;      ///< sqrt(mean_k e(k)²), k = 1..p
+  Eigen::VectorXd desired;     ///< y*(k), k = 0..p
+  Eigen::VectorXd output;      ///< y(k), k = 0..p
+  Eigen::VectorXd input;       ///< u(k), k = 0..p-1, as applied
+};
+
+/// One axis's learning controller, driven sample by sample. It knows its own desired trajectory
+/// and learning law, nothing of the plant or of other axes. Invariant: input().size() == p.
+class AxisLearner {
+ public:
+  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1.
+  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input);
+
+  int axis() const { return memory_.axis; }
+  int steps() const { return law_.steps(); }
+  /// The repetition this learner is ready to run: completed repetitions + 1.
+  int next_repetition() const { return memory_.completed_repetitions + 1; }
+
+  /// u(k) for the next repetition. Precondition: 0 <= k < p.
+  double Input(int k) const { return memory_.input(k); }
+  /// Records y(k), k = 0..p, of the running repetition. Recording a step again overwrites it.
+  void RecordOutput(int k, double y);
+  bool has_all_outputs() const;
+  /// Learns from the running repetition: reports its errors, sets u ← u + L e and clears the
+  /// recorded outputs. Precondition: has_all_outputs().
+  AxisRepetitionReport FinishRepetition();
+
+  const AxisMemory& memory() const { return memory_; }
+  /// Resumes from a saved memory. Throws std::invalid_argument if axis or p differ.
+  void Restore(const AxisMemory& memory);
+  const Eigen::VectorXd& desired() const { return desired_; }
+
+ private:
+  Eigen::VectorXd desired_;
+  LearningLaw law_;
+  AxisMemory memory_;
+  Eigen::VectorXd outputs_;                 // y(k) of the running repetition
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
+};
+
+/// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity
+/// per learning.output), its law, and u^1 per learning.initial_input (zero or y*(k+1)).
+/// Precondition: the axis's gain or input_influence is resolved. Throws ScenarioError.
+AxisLearner MakeAxisLearner(const Scenario& scenario, int axis);
+
+/// The desired samples y*(k), k = 0..p, of an axis's learned output.
+Eigen::VectorXd DesiredSamples(const Scenario& scenario, int axis);
+
+}  // namespace dlc

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace dlc {
+
+/// What an axis has learned: enough to resume after a restart.
+struct AxisMemory {
+  int axis = 0;
+  int completed_repetitions = 0;  ///< j: repetitions learned from so far
+  Eigen::VectorXd input;          ///< u^{j+1}(k), k = 0 .. p-1: the input for the next repetition
+  Eigen::VectorXd last_error;     ///< e^j(k+1), k = 0 .. p-1 (empty before repetition 1 ends)
+
+  /// Writes the memory to `path` atomically (temporary file, fsync, rename), losslessly (every
+  /// double round-trips bit for bit). Throws std::runtime_error naming the path on failure.
+  void Save(const std::string& path) const;
+  /// Reads a memory written by Save(). Returns nullopt when `path` does not exist; throws
+  /// std::runtime_error naming the path and the problem when it is corrupt or truncated.
+  static std::optional<AxisMemory> Load(const std::string& path);
+};
+
+bool operator==(const AxisMemory& a, const AxisMemory& b);
+
+}  // namespace dlc

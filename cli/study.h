@@ -1,0 +1,29 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "coordinator/run_record.h"
+#include "core/lifted_analysis.h"
+#include "core/scenario.h"
+#include "plant_server/plant.h"
+
+namespace dlc {
+
+/// Fills every axis's input_influence that the scenario leaves open with the i-th diagonal
+/// entry of C·B(0) of the plant's sampled (linearized) model (paper-spec §2).
+void ResolveInputInfluences(Scenario& scenario, const Plant& plant);
+
+/// The lifted analysis of a scenario: its plant's sampled model and its axes' learning laws.
+/// Precondition: input influences resolved.
+LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant);
+
+/// Runs the whole study in one process: for each repetition, reset the plant, step it with
+/// every learner's input, feed each learner its own axis's output, finish the repetition.
+/// Calls `on_repetition` after each repetition (progress). Stops early at scenario.tolerance.
+/// Throws ScenarioError when learning.refuse_unstable is set and the analysis diverges.
+RunRecord RunInProcessStudy(
+    Scenario scenario,
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition = {});
+
+}  // namespace dlc

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "axis_agent/axis_learner.h"
+
+namespace dlc {
+
+/// Everything a study records: one report per axis per repetition, in repetition order.
+struct RunRecord {
+  double sample_time = 0.0;
+  int num_axes = 0;
+  std::vector<std::vector<AxisRepetitionReport>> repetitions;  ///< [rep-1][axis]
+};
+
+/// DIR/errors.csv: `rep,axis,max_abs_error,rms_error` (rep from 1, axis from 0), full precision.
+void WriteErrorsCsv(const RunRecord& record, const std::string& path);
+/// DIR/history.csv: `rep,axis,k,t,y_desired,y,error,u` for k = 0..p (u empty at k = p).
+void WriteHistoryCsv(const RunRecord& record, const std::string& path);
+/// PNG plots via gnuplot in `dir`: error_history_axis<i>.png (the chosen repetitions' e(k)
+/// against t) and error_per_repetition.png (max_abs_error per repetition, log scale).
+/// Returns the files written. Throws std::runtime_error when gnuplot is missing or fails.
+std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
+                                    const std::string& dir, const std::string& title);
+
+/// One progress line, e.g. "rep   3/51  axis0 max|e| 1.234e-02  axis1 max|e| 5.678e-03".
+std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports, int total_repetitions);
+
+}  // namespace dlc

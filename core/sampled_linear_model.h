@@ -1,0 +1,23 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace dlc {
+
+/// A sampled (possibly time-varying) linear model of a plant over one repetition:
+///   x(k+1) = A(k) x(k) + B(k) u(k),   y(k) = C x(k),   k = 0 .. steps-1.
+/// For a nonlinear plant it is the linearization about the desired trajectory, so x is the
+/// deviation from it. One output row and one input column per axis.
+struct SampledLinearModel {
+  std::vector<Eigen::MatrixXd> A;  ///< A(k), n×n, k = 0 .. steps-1.
+  std::vector<Eigen::MatrixXd> B;  ///< B(k), n×m.
+  Eigen::MatrixXd C;               ///< m×n; row i is axis i's learned output.
+
+  int steps() const { return static_cast<int>(A.size()); }
+  int num_axes() const { return static_cast<int>(C.rows()); }
+  int num_states() const { return static_cast<int>(C.cols()); }
+};
+
+}  // namespace dlc

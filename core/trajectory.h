@@ -1,0 +1,57 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace dlc {
+
+/// A smooth move by `distance` over [t0, t1] (paper-spec §1): a 6th-order polynomial blend over
+/// the first third, constant velocity over the middle third, the mirror image over the last.
+/// Position, velocity, acceleration and jerk are continuous. Precondition: t1 > t0.
+struct Ramp {
+  double t0 = 0.0;
+  double t1 = 1.0;
+  double distance = 1.0;
+
+  double Position(double t) const;
+  double Velocity(double t) const;
+  double Acceleration(double t) const;
+};
+
+/// A desired joint trajectory y*(t): an offset plus a sum of ramps, or a table read from CSV.
+class Trajectory {
+ public:
+  /// The paper's shapes: "s1" (up to 0.5 at t = 0.5 and back), "s2" (0 to 1 over 1 s).
+  /// Result: offset + scale * shape(t). Throws std::invalid_argument for other names.
+  static Trajectory Shape(const std::string& name, double offset = 0.0, double scale = 1.0);
+
+  /// offset + sum of ramps.
+  static Trajectory FromRamps(std::vector<Ramp> ramps, double offset = 0.0);
+
+  /// A CSV table with header `t,position` and optional `velocity`, `acceleration` columns;
+  /// t strictly increasing. Values between rows are interpolated linearly; missing derivative
+  /// columns are estimated by finite differences. Before the first row and after the last the
+  /// trajectory holds still. Throws std::runtime_error naming the file, line and problem.
+  static Trajectory FromCsv(const std::string& path);
+
+  double Position(double t) const;
+  double Velocity(double t) const;
+  double Acceleration(double t) const;
+
+  /// Position (or velocity) at t = k·T for k = 0 .. steps.
+  Eigen::VectorXd SamplePositions(double sample_time, int steps) const;
+  Eigen::VectorXd SampleVelocities(double sample_time, int steps) const;
+
+ private:
+  enum class Kind { kRamps, kTable };
+  double TableValue(const Eigen::VectorXd& column, double t) const;
+
+  Kind kind_ = Kind::kRamps;
+  double offset_ = 0.0;
+  std::vector<Ramp> ramps_;
+  Eigen::VectorXd table_t_, table_position_, table_velocity_, table_acceleration_;
+};
+
+}  // namespace dlc

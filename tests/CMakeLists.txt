@@ -1,0 +1,17 @@
+# Every tests/*_test.cc is one GoogleTest program linked against all dlc libraries.
+include(GoogleTest)
+file(GLOB DLC_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(test_source ${DLC_UNIT_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE dlc_study GTest::gtest GTest::gtest_main)
+  if(TARGET dlc_transport)
+    target_link_libraries(${test_name} PRIVATE dlc_transport)
+  endif()
+  target_compile_definitions(${test_name} PRIVATE
+    DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
+  add_subdirectory(integration)
+endif()
