@@ -1,0 +1,29 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+namespace dlc {
+
+/// The clock the repetition protocol's endpoints reason with. Endpoints never read it
+/// themselves: every handler is given `now`, so tests drive time explicitly.
+using ProtocolClock = std::chrono::steady_clock;
+
+/// Why a protocol message was dropped. Every endpoint counts them; none of them changes state.
+struct IgnoredMessages {
+  int64_t foreign_session = 0;  ///< another run's session (or no session bound yet)
+  int64_t stale = 0;            ///< an earlier repetition or step than the one running
+  int64_t duplicate = 0;        ///< already applied (answered again where the protocol says so)
+  int64_t out_of_range = 0;     ///< a later repetition/step than possible, bad axis or size
+
+  int64_t total() const { return foreign_session + stale + duplicate + out_of_range; }
+  std::string ToString() const {
+    return "ignored " + std::to_string(total()) + " (foreign session " +
+           std::to_string(foreign_session) + ", stale " + std::to_string(stale) +
+           ", duplicate " + std::to_string(duplicate) + ", out of range " +
+           std::to_string(out_of_range) + ")";
+  }
+};
+
+}  // namespace dlc
