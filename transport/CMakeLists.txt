@@ -1,13 +1,5 @@
-# dlc_transport: LCM + Boost.Asio event loop, channel names. The only library that links LCM.
+# dlc_transport: LCM + Boost.Asio event loop, channel names, private network namespaces and the
+# LCM ping-pong measurement. The only library that links LCM.
 file(GLOB DLC_TRANSPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-if(DLC_TRANSPORT_SOURCES)
-  add_library(dlc_transport STATIC ${DLC_TRANSPORT_SOURCES})
-else()
-  add_library(dlc_transport INTERFACE)
-endif()
-target_link_libraries(dlc_transport INTERFACE)
-if(DLC_TRANSPORT_SOURCES)
-  target_link_libraries(dlc_transport PUBLIC dlc_core dlc_lcmtypes PkgConfig::LCM Boost::headers Threads::Threads)
-else()
-  target_link_libraries(dlc_transport INTERFACE dlc_core dlc_lcmtypes PkgConfig::LCM Boost::headers Threads::Threads)
-endif()
+add_library(dlc_transport STATIC ${DLC_TRANSPORT_SOURCES})
+target_link_libraries(dlc_transport PUBLIC dlc_lcmtypes PkgConfig::LCM Boost::headers Threads::Threads)

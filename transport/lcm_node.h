@@ -4,7 +4,10 @@
 #include <utility>
 
 #include <chrono>
+#include <cstdint>
+#include <exception>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +21,10 @@ namespace dlc {
 /// Asio, so message handlers, timers (retransmission, timeouts) and signals (SIGINT/SIGTERM for
 /// a clean shutdown) all run on one thread, one at a time. Handlers receive decoded messages;
 /// a message that fails to decode is counted and dropped, never delivered.
+///
+/// Threading: everything except Stop() must be called from the thread that runs the loop (or
+/// before the loop runs). An exception thrown by a message handler leaves Run() (it is carried
+/// across LCM's C dispatch, never through it).
 class LcmNode {
  public:
   /// Opens LCM at `url` ("" = LCM's default, or $LCM_DEFAULT_URL). Throws std::runtime_error
@@ -27,7 +34,10 @@ class LcmNode {
   LcmNode(const LcmNode&) = delete;
   LcmNode& operator=(const LcmNode&) = delete;
 
-  /// Subscribes to exactly `channel` (no regex). Msg is an lcm-gen type.
+  /// Subscribes to exactly `channel` (no regex). Msg is an lcm-gen type. Several handlers may
+  /// subscribe to one channel; each gets every message, in subscription order.
+  /// Throws std::invalid_argument unless `channel` is non-empty and made only of letters, digits
+  /// and '_' (LCM reads a channel as a regex; these names mean only themselves).
   template <class Msg>
   void Subscribe(const std::string& channel, std::function<void(const Msg&)> handler);
 
@@ -35,26 +45,102 @@ class LcmNode {
   template <class Msg>
   bool Publish(const std::string& channel, const Msg& message);
 
+  /// Publishes raw bytes (for tests and fault injection: e.g. garbage a peer must survive).
+  bool PublishRaw(const std::string& channel, const void* data, std::size_t size);
+
   boost::asio::io_context& io() { return io_; }
   /// Runs the loop until Stop() or SIGINT/SIGTERM. Returns true when stopped by a signal.
+  /// May be called again after it returned; it then resumes (pending timers are kept).
   bool Run();
+  /// Makes Run() return soon; callable from any thread or handler. A Stop() before Run() makes
+  /// the next Run() return at once.
   void Stop();
 
-  /// Messages that arrived but could not be decoded.
+  /// Messages that arrived but could not be decoded (all channels / one channel).
   long decode_failures() const { return decode_failures_; }
+  long decode_failures(const std::string& channel) const;
+  /// Messages decoded and handed to handlers (all channels), counted once per message.
+  long messages_delivered() const { return messages_delivered_; }
   long publish_failures() const { return publish_failures_; }
+  /// The URL LCM was opened with (the effective default when constructed with "").
+  const std::string& url() const { return url_; }
+
+  /// Current wall time in microseconds since the epoch, for the messages' `utime` fields.
+  static std::int64_t NowMicros();
 
  private:
-  void WaitForLcm();
+  // Bridges LCM's member-function subscription to a std::function; decoding happens here so
+  // that failures can be counted instead of printed.
+  class SubscriptionBase {
+   public:
+    SubscriptionBase(LcmNode* node, std::string channel)
+        : node_(node), channel_(std::move(channel)) {}
+    virtual ~SubscriptionBase() = default;
+    void OnMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel);
 
+   protected:
+    // Returns false when `buffer` is not exactly one valid message.
+    virtual bool DecodeAndDeliver(const lcm::ReceiveBuffer& buffer) = 0;
+
+   private:
+    LcmNode* node_;
+    std::string channel_;
+  };
+
+  template <class Msg>
+  class TypedSubscription final : public SubscriptionBase {
+   public:
+    TypedSubscription(LcmNode* node, std::string channel, std::function<void(const Msg&)> fn)
+        : SubscriptionBase(node, std::move(channel)), handler_(std::move(fn)) {}
+
+   private:
+    bool DecodeAndDeliver(const lcm::ReceiveBuffer& buffer) override {
+      Msg message;
+      const int size = static_cast<int>(buffer.data_size);
+      if (message.decode(buffer.data, 0, size) != size) return false;
+      handler_(message);
+      return true;
+    }
+    std::function<void(const Msg&)> handler_;
+  };
+
+  static void CheckChannelName(const std::string& channel);
+  void AddSubscription(const std::string& channel, std::unique_ptr<SubscriptionBase> sub);
+  void WaitForLcm();
+  void HandleReadyMessages();
+  void WaitForSignal();
+
+  std::string url_;
   boost::asio::io_context io_;
-  lcm::LCM lcm_;
+  // Declared before lcm_ so that handlers outlive LCM's subscriptions that point at them.
+  std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
+  std::unique_ptr<lcm::LCM> lcm_;
   std::unique_ptr<boost::asio::posix::stream_descriptor> lcm_fd_;
   boost::asio::signal_set signals_;
-  std::vector<std::shared_ptr<void>> handlers_;  // keep subscription callbacks alive
+  std::exception_ptr handler_error_;  // thrown by a handler inside LCM's dispatch
+  std::map<std::string, long> decode_failures_by_channel_;
   long decode_failures_ = 0;
+  long messages_delivered_ = 0;
   long publish_failures_ = 0;
   bool stopped_by_signal_ = false;
 };
+
+template <class Msg>
+void LcmNode::Subscribe(const std::string& channel, std::function<void(const Msg&)> handler) {
+  CheckChannelName(channel);
+  AddSubscription(channel,
+                  std::make_unique<TypedSubscription<Msg>>(this, channel, std::move(handler)));
+}
+
+template <class Msg>
+bool LcmNode::Publish(const std::string& channel, const Msg& message) {
+  const int size = message.getEncodedSize();
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  if (message.encode(bytes.data(), 0, size) != size) {
+    ++publish_failures_;
+    return false;
+  }
+  return PublishRaw(channel, bytes.data(), bytes.size());
+}
 
 }  // namespace dlc

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <string>
+
+namespace dlc {
+
+// The LCM channels of a dlc run (one stream each; axis `i` is 0-based). These functions are the
+// only place the names are spelled.
+
+/// Coordinator -> everyone: repetition_t (START / END / STOP).
+std::string RepetitionChannel();
+/// Plant -> agent `axis`: axis_output_t, the joint's measurement at one sample.
+std::string AxisOutputChannel(int axis);
+/// Agent `axis` -> plant: axis_input_t, the learning input for one sample.
+std::string AxisInputChannel(int axis);
+/// Agent `axis` -> coordinator: axis_report_t, the result of one repetition.
+std::string AxisReportChannel(int axis);
+/// Plant -> coordinator: plant_status_t.
+std::string PlantStatusChannel();
+
+}  // namespace dlc
