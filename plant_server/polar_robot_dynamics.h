@@ -1,0 +1,57 @@
+#pragma once
+
+#include <functional>
+
+#include <Eigen/Dense>
+
+#include "core/scenario.h"
+#include "core/trajectory.h"
+#include "plant_server/ltv_discretization.h"
+
+namespace dlc {
+
+/// The polar robot of paper-spec §4 in continuous time, with its joint PD servos closed around
+/// the desired trajectory x*(t) = [r*, ṙ*, θ*, θ̇*](t). State x = [r, ṙ, θ, θ̇]; the learning
+/// input u = [u0 (force on r, N), u1 (torque on θ, N·m)] adds to the servo outputs:
+///   (mB + mL) r̈ − S(r) θ̇² = F,          F = −kp_r (r − r*) − kd_r (ṙ − ṙ*) + u0,
+///   J(r) θ̈ + 2 S(r) ṙ θ̇ = M,            M = −kp_θ (θ − θ*) − kd_θ (θ̇ − θ̇*) + u1,
+/// with S(r) = mB r + mL (r + ℓ) and J(r) = I3 + mB r² + mL (r + ℓ)². The plane is horizontal:
+/// no gravity term.
+class PolarRobotDynamics {
+ public:
+  using State = Eigen::Vector4d;
+  using Input = Eigen::Vector2d;
+  /// The learning input as a function of time (a zero-order hold is a constant one).
+  using InputSignal = std::function<Input(double t)>;
+
+  /// Throws ScenarioError naming the key when a mass or the inertia is not positive.
+  PolarRobotDynamics(const PolarRobotSpec& spec, Trajectory r_desired, Trajectory theta_desired);
+
+  /// ẋ = f(t, x, u) of the closed loop.
+  State Derivative(double t, const State& x, const Input& u) const;
+
+  /// x*(t) and its time derivative.
+  State DesiredState(double t) const;
+  State DesiredStateDerivative(double t) const;
+
+  /// The linearization about the desired trajectory with u = 0, in the deviation
+  /// δx = x − x*(t):  δẋ = A_c(t) δx + B_c(t) u + w_c(t), with A_c = ∂f/∂x, B_c = ∂f/∂u at
+  /// (x*(t), 0) and the repetitive disturbance w_c(t) = f(t, x*(t), 0) − ẋ*(t).
+  AffineLinearMap Linearization(double t) const;
+
+  /// Integrates the closed loop from state x at t0 to t1 with adaptive Dormand–Prince, absolute
+  /// and relative tolerance `tolerance`. Precondition: t1 >= t0, tolerance > 0.
+  State Integrate(const State& x, double t0, double t1, const InputSignal& input,
+                  double tolerance) const;
+
+  double radial_mass() const { return mass_base_ + mass_load_; }  ///< mB + mL
+  double first_moment(double r) const;                             ///< S(r)
+  double inertia(double r) const;                                  ///< J(r)
+
+ private:
+  double mass_base_, mass_load_, load_offset_, inertia_;
+  double kp_r_, kd_r_, kp_theta_, kd_theta_;
+  Trajectory r_desired_, theta_desired_;
+};
+
+}  // namespace dlc
