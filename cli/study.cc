@@ -1,1 +1,101 @@
-// placeholder: to be implemented
+#include "cli/study.h"
+
+#include <cstdio>
+#include <string>
+
+#include "axis_agent/axis_learner.h"
+#include "axis_agent/learning_law.h"
+
+namespace dlc {
+
+void ResolveInputInfluences(Scenario& scenario, const Plant& plant) {
+  bool all_known = true;
+  for (const AxisSpec& axis : scenario.axes) all_known = all_known && axis.input_influence;
+  if (all_known) return;  // linearizing a nonlinear plant is not free: skip it when unneeded
+
+  const SampledLinearModel model = plant.Linearize(scenario.learning.output);
+  if (model.num_axes() != scenario.num_axes() || model.steps() == 0) {
+    throw ScenarioError(scenario.source + ": axes: the scenario has " +
+                        std::to_string(scenario.num_axes()) + " axes but the plant has " +
+                        std::to_string(model.num_axes()) + "; give one axis per plant input");
+  }
+  // What axis i alone would measure one step after a unit pulse on its own input.
+  const Eigen::VectorXd influence = (model.C * model.B.front()).diagonal();
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    if (!scenario.axes[i].input_influence) scenario.axes[i].input_influence = influence(i);
+  }
+}
+
+LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant) {
+  std::vector<Eigen::MatrixXd> learning;
+  learning.reserve(scenario.num_axes());
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    learning.push_back(MakeLearningLaw(scenario, i).matrix());
+  }
+  return AnalyzeLifted(plant.Linearize(scenario.learning.output), learning);
+}
+
+RunRecord RunInProcessStudy(
+    Scenario scenario,
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition) {
+  std::unique_ptr<Plant> plant = MakePlant(scenario);
+  const int m = scenario.num_axes();
+  if (plant->num_axes() != m) {
+    throw ScenarioError(scenario.source + ": axes: the scenario has " + std::to_string(m) +
+                        " axes but the plant has " + std::to_string(plant->num_axes()) +
+                        "; give one axis per plant input");
+  }
+  ResolveInputInfluences(scenario, *plant);
+
+  if (scenario.learning.refuse_unstable) {
+    const double radius = AnalyzeScenario(scenario, *plant).spectral_radius;
+    if (!(radius < 1.0)) {
+      char radius_text[32];
+      std::snprintf(radius_text, sizeof(radius_text), "%.6g", radius);
+      throw ScenarioError(scenario.source + ": learning.eigenvalue: learning diverges (spectral "
+                          "radius " + radius_text + " >= 1); choose an eigenvalue with |λ| < 1 "
+                          "or set learning.refuse_unstable=false");
+    }
+  }
+
+  std::vector<AxisLearner> learners;
+  learners.reserve(m);
+  for (int i = 0; i < m; ++i) learners.push_back(MakeAxisLearner(scenario, i));
+
+  const int p = plant->steps();
+  const OutputKind output = scenario.learning.output;
+  RunRecord record;
+  record.sample_time = scenario.sample_time;
+  record.num_axes = m;
+
+  Eigen::VectorXd input(m);
+  // Each learner sees only its own joint's measurement, as its agent process would.
+  auto record_outputs = [&](int k) {
+    const std::vector<JointMeasurement> measured = plant->Measure();
+    for (int i = 0; i < m; ++i) learners[i].RecordOutput(k, SelectOutput(measured[i], output));
+  };
+
+  for (int rep = 1; rep <= scenario.repetitions; ++rep) {
+    plant->Reset();
+    for (int k = 0; k < p; ++k) {
+      record_outputs(k);
+      for (int i = 0; i < m; ++i) input(i) = learners[i].Input(k);
+      plant->Step(input);
+    }
+    record_outputs(p);
+
+    std::vector<AxisRepetitionReport> reports;
+    reports.reserve(m);
+    bool within_tolerance = scenario.tolerance > 0.0;
+    for (AxisLearner& learner : learners) {
+      reports.push_back(learner.FinishRepetition());
+      within_tolerance = within_tolerance && reports.back().max_abs_error < scenario.tolerance;
+    }
+    if (on_repetition) on_repetition(reports);
+    record.repetitions.push_back(std::move(reports));
+    if (within_tolerance) break;
+  }
+  return record;
+}
+
+}  // namespace dlc

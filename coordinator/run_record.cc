@@ -1,1 +1,259 @@
-// placeholder: to be implemented
+#include "coordinator/run_record.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace dlc {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Full precision: every double written round-trips through strtod.
+std::string Full(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
+  return buffer;
+}
+
+std::ofstream OpenForWriting(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  return out;
+}
+
+void CloseChecked(std::ofstream& out, const std::string& path) {
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+// A shell word: single quotes, a quote written as '\''.
+std::string ShellQuoted(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
+bool GnuplotOnPath() {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::stringstream dirs(path);
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) dir = ".";
+    if (::access((fs::path(dir) / "gnuplot").c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+// The repetitions that exist in the record, in the order asked, without duplicates; when none
+// are asked for (or none exist), the first and the last.
+std::vector<int> ChosenRepetitions(const RunRecord& record, const std::vector<int>& asked) {
+  const int total = static_cast<int>(record.repetitions.size());
+  std::vector<int> chosen;
+  for (int rep : asked) {
+    if (rep >= 1 && rep <= total && std::find(chosen.begin(), chosen.end(), rep) == chosen.end()) {
+      chosen.push_back(rep);
+    }
+  }
+  if (chosen.empty() && total > 0) {
+    chosen.push_back(1);
+    if (total > 1) chosen.push_back(total);
+  }
+  return chosen;
+}
+
+// Error e(k) = y*(k) − y(k), k = 0..p, of one axis in one repetition.
+Eigen::VectorXd ErrorHistory(const AxisRepetitionReport& report) {
+  return report.desired - report.output;
+}
+
+const char* kTerminal = "set terminal pngcairo size 900,600 enhanced font 'Sans,10'\n";
+
+std::string WriteErrorHistoryPlot(const RunRecord& record, const std::vector<int>& chosen,
+                                  int axis, const fs::path& dir, const std::string& title) {
+  const std::string stem = "error_history_axis" + std::to_string(axis);
+  const fs::path data = dir / (stem + ".dat");
+  const fs::path script = dir / (stem + ".gp");
+  const fs::path png = dir / (stem + ".png");
+
+  // Columns: t, then e(k) of each chosen repetition.
+  const int p = static_cast<int>(record.repetitions.front()[axis].desired.size()) - 1;
+  std::ofstream out = OpenForWriting(data.string());
+  out << "# t";
+  for (int rep : chosen) out << " rep" << rep;
+  out << "\n";
+  std::vector<Eigen::VectorXd> errors;
+  for (int rep : chosen) errors.push_back(ErrorHistory(record.repetitions[rep - 1][axis]));
+  for (int k = 0; k <= p; ++k) {
+    out << Full(k * record.sample_time);
+    for (const Eigen::VectorXd& e : errors) out << ' ' << Full(e(k));
+    out << "\n";
+  }
+  CloseChecked(out, data.string());
+
+  std::ofstream gp = OpenForWriting(script.string());
+  gp << kTerminal << "set output " << GnuplotQuoted(png.string()) << "\n"
+     << "set title " << GnuplotQuoted(title + " - axis " + std::to_string(axis) + ": error e(k)")
+     << " noenhanced\n"
+     << "set xlabel 't [s]'\nset ylabel 'error y* - y'\nset grid\nset key outside right\n"
+     << "plot ";
+  for (size_t c = 0; c < chosen.size(); ++c) {
+    if (c > 0) gp << ", \\\n     ";
+    gp << GnuplotQuoted(data.string()) << " using 1:" << c + 2 << " with linespoints pt 7 ps 0.5"
+       << " title 'rep " << chosen[c] << "'";
+  }
+  gp << "\n";
+  CloseChecked(gp, script.string());
+
+  RunGnuplot(script.string(), (dir / (stem + ".log")).string());
+  return png.string();
+}
+
+std::string WriteErrorPerRepetitionPlot(const RunRecord& record, const fs::path& dir,
+                                        const std::string& title) {
+  const std::string stem = "error_per_repetition";
+  const fs::path data = dir / (stem + ".dat");
+  const fs::path script = dir / (stem + ".gp");
+  const fs::path png = dir / (stem + ".png");
+
+  // Columns: rep, then max_abs_error of each axis.
+  std::ofstream out = OpenForWriting(data.string());
+  out << "# rep";
+  for (int axis = 0; axis < record.num_axes; ++axis) out << " axis" << axis;
+  out << "\n";
+  for (size_t r = 0; r < record.repetitions.size(); ++r) {
+    out << r + 1;
+    for (const AxisRepetitionReport& report : record.repetitions[r]) {
+      out << ' ' << Full(report.max_abs_error);
+    }
+    out << "\n";
+  }
+  CloseChecked(out, data.string());
+
+  std::ofstream gp = OpenForWriting(script.string());
+  gp << kTerminal << "set output " << GnuplotQuoted(png.string()) << "\n"
+     << "set title " << GnuplotQuoted(title + ": max |e| per repetition") << " noenhanced\n"
+     << "set xlabel 'repetition'\nset ylabel 'max_k |e(k)|' noenhanced\n"
+     << "set logscale y\nset format y '10^{%L}'\nset grid\nset key top right\n"
+     << "plot ";
+  for (int axis = 0; axis < record.num_axes; ++axis) {
+    if (axis > 0) gp << ", \\\n     ";
+    // Exact zeros have no logarithm: leave them out rather than fail.
+    gp << GnuplotQuoted(data.string()) << " using 1:($" << axis + 2 << " > 0 ? $" << axis + 2
+       << " : 1/0) with linespoints pt 7 ps 0.6 title 'axis " << axis << "'";
+  }
+  gp << "\n";
+  CloseChecked(gp, script.string());
+
+  RunGnuplot(script.string(), (dir / (stem + ".log")).string());
+  return png.string();
+}
+
+}  // namespace
+
+std::string GnuplotQuoted(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) {
+    quoted += c;
+    if (c == '\'') quoted += '\'';
+  }
+  return quoted + "'";
+}
+
+void RunGnuplot(const std::string& script, const std::string& log) {
+  if (!GnuplotOnPath()) {
+    throw std::runtime_error("gnuplot not found: apt-get install gnuplot-nox");
+  }
+  const std::string command =
+      "gnuplot " + ShellQuoted(script) + " > " + ShellQuoted(log) + " 2>&1";
+  const int status = std::system(command.c_str());
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream in(log);
+    std::string first_line;
+    std::getline(in, first_line);
+    throw std::runtime_error("gnuplot failed on " + script + " (see " + log + "): " + first_line);
+  }
+}
+
+void WriteErrorsCsv(const RunRecord& record, const std::string& path) {
+  std::ofstream out = OpenForWriting(path);
+  out << "rep,axis,max_abs_error,rms_error\n";
+  for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
+    for (const AxisRepetitionReport& report : reports) {
+      out << report.rep << ',' << report.axis << ',' << Full(report.max_abs_error) << ','
+          << Full(report.rms_error) << "\n";
+    }
+  }
+  CloseChecked(out, path);
+}
+
+void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
+  std::ofstream out = OpenForWriting(path);
+  out << "rep,axis,k,t,y_desired,y,error,u\n";
+  for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
+    for (const AxisRepetitionReport& report : reports) {
+      const int p = static_cast<int>(report.input.size());
+      if (report.desired.size() != p + 1 || report.output.size() != p + 1) {
+        throw std::invalid_argument("WriteHistoryCsv: rep " + std::to_string(report.rep) +
+                                    " axis " + std::to_string(report.axis) +
+                                    ": desired/output need p + 1 samples for p inputs");
+      }
+      for (int k = 0; k <= p; ++k) {
+        out << report.rep << ',' << report.axis << ',' << k << ','
+            << Full(k * record.sample_time) << ',' << Full(report.desired(k)) << ','
+            << Full(report.output(k)) << ',' << Full(report.desired(k) - report.output(k))
+            << ',';
+        if (k < p) out << Full(report.input(k));
+        out << "\n";
+      }
+    }
+  }
+  CloseChecked(out, path);
+}
+
+std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
+                                    const std::string& dir, const std::string& title) {
+  if (record.repetitions.empty()) {
+    throw std::invalid_argument("WritePlots: the record has no repetitions to plot");
+  }
+  fs::create_directories(dir);
+  const std::vector<int> chosen = ChosenRepetitions(record, repetitions);
+  std::vector<std::string> written;
+  for (int axis = 0; axis < record.num_axes; ++axis) {
+    written.push_back(WriteErrorHistoryPlot(record, chosen, axis, dir, title));
+  }
+  written.push_back(WriteErrorPerRepetitionPlot(record, dir, title));
+  return written;
+}
+
+std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports,
+                         int total_repetitions) {
+  const int width = static_cast<int>(std::to_string(std::max(total_repetitions, 1)).size());
+  const int rep = reports.empty() ? 0 : reports.front().rep;
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "rep %*d/%d", width, rep, total_repetitions);
+  std::string line = buffer;
+  for (const AxisRepetitionReport& report : reports) {
+    std::snprintf(buffer, sizeof(buffer), "  axis%d max|e| %.3e", report.axis,
+                  report.max_abs_error);
+    line += buffer;
+  }
+  return line;
+}
+
+}  // namespace dlc

@@ -24,6 +24,13 @@ void WriteHistoryCsv(const RunRecord& record, const std::string& path);
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
                                     const std::string& dir, const std::string& title);
 
+/// Runs `gnuplot script_path`, its messages going to `log_path`. Throws std::runtime_error
+/// ("gnuplot not found: apt-get install gnuplot-nox") when gnuplot is missing, or naming the
+/// script and the log when it fails.
+void RunGnuplot(const std::string& script_path, const std::string& log_path);
+/// `text` as a gnuplot string literal (single-quoted).
+std::string GnuplotQuoted(const std::string& text);
+
 /// One progress line, e.g. "rep   3/51  axis0 max|e| 1.234e-02  axis1 max|e| 5.678e-03".
 std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports, int total_repetitions);
 

@@ -1,0 +1,294 @@
+#include "cli/analyze_command.h"
+
+#include <algorithm>
+#include <complex>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/simulate_command.h"
+#include "cli/study.h"
+#include "coordinator/run_record.h"
+#include "core/lifted_analysis.h"
+#include "plant_server/plant.h"
+
+namespace dlc {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+json MatrixJson(const Eigen::MatrixXd& matrix) {
+  json rows = json::array();
+  for (int r = 0; r < matrix.rows(); ++r) rows.push_back(ToStd(matrix.row(r).transpose()));
+  return rows;
+}
+
+// Eigenvalues of one A(k), ordered by real part then imaginary part, so that the same
+// eigenvalue keeps its column from step to step when they do not cross.
+std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXcd& per_step, int k) {
+  std::vector<std::complex<double>> values(per_step.cols());
+  for (int c = 0; c < per_step.cols(); ++c) values[c] = per_step(k, c);
+  std::sort(values.begin(), values.end(), [](const auto& a, const auto& b) {
+    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+  });
+  return values;
+}
+
+bool IsSampledContinuous(const Scenario& scenario) {
+  return scenario.plant.type == PlantSpec::Type::kPolarRobot;
+}
+
+std::string Fixed(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+// B(k) entries against k (paper Figs. 6-7).
+std::string PlotInputMatrix(const SampledLinearModel& model, const fs::path& dir,
+                            const std::string& title) {
+  const fs::path data = dir / "input_matrix.dat";
+  const fs::path script = dir / "input_matrix.gp";
+  const fs::path png = dir / "input_matrix.png";
+  const int n = model.num_states(), m = model.num_axes();
+  std::ofstream out(data);
+  out << "# k";
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i) out << " B[" << j << "," << i << "]";
+  out << "\n";
+  for (int k = 0; k < model.steps(); ++k) {
+    out << k;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < m; ++i) out << ' ' << Fixed("%.17g", model.B[k](j, i));
+    out << "\n";
+  }
+  out.close();
+  if (!out) throw std::runtime_error(data.string() + ": write failed");
+
+  std::ofstream gp(script);
+  gp << "set terminal pngcairo size 900,600 font 'Sans,10'\n"
+     << "set output " << GnuplotQuoted(png.string()) << "\n"
+     << "set title " << GnuplotQuoted(title + ": entries of B(k)") << " noenhanced\n"
+     << "set xlabel 'time step k'\nset ylabel 'B(k)[state, input]' noenhanced\nset grid\n"
+     << "set key outside right noenhanced\nplot ";
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < m; ++i) {
+      const int column = 2 + j * m + i;
+      if (column > 2) gp << ", \\\n     ";
+      gp << GnuplotQuoted(data.string()) << " using 1:" << column
+         << " with linespoints pt 7 ps 0.6 title 'B[" << j << "," << i << "]'";
+    }
+  }
+  gp << "\n";
+  gp.close();
+  if (!gp) throw std::runtime_error(script.string() + ": write failed");
+  RunGnuplot(script.string(), (dir / "input_matrix.log").string());
+  return png.string();
+}
+
+// Eigenvalues of A(k) against k (paper Figs. 8-9): real parts above, imaginary parts below.
+std::string PlotStepEigenvalues(const Eigen::MatrixXcd& eigenvalues, const fs::path& dir,
+                                const std::string& title) {
+  const fs::path data = dir / "step_eigenvalues.dat";
+  const fs::path script = dir / "step_eigenvalues.gp";
+  const fs::path png = dir / "step_eigenvalues.png";
+  const int n = static_cast<int>(eigenvalues.cols());
+  std::ofstream out(data);
+  out << "# k re_0..re_" << n - 1 << " im_0..im_" << n - 1 << "\n";
+  for (int k = 0; k < eigenvalues.rows(); ++k) {
+    const auto sorted = SortedEigenvalues(eigenvalues, k);
+    out << k;
+    for (const auto& value : sorted) out << ' ' << Fixed("%.17g", value.real());
+    for (const auto& value : sorted) out << ' ' << Fixed("%.17g", value.imag());
+    out << "\n";
+  }
+  out.close();
+  if (!out) throw std::runtime_error(data.string() + ": write failed");
+
+  std::ofstream gp(script);
+  gp << "set terminal pngcairo size 900,700 font 'Sans,10'\n"
+     << "set output " << GnuplotQuoted(png.string()) << "\n"
+     << "set multiplot layout 2,1 title " << GnuplotQuoted(title + ": eigenvalues of A(k)")
+     << " noenhanced\nset grid\nset key outside right\n";
+  for (int part = 0; part < 2; ++part) {
+    gp << (part == 0 ? "set ylabel 'Re'\nunset xlabel\n" : "set ylabel 'Im'\nset xlabel 'time step k'\n")
+       << "plot ";
+    for (int c = 0; c < n; ++c) {
+      if (c > 0) gp << ", \\\n     ";
+      gp << GnuplotQuoted(data.string()) << " using 1:" << 2 + part * n + c
+         << " with linespoints pt 7 ps 0.6 title 'λ" << c << "'";
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  gp.close();
+  if (!gp) throw std::runtime_error(script.string() + ": write failed");
+  RunGnuplot(script.string(), (dir / "step_eigenvalues.log").string());
+  return png.string();
+}
+
+}  // namespace
+
+std::vector<double> DefaultSweepSampleTimes() { return {0.1, 0.05, 0.04, 0.025, 0.02, 0.01}; }
+
+double MaxCrossAxisCouplingRatio(const SampledLinearModel& model) {
+  const int n = model.num_states(), m = model.num_axes();
+  if (m == 0 || n % m != 0) {
+    throw std::invalid_argument("MaxCrossAxisCouplingRatio: " + std::to_string(n) +
+                                " states do not split evenly over " + std::to_string(m) +
+                                " axes");
+  }
+  const int states_per_axis = n / m;
+  const Eigen::MatrixXd ratios = CouplingRatios(model);
+  double largest = 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < m; ++i) {
+      if (j / states_per_axis == i) continue;  // the axis's own states are not coupling
+      largest = std::max(largest, ratios.col(j * m + i).cwiseAbs().maxCoeff());
+    }
+  }
+  return largest;
+}
+
+std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
+                                                 const std::vector<double>& sample_times) {
+  std::vector<SampleTimeSweepRow> rows;
+  for (double sample_time : sample_times) {
+    Scenario at_t = scenario;
+    at_t.sample_time = sample_time;
+    const std::unique_ptr<Plant> plant = MakePlant(at_t);
+    ResolveInputInfluences(at_t, *plant);
+    const LiftedAnalysis analysis = AnalyzeScenario(at_t, *plant);
+    SampleTimeSweepRow row;
+    row.sample_time = sample_time;
+    row.steps = at_t.steps();
+    row.spectral_radius = analysis.spectral_radius;
+    row.max_singular_value = analysis.max_singular_value;
+    row.max_coupling_ratio =
+        MaxCrossAxisCouplingRatio(plant->Linearize(at_t.learning.output));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>& overrides,
+                const std::string& out_dir) {
+  const Scenario loaded = LoadScenario(scenario_path, overrides);
+  Scenario scenario = loaded;
+  const std::unique_ptr<Plant> plant = MakePlant(scenario);
+  ResolveInputInfluences(scenario, *plant);
+  const LiftedAnalysis analysis = AnalyzeScenario(scenario, *plant);
+  const SampledLinearModel model = plant->Linearize(scenario.learning.output);
+  const std::string title = StudyTitle(scenario.name, overrides);
+  fs::create_directories(out_dir);
+  const fs::path dir(out_dir);
+
+  std::cout << "scenario " << scenario.name << " (" << scenario_path << "): "
+            << scenario.num_axes() << " axes, T = " << scenario.sample_time
+            << " s, p = " << scenario.steps() << ", rule " << ToString(scenario.learning.rule)
+            << ", output " << ToString(scenario.learning.output) << "\n";
+
+  json out;
+  out["scenario"] = scenario.name;
+  out["source"] = scenario_path;
+  out["overrides"] = overrides;
+  out["sample_time"] = scenario.sample_time;
+  out["steps"] = scenario.steps();
+  out["num_axes"] = scenario.num_axes();
+  out["rule"] = ToString(scenario.learning.rule);
+  out["output"] = ToString(scenario.learning.output);
+  json influences = json::array(), gains = json::array(), axes = json::array();
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    const AxisAnalysis& axis = analysis.axes[i];
+    const double influence = scenario.axes[i].input_influence.value_or(0.0);
+    // L_i(0,0) is φ for every named rule (φ_0 for alternating_eigenvalue).
+    const double gain = axis.L(0, 0);
+    influences.push_back(influence);
+    gains.push_back(gain);
+    axes.push_back({{"axis", i},
+                    {"input_influence", influence},
+                    {"gain", gain},
+                    {"spectral_radius", axis.spectral_radius},
+                    {"max_singular_value", axis.max_singular_value},
+                    {"decoupled_condition", ToStd(axis.condition)},
+                    {"decoupled_condition_max", axis.condition.maxCoeff()}});
+    std::cout << "axis " << i << ": C_iB_i = " << Fixed("%.6g", influence)
+              << ", gain phi = " << Fixed("%.6g", gain)
+              << ", decoupled: spectral radius " << Fixed("%.6g", axis.spectral_radius)
+              << ", max singular value " << Fixed("%.6g", axis.max_singular_value)
+              << ", condition (17) max " << Fixed("%.6g", axis.condition.maxCoeff()) << "\n";
+  }
+  out["input_influence"] = influences;
+  out["gain"] = gains;
+  out["axes"] = axes;
+  out["spectral_radius"] = analysis.spectral_radius;
+  out["max_singular_value"] = analysis.max_singular_value;
+  out["decoupled_condition_max"] = analysis.decoupled_condition_max;
+  out["coupled_condition_max"] = analysis.coupled_condition_max;
+  out["coupled_condition"] = ToStd(analysis.coupled_condition);
+  std::cout << "coupled:  spectral radius of E       " << Fixed("%.6g", analysis.spectral_radius)
+            << (analysis.spectral_radius < 1.0 ? "  (< 1: learning converges)"
+                                               : "  (>= 1: learning diverges)")
+            << "\n          max singular value of E  " << Fixed("%.6g", analysis.max_singular_value)
+            << (analysis.max_singular_value < 1.0 ? "  (< 1: |e| falls monotonically)" : "")
+            << "\n          decoupled condition (17) max " 
+            << Fixed("%.6g", analysis.decoupled_condition_max)
+            << "\n          coupled condition (21) max   "
+            << Fixed("%.6g", analysis.coupled_condition_max) << "\n";
+
+  std::vector<std::string> written;
+  if (IsSampledContinuous(scenario)) {
+    const Eigen::MatrixXcd eigenvalues = StepEigenvalues(model);
+    json input_matrix = json::array(), step_eigenvalues = json::array();
+    for (int k = 0; k < model.steps(); ++k) {
+      input_matrix.push_back(MatrixJson(model.B[k]));
+      json values = json::array();
+      for (const auto& value : SortedEigenvalues(eigenvalues, k)) {
+        values.push_back({{"re", value.real()}, {"im", value.imag()}});
+      }
+      step_eigenvalues.push_back(values);
+    }
+    out["input_matrix"] = input_matrix;
+    out["step_eigenvalues"] = step_eigenvalues;
+    out["max_coupling_ratio"] = MaxCrossAxisCouplingRatio(model);
+    std::cout << "input coupling: max |B(k) cross-axis| / |B(k) main| = "
+              << Fixed("%.6g", MaxCrossAxisCouplingRatio(model)) << "\n";
+
+    std::cout << "sample-time sweep (Result 2):\n"
+              << "       T     p  spectral radius  max singular value  max coupling ratio\n";
+    json sweep = json::array();
+    for (const SampleTimeSweepRow& row : SweepSampleTimes(loaded, DefaultSweepSampleTimes())) {
+      char line[128];
+      std::snprintf(line, sizeof(line), "  %6.3f  %4d  %15.6g  %18.6g  %18.6g\n",
+                    row.sample_time, row.steps, row.spectral_radius, row.max_singular_value,
+                    row.max_coupling_ratio);
+      std::cout << line;
+      sweep.push_back({{"sample_time", row.sample_time},
+                       {"steps", row.steps},
+                       {"spectral_radius", row.spectral_radius},
+                       {"max_singular_value", row.max_singular_value},
+                       {"max_coupling_ratio", row.max_coupling_ratio}});
+    }
+    out["sample_time_sweep"] = sweep;
+    written.push_back(PlotInputMatrix(model, dir, title));
+    written.push_back(PlotStepEigenvalues(eigenvalues, dir, title));
+  }
+
+  const std::string json_path = (dir / "analysis.json").string();
+  std::ofstream json_file(json_path);
+  json_file << out.dump(2) << "\n";
+  json_file.close();
+  if (!json_file) throw std::runtime_error(json_path + ": cannot write");
+  std::cout << "wrote " << json_path << "\n";
+  for (const std::string& png : written) std::cout << "wrote " << png << "\n";
+  std::cout << std::flush;
+}
+
+}  // namespace dlc

@@ -1,0 +1,92 @@
+// `dlc`: simulate, analyze and launch decentralized learning-control studies.
+
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/analyze_command.h"
+#include "cli/launch_command.h"
+#include "cli/simulate_command.h"
+#include "core/scenario.h"
+
+namespace {
+
+// Exit codes: 0 success, 1 a runtime failure, 2 bad usage or a bad scenario.
+constexpr int kRuntimeError = 1;
+constexpr int kUsageError = 2;
+
+// Errors are one line on stderr, so that scripts and tests can quote them.
+int ReportError(const std::string& message, int code) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << "dlc: error: " << line << std::endl;
+  return code;
+}
+
+struct CommonArguments {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string out_dir;
+};
+
+void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
+  command->add_option("scenario", arguments->scenario, "scenario YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--set", arguments->overrides,
+                      "override a scenario key, e.g. --set plant.coupling=5 (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  command->add_option("--out", arguments->out_dir, "output directory")->required();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, launch)"};
+  app.require_subcommand(1);
+
+  CommonArguments simulate_args, analyze_args, launch_args;
+  std::string lcm_url;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "run the study in one process; writes errors.csv, history.csv and plots");
+  AddCommonArguments(simulate, &simulate_args);
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "lifted-system analysis (spectral radius, conditions); writes analysis.json");
+  AddCommonArguments(analyze, &analyze_args);
+  CLI::App* launch = app.add_subcommand(
+      "launch", "run plant_server, one axis_agent per axis and the coordinator over LCM");
+  AddCommonArguments(launch, &launch_args);
+  launch->add_option("--lcm-url", lcm_url, "LCM provider URL (default: LCM's own)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return ReportError(std::string(e.what()) + " (see dlc --help)", kUsageError);
+  }
+
+  try {
+    if (*simulate) {
+      dlc::RunSimulate(simulate_args.scenario, simulate_args.overrides, simulate_args.out_dir);
+    } else if (*analyze) {
+      dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir);
+    } else if (*launch) {
+      return dlc::RunLaunch(launch_args.scenario, launch_args.overrides, launch_args.out_dir,
+                            lcm_url);
+    }
+  } catch (const dlc::ScenarioError& e) {
+    return ReportError(e.what(), kUsageError);
+  } catch (const std::exception& e) {
+    return ReportError(e.what(), kRuntimeError);
+  }
+  return 0;
+}

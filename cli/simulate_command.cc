@@ -1,0 +1,39 @@
+#include "cli/simulate_command.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "cli/study.h"
+
+namespace dlc {
+
+std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides) {
+  std::string title = name;
+  for (const std::string& assignment : overrides) title += " " + assignment;
+  return title;
+}
+
+void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
+                 const std::string& out_dir) {
+  const Scenario scenario = LoadScenario(scenario_path, overrides);
+  std::filesystem::create_directories(out_dir);
+
+  const RunRecord record =
+      RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {
+        std::cout << ProgressLine(reports, scenario.repetitions) << std::endl;
+      });
+
+  const std::filesystem::path dir(out_dir);
+  const std::string errors = (dir / "errors.csv").string();
+  const std::string history = (dir / "history.csv").string();
+  WriteErrorsCsv(record, errors);
+  WriteHistoryCsv(record, history);
+  std::cout << "wrote " << errors << "\nwrote " << history << std::endl;
+  for (const std::string& png : WritePlots(record, scenario.plot_repetitions, out_dir,
+                                           StudyTitle(scenario.name, overrides))) {
+    std::cout << "wrote " << png << "\n";
+  }
+  std::cout << std::flush;
+}
+
+}  // namespace dlc
