@@ -1,0 +1,212 @@
+// The run record's files: CSVs that round-trip every double, PNG plots, progress lines.
+
+#include "coordinator/run_record.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace dlc {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("dlc_run_record_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> Lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream stream(line);
+  for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.push_back("");  // a trailing empty field
+  return fields;
+}
+
+double Parse(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
+
+// Values chosen so that a lossy format (%g, fixed digits) would not round-trip them.
+RunRecord MakeRecord(int repetitions, int axes, int p) {
+  RunRecord record;
+  record.sample_time = 0.1 / 3.0;
+  record.num_axes = axes;
+  for (int rep = 1; rep <= repetitions; ++rep) {
+    std::vector<AxisRepetitionReport> reports;
+    for (int axis = 0; axis < axes; ++axis) {
+      AxisRepetitionReport report;
+      report.rep = rep;
+      report.axis = axis;
+      report.desired = Eigen::VectorXd::LinSpaced(p + 1, 0.0, 1.0 / 7.0).array() + axis;
+      report.output = report.desired.array() - std::pow(0.37, rep) / (axis + 3.0) *
+                                                   Eigen::ArrayXd::LinSpaced(p + 1, 0.0, 1.0);
+      report.input = Eigen::VectorXd::LinSpaced(p, 1.0 / 3.0, 2.0 / 3.0) * rep;
+      const Eigen::VectorXd e = (report.desired - report.output).tail(p);
+      report.max_abs_error = e.cwiseAbs().maxCoeff();
+      report.rms_error = std::sqrt(e.squaredNorm() / p);
+      reports.push_back(report);
+    }
+    record.repetitions.push_back(reports);
+  }
+  return record;
+}
+
+TEST(RunRecordTest, ErrorsCsvHasTheHeaderAndRoundTripsEveryValue) {
+  const RunRecord record = MakeRecord(4, 2, 5);
+  const fs::path path = FreshDir("errors") / "errors.csv";
+  WriteErrorsCsv(record, path.string());
+  const std::vector<std::string> lines = Lines(path);
+  ASSERT_EQ(lines.size(), 1u + 4 * 2);
+  EXPECT_EQ(lines[0], "rep,axis,max_abs_error,rms_error");
+  for (int rep = 1; rep <= 4; ++rep) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const std::vector<std::string> fields = Fields(lines[1 + (rep - 1) * 2 + axis]);
+      ASSERT_EQ(fields.size(), 4u);
+      EXPECT_EQ(fields[0], std::to_string(rep));
+      EXPECT_EQ(fields[1], std::to_string(axis));
+      const AxisRepetitionReport& report = record.repetitions[rep - 1][axis];
+      EXPECT_EQ(Parse(fields[2]), report.max_abs_error);  // bit for bit
+      EXPECT_EQ(Parse(fields[3]), report.rms_error);
+    }
+  }
+}
+
+TEST(RunRecordTest, HistoryCsvHasOneRowPerSampleAndNoInputAtTheLastStep) {
+  const int repetitions = 3, axes = 2, p = 6;
+  const RunRecord record = MakeRecord(repetitions, axes, p);
+  const fs::path path = FreshDir("history") / "history.csv";
+  WriteHistoryCsv(record, path.string());
+  const std::vector<std::string> lines = Lines(path);
+  ASSERT_EQ(lines.size(), 1u + repetitions * axes * (p + 1));
+  EXPECT_EQ(lines[0], "rep,axis,k,t,y_desired,y,error,u");
+  size_t row = 1;
+  for (int rep = 1; rep <= repetitions; ++rep) {
+    for (int axis = 0; axis < axes; ++axis) {
+      const AxisRepetitionReport& report = record.repetitions[rep - 1][axis];
+      for (int k = 0; k <= p; ++k, ++row) {
+        const std::vector<std::string> f = Fields(lines[row]);
+        ASSERT_EQ(f.size(), 8u) << lines[row];
+        EXPECT_EQ(f[0], std::to_string(rep));
+        EXPECT_EQ(f[1], std::to_string(axis));
+        EXPECT_EQ(f[2], std::to_string(k));
+        EXPECT_EQ(Parse(f[3]), k * record.sample_time);
+        EXPECT_EQ(Parse(f[4]), report.desired(k));
+        EXPECT_EQ(Parse(f[5]), report.output(k));
+        EXPECT_EQ(Parse(f[6]), report.desired(k) - report.output(k));
+        if (k < p) {
+          EXPECT_EQ(Parse(f[7]), report.input(k));
+        } else {
+          EXPECT_EQ(f[7], "") << "u(p) does not exist";
+        }
+      }
+    }
+  }
+}
+
+TEST(RunRecordTest, HistoryCsvRejectsInconsistentReports) {
+  RunRecord record = MakeRecord(1, 1, 4);
+  record.repetitions[0][0].output.conservativeResize(3);
+  const fs::path path = FreshDir("bad_history") / "history.csv";
+  EXPECT_THROW(WriteHistoryCsv(record, path.string()), std::invalid_argument);
+}
+
+TEST(RunRecordTest, CsvToAnUnwritablePathThrowsNamingIt) {
+  const RunRecord record = MakeRecord(1, 1, 4);
+  const std::string path = "/nonexistent_dir_for_dlc_test/errors.csv";
+  try {
+    WriteErrorsCsv(record, path);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+bool IsPng(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char signature[8] = {};
+  in.read(signature, sizeof(signature));
+  return in && std::string(signature, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+TEST(RunRecordTest, PlotsArePngFilesPerAxisAndPerRepetition) {
+  const RunRecord record = MakeRecord(12, 2, 8);
+  const fs::path dir = FreshDir("plots");
+  // Repetitions out of range (0, 99) and duplicates are left out, not an error.
+  const std::vector<std::string> written =
+      WritePlots(record, {1, 2, 5, 5, 12, 0, 99}, dir.string(), "it's a test");
+  const std::vector<std::string> expected = {(dir / "error_history_axis0.png").string(),
+                                             (dir / "error_history_axis1.png").string(),
+                                             (dir / "error_per_repetition.png").string()};
+  EXPECT_EQ(written, expected);
+  for (const std::string& png : expected) {
+    EXPECT_TRUE(IsPng(png)) << png;
+    EXPECT_GT(fs::file_size(png), 1000u) << png;
+  }
+  // The error-history data holds t and one column per chosen repetition: 1, 2, 5, 12.
+  const std::vector<std::string> data = Lines(dir / "error_history_axis1.dat");
+  ASSERT_EQ(data.size(), 1u + 9);
+  EXPECT_EQ(data[0], "# t rep1 rep2 rep5 rep12");
+  std::stringstream last(data.back());
+  double t, e1, e2, e5, e12;
+  last >> t >> e1 >> e2 >> e5 >> e12;
+  const AxisRepetitionReport& rep5 = record.repetitions[4][1];
+  EXPECT_EQ(t, 8 * record.sample_time);
+  EXPECT_EQ(e5, rep5.desired(8) - rep5.output(8));
+}
+
+TEST(RunRecordTest, PlotsWithoutGnuplotSayHowToInstallIt) {
+  const RunRecord record = MakeRecord(2, 1, 4);
+  const fs::path dir = FreshDir("no_gnuplot");
+  const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", dir.c_str(), 1);  // a directory without gnuplot
+  try {
+    WritePlots(record, {1}, dir.string(), "t");
+    ADD_FAILURE() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "gnuplot not found: apt-get install gnuplot-nox");
+  }
+  ::setenv("PATH", saved_path.c_str(), 1);
+}
+
+TEST(RunRecordTest, FailingGnuplotScriptThrows) {
+  const fs::path dir = FreshDir("bad_script");
+  const fs::path script = dir / "bad.gp";
+  std::ofstream(script) << "this is not gnuplot\n";
+  EXPECT_THROW(RunGnuplot(script.string(), (dir / "bad.log").string()), std::runtime_error);
+}
+
+TEST(RunRecordTest, GnuplotQuotedDoublesQuotes) {
+  EXPECT_EQ(GnuplotQuoted("it's"), "'it''s'");
+}
+
+TEST(RunRecordTest, ProgressLineNamesRepetitionAndEachAxisError) {
+  std::vector<AxisRepetitionReport> reports(2);
+  reports[0].rep = reports[1].rep = 3;
+  reports[0].axis = 0;
+  reports[1].axis = 1;
+  reports[0].max_abs_error = 1.234e-2;
+  reports[1].max_abs_error = 5.678e-3;
+  EXPECT_EQ(ProgressLine(reports, 51), "rep  3/51  axis0 max|e| 1.234e-02  axis1 max|e| 5.678e-03");
+  reports[0].rep = reports[1].rep = 51;
+  EXPECT_EQ(ProgressLine(reports, 51).substr(0, 10), "rep 51/51 ");
+}
+
+}  // namespace
+}  // namespace dlc
