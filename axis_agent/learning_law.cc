@@ -1,1 +1,245 @@
-// placeholder: to be implemented
+#include "axis_agent/learning_law.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace dlc {
+namespace {
+
+void RequirePositiveSteps(int steps) {
+  if (steps <= 0) {
+    throw std::invalid_argument("learning law: steps must be > 0 (got " + std::to_string(steps) +
+                                ")");
+  }
+}
+
+void RequireFinite(double value, const char* what) {
+  if (!std::isfinite(value)) {
+    throw std::invalid_argument(std::string("learning law: ") + what + " must be finite");
+  }
+}
+
+// Lower-triangular Toeplitz matrix whose first column is `column`: L(k, l) = column(k − l).
+Eigen::MatrixXd LowerToeplitz(const Eigen::VectorXd& column) {
+  const Eigen::Index p = column.size();
+  Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(p, p);
+  for (Eigen::Index l = 0; l < p; ++l) matrix.col(l).tail(p - l) = column.head(p - l);
+  return matrix;
+}
+
+std::string Key(int axis, const std::string& field) {
+  return "axes." + std::to_string(axis) + "." + field;
+}
+
+// "<source>: " when the scenario came from a file, so errors name it.
+std::string Where(const Scenario& scenario) {
+  return scenario.source.empty() ? std::string() : scenario.source + ": ";
+}
+
+std::string FormatNumber(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+// C_i B_i for the eigenvalue-based rules: given, or implied by a direct gain φ = (1 − λ)/(C_i B_i).
+// `prefix` is the key prefix that error messages name ("axes.0." or "").
+double InputInfluence(const LearningSpec& learning, const AxisSpec& axis,
+                      const std::string& prefix) {
+  if (axis.gain) {
+    if (*axis.gain == 0.0 || !std::isfinite(*axis.gain) || learning.eigenvalue == 1.0) {
+      throw ScenarioError(prefix + "gain: must be finite and non-zero with eigenvalue != 1 for "
+                          "rule alternating_eigenvalue (it implies C_i B_i = (1 - eigenvalue) / "
+                          "gain); give " + prefix + "input_influence instead");
+    }
+    return (1.0 - learning.eigenvalue) / *axis.gain;
+  }
+  if (!axis.input_influence) {
+    throw ScenarioError(prefix + "input_influence: not resolved; give " + prefix +
+                        "input_influence or " + prefix + "gain");
+  }
+  const double influence = *axis.input_influence;
+  if (influence == 0.0 || !std::isfinite(influence)) {
+    throw ScenarioError(prefix + "input_influence: must be finite and non-zero (got " +
+                        FormatNumber(influence) + "); this axis's input does not reach its output "
+                        "in one step, so give " + prefix + "gain or a learning_matrix");
+  }
+  return influence;
+}
+
+double Gain(const LearningSpec& learning, const AxisSpec& axis, const std::string& prefix) {
+  if (axis.gain) {
+    if (!std::isfinite(*axis.gain)) {
+      throw ScenarioError(prefix + "gain: must be finite (got " + FormatNumber(*axis.gain) + ")");
+    }
+    return *axis.gain;
+  }
+  return (1.0 - learning.eigenvalue) / InputInfluence(learning, axis, prefix);
+}
+
+// Rule `matrix`: the axis's p×p L_i or its first column, checked against p.
+LearningLaw MatrixLaw(const AxisSpec& spec, int axis, int steps, const std::string& where) {
+  const std::string matrix_key = Key(axis, "learning_matrix");
+  const std::string column_key = Key(axis, "learning_column");
+  const std::string p = std::to_string(steps);
+  if (spec.learning_matrix && spec.learning_column) {
+    throw ScenarioError(where + matrix_key + ": give either " + matrix_key + " or " + column_key +
+                        ", not both");
+  }
+  try {
+    if (spec.learning_matrix) {
+      const Eigen::MatrixXd& m = *spec.learning_matrix;
+      if (m.rows() != steps || m.cols() != steps) {
+        throw ScenarioError(where + matrix_key + ": expected " + p + "x" + p + " (p = " + p +
+                            "), got " + std::to_string(m.rows()) + "x" +
+                            std::to_string(m.cols()));
+      }
+      return LearningLaw::FromMatrix(m);
+    }
+    if (spec.learning_column) {
+      if (spec.learning_column->size() != steps) {
+        throw ScenarioError(where + column_key + ": expected " + p + " entries (p = " + p +
+                            "), got " + std::to_string(spec.learning_column->size()));
+      }
+      return LearningLaw::FromColumn(*spec.learning_column);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(where + matrix_key + ": " + e.what());
+  }
+  throw ScenarioError(where + matrix_key + ": rule matrix needs " + matrix_key + " (" + p + "x" +
+                      p + ", lower-triangular, p = " + p + ") or " + column_key + " (" + p +
+                      " entries)");
+}
+
+}  // namespace
+
+LearningLaw LearningLaw::Integral(double gain, int steps) {
+  RequirePositiveSteps(steps);
+  RequireFinite(gain, "gain");
+  return LearningLaw(Form::kDiagonal, gain * Eigen::MatrixXd::Identity(steps, steps));
+}
+
+LearningLaw LearningLaw::Alternating(double gain, int steps) {
+  RequirePositiveSteps(steps);
+  RequireFinite(gain, "gain");
+  Eigen::VectorXd column(steps);
+  for (int m = 0; m < steps; ++m) column(m) = (m % 2 == 0) ? gain : -gain;
+  return LearningLaw(Form::kAlternating, LowerToeplitz(column));
+}
+
+LearningLaw LearningLaw::AlternatingEigenvalue(double eigenvalue, double input_influence,
+                                               int steps) {
+  RequirePositiveSteps(steps);
+  RequireFinite(eigenvalue, "eigenvalue");
+  if (input_influence == 0.0 || !std::isfinite(input_influence)) {
+    throw std::invalid_argument("learning law: input_influence (C_i B_i) must be finite and "
+                                "non-zero");
+  }
+  Eigen::VectorXd diagonal(steps);
+  for (int k = 0; k < steps; ++k) {
+    const double lambda_k = (k % 2 == 0) ? eigenvalue : -eigenvalue;
+    diagonal(k) = (1.0 - lambda_k) / input_influence;
+  }
+  return LearningLaw(Form::kDiagonal, diagonal.asDiagonal());
+}
+
+LearningLaw LearningLaw::FromMatrix(Eigen::MatrixXd learning_matrix) {
+  const Eigen::Index rows = learning_matrix.rows(), cols = learning_matrix.cols();
+  if (rows != cols || rows == 0) {
+    throw std::invalid_argument("learning matrix must be square and non-empty (got " +
+                                std::to_string(rows) + "x" + std::to_string(cols) + ")");
+  }
+  if (!learning_matrix.allFinite()) {
+    throw std::invalid_argument("learning matrix has non-finite entries");
+  }
+  const Eigen::MatrixXd upper = learning_matrix.triangularView<Eigen::StrictlyUpper>();
+  if (!upper.isZero(0.0)) {
+    Eigen::Index row = 0, col = 0;
+    upper.cwiseAbs().maxCoeff(&row, &col);
+    throw std::invalid_argument(
+        "learning matrix must be lower-triangular (causal): entry (" + std::to_string(row) + ", " +
+        std::to_string(col) + ") above the diagonal is " +
+        FormatNumber(learning_matrix(row, col)) + "; set it to 0");
+  }
+  return LearningLaw(Form::kGeneral, std::move(learning_matrix));
+}
+
+LearningLaw LearningLaw::FromColumn(const Eigen::VectorXd& first_column) {
+  if (first_column.size() == 0) throw std::invalid_argument("learning column must not be empty");
+  if (!first_column.allFinite()) {
+    throw std::invalid_argument("learning column has non-finite entries");
+  }
+  return LearningLaw(Form::kGeneral, LowerToeplitz(first_column));
+}
+
+Eigen::VectorXd LearningLaw::Correction(const Eigen::VectorXd& error) const {
+  if (error.size() != steps()) {
+    throw std::invalid_argument("learning law: error has " + std::to_string(error.size()) +
+                                " entries, expected p = " + std::to_string(steps()));
+  }
+  switch (form_) {
+    case Form::kDiagonal:
+      return matrix_.diagonal().cwiseProduct(error);
+    case Form::kAlternating: {
+      // δu(k) = φ e(k+1) − δu(k−1), δu(−1) = 0: the Toeplitz product in O(p).
+      const double gain = matrix_(0, 0);
+      Eigen::VectorXd correction(error.size());
+      double previous = 0.0;
+      for (Eigen::Index k = 0; k < error.size(); ++k) {
+        previous = gain * error(k) - previous;
+        correction(k) = previous;
+      }
+      return correction;
+    }
+    case Form::kGeneral:
+      break;
+  }
+  return matrix_.triangularView<Eigen::Lower>() * error;
+}
+
+double LearningGain(const LearningSpec& learning, const AxisSpec& axis) {
+  return Gain(learning, axis, "");
+}
+
+LearningLaw MakeLearningLaw(const Scenario& scenario, int axis) {
+  const std::string where = Where(scenario);
+  if (axis < 0 || axis >= scenario.num_axes()) {
+    throw ScenarioError(where + "axes: no axis " + std::to_string(axis) + " (the scenario has " +
+                        std::to_string(scenario.num_axes()) + ")");
+  }
+  const AxisSpec& spec = scenario.axes[axis];
+  const LearningSpec& learning = scenario.learning;
+  const int steps = scenario.steps();
+  const std::string prefix = Key(axis, "");
+  if (steps <= 0) {
+    throw ScenarioError(where + "duration: gives p = " + std::to_string(steps) +
+                        " steps at sample_time " + FormatNumber(scenario.sample_time) +
+                        "; make duration at least one sample_time");
+  }
+  try {
+    switch (learning.rule) {
+      case LearningRule::kIntegral:
+        return LearningLaw::Integral(Gain(learning, spec, prefix), steps);
+      case LearningRule::kAlternating:
+        return LearningLaw::Alternating(Gain(learning, spec, prefix), steps);
+      case LearningRule::kAlternatingEigenvalue:
+        return LearningLaw::AlternatingEigenvalue(
+            learning.eigenvalue, InputInfluence(learning, spec, prefix), steps);
+      case LearningRule::kMatrix:
+        return MatrixLaw(spec, axis, steps, where);
+    }
+  } catch (const ScenarioError& e) {
+    // MatrixLaw already names the source; the gain helpers do not know it.
+    const std::string message = e.what();
+    if (!where.empty() && message.rfind(where, 0) == 0) throw;
+    throw ScenarioError(where + message);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(where + "learning: " + e.what());
+  }
+  throw ScenarioError(where + "learning.rule: unknown rule");
+}
+
+}  // namespace dlc
