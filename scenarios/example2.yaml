@@ -27,4 +27,4 @@ learning:
   output: position       # position | velocity
   refuse_unstable: false
 plots:
-  repetitions: [1, 2, 3, 5, 10, 51]
+  repetitions: [1, 2, 3, 5, 10, last]   # repetition numbers; `last` is the final one
