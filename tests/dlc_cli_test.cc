@@ -1,0 +1,210 @@
+// The built `dlc` command, run as a user would: files, exit codes and one-line errors.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kDlc = std::string(DLC_BINARY_DIR) + "/bin/dlc";
+const std::string kExample1 = std::string(DLC_SOURCE_DIR) + "/scenarios/example1.yaml";
+const std::string kExample2 = std::string(DLC_SOURCE_DIR) + "/scenarios/example2.yaml";
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("dlc_cli_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> Lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+struct Outcome {
+  int exit_code = -1;
+  std::vector<std::string> out, err;
+};
+
+// Runs `dlc ARGS` with stdout and stderr captured in `dir`. Arguments are single-quoted.
+Outcome RunDlc(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string command = kDlc;
+  for (const std::string& arg : args) command += " '" + arg + "'";
+  command += " > '" + (dir / "stdout.txt").string() + "' 2> '" + (dir / "stderr.txt").string() +
+             "' < /dev/null";
+  const int status = std::system(command.c_str());
+  Outcome outcome;
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  outcome.out = Lines(dir / "stdout.txt");
+  outcome.err = Lines(dir / "stderr.txt");
+  return outcome;
+}
+
+bool IsPng(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char signature[8] = {};
+  in.read(signature, sizeof(signature));
+  return in && std::string(signature, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
+  const fs::path dir = FreshDir("simulate");
+  const fs::path out = dir / "out";
+  const Outcome run = RunDlc({"simulate", kExample1, "--set", "plant.coupling=5", "--out",
+                              out.string()},
+                             dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  EXPECT_TRUE(run.err.empty());
+
+  // One progress line per repetition, in order.
+  std::vector<std::string> progress;
+  for (const std::string& line : run.out) {
+    if (line.rfind("rep ", 0) == 0) progress.push_back(line);
+  }
+  ASSERT_EQ(progress.size(), 51u);
+  EXPECT_EQ(progress.front().substr(0, 10), "rep  1/51 ");
+  EXPECT_EQ(progress.back().substr(0, 10), "rep 51/51 ");
+
+  const std::vector<std::string> errors = Lines(out / "errors.csv");
+  ASSERT_EQ(errors.size(), 1u + 51 * 2);
+  EXPECT_EQ(errors.front(), "rep,axis,max_abs_error,rms_error");
+  // The acceptance: every axis below 1e-3 at repetition 51.
+  for (size_t row = errors.size() - 2; row < errors.size(); ++row) {
+    std::stringstream fields(errors[row]);
+    std::string rep, axis, max_abs;
+    std::getline(fields, rep, ',');
+    std::getline(fields, axis, ',');
+    std::getline(fields, max_abs, ',');
+    EXPECT_EQ(rep, "51");
+    EXPECT_LT(std::stod(max_abs), 1e-3) << errors[row];
+  }
+
+  const std::vector<std::string> history = Lines(out / "history.csv");
+  ASSERT_EQ(history.size(), 1u + 51 * 2 * (50 + 1));
+  EXPECT_EQ(history.front(), "rep,axis,k,t,y_desired,y,error,u");
+  EXPECT_EQ(history.back().substr(0, 10), "51,1,50,1,");
+  EXPECT_EQ(history.back().back(), ',');  // no u at k = p
+
+  for (const char* png : {"error_history_axis0.png", "error_history_axis1.png",
+                          "error_per_repetition.png"}) {
+    EXPECT_TRUE(IsPng(out / png)) << png;
+  }
+  // It says where the results are.
+  bool named_errors_csv = false;
+  for (const std::string& line : run.out) {
+    named_errors_csv = named_errors_csv || line == "wrote " + (out / "errors.csv").string();
+  }
+  EXPECT_TRUE(named_errors_csv);
+}
+
+// A bad invocation exits non-zero with exactly one error line containing `needle`.
+void ExpectOneLineError(const Outcome& run, int exit_code, const std::string& needle) {
+  EXPECT_EQ(run.exit_code, exit_code);
+  ASSERT_EQ(run.err.size(), 1u) << "stderr has " << run.err.size() << " lines";
+  EXPECT_EQ(run.err.front().rfind("dlc: error: ", 0), 0u) << run.err.front();
+  EXPECT_NE(run.err.front().find(needle), std::string::npos) << run.err.front();
+}
+
+TEST(DlcCliTest, UnknownKeyIsOneErrorLineNamingIt) {
+  const fs::path dir = FreshDir("unknown_key");
+  const Outcome run = RunDlc(
+      {"simulate", kExample1, "--set", "plant.bogus_key=1", "--out", (dir / "out").string()},
+      dir);
+  ExpectOneLineError(run, 2, "plant.bogus_key");
+  EXPECT_FALSE(fs::exists(dir / "out" / "errors.csv"));
+}
+
+TEST(DlcCliTest, NegativeSampleTimeIsOneErrorLineNamingIt) {
+  const fs::path dir = FreshDir("negative_t");
+  const Outcome run = RunDlc(
+      {"simulate", kExample1, "--set", "sample_time=-0.1", "--out", (dir / "out").string()},
+      dir);
+  ExpectOneLineError(run, 2, "sample_time");
+}
+
+TEST(DlcCliTest, RefusedUnstableLearningIsOneErrorLine) {
+  // Two --set options, both applied: refusal needs both.
+  const fs::path dir = FreshDir("unstable");
+  const Outcome run =
+      RunDlc({"simulate", kExample1, "--set", "learning.eigenvalue=2.5", "--set",
+              "learning.refuse_unstable=true", "--out", (dir / "out").string()},
+             dir);
+  ExpectOneLineError(run, 2, "learning.eigenvalue: learning diverges (spectral radius 2.5 >= 1)");
+}
+
+TEST(DlcCliTest, MissingOutIsAUsageError) {
+  const fs::path dir = FreshDir("missing_out");
+  ExpectOneLineError(RunDlc({"simulate", kExample1}, dir), 2, "--out");
+}
+
+TEST(DlcCliTest, MissingScenarioFileIsAUsageError) {
+  const fs::path dir = FreshDir("missing_file");
+  ExpectOneLineError(
+      RunDlc({"analyze", (dir / "nope.yaml").string(), "--out", dir.string()}, dir), 2,
+      "nope.yaml");
+}
+
+TEST(DlcCliTest, AnalyzeExample1WritesTheLiftedFigures) {
+  const fs::path dir = FreshDir("analyze1");
+  const Outcome run = RunDlc(
+      {"analyze", kExample1, "--set", "plant.coupling=5", "--out", (dir / "out").string()}, dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  std::ifstream in(dir / "out" / "analysis.json");
+  const nlohmann::json analysis = nlohmann::json::parse(in);
+  // Example 1: λ = 0.66 on every axis and step, whatever the coupling (Result 1).
+  EXPECT_NEAR(analysis.at("spectral_radius").get<double>(), 0.66, 1e-12);
+  EXPECT_NEAR(analysis.at("decoupled_condition_max").get<double>(), 0.66, 1e-12);
+  EXPECT_NEAR(analysis.at("coupled_condition_max").get<double>(), 0.66, 1e-12);
+  // Strong coupling: the error norm is not monotone although learning converges.
+  EXPECT_GT(analysis.at("max_singular_value").get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(analysis.at("input_influence").at(0).get<double>(), 0.099);
+  EXPECT_DOUBLE_EQ(analysis.at("input_influence").at(1).get<double>(), 0.077);
+  EXPECT_EQ(analysis.at("coupled_condition").size(), 50u);
+  EXPECT_EQ(analysis.at("axes").at(1).at("decoupled_condition").size(), 50u);
+  EXPECT_FALSE(analysis.contains("sample_time_sweep"));  // not a sampled continuous plant
+}
+
+TEST(DlcCliTest, AnalyzeRobotSweepsSampleTimesAndPlots) {
+  const fs::path dir = FreshDir("analyze2");
+  const fs::path out = dir / "out";
+  const Outcome run = RunDlc({"analyze", kExample2, "--out", out.string()}, dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  std::ifstream in(out / "analysis.json");
+  const nlohmann::json analysis = nlohmann::json::parse(in);
+  EXPECT_LT(analysis.at("spectral_radius").get<double>(), 1.0);  // T = 0.1 converges
+  EXPECT_EQ(analysis.at("input_matrix").size(), 10u);
+  EXPECT_EQ(analysis.at("step_eigenvalues").size(), 10u);
+  const nlohmann::json& sweep = analysis.at("sample_time_sweep");
+  ASSERT_EQ(sweep.size(), 6u);
+  EXPECT_DOUBLE_EQ(sweep.at(0).at("sample_time").get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(sweep.at(1).at("sample_time").get<double>(), 0.05);
+  // Result 2 / Figs. 6-7: halving T roughly halves the input coupling.
+  const double halved = sweep.at(1).at("max_coupling_ratio").get<double>() /
+                        sweep.at(0).at("max_coupling_ratio").get<double>();
+  EXPECT_GT(halved, 0.35);
+  EXPECT_LT(halved, 0.65);
+  for (const auto& row : sweep) {
+    EXPECT_EQ(row.at("steps").get<int>(),
+              static_cast<int>(std::lround(1.0 / row.at("sample_time").get<double>())));
+    EXPECT_LT(row.at("spectral_radius").get<double>(), 1.0);
+  }
+  EXPECT_TRUE(IsPng(out / "input_matrix.png"));
+  EXPECT_TRUE(IsPng(out / "step_eigenvalues.png"));
+}
+
+}  // namespace
