@@ -1,0 +1,240 @@
+#include "axis_agent/agent_endpoint.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace dlc {
+
+namespace {
+std::string Seconds(ProtocolClock::duration d) {
+  std::ostringstream out;
+  out << std::chrono::duration<double>(d).count() << " s";
+  return out.str();
+}
+}  // namespace
+
+axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session) {
+  axis_report_t message;
+  message.utime = 0;
+  message.session = session;
+  message.rep = report.rep;
+  message.axis = report.axis;
+  message.max_abs_error = report.max_abs_error;
+  message.rms_error = report.rms_error;
+  message.num_samples = static_cast<int32_t>(report.desired.size());
+  message.desired.assign(report.desired.data(), report.desired.data() + report.desired.size());
+  message.output.assign(report.output.data(), report.output.data() + report.output.size());
+  message.num_inputs = static_cast<int32_t>(report.input.size());
+  message.input.assign(report.input.data(), report.input.data() + report.input.size());
+  return message;
+}
+
+AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& outbox,
+                             const AgentStore* store, Options options, TimePoint now)
+    : learner_(std::move(learner)),
+      output_(output),
+      outbox_(outbox),
+      store_(store),
+      options_(std::move(options)),
+      steps_(learner_.steps()),
+      y_(Eigen::VectorXd::Zero(steps_ + 1)),
+      recorded_(steps_ + 1, false),
+      started_(now),
+      coordinator_heard_(now),
+      plant_heard_(now) {
+  if (options_.output_channel.empty()) {
+    options_.output_channel = "AXIS" + std::to_string(learner_.axis()) + "_OUTPUT";
+  }
+  if (store_ == nullptr) return;
+  if (std::optional<AxisMemory> memory = store_->LoadMemory()) learner_.Restore(*memory);
+  const int next = learner_.next_repetition();
+  if (std::optional<AxisRepetitionReport> report = store_->LoadReport()) {
+    if (report->rep == next - 1) last_report_ = std::move(*report);
+  }
+  if (std::optional<AgentStore::Outputs> saved = store_->LoadOutputs()) {
+    if (saved->rep == next) {
+      if (saved->y.size() != steps_ + 1) {
+        throw std::runtime_error(store_->dir() + ": saved outputs have " +
+                                 std::to_string(saved->y.size()) + " samples, expected " +
+                                 std::to_string(steps_ + 1) + "; use a fresh --memory folder");
+      }
+      y_ = saved->y;
+      for (int k = 0; k <= steps_; ++k) {
+        learner_.RecordOutput(k, y_(k));
+        recorded_[k] = true;
+      }
+      saved_outputs_rep_ = next;
+    }
+  }
+}
+
+void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
+  if (finished()) return;
+  if (!bound_) {
+    if (message.phase != repetition_t::START && message.phase != repetition_t::END) {
+      ++ignored_.foreign_session;
+      return;
+    }
+    bound_ = true;
+    session_ = message.session;
+  } else if (message.session != session_) {
+    ++ignored_.foreign_session;
+    return;
+  }
+  coordinator_heard_ = now;
+  const int next = learner_.next_repetition();
+  switch (message.phase) {
+    case repetition_t::START:
+      if (message.steps != steps_) {
+        Fail("the coordinator runs " + std::to_string(message.steps) +
+             " samples per repetition, this agent's scenario " + std::to_string(steps_) +
+             ": give every process the same scenario and --set options");
+        return;
+      }
+      if (message.rep != coordinator_start_rep_) {
+        coordinator_start_rep_ = message.rep;
+        plant_heard_ = now;  // the plant's outputs for this repetition are due from now on
+      }
+      if (message.rep < next) {
+        ++ignored_.stale;
+      } else if (message.rep > next) {
+        ++ignored_.out_of_range;
+      }
+      break;
+    case repetition_t::END:
+      coordinator_start_rep_ = 0;
+      if (message.rep == next - 1 && last_report_) {
+        ++ignored_.duplicate;  // answered again: the coordinator lacks our report
+        SendReport();
+      } else if (message.rep == next) {
+        if (learner_.has_all_outputs()) {
+          FinishRepetition();
+        } else {
+          ++ignored_.out_of_range;  // cannot happen in the protocol: DONE needs our ack
+        }
+      } else if (message.rep < next) {
+        ++ignored_.stale;
+      } else {
+        ++ignored_.out_of_range;
+      }
+      break;
+    case repetition_t::STOP:
+      stopped_ = true;
+      break;
+    default:
+      ++ignored_.out_of_range;
+  }
+}
+
+void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
+  if (finished()) return;
+  if (!bound_ || message.session != session_) {
+    ++ignored_.foreign_session;
+    return;
+  }
+  const int next = learner_.next_repetition();
+  if (message.rep < next) {
+    ++ignored_.stale;
+    return;
+  }
+  if (message.rep > next || message.step < 0 || message.step > steps_) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  plant_heard_ = now;
+  const int k = message.step;
+  if (!has_outputs_before(k)) {
+    ++restart_requests_;
+    SendInput(message.rep, k, 0.0, /*restart=*/true);
+    return;
+  }
+  const double y = SelectOutput(JointMeasurement{message.position, message.velocity}, output_);
+  if (recorded_[k]) ++ignored_.duplicate;  // a retransmission: recorded again, answered again
+  learner_.RecordOutput(k, y);
+  y_(k) = y;
+  recorded_[k] = true;
+  if (k < steps_) {
+    SendInput(message.rep, k, learner_.Input(k), false);
+    return;
+  }
+  // The ack of the last sample tells the plant "I can learn from this repetition": make that
+  // true across a restart before saying it.
+  if (store_ != nullptr && saved_outputs_rep_ != message.rep) {
+    store_->SaveOutputs(AgentStore::Outputs{message.rep, y_});
+  }
+  saved_outputs_rep_ = message.rep;
+  SendInput(message.rep, k, 0.0, false);
+}
+
+void AgentEndpoint::OnTimer(TimePoint now) {
+  if (finished()) return;
+  if (!bound_) {
+    if (now - started_ >= options_.peer_timeout) {
+      Fail("no START on " + options_.repetition_channel + " within " +
+           Seconds(options_.peer_timeout) + ": is the coordinator running (same --lcm-url)?");
+    }
+    return;
+  }
+  if (now - coordinator_heard_ >= options_.peer_timeout) {
+    Fail("no message on " + options_.repetition_channel + " for " +
+         Seconds(options_.peer_timeout) + ": the coordinator is gone");
+  } else if (coordinator_start_rep_ == learner_.next_repetition() &&
+             now - plant_heard_ >= options_.peer_timeout) {
+    Fail("no message on " + options_.output_channel + " for rep " +
+         std::to_string(coordinator_start_rep_) + " within " + Seconds(options_.peer_timeout) +
+         ": is plant_server running?");
+  }
+}
+
+AgentEndpoint::TimePoint AgentEndpoint::next_deadline() const {
+  if (!bound_) return started_ + options_.peer_timeout;
+  TimePoint deadline = coordinator_heard_ + options_.peer_timeout;
+  if (coordinator_start_rep_ == learner_.next_repetition()) {
+    deadline = std::min(deadline, plant_heard_ + options_.peer_timeout);
+  }
+  return deadline;
+}
+
+bool AgentEndpoint::has_outputs_before(int k) const {
+  return std::all_of(recorded_.begin(), recorded_.begin() + k, [](bool r) { return r; });
+}
+
+void AgentEndpoint::FinishRepetition() {
+  AxisRepetitionReport report = learner_.FinishRepetition();
+  // Report before memory: a memory that says "learned from j" always has j's report beside it.
+  if (store_ != nullptr) {
+    store_->SaveReport(report);
+    store_->SaveMemory(learner_.memory());
+  }
+  last_report_ = std::move(report);
+  std::fill(recorded_.begin(), recorded_.end(), false);
+  SendReport();
+}
+
+void AgentEndpoint::SendReport() { outbox_.SendReport(ToMessage(*last_report_, session_)); }
+
+void AgentEndpoint::SendInput(int rep, int step, double u, bool restart) {
+  axis_input_t input;
+  input.utime = 0;
+  input.session = session_;
+  input.rep = rep;
+  input.step = step;
+  input.u = u;
+  input.restart = restart ? 1 : 0;
+  outbox_.SendInput(input);
+}
+
+void AgentEndpoint::Fail(const std::string& why) {
+  failure_ = "axis_agent " + std::to_string(learner_.axis()) + ": " + why;
+}
+
+std::string AgentEndpoint::Summary() const {
+  return "axis_agent " + std::to_string(learner_.axis()) + ": session " +
+         std::to_string(session_) + ", repetitions learned " +
+         std::to_string(learner_.memory().completed_repetitions) + ", " + ignored_.ToString() +
+         ", restart requests " + std::to_string(restart_requests_);
+}
+
+}  // namespace dlc

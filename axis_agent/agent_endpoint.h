@@ -1,0 +1,117 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "axis_agent/agent_store.h"
+#include "axis_agent/axis_learner.h"
+#include "core/output_kind.h"
+#include "core/protocol_counters.h"
+#include "dlc/axis_input_t.hpp"
+#include "dlc/axis_output_t.hpp"
+#include "dlc/axis_report_t.hpp"
+#include "dlc/repetition_t.hpp"
+
+namespace dlc {
+
+/// One axis agent's side of the lock-step protocol, as a plain class (no LCM): decoded messages
+/// in, messages out through an Outbox, time given by the caller. axis_agent's main wires it.
+///
+/// The agent adopts the session of the first START or END it hears on DLC_REPETITION (the
+/// coordinator repeats its current phase as a heartbeat, so a restarted agent learns it within
+/// one heartbeat). With n = the learner's next repetition (completed + 1):
+///
+///   AXIS<i>_OUTPUT(j = n, k): record y(k), answer AXIS<i>_INPUT(n, k, u(k)); at k = p first
+///        save y(0..p) (AgentStore outputs file), then answer with an ack. A duplicate output is
+///        recorded again (same value) and answered again with the same input.
+///   AXIS<i>_OUTPUT(n, k) while some y(0..k-1) is missing (the agent was restarted in the middle
+///        of rep n): answer with restart = 1; the plant runs rep n again from step 0. The agent's
+///        input for n is its saved memory's, so the re-run reproduces the same samples.
+///   END(n) with y(0..p) recorded: FinishRepetition (learn once), save the report, then the
+///        memory (atomically), publish AXIS<i>_REPORT(n); n becomes n+1.
+///   END(n-1) (a repeated END, also after a restart): publish the saved report again.
+///   STOP: stopped().
+/// Everything else (another session, j < n stale, j > n out of range, k outside 0..p) is
+/// ignored and counted. Because the plant reports DONE(n) only after every agent acked step p,
+/// and an ack is sent only after y(0..p) is on disk, every agent can learn from a repetition
+/// the coordinator ends, even one restarted after its ack: no agent learns from a repetition
+/// another agent has to run again, and the run's results equal an uninterrupted one's.
+class AgentEndpoint {
+ public:
+  using TimePoint = ProtocolClock::time_point;
+  using Duration = ProtocolClock::duration;
+
+  class Outbox {
+   public:
+    virtual ~Outbox() = default;
+    virtual void SendInput(const axis_input_t& message) = 0;
+    virtual void SendReport(const axis_report_t& message) = 0;
+  };
+
+  struct Options {
+    Duration peer_timeout = std::chrono::seconds(10);
+    std::string repetition_channel = "DLC_REPETITION";
+    std::string output_channel;  ///< for failure messages; default AXIS<i>_OUTPUT
+  };
+
+  /// Resumes from `store` (may be null: nothing is saved) when it holds a memory: the learner is
+  /// restored, and a repetition's outputs saved before its ack are recorded again.
+  /// Throws std::runtime_error/invalid_argument when the stored state doesn't fit the learner.
+  AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& outbox, const AgentStore* store,
+                Options options, TimePoint now);
+
+  void OnRepetition(const repetition_t& message, TimePoint now);
+  void OnOutput(const axis_output_t& message, TimePoint now);
+  /// Call at (or after) next_deadline(): peer timeouts.
+  void OnTimer(TimePoint now);
+  TimePoint next_deadline() const;
+
+  bool stopped() const { return stopped_; }
+  const std::string& failure() const { return failure_; }
+  bool finished() const { return stopped_ || !failure_.empty(); }
+
+  const AxisLearner& learner() const { return learner_; }
+  int64_t session() const { return session_; }
+  const IgnoredMessages& ignored() const { return ignored_; }
+  int64_t restart_requests() const { return restart_requests_; }
+  std::string Summary() const;
+
+ private:
+  bool has_outputs_before(int k) const;
+  void FinishRepetition();
+  void SendReport();
+  void SendInput(int rep, int step, double u, bool restart);
+  void Fail(const std::string& why);
+
+  AxisLearner learner_;
+  OutputKind output_;
+  Outbox& outbox_;
+  const AgentStore* store_;
+  Options options_;
+  int steps_;
+
+  bool bound_ = false;
+  int64_t session_ = 0;
+  Eigen::VectorXd y_;            // y(k) of the running repetition, as recorded
+  std::vector<bool> recorded_;
+  int saved_outputs_rep_ = 0;    // the repetition whose y(0..p) is on disk
+  std::optional<AxisRepetitionReport> last_report_;  // of repetition n-1
+
+  TimePoint started_;
+  TimePoint coordinator_heard_;
+  int coordinator_start_rep_ = 0;  // the repetition the coordinator last said was running
+  TimePoint plant_heard_;          // last useful output, or when rep n was started
+
+  bool stopped_ = false;
+  std::string failure_;
+  IgnoredMessages ignored_;
+  int64_t restart_requests_ = 0;
+};
+
+/// The wire form of a report.
+axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session);
+
+}  // namespace dlc

@@ -1,0 +1,128 @@
+// axis_agent --scenario S --axis I [--set key=value]... [--lcm-url URL] [--memory DIR]
+//            [--peer-timeout SECONDS]
+//
+// One axis's learning controller as a process. It knows only its own axis (its trajectory, its
+// learning law, its own C_i B_i) and subscribes to exactly AXIS<I>_OUTPUT and DLC_REPETITION.
+// With --memory it saves what it learned after every repetition and resumes from it when
+// started again (see agent_endpoint.h for the protocol).
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "axis_agent/agent_endpoint.h"
+#include "axis_agent/agent_store.h"
+#include "axis_agent/axis_learner.h"
+#include "core/scenario.h"
+#include "transport/channels.h"
+#include "transport/endpoint_driver.h"
+#include "transport/lcm_node.h"
+
+namespace dlc {
+namespace {
+
+class LcmAgentOutbox final : public AgentEndpoint::Outbox {
+ public:
+  LcmAgentOutbox(LcmNode& node, int axis)
+      : node_(node), input_channel_(AxisInputChannel(axis)), report_channel_(AxisReportChannel(axis)) {}
+  void SendInput(const axis_input_t& message) override {
+    axis_input_t stamped = message;
+    stamped.utime = LcmNode::NowMicros();
+    node_.Publish(input_channel_, stamped);
+  }
+  void SendReport(const axis_report_t& message) override {
+    axis_report_t stamped = message;
+    stamped.utime = LcmNode::NowMicros();
+    node_.Publish(report_channel_, stamped);
+  }
+
+ private:
+  LcmNode& node_;
+  std::string input_channel_, report_channel_;
+};
+
+int Main(int argc, char** argv) {
+  CLI::App app{"dlc axis_agent: one axis's learning controller, over LCM"};
+  std::string scenario_path, lcm_url, memory_dir;
+  std::vector<std::string> overrides;
+  int axis = -1;
+  double peer_timeout = 10.0;
+  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--axis", axis, "this agent's axis, from 0")->required();
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
+  app.add_option("--memory", memory_dir, "folder for the learning memory (resume on restart)");
+  app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const Scenario scenario = LoadScenario(scenario_path, overrides);
+    if (axis < 0 || axis >= scenario.num_axes()) {
+      std::cerr << "axis_agent: --axis " << axis << ": the scenario has axes 0.."
+                << scenario.num_axes() - 1 << '\n';
+      return 2;
+    }
+    const AxisSpec& spec = scenario.axes[axis];
+    const std::string prefix = "axes." + std::to_string(axis);
+    if (scenario.learning.rule != LearningRule::kMatrix && !spec.gain && !spec.input_influence) {
+      std::cerr << "axis_agent: " << prefix << ".input_influence not given; dlc launch passes "
+                << "it, or run dlc analyze to see it (then --set " << prefix
+                << ".input_influence=VALUE)\n";
+      return 2;
+    }
+    AxisLearner learner = MakeAxisLearner(scenario, axis);
+    std::optional<AgentStore> store;
+    if (!memory_dir.empty()) store.emplace(memory_dir, axis);
+
+    LcmNode node(lcm_url);
+    LcmAgentOutbox outbox(node, axis);
+    AgentEndpoint::Options options;
+    options.peer_timeout = std::chrono::duration_cast<ProtocolClock::duration>(
+        std::chrono::duration<double>(peer_timeout));
+    options.repetition_channel = RepetitionChannel();
+    options.output_channel = AxisOutputChannel(axis);
+
+    EndpointDriver<AgentEndpoint> driver(node);
+    driver.Subscribe<repetition_t>(
+        RepetitionChannel(),
+        [](AgentEndpoint& e, const repetition_t& m, ProtocolClock::time_point now) {
+          e.OnRepetition(m, now);
+        });
+    driver.Subscribe<axis_output_t>(
+        AxisOutputChannel(axis),
+        [](AgentEndpoint& e, const axis_output_t& m, ProtocolClock::time_point now) {
+          e.OnOutput(m, now);
+        });
+    AgentEndpoint endpoint(std::move(learner), scenario.learning.output, outbox,
+                           store ? &*store : nullptr, options, ProtocolClock::now());
+    driver.Attach(&endpoint);
+    std::cerr << "axis_agent " << axis << ": " << scenario.name << ", p = " << scenario.steps()
+              << ", next repetition " << endpoint.learner().next_repetition()
+              << (memory_dir.empty() ? std::string(", no --memory") : ", memory " + memory_dir)
+              << ", LCM " << node.url() << '\n';
+    const bool interrupted = driver.Run();
+    std::cerr << endpoint.Summary() << ", undecodable " << node.decode_failures() << '\n';
+    if (interrupted) {
+      std::cerr << "axis_agent " << axis << ": interrupted\n";
+      return 130;
+    }
+    if (!endpoint.failure().empty()) {
+      std::cerr << endpoint.failure() << '\n';
+      return 1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "axis_agent " << axis << ": " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace
+}  // namespace dlc
+
+int main(int argc, char** argv) { return dlc::Main(argc, argv); }

@@ -1,0 +1,135 @@
+// coordinator --scenario S [--set key=value]... [--lcm-url URL] --out DIR [--peer-timeout S]
+//
+// Says when each repetition starts and ends, collects the agents' reports, prints one progress
+// line per repetition and writes DIR/errors.csv, DIR/history.csv and the plots, like
+// `dlc simulate`. Knows nothing of dynamics or learning (see repetition_coordinator.h).
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "coordinator/repetition_coordinator.h"
+#include "coordinator/run_record.h"
+#include "core/scenario.h"
+#include "transport/channels.h"
+#include "transport/endpoint_driver.h"
+#include "transport/lcm_node.h"
+
+namespace dlc {
+namespace {
+
+class LcmCoordinatorOutbox final : public RepetitionCoordinator::Outbox {
+ public:
+  explicit LcmCoordinatorOutbox(LcmNode& node) : node_(node) {}
+  void SendRepetition(const repetition_t& message) override {
+    repetition_t stamped = message;
+    stamped.utime = LcmNode::NowMicros();
+    node_.Publish(RepetitionChannel(), stamped);
+  }
+
+ private:
+  LcmNode& node_;
+};
+
+int64_t NewSession() {
+  std::random_device entropy;
+  std::mt19937_64 generator((static_cast<uint64_t>(entropy()) << 32) ^ entropy() ^
+                            static_cast<uint64_t>(LcmNode::NowMicros()));
+  std::uniform_int_distribution<int64_t> any(1, std::numeric_limits<int64_t>::max());
+  return any(generator);
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
+  std::string scenario_path, lcm_url, out_dir;
+  std::vector<std::string> overrides;
+  double peer_timeout = 10.0;
+  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
+  app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
+  app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const Scenario scenario = LoadScenario(scenario_path, overrides);
+    std::filesystem::create_directories(out_dir);
+
+    LcmNode node(lcm_url);
+    LcmCoordinatorOutbox outbox(node);
+    RepetitionCoordinator::Options options;
+    options.peer_timeout = std::chrono::duration_cast<ProtocolClock::duration>(
+        std::chrono::duration<double>(peer_timeout));
+    options.status_channel = PlantStatusChannel();
+    for (int i = 0; i < scenario.num_axes(); ++i) {
+      options.report_channels.push_back(AxisReportChannel(i));
+    }
+    RepetitionCoordinator::Run run;
+    run.session = NewSession();
+    run.num_axes = scenario.num_axes();
+    run.steps = scenario.steps();
+    run.repetitions = scenario.repetitions;
+    run.tolerance = scenario.tolerance;
+
+    EndpointDriver<RepetitionCoordinator> driver(node);
+    driver.Subscribe<plant_status_t>(
+        PlantStatusChannel(),
+        [](RepetitionCoordinator& c, const plant_status_t& m, ProtocolClock::time_point now) {
+          c.OnPlantStatus(m, now);
+        });
+    for (int i = 0; i < scenario.num_axes(); ++i) {
+      driver.Subscribe<axis_report_t>(
+          AxisReportChannel(i),
+          [i](RepetitionCoordinator& c, const axis_report_t& m, ProtocolClock::time_point now) {
+            c.OnReport(i, m, now);
+          });
+    }
+    std::cerr << "coordinator: " << scenario.name << ", session " << run.session << ", "
+              << run.num_axes << " axes, p = " << run.steps << ", LCM " << node.url() << '\n';
+    RepetitionCoordinator coordinator(
+        run, outbox, options,
+        [&scenario](const std::vector<AxisRepetitionReport>& reports) {
+          std::cout << ProgressLine(reports, scenario.repetitions) << std::endl;
+        },
+        ProtocolClock::now());
+    driver.Attach(&coordinator);
+    const bool interrupted = driver.Run();
+    std::cerr << coordinator.Summary() << ", undecodable " << node.decode_failures() << '\n';
+    if (interrupted) {
+      std::cerr << "coordinator: interrupted\n";
+      return 130;
+    }
+    if (!coordinator.failure().empty()) {
+      std::cerr << coordinator.failure() << '\n';
+      return 1;
+    }
+
+    RunRecord record;
+    record.sample_time = scenario.sample_time;
+    record.num_axes = scenario.num_axes();
+    record.repetitions = coordinator.repetitions();
+    const std::filesystem::path out(out_dir);
+    WriteErrorsCsv(record, (out / "errors.csv").string());
+    WriteHistoryCsv(record, (out / "history.csv").string());
+    const std::vector<std::string> plots =
+        WritePlots(record, scenario.plot_repetitions, out_dir, scenario.name);
+    std::cout << "results: " << (out / "errors.csv").string() << ", "
+              << (out / "history.csv").string() << '\n';
+    for (const std::string& plot : plots) std::cout << "plot: " << plot << '\n';
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "coordinator: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace
+}  // namespace dlc
+
+int main(int argc, char** argv) { return dlc::Main(argc, argv); }

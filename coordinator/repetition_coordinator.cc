@@ -1,0 +1,189 @@
+#include "coordinator/repetition_coordinator.h"
+
+#include <algorithm>
+#include <sstream>
+#include <utility>
+
+namespace dlc {
+
+namespace {
+std::string Seconds(ProtocolClock::duration d) {
+  std::ostringstream out;
+  out << std::chrono::duration<double>(d).count() << " s";
+  return out.str();
+}
+
+Eigen::VectorXd ToVector(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+}  // namespace
+
+AxisRepetitionReport FromMessage(const axis_report_t& message) {
+  AxisRepetitionReport report;
+  report.rep = message.rep;
+  report.axis = message.axis;
+  report.max_abs_error = message.max_abs_error;
+  report.rms_error = message.rms_error;
+  report.desired = ToVector(message.desired);
+  report.output = ToVector(message.output);
+  report.input = ToVector(message.input);
+  return report;
+}
+
+RepetitionCoordinator::RepetitionCoordinator(
+    Run run, Outbox& outbox, Options options,
+    std::function<void(const std::vector<AxisRepetitionReport>&)> on_repetition, TimePoint now)
+    : run_(run),
+      outbox_(outbox),
+      options_(std::move(options)),
+      on_repetition_(std::move(on_repetition)),
+      pending_(run.num_axes),
+      reported_(run.num_axes, false) {
+  for (int i = static_cast<int>(options_.report_channels.size()); i < run_.num_axes; ++i) {
+    options_.report_channels.push_back("AXIS" + std::to_string(i) + "_REPORT");
+  }
+  plant_heard_ = now;
+  Enter(run_.repetitions >= 1 ? Phase::kStarting : Phase::kStopping, now);
+}
+
+void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoint now) {
+  if (finished()) return;
+  if (message.session != run_.session) {
+    ++ignored_.foreign_session;
+    return;
+  }
+  if (message.rep != rep_) {
+    ++(message.rep < rep_ ? ignored_.stale : ignored_.out_of_range);
+    return;
+  }
+  plant_heard_ = now;
+  plant_status_ = message;
+  const bool running = message.state == plant_status_t::RUNNING;
+  const bool done = message.state == plant_status_t::DONE;
+  if (phase_ == Phase::kStarting && (running || done)) Enter(Phase::kRunning, now);
+  if (phase_ == Phase::kRunning && done) Enter(Phase::kEnding, now);
+}
+
+void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, TimePoint now) {
+  if (finished()) return;
+  if (message.session != run_.session) {
+    ++ignored_.foreign_session;
+    return;
+  }
+  if (phase_ != Phase::kEnding || message.rep != rep_) {
+    ++(message.rep <= rep_ ? ignored_.stale : ignored_.out_of_range);
+    return;
+  }
+  const bool well_formed =
+      axis >= 0 && axis < run_.num_axes && message.axis == axis &&
+      message.num_samples == run_.steps + 1 && message.num_inputs == run_.steps &&
+      message.desired.size() == message.output.size();
+  if (!well_formed) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  if (reported_[axis]) {
+    ++ignored_.duplicate;
+    return;
+  }
+  reported_[axis] = true;
+  pending_[axis] = FromMessage(message);
+  if (!std::all_of(reported_.begin(), reported_.end(), [](bool r) { return r; })) return;
+
+  done_.push_back(pending_);
+  if (on_repetition_) on_repetition_(done_.back());
+  const bool converged =
+      run_.tolerance > 0.0 &&
+      std::all_of(pending_.begin(), pending_.end(), [this](const AxisRepetitionReport& r) {
+        return r.max_abs_error < run_.tolerance;
+      });
+  if (rep_ >= run_.repetitions || converged) {
+    Enter(Phase::kStopping, now);
+  } else {
+    ++rep_;
+    Enter(Phase::kStarting, now);
+  }
+}
+
+void RepetitionCoordinator::OnTimer(TimePoint now) {
+  if (finished() || now < next_deadline_) return;
+  switch (phase_) {
+    case Phase::kStarting:
+    case Phase::kRunning:
+      if (now - plant_heard_ >= options_.peer_timeout) {
+        Fail("no reply on " + options_.status_channel + " to START(" + std::to_string(rep_) +
+             ") for " + Seconds(options_.peer_timeout) + ": is plant_server running (same " +
+             "scenario, same --lcm-url)?");
+        return;
+      }
+      Publish(repetition_t::START);
+      break;
+    case Phase::kEnding:
+      for (int i = 0; i < run_.num_axes; ++i) {
+        if (!reported_[i] && now - phase_since_ >= options_.peer_timeout) {
+          Fail("no report on " + options_.report_channels[i] + " for rep " +
+               std::to_string(rep_) + " within " + Seconds(options_.peer_timeout) +
+               ": is axis_agent --axis " + std::to_string(i) + " running?");
+          return;
+        }
+      }
+      Publish(repetition_t::END);
+      break;
+    case Phase::kStopping:
+      if (stops_sent_ >= options_.stop_repeats) {
+        phase_ = Phase::kFinished;
+        return;
+      }
+      Publish(repetition_t::STOP);
+      ++stops_sent_;
+      break;
+    case Phase::kFinished:
+      return;
+  }
+  next_deadline_ = now + options_.heartbeat;
+}
+
+void RepetitionCoordinator::Enter(Phase phase, TimePoint now) {
+  phase_ = phase;
+  phase_since_ = now;
+  switch (phase) {
+    case Phase::kStarting:
+      plant_heard_ = now;
+      std::fill(reported_.begin(), reported_.end(), false);
+      Publish(repetition_t::START);
+      break;
+    case Phase::kRunning:
+      break;  // the heartbeat keeps repeating START
+    case Phase::kEnding:
+      Publish(repetition_t::END);
+      break;
+    case Phase::kStopping:
+      Publish(repetition_t::STOP);
+      stops_sent_ = 1;
+      break;
+    case Phase::kFinished:
+      break;
+  }
+  next_deadline_ = now + options_.heartbeat;
+}
+
+void RepetitionCoordinator::Publish(int8_t phase) {
+  repetition_t message;
+  message.utime = 0;
+  message.session = run_.session;
+  message.rep = rep_;
+  message.steps = run_.steps;
+  message.phase = phase;
+  outbox_.SendRepetition(message);
+}
+
+void RepetitionCoordinator::Fail(const std::string& why) { failure_ = "coordinator: " + why; }
+
+std::string RepetitionCoordinator::Summary() const {
+  return "coordinator: session " + std::to_string(run_.session) + ", repetitions " +
+         std::to_string(done_.size()) + ", " + ignored_.ToString() + "; plant: ignored " +
+         std::to_string(plant_status_.ignored_messages) + ", retransmissions " +
+         std::to_string(plant_status_.retransmissions);
+}
+
+}  // namespace dlc

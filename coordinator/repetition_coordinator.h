@@ -1,0 +1,109 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "axis_agent/axis_learner.h"
+#include "core/protocol_counters.h"
+#include "dlc/axis_report_t.hpp"
+#include "dlc/plant_status_t.hpp"
+#include "dlc/repetition_t.hpp"
+
+namespace dlc {
+
+/// The coordinator's side of the lock-step protocol, as a plain class (no LCM). It says when a
+/// repetition starts and ends and collects the agents' reports; it knows nothing of dynamics or
+/// learning. State machine, for j = 1, 2, ...:
+///
+///   STARTING(j) : publish START(j) every heartbeat until PLANT_STATUS(j, RUNNING or DONE)
+///   RUNNING(j)  : keep publishing START(j) every heartbeat (the plant answers each with its
+///                 status, so a lost DONE is recovered; restarted agents learn the session)
+///                 until PLANT_STATUS(j, DONE)
+///   ENDING(j)   : publish END(j) every heartbeat until every AXIS<i>_REPORT(j) is in; then
+///                 on_repetition(reports) and STARTING(j+1), or STOPPING after `repetitions`
+///                 repetitions or when every axis's max_abs_error < tolerance (tolerance > 0)
+///   STOPPING    : publish STOP `stop_repeats` times, one heartbeat apart; then finished()
+///
+/// Messages of another session, another repetition, duplicates and malformed reports are
+/// ignored and counted. No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
+/// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel.
+class RepetitionCoordinator {
+ public:
+  using TimePoint = ProtocolClock::time_point;
+  using Duration = ProtocolClock::duration;
+
+  class Outbox {
+   public:
+    virtual ~Outbox() = default;
+    virtual void SendRepetition(const repetition_t& message) = 0;
+  };
+
+  struct Options {
+    Duration heartbeat = std::chrono::milliseconds(50);
+    Duration peer_timeout = std::chrono::seconds(10);
+    int stop_repeats = 5;
+    std::string status_channel = "PLANT_STATUS";
+    std::vector<std::string> report_channels;  ///< default AXIS<i>_REPORT
+  };
+
+  struct Run {
+    int64_t session = 0;  ///< non-zero, chosen at random per run
+    int num_axes = 0;
+    int steps = 0;        ///< p
+    int repetitions = 0;
+    double tolerance = 0.0;
+  };
+
+  enum class Phase { kStarting, kRunning, kEnding, kStopping, kFinished };
+
+  /// Publishes START(1) at once.
+  RepetitionCoordinator(Run run, Outbox& outbox, Options options,
+                        std::function<void(const std::vector<AxisRepetitionReport>&)> on_repetition,
+                        TimePoint now);
+
+  void OnPlantStatus(const plant_status_t& message, TimePoint now);
+  /// An AXIS<axis>_REPORT message (the channel's axis).
+  void OnReport(int axis, const axis_report_t& message, TimePoint now);
+  void OnTimer(TimePoint now);
+  TimePoint next_deadline() const { return next_deadline_; }
+
+  Phase phase() const { return phase_; }
+  int rep() const { return rep_; }
+  bool finished() const { return phase_ == Phase::kFinished || !failure_.empty(); }
+  const std::string& failure() const { return failure_; }
+  /// Every completed repetition's reports, [rep-1][axis].
+  const std::vector<std::vector<AxisRepetitionReport>>& repetitions() const { return done_; }
+  const IgnoredMessages& ignored() const { return ignored_; }
+  /// The plant's last status (its own counters), for the summary at exit.
+  const plant_status_t& plant_status() const { return plant_status_; }
+  std::string Summary() const;
+
+ private:
+  void Publish(int8_t phase);
+  void Enter(Phase phase, TimePoint now);
+  void Fail(const std::string& why);
+
+  Run run_;
+  Outbox& outbox_;
+  Options options_;
+  std::function<void(const std::vector<AxisRepetitionReport>&)> on_repetition_;
+
+  Phase phase_ = Phase::kStarting;
+  int rep_ = 1;
+  TimePoint next_deadline_;
+  TimePoint phase_since_;
+  TimePoint plant_heard_;
+  int stops_sent_ = 0;
+  std::vector<AxisRepetitionReport> pending_;  // this repetition's reports, by axis
+  std::vector<bool> reported_;
+  std::vector<std::vector<AxisRepetitionReport>> done_;
+  plant_status_t plant_status_{};
+  std::string failure_;
+  IgnoredMessages ignored_;
+};
+
+/// A report as received. Precondition: the message is well formed (sizes agree).
+AxisRepetitionReport FromMessage(const axis_report_t& message);
+
+}  // namespace dlc

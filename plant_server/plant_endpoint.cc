@@ -1,0 +1,236 @@
+#include "plant_server/plant_endpoint.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+namespace dlc {
+
+namespace {
+std::string Seconds(ProtocolClock::duration d) {
+  std::ostringstream out;
+  out << std::chrono::duration<double>(d).count() << " s";
+  return out.str();
+}
+}  // namespace
+
+PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Options options,
+                             TimePoint now)
+    : plant_(std::move(plant)),
+      outbox_(outbox),
+      options_(std::move(options)),
+      num_axes_(plant_->num_axes()),
+      outputs_(num_axes_),
+      inputs_(Eigen::VectorXd::Zero(num_axes_)),
+      answered_(num_axes_, false),
+      started_(now),
+      coordinator_heard_(now),
+      axis_heard_(num_axes_, now) {
+  if (options_.input_channels.empty()) {
+    for (int i = 0; i < num_axes_; ++i) {
+      options_.input_channels.push_back("AXIS" + std::to_string(i) + "_INPUT");
+    }
+  }
+}
+
+void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
+  if (finished()) return;
+  if (!bound_) {
+    // Only a START can open a session: an END or STOP of a run we never saw is not ours.
+    if (message.phase != repetition_t::START) {
+      ++ignored_.foreign_session;
+      return;
+    }
+    if (message.steps != plant_->steps() || message.rep < 1) {
+      ++ignored_.out_of_range;
+      return;
+    }
+    bound_ = true;
+    session_ = message.session;
+  } else if (message.session != session_) {
+    ++ignored_.foreign_session;
+    return;
+  }
+  coordinator_heard_ = now;
+  switch (message.phase) {
+    case repetition_t::START:
+      if (message.steps != plant_->steps()) {
+        ++ignored_.out_of_range;
+      } else if (state_ == plant_status_t::IDLE ||
+                 (state_ == plant_status_t::DONE && message.rep == rep_ + 1)) {
+        StartRepetition(message.rep, now);
+      } else if (message.rep == rep_) {
+        ++ignored_.duplicate;  // the coordinator's heartbeat: tell it where we are
+        SendStatus();
+      } else if (message.rep < rep_) {
+        ++ignored_.stale;
+      } else {
+        ++ignored_.out_of_range;  // a START(j+1) while j still runs, or a skipped repetition
+      }
+      break;
+    case repetition_t::END:
+      break;  // for the agents
+    case repetition_t::STOP:
+      stopped_ = true;
+      break;
+    default:
+      ++ignored_.out_of_range;
+  }
+}
+
+void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now) {
+  if (finished()) return;
+  if (axis < 0 || axis >= num_axes_) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  if (!bound_ || message.session != session_) {
+    ++ignored_.foreign_session;
+    return;
+  }
+  if (state_ != plant_status_t::RUNNING || message.rep < rep_) {
+    // After DONE(j) every input of j is a late duplicate of an ack already counted.
+    if (message.rep <= rep_) {
+      ++ignored_.stale;
+    } else {
+      ++ignored_.out_of_range;
+    }
+    return;
+  }
+  if (message.rep > rep_) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  const int k = plant_->step();
+  if (message.step < k) {
+    ++ignored_.stale;
+    return;
+  }
+  if (message.step > k) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  axis_heard_[axis] = now;
+  if (message.restart) {
+    // The agent lost its record of rep j; its input for j is unchanged (it learns only from a
+    // complete repetition), so running j again from the start reproduces the same samples.
+    ++restarts_;
+    StartRepetition(rep_, now);
+    return;
+  }
+  if (answered_[axis]) {
+    ++ignored_.duplicate;
+    return;
+  }
+  if (k < plant_->steps() && !std::isfinite(message.u)) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  answered_[axis] = true;
+  if (k < plant_->steps()) inputs_(axis) = message.u;
+  if (!std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; })) return;
+
+  if (k < plant_->steps()) {
+    plant_->Step(inputs_);
+    PublishStep(now);
+  } else {
+    state_ = plant_status_t::DONE;
+    SendStatus();
+  }
+}
+
+void PlantEndpoint::OnTimer(TimePoint now) {
+  if (finished()) return;
+  if (!bound_) {
+    if (now - started_ >= options_.peer_timeout) {
+      Fail("no START on " + options_.repetition_channel + " within " +
+           Seconds(options_.peer_timeout) + ": is the coordinator running (same --lcm-url)?");
+    }
+    return;
+  }
+  if (now - coordinator_heard_ >= options_.peer_timeout) {
+    Fail("no message on " + options_.repetition_channel + " for " +
+         Seconds(options_.peer_timeout) + ": the coordinator is gone");
+    return;
+  }
+  if (state_ != plant_status_t::RUNNING) return;
+  for (int i = 0; i < num_axes_; ++i) {
+    if (!answered_[i] && now - axis_heard_[i] >= options_.peer_timeout) {
+      Fail("no reply on " + options_.input_channels[i] + " to rep " + std::to_string(rep_) +
+           " step " + std::to_string(plant_->step()) + " for " + Seconds(options_.peer_timeout) +
+           ": is axis_agent --axis " + std::to_string(i) + " running?");
+      return;
+    }
+  }
+  if (now >= retransmit_at_) {
+    for (int i = 0; i < num_axes_; ++i) {
+      if (!answered_[i]) {
+        outbox_.SendOutput(i, outputs_[i]);
+        ++retransmissions_;
+      }
+    }
+    retransmit_at_ = now + options_.retransmit_interval;
+  }
+}
+
+PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
+  if (!bound_) return started_ + options_.peer_timeout;
+  TimePoint deadline = coordinator_heard_ + options_.peer_timeout;
+  if (state_ == plant_status_t::RUNNING) {
+    deadline = std::min(deadline, retransmit_at_);
+    for (int i = 0; i < num_axes_; ++i) {
+      if (!answered_[i]) deadline = std::min(deadline, axis_heard_[i] + options_.peer_timeout);
+    }
+  }
+  return deadline;
+}
+
+void PlantEndpoint::StartRepetition(int rep, TimePoint now) {
+  rep_ = rep;
+  state_ = plant_status_t::RUNNING;
+  plant_->Reset();
+  std::fill(axis_heard_.begin(), axis_heard_.end(), now);
+  PublishStep(now);
+  SendStatus();
+}
+
+void PlantEndpoint::PublishStep(TimePoint now) {
+  const std::vector<JointMeasurement> measured = plant_->Measure();
+  const bool velocity = plant_->has_velocity();
+  for (int i = 0; i < num_axes_; ++i) {
+    axis_output_t& out = outputs_[i];
+    out.utime = 0;  // stamped by the transport when published
+    out.session = session_;
+    out.rep = rep_;
+    out.step = plant_->step();
+    out.position = measured[i].position;
+    out.velocity = velocity ? measured[i].velocity : std::numeric_limits<double>::quiet_NaN();
+    answered_[i] = false;
+    outbox_.SendOutput(i, out);
+  }
+  retransmit_at_ = now + options_.retransmit_interval;
+}
+
+void PlantEndpoint::SendStatus() {
+  plant_status_t status;
+  status.utime = 0;
+  status.session = session_;
+  status.rep = rep_;
+  status.step = plant_->step();
+  status.state = state_;
+  status.ignored_messages = ignored_.total();
+  status.retransmissions = retransmissions_;
+  outbox_.SendStatus(status);
+}
+
+void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " + why; }
+
+std::string PlantEndpoint::Summary() const {
+  return "plant_server: session " + std::to_string(session_) + ", last rep " +
+         std::to_string(rep_) + ", " + ignored_.ToString() + ", retransmissions " +
+         std::to_string(retransmissions_) + ", repetitions restarted " + std::to_string(restarts_);
+}
+
+}  // namespace dlc
