@@ -331,7 +331,10 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, const Report
             MapKeys(pattern, type && type->IsScalar() ? type->Scalar() : "");
         if (known == nullptr ||
             std::find(known->begin(), known->end(), segment) == known->end()) {
-          reporter.Fail(where, known ? "unknown key; known keys here: " + Join(*known)
+          const std::string for_type =
+              type && known != MapKeys(pattern) ? " for plant type " + type->Scalar() : "";
+          reporter.Fail(where, known ? "unknown key" + for_type + "; known keys here: " +
+                                           Join(*known)
                                      : "not in the file, and " + (path.empty() ? key : path) +
                                            " has no sub-keys to add");
         }
