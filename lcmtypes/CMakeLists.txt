@@ -34,6 +34,7 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
     DEPENDS ${DLC_LCM_FILES}
     COMMENT "lcm-gen --java: lcmtypes.jar for lcm-spy")
   add_custom_target(dlc_lcmtypes_jar ALL DEPENDS ${DLC_JAR})
+  set(DLC_JAR ${DLC_JAR} PARENT_SCOPE)  # for the integration tests (lcm-spy)
 else()
   message(STATUS "No JDK or lcm.jar: lcmtypes.jar (for lcm-spy) is not built")
 endif()

@@ -14,6 +14,10 @@ constexpr char kLcmBuiltinDefaultUrl[] = "udpm://239.255.76.67:7667?ttl=0";
 // flood on one channel cannot starve retransmission timers.
 constexpr int kMaxMessagesPerTurn = 64;
 
+// LCM's default (30 per subscription) drops messages when the process is descheduled for a
+// few tens of milliseconds; the protocol survives losses, but needless ones slow it down.
+constexpr int kSubscriptionQueueCapacity = 1000;
+
 std::string EffectiveUrl(const std::string& url) {
   if (!url.empty()) return url;
   const char* env = std::getenv("LCM_DEFAULT_URL");
@@ -61,7 +65,12 @@ void LcmNode::CheckChannelName(const std::string& channel) {
 }
 
 void LcmNode::AddSubscription(const std::string& channel, std::unique_ptr<SubscriptionBase> sub) {
-  lcm_->subscribe(channel, &SubscriptionBase::OnMessage, sub.get());
+  lcm::Subscription* subscription =
+      lcm_->subscribe(channel, &SubscriptionBase::OnMessage, sub.get());
+  if (subscription == nullptr) {
+    throw std::runtime_error("LCM at '" + url_ + "' refused a subscription to " + channel);
+  }
+  subscription->setQueueCapacity(kSubscriptionQueueCapacity);
   subscriptions_.push_back(std::move(sub));
 }
 

@@ -35,7 +35,8 @@ class LcmNode {
   LcmNode& operator=(const LcmNode&) = delete;
 
   /// Subscribes to exactly `channel` (no regex). Msg is an lcm-gen type. Several handlers may
-  /// subscribe to one channel; each gets every message, in subscription order.
+  /// subscribe to one channel; each gets every message, in subscription order. Up to 1000
+  /// messages per subscription wait while the loop is busy; beyond that LCM drops them.
   /// Throws std::invalid_argument unless `channel` is non-empty and made only of letters, digits
   /// and '_' (LCM reads a channel as a regex; these names mean only themselves).
   template <class Msg>

@@ -1,0 +1,74 @@
+# Integration tests: real processes talking LCM over udpm, each test inside its own private
+# network namespace (scripts/in_netns), so nothing reaches the host's network. A test that
+# cannot run here (not root and no user namespaces, no Xvfb, no JDK...) exits 77: ctest SKIP.
+#
+# To add one:
+#   dlc_add_integration_test(NAME my_test COMMAND my_test.sh [ARGS...]
+#                            [TIMEOUT seconds] [DEPENDS target...] [NO_NETNS])
+# COMMAND is a script in this folder or a target built by dlc_add_integration_program.
+# The test gets, in its environment:
+#   DLC_SOURCE_DIR, DLC_BINARY_DIR, DLC_BIN (= ${DLC_BINARY_DIR}/bin),
+#   DLC_JAR (the lcmtypes jar for lcm-spy; empty without a JDK),
+#   DLC_TEST_OUT (a fresh-per-build folder ${DLC_BINARY_DIR}/integration/<name> for its files).
+# DEPENDS lists the targets it runs; a script should check they exist and say which to build.
+#   dlc_add_integration_program(NAME tool SOURCES a.cc...)  builds ${DLC_BIN}/tool linked to the
+#   dlc libraries (dlc_study + dlc_transport).
+set(DLC_INTEGRATION_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(DLC_IN_NETNS ${CMAKE_SOURCE_DIR}/scripts/in_netns)
+if(NOT DEFINED DLC_JAR)
+  set(DLC_JAR "")
+endif()
+
+function(dlc_add_integration_program)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE dlc_study dlc_transport)
+  target_compile_definitions(${ARG_NAME} PRIVATE
+    DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+endfunction()
+
+function(dlc_add_integration_test)
+  cmake_parse_arguments(ARG "NO_NETNS" "NAME;TIMEOUT" "COMMAND;DEPENDS" ${ARGN})
+  if(NOT ARG_NAME OR NOT ARG_COMMAND)
+    message(FATAL_ERROR "dlc_add_integration_test needs NAME and COMMAND")
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  list(GET ARG_COMMAND 0 program)
+  list(REMOVE_AT ARG_COMMAND 0)
+  if(TARGET ${program})
+    set(program $<TARGET_FILE:${program}>)
+  elseif(EXISTS ${DLC_INTEGRATION_DIR}/${program})
+    set(program ${DLC_INTEGRATION_DIR}/${program})
+  endif()
+  if(ARG_NO_NETNS)
+    set(command ${program} ${ARG_COMMAND})
+  else()
+    set(command ${DLC_IN_NETNS} ${program} ${ARG_COMMAND})
+  endif()
+  add_test(NAME ${ARG_NAME} COMMAND ${command})
+  set_tests_properties(${ARG_NAME} PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT ${ARG_TIMEOUT}
+    LABELS integration
+    ENVIRONMENT "DLC_SOURCE_DIR=${CMAKE_SOURCE_DIR};DLC_BINARY_DIR=${CMAKE_BINARY_DIR};DLC_BIN=${CMAKE_BINARY_DIR}/bin;DLC_JAR=${DLC_JAR};DLC_TEST_OUT=${CMAKE_BINARY_DIR}/integration/${ARG_NAME}")
+  if(ARG_DEPENDS)
+    # Make `cmake --build . --target dlc_integration` build everything the tests run.
+    add_dependencies(dlc_integration ${ARG_DEPENDS})
+  endif()
+endfunction()
+
+add_custom_target(dlc_integration)
+
+# --- transport --------------------------------------------------------------------------------
+dlc_add_integration_program(NAME lcm_probe SOURCES lcm_probe.cc)
+dlc_add_integration_test(NAME lcm_spy_decodes_every_channel COMMAND lcm_spy_test.sh
+                         TIMEOUT 180 DEPENDS lcm_probe)
+if(TARGET dlc_lcmtypes_jar)
+  add_dependencies(dlc_integration dlc_lcmtypes_jar)
+endif()
+dlc_add_integration_test(NAME lossy_link_drops_and_duplicates COMMAND lossy_link_test.sh
+                         TIMEOUT 120 DEPENDS lcm_probe)
+
+# --- protocol (plant_server, axis_agent, coordinator): add yours below -------------------------

@@ -1,0 +1,142 @@
+// Decodes dlc traffic the way lcm-spy does: lcm.spy.LCMTypeDatabase finds the generated classes
+// on the class path by fingerprint, and each message is built with the class's DataInput
+// constructor. Checks, for every dlc channel of `axes` axes, that a message arrived, that its
+// fingerprint names the channel's type, and that its fields hold what lcm_probe publishes
+// (see SampleValues in lcm_probe.cc). Optionally saves a screenshot of the X display.
+//
+//   java -cp lcm.jar:lcmtypes.jar:. LcmJarCheck URL AXES TIMEOUT_S [SCREENSHOT.png]
+// Exit 0: every channel decoded and checked. Exit 1: lists what is missing or wrong.
+import java.io.ByteArrayInputStream;
+import java.io.DataInputStream;
+import java.io.DataInput;
+import java.io.File;
+import java.lang.reflect.Field;
+import java.util.Arrays;
+import java.util.Map;
+import java.util.TreeMap;
+
+public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
+  private final lcm.spy.LCMTypeDatabase types = new lcm.spy.LCMTypeDatabase();
+  private final Map<String, String> expectedType = new TreeMap<>();
+  private final Map<String, String> verdict = new TreeMap<>();  // channel -> "ok" or a problem
+
+  LcmJarCheck(int axes) {
+    expectedType.put("DLC_REPETITION", "dlc.repetition_t");
+    expectedType.put("PLANT_STATUS", "dlc.plant_status_t");
+    for (int i = 0; i < axes; ++i) {
+      expectedType.put("AXIS" + i + "_OUTPUT", "dlc.axis_output_t");
+      expectedType.put("AXIS" + i + "_INPUT", "dlc.axis_input_t");
+      expectedType.put("AXIS" + i + "_REPORT", "dlc.axis_report_t");
+    }
+  }
+
+  synchronized boolean done() {
+    for (String channel : expectedType.keySet()) {
+      if (!"ok".equals(verdict.get(channel))) return false;
+    }
+    return true;
+  }
+
+  @Override
+  public synchronized void messageReceived(lcm.lcm.LCM lcm, String channel, lcm.lcm.LCMDataInputStream ins) {
+    if (!expectedType.containsKey(channel) || "ok".equals(verdict.get(channel))) return;
+    try {
+      byte[] data = new byte[ins.available()];
+      ins.readFully(data);
+      long fingerprint = new DataInputStream(new ByteArrayInputStream(data)).readLong();
+      Class<?> cls = types.getClassByFingerprint(fingerprint);
+      if (cls == null) {
+        verdict.put(channel, "fingerprint " + Long.toHexString(fingerprint) + " is in no class on the class path");
+        return;
+      }
+      if (!cls.getName().equals(expectedType.get(channel))) {
+        verdict.put(channel, "decoded as " + cls.getName() + ", expected " + expectedType.get(channel));
+        return;
+      }
+      Object msg = cls.getConstructor(DataInput.class)
+          .newInstance(new DataInputStream(new ByteArrayInputStream(data)));
+      String problem = checkValues(channel, msg);
+      verdict.put(channel, problem == null ? "ok" : problem);
+      if (problem == null) System.out.println("decoded " + channel + " as " + cls.getName());
+    } catch (Exception e) {
+      verdict.put(channel, "decode failed: " + e);
+    }
+  }
+
+  private static Object get(Object msg, String field) throws Exception {
+    Field f = msg.getClass().getField(field);
+    return f.get(msg);
+  }
+
+  private static String expect(Object msg, String field, Object value) throws Exception {
+    Object actual = get(msg, field);
+    boolean same = (actual instanceof double[]) ? Arrays.equals((double[]) actual, (double[]) value)
+                                                 : actual.equals(value);
+    if (same) return null;
+    String shown = (actual instanceof double[]) ? Arrays.toString((double[]) actual) : String.valueOf(actual);
+    return field + " = " + shown + ", expected "
+        + ((value instanceof double[]) ? Arrays.toString((double[]) value) : String.valueOf(value));
+  }
+
+  // The values lcm_probe publishes (SampleValues); null when all match.
+  private static String checkValues(String channel, Object msg) throws Exception {
+    int rep = (Integer) get(msg, "rep");
+    if (rep < 1) return "rep = " + rep + ", expected >= 1";
+    Object[][] fields;
+    int axis = channel.startsWith("AXIS") ? Integer.parseInt(channel.substring(4, channel.indexOf('_'))) : 0;
+    if (channel.equals("DLC_REPETITION")) {
+      fields = new Object[][] {{"session", 4242L}, {"steps", 100}, {"phase", (byte) 1}};
+    } else if (channel.equals("PLANT_STATUS")) {
+      fields = new Object[][] {{"session", 4242L}, {"step", 7}, {"state", (byte) 1},
+                               {"ignored_messages", 3L}, {"retransmissions", 5L}};
+    } else if (channel.endsWith("_OUTPUT")) {
+      fields = new Object[][] {{"session", 4242L}, {"step", 10 + axis}, {"position", 0.5 + axis},
+                               {"velocity", -0.25}};
+    } else if (channel.endsWith("_INPUT")) {
+      fields = new Object[][] {{"session", 4242L}, {"step", 20 + axis}, {"u", 1.5 + axis},
+                               {"restart", (byte) 0}};
+    } else {
+      fields = new Object[][] {{"session", 4242L}, {"axis", axis}, {"max_abs_error", 0.25},
+                               {"rms_error", 0.125}, {"num_samples", 3},
+                               {"desired", new double[] {0, 0.5, 1}},
+                               {"output", new double[] {0, 0.25, 0.75}}, {"num_inputs", 2},
+                               {"input", new double[] {axis, -(double) axis}}};
+    }
+    for (Object[] f : fields) {
+      String problem = expect(msg, (String) f[0], f[1]);
+      if (problem != null) return problem;
+    }
+    return null;
+  }
+
+  public static void main(String[] args) throws Exception {
+    if (args.length < 3) {
+      System.err.println("usage: LcmJarCheck URL AXES TIMEOUT_S [SCREENSHOT.png]");
+      System.exit(2);
+    }
+    LcmJarCheck check = new LcmJarCheck(Integer.parseInt(args[1]));
+    lcm.lcm.LCM lcm = new lcm.lcm.LCM(args[0]);
+    lcm.subscribeAll(check);
+    System.out.println("ready");
+    long deadline = System.currentTimeMillis() + 1000L * Integer.parseInt(args[2]);
+    while (!check.done() && System.currentTimeMillis() < deadline) Thread.sleep(20);
+    if (args.length >= 4) {
+      Thread.sleep(1500);  // let lcm-spy's table repaint with the traffic before the picture
+      java.awt.Rectangle screen = new java.awt.Rectangle(java.awt.Toolkit.getDefaultToolkit().getScreenSize());
+      java.awt.image.BufferedImage shot = new java.awt.Robot().createScreenCapture(screen);
+      javax.imageio.ImageIO.write(shot, "png", new File(args[3]));
+      System.out.println("screenshot " + args[3]);
+    }
+    boolean ok = true;
+    synchronized (check) {
+      for (String channel : check.expectedType.keySet()) {
+        String v = check.verdict.getOrDefault(channel, "no message arrived");
+        if (!v.equals("ok")) {
+          System.out.println("FAIL " + channel + ": " + v);
+          ok = false;
+        }
+      }
+    }
+    System.exit(ok ? 0 : 1);  // (no lcm.close(): its receive thread would print "Socket closed")
+  }
+}
