@@ -1,5 +1,7 @@
 #include "core/scenario.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <set>
 #include <sstream>
 #include <utility>
-
-#include <yaml-cpp/yaml.h>
 
 namespace dlc {
 namespace {
@@ -18,19 +18,18 @@ namespace {
 // keys) and the --set check (a key missing from the file may be added only if the schema knows
 // it). List items are written "#" in a key pattern, e.g. "axes.#.gain".
 
-const std::vector<std::string> kTopKeys = {"name",      "repetitions", "sample_time",
-                                           "duration",  "tolerance",   "plant",
-                                           "axes",      "learning",    "plots"};
+const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_time",
+                                           "duration", "tolerance",   "plant",
+                                           "axes",     "learning",    "plots"};
 const std::vector<std::string> kCoupledLtiKeys = {"type", "subsystems", "coupling",
                                                   "coupling_matrix"};
 const std::vector<std::string> kPolarRobotKeys = {
-    "type",      "model",    "mass_base", "mass_load", "load_offset",          "inertia",
-    "kp_r",      "kd_r",     "kp_theta",  "kd_theta",  "integration_tolerance"};
+    "type", "model", "mass_base", "mass_load", "load_offset",          "inertia",
+    "kp_r", "kd_r",  "kp_theta",  "kd_theta",  "integration_tolerance"};
 const std::vector<std::string> kSubsystemKeys = {"A", "B", "C"};
-const std::vector<std::string> kAxisKeys = {"trajectory",      "offset", "scale",
-                                            "trajectory_csv",  "input_influence",
-                                            "gain",            "learning_matrix",
-                                            "learning_column"};
+const std::vector<std::string> kAxisKeys = {"trajectory",      "offset",          "scale",
+                                            "trajectory_csv",  "input_influence", "gain",
+                                            "learning_matrix", "learning_column"};
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
                                                 "refuse_unstable"};
 const std::vector<std::string> kPlotsKeys = {"repetitions"};
@@ -144,8 +143,8 @@ class MapView {
       if (!it->first.IsScalar()) reporter_.Fail(path_, "map keys must be plain names");
       const std::string key = it->first.Scalar();
       if (std::find(known.begin(), known.end(), key) == known.end()) {
-        reporter_.Fail(Child(path_, key), "unknown key" + context + "; known keys here: " +
-                                              Join(known));
+        reporter_.Fail(Child(path_, key),
+                       "unknown key" + context + "; known keys here: " + Join(known));
       }
       if (!seen.insert(key).second) {
         reporter_.Fail(Child(path_, key), "appears twice; keep one");
@@ -231,8 +230,8 @@ class MapView {
   Eigen::MatrixXd Matrix(const YAML::Node& node, const std::string& key, Flat flat) const {
     if (node.IsScalar()) return Eigen::MatrixXd::Constant(1, 1, AsDouble(node, key));
     if (!node.IsSequence() || node.size() == 0) {
-      reporter_.Fail(key, "expected a matrix (a list of rows, e.g. [[1, 0], [0, 1]]), got " +
-                              Describe(node));
+      reporter_.Fail(
+          key, "expected a matrix (a list of rows, e.g. [[1, 0], [0, 1]]), got " + Describe(node));
     }
     if (!node[0].IsSequence()) {
       if (flat == Flat::kReject) {
@@ -326,17 +325,20 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, const Report
         }
         current.reset(*child);
       } else {
-        std::optional<YAML::Node> type = Find(current, "type");
-        const std::vector<std::string>* known =
-            MapKeys(pattern, type && type->IsScalar() ? type->Scalar() : "");
-        if (known == nullptr ||
-            std::find(known->begin(), known->end(), segment) == known->end()) {
+        // The plant's keys depend on its type (as set so far, earlier --set included).
+        std::string plant_type;
+        if (pattern == "plant") {
+          std::optional<YAML::Node> type = Find(current, "type");
+          if (type && type->IsScalar()) plant_type = type->Scalar();
+        }
+        const std::vector<std::string>* known = MapKeys(pattern, plant_type);
+        if (known == nullptr) {
+          reporter.Fail(where, path + " has no sub-keys; set " + path + " itself");
+        }
+        if (std::find(known->begin(), known->end(), segment) == known->end()) {
           const std::string for_type =
-              type && known != MapKeys(pattern) ? " for plant type " + type->Scalar() : "";
-          reporter.Fail(where, known ? "unknown key" + for_type + "; known keys here: " +
-                                           Join(*known)
-                                     : "not in the file, and " + (path.empty() ? key : path) +
-                                           " has no sub-keys to add");
+              known != MapKeys(pattern) ? " for type " + plant_type : std::string();
+          reporter.Fail(where, "unknown key" + for_type + "; known keys here: " + Join(*known));
         }
         if (last) {
           current[segment] = value;
@@ -351,11 +353,13 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, const Report
       }
       pattern = Child(pattern, segment);
     } else if (current.IsSequence()) {
-      const bool is_index = std::all_of(segment.begin(), segment.end(), ::isdigit);
+      const bool is_index =
+          segment.size() <= 6 && std::all_of(segment.begin(), segment.end(),
+                                             [](unsigned char c) { return std::isdigit(c); });
       const size_t size = current.size();
       if (!is_index) {
-        reporter.Fail(where, "'" + segment + "' is not an index of the list " + path +
-                                 "; use 0.." + std::to_string(size ? size - 1 : 0));
+        reporter.Fail(where, "'" + segment + "' is not an index of the list " + path + "; use 0.." +
+                                 std::to_string(size ? size - 1 : 0));
       }
       const size_t index = std::stoul(segment);
       if (index < size) {
@@ -391,15 +395,17 @@ void ReadCoupledLti(const MapView& plant, CoupledLtiSpec& lti) {
   const std::string example = "[{A: 0.905, B: 1, C: 0.099}]";
   int state_dimension = 0;
   int index = 0;
-  for (const YAML::Node& item :
-       ListItems(plant.Require("subsystems", "subsystems: " + example), plant.key("subsystems"),
-                 reporter, example)) {
+  for (const YAML::Node& item : ListItems(plant.Require("subsystems", "subsystems: " + example),
+                                          plant.key("subsystems"), reporter, example)) {
     const MapView view(item, plant.key("subsystems") + "." + std::to_string(index++), reporter);
     view.RequireKnownKeys(kSubsystemKeys);
     LtiSubsystem subsystem;
-    subsystem.A = view.Matrix(view.Require("A", "A: [[0.905]]"), view.key("A"), MapView::Flat::kReject);
-    subsystem.B = view.Matrix(view.Require("B", "B: [[1.0]]"), view.key("B"), MapView::Flat::kColumn);
-    subsystem.C = view.Matrix(view.Require("C", "C: [[0.099]]"), view.key("C"), MapView::Flat::kRow);
+    subsystem.A =
+        view.Matrix(view.Require("A", "A: [[0.905]]"), view.key("A"), MapView::Flat::kReject);
+    subsystem.B =
+        view.Matrix(view.Require("B", "B: [[1.0]]"), view.key("B"), MapView::Flat::kColumn);
+    subsystem.C =
+        view.Matrix(view.Require("C", "C: [[0.099]]"), view.key("C"), MapView::Flat::kRow);
     const int n = static_cast<int>(subsystem.A.rows());
     if (subsystem.A.cols() != n) {
       reporter.Fail(view.key("A"), "must be square, got " + std::to_string(n) + "x" +
@@ -434,8 +440,8 @@ void ReadCoupledLti(const MapView& plant, CoupledLtiSpec& lti) {
     }
   } else if (lti.coupling != 0.0) {
     plant.reporter().Fail(plant.key("coupling_matrix"),
-                          "missing but coupling is " + Format(lti.coupling) +
-                              "; give the " + dims + " matrix the coupling multiplies");
+                          "missing but coupling is " + Format(lti.coupling) + "; give the " + dims +
+                              " matrix the coupling multiplies");
   } else {
     lti.coupling_matrix = Eigen::MatrixXd::Zero(state_dimension, state_dimension);
   }
@@ -448,8 +454,8 @@ void ReadPolarRobot(const MapView& plant, PolarRobotSpec& robot) {
   auto positive = [&](const std::string& name, double fallback) {
     const double value = plant.Double(name, fallback);
     if (!(value > 0.0)) {
-      plant.reporter().Fail(plant.key(name), "must be > 0 (got " + Format(value) +
-                                                 "); set e.g. " + name + "=" + Format(fallback));
+      plant.reporter().Fail(plant.key(name), "must be > 0 (got " + Format(value) + "); set e.g. " +
+                                                 name + "=" + Format(fallback));
     }
     return value;
   };
@@ -543,20 +549,19 @@ void CheckLearningMatrices(const Scenario& scenario, const Reporter& reporter) {
     const AxisSpec& axis = scenario.axes[i];
     const std::string key = "axes." + std::to_string(i);
     if (axis.learning_matrix.has_value() == axis.learning_column.has_value()) {
-      reporter.Fail(key, axis.learning_matrix
-                             ? "give learning_matrix or learning_column, not both"
-                             : "learning.rule matrix needs learning_matrix (" +
-                                   std::to_string(p) + "x" + std::to_string(p) +
-                                   ", lower-triangular) or learning_column (" +
-                                   std::to_string(p) + " numbers)");
+      reporter.Fail(key, axis.learning_matrix ? "give learning_matrix or learning_column, not both"
+                                              : "learning.rule matrix needs learning_matrix (" +
+                                                    std::to_string(p) + "x" + std::to_string(p) +
+                                                    ", lower-triangular) or learning_column (" +
+                                                    std::to_string(p) + " numbers)");
     }
     if (axis.learning_matrix) {
       const Eigen::MatrixXd& L = *axis.learning_matrix;
       if (L.rows() != p || L.cols() != p) {
         reporter.Fail(key + ".learning_matrix",
                       "must be " + std::to_string(p) + "x" + std::to_string(p) +
-                          " (p = duration / sample_time), got " + std::to_string(L.rows()) +
-                          "x" + std::to_string(L.cols()));
+                          " (p = duration / sample_time), got " + std::to_string(L.rows()) + "x" +
+                          std::to_string(L.cols()));
       }
       const Eigen::MatrixXd upper = L.triangularView<Eigen::StrictlyUpper>();
       Eigen::Index row = 0, col = 0;
@@ -568,9 +573,9 @@ void CheckLearningMatrices(const Scenario& scenario, const Reporter& reporter) {
       }
     }
     if (axis.learning_column && axis.learning_column->size() != p) {
-      reporter.Fail(key + ".learning_column",
-                    "must have " + std::to_string(p) + " numbers (p = duration / sample_time), got " +
-                        std::to_string(axis.learning_column->size()));
+      reporter.Fail(key + ".learning_column", "must have " + std::to_string(p) +
+                                                  " numbers (p = duration / sample_time), got " +
+                                                  std::to_string(axis.learning_column->size()));
     }
   }
 }
@@ -599,8 +604,10 @@ std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
   } else {
     const std::string key = "plots.repetitions";
     if (!list->IsSequence()) {
-      reporter.Fail(key, "expected a list of repetition numbers, e.g. [1, 2, 3, 5, 10, last]; "
-                         "got " + Describe(*list));
+      reporter.Fail(key,
+                    "expected a list of repetition numbers, e.g. [1, 2, 3, 5, 10, last]; "
+                    "got " +
+                        Describe(*list));
     }
     for (size_t i = 0; i < list->size(); ++i) {
       const YAML::Node item = (*list)[i];
@@ -617,9 +624,9 @@ std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
       chosen.push_back(rep);
     }
   }
-  chosen.erase(std::remove_if(chosen.begin(), chosen.end(),
-                              [&](int rep) { return rep > repetitions; }),
-               chosen.end());
+  chosen.erase(
+      std::remove_if(chosen.begin(), chosen.end(), [&](int rep) { return rep > repetitions; }),
+      chosen.end());
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
   return chosen;
@@ -632,8 +639,7 @@ std::string Stem(const std::string& path) {
   return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
 }
 
-Scenario ReadScenario(const YAML::Node& root, const std::string& path,
-                      const Reporter& reporter) {
+Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Reporter& reporter) {
   const MapView top(root, "", reporter);
   top.RequireKnownKeys(kTopKeys);
   Scenario scenario;
@@ -652,20 +658,20 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path,
   }
   scenario.duration = top.Double("duration", scenario.duration);
   if (!(scenario.duration > 0.0)) {
-    reporter.Fail("duration", "must be > 0 (got " + Format(scenario.duration) +
-                                  "); set e.g. duration=1.0");
+    reporter.Fail("duration",
+                  "must be > 0 (got " + Format(scenario.duration) + "); set e.g. duration=1.0");
   }
   const double ratio = scenario.duration / scenario.sample_time;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * std::max(1.0, ratio) || ratio < 0.5) {
-    reporter.Fail("sample_time",
-                  "duration " + Format(scenario.duration) + " s is not a whole number of samples of " +
-                      Format(scenario.sample_time) + " s (" + Format(ratio) +
-                      "); choose sample_time = duration / p for an integer p >= 1");
+    reporter.Fail("sample_time", "duration " + Format(scenario.duration) +
+                                     " s is not a whole number of samples of " +
+                                     Format(scenario.sample_time) + " s (" + Format(ratio) +
+                                     "); choose sample_time = duration / p for an integer p >= 1");
   }
   scenario.tolerance = top.Double("tolerance", scenario.tolerance);
   if (scenario.tolerance < 0.0) {
-    reporter.Fail("tolerance", "must be >= 0 (got " + Format(scenario.tolerance) +
-                                   "); 0 runs every repetition");
+    reporter.Fail("tolerance",
+                  "must be >= 0 (got " + Format(scenario.tolerance) + "); 0 runs every repetition");
   }
 
   ReadPlant(MapView(top.Require("plant", "plant: {type: coupled_lti, ...}"), "plant", reporter),
@@ -673,8 +679,8 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path,
 
   const std::string axes_example = "[{trajectory: s1}, {trajectory: s2}]";
   int index = 0;
-  for (const YAML::Node& item : ListItems(top.Require("axes", "axes: " + axes_example), "axes",
-                                          reporter, axes_example)) {
+  for (const YAML::Node& item :
+       ListItems(top.Require("axes", "axes: " + axes_example), "axes", reporter, axes_example)) {
     scenario.axes.push_back(
         ReadAxis(MapView(item, "axes." + std::to_string(index++), reporter), path));
   }

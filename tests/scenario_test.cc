@@ -2,6 +2,7 @@
 // bad input ends in one ScenarioError line that names the key.
 #include "core/scenario.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -10,8 +11,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace dlc {
 namespace {
@@ -41,8 +40,8 @@ void ExpectError(const std::string& message, const std::string& path, const std:
                  const std::vector<std::string>& fragments = {}) {
   EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
   EXPECT_EQ(message.rfind(path + ":", 0), 0u) << "does not start with the file: " << message;
-  EXPECT_NE(message.find(": " + key), std::string::npos) << "does not name " << key << ": "
-                                                          << message;
+  EXPECT_NE(message.find(": " + key), std::string::npos)
+      << "does not name " << key << ": " << message;
   for (const std::string& fragment : fragments) {
     EXPECT_NE(message.find(fragment), std::string::npos)
         << "lacks '" << fragment << "': " << message;
@@ -143,9 +142,9 @@ TEST(ScenarioTest, LearningRuleNamesRoundTrip) {
 // --set
 
 TEST(ScenarioOverrideTest, TheIssueKeysOverrideTheFile) {
-  Scenario s = LoadScenario(kExample1, {"repetitions=5", "sample_time=0.01", "plant.coupling=5",
-                                        "learning.rule=integral", "learning.eigenvalue=0.5",
-                                        "learning.initial_input=zero"});
+  Scenario s = LoadScenario(
+      kExample1, {"repetitions=5", "sample_time=0.01", "plant.coupling=5", "learning.rule=integral",
+                  "learning.eigenvalue=0.5", "learning.initial_input=zero"});
   EXPECT_EQ(s.repetitions, 5);
   EXPECT_DOUBLE_EQ(s.sample_time, 0.01);
   EXPECT_EQ(s.steps(), 100);
@@ -181,9 +180,8 @@ TEST(ScenarioOverrideTest, LaterOverridesWinAndValuesAreYaml) {
 }
 
 TEST(ScenarioOverrideTest, KnownKeysMissingFromTheFileCanBeAdded) {
-  const Scenario s = LoadScenario(
-      kExample1, {"axes.0.gain=3", "axes.1.input_influence=0.08", "axes.1.scale=2",
-                  "axes.1.offset=-1"});
+  const Scenario s = LoadScenario(kExample1, {"axes.0.gain=3", "axes.1.input_influence=0.08",
+                                              "axes.1.scale=2", "axes.1.offset=-1"});
   EXPECT_EQ(s.axes[0].gain, 3.0);
   EXPECT_FALSE(s.axes[1].gain);
   EXPECT_EQ(s.axes[1].input_influence, 0.08);
@@ -193,10 +191,9 @@ TEST(ScenarioOverrideTest, KnownKeysMissingFromTheFileCanBeAdded) {
 TEST(ScenarioOverrideTest, MatrixRuleTakesAColumnOrAMatrixOfSizeP) {
   // p = 5 with sample_time 0.2: a Toeplitz first column for axis 0, a full matrix for axis 1.
   const std::string matrix = "[[1,0,0,0,0],[2,1,0,0,0],[0,2,1,0,0],[0,0,2,1,0],[0,0,0,2,1]]";
-  const Scenario s =
-      LoadScenario(kExample1, {"sample_time=0.2", "learning.rule=matrix",
-                               "axes.0.learning_column=[3, -3, 3, -3, 3]",
-                               "axes.1.learning_matrix=" + matrix});
+  const Scenario s = LoadScenario(
+      kExample1, {"sample_time=0.2", "learning.rule=matrix",
+                  "axes.0.learning_column=[3, -3, 3, -3, 3]", "axes.1.learning_matrix=" + matrix});
   EXPECT_EQ(s.learning.rule, LearningRule::kMatrix);
   ASSERT_TRUE(s.axes[0].learning_column);
   EXPECT_EQ(*s.axes[0].learning_column, (Eigen::VectorXd(5) << 3, -3, 3, -3, 3).finished());
@@ -211,10 +208,8 @@ TEST(ScenarioOverrideTest, BadOverridesNameTheKey) {
               {"unknown key", "known keys here: type, subsystems, coupling, coupling_matrix"});
   ExpectError(ErrorOf(kExample1, {"axes.0.gian=3"}), kExample1, "axes.0.gian",
               {"unknown key", "gain"});
-  ExpectError(ErrorOf(kExample1, {"repetitions"}), kExample1, "--set repetitions",
-              {"key=value"});
-  ExpectError(ErrorOf(kExample1, {"axes.x.gain=3"}), kExample1, "axes.x.gain",
-              {"not an index"});
+  ExpectError(ErrorOf(kExample1, {"repetitions"}), kExample1, "--set repetitions", {"key=value"});
+  ExpectError(ErrorOf(kExample1, {"axes.x.gain=3"}), kExample1, "axes.x.gain", {"not an index"});
   ExpectError(ErrorOf(kExample1, {"axes.7.gain=3"}), kExample1, "axes.7.gain",
               {"out of range", "2 items"});
   ExpectError(ErrorOf(kExample1, {"repetitions.x=3"}), kExample1, "repetitions.x",
@@ -300,8 +295,7 @@ TEST(ScenarioValidationTest, WrongTypesAndRangesNameTheKeyAndTheFix) {
 TEST(ScenarioValidationTest, RobotRangesNameTheKey) {
   ExpectError(ErrorOf(kExample2, {"plant.model=rigid"}), kExample2, "plant.model",
               {"nonlinear, linearized"});
-  ExpectError(ErrorOf(kExample2, {"plant.mass_base=-1"}), kExample2, "plant.mass_base",
-              {"> 0"});
+  ExpectError(ErrorOf(kExample2, {"plant.mass_base=-1"}), kExample2, "plant.mass_base", {"> 0"});
   ExpectError(ErrorOf(kExample2, {"plant.inertia=0"}), kExample2, "plant.inertia", {"> 0"});
   ExpectError(ErrorOf(kExample2, {"plant.integration_tolerance=0.1"}), kExample2,
               "plant.integration_tolerance", {"1e-3"});
@@ -375,8 +369,8 @@ TEST_F(ScenarioFileTest, MissingSectionsAndBrokenFiles) {
   ExpectError(ErrorOf(path), path, "axes.0", {"trajectory", "trajectory_csv"});
 
   // Without coupling, the coupling matrix may be left out.
-  path = Example1With({{"  coupling: 0.5", "  coupling: 0"},
-                       {"  coupling_matrix: [[0.0, 1.0], [0.0, 0.0]]", ""}});
+  path = Example1With(
+      {{"  coupling: 0.5", "  coupling: 0"}, {"  coupling_matrix: [[0.0, 1.0], [0.0, 0.0]]", ""}});
   const Scenario s = LoadScenario(path);
   EXPECT_EQ(s.plant.lti.coupling_matrix, Eigen::MatrixXd::Zero(2, 2));
 

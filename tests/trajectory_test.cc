@@ -2,6 +2,9 @@
 // against finite differences, and CSV tables.
 #include "core/trajectory.h"
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,10 +12,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-
-#include <gtest/gtest.h>
 
 namespace dlc {
 namespace {
@@ -197,8 +196,7 @@ TEST_F(TrajectoryCsvTest, RoundTripReproducesTheRowsAndInterpolatesBetween) {
   const double max_acceleration = 4.5 * 1.875;
   for (int i = 0; i < 100; ++i) {
     const double t = (i + 0.5) * 0.01;
-    EXPECT_NEAR(table.Position(t), 0.5 * (s2.Position(t - 0.005) + s2.Position(t + 0.005)),
-                1e-15);
+    EXPECT_NEAR(table.Position(t), 0.5 * (s2.Position(t - 0.005) + s2.Position(t + 0.005)), 1e-15);
     EXPECT_NEAR(table.Position(t), s2.Position(t), max_acceleration * 1e-4 / 8);
   }
   // Outside the table the trajectory holds still.
