@@ -53,7 +53,9 @@ int Main(int argc, char** argv) {
   double peer_timeout = 10.0;
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--axis", axis, "this agent's axis, from 0")->required();
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--memory", memory_dir, "folder for the learning memory (resume on restart)");
   app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")

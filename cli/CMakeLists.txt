@@ -11,3 +11,5 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dlc_main.cc)
     target_link_libraries(dlc PRIVATE CLI11::CLI11)
   endif()
 endif()
+# dlc launch enters a private network namespace (transport/private_netns.h) when needed.
+target_link_libraries(dlc_study PUBLIC dlc_transport)

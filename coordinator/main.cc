@@ -50,7 +50,9 @@ int Main(int argc, char** argv) {
   std::vector<std::string> overrides;
   double peer_timeout = 10.0;
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
   app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")
@@ -117,8 +119,10 @@ int Main(int argc, char** argv) {
     const std::filesystem::path out(out_dir);
     WriteErrorsCsv(record, (out / "errors.csv").string());
     WriteHistoryCsv(record, (out / "history.csv").string());
+    std::string title = scenario.name;  // the same title as dlc simulate's plots
+    for (const std::string& assignment : overrides) title += " " + assignment;
     const std::vector<std::string> plots =
-        WritePlots(record, scenario.plot_repetitions, out_dir, scenario.name);
+        WritePlots(record, scenario.plot_repetitions, out_dir, title);
     std::cout << "results: " << (out / "errors.csv").string() << ", "
               << (out / "history.csv").string() << '\n';
     for (const std::string& plot : plots) std::cout << "plot: " << plot << '\n';

@@ -46,7 +46,9 @@ int Main(int argc, char** argv) {
   std::vector<std::string> overrides;
   double peer_timeout = 10.0, retransmit_ms = 20.0;
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")
       ->check(CLI::PositiveNumber);
