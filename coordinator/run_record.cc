@@ -150,6 +150,7 @@ std::string WriteErrorPerRepetitionPlot(const RunRecord& record, const fs::path&
      << "set title " << GnuplotQuoted(title + ": max |e| per repetition") << " noenhanced\n"
      << "set xlabel 'repetition'\nset ylabel 'max_k |e(k)|' noenhanced\n"
      << "set logscale y\nset format y '10^{%L}'\nset grid\nset key top right\n"
+     << "set xrange [0.5:" << record.repetitions.size() + 0.5 << "]\n"
      << "plot ";
   for (int axis = 0; axis < record.num_axes; ++axis) {
     if (axis > 0) gp << ", \\\n     ";
