@@ -30,8 +30,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// True when the routing table sends 224.0.0.1 somewhere (a multicast or default route), which
-/// LCM's udpm needs.
+/// True when the routing table has an explicit multicast route (like `ip route show 224.0.0.0/4`),
+/// which LCM's udpm needs.
 bool HasMulticastRoute() {
   std::ifstream routes("/proc/net/route");
   std::string line;
@@ -47,7 +47,8 @@ bool HasMulticastRoute() {
     const uint32_t dest = ntohl(static_cast<uint32_t>(std::stoul(destination, nullptr, 16)));
     const uint32_t netmask = ntohl(static_cast<uint32_t>(std::stoul(mask, nullptr, 16)));
     const unsigned long route_flags = std::stoul(flags, nullptr, 16);
-    if ((route_flags & 0x1) != 0 && (group & netmask) == dest) return true;  // RTF_UP
+    // A default route (mask 0) would carry udpm onto the real network: it does not count.
+    if ((route_flags & 0x1) != 0 && netmask != 0 && (group & netmask) == dest) return true;
   }
   return false;
 }
@@ -81,7 +82,7 @@ void Spawn(Child& child, const std::vector<std::string>& argv, bool pipe_stdout)
   if (pipe_stdout && ::pipe(pipe_fds) != 0) {
     throw std::runtime_error(std::string("dlc launch: pipe: ") + std::strerror(errno));
   }
-  const int log_fd = ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int log_fd = ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
   if (log_fd < 0) {
     throw std::runtime_error("dlc launch: cannot write " + child.log + ": " + std::strerror(errno));
   }
