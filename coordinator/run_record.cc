@@ -189,6 +189,10 @@ void RunGnuplot(const std::string& script, const std::string& log) {
     std::getline(in, first_line);
     throw std::runtime_error("gnuplot failed on " + script + " (see " + log + "): " + first_line);
   }
+  std::error_code ignored;
+  if (fs::is_regular_file(log, ignored) && fs::file_size(log, ignored) == 0) {
+    fs::remove(log, ignored);  // nothing to read: don't leave an empty file behind
+  }
 }
 
 void WriteErrorsCsv(const RunRecord& record, const std::string& path) {
