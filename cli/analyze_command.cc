@@ -238,7 +238,7 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
                                                : "  (>= 1: learning diverges)")
             << "\n          max singular value of E  " << Fixed("%.6g", analysis.max_singular_value)
             << (analysis.max_singular_value < 1.0 ? "  (< 1: |e| falls monotonically)" : "")
-            << "\n          decoupled condition (17) max " 
+            << "\n          decoupled condition (17) max "
             << Fixed("%.6g", analysis.decoupled_condition_max)
             << "\n          coupled condition (21) max   "
             << Fixed("%.6g", analysis.coupled_condition_max) << "\n";
@@ -257,9 +257,10 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
     }
     out["input_matrix"] = input_matrix;
     out["step_eigenvalues"] = step_eigenvalues;
-    out["max_coupling_ratio"] = MaxCrossAxisCouplingRatio(model);
+    const double coupling = MaxCrossAxisCouplingRatio(model);
+    out["max_coupling_ratio"] = coupling;
     std::cout << "input coupling: max |B(k) cross-axis| / |B(k) main| = "
-              << Fixed("%.6g", MaxCrossAxisCouplingRatio(model)) << "\n";
+              << Fixed("%.6g", coupling) << "\n";
 
     std::cout << "sample-time sweep (Result 2):\n"
               << "       T     p  spectral radius  max singular value  max coupling ratio\n";
