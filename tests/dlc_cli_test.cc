@@ -21,13 +21,29 @@ const std::string kDlc = std::string(DLC_BINARY_DIR) + "/bin/dlc";
 const std::string kExample1 = std::string(DLC_SOURCE_DIR) + "/scenarios/example1.yaml";
 const std::string kExample2 = std::string(DLC_SOURCE_DIR) + "/scenarios/example2.yaml";
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("dlc_cli_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+// An empty directory of its own for one test, removed with everything in it afterwards.
+class FreshDir {
+ public:
+  explicit FreshDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("dlc_cli_test_" + std::to_string(::getpid()) + "_" + name)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~FreshDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  FreshDir(const FreshDir&) = delete;
+  FreshDir& operator=(const FreshDir&) = delete;
+  operator const fs::path&() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+  std::string string() const { return path_.string(); }
+  const char* c_str() const { return path_.c_str(); }
+
+ private:
+  fs::path path_;
+};
 
 std::vector<std::string> Lines(const fs::path& path) {
   std::ifstream in(path);
@@ -63,7 +79,7 @@ bool IsPng(const fs::path& path) {
 }
 
 TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
-  const fs::path dir = FreshDir("simulate");
+  const FreshDir dir("simulate");
   const fs::path out = dir / "out";
   const Outcome run = RunDlc({"simulate", kExample1, "--set", "plant.coupling=5", "--out",
                               out.string()},
@@ -121,7 +137,7 @@ void ExpectOneLineError(const Outcome& run, int exit_code, const std::string& ne
 }
 
 TEST(DlcCliTest, UnknownKeyIsOneErrorLineNamingIt) {
-  const fs::path dir = FreshDir("unknown_key");
+  const FreshDir dir("unknown_key");
   const Outcome run = RunDlc(
       {"simulate", kExample1, "--set", "plant.bogus_key=1", "--out", (dir / "out").string()},
       dir);
@@ -130,7 +146,7 @@ TEST(DlcCliTest, UnknownKeyIsOneErrorLineNamingIt) {
 }
 
 TEST(DlcCliTest, NegativeSampleTimeIsOneErrorLineNamingIt) {
-  const fs::path dir = FreshDir("negative_t");
+  const FreshDir dir("negative_t");
   const Outcome run = RunDlc(
       {"simulate", kExample1, "--set", "sample_time=-0.1", "--out", (dir / "out").string()},
       dir);
@@ -139,7 +155,7 @@ TEST(DlcCliTest, NegativeSampleTimeIsOneErrorLineNamingIt) {
 
 TEST(DlcCliTest, RefusedUnstableLearningIsOneErrorLine) {
   // Two --set options, both applied: refusal needs both.
-  const fs::path dir = FreshDir("unstable");
+  const FreshDir dir("unstable");
   const Outcome run =
       RunDlc({"simulate", kExample1, "--set", "learning.eigenvalue=2.5", "--set",
               "learning.refuse_unstable=true", "--out", (dir / "out").string()},
@@ -148,19 +164,19 @@ TEST(DlcCliTest, RefusedUnstableLearningIsOneErrorLine) {
 }
 
 TEST(DlcCliTest, MissingOutIsAUsageError) {
-  const fs::path dir = FreshDir("missing_out");
+  const FreshDir dir("missing_out");
   ExpectOneLineError(RunDlc({"simulate", kExample1}, dir), 2, "--out");
 }
 
 TEST(DlcCliTest, MissingScenarioFileIsAUsageError) {
-  const fs::path dir = FreshDir("missing_file");
+  const FreshDir dir("missing_file");
   ExpectOneLineError(
       RunDlc({"analyze", (dir / "nope.yaml").string(), "--out", dir.string()}, dir), 2,
       "nope.yaml");
 }
 
 TEST(DlcCliTest, AnalyzeExample1WritesTheLiftedFigures) {
-  const fs::path dir = FreshDir("analyze1");
+  const FreshDir dir("analyze1");
   const Outcome run = RunDlc(
       {"analyze", kExample1, "--set", "plant.coupling=5", "--out", (dir / "out").string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
@@ -180,7 +196,7 @@ TEST(DlcCliTest, AnalyzeExample1WritesTheLiftedFigures) {
 }
 
 TEST(DlcCliTest, AnalyzeRobotSweepsSampleTimesAndPlots) {
-  const fs::path dir = FreshDir("analyze2");
+  const FreshDir dir("analyze2");
   const fs::path out = dir / "out";
   const Outcome run = RunDlc({"analyze", kExample2, "--out", out.string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());

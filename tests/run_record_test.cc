@@ -18,13 +18,29 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("dlc_run_record_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+// An empty directory of its own for one test, removed with everything in it afterwards.
+class FreshDir {
+ public:
+  explicit FreshDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("dlc_run_record_test_" + std::to_string(::getpid()) + "_" + name)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~FreshDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  FreshDir(const FreshDir&) = delete;
+  FreshDir& operator=(const FreshDir&) = delete;
+  operator const fs::path&() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+  std::string string() const { return path_.string(); }
+  const char* c_str() const { return path_.c_str(); }
+
+ private:
+  fs::path path_;
+};
 
 std::vector<std::string> Lines(const fs::path& path) {
   std::ifstream in(path);
@@ -70,7 +86,8 @@ RunRecord MakeRecord(int repetitions, int axes, int p) {
 
 TEST(RunRecordTest, ErrorsCsvHasTheHeaderAndRoundTripsEveryValue) {
   const RunRecord record = MakeRecord(4, 2, 5);
-  const fs::path path = FreshDir("errors") / "errors.csv";
+  const FreshDir dir("errors");
+  const fs::path path = dir / "errors.csv";
   WriteErrorsCsv(record, path.string());
   const std::vector<std::string> lines = Lines(path);
   ASSERT_EQ(lines.size(), 1u + 4 * 2);
@@ -91,7 +108,8 @@ TEST(RunRecordTest, ErrorsCsvHasTheHeaderAndRoundTripsEveryValue) {
 TEST(RunRecordTest, HistoryCsvHasOneRowPerSampleAndNoInputAtTheLastStep) {
   const int repetitions = 3, axes = 2, p = 6;
   const RunRecord record = MakeRecord(repetitions, axes, p);
-  const fs::path path = FreshDir("history") / "history.csv";
+  const FreshDir dir("history");
+  const fs::path path = dir / "history.csv";
   WriteHistoryCsv(record, path.string());
   const std::vector<std::string> lines = Lines(path);
   ASSERT_EQ(lines.size(), 1u + repetitions * axes * (p + 1));
@@ -123,7 +141,8 @@ TEST(RunRecordTest, HistoryCsvHasOneRowPerSampleAndNoInputAtTheLastStep) {
 TEST(RunRecordTest, HistoryCsvRejectsInconsistentReports) {
   RunRecord record = MakeRecord(1, 1, 4);
   record.repetitions[0][0].output.conservativeResize(3);
-  const fs::path path = FreshDir("bad_history") / "history.csv";
+  const FreshDir dir("bad_history");
+  const fs::path path = dir / "history.csv";
   EXPECT_THROW(WriteHistoryCsv(record, path.string()), std::invalid_argument);
 }
 
@@ -147,7 +166,7 @@ bool IsPng(const std::string& path) {
 
 TEST(RunRecordTest, PlotsArePngFilesPerAxisAndPerRepetition) {
   const RunRecord record = MakeRecord(12, 2, 8);
-  const fs::path dir = FreshDir("plots");
+  const FreshDir dir("plots");
   // Repetitions out of range (0, 99) and duplicates are left out, not an error.
   const std::vector<std::string> written =
       WritePlots(record, {1, 2, 5, 5, 12, 0, 99}, dir.string(), "it's a test");
@@ -173,7 +192,7 @@ TEST(RunRecordTest, PlotsArePngFilesPerAxisAndPerRepetition) {
 
 TEST(RunRecordTest, PlotsWithoutGnuplotSayHowToInstallIt) {
   const RunRecord record = MakeRecord(2, 1, 4);
-  const fs::path dir = FreshDir("no_gnuplot");
+  const FreshDir dir("no_gnuplot");
   const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
   ::setenv("PATH", dir.c_str(), 1);  // a directory without gnuplot
   try {
@@ -186,7 +205,7 @@ TEST(RunRecordTest, PlotsWithoutGnuplotSayHowToInstallIt) {
 }
 
 TEST(RunRecordTest, FailingGnuplotScriptThrows) {
-  const fs::path dir = FreshDir("bad_script");
+  const FreshDir dir("bad_script");
   const fs::path script = dir / "bad.gp";
   std::ofstream(script) << "this is not gnuplot\n";
   EXPECT_THROW(RunGnuplot(script.string(), (dir / "bad.log").string()), std::runtime_error);
