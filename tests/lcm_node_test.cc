@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <stdexcept>
 #include <vector>
@@ -58,6 +60,23 @@ bool RunBounded(LcmNode& node, std::chrono::milliseconds limit = std::chrono::se
   node.Run();
   deadline.cancel();
   return !timed_out;
+}
+
+// Runs `node` until `done()` holds (checked every millisecond), at most 10 s. Returns done().
+bool RunUntil(LcmNode& node, const std::function<bool()>& done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  boost::asio::steady_timer poll(node.io());
+  std::function<void()> check = [&] {
+    if (done() || std::chrono::steady_clock::now() > deadline) {
+      node.Stop();
+      return;
+    }
+    poll.expires_after(std::chrono::milliseconds(1));
+    poll.async_wait([&](const boost::system::error_code& e) { if (!e) check(); });
+  };
+  boost::asio::post(node.io(), check);
+  node.Run();
+  return done();
 }
 
 // A sentinel message after the ones under test: when it arrives, everything before it has been
@@ -269,6 +288,130 @@ TEST(LcmNodeTest, BadUrlIsOneClearError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("nosuchprovider://x"), std::string::npos) << e.what();
   }
+}
+
+// --- injected receive faults (memq: the only losses are the injected ones) ---------------------
+
+// Publishes steps 0..n-1 on "X" and runs until the sentinel; returns the steps delivered.
+std::vector<int> DeliveredSteps(LcmNode& node, int n) {
+  std::vector<int> steps;
+  node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
+  for (int k = 0; k < n; ++k) node.Publish("X", MakeOutput(k));
+  PublishSentinelAndRun(node);
+  return steps;
+}
+
+TEST(FaultPlanTest, ParsesEveryKeyAndRejectsNonsense) {
+  const FaultPlan plan = FaultPlan::Parse("drop=0.1,duplicate=0.25,delay=0.5,max_delay_ms=2.5,seed=9");
+  EXPECT_EQ(plan.drop, 0.1);
+  EXPECT_EQ(plan.duplicate, 0.25);
+  EXPECT_EQ(plan.delay, 0.5);
+  EXPECT_EQ(plan.max_delay, std::chrono::microseconds(2500));
+  EXPECT_EQ(plan.seed, 9u);
+  EXPECT_TRUE(plan.active());
+  EXPECT_FALSE(FaultPlan::Parse("").active());
+  EXPECT_FALSE(FaultPlan::Parse("seed=3").active());
+  for (const char* bad : {"drop=1.5", "drop=-0.1", "drop=x", "drop", "lose=0.1", "delay=0.5",
+                          "seed=1.5", "max_delay_ms=-1"}) {
+    EXPECT_THROW(FaultPlan::Parse(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(LcmNodeFaultsTest, DropOneLosesEverythingOfThatSubscription) {
+  LcmNode node(kMemq);
+  FaultPlan plan;
+  plan.drop = 1;
+  node.SetReceiveFaults(plan);
+  std::vector<int> steps;
+  node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
+  for (int k = 0; k < 10; ++k) node.Publish("X", MakeOutput(k));
+  // A sentinel would be dropped too: run until every message is accounted for.
+  ASSERT_TRUE(RunUntil(node, [&] { return node.injected_faults().dropped == 10; }));
+  EXPECT_TRUE(steps.empty());
+  EXPECT_EQ(node.injected_faults().dropped, 10);
+  EXPECT_EQ(node.messages_delivered(), 0);
+}
+
+TEST(LcmNodeFaultsTest, DuplicateOneDeliversEachMessageTwiceInOrder) {
+  LcmNode node(kMemq);
+  FaultPlan plan;
+  plan.duplicate = 1;
+  node.SetReceiveFaults(plan);
+  EXPECT_EQ(DeliveredSteps(node, 4), (std::vector<int>{0, 0, 1, 1, 2, 2, 3, 3}));
+  EXPECT_EQ(node.injected_faults().duplicated, 5);  // and the sentinel
+}
+
+TEST(LcmNodeFaultsTest, RandomDropsFollowTheProbability) {
+  LcmNode node(kMemq);
+  FaultPlan plan;
+  plan.drop = 0.3;
+  plan.seed = 11;
+  node.SetReceiveFaults(plan);
+  constexpr int n = 2000;
+  std::vector<int> steps;
+  node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
+  for (int k = 0; k < n; ++k) node.Publish("X", MakeOutput(k));
+  ASSERT_TRUE(RunUntil(node, [&] {
+    return static_cast<long>(steps.size()) + node.injected_faults().dropped == n;
+  }));
+  // Binomial(2000, 0.7): mean 1400, sd 20.5; 6 sd either way.
+  EXPECT_GT(steps.size(), 1400u - 123u);
+  EXPECT_LT(steps.size(), 1400u + 123u);
+  EXPECT_TRUE(std::is_sorted(steps.begin(), steps.end()));  // losses do not reorder
+}
+
+TEST(LcmNodeFaultsTest, DelaysReorderButLoseNothing) {
+  LcmNode node(kMemq);
+  FaultPlan plan;
+  plan.delay = 0.5;
+  plan.max_delay = std::chrono::milliseconds(5);
+  node.SetReceiveFaults(plan);
+  constexpr int n = 200;
+  std::vector<int> steps;
+  node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) {
+    steps.push_back(m.step);
+    if (static_cast<int>(steps.size()) == n) node.Stop();
+  });
+  for (int k = 0; k < n; ++k) node.Publish("X", MakeOutput(k));
+  ASSERT_TRUE(RunBounded(node));
+  ASSERT_EQ(steps.size(), static_cast<std::size_t>(n));
+  EXPECT_FALSE(std::is_sorted(steps.begin(), steps.end()));
+  std::vector<int> sorted = steps;
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 0; k < n; ++k) EXPECT_EQ(sorted[k], k);  // each exactly once
+  EXPECT_GT(node.injected_faults().delayed, 0);
+}
+
+TEST(LcmNodeFaultsTest, SameSeedSameDecisions) {
+  auto run = [](std::uint64_t seed) {
+    LcmNode node(kMemq);
+    FaultPlan plan;
+    plan.drop = 0.5;
+    plan.duplicate = 0.2;
+    plan.seed = seed;
+    node.SetReceiveFaults(plan);
+    std::vector<int> steps;
+    node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
+    for (int k = 0; k < 100; ++k) node.Publish("X", MakeOutput(k));
+    const bool complete = RunUntil(node, [&] {
+      const auto& f = node.injected_faults();
+      return static_cast<long>(steps.size()) + f.dropped == 100 + f.duplicated;
+    });
+    EXPECT_TRUE(complete);
+    return steps;
+  };
+  EXPECT_EQ(run(5), run(5));
+  EXPECT_NE(run(5), run(6));
+}
+
+TEST(LcmNodeFaultsTest, EnvironmentPlanAppliesToNewNodes) {
+  ::setenv("DLC_LCM_FAULTS", "duplicate=1", 1);
+  LcmNode node(kMemq);
+  ::unsetenv("DLC_LCM_FAULTS");
+  EXPECT_EQ(DeliveredSteps(node, 2), (std::vector<int>{0, 0, 1, 1}));
+  ::setenv("DLC_LCM_FAULTS", "drop=2", 1);
+  EXPECT_THROW(LcmNode bad(kMemq), std::invalid_argument);
+  ::unsetenv("DLC_LCM_FAULTS");
 }
 
 // The udpm tests need a private network namespace; they run in a forked child (death-test

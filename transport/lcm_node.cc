@@ -40,11 +40,13 @@ LcmNode::LcmNode(const std::string& url)
   const int fd = lcm_->getFileno();
   if (fd < 0) throw std::runtime_error("LCM at '" + url_ + "' gives no file descriptor to wait on");
   lcm_fd_ = std::make_unique<boost::asio::posix::stream_descriptor>(io_, fd);
+  SetReceiveFaults(FaultPlan::FromEnvironment());
   WaitForLcm();
   WaitForSignal();
 }
 
 LcmNode::~LcmNode() {
+  delayed_deliveries_.clear();  // cancels them while their io_context is still whole
   boost::system::error_code ignored;
   lcm_fd_->cancel(ignored);
   lcm_fd_->release();  // the descriptor belongs to LCM, which closes it itself
@@ -79,15 +81,61 @@ void LcmNode::SubscriptionBase::OnMessage(const lcm::ReceiveBuffer* buffer,
   // LCM calls this from C code: nothing may be thrown through it.
   if (channel != channel_) return;  // cannot happen for a plain name; kept as the invariant
   try {
-    if (DecodeAndDeliver(*buffer)) {
-      ++node_->messages_delivered_;
-    } else {
-      ++node_->decode_failures_;
-      ++node_->decode_failures_by_channel_[channel_];
-    }
+    node_->Receive(*this, static_cast<const std::uint8_t*>(buffer->data), buffer->data_size);
   } catch (...) {
     if (!node_->handler_error_) node_->handler_error_ = std::current_exception();
   }
+}
+
+void LcmNode::SubscriptionBase::Deliver(const std::uint8_t* data, std::size_t size) {
+  if (DecodeAndDeliver(data, static_cast<int>(size))) {
+    ++node_->messages_delivered_;
+  } else {
+    ++node_->decode_failures_;
+    ++node_->decode_failures_by_channel_[channel_];
+  }
+}
+
+void LcmNode::SetReceiveFaults(const FaultPlan& plan) {
+  faults_ = plan;
+  fault_rng_.seed(plan.seed);
+}
+
+void LcmNode::Receive(SubscriptionBase& subscription, const std::uint8_t* data, std::size_t size) {
+  if (!faults_.active()) {
+    subscription.Deliver(data, size);
+    return;
+  }
+  int copies = 1;
+  if (faults_.duplicate > 0 && Draw() < faults_.duplicate) {
+    copies = 2;
+    ++injected_faults_.duplicated;
+  }
+  for (int copy = 0; copy < copies; ++copy) {
+    if (faults_.drop > 0 && Draw() < faults_.drop) {
+      ++injected_faults_.dropped;
+    } else if (faults_.delay > 0 && Draw() < faults_.delay) {
+      ++injected_faults_.delayed;
+      DeliverLater(subscription, data, size);
+    } else {
+      subscription.Deliver(data, size);
+    }
+  }
+}
+
+void LcmNode::DeliverLater(SubscriptionBase& subscription, const std::uint8_t* data,
+                           std::size_t size) {
+  // Uniform in (0, max_delay]: never zero, so a delayed copy really waits for the loop.
+  const auto max_us = static_cast<double>(faults_.max_delay.count());
+  const auto delay = std::chrono::microseconds(
+      1 + static_cast<long long>((1.0 - Draw()) * (max_us - 1.0)));
+  auto timer = delayed_deliveries_.emplace(delayed_deliveries_.end(), io_, delay);
+  auto bytes = std::make_shared<std::vector<std::uint8_t>>(data, data + size);
+  timer->async_wait([this, &subscription, timer, bytes](const boost::system::error_code& e) {
+    if (e) return;  // the node is going away
+    delayed_deliveries_.erase(timer);
+    subscription.Deliver(bytes->data(), bytes->size());  // a handler's exception leaves Run()
+  });
 }
 
 long LcmNode::decode_failures(const std::string& channel) const {

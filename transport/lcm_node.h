@@ -7,13 +7,17 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <list>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <boost/asio.hpp>
 #include <lcm/lcm-cpp.hpp>
+
+#include "transport/fault_plan.h"
 
 namespace dlc {
 
@@ -29,6 +33,7 @@ class LcmNode {
  public:
   /// Opens LCM at `url` ("" = LCM's default, or $LCM_DEFAULT_URL). Throws std::runtime_error
   /// naming the URL and the fix (e.g. the multicast route) when LCM cannot start.
+  /// Receive faults start as FaultPlan::FromEnvironment() ($DLC_LCM_FAULTS; none when unset).
   explicit LcmNode(const std::string& url);
   ~LcmNode();
   LcmNode(const LcmNode&) = delete;
@@ -57,6 +62,16 @@ class LcmNode {
   /// the next Run() return at once.
   void Stop();
 
+  /// From now on, injects `plan`'s faults (loss, duplication, delay and so reordering) into
+  /// every message this node receives, before decoding. Delayed messages wait on io() timers.
+  void SetReceiveFaults(const FaultPlan& plan);
+  struct InjectedFaults {
+    long dropped = 0;     ///< copies never delivered
+    long duplicated = 0;  ///< messages delivered (up to) twice
+    long delayed = 0;     ///< copies held back
+  };
+  const InjectedFaults& injected_faults() const { return injected_faults_; }
+
   /// Messages that arrived but could not be decoded (all channels / one channel).
   long decode_failures() const { return decode_failures_; }
   long decode_failures(const std::string& channel) const;
@@ -77,11 +92,14 @@ class LcmNode {
     SubscriptionBase(LcmNode* node, std::string channel)
         : node_(node), channel_(std::move(channel)) {}
     virtual ~SubscriptionBase() = default;
+    // Called by LCM's C dispatch: never throws (a handler's exception is kept for Run()).
     void OnMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel);
+    // Decodes, counts and hands the message to the handler, whose exceptions propagate.
+    void Deliver(const std::uint8_t* data, std::size_t size);
 
    protected:
-    // Returns false when `buffer` is not exactly one valid message.
-    virtual bool DecodeAndDeliver(const lcm::ReceiveBuffer& buffer) = 0;
+    // Returns false when `data` is not exactly one valid message.
+    virtual bool DecodeAndDeliver(const std::uint8_t* data, int size) = 0;
 
    private:
     LcmNode* node_;
@@ -95,10 +113,9 @@ class LcmNode {
         : SubscriptionBase(node, std::move(channel)), handler_(std::move(fn)) {}
 
    private:
-    bool DecodeAndDeliver(const lcm::ReceiveBuffer& buffer) override {
+    bool DecodeAndDeliver(const std::uint8_t* data, int size) override {
       Msg message;
-      const int size = static_cast<int>(buffer.data_size);
-      if (message.decode(buffer.data, 0, size) != size) return false;
+      if (message.decode(data, 0, size) != size) return false;
       handler_(message);
       return true;
     }
@@ -107,6 +124,10 @@ class LcmNode {
 
   static void CheckChannelName(const std::string& channel);
   void AddSubscription(const std::string& channel, std::unique_ptr<SubscriptionBase> sub);
+  // Applies the fault plan, then delivers now, later, twice or never.
+  void Receive(SubscriptionBase& subscription, const std::uint8_t* data, std::size_t size);
+  void DeliverLater(SubscriptionBase& subscription, const std::uint8_t* data, std::size_t size);
+  double Draw() { return std::uniform_real_distribution<double>(0.0, 1.0)(fault_rng_); }
   void WaitForLcm();
   void HandleReadyMessages();
   void WaitForSignal();
@@ -118,6 +139,10 @@ class LcmNode {
   std::unique_ptr<lcm::LCM> lcm_;
   std::unique_ptr<boost::asio::posix::stream_descriptor> lcm_fd_;
   boost::asio::signal_set signals_;
+  FaultPlan faults_;
+  std::mt19937_64 fault_rng_;
+  std::list<boost::asio::steady_timer> delayed_deliveries_;
+  InjectedFaults injected_faults_;
   std::exception_ptr handler_error_;  // thrown by a handler inside LCM's dispatch
   std::map<std::string, long> decode_failures_by_channel_;
   long decode_failures_ = 0;
