@@ -72,3 +72,10 @@ dlc_add_integration_test(NAME lossy_link_drops_and_duplicates COMMAND lossy_link
                          TIMEOUT 120 DEPENDS lcm_probe)
 
 # --- protocol (plant_server, axis_agent, coordinator): add yours below -------------------------
+dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches_simulate.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_program(NAME rogue_publisher SOURCES rogue_publisher.cc)
+dlc_add_integration_test(NAME rogue_does_not_change_results COMMAND rogue_does_not_change_results.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator rogue_publisher)
+dlc_add_integration_test(NAME agent_restart_resumes COMMAND agent_restart_resumes.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)

@@ -1,0 +1,78 @@
+#!/bin/sh
+# SIGKILL an axis agent in the middle of a lock-step run (twice, at different repetitions) and
+# start it again with the same --memory folder: it resumes from its saved memory, the plant runs
+# any repetition it could not record again, and errors.csv equals `dlc simulate`'s to 1e-12.
+# Example 1, a = 5, T = 0.004 (p = 250) so that a repetition takes long enough to be cut.
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+for program in dlc plant_server axis_agent coordinator; do
+  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
+done
+out=$DLC_TEST_OUT
+rm -rf "$out"
+mkdir -p "$out/logs" "$out/memory"
+scenario=$DLC_SOURCE_DIR/scenarios/example1.yaml
+# C_i B_i of Example 1 (C_i, B_i = 1), given to every process alike (dlc launch computes it).
+set -- --set plant.coupling=5 --set sample_time=0.004 --set repetitions=30 \
+  --set "plots.repetitions=[1,30]" \
+  --set axes.0.input_influence=0.099 --set axes.1.input_influence=0.077
+
+"$DLC_BIN/dlc" simulate "$scenario" "$@" --out "$out/simulate" > "$out/simulate.log" 2>&1
+
+"$DLC_BIN/plant_server" --scenario "$scenario" "$@" > "$out/logs/plant.log" 2>&1 &
+plant=$!
+"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 0 --memory "$out/memory" \
+  > "$out/logs/agent0.log" 2>&1 &
+agent0=$!
+"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 1 --memory "$out/memory" \
+  > "$out/logs/agent1.log" 2>&1 &
+agent1=$!
+"$DLC_BIN/coordinator" --scenario "$scenario" "$@" --out "$out/distributed" \
+  > "$out/logs/coordinator.log" 2>&1 &
+coordinator=$!
+trap 'kill $plant $agent0 $agent1 $coordinator 2>/dev/null || true' EXIT
+
+progress() { grep -c '^rep' "$out/logs/coordinator.log" || true; }
+wait_for_rep() {  # wait_for_rep N: until N repetitions are done (at most 60 s)
+  i=0
+  while [ "$(progress)" -lt "$1" ]; do
+    i=$((i + 1))
+    [ $i -lt 1200 ] || { echo "no progress past $(progress) repetitions" >&2; exit 1; }
+    kill -0 $coordinator 2>/dev/null || { cat "$out/logs/coordinator.log"; exit 1; }
+    sleep 0.05
+  done
+}
+
+kills=0
+for at in 5 17; do
+  wait_for_rep $at
+  sleep 0.02  # into the next repetition
+  kill -KILL $agent1
+  wait $agent1 2>/dev/null || true
+  kills=$((kills + 1))
+  echo "killed axis_agent 1 after $(progress) repetitions"
+  sleep 0.3
+  "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 1 --memory "$out/memory" \
+    >> "$out/logs/agent1.log" 2>&1 &
+  agent1=$!
+done
+
+status=0
+wait $coordinator || status=$?
+wait $plant || true
+wait $agent0 || true
+wait $agent1 || true
+trap - EXIT
+[ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
+
+# Each restart resumed from memory: its first line names a repetition after the first.
+resumed=$(grep -c 'next repetition [1-9][0-9]*' "$out/logs/agent1.log")
+grep 'axis_agent 1: example1' "$out/logs/agent1.log"
+if grep -q 'next repetition 1,' "$out/logs/agent1.log" && [ "$(grep -c 'next repetition 1,' "$out/logs/agent1.log")" -gt 1 ]; then
+  echo "a restarted agent began from repetition 1: it did not resume from its memory" >&2
+  exit 1
+fi
+[ "$resumed" -eq $((kills + 1)) ] || { echo "expected $((kills + 1)) agent starts, saw $resumed" >&2; exit 1; }
+grep -h 'restart' "$out/logs/plant.log" "$out/logs/agent1.log" | tail -n 3
+"$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/distributed/errors.csv"
+echo "agent killed $kills times and restarted: results unchanged"

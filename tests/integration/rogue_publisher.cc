@@ -1,0 +1,125 @@
+// rogue_publisher [--lcm-url URL] [--axes N] [--steps P]: a misbehaving process for the protocol
+// tests. Until SIGTERM it floods every dlc channel with what a correct endpoint must ignore:
+// messages of a foreign session on every channel (including START/END/STOP and other axes'
+// inputs, outputs and reports), messages of the real session (learned from DLC_REPETITION) for
+// repetitions and steps out of range, and undecodable bytes. It never sends a message that a
+// correct endpoint could take for a legitimate one. It starts once it has heard the real run's
+// DLC_REPETITION (endpoints adopt the first session they hear). Prints what it sent at exit.
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "dlc/axis_input_t.hpp"
+#include "dlc/axis_output_t.hpp"
+#include "dlc/axis_report_t.hpp"
+#include "dlc/plant_status_t.hpp"
+#include "dlc/repetition_t.hpp"
+#include "transport/channels.h"
+#include "transport/lcm_node.h"
+
+namespace {
+
+struct Rogue {
+  dlc::LcmNode& node;
+  int axes;
+  int steps;
+  int64_t real_session = 0;
+  int real_rep = 0;
+  long sent = 0;
+  int64_t foreign = 0x5eed0000deadbeefLL;
+
+  void Burst() {
+    // Only once the run is under way: a process adopts the first session it hears.
+    if (real_session == 0) return;
+    for (int64_t session : {foreign, real_session}) {
+      if (session == 0) continue;
+      const bool is_foreign = session == foreign;
+      // In the real session only repetitions/steps no endpoint may accept.
+      const int rep = is_foreign ? std::max(real_rep, 1) : real_rep + 1000;
+      const int bad_step = is_foreign ? 0 : steps + 7;
+      dlc::repetition_t r{};
+      r.session = session;
+      r.rep = is_foreign ? rep : -3;
+      r.steps = steps;
+      for (int8_t phase : {dlc::repetition_t::START, dlc::repetition_t::END,
+                           dlc::repetition_t::STOP}) {
+        if (!is_foreign && phase == dlc::repetition_t::STOP) continue;  // STOP has no rep check
+        r.phase = phase;
+        Send(dlc::RepetitionChannel(), r);
+      }
+      for (int i = 0; i < axes; ++i) {
+        dlc::axis_output_t out{};
+        out.session = session;
+        out.rep = rep;
+        out.step = bad_step;
+        out.position = 1e6;
+        out.velocity = -1e6;
+        Send(dlc::AxisOutputChannel(i), out);
+        dlc::axis_input_t in{};
+        in.session = session;
+        in.rep = rep;
+        in.step = is_foreign ? 0 : -5;
+        in.u = 1e9;
+        in.restart = static_cast<int8_t>(sent % 2);
+        Send(dlc::AxisInputChannel(i), in);
+        dlc::axis_report_t report{};
+        report.session = session;
+        report.rep = rep;
+        report.axis = i;
+        report.max_abs_error = 0;
+        report.num_samples = 0;
+        report.num_inputs = 0;
+        Send(dlc::AxisReportChannel(i), report);
+        const char garbage[] = "not an lcm message";
+        node.PublishRaw(dlc::AxisInputChannel(i), garbage, sizeof garbage);
+        ++sent;
+      }
+      dlc::plant_status_t status{};
+      status.session = session;
+      status.rep = rep;
+      status.state = dlc::plant_status_t::DONE;
+      Send(dlc::PlantStatusChannel(), status);
+    }
+  }
+  template <class Msg>
+  void Send(const std::string& channel, const Msg& m) {
+    node.Publish(channel, m);
+    ++sent;
+  }
+};
+
+void Arm(boost::asio::steady_timer& timer, Rogue& rogue) {
+  timer.expires_after(std::chrono::milliseconds(2));
+  timer.async_wait([&timer, &rogue](const boost::system::error_code& error) {
+    if (error) return;
+    rogue.Burst();
+    Arm(timer, rogue);
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string url;
+  int axes = 2, steps = 50;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--lcm-url") url = argv[i + 1];
+    else if (flag == "--axes") axes = std::atoi(argv[i + 1]);
+    else if (flag == "--steps") steps = std::atoi(argv[i + 1]);
+  }
+  dlc::LcmNode node(url);
+  Rogue rogue{node, axes, steps};
+  node.Subscribe<dlc::repetition_t>(dlc::RepetitionChannel(), [&rogue](const dlc::repetition_t& m) {
+    if (m.session != rogue.foreign) {
+      rogue.real_session = m.session;
+      rogue.real_rep = m.rep;
+    }
+  });
+  boost::asio::steady_timer timer(node.io());
+  Arm(timer, rogue);
+  node.Run();
+  std::cerr << "rogue_publisher: sent " << rogue.sent << " messages, real session "
+            << rogue.real_session << '\n';
+  return rogue.real_session != 0 ? 0 : 1;  // it must have seen the run it disturbed
+}
