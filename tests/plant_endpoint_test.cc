@@ -1,0 +1,223 @@
+// PlantEndpoint, driven message by message with an in-memory outbox. The truth it is compared
+// with is the same kind of plant stepped directly with the same inputs.
+#include "plant_server/plant_endpoint.h"
+
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/scenario.h"
+#include "plant_server/plant.h"
+
+namespace dlc {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+struct RecordingOutbox : PlantEndpoint::Outbox {
+  std::vector<std::pair<int, axis_output_t>> outputs;
+  std::vector<plant_status_t> statuses;
+  void SendOutput(int axis, const axis_output_t& m) override { outputs.emplace_back(axis, m); }
+  void SendStatus(const plant_status_t& m) override { statuses.push_back(m); }
+};
+
+constexpr int64_t kSession = 0x1234567890abcdefLL;
+// lcm-gen's constants have no out-of-line definition: copy them before gtest binds references.
+constexpr int8_t kRunning = plant_status_t::RUNNING;
+constexpr int8_t kDone = plant_status_t::DONE;
+
+Scenario Example1() {
+  return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml", {"plant.coupling=5"});
+}
+
+class PlantEndpointTest : public ::testing::Test {
+ protected:
+  PlantEndpointTest()
+      : scenario_(Example1()),
+        p_(scenario_.steps()),
+        endpoint_(MakePlant(scenario_), outbox_, Options(), t0_) {}
+
+  static PlantEndpoint::Options Options() {
+    PlantEndpoint::Options options;
+    options.retransmit_interval = milliseconds(20);
+    options.peer_timeout = seconds(10);
+    return options;
+  }
+  repetition_t Repetition(int rep, int8_t phase, int64_t session = kSession) const {
+    repetition_t m{};
+    m.session = session;
+    m.rep = rep;
+    m.steps = p_;
+    m.phase = phase;
+    return m;
+  }
+  static axis_input_t Input(int rep, int step, double u, int64_t session = kSession,
+                            bool restart = false) {
+    axis_input_t m{};
+    m.session = session;
+    m.rep = rep;
+    m.step = step;
+    m.u = u;
+    m.restart = restart ? 1 : 0;
+    return m;
+  }
+  /// The last output published for `axis`.
+  const axis_output_t& LastOutput(int axis) const {
+    for (auto it = outbox_.outputs.rbegin(); it != outbox_.outputs.rend(); ++it) {
+      if (it->first == axis) return it->second;
+    }
+    throw std::logic_error("no output");
+  }
+  static double U(int axis, int k) { return 0.1 * (axis + 1) * (k + 1); }
+
+  Scenario scenario_;
+  int p_;
+  RecordingOutbox outbox_;
+  PlantEndpoint::TimePoint t0_{};
+  PlantEndpoint endpoint_;
+};
+
+TEST_F(PlantEndpointTest, RunsARepetitionInLockStepLikeThePlantItself) {
+  std::unique_ptr<Plant> truth = MakePlant(scenario_);
+  truth->Reset();
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  ASSERT_EQ(endpoint_.state(), kRunning);
+  ASSERT_EQ(outbox_.statuses.back().state, kRunning);
+  for (int k = 0; k <= p_; ++k) {
+    const std::vector<JointMeasurement> y = truth->Measure();
+    for (int i = 0; i < 2; ++i) {
+      const axis_output_t& out = LastOutput(i);
+      EXPECT_EQ(out.session, kSession);
+      EXPECT_EQ(out.rep, 1);
+      ASSERT_EQ(out.step, k);
+      EXPECT_EQ(out.position, y[i].position);  // bit for bit
+    }
+    endpoint_.OnInput(0, Input(1, k, U(0, k)), t0_);
+    EXPECT_EQ(endpoint_.step(), k) << "stepped before every axis answered";
+    endpoint_.OnInput(1, Input(1, k, U(1, k)), t0_);
+    if (k < p_) truth->Step(Eigen::Vector2d(U(0, k), U(1, k)));
+  }
+  EXPECT_EQ(endpoint_.state(), kDone);
+  EXPECT_EQ(outbox_.statuses.back().state, kDone);
+  EXPECT_EQ(outbox_.outputs.size(), 2u * (p_ + 1));
+  EXPECT_EQ(endpoint_.ignored().total(), 0);
+}
+
+TEST_F(PlantEndpointTest, DuplicateInputIsIgnoredNotAppliedTwice) {
+  std::unique_ptr<Plant> truth = MakePlant(scenario_);
+  truth->Reset();
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  endpoint_.OnInput(0, Input(1, 0, 1.5), t0_);
+  endpoint_.OnInput(0, Input(1, 0, -7.0), t0_);  // a duplicate must not replace the input
+  endpoint_.OnInput(1, Input(1, 0, 2.5), t0_);
+  endpoint_.OnInput(1, Input(1, 0, 2.5), t0_);   // late duplicate of a step already taken
+  truth->Step(Eigen::Vector2d(1.5, 2.5));
+  EXPECT_EQ(endpoint_.step(), 1);
+  EXPECT_EQ(LastOutput(0).position, truth->Measure()[0].position);
+  EXPECT_EQ(LastOutput(1).position, truth->Measure()[1].position);
+  EXPECT_EQ(endpoint_.ignored().duplicate, 1);
+  EXPECT_EQ(endpoint_.ignored().stale, 1);
+}
+
+TEST_F(PlantEndpointTest, ForeignSessionIsIgnoredAndCounted) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  const size_t sent = outbox_.outputs.size();
+  endpoint_.OnInput(0, Input(1, 0, 1.0, kSession + 1), t0_);
+  endpoint_.OnInput(1, Input(1, 0, 1.0, kSession + 1), t0_);
+  endpoint_.OnRepetition(Repetition(1, repetition_t::STOP, kSession + 1), t0_);
+  EXPECT_EQ(endpoint_.step(), 0);
+  EXPECT_FALSE(endpoint_.stopped());
+  EXPECT_EQ(outbox_.outputs.size(), sent);
+  EXPECT_EQ(endpoint_.ignored().foreign_session, 3);
+  endpoint_.OnRepetition(Repetition(1, repetition_t::STOP), t0_);
+  EXPECT_TRUE(endpoint_.stopped());
+}
+
+TEST_F(PlantEndpointTest, StaleAndOutOfRangeMessagesChangeNothing) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  for (int k = 0; k <= p_; ++k) {
+    endpoint_.OnInput(0, Input(1, k, 0.0), t0_);
+    endpoint_.OnInput(1, Input(1, k, 0.0), t0_);
+  }
+  ASSERT_EQ(endpoint_.state(), kDone);
+  endpoint_.OnRepetition(Repetition(2, repetition_t::START), t0_);
+  ASSERT_EQ(endpoint_.rep(), 2);
+  endpoint_.OnInput(0, Input(1, 0, 9.0), t0_);   // rep 1 is over: stale
+  endpoint_.OnInput(0, Input(3, 0, 9.0), t0_);   // rep 3 not begun: out of range
+  endpoint_.OnInput(0, Input(2, 5, 9.0), t0_);   // step 5 not reached: out of range
+  endpoint_.OnInput(7, Input(2, 0, 9.0), t0_);   // no axis 7
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);  // stale START
+  EXPECT_EQ(endpoint_.step(), 0);
+  EXPECT_EQ(endpoint_.ignored().stale, 2);
+  EXPECT_EQ(endpoint_.ignored().out_of_range, 3);
+}
+
+TEST_F(PlantEndpointTest, RepeatedStartIsAnsweredWithStatusNotAReset) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  endpoint_.OnInput(0, Input(1, 0, 1.0), t0_);
+  endpoint_.OnInput(1, Input(1, 0, 1.0), t0_);
+  const size_t statuses = outbox_.statuses.size();
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  EXPECT_EQ(endpoint_.step(), 1);
+  ASSERT_EQ(outbox_.statuses.size(), statuses + 1);
+  EXPECT_EQ(outbox_.statuses.back().state, kRunning);
+  EXPECT_EQ(outbox_.statuses.back().step, 1);
+  EXPECT_EQ(endpoint_.ignored().duplicate, 1);
+}
+
+TEST_F(PlantEndpointTest, RetransmitsOnlyTheLateAxisOutputOnTheTimer) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  endpoint_.OnInput(0, Input(1, 0, 1.0), t0_);
+  const size_t sent = outbox_.outputs.size();
+  EXPECT_EQ(endpoint_.next_deadline(), t0_ + milliseconds(20));
+  endpoint_.OnTimer(t0_ + milliseconds(19));
+  EXPECT_EQ(outbox_.outputs.size(), sent) << "retransmitted before the interval";
+  endpoint_.OnTimer(t0_ + milliseconds(20));
+  ASSERT_EQ(outbox_.outputs.size(), sent + 1);
+  EXPECT_EQ(outbox_.outputs.back().first, 1);
+  EXPECT_EQ(outbox_.outputs.back().second.step, 0);
+  EXPECT_EQ(endpoint_.retransmissions(), 1);
+  EXPECT_EQ(endpoint_.next_deadline(), t0_ + milliseconds(40));
+}
+
+TEST_F(PlantEndpointTest, RestartRequestRunsTheRepetitionAgainFromStepZero) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  const double y0 = LastOutput(0).position;
+  for (int k = 0; k < 3; ++k) {
+    endpoint_.OnInput(0, Input(1, k, U(0, k)), t0_);
+    endpoint_.OnInput(1, Input(1, k, U(1, k)), t0_);
+  }
+  const double y3 = LastOutput(0).position;
+  endpoint_.OnInput(1, Input(1, 2, 0.0, kSession, true), t0_);  // stale: step 2 is past
+  EXPECT_EQ(endpoint_.step(), 3);
+  endpoint_.OnInput(1, Input(1, 3, 0.0, kSession, true), t0_);
+  EXPECT_EQ(endpoint_.step(), 0);
+  EXPECT_EQ(endpoint_.restarts(), 1);
+  EXPECT_EQ(LastOutput(0).step, 0);
+  EXPECT_EQ(LastOutput(1).step, 0);
+  EXPECT_EQ(LastOutput(0).position, y0);
+  for (int k = 0; k < 3; ++k) {
+    endpoint_.OnInput(0, Input(1, k, U(0, k)), t0_);
+    endpoint_.OnInput(1, Input(1, k, U(1, k)), t0_);
+  }
+  EXPECT_EQ(LastOutput(0).position, y3) << "the re-run must reproduce the same samples";
+}
+
+TEST_F(PlantEndpointTest, SilentPeersEndItWithAnErrorNamingTheChannel) {
+  EXPECT_EQ(endpoint_.next_deadline(), t0_ + seconds(10));
+  endpoint_.OnTimer(t0_ + seconds(10));
+  EXPECT_NE(endpoint_.failure().find("DLC_REPETITION"), std::string::npos) << endpoint_.failure();
+
+  RecordingOutbox outbox;
+  PlantEndpoint waiting(MakePlant(scenario_), outbox, Options(), t0_);
+  waiting.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  waiting.OnInput(0, Input(1, 0, 1.0), t0_ + seconds(5));
+  waiting.OnRepetition(Repetition(1, repetition_t::START), t0_ + seconds(9));  // heartbeat
+  waiting.OnTimer(t0_ + seconds(10));
+  EXPECT_NE(waiting.failure().find("AXIS1_INPUT"), std::string::npos) << waiting.failure();
+}
+
+}  // namespace
+}  // namespace dlc
