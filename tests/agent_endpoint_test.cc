@@ -1,0 +1,281 @@
+// AgentEndpoint, driven message by message with an in-memory outbox. Its truth is an
+// AxisLearner fed the same outputs directly, as the in-process study does.
+#include "axis_agent/agent_endpoint.h"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "axis_agent/axis_learner.h"
+#include "core/scenario.h"
+
+namespace dlc {
+namespace {
+
+using std::chrono::seconds;
+namespace fs = std::filesystem;
+
+struct RecordingOutbox : AgentEndpoint::Outbox {
+  std::vector<axis_input_t> inputs;
+  std::vector<axis_report_t> reports;
+  void SendInput(const axis_input_t& m) override { inputs.push_back(m); }
+  void SendReport(const axis_report_t& m) override { reports.push_back(m); }
+};
+
+constexpr int64_t kSession = 0x0ddba11cafef00dLL;
+constexpr int kAxis = 1;
+
+Scenario Example1() {
+  return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml",
+                      {"plant.coupling=5", "axes.0.input_influence=0.099",
+                       "axes.1.input_influence=0.077"});
+}
+
+/// A deterministic stand-in for the plant's measurement of rep j at step k.
+double Measured(int rep, int k) { return std::sin(0.3 * k + rep) * 0.01 * rep + 0.02 * k; }
+
+class AgentEndpointTest : public ::testing::Test {
+ protected:
+  AgentEndpointTest() : scenario_(Example1()), p_(scenario_.steps()) {
+    dir_ = fs::temp_directory_path() /
+           ("agent_endpoint_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+  }
+  ~AgentEndpointTest() override { fs::remove_all(dir_); }
+
+  std::unique_ptr<AgentEndpoint> NewAgent(RecordingOutbox& outbox, const AgentStore* store) {
+    AgentEndpoint::Options options;
+    options.peer_timeout = seconds(10);
+    return std::make_unique<AgentEndpoint>(MakeAxisLearner(scenario_, kAxis),
+                                           OutputKind::kPosition, outbox, store, options, t0_);
+  }
+  repetition_t Repetition(int rep, int8_t phase, int64_t session = kSession) const {
+    repetition_t m{};
+    m.session = session;
+    m.rep = rep;
+    m.steps = p_;
+    m.phase = phase;
+    return m;
+  }
+  static axis_output_t Output(int rep, int k, int64_t session = kSession) {
+    axis_output_t m{};
+    m.session = session;
+    m.rep = rep;
+    m.step = k;
+    m.position = Measured(rep, k);
+    m.velocity = NAN;
+    return m;
+  }
+  /// Feeds rep's outputs k = from..to, one message each.
+  static void Feed(AgentEndpoint& agent, int rep, int from, int to) {
+    for (int k = from; k <= to; ++k) agent.OnOutput(Output(rep, k), PlantTime());
+  }
+  static AgentEndpoint::TimePoint PlantTime() { return AgentEndpoint::TimePoint{}; }
+  /// The reports an uninterrupted learner gives for reps 1..n.
+  std::vector<AxisRepetitionReport> Truth(int n) const {
+    AxisLearner learner = MakeAxisLearner(scenario_, kAxis);
+    std::vector<AxisRepetitionReport> reports;
+    for (int j = 1; j <= n; ++j) {
+      for (int k = 0; k <= p_; ++k) learner.RecordOutput(k, Measured(j, k));
+      reports.push_back(learner.FinishRepetition());
+    }
+    return reports;
+  }
+  static void ExpectSame(const axis_report_t& got, const AxisRepetitionReport& want) {
+    EXPECT_EQ(got.rep, want.rep);
+    EXPECT_EQ(got.axis, want.axis);
+    EXPECT_EQ(got.max_abs_error, want.max_abs_error);
+    EXPECT_EQ(got.rms_error, want.rms_error);
+    ASSERT_EQ(got.num_inputs, want.input.size());
+    for (int k = 0; k < got.num_inputs; ++k) EXPECT_EQ(got.input[k], want.input(k)) << k;
+    ASSERT_EQ(got.num_samples, want.output.size());
+    for (int k = 0; k < got.num_samples; ++k) EXPECT_EQ(got.output[k], want.output(k)) << k;
+  }
+
+  Scenario scenario_;
+  int p_;
+  fs::path dir_;
+  AgentEndpoint::TimePoint t0_{};
+};
+
+TEST_F(AgentEndpointTest, AnswersEachOutputWithItsInputAndReportsWhatTheLearnerLearns) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  const AxisLearner fresh = MakeAxisLearner(scenario_, kAxis);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  Feed(*agent, 1, 0, p_);
+  ASSERT_EQ(outbox.inputs.size(), static_cast<size_t>(p_ + 1));
+  for (int k = 0; k < p_; ++k) {
+    EXPECT_EQ(outbox.inputs[k].session, kSession);
+    EXPECT_EQ(outbox.inputs[k].rep, 1);
+    EXPECT_EQ(outbox.inputs[k].step, k);
+    EXPECT_EQ(outbox.inputs[k].u, fresh.Input(k));
+    EXPECT_EQ(outbox.inputs[k].restart, 0);
+  }
+  EXPECT_EQ(outbox.inputs[p_].step, p_);  // the ack
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  const std::vector<AxisRepetitionReport> truth = Truth(2);
+  ExpectSame(outbox.reports[0], truth[0]);
+  // Rep 2 uses the learned input.
+  Feed(*agent, 2, 0, 0);
+  EXPECT_EQ(outbox.inputs.back().u, truth[1].input(0));
+}
+
+TEST_F(AgentEndpointTest, DuplicatesAreAnsweredAgainNeverLearnedTwice) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  Feed(*agent, 1, 0, 3);
+  Feed(*agent, 1, 3, 3);
+  ASSERT_EQ(outbox.inputs.size(), 5u);
+  EXPECT_EQ(outbox.inputs[4].step, 3);
+  EXPECT_EQ(outbox.inputs[4].u, outbox.inputs[3].u);
+  Feed(*agent, 1, 4, p_);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 2u);
+  EXPECT_EQ(agent->learner().memory().completed_repetitions, 1);
+  const AxisRepetitionReport truth = Truth(1)[0];
+  ExpectSame(outbox.reports[0], truth);
+  ExpectSame(outbox.reports[1], truth);
+  EXPECT_EQ(agent->ignored().duplicate, 2);
+}
+
+TEST_F(AgentEndpointTest, ForeignSessionAndStaleRepetitionsAreIgnoredAndCounted) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  agent->OnOutput(Output(1, 0), t0_);  // before any session is known
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  agent->OnOutput(Output(1, 0, kSession + 1), t0_);
+  agent->OnRepetition(Repetition(1, repetition_t::END, kSession + 1), t0_);
+  agent->OnRepetition(Repetition(1, repetition_t::STOP, kSession + 1), t0_);
+  EXPECT_TRUE(outbox.inputs.empty());
+  EXPECT_FALSE(agent->stopped());
+  EXPECT_EQ(agent->ignored().foreign_session, 4);
+
+  Feed(*agent, 1, 0, p_);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  const size_t inputs = outbox.inputs.size();
+  agent->OnOutput(Output(1, 4), t0_);   // rep 1 is learned: stale
+  agent->OnOutput(Output(3, 0), t0_);   // rep 3 cannot run before 2
+  axis_output_t beyond = Output(2, p_ + 1);
+  agent->OnOutput(beyond, t0_);
+  EXPECT_EQ(outbox.inputs.size(), inputs);
+  EXPECT_EQ(agent->ignored().stale, 1);
+  EXPECT_EQ(agent->ignored().out_of_range, 2);
+  agent->OnRepetition(Repetition(1, repetition_t::STOP), t0_);
+  EXPECT_TRUE(agent->stopped());
+}
+
+TEST_F(AgentEndpointTest, RestartedMidRepetitionItAsksForTheRepetitionAgainAndResumes) {
+  const std::vector<AxisRepetitionReport> truth = Truth(2);
+  AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+    Feed(*agent, 1, 0, p_);
+    agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+    agent->OnRepetition(Repetition(2, repetition_t::START), t0_);
+    Feed(*agent, 2, 0, 7);
+  }  // killed in the middle of rep 2
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, &store);
+  EXPECT_EQ(agent->learner().next_repetition(), 2);
+  agent->OnRepetition(Repetition(2, repetition_t::START), t0_);  // heartbeat: the session
+  agent->OnOutput(Output(2, 8), t0_);
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  EXPECT_EQ(outbox.inputs[0].restart, 1);
+  EXPECT_EQ(outbox.inputs[0].step, 8);
+  EXPECT_EQ(agent->restart_requests(), 1);
+  Feed(*agent, 2, 0, p_);  // the plant runs rep 2 again
+  for (int k = 0; k < p_; ++k) EXPECT_EQ(outbox.inputs[1 + k].u, truth[1].input(k)) << k;
+  agent->OnRepetition(Repetition(2, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  ExpectSame(outbox.reports[0], truth[1]);
+}
+
+TEST_F(AgentEndpointTest, RestartedAfterItsAckItStillLearnsThatRepetition) {
+  const AxisRepetitionReport truth = Truth(1)[0];
+  AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+    Feed(*agent, 1, 0, p_);  // acked: the plant may report DONE
+  }
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, &store);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  ExpectSame(outbox.reports[0], truth);
+}
+
+TEST_F(AgentEndpointTest, RestartedAfterLearningItAnswersARepeatedEndWithTheSameReport) {
+  const AxisRepetitionReport truth = Truth(1)[0];
+  AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+    Feed(*agent, 1, 0, p_);
+    agent->OnRepetition(Repetition(1, repetition_t::END), t0_);  // report lost on the way
+  }
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, &store);
+  EXPECT_EQ(agent->learner().next_repetition(), 2);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  ExpectSame(outbox.reports[0], truth);
+  EXPECT_EQ(agent->learner().memory().completed_repetitions, 1);
+}
+
+TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearError) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  repetition_t start = Repetition(1, repetition_t::START);
+  start.steps = p_ + 1;
+  agent->OnRepetition(start, t0_);
+  EXPECT_NE(agent->failure().find("samples per repetition"), std::string::npos);
+
+  auto silent = NewAgent(outbox, nullptr);
+  silent->OnTimer(t0_ + seconds(10));
+  EXPECT_NE(silent->failure().find("DLC_REPETITION"), std::string::npos) << silent->failure();
+
+  auto no_plant = NewAgent(outbox, nullptr);
+  no_plant->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  no_plant->OnRepetition(Repetition(1, repetition_t::START), t0_ + seconds(9));
+  no_plant->OnTimer(t0_ + seconds(10));
+  EXPECT_NE(no_plant->failure().find("AXIS1_OUTPUT"), std::string::npos) << no_plant->failure();
+}
+
+TEST(AgentStoreTest, ReportsRoundTripBitForBit) {
+  const fs::path dir = fs::temp_directory_path() / ("agent_store_test_" + std::to_string(::getpid()));
+  AgentStore store(dir.string(), 0);
+  AxisRepetitionReport report;
+  report.rep = 3;
+  report.axis = 0;
+  report.max_abs_error = 0.1 + 0.2;
+  report.rms_error = std::nextafter(1.0, 2.0);
+  report.desired = Eigen::VectorXd::Random(5);
+  report.output = Eigen::VectorXd::Random(5) * 1e-300;
+  report.input = Eigen::VectorXd::Random(4) * 1e300;
+  store.SaveReport(report);
+  const std::optional<AxisRepetitionReport> loaded = store.LoadReport();
+  ASSERT_TRUE(loaded);
+  EXPECT_EQ(loaded->rep, 3);
+  EXPECT_EQ(loaded->max_abs_error, report.max_abs_error);
+  EXPECT_EQ(loaded->rms_error, report.rms_error);
+  EXPECT_EQ(loaded->desired, report.desired);
+  EXPECT_EQ(loaded->output, report.output);
+  EXPECT_EQ(loaded->input, report.input);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dlc
