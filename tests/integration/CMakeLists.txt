@@ -70,6 +70,9 @@ if(TARGET dlc_lcmtypes_jar)
 endif()
 dlc_add_integration_test(NAME lossy_link_drops_and_duplicates COMMAND lossy_link_test.sh
                          TIMEOUT 120 DEPENDS lcm_probe)
+dlc_add_integration_test(NAME reordering_lockstep_matches_simulate
+                         COMMAND reordering_lockstep_matches_simulate.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 
 # --- protocol (plant_server, axis_agent, coordinator): add yours below -------------------------
 dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches_simulate.sh
