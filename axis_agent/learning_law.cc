@@ -65,7 +65,8 @@ double InputInfluence(const LearningSpec& learning, const AxisSpec& axis,
   if (influence == 0.0 || !std::isfinite(influence)) {
     throw ScenarioError(prefix + "input_influence: must be finite and non-zero (got " +
                         FormatNumber(influence) + "); this axis's input does not reach its output "
-                        "in one step, so give " + prefix + "gain or a learning_matrix");
+                        "in one step; give " + prefix + "gain, or use rule matrix with " + prefix +
+                        "learning_matrix");
   }
   return influence;
 }
@@ -81,36 +82,39 @@ double Gain(const LearningSpec& learning, const AxisSpec& axis, const std::strin
 }
 
 // Rule `matrix`: the axis's p×p L_i or its first column, checked against p.
-LearningLaw MatrixLaw(const AxisSpec& spec, int axis, int steps, const std::string& where) {
+LearningLaw MatrixLaw(const AxisSpec& spec, int axis, int steps) {
   const std::string matrix_key = Key(axis, "learning_matrix");
   const std::string column_key = Key(axis, "learning_column");
   const std::string p = std::to_string(steps);
   if (spec.learning_matrix && spec.learning_column) {
-    throw ScenarioError(where + matrix_key + ": give either " + matrix_key + " or " + column_key +
+    throw ScenarioError(matrix_key + ": give either " + matrix_key + " or " + column_key +
                         ", not both");
   }
-  try {
-    if (spec.learning_matrix) {
-      const Eigen::MatrixXd& m = *spec.learning_matrix;
-      if (m.rows() != steps || m.cols() != steps) {
-        throw ScenarioError(where + matrix_key + ": expected " + p + "x" + p + " (p = " + p +
-                            "), got " + std::to_string(m.rows()) + "x" +
-                            std::to_string(m.cols()));
-      }
+  if (spec.learning_matrix) {
+    const Eigen::MatrixXd& m = *spec.learning_matrix;
+    if (m.rows() != steps || m.cols() != steps) {
+      throw ScenarioError(matrix_key + ": expected " + p + "x" + p + " (p = " + p + "), got " +
+                          std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+    }
+    try {
       return LearningLaw::FromMatrix(m);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(matrix_key + ": " + e.what());
     }
-    if (spec.learning_column) {
-      if (spec.learning_column->size() != steps) {
-        throw ScenarioError(where + column_key + ": expected " + p + " entries (p = " + p +
-                            "), got " + std::to_string(spec.learning_column->size()));
-      }
-      return LearningLaw::FromColumn(*spec.learning_column);
-    }
-  } catch (const std::invalid_argument& e) {
-    throw ScenarioError(where + matrix_key + ": " + e.what());
   }
-  throw ScenarioError(where + matrix_key + ": rule matrix needs " + matrix_key + " (" + p + "x" +
-                      p + ", lower-triangular, p = " + p + ") or " + column_key + " (" + p +
+  if (spec.learning_column) {
+    if (spec.learning_column->size() != steps) {
+      throw ScenarioError(column_key + ": expected " + p + " entries (p = " + p + "), got " +
+                          std::to_string(spec.learning_column->size()));
+    }
+    try {
+      return LearningLaw::FromColumn(*spec.learning_column);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(column_key + ": " + e.what());
+    }
+  }
+  throw ScenarioError(matrix_key + ": rule matrix needs " + matrix_key + " (" + p + "x" + p +
+                      ", lower-triangular, p = " + p + ") or " + column_key + " (" + p +
                       " entries)");
 }
 
@@ -229,13 +233,11 @@ LearningLaw MakeLearningLaw(const Scenario& scenario, int axis) {
         return LearningLaw::AlternatingEigenvalue(
             learning.eigenvalue, InputInfluence(learning, spec, prefix), steps);
       case LearningRule::kMatrix:
-        return MatrixLaw(spec, axis, steps, where);
+        return MatrixLaw(spec, axis, steps);
     }
   } catch (const ScenarioError& e) {
-    // MatrixLaw already names the source; the gain helpers do not know it.
-    const std::string message = e.what();
-    if (!where.empty() && message.rfind(where, 0) == 0) throw;
-    throw ScenarioError(where + message);
+    // The helpers name the key; only this level knows the scenario's file.
+    throw ScenarioError(where + e.what());
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(where + "learning: " + e.what());
   }
