@@ -2,10 +2,17 @@
 // on the class path by fingerprint, and each message is built with the class's DataInput
 // constructor. Checks, for every dlc channel of `axes` axes, that a message arrived, that its
 // fingerprint names the channel's type, and that its fields hold what lcm_probe publishes
-// (see SampleValues in lcm_probe.cc). Optionally saves a screenshot of the X display.
+// (see SampleValues in lcm_probe.cc).
+// With a screenshot path (and a display) it also starts lcm-spy itself (lcm.spy.Spy from
+// lcm.jar) in this JVM, and once the traffic is in, reads lcm-spy's own channel table: every dlc
+// channel's row must name its type and count no undecodable message. Then it saves a
+// screenshot of the display.
 //
-//   java -cp lcm.jar:lcmtypes.jar:. LcmJarCheck URL AXES TIMEOUT_S [SCREENSHOT.png]
+//   java -cp lcm.jar:jchart2d.jar:lcmtypes.jar:. LcmJarCheck URL AXES TIMEOUT_S [SCREENSHOT.png]
 // Exit 0: every channel decoded and checked. Exit 1: lists what is missing or wrong.
+import java.awt.Component;
+import java.awt.Container;
+import java.awt.Frame;
 import java.io.ByteArrayInputStream;
 import java.io.DataInputStream;
 import java.io.DataInput;
@@ -109,12 +116,66 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
     return null;
   }
 
+  private static javax.swing.JTable findTable(Component c) {
+    if (c instanceof javax.swing.JTable) return (javax.swing.JTable) c;
+    if (c instanceof Container) {
+      for (Component child : ((Container) c).getComponents()) {
+        javax.swing.JTable t = findTable(child);
+        if (t != null) return t;
+      }
+    }
+    return null;
+  }
+
+  private static int column(javax.swing.table.TableModel model, String name) {
+    for (int c = 0; c < model.getColumnCount(); ++c) {
+      if (model.getColumnName(c).equals(name)) return c;
+    }
+    throw new IllegalStateException("lcm-spy's table has no column '" + name + "'");
+  }
+
+  // Reads lcm-spy's channel table: channel -> problem, or "ok" when its row names the expected
+  // type and counts no undecodable message.
+  private Map<String, String> spyVerdicts() throws Exception {
+    final Map<String, String> result = new TreeMap<>();
+    javax.swing.SwingUtilities.invokeAndWait(() -> {
+      javax.swing.JTable table = null;
+      for (Frame f : Frame.getFrames()) {
+        if (table == null && f.getTitle().equals("LCM Spy")) table = findTable(f);
+      }
+      for (String channel : expectedType.keySet()) result.put(channel, "no row in lcm-spy's table");
+      if (table == null) return;
+      javax.swing.table.TableModel model = table.getModel();
+      int channelCol = column(model, "Channel");
+      int typeCol = column(model, "Type");
+      int badCol = column(model, "Undecodable");
+      for (int r = 0; r < model.getRowCount(); ++r) {
+        String channel = String.valueOf(model.getValueAt(r, channelCol));
+        if (!expectedType.containsKey(channel)) continue;
+        String type = String.valueOf(model.getValueAt(r, typeCol));
+        String bad = String.valueOf(model.getValueAt(r, badCol)).trim();
+        String want = expectedType.get(channel);
+        if (!want.equals(type) && !want.endsWith("." + type)) {
+          result.put(channel, "lcm-spy shows type '" + type + "', expected " + want);
+        } else if (!bad.equals("0")) {
+          result.put(channel, "lcm-spy counts " + bad + " undecodable messages");
+        } else {
+          result.put(channel, "ok");
+          System.out.println("lcm-spy table: " + channel + " is " + type + ", 0 undecodable");
+        }
+      }
+    });
+    return result;
+  }
+
   public static void main(String[] args) throws Exception {
     if (args.length < 3) {
       System.err.println("usage: LcmJarCheck URL AXES TIMEOUT_S [SCREENSHOT.png]");
       System.exit(2);
     }
     LcmJarCheck check = new LcmJarCheck(Integer.parseInt(args[1]));
+    boolean withSpy = args.length >= 4;
+    if (withSpy) lcm.spy.Spy.main(new String[] {"--lcm-url=" + args[0]});
     lcm.lcm.LCM lcm = new lcm.lcm.LCM(args[0]);
     lcm.subscribeAll(check);
     System.out.println("ready");
@@ -128,6 +189,14 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
       System.out.println("screenshot " + args[3]);
     }
     boolean ok = true;
+    if (withSpy) {
+      for (Map.Entry<String, String> e : check.spyVerdicts().entrySet()) {
+        if (!e.getValue().equals("ok")) {
+          System.out.println("FAIL lcm-spy " + e.getKey() + ": " + e.getValue());
+          ok = false;
+        }
+      }
+    }
     synchronized (check) {
       for (String channel : check.expectedType.keySet()) {
         String v = check.verdict.getOrDefault(channel, "no message arrived");

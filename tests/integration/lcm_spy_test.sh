@@ -7,7 +7,9 @@
 #  2. lcm-spy must report that it found the 5 dlc types, and its window must appear.
 #  3. LcmJarCheck (lcm-spy's own LCMTypeDatabase + DataInput constructors, i.e. lcm-spy's
 #     decoding path) must decode every channel of two axes to the right type with the values
-#     lcm_probe sent, while lcm-spy watches the same traffic.
+#     lcm_probe sent, while lcm-spy watches the same traffic; and a second lcm-spy, started
+#     inside the checker's JVM, must show in its own channel table every dlc channel with its
+#     type and 0 undecodable messages.
 #  4. A screenshot of the display (lcm-spy's channel table) is left in $DLC_TEST_OUT/lcm_spy.png.
 # Exits 77 (skip) when Xvfb, a JDK, lcm-spy, jchart2d or the jar is missing.
 set -eu
@@ -86,7 +88,7 @@ echo "lcm-spy window is up on $display"
 
 # 3. The checker, then the traffic.
 javac -nowarn -cp "$lcm_jar" -d "$work" "$here/LcmJarCheck.java"
-java -cp "$lcm_jar:$DLC_JAR:$work" LcmJarCheck "$url" 2 60 "$out/lcm_spy.png" >"$work/check.log" 2>&1 &
+java -cp "$lcm_jar:$jchart:$DLC_JAR:$work" LcmJarCheck "$url" 2 60 "$out/lcm_spy.png" >"$work/check.log" 2>&1 &
 checker=$!
 wait_for "the checker to subscribe" grep -q ready "$work/check.log" || { cat "$work/check.log" >&2; exit 1; }
 "$probe" publish --url "$url" --axes 2 --rounds 400 --interval-ms 10 &
