@@ -28,6 +28,8 @@ std::string EffectiveUrl(const std::string& url) {
 
 LcmNode::LcmNode(const std::string& url)
     : url_(EffectiveUrl(url)), signals_(io_, SIGINT, SIGTERM) {
+  // First, while nothing owns LCM's descriptor: a throw later would have it closed twice.
+  SetReceiveFaults(FaultPlan::FromEnvironment());
   lcm_ = std::make_unique<lcm::LCM>(url_);
   if (!lcm_->good()) {
     std::string fix = "check the URL's syntax (e.g. udpm://239.255.76.67:7667?ttl=0 or memq://)";
@@ -40,7 +42,6 @@ LcmNode::LcmNode(const std::string& url)
   const int fd = lcm_->getFileno();
   if (fd < 0) throw std::runtime_error("LCM at '" + url_ + "' gives no file descriptor to wait on");
   lcm_fd_ = std::make_unique<boost::asio::posix::stream_descriptor>(io_, fd);
-  SetReceiveFaults(FaultPlan::FromEnvironment());
   WaitForLcm();
   WaitForSignal();
 }
