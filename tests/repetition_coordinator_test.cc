@@ -4,6 +4,8 @@
 #include "coordinator/repetition_coordinator.h"
 
 #include <deque>
+#include <filesystem>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <random>
@@ -12,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "axis_agent/agent_endpoint.h"
+#include "axis_agent/agent_store.h"
 #include "cli/study.h"
 #include "plant_server/plant_endpoint.h"
 
@@ -212,8 +215,13 @@ struct Wiring : PlantEndpoint::Outbox, RepetitionCoordinator::Outbox {
   std::vector<std::unique_ptr<AgentEndpoint>>* agents = nullptr;
   RepetitionCoordinator* coordinator = nullptr;
 
+  std::vector<TimePoint> down_until;  // an agent being restarted hears nothing
+
+  bool Up(int axis, TimePoint t) const { return t >= down_until[axis]; }
   void SendOutput(int axis, const axis_output_t& m) override {
-    net->Post([this, axis, m](TimePoint t) { (*agents)[axis]->OnOutput(m, t); });
+    net->Post([this, axis, m](TimePoint t) {
+      if (Up(axis, t)) (*agents)[axis]->OnOutput(m, t);
+    });
   }
   void SendStatus(const plant_status_t& m) override {
     net->Post([this, m](TimePoint t) { coordinator->OnPlantStatus(m, t); });
@@ -221,7 +229,9 @@ struct Wiring : PlantEndpoint::Outbox, RepetitionCoordinator::Outbox {
   void SendRepetition(const repetition_t& m) override {
     net->Post([this, m](TimePoint t) {
       plant->OnRepetition(m, t);
-      for (auto& a : *agents) a->OnRepetition(m, t);
+      for (size_t i = 0; i < agents->size(); ++i) {
+        if (Up(static_cast<int>(i), t)) (*agents)[i]->OnRepetition(m, t);
+      }
     });
   }
 };
@@ -237,10 +247,24 @@ struct AgentWiring : AgentEndpoint::Outbox {
   }
 };
 
-RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate, unsigned seed) {
+/// Runs the endpoints over `LossyNetwork`. With kill_probability > 0, after each delivery agent
+/// `victim` is, with that probability, destroyed (SIGKILL) and 30 ms later replaced by a new
+/// endpoint resuming from the same AgentStore folder; returns how often in `kills`.
+RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate, unsigned seed,
+                         double kill_probability = 0.0, int* kills = nullptr) {
   LossyNetwork net(drop, duplicate, seed);
+  std::mt19937 killer(seed + 1000);
+  const int victim = scenario.num_axes() - 1;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+      ("lockstep_protocol_test_" + std::to_string(::getpid()) + "_" + std::to_string(seed));
+  std::filesystem::remove_all(dir);
+  std::vector<std::unique_ptr<AgentStore>> stores;
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    stores.push_back(std::make_unique<AgentStore>(dir.string(), i));
+  }
   Wiring wiring;
   wiring.net = &net;
+  wiring.down_until.assign(scenario.num_axes(), TimePoint{});
   std::vector<std::unique_ptr<AgentEndpoint>> agents;
   std::vector<std::unique_ptr<AgentWiring>> agent_wiring;
   PlantEndpoint plant(MakePlant(scenario), wiring, PlantEndpoint::Options{}, net.now());
@@ -249,8 +273,8 @@ RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate
     agent_wiring.back()->axis = i;
     agent_wiring.back()->w = &wiring;
     agents.push_back(std::make_unique<AgentEndpoint>(
-        MakeAxisLearner(scenario, i), scenario.learning.output, *agent_wiring.back(), nullptr,
-        AgentEndpoint::Options{}, net.now()));
+        MakeAxisLearner(scenario, i), scenario.learning.output, *agent_wiring.back(),
+        stores[i].get(), AgentEndpoint::Options{}, net.now()));
   }
   wiring.plant = &plant;
   wiring.agents = &agents;
@@ -265,6 +289,16 @@ RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate
     for (auto& a : agents) timer = std::min(timer, a->next_deadline());
     if (!net.empty() && net.next() <= timer) {
       net.DeliverNext();
+      if (kill_probability > 0 && net.now() >= wiring.down_until[victim] &&
+          std::uniform_real_distribution<double>(0, 1)(killer) < kill_probability) {
+        // Killed now; the restarted process is up 30 ms later with only what it saved.
+        wiring.down_until[victim] = net.now() + milliseconds(30);
+        agents[victim] = std::make_unique<AgentEndpoint>(
+            MakeAxisLearner(scenario, victim), scenario.learning.output,
+            *agent_wiring[victim], stores[victim].get(), AgentEndpoint::Options{},
+            wiring.down_until[victim]);
+        if (kills != nullptr) ++*kills;
+      }
     } else {
       net.AdvanceTo(timer);
       plant.OnTimer(net.now());
@@ -282,6 +316,7 @@ RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate
   record.sample_time = scenario.sample_time;
   record.num_axes = scenario.num_axes();
   record.repetitions = coordinator.repetitions();
+  std::filesystem::remove_all(dir);
   return record;
 }
 
@@ -320,6 +355,24 @@ TEST(LockStepProtocolTest, LossDuplicationAndReorderingDoNotChangeTheResult) {
     SCOPED_TRACE(seed);
     ExpectSameRecord(RunOverNetwork(scenario, 0.2, 0.2, seed), truth);
   }
+}
+
+}  // namespace
+}  // namespace dlc
+
+namespace dlc {
+namespace {
+
+TEST(LockStepProtocolTest, AnAgentKilledAndRestartedAnywhereGivesTheSameResult) {
+  const Scenario scenario = Example1(8);
+  const RunRecord truth = RunInProcessStudy(scenario);
+  int kills = 0;
+  for (unsigned seed : {11u, 12u, 13u, 14u}) {
+    SCOPED_TRACE(seed);
+    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.01, &kills), truth);
+  }
+  EXPECT_GT(kills, 20) << "too few restarts to mean anything";
+  std::cout << "agent restarts: " << kills << std::endl;
 }
 
 }  // namespace
