@@ -377,3 +377,16 @@ TEST(LockStepProtocolTest, AnAgentKilledAndRestartedAnywhereGivesTheSameResult) 
 
 }  // namespace
 }  // namespace dlc
+
+namespace dlc {
+namespace {
+
+TEST(LockStepProtocolTest, TheNonlinearRobotOverALossyNetworkEqualsTheInProcessStudy) {
+  Scenario scenario = LoadScenario(DLC_SOURCE_DIR "/scenarios/example2.yaml",
+                                   {"repetitions=4", "plots.repetitions=[1]"});
+  ResolveInputInfluences(scenario, *MakePlant(scenario));
+  ExpectSameRecord(RunOverNetwork(scenario, 0.2, 0.2, 7, 0.02), RunInProcessStudy(scenario));
+}
+
+}  // namespace
+}  // namespace dlc
