@@ -64,13 +64,21 @@ PolarRobotDynamics::State PolarRobotDynamics::Derivative(double t, const State& 
           (torque - 2.0 * s * r_dot * theta_dot) / inertia(r)};
 }
 
+PolarRobotDynamics::Input PolarRobotDynamics::DesiredInput(double t) const {
+  const State xd = DesiredState(t), xd_dot = DesiredStateDerivative(t);
+  const double r = xd(0), r_dot = xd(1), theta_dot = xd(3);
+  const double s = first_moment(r);
+  return {radial_mass() * xd_dot(1) - s * theta_dot * theta_dot,
+          inertia(r) * xd_dot(3) + 2.0 * s * r_dot * theta_dot};
+}
+
 AffineLinearMap PolarRobotDynamics::Linearization(double t) const {
   const State xd = DesiredState(t);
   const double r = xd(0), r_dot = xd(1), theta_dot = xd(3);
   const double m = radial_mass(), s = first_moment(r), j = inertia(r);
-  // dS/dr = m and dJ/dr = 2 S. On the trajectory the servo torque is zero, so the θ̈ numerator
-  // is N = −2 S ṙ θ̇ and ∂(N/J)/∂r = (∂N/∂r) / J − N (2 S) / J².
-  const double numerator = -2.0 * s * r_dot * theta_dot;
+  // dS/dr = m and dJ/dr = 2 S. At (x*, u*) the servo torque is zero and θ̈'s numerator is
+  // N = u1* − 2 S ṙ θ̇, so ∂(N/J)/∂r = (∂N/∂r) / J − N (2 S) / J².
+  const double numerator = DesiredInput(t)(1) - 2.0 * s * r_dot * theta_dot;
   AffineLinearMap c;
   c.A.setZero(4, 4);
   c.A(0, 1) = 1.0;

@@ -34,9 +34,16 @@ class PolarRobotDynamics {
   State DesiredState(double t) const;
   State DesiredStateDerivative(double t) const;
 
-  /// The linearization about the desired trajectory with u = 0, in the deviation
-  /// δx = x − x*(t):  δẋ = A_c(t) δx + B_c(t) u + w_c(t), with A_c = ∂f/∂x, B_c = ∂f/∂u at
-  /// (x*(t), 0) and the repetitive disturbance w_c(t) = f(t, x*(t), 0) − ẋ*(t).
+  /// u*(t): the learning input that keeps the robot exactly on x*(t) (inverse dynamics, the
+  /// left-hand sides of the equations of motion along the desired motion). The servos then
+  /// exert nothing.
+  Input DesiredInput(double t) const;
+
+  /// The linearization about the desired motion, in the deviation δx = x − x*(t):
+  ///   δẋ = A_c(t) δx + B_c(t) u + w_c(t),
+  /// with A_c = ∂f/∂x and B_c = ∂f/∂u at (x*(t), u*(t)), the point where the equations of
+  /// motion balance (as in the paper's eq. 33), and the repetitive disturbance
+  /// w_c(t) = f(t, x*(t), 0) − ẋ*(t) = −B_c(t) u*(t). Exact to first order in (δx, u − u*).
   AffineLinearMap Linearization(double t) const;
 
   /// Integrates the closed loop from state x at t0 to t1 with adaptive Dormand–Prince, absolute

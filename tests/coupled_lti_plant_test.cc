@@ -229,7 +229,8 @@ Scenario Example1Scenario(int axes) {
   scenario.duration = 1.0;
   scenario.plant.type = PlantSpec::Type::kCoupledLti;
   scenario.plant.lti = Example1(0.5);
-  for (int i = 0; i < axes; ++i) scenario.axes.push_back({Trajectory::Shape(i ? "s2" : "s1")});
+  scenario.axes.resize(axes);
+  for (int i = 0; i < axes; ++i) scenario.axes[i].trajectory = Trajectory::Shape(i ? "s2" : "s1");
   return scenario;
 }
 
