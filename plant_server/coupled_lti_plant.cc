@@ -63,8 +63,7 @@ CoupledLtiPlant::CoupledLtiPlant(const CoupledLtiSpec& spec, double sample_time,
     }
   } else if (coupling.rows() != n || coupling.cols() != n) {
     throw ScenarioError("plant.coupling_matrix: must be " + std::to_string(n) + "x" +
-                        std::to_string(n) + " (the total state dimension), got " +
-                        Shape(coupling));
+                        std::to_string(n) + " (the total state dimension), got " + Shape(coupling));
   } else {
     A_ += spec.coupling * coupling;
   }

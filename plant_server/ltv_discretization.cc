@@ -27,8 +27,8 @@ AffineLinearMap DiscretizeZeroOrderHold(const ContinuousLtvSystem& system, doubl
     dZ.col(n + m) += c.w;
   };
   odeint::integrate_adaptive(
-      odeint::make_controlled<odeint::runge_kutta_dopri5<State>>(tolerance, tolerance), rhs, z,
-      t0, t1, (t1 - t0) / 20.0);
+      odeint::make_controlled<odeint::runge_kutta_dopri5<State>>(tolerance, tolerance), rhs, z, t0,
+      t1, (t1 - t0) / 20.0);
 
   Eigen::Map<const Eigen::MatrixXd> Z(z.data(), n, cols);
   return {Z.leftCols(n), Z.middleCols(n, m), Z.col(n + m)};

@@ -18,18 +18,16 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario) {
                             " subsystems, so the scenario needs " + std::to_string(subsystems) +
                             " axes, got " + std::to_string(axes));
       }
-      return std::make_unique<CoupledLtiPlant>(plant.lti, scenario.sample_time,
-                                               scenario.steps());
+      return std::make_unique<CoupledLtiPlant>(plant.lti, scenario.sample_time, scenario.steps());
     }
     case PlantSpec::Type::kPolarRobot:
       if (axes != 2) {
-        throw ScenarioError("axes: polar_robot needs 2 axes (r, θ), got " +
-                            std::to_string(axes));
+        throw ScenarioError("axes: polar_robot needs 2 axes (r, θ), got " + std::to_string(axes));
       }
       // Each axis's desired trajectory is also its joint servo's reference.
       return std::make_unique<PolarRobotPlant>(plant.robot, scenario.axes[0].trajectory,
-                                               scenario.axes[1].trajectory,
-                                               scenario.sample_time, scenario.steps());
+                                               scenario.axes[1].trajectory, scenario.sample_time,
+                                               scenario.steps());
   }
   throw ScenarioError("plant.type: unknown plant type");
 }

@@ -22,7 +22,7 @@ PolarRobotDynamics::PolarRobotDynamics(const PolarRobotSpec& spec, Trajectory r_
     : mass_base_(spec.mass_base),
       mass_load_(spec.mass_load),
       load_offset_(spec.load_offset),
-      inertia_(spec.inertia),
+      base_inertia_(spec.inertia),
       kp_r_(spec.kp_r),
       kd_r_(spec.kd_r),
       kp_theta_(spec.kp_theta),
@@ -40,7 +40,7 @@ double PolarRobotDynamics::first_moment(double r) const {
 
 double PolarRobotDynamics::inertia(double r) const {
   const double load_radius = r + load_offset_;
-  return inertia_ + mass_base_ * r * r + mass_load_ * load_radius * load_radius;
+  return base_inertia_ + mass_base_ * r * r + mass_load_ * load_radius * load_radius;
 }
 
 PolarRobotDynamics::State PolarRobotDynamics::DesiredState(double t) const {
@@ -109,8 +109,8 @@ PolarRobotDynamics::State PolarRobotDynamics::Integrate(const State& x, double t
     Eigen::Map<State>(dz_out.data()) = dx;
   };
   odeint::integrate_adaptive(
-      odeint::make_controlled<odeint::runge_kutta_dopri5<OdeState>>(tolerance, tolerance), rhs,
-      z, t0, t1, (t1 - t0) / 20.0);
+      odeint::make_controlled<odeint::runge_kutta_dopri5<OdeState>>(tolerance, tolerance), rhs, z,
+      t0, t1, (t1 - t0) / 20.0);
   return Eigen::Map<const State>(z.data());
 }
 

@@ -52,11 +52,11 @@ class PolarRobotDynamics {
                   double tolerance) const;
 
   double radial_mass() const { return mass_base_ + mass_load_; }  ///< mB + mL
-  double first_moment(double r) const;                             ///< S(r)
-  double inertia(double r) const;                                  ///< J(r)
+  double first_moment(double r) const;                            ///< S(r)
+  double inertia(double r) const;                                 ///< J(r)
 
  private:
-  double mass_base_, mass_load_, load_offset_, inertia_;
+  double mass_base_, mass_load_, load_offset_, base_inertia_;  // mB, mL, ℓ, I3
   double kp_r_, kd_r_, kp_theta_, kd_theta_;
   Trajectory r_desired_, theta_desired_;
 };

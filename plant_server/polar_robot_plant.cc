@@ -22,9 +22,7 @@ PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desire
     throw ScenarioError("plant.integration_tolerance: must be in (0, 1e-3) (got " +
                         std::to_string(tolerance_) + "); the default is 1e-11");
   }
-  const ContinuousLtvSystem linearization = [this](double t) {
-    return dynamics_.Linearization(t);
-  };
+  const ContinuousLtvSystem linearization = [this](double t) { return dynamics_.Linearization(t); };
   sampled_.reserve(steps);
   for (int k = 0; k < steps; ++k) {
     sampled_.push_back(
@@ -55,9 +53,8 @@ SampledLinearModel PolarRobotPlant::Linearize(OutputKind output) const {
 }
 
 void PolarRobotPlant::DoReset() {
-  x_ = model_ == PolarRobotSpec::Model::kNonlinear
-           ? Eigen::Vector4d(dynamics_.DesiredState(0.0))
-           : Eigen::Vector4d::Zero();
+  x_ = model_ == PolarRobotSpec::Model::kNonlinear ? Eigen::Vector4d(dynamics_.DesiredState(0.0))
+                                                   : Eigen::Vector4d::Zero();
 }
 
 void PolarRobotPlant::DoStep(const Eigen::VectorXd& input) {
@@ -65,8 +62,8 @@ void PolarRobotPlant::DoStep(const Eigen::VectorXd& input) {
   if (model_ == PolarRobotSpec::Model::kNonlinear) {
     const Eigen::Vector2d held = input;
     x_ = dynamics_.Integrate(
-        x_, k * sample_time(), (k + 1) * sample_time(),
-        [&held](double) { return held; }, tolerance_);
+        x_, k * sample_time(), (k + 1) * sample_time(), [&held](double) { return held; },
+        tolerance_);
   } else {
     const AffineLinearMap& sample = sampled_[k];
     x_ = sample.A * x_ + sample.B * input + sample.w;

@@ -20,7 +20,7 @@ namespace dlc {
 ///  - kNonlinear: the equations of motion, integrated over each hold interval with adaptive
 ///    Dormand–Prince at spec.integration_tolerance;
 ///  - kLinearized: δx(k+1) = A(k) δx(k) + B(k) u(k) + w(k), the exact sampled linearization
-///    about x*(t) (see PolarRobotDynamics::Linearization), with δx(0) = 0.
+///    about the desired motion (see PolarRobotDynamics::Linearization), with δx(0) = 0.
 /// Both measure absolute joint positions and velocities and return the same Linearize().
 class PolarRobotPlant final : public Plant {
  public:

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,8 +62,7 @@ Input InverseDynamics(const Trajectory& r_desired, const Trajectory& theta_desir
                r_ddot = r_desired.Acceleration(t);
   const double theta_dot = theta_desired.Velocity(t), theta_ddot = theta_desired.Acceleration(t);
   const double moment = kMassBase * r + kMassLoad * (r + kOffset);
-  const double inertia =
-      kInertia + kMassBase * r * r + kMassLoad * (r + kOffset) * (r + kOffset);
+  const double inertia = kInertia + kMassBase * r * r + kMassLoad * (r + kOffset) * (r + kOffset);
   return {(kMassBase + kMassLoad) * r_ddot - moment * theta_dot * theta_dot,
           inertia * theta_ddot + 2.0 * moment * r_dot * theta_dot};
 }
@@ -82,7 +82,8 @@ TEST(PolarRobotTest, ServoGainsPlaceTheEigenvaluesAtTimeZero) {
   // Gains designed here for poles (−4, −5) on r and (−4.5, −5.5) on θ at r = 0.4 m:
   // s² + (kd/m) s + kp/m = (s + p1)(s + p2).
   const double m = kMassBase + kMassLoad;
-  const double j0 = kInertia + kMassBase * 0.4 * 0.4 + kMassLoad * (0.4 + kOffset) * (0.4 + kOffset);
+  const double j0 =
+      kInertia + kMassBase * 0.4 * 0.4 + kMassLoad * (0.4 + kOffset) * (0.4 + kOffset);
   PolarRobotSpec spec = PaperSpec();
   spec.kp_r = m * 4.0 * 5.0;
   spec.kd_r = m * (4.0 + 5.0);
@@ -180,12 +181,12 @@ TEST(PolarRobotTest, SampledModelMatchesFiniteDifferencesOfTheNonlinearOneStepMa
       }
       for (int j = 0; j < 2; ++j) {
         const Input du = hu * Input::Unit(j);
-        b_fd.col(j) = (OneStep(robot, t0, t1, xk, du) - OneStep(robot, t0, t1, xk, -du)) /
-                      (2.0 * hu);
+        b_fd.col(j) =
+            (OneStep(robot, t0, t1, xk, du) - OneStep(robot, t0, t1, xk, -du)) / (2.0 * hu);
       }
-      EXPECT_LT((a_fd - model.A[k]).cwiseAbs().maxCoeff(), 1e-6) << "T " << sample_time << " k " << k;
-      EXPECT_LT((b_fd - model.B[k]).cwiseAbs().maxCoeff(),
-                1e-6 * model.B[k].cwiseAbs().maxCoeff())
+      EXPECT_LT((a_fd - model.A[k]).cwiseAbs().maxCoeff(), 1e-6)
+          << "T " << sample_time << " k " << k;
+      EXPECT_LT((b_fd - model.B[k]).cwiseAbs().maxCoeff(), 1e-6 * model.B[k].cwiseAbs().maxCoeff())
           << "T " << sample_time << " k " << k;
     }
   }
@@ -245,7 +246,8 @@ TEST(PolarRobotTest, DiscretizationMatchesAProductOfMidpointExponentials) {
   const int substeps = 2000;
   const PolarRobotPlant plant = MakeRobot(Model::kLinearized, T);
   for (int k : {0, 3, 5, 9}) {
-    Eigen::MatrixXd composed = Eigen::MatrixXd::Identity(7, 7);  // [[A, B, w], [0, I, 0], [0, 0, 1]]
+    Eigen::MatrixXd composed =
+        Eigen::MatrixXd::Identity(7, 7);  // [[A, B, w], [0, I, 0], [0, 0, 1]]
     const double h = T / substeps;
     for (int s = 0; s < substeps; ++s) {
       const AffineLinearMap c = plant.dynamics().Linearization(k * T + (s + 0.5) * h);
@@ -375,14 +377,26 @@ Scenario RobotScenario(Model model, double sample_time, int axes) {
 }
 
 TEST(PolarRobotTest, MakePlantUsesTheAxesTrajectoriesAsServoReferences) {
-  const std::unique_ptr<Plant> plant = MakePlant(RobotScenario(Model::kLinearized, 0.05, 2));
-  ASSERT_NE(dynamic_cast<PolarRobotPlant*>(plant.get()), nullptr);
+  Scenario scenario = RobotScenario(Model::kLinearized, 0.05, 2);
+  const Trajectory r_desired = Trajectory::Shape("s2", 0.5, 0.3);
+  const Trajectory theta_desired = Trajectory::Shape("s1", -0.2, 2.0);
+  scenario.axes[0].trajectory = r_desired;
+  scenario.axes[1].trajectory = theta_desired;
+  const std::unique_ptr<Plant> plant = MakePlant(scenario);
+  const auto* robot = dynamic_cast<const PolarRobotPlant*>(plant.get());
+  ASSERT_NE(robot, nullptr);
   EXPECT_EQ(plant->steps(), 20);
-  // With the robot on the trajectory (u = u*), the linearized plant's δx stays ≈ 0 only if the
-  // references are r* and θ*; a coarse check: the initial state and the first sample's x*.
-  const PolarRobotDynamics& robot = static_cast<PolarRobotPlant&>(*plant).dynamics();
-  EXPECT_DOUBLE_EQ(robot.DesiredState(0.1)(0), RDesired().Position(0.1));
-  EXPECT_DOUBLE_EQ(robot.DesiredState(0.1)(2), ThetaDesired().Position(0.1));
+  EXPECT_DOUBLE_EQ(plant->sample_time(), 0.05);
+  for (double t : {0.0, 0.1, 0.45, 0.8}) {
+    const State xd = robot->dynamics().DesiredState(t);
+    EXPECT_EQ(xd(0), r_desired.Position(t));
+    EXPECT_EQ(xd(1), r_desired.Velocity(t));
+    EXPECT_EQ(xd(2), theta_desired.Position(t));
+    EXPECT_EQ(xd(3), theta_desired.Velocity(t));
+  }
+  const std::vector<JointMeasurement> start = plant->Measure();
+  EXPECT_EQ(start[0].position, 0.5);
+  EXPECT_EQ(start[1].position, -0.2);
 }
 
 TEST(PolarRobotTest, MakePlantRejectsBadScenarios) {
@@ -414,8 +428,7 @@ TEST(PolarRobotTest, InputInfluenceAndFeedbackOnlyTrackingError) {
     const std::vector<double> p = SortedRealEigenvalues(a0.topLeftCorner(2, 2));
     // ∫_0^T Φ_12(τ) dτ / m with Φ_12 = (e^{p1 τ} − e^{p0 τ}) / (p1 − p0).
     const double frozen =
-        ((std::exp(p[1] * T) - 1.0) / p[1] - (std::exp(p[0] * T) - 1.0) / p[0]) /
-        (p[1] - p[0]) / m;
+        ((std::exp(p[1] * T) - 1.0) / p[1] - (std::exp(p[0] * T) - 1.0) / p[0]) / (p[1] - p[0]) / m;
     EXPECT_NEAR(cb(0), frozen, 0.01 * frozen) << T;
     EXPECT_GT(cb(1), 0.0);
     std::cout << "T = " << T << ": C·B(0) diagonal = [" << cb(0) << ", " << cb(1) << "]\n";
@@ -429,13 +442,13 @@ TEST(PolarRobotTest, InputInfluenceAndFeedbackOnlyTrackingError) {
     for (int axis = 0; axis < 2; ++axis) {
       const Trajectory desired = axis == 0 ? RDesired() : ThetaDesired();
       const Eigen::VectorXd target = desired.SamplePositions(0.1, plant.steps());
-      error[which][axis] = (target.tail(plant.steps()) - y.row(2 * axis).tail(plant.steps()).transpose())
-                               .cwiseAbs()
-                               .maxCoeff();
+      error[which][axis] =
+          (target.tail(plant.steps()) - y.row(2 * axis).tail(plant.steps()).transpose())
+              .cwiseAbs()
+              .maxCoeff();
     }
-    std::cout << (which == 0 ? "nonlinear" : "linearized")
-              << " repetition 1 max |e|: r " << error[which][0] << " m, θ " << error[which][1]
-              << " rad\n";
+    std::cout << (which == 0 ? "nonlinear" : "linearized") << " repetition 1 max |e|: r "
+              << error[which][0] << " m, θ " << error[which][1] << " rad\n";
   }
   for (int axis = 0; axis < 2; ++axis) {
     EXPECT_GT(error[0][axis], 1e-3);
