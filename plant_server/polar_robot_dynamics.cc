@@ -1,6 +1,7 @@
 #include "plant_server/polar_robot_dynamics.h"
 
 #include <array>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -9,9 +10,17 @@
 namespace dlc {
 namespace {
 
-void RequirePositive(double value, const std::string& key) {
-  if (!(value > 0.0)) {
-    throw ScenarioError("plant." + key + ": must be > 0 (got " + std::to_string(value) + ")");
+// Shortest readable form of a number for error messages (1e-11, not 0.000000).
+std::string Format(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+void RequireAtLeast(double value, double bound, bool strict, const std::string& key) {
+  if (strict ? !(value > bound) : !(value >= bound)) {
+    throw ScenarioError("plant." + key + ": must be " + (strict ? "> " : ">= ") + Format(bound) +
+                        " (got " + Format(value) + ")");
   }
 }
 
@@ -29,9 +38,9 @@ PolarRobotDynamics::PolarRobotDynamics(const PolarRobotSpec& spec, Trajectory r_
       kd_theta_(spec.kd_theta),
       r_desired_(std::move(r_desired)),
       theta_desired_(std::move(theta_desired)) {
-  RequirePositive(spec.mass_base, "mass_base");
-  RequirePositive(spec.mass_load, "mass_load");
-  RequirePositive(spec.inertia, "inertia");
+  RequireAtLeast(spec.mass_base, 0.0, /*strict=*/true, "mass_base");
+  RequireAtLeast(spec.mass_load, 0.0, /*strict=*/false, "mass_load");  // no load is fine
+  RequireAtLeast(spec.inertia, 0.0, /*strict=*/true, "inertia");
 }
 
 double PolarRobotDynamics::first_moment(double r) const {

@@ -24,7 +24,7 @@ class PolarRobotDynamics {
   /// The learning input as a function of time (a zero-order hold is a constant one).
   using InputSignal = std::function<Input(double t)>;
 
-  /// Throws ScenarioError naming the key when a mass or the inertia is not positive.
+  /// Throws ScenarioError naming the key unless mB > 0, mL >= 0 and I3 > 0.
   PolarRobotDynamics(const PolarRobotSpec& spec, Trajectory r_desired, Trajectory theta_desired);
 
   /// ẋ = f(t, x, u) of the closed loop.

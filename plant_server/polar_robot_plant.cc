@@ -1,9 +1,20 @@
 #include "plant_server/polar_robot_plant.h"
 
+#include <sstream>
 #include <string>
 #include <utility>
 
 namespace dlc {
+namespace {
+
+// Shortest readable form of a number for error messages (1e-11, not 0.000000).
+std::string Format(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+}  // namespace
 
 PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desired,
                                  Trajectory theta_desired, double sample_time, int steps)
@@ -12,7 +23,7 @@ PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desire
       model_(spec.model),
       tolerance_(spec.integration_tolerance) {
   if (!(sample_time > 0.0)) {
-    throw ScenarioError("sample_time: must be > 0 (got " + std::to_string(sample_time) + ")");
+    throw ScenarioError("sample_time: must be > 0 (got " + Format(sample_time) + ")");
   }
   if (steps < 1) {
     throw ScenarioError("duration: the maneuver must hold at least one sample (got " +
@@ -20,7 +31,7 @@ PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desire
   }
   if (!(tolerance_ > 0.0 && tolerance_ < 1e-3)) {
     throw ScenarioError("plant.integration_tolerance: must be in (0, 1e-3) (got " +
-                        std::to_string(tolerance_) + "); the default is 1e-11");
+                        Format(tolerance_) + "); the default is 1e-11");
   }
   const ContinuousLtvSystem linearization = [this](double t) { return dynamics_.Linearization(t); };
   sampled_.reserve(steps);

@@ -25,7 +25,8 @@ namespace dlc {
 class PolarRobotPlant final : public Plant {
  public:
   /// Computes the sampled linearization A(k), B(k), w(k), k = 0 .. steps-1, once.
-  /// Throws ScenarioError for a non-positive sample_time, steps, mass, inertia or tolerance.
+  /// Throws ScenarioError for a non-positive sample_time or steps, a tolerance outside
+  /// (0, 1e-3), or bad masses (see PolarRobotDynamics).
   PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desired, Trajectory theta_desired,
                   double sample_time, int steps);
 

@@ -407,12 +407,21 @@ TEST(PolarRobotTest, MakePlantRejectsBadScenarios) {
     EXPECT_THAT(e.what(), HasSubstr("axes: polar_robot needs 2 axes (r, θ), got 3"));
   }
   Scenario scenario = RobotScenario(Model::kNonlinear, 0.1, 2);
-  scenario.plant.robot.mass_load = 0.0;
+  scenario.plant.robot.mass_load = -1.0;
   try {
     MakePlant(scenario);
     FAIL() << "expected ScenarioError";
   } catch (const ScenarioError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("plant.mass_load: must be > 0"));
+    EXPECT_THAT(e.what(), HasSubstr("plant.mass_load: must be >= 0 (got -1)"));
+  }
+  scenario.plant.robot.mass_load = 0.0;  // no load: a valid robot
+  EXPECT_EQ(MakePlant(scenario)->num_axes(), 2);
+  scenario.plant.robot.integration_tolerance = 0.01;
+  try {
+    MakePlant(scenario);
+    FAIL() << "expected ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("plant.integration_tolerance: must be in (0, 1e-3) (got 0.01)"));
   }
 }
 
