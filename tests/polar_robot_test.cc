@@ -421,7 +421,8 @@ TEST(PolarRobotTest, MakePlantRejectsBadScenarios) {
     MakePlant(scenario);
     FAIL() << "expected ScenarioError";
   } catch (const ScenarioError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("plant.integration_tolerance: must be in (0, 1e-3) (got 0.01)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("plant.integration_tolerance: must be in (0, 1e-3) (got 0.01)"));
   }
 }
 
