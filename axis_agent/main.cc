@@ -108,7 +108,13 @@ int Main(int argc, char** argv) {
               << (memory_dir.empty() ? std::string(", no --memory") : ", memory " + memory_dir)
               << ", LCM " << node.url() << '\n';
     const bool interrupted = driver.Run();
-    std::cerr << endpoint.Summary() << ", undecodable " << node.decode_failures() << '\n';
+    std::cerr << endpoint.Summary() << ", undecodable " << node.decode_failures();
+    const LcmNode::InjectedFaults& faults = node.injected_faults();
+    if (faults.delayed + faults.dropped + faults.duplicated > 0) {  // $DLC_LCM_FAULTS of a test
+      std::cerr << ", injected receive faults: delayed " << faults.delayed << ", dropped "
+                << faults.dropped << ", duplicated " << faults.duplicated;
+    }
+    std::cerr << '\n';
     if (interrupted) {
       std::cerr << "axis_agent " << axis << ": interrupted\n";
       return 130;

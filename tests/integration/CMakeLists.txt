@@ -85,3 +85,11 @@ dlc_add_integration_test(NAME agent_restart_resumes COMMAND agent_restart_resume
 dlc_add_integration_test(NAME lossy_lockstep_matches_simulate
                          COMMAND lossy_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+
+# --- separate machines, emulated: four network namespaces on a bridge (they make their own) ---
+dlc_add_integration_test(NAME emulated_hosts_match_simulate
+                         COMMAND emulated_hosts_match_simulate.sh
+                         TIMEOUT 300 NO_NETNS DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME latency_lockstep_matches_simulate
+                         COMMAND latency_lockstep_matches_simulate.sh
+                         TIMEOUT 300 NO_NETNS DEPENDS dlc plant_server axis_agent coordinator)

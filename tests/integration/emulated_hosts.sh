@@ -1,0 +1,184 @@
+# Sourced by the emulated-hosts tests (sh): four "machines" on one emulated Ethernet segment.
+#
+#   namespace <prefix>-switch: bridge br0 (multicast snooping off: a plain hub for 239.x)
+#   namespace <prefix>-plant   eth0 10.77.0.1/24 ──veth── port-plant  ┐
+#   namespace <prefix>-agent0  eth0 10.77.0.2/24 ──veth── port-agent0 ├ br0
+#   namespace <prefix>-agent1  eth0 10.77.0.3/24 ──veth── port-agent1 │
+#   namespace <prefix>-coord   eth0 10.77.0.4/24 ──veth── port-coord  ┘
+#
+# Each host has lo up, its own address and `224.0.0.0/4 dev eth0`, exactly what a real machine
+# on a LAN needs for LCM's udpm with ?ttl=1; it has no other interface, so every LCM message
+# between two processes crosses two veths and the bridge. Everything is made with `ip -n` inside
+# these namespaces: the default namespace's interfaces and routes are never touched. <prefix> is
+# dlcmh-<PID>; emulated_hosts_down (installed as the EXIT trap) removes it all, and
+# emulated_hosts_up first removes the namespaces of earlier runs whose shell is gone (ctest kills
+# a timed-out test with SIGKILL, which no trap survives).
+#
+# Functions: emulated_hosts_up (exits 77 when it cannot build the network here),
+# emulated_hosts_run NAME LOG COMMAND... (background, bounded by $emulated_hosts_budget seconds;
+# sets $last_pid), emulated_hosts_rx HOST (eth0's rx_packets), emulated_hosts_down,
+# emulated_hosts_study NAME SCENARIO [--set k=v]... (the whole distributed run, see below).
+
+emulated_hosts_prefix=dlcmh-$$
+emulated_hosts_names="plant agent0 agent1 coord"
+emulated_hosts_budget=${emulated_hosts_budget:-240}
+emulated_hosts_pids=""
+emulated_hosts_agent_env=${emulated_hosts_agent_env:-}
+
+emulated_hosts_skip() {
+  echo "SKIP: $*" >&2
+  exit 77
+}
+
+emulated_hosts_down() {
+  for pid in $emulated_hosts_pids; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in $emulated_hosts_pids; do wait "$pid" 2>/dev/null || true; done
+  emulated_hosts_pids=""
+  for host in switch $emulated_hosts_names; do
+    ip netns del "$emulated_hosts_prefix-$host" 2>/dev/null || true
+  done
+}
+
+emulated_hosts_up() {
+  [ "$(id -u)" -eq 0 ] || emulated_hosts_skip "needs root (ip netns, veth, bridge)"
+  command -v ip > /dev/null 2>&1 || emulated_hosts_skip "no 'ip' (apt-get install iproute2)"
+  command -v timeout > /dev/null 2>&1 || emulated_hosts_skip "no 'timeout' (coreutils)"
+  # Leftovers of runs that were killed before their trap could run.
+  for stale in $(ip netns list 2>/dev/null | sed -n 's/^\(dlcmh-[0-9]*\)-switch.*/\1/p'); do
+    pid=${stale#dlcmh-}
+    if ! kill -0 "$pid" 2>/dev/null; then
+      for host in switch $emulated_hosts_names; do ip netns del "$stale-$host" 2>/dev/null || true; done
+    fi
+  done
+  trap emulated_hosts_down EXIT
+  trap 'exit 130' INT TERM HUP
+  switch=$emulated_hosts_prefix-switch
+  ip netns add "$switch" 2>/dev/null || emulated_hosts_skip "cannot create network namespaces (ip netns add)"
+  ip -n "$switch" link add br0 type bridge mcast_snooping 0 2>/dev/null ||
+    emulated_hosts_skip "no Linux bridge in this kernel (ip link add type bridge)"
+  ip -n "$switch" link set br0 up
+  number=0
+  for host in $emulated_hosts_names; do
+    number=$((number + 1))
+    ns=$emulated_hosts_prefix-$host
+    ip netns add "$ns"
+    ip -n "$switch" link add "port-$host" type veth peer name eth0 netns "$ns" 2>/dev/null ||
+      emulated_hosts_skip "no veth pairs in this kernel (ip link add type veth)"
+    ip -n "$switch" link set "port-$host" master br0 up
+    ip -n "$ns" link set lo up
+    ip -n "$ns" addr add "10.77.0.$number/24" dev eth0
+    ip -n "$ns" link set eth0 up
+    ip -n "$ns" route add 224.0.0.0/4 dev eth0
+  done
+  # Every host's link has a carrier (its veth peer is up on the bridge).
+  for host in $emulated_hosts_names; do
+    state=$(ip netns exec "$emulated_hosts_prefix-$host" cat /sys/class/net/eth0/operstate)
+    [ "$state" = up ] || { echo "emulated hosts: $host's eth0 is $state, not up" >&2; exit 1; }
+  done
+}
+
+# emulated_hosts_run HOST LOG COMMAND...: runs COMMAND on HOST in the background (stdout and
+# stderr to LOG), killed after $emulated_hosts_budget seconds; its pid is $last_pid.
+emulated_hosts_run() {
+  host=$1
+  log=$2
+  shift 2
+  timeout -k 5 "$emulated_hosts_budget" ip netns exec "$emulated_hosts_prefix-$host" "$@" > "$log" 2>&1 &
+  last_pid=$!
+  emulated_hosts_pids="$emulated_hosts_pids $last_pid"
+}
+
+# True while process PID runs (an exited child that sh has not waited for yet is a zombie).
+emulated_hosts_alive() {
+  [ -r "/proc/$1/stat" ] && ! grep -q '^[0-9]* ([^)]*) Z' "/proc/$1/stat" 2>/dev/null
+}
+
+emulated_hosts_rx() {
+  ip netns exec "$emulated_hosts_prefix-$1" cat /sys/class/net/eth0/statistics/rx_packets
+}
+
+# emulated_hosts_study NAME SCENARIO [--set k=v]...: what a user does on four machines. The
+# agents' C_i B_i come from `dlc analyze`'s analysis.json (what dlc launch computes and passes:
+# only the plant knows it), then plant_server, axis_agent --axis 0 and 1 and coordinator start
+# on their own hosts with the same scenario, the same --set and --lcm-url 'udpm://...?ttl=1'.
+# Extra environment for the agents only: $emulated_hosts_agent_env (e.g. DLC_LCM_FAULTS=...).
+# Checks: the coordinator ends with status 0 and the others end by themselves, with status 0;
+# errors.csv equals `dlc simulate`'s to 1e-12; each agent's eth0 received at least one packet
+# per step and repetition (its AXIS<I>_OUTPUT messages crossed the bridge).
+emulated_hosts_study() {
+  name=$1
+  scenario=$2
+  shift 2
+  dir=$out/$name
+  mkdir -p "$dir/logs"
+  url='udpm://239.255.76.67:7667?ttl=1'
+
+  "$DLC_BIN/dlc" simulate "$scenario" "$@" --out "$dir/simulate" > "$dir/simulate.log" 2>&1 ||
+    { cat "$dir/simulate.log"; exit 1; }
+  "$DLC_BIN/dlc" analyze "$scenario" "$@" --out "$dir/analysis" > "$dir/analysis.log" 2>&1 ||
+    { cat "$dir/analysis.log"; exit 1; }
+  # analysis.json (nlohmann's dump: shortest round-trip decimals) has the top-level array
+  # "input_influence": [C_0B_0, C_1B_1]; the per-axis objects hold scalars, not arrays.
+  influences=$(tr -d ' \n' < "$dir/analysis/analysis.json" |
+               sed -n 's/.*"input_influence":\[\([^]]*\)\].*/\1/p')
+  steps=$(tr -d ' \n' < "$dir/analysis/analysis.json" | sed -n 's/.*"steps":\([0-9]*\).*/\1/p')
+  repetitions=$(($(wc -l < "$dir/simulate/errors.csv") - 1))
+  repetitions=$((repetitions / 2))
+  influence0=${influences%%,*}
+  influence1=${influences#*,}
+  [ -n "$influence0" ] && [ -n "$influence1" ] && [ "$influence1" != "$influences" ] && [ -n "$steps" ] ||
+    { echo "$name: no input_influence/steps in $dir/analysis/analysis.json" >&2; exit 1; }
+  echo "$name: C_0B_0 = $influence0, C_1B_1 = $influence1 (from analysis.json), p = $steps"
+
+  rx0_before=$(emulated_hosts_rx agent0)
+  rx1_before=$(emulated_hosts_rx agent1)
+  emulated_hosts_run plant "$dir/logs/plant_server.log" \
+    "$DLC_BIN/plant_server" --scenario "$scenario" "$@" --lcm-url "$url"
+  plant_pid=$last_pid
+  agent_pids=""
+  for axis in 0 1; do
+    eval "influence=\$influence$axis"
+    mkdir -p "$dir/agent$axis/memory"
+    emulated_hosts_run "agent$axis" "$dir/logs/axis_agent$axis.log" \
+      env $emulated_hosts_agent_env "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" \
+      --set "axes.$axis.input_influence=$influence" --lcm-url "$url" \
+      --axis "$axis" --memory "$dir/agent$axis/memory"
+    agent_pids="$agent_pids $last_pid"
+  done
+  emulated_hosts_run coord "$dir/logs/coordinator.log" \
+    "$DLC_BIN/coordinator" --scenario "$scenario" "$@" --lcm-url "$url" --out "$dir/distributed"
+  coordinator_pid=$last_pid
+
+  status=0
+  wait "$coordinator_pid" || status=$?
+  [ $status -eq 0 ] ||
+    { echo "$name: coordinator ended with status $status" >&2; tail -n 5 "$dir"/logs/*.log >&2; exit 1; }
+  # The coordinator's STOP ends the others by themselves: give them 15 s.
+  i=0
+  for pid in $plant_pid $agent_pids; do
+    while emulated_hosts_alive "$pid" && [ $i -lt 300 ]; do
+      i=$((i + 1))
+      sleep 0.05
+    done
+    ! emulated_hosts_alive "$pid" ||
+      { echo "$name: plant_server or an axis_agent did not stop after the coordinator ended" >&2;
+        tail -n 5 "$dir"/logs/*.log >&2; exit 1; }
+    status=0
+    wait "$pid" || status=$?
+    [ $status -eq 0 ] ||
+      { echo "$name: plant_server or an axis_agent ended with status $status" >&2;
+        tail -n 5 "$dir"/logs/*.log >&2; exit 1; }
+  done
+  emulated_hosts_pids=""
+
+  rx0=$(($(emulated_hosts_rx agent0) - rx0_before))
+  rx1=$(($(emulated_hosts_rx agent1) - rx1_before))
+  echo "$name: packets received on eth0: agent0 $rx0, agent1 $rx1 (one output per step: >= $((repetitions * steps)))"
+  for rx in $rx0 $rx1; do
+    [ "$rx" -ge $((repetitions * steps)) ] ||
+      { echo "$name: an agent's eth0 received only $rx packets: LCM did not cross the bridge" >&2; exit 1; }
+  done
+  grep -h 'LCM udpm' "$dir"/logs/*.log | head -n 4
+  "$here/compare_errors.sh" "$dir/simulate/errors.csv" "$dir/distributed/errors.csv"
+  echo "$name: errors.csv over four emulated hosts equals dlc simulate's ($repetitions repetitions x 2 axes)"
+}
