@@ -36,6 +36,7 @@ add_subdirectory(axis_agent)
 add_subdirectory(coordinator)
 add_subdirectory(transport)
 add_subdirectory(cli)
+add_subdirectory(tools)
 
 if(DLC_BUILD_TESTS)
   enable_testing()

@@ -91,5 +91,14 @@ dlc_add_integration_test(NAME emulated_hosts_match_simulate
                          COMMAND emulated_hosts_match_simulate.sh
                          TIMEOUT 300 NO_NETNS DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME latency_lockstep_matches_simulate
-                         COMMAND latency_lockstep_matches_simulate.sh
+                         COMMAND latency_lockstep_matches_simulate.sh fault_plan
                          TIMEOUT 300 NO_NETNS DEPENDS dlc plant_server axis_agent coordinator)
+# Kernel-level latency (tools/nfqueue_delay; SKIP when libnetfilter-queue-dev is missing).
+set(dlc_nfqueue_delay_target "")
+if(TARGET nfqueue_delay)
+  set(dlc_nfqueue_delay_target nfqueue_delay)
+endif()
+dlc_add_integration_test(NAME nfqueue_latency_lockstep_matches_simulate
+                         COMMAND latency_lockstep_matches_simulate.sh nfqueue
+                         TIMEOUT 300 NO_NETNS
+                         DEPENDS dlc plant_server axis_agent coordinator ${dlc_nfqueue_delay_target})

@@ -130,6 +130,7 @@ emulated_hosts_study() {
     { echo "$name: no input_influence/steps in $dir/analysis/analysis.json" >&2; exit 1; }
   echo "$name: C_0B_0 = $influence0, C_1B_1 = $influence1 (from analysis.json), p = $steps"
 
+  outer_pids=$emulated_hosts_pids  # e.g. a test's helpers, which outlive this run
   rx0_before=$(emulated_hosts_rx agent0)
   rx1_before=$(emulated_hosts_rx agent1)
   emulated_hosts_run plant "$dir/logs/plant_server.log" \
@@ -169,7 +170,7 @@ emulated_hosts_study() {
       { echo "$name: plant_server or an axis_agent ended with status $status" >&2;
         tail -n 5 "$dir"/logs/*.log >&2; exit 1; }
   done
-  emulated_hosts_pids=""
+  emulated_hosts_pids=$outer_pids
 
   rx0=$(($(emulated_hosts_rx agent0) - rx0_before))
   rx1=$(($(emulated_hosts_rx agent1) - rx1_before))
