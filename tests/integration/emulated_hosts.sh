@@ -1,4 +1,6 @@
 # Sourced by the emulated-hosts tests (sh): four "machines" on one emulated Ethernet segment.
+# shellcheck shell=sh disable=SC2154,SC2015
+# ($here and $out come from the sourcing test; `A && B || exit` is meant.)
 #
 #   namespace <prefix>-switch: bridge br0 (multicast snooping off: a plain hub for 239.x)
 #   namespace <prefix>-plant   eth0 10.77.0.1/24 ──veth── port-plant  ┐
@@ -101,7 +103,8 @@ emulated_hosts_rx() {
 # agents' C_i B_i come from `dlc analyze`'s analysis.json (what dlc launch computes and passes:
 # only the plant knows it), then plant_server, axis_agent --axis 0 and 1 and coordinator start
 # on their own hosts with the same scenario, the same --set and --lcm-url 'udpm://...?ttl=1'.
-# Extra environment for the agents only: $emulated_hosts_agent_env (e.g. DLC_LCM_FAULTS=...).
+# Extra environment for the agents only: $emulated_hosts_agent_env (one NAME=VALUE, e.g.
+# DLC_LCM_FAULTS=...). The sourcing script sets $here (this folder) and $out (its output folder).
 # Checks: the coordinator ends with status 0 and the others end by themselves, with status 0;
 # errors.csv equals `dlc simulate`'s to 1e-12; each agent's eth0 received at least one packet
 # per step and repetition (its AXIS<I>_OUTPUT messages crossed the bridge).
@@ -141,7 +144,7 @@ emulated_hosts_study() {
     eval "influence=\$influence$axis"
     mkdir -p "$dir/agent$axis/memory"
     emulated_hosts_run "agent$axis" "$dir/logs/axis_agent$axis.log" \
-      env $emulated_hosts_agent_env "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" \
+      env ${emulated_hosts_agent_env:+"$emulated_hosts_agent_env"} "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" \
       --set "axes.$axis.input_influence=$influence" --lcm-url "$url" \
       --axis "$axis" --memory "$dir/agent$axis/memory"
     agent_pids="$agent_pids $last_pid"
