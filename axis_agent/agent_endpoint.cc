@@ -5,15 +5,9 @@
 #include <stdexcept>
 #include <utility>
 
-namespace dlc {
+#include "core/text_format.h"
 
-namespace {
-std::string Seconds(ProtocolClock::duration d) {
-  std::ostringstream out;
-  out << std::chrono::duration<double>(d).count() << " s";
-  return out.str();
-}
-}  // namespace
+namespace dlc {
 
 axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session) {
   axis_report_t message;
@@ -41,8 +35,7 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
       steps_(learner_.steps()),
       y_(Eigen::VectorXd::Zero(steps_ + 1)),
       recorded_(steps_ + 1, false),
-      started_(now),
-      coordinator_heard_(now),
+      coordinator_(options_.repetition_channel, options_.peer_timeout, now),
       plant_heard_(now) {
   if (options_.output_channel.empty()) {
     options_.output_channel = "AXIS" + std::to_string(learner_.axis()) + "_OUTPUT";
@@ -72,18 +65,17 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
 
 void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
-  if (!bound_) {
+  if (!coordinator_.bound()) {
     if (message.phase != repetition_t::START && message.phase != repetition_t::END) {
       ++ignored_.foreign_session;
       return;
     }
-    bound_ = true;
-    session_ = message.session;
-  } else if (message.session != session_) {
+    coordinator_.Bind(message.session);
+  } else if (!coordinator_.IsOurs(message.session)) {
     ++ignored_.foreign_session;
     return;
   }
-  coordinator_heard_ = now;
+  coordinator_.Heard(now);
   const int next = learner_.next_repetition();
   switch (message.phase) {
     case repetition_t::START:
@@ -130,7 +122,7 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
 
 void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
   if (finished()) return;
-  if (!bound_ || message.session != session_) {
+  if (!coordinator_.IsOurs(message.session)) {
     ++ignored_.foreign_session;
     return;
   }
@@ -170,28 +162,20 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
 
 void AgentEndpoint::OnTimer(TimePoint now) {
   if (finished()) return;
-  if (!bound_) {
-    if (now - started_ >= options_.peer_timeout) {
-      Fail("no START on " + options_.repetition_channel + " within " +
-           Seconds(options_.peer_timeout) + ": is the coordinator running (same --lcm-url)?");
-    }
-    return;
-  }
-  if (now - coordinator_heard_ >= options_.peer_timeout) {
-    Fail("no message on " + options_.repetition_channel + " for " +
-         Seconds(options_.peer_timeout) + ": the coordinator is gone");
-  } else if (coordinator_start_rep_ == learner_.next_repetition() &&
+  const std::string silence = coordinator_.Silence(now);
+  if (!silence.empty()) {
+    Fail(silence);
+  } else if (coordinator_.bound() && coordinator_start_rep_ == learner_.next_repetition() &&
              now - plant_heard_ >= options_.peer_timeout) {
     Fail("no message on " + options_.output_channel + " for rep " +
-         std::to_string(coordinator_start_rep_) + " within " + Seconds(options_.peer_timeout) +
+         std::to_string(coordinator_start_rep_) + " within " + FormatSeconds(options_.peer_timeout) +
          ": is plant_server running?");
   }
 }
 
 AgentEndpoint::TimePoint AgentEndpoint::next_deadline() const {
-  if (!bound_) return started_ + options_.peer_timeout;
-  TimePoint deadline = coordinator_heard_ + options_.peer_timeout;
-  if (coordinator_start_rep_ == learner_.next_repetition()) {
+  TimePoint deadline = coordinator_.deadline();
+  if (coordinator_.bound() && coordinator_start_rep_ == learner_.next_repetition()) {
     deadline = std::min(deadline, plant_heard_ + options_.peer_timeout);
   }
   return deadline;
@@ -213,12 +197,12 @@ void AgentEndpoint::FinishRepetition() {
   SendReport();
 }
 
-void AgentEndpoint::SendReport() { outbox_.SendReport(ToMessage(*last_report_, session_)); }
+void AgentEndpoint::SendReport() { outbox_.SendReport(ToMessage(*last_report_, coordinator_.session())); }
 
 void AgentEndpoint::SendInput(int rep, int step, double u, bool restart) {
   axis_input_t input;
   input.utime = 0;
-  input.session = session_;
+  input.session = coordinator_.session();
   input.rep = rep;
   input.step = step;
   input.u = u;
@@ -232,7 +216,7 @@ void AgentEndpoint::Fail(const std::string& why) {
 
 std::string AgentEndpoint::Summary() const {
   return "axis_agent " + std::to_string(learner_.axis()) + ": session " +
-         std::to_string(session_) + ", repetitions learned " +
+         std::to_string(coordinator_.session()) + ", repetitions learned " +
          std::to_string(learner_.memory().completed_repetitions) + ", " + ignored_.ToString() +
          ", restart requests " + std::to_string(restart_requests_);
 }

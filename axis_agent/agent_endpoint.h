@@ -9,6 +9,7 @@
 #include "axis_agent/agent_store.h"
 #include "axis_agent/axis_learner.h"
 #include "core/output_kind.h"
+#include "core/coordinator_watch.h"
 #include "core/protocol_counters.h"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
@@ -74,7 +75,7 @@ class AgentEndpoint {
   bool finished() const { return stopped_ || !failure_.empty(); }
 
   const AxisLearner& learner() const { return learner_; }
-  int64_t session() const { return session_; }
+  int64_t session() const { return coordinator_.session(); }
   const IgnoredMessages& ignored() const { return ignored_; }
   int64_t restart_requests() const { return restart_requests_; }
   std::string Summary() const;
@@ -93,15 +94,12 @@ class AgentEndpoint {
   Options options_;
   int steps_;
 
-  bool bound_ = false;
-  int64_t session_ = 0;
   Eigen::VectorXd y_;            // y(k) of the running repetition, as recorded
   std::vector<bool> recorded_;
   int saved_outputs_rep_ = 0;    // the repetition whose y(0..p) is on disk
   std::optional<AxisRepetitionReport> last_report_;  // of repetition n-1
 
-  TimePoint started_;
-  TimePoint coordinator_heard_;
+  CoordinatorWatch coordinator_;   // the run's session; is the coordinator alive?
   int coordinator_start_rep_ = 0;  // the repetition the coordinator last said was running
   TimePoint plant_heard_;          // last useful output, or when rep n was started
 

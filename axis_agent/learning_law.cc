@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "core/text_format.h"
+
 namespace dlc {
 namespace {
 
@@ -37,12 +39,6 @@ std::string Key(int axis, const std::string& field) {
 // "<source>: " when the scenario came from a file, so errors name it.
 std::string Where(const Scenario& scenario) {
   return scenario.source.empty() ? std::string() : scenario.source + ": ";
-}
-
-std::string FormatNumber(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
 }
 
 // C_i B_i for the eigenvalue-based rules: given, or implied by a direct gain φ = (1 − λ)/(C_i B_i).

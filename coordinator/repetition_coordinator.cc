@@ -4,15 +4,11 @@
 #include <sstream>
 #include <utility>
 
+#include "core/text_format.h"
+
 namespace dlc {
 
 namespace {
-std::string Seconds(ProtocolClock::duration d) {
-  std::ostringstream out;
-  out << std::chrono::duration<double>(d).count() << " s";
-  return out.str();
-}
-
 Eigen::VectorXd ToVector(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
@@ -112,7 +108,7 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
     case Phase::kRunning:
       if (now - plant_heard_ >= options_.peer_timeout) {
         Fail("no reply on " + options_.status_channel + " to START(" + std::to_string(rep_) +
-             ") for " + Seconds(options_.peer_timeout) + ": is plant_server running (same " +
+             ") for " + FormatSeconds(options_.peer_timeout) + ": is plant_server running (same " +
              "scenario, same --lcm-url)?");
         return;
       }
@@ -122,7 +118,7 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
       for (int i = 0; i < run_.num_axes; ++i) {
         if (!reported_[i] && now - phase_since_ >= options_.peer_timeout) {
           Fail("no report on " + options_.report_channels[i] + " for rep " +
-               std::to_string(rep_) + " within " + Seconds(options_.peer_timeout) +
+               std::to_string(rep_) + " within " + FormatSeconds(options_.peer_timeout) +
                ": is axis_agent --axis " + std::to_string(i) + " running?");
           return;
         }

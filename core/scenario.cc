@@ -10,6 +10,8 @@
 #include <sstream>
 #include <utility>
 
+#include "core/text_format.h"
+
 namespace dlc {
 namespace {
 
@@ -79,13 +81,6 @@ std::string Join(const std::vector<std::string>& items, const std::string& separ
 
 std::string Child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
-}
-
-std::string Format(double value) {
-  std::ostringstream out;
-  out.precision(12);
-  out << value;
-  return out.str();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -440,7 +435,7 @@ void ReadCoupledLti(const MapView& plant, CoupledLtiSpec& lti) {
     }
   } else if (lti.coupling != 0.0) {
     plant.reporter().Fail(plant.key("coupling_matrix"),
-                          "missing but coupling is " + Format(lti.coupling) + "; give the " + dims +
+                          "missing but coupling is " + FormatNumber(lti.coupling, 12) + "; give the " + dims +
                               " matrix the coupling multiplies");
   } else {
     lti.coupling_matrix = Eigen::MatrixXd::Zero(state_dimension, state_dimension);
@@ -454,8 +449,8 @@ void ReadPolarRobot(const MapView& plant, PolarRobotSpec& robot) {
   auto positive = [&](const std::string& name, double fallback) {
     const double value = plant.Double(name, fallback);
     if (!(value > 0.0)) {
-      plant.reporter().Fail(plant.key(name), "must be > 0 (got " + Format(value) + "); set e.g. " +
-                                                 name + "=" + Format(fallback));
+      plant.reporter().Fail(plant.key(name), "must be > 0 (got " + FormatNumber(value, 12) + "); set e.g. " +
+                                                 name + "=" + FormatNumber(fallback, 12));
     }
     return value;
   };
@@ -463,7 +458,7 @@ void ReadPolarRobot(const MapView& plant, PolarRobotSpec& robot) {
   robot.mass_load = plant.Double("mass_load", robot.mass_load);
   if (robot.mass_load < 0.0) {
     plant.reporter().Fail(plant.key("mass_load"),
-                          "must be >= 0 (got " + Format(robot.mass_load) + ")");
+                          "must be >= 0 (got " + FormatNumber(robot.mass_load, 12) + ")");
   }
   robot.load_offset = plant.Double("load_offset", robot.load_offset);
   robot.inertia = positive("inertia", robot.inertia);
@@ -475,7 +470,7 @@ void ReadPolarRobot(const MapView& plant, PolarRobotSpec& robot) {
   if (robot.integration_tolerance >= 1e-3) {
     plant.reporter().Fail(plant.key("integration_tolerance"),
                           "must be < 1e-3 for meaningful results (got " +
-                              Format(robot.integration_tolerance) + "); use e.g. 1e-11");
+                              FormatNumber(robot.integration_tolerance, 12) + "); use e.g. 1e-11");
   }
 }
 
@@ -569,7 +564,7 @@ void CheckLearningMatrices(const Scenario& scenario, const Reporter& reporter) {
         reporter.Fail(key + ".learning_matrix",
                       "must be lower-triangular (a causal update), but entry (" +
                           std::to_string(row) + ", " + std::to_string(col) + ") is " +
-                          Format(L(row, col)) + "; set the entries above the diagonal to 0");
+                          FormatNumber(L(row, col), 12) + "; set the entries above the diagonal to 0");
       }
     }
     if (axis.learning_column && axis.learning_column->size() != p) {
@@ -653,25 +648,25 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
   }
   scenario.sample_time = top.Double("sample_time", scenario.sample_time);
   if (!(scenario.sample_time > 0.0)) {
-    reporter.Fail("sample_time", "must be > 0 (got " + Format(scenario.sample_time) +
+    reporter.Fail("sample_time", "must be > 0 (got " + FormatNumber(scenario.sample_time, 12) +
                                      "); set e.g. sample_time=0.02");
   }
   scenario.duration = top.Double("duration", scenario.duration);
   if (!(scenario.duration > 0.0)) {
     reporter.Fail("duration",
-                  "must be > 0 (got " + Format(scenario.duration) + "); set e.g. duration=1.0");
+                  "must be > 0 (got " + FormatNumber(scenario.duration, 12) + "); set e.g. duration=1.0");
   }
   const double ratio = scenario.duration / scenario.sample_time;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * std::max(1.0, ratio) || ratio < 0.5) {
-    reporter.Fail("sample_time", "duration " + Format(scenario.duration) +
+    reporter.Fail("sample_time", "duration " + FormatNumber(scenario.duration, 12) +
                                      " s is not a whole number of samples of " +
-                                     Format(scenario.sample_time) + " s (" + Format(ratio) +
+                                     FormatNumber(scenario.sample_time, 12) + " s (" + FormatNumber(ratio, 12) +
                                      "); choose sample_time = duration / p for an integer p >= 1");
   }
   scenario.tolerance = top.Double("tolerance", scenario.tolerance);
   if (scenario.tolerance < 0.0) {
     reporter.Fail("tolerance",
-                  "must be >= 0 (got " + Format(scenario.tolerance) + "); 0 runs every repetition");
+                  "must be >= 0 (got " + FormatNumber(scenario.tolerance, 12) + "); 0 runs every repetition");
   }
 
   ReadPlant(MapView(top.Require("plant", "plant: {type: coupled_lti, ...}"), "plant", reporter),

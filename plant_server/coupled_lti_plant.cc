@@ -5,15 +5,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/text_format.h"
+
 namespace dlc {
 namespace {
-
-// Shortest readable form of a number for error messages (1e-11, not 0.000000).
-std::string Format(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 std::string Shape(const Eigen::MatrixXd& m) {
   return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
@@ -66,7 +61,7 @@ CoupledLtiPlant::CoupledLtiPlant(const CoupledLtiSpec& spec, double sample_time,
   if (coupling.size() == 0) {
     if (spec.coupling != 0.0) {
       throw ScenarioError("plant.coupling_matrix: missing, but plant.coupling = " +
-                          Format(spec.coupling) + "; give a " + std::to_string(n) + "x" +
+                          FormatNumber(spec.coupling) + "; give a " + std::to_string(n) + "x" +
                           std::to_string(n) + " matrix or set plant.coupling=0");
     }
   } else if (coupling.rows() != n || coupling.cols() != n) {

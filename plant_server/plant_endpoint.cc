@@ -6,15 +6,9 @@
 #include <sstream>
 #include <utility>
 
-namespace dlc {
+#include "core/text_format.h"
 
-namespace {
-std::string Seconds(ProtocolClock::duration d) {
-  std::ostringstream out;
-  out << std::chrono::duration<double>(d).count() << " s";
-  return out.str();
-}
-}  // namespace
+namespace dlc {
 
 PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Options options,
                              TimePoint now)
@@ -25,8 +19,7 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       outputs_(num_axes_),
       inputs_(Eigen::VectorXd::Zero(num_axes_)),
       answered_(num_axes_, false),
-      started_(now),
-      coordinator_heard_(now),
+      coordinator_(options_.repetition_channel, options_.peer_timeout, now),
       axis_heard_(num_axes_, now) {
   if (options_.input_channels.empty()) {
     for (int i = 0; i < num_axes_; ++i) {
@@ -37,7 +30,7 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
 
 void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
-  if (!bound_) {
+  if (!coordinator_.bound()) {
     // Only a START can open a session: an END or STOP of a run we never saw is not ours.
     if (message.phase != repetition_t::START) {
       ++ignored_.foreign_session;
@@ -47,13 +40,12 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       ++ignored_.out_of_range;
       return;
     }
-    bound_ = true;
-    session_ = message.session;
-  } else if (message.session != session_) {
+    coordinator_.Bind(message.session);
+  } else if (!coordinator_.IsOurs(message.session)) {
     ++ignored_.foreign_session;
     return;
   }
-  coordinator_heard_ = now;
+  coordinator_.Heard(now);
   switch (message.phase) {
     case repetition_t::START:
       if (message.steps != plant_->steps()) {
@@ -86,7 +78,7 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
     ++ignored_.out_of_range;
     return;
   }
-  if (!bound_ || message.session != session_) {
+  if (!coordinator_.IsOurs(message.session)) {
     ++ignored_.foreign_session;
     return;
   }
@@ -143,23 +135,16 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
 
 void PlantEndpoint::OnTimer(TimePoint now) {
   if (finished()) return;
-  if (!bound_) {
-    if (now - started_ >= options_.peer_timeout) {
-      Fail("no START on " + options_.repetition_channel + " within " +
-           Seconds(options_.peer_timeout) + ": is the coordinator running (same --lcm-url)?");
-    }
-    return;
-  }
-  if (now - coordinator_heard_ >= options_.peer_timeout) {
-    Fail("no message on " + options_.repetition_channel + " for " +
-         Seconds(options_.peer_timeout) + ": the coordinator is gone");
+  const std::string silence = coordinator_.Silence(now);
+  if (!silence.empty()) {
+    Fail(silence);
     return;
   }
   if (state_ != plant_status_t::RUNNING) return;
   for (int i = 0; i < num_axes_; ++i) {
     if (!answered_[i] && now - axis_heard_[i] >= options_.peer_timeout) {
       Fail("no reply on " + options_.input_channels[i] + " to rep " + std::to_string(rep_) +
-           " step " + std::to_string(plant_->step()) + " for " + Seconds(options_.peer_timeout) +
+           " step " + std::to_string(plant_->step()) + " for " + FormatSeconds(options_.peer_timeout) +
            ": is axis_agent --axis " + std::to_string(i) + " running?");
       return;
     }
@@ -176,9 +161,8 @@ void PlantEndpoint::OnTimer(TimePoint now) {
 }
 
 PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
-  if (!bound_) return started_ + options_.peer_timeout;
-  TimePoint deadline = coordinator_heard_ + options_.peer_timeout;
-  if (state_ == plant_status_t::RUNNING) {
+  TimePoint deadline = coordinator_.deadline();
+  if (coordinator_.bound() && state_ == plant_status_t::RUNNING) {
     deadline = std::min(deadline, retransmit_at_);
     for (int i = 0; i < num_axes_; ++i) {
       if (!answered_[i]) deadline = std::min(deadline, axis_heard_[i] + options_.peer_timeout);
@@ -202,7 +186,7 @@ void PlantEndpoint::PublishStep(TimePoint now) {
   for (int i = 0; i < num_axes_; ++i) {
     axis_output_t& out = outputs_[i];
     out.utime = 0;  // stamped by the transport when published
-    out.session = session_;
+    out.session = coordinator_.session();
     out.rep = rep_;
     out.step = plant_->step();
     out.position = measured[i].position;
@@ -216,7 +200,7 @@ void PlantEndpoint::PublishStep(TimePoint now) {
 void PlantEndpoint::SendStatus() {
   plant_status_t status;
   status.utime = 0;
-  status.session = session_;
+  status.session = coordinator_.session();
   status.rep = rep_;
   status.step = plant_->step();
   status.state = state_;
@@ -228,7 +212,7 @@ void PlantEndpoint::SendStatus() {
 void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " + why; }
 
 std::string PlantEndpoint::Summary() const {
-  return "plant_server: session " + std::to_string(session_) + ", last rep " +
+  return "plant_server: session " + std::to_string(coordinator_.session()) + ", last rep " +
          std::to_string(rep_) + ", " + ignored_.ToString() + ", retransmissions " +
          std::to_string(retransmissions_) + ", repetitions restarted " + std::to_string(restarts_);
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/coordinator_watch.h"
 #include "core/protocol_counters.h"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
@@ -73,7 +74,7 @@ class PlantEndpoint {
   int8_t state() const { return state_; }
   int rep() const { return rep_; }
   int step() const { return plant_->step(); }
-  int64_t session() const { return session_; }
+  int64_t session() const { return coordinator_.session(); }
   const IgnoredMessages& ignored() const { return ignored_; }
   int64_t retransmissions() const { return retransmissions_; }
   int64_t restarts() const { return restarts_; }
@@ -91,16 +92,13 @@ class PlantEndpoint {
   Options options_;
   int num_axes_;
 
-  bool bound_ = false;
-  int64_t session_ = 0;
   int8_t state_ = plant_status_t::IDLE;
   int rep_ = 0;
   std::vector<axis_output_t> outputs_;  // this step's message per axis, for retransmission
   Eigen::VectorXd inputs_;              // u_i(k) received so far
   std::vector<bool> answered_;          // axis i answered step k
   TimePoint retransmit_at_;
-  TimePoint started_;                   // construction: no coordinator yet
-  TimePoint coordinator_heard_;
+  CoordinatorWatch coordinator_;        // the run's session; is the coordinator alive?
   std::vector<TimePoint> axis_heard_;   // last useful AXIS<i>_INPUT, or start of the wait
 
   bool stopped_ = false;

@@ -7,20 +7,15 @@
 
 #include <boost/numeric/odeint.hpp>
 
+#include "core/text_format.h"
+
 namespace dlc {
 namespace {
 
-// Shortest readable form of a number for error messages (1e-11, not 0.000000).
-std::string Format(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 void RequireAtLeast(double value, double bound, bool strict, const std::string& key) {
   if (strict ? !(value > bound) : !(value >= bound)) {
-    throw ScenarioError("plant." + key + ": must be " + (strict ? "> " : ">= ") + Format(bound) +
-                        " (got " + Format(value) + ")");
+    throw ScenarioError("plant." + key + ": must be " + (strict ? "> " : ">= ") + FormatNumber(bound) +
+                        " (got " + FormatNumber(value) + ")");
   }
 }
 

@@ -4,17 +4,9 @@
 #include <string>
 #include <utility>
 
+#include "core/text_format.h"
+
 namespace dlc {
-namespace {
-
-// Shortest readable form of a number for error messages (1e-11, not 0.000000).
-std::string Format(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-}  // namespace
 
 PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desired,
                                  Trajectory theta_desired, double sample_time, int steps)
@@ -23,7 +15,7 @@ PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desire
       model_(spec.model),
       tolerance_(spec.integration_tolerance) {
   if (!(sample_time > 0.0)) {
-    throw ScenarioError("sample_time: must be > 0 (got " + Format(sample_time) + ")");
+    throw ScenarioError("sample_time: must be > 0 (got " + FormatNumber(sample_time) + ")");
   }
   if (steps < 1) {
     throw ScenarioError("duration: the maneuver must hold at least one sample (got " +
@@ -31,7 +23,7 @@ PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desire
   }
   if (!(tolerance_ > 0.0 && tolerance_ < 1e-3)) {
     throw ScenarioError("plant.integration_tolerance: must be in (0, 1e-3) (got " +
-                        Format(tolerance_) + "); the default is 1e-11");
+                        FormatNumber(tolerance_) + "); the default is 1e-11");
   }
   const ContinuousLtvSystem linearization = [this](double t) { return dynamics_.Linearization(t); };
   sampled_.reserve(steps);

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+
+#include "core/protocol_counters.h"
+
+namespace dlc {
+
+/// What a plant or an agent endpoint knows of the coordinator: the run's session, adopted from
+/// the first acceptable message on DLC_REPETITION, and when it last heard from it. The
+/// coordinator repeats its current phase as a heartbeat, so silence for `timeout` means it is
+/// gone (or, before any message, that it never started).
+class CoordinatorWatch {
+ public:
+  using TimePoint = ProtocolClock::time_point;
+  using Duration = ProtocolClock::duration;
+
+  /// `channel` is the repetition channel, named in failure messages.
+  CoordinatorWatch(std::string channel, Duration timeout, TimePoint now)
+      : channel_(std::move(channel)), timeout_(timeout), heard_(now) {}
+
+  bool bound() const { return bound_; }
+  int64_t session() const { return session_; }
+  /// Adopts the run's session. Precondition: !bound().
+  void Bind(int64_t session) {
+    bound_ = true;
+    session_ = session;
+  }
+  /// True for a message of the adopted session.
+  bool IsOurs(int64_t session) const { return bound_ && session == session_; }
+  /// The coordinator spoke (in our session) at `now`.
+  void Heard(TimePoint now) { heard_ = now; }
+
+  /// When Silence() may first become non-empty.
+  TimePoint deadline() const { return heard_ + timeout_; }
+  /// Why the coordinator counts as gone at `now` (one line naming the channel), or "".
+  std::string Silence(TimePoint now) const;
+
+ private:
+  std::string channel_;
+  Duration timeout_;
+  TimePoint heard_;  // last message of our session, or construction before any
+  bool bound_ = false;
+  int64_t session_ = 0;
+};
+
+}  // namespace dlc

@@ -1,0 +1,18 @@
+#include "core/text_format.h"
+
+#include <sstream>
+
+namespace dlc {
+
+std::string FormatNumber(double value, int precision) {
+  std::ostringstream out;
+  out.precision(precision);
+  out << value;
+  return out.str();
+}
+
+std::string FormatSeconds(std::chrono::steady_clock::duration duration) {
+  return FormatNumber(std::chrono::duration<double>(duration).count()) + " s";
+}
+
+}  // namespace dlc
