@@ -1,0 +1,51 @@
+#!/bin/sh
+# A process whose peer never appears (or goes away) ends on its own, non-zero, with one line
+# naming the channel it waited on — real processes over udpm in this private namespace.
+set -eu
+for program in plant_server axis_agent coordinator; do
+  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
+done
+out=$DLC_TEST_OUT
+rm -rf "$out"
+mkdir -p "$out"
+scenario="$DLC_SOURCE_DIR/scenarios/example1.yaml"
+
+# expect NAME EXPECTED_TEXT COMMAND...: COMMAND must fail within its bound and say EXPECTED_TEXT.
+expect() {
+  name=$1 expected=$2
+  shift 2
+  status=0
+  timeout 20 "$@" > "$out/$name.log" 2>&1 || status=$?
+  if [ "$status" -eq 0 ] || [ "$status" -eq 124 ]; then
+    echo "$name: expected a failure exit within its peer timeout, got status $status" >&2
+    cat "$out/$name.log" >&2
+    exit 1
+  fi
+  if ! grep -q "$expected" "$out/$name.log"; then
+    echo "$name: the error does not say '$expected':" >&2
+    cat "$out/$name.log" >&2
+    exit 1
+  fi
+  echo "$name: exit $status, $(grep "$expected" "$out/$name.log" | head -n 1)"
+}
+
+expect agent_alone "no START on DLC_REPETITION" \
+  "$DLC_BIN/axis_agent" --scenario "$scenario" --axis 0 --set axes.0.input_influence=0.099 \
+  --peer-timeout 1
+expect plant_alone "no START on DLC_REPETITION" \
+  "$DLC_BIN/plant_server" --scenario "$scenario" --peer-timeout 1
+expect coordinator_alone "no reply on PLANT_STATUS" \
+  "$DLC_BIN/coordinator" --scenario "$scenario" --out "$out/coordinator_alone" --peer-timeout 1
+
+# With the plant but no agents: the plant names the first axis's input channel.
+"$DLC_BIN/coordinator" --scenario "$scenario" --out "$out/no_agents" --peer-timeout 3 \
+  > "$out/no_agents_coordinator.log" 2>&1 &
+coordinator=$!
+expect plant_without_agents "no reply on AXIS0_INPUT" \
+  "$DLC_BIN/plant_server" --scenario "$scenario" --peer-timeout 1
+status=0
+wait "$coordinator" || status=$?
+[ "$status" -ne 0 ] || { echo "the coordinator should fail once the plant is gone" >&2; exit 1; }
+grep -q "PLANT_STATUS" "$out/no_agents_coordinator.log" ||
+  { cat "$out/no_agents_coordinator.log" >&2; exit 1; }
+echo "coordinator after the plant died: exit $status, names PLANT_STATUS"
