@@ -67,6 +67,22 @@ TEST(StudyTest, LinearizedRobotErrorsFollowTheLiftedSystem) {
   EXPECT_LT(worst, 1e-10);
 }
 
+TEST(StudyTest, ThreeAxisChainFollowsTheLiftedSystemAndConverges) {
+  // Three axes, one of them a second-order state-space subsystem: nothing is specific to two.
+  const Scenario scenario =
+      LoadScenario(std::string(DLC_SOURCE_DIR) + "/scenarios/three_axis_chain.yaml");
+  ASSERT_EQ(scenario.num_axes(), 3);
+  EXPECT_LT(WorstLiftedMismatch(scenario, 10), 1e-10);
+
+  const RunRecord record = RunInProcessStudy(scenario);
+  ASSERT_EQ(static_cast<int>(record.repetitions.size()), scenario.repetitions);
+  for (const AxisRepetitionReport& report : record.repetitions.back()) {
+    EXPECT_LT(report.max_abs_error, 1e-3) << "axis " << report.axis;
+    // and it learned: far below the first repetition's error
+    EXPECT_LT(report.max_abs_error, 1e-3 * record.repetitions.front()[report.axis].max_abs_error);
+  }
+}
+
 TEST(StudyTest, NonlinearRobotIsNotExactlyTheLiftedSystem) {
   // Sanity check of the check above: the nonlinear plant departs from its linearization, so
   // the same comparison must show a visible mismatch.
