@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   CommonArguments simulate_args, analyze_args, launch_args;
-  std::string lcm_url;
+  std::string lcm_url, lcm_log;
   CLI::App* simulate = app.add_subcommand(
       "simulate", "run the study in one process; writes errors.csv, history.csv and plots");
   AddCommonArguments(simulate, &simulate_args);
@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
       "launch", "run plant_server, one axis_agent per axis and the coordinator over LCM");
   AddCommonArguments(launch, &launch_args);
   launch->add_option("--lcm-url", lcm_url, "LCM provider URL (default: LCM's own)");
+  launch->add_option("--lcm-log", lcm_log,
+                     "also record every channel with lcm-logger to this LCM log file");
 
   try {
     app.parse(argc, argv);
@@ -80,8 +82,8 @@ int main(int argc, char** argv) {
     } else if (*analyze) {
       dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir);
     } else if (*launch) {
-      return dlc::RunLaunch(launch_args.scenario, launch_args.overrides, launch_args.out_dir,
-                            lcm_url);
+      return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
+                             lcm_url, lcm_log});
     }
   } catch (const dlc::ScenarioError& e) {
     return ReportError(e.what(), kUsageError);

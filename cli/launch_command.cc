@@ -4,12 +4,15 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -135,12 +138,11 @@ void SignalAll(std::vector<Child>& children, int signal) {
   }
 }
 
+/// Reaps one ended child of `children` (only those: the recorder is waited for separately).
 bool Reap(std::vector<Child>& children, Child** ended) {
-  int status = 0;
-  const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-  if (pid <= 0) return false;
   for (Child& c : children) {
-    if (c.pid == pid) {
+    int status = 0;
+    if (c.running && ::waitpid(c.pid, &status, WNOHANG) == c.pid) {
       c.running = false;
       c.status = status;
       *ended = &c;
@@ -175,6 +177,130 @@ void StopAll(std::vector<Child>& children) {
   WaitAll(children, 5);
 }
 
+/// `program` as found on PATH, or empty.
+std::string FindOnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path != nullptr ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return "";
+}
+
+/// The UDP port an udpm URL receives on ("udpm://239.255.76.67:7667?ttl=0" -> 7667); an empty
+/// URL means LCM's default (LCM_DEFAULT_URL, else udpm://239.255.76.67:7667). -1 if not udpm.
+int UdpmPort(const std::string& lcm_url) {
+  std::string url = lcm_url;
+  if (url.empty()) {
+    const char* from_env = std::getenv("LCM_DEFAULT_URL");
+    url = from_env != nullptr && *from_env != '\0' ? from_env : "udpm://239.255.76.67:7667";
+  }
+  if (url.rfind("udpm://", 0) != 0) return -1;
+  const std::string address = url.substr(7, url.find('?') == std::string::npos
+                                                  ? std::string::npos
+                                                  : url.find('?') - 7);
+  const size_t colon = address.rfind(':');
+  if (colon == std::string::npos) return 7667;
+  return std::atoi(address.c_str() + colon + 1);
+}
+
+/// True when process `pid` owns a UDP socket bound to local `port`: for lcm-logger on udpm, its
+/// receive socket, which LCM creates when it subscribes. From then on every message sent to the
+/// group is queued for it, so the run may start.
+bool OwnsUdpSocketOnPort(pid_t pid, int port) {
+  std::vector<std::string> inodes;
+  std::error_code error;
+  for (const fs::directory_entry& fd :
+       fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", error)) {
+    const std::string target = fs::read_symlink(fd.path(), error).string();
+    if (!error && target.rfind("socket:[", 0) == 0) {
+      inodes.push_back(target.substr(8, target.size() - 9));
+    }
+  }
+  for (const char* table : {"/proc/net/udp", "/proc/net/udp6"}) {
+    std::ifstream sockets(table);
+    std::string line;
+    std::getline(sockets, line);  // header
+    while (std::getline(sockets, line)) {
+      std::istringstream fields(line);
+      std::string slot, local, remote, state, queues, timer, retransmits, uid, timeout, inode;
+      if (!(fields >> slot >> local >> remote >> state >> queues >> timer >> retransmits >> uid >>
+            timeout >> inode)) {
+        continue;
+      }
+      const size_t colon = local.rfind(':');
+      if (colon == std::string::npos) continue;
+      if (std::stoi(local.substr(colon + 1), nullptr, 16) != port) continue;
+      for (const std::string& ours : inodes) {
+        if (ours == inode) return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// The nice value of lcm-logger (see StartRecorder); the dlc processes keep 0.
+constexpr int kRecorderNice = -10;
+
+/// Starts lcm-logger recording every channel of `lcm_url` to `log_file` and waits (at most 10 s)
+/// until it is subscribed, so that it sees the run's first message.
+void StartRecorder(Child& recorder, const std::string& lcm_url, const fs::path& log_file) {
+  const std::string logger = FindOnPath("lcm-logger");
+  if (logger.empty()) {
+    throw std::runtime_error("dlc launch: --lcm-log needs lcm-logger, which is not on PATH; "
+                             "install it: apt-get install liblcm-bin");
+  }
+  fs::create_directories(log_file.parent_path());
+  std::vector<std::string> argv = {logger, "--force"};
+  if (!lcm_url.empty()) argv.push_back("--lcm-url=" + lcm_url);
+  argv.push_back(log_file.string());
+  Spawn(recorder, argv, false);
+  // lcm-logger 1.3.1 keeps LCM's default subscription queue (30 messages) and LCM drops, silently,
+  // what arrives while the queue is full: on a busy host the lock-step burst outruns it. A higher
+  // priority keeps it ahead (measured: 6 of 20 runs lost messages at nice 0, none of 20 at -10).
+  if (::setpriority(PRIO_PROCESS, recorder.pid, kRecorderNice) != 0) {
+    std::cerr << "dlc launch: cannot raise lcm-logger's priority (" << std::strerror(errno)
+              << "); on a busy host it may miss messages. Fix: run as root" << std::endl;
+  }
+
+  const int port = UdpmPort(lcm_url);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (port >= 0 && !OwnsUdpSocketOnPort(recorder.pid, port)) {
+    int status = 0;
+    if (::waitpid(recorder.pid, &status, WNOHANG) == recorder.pid) {
+      recorder.running = false;
+      throw std::runtime_error("dlc launch: lcm-logger " + Describe(status) + " before it was "
+                               "ready; see " + recorder.log + ":\n" + Tail(recorder.log, 5));
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(recorder.pid, SIGKILL);
+      ::waitpid(recorder.pid, &status, 0);
+      recorder.running = false;
+      throw std::runtime_error("dlc launch: lcm-logger did not subscribe to UDP port " +
+                               std::to_string(port) + " within 10 s; see " + recorder.log);
+    }
+    ::usleep(10000);
+  }
+}
+
+/// Stops lcm-logger the way a user does (SIGINT: it writes what it holds and closes the log),
+/// after every dlc process has ended. Returns false, saying why, if it did not end cleanly.
+bool StopRecorder(std::vector<Child>& recorder) {
+  if (recorder.empty()) return true;
+  Child& logger = recorder.front();
+  if (logger.running) {
+    ::kill(logger.pid, SIGINT);
+    WaitAll(recorder, 5);
+    StopAll(recorder);
+  }
+  if (WIFEXITED(logger.status) && WEXITSTATUS(logger.status) == 0) return true;
+  std::cerr << "dlc launch: lcm-logger " << Describe(logger.status) << "; the LCM log may be "
+            << "incomplete. See " << logger.log << ":\n" << Tail(logger.log, 5);
+  return false;
+}
+
 /// Echoes and logs what the coordinator printed; returns false at end of file.
 bool Forward(Child& coordinator, std::ofstream& log) {
   char buffer[4096];
@@ -189,8 +315,10 @@ bool Forward(Child& coordinator, std::ofstream& log) {
 
 }  // namespace
 
-int RunLaunch(const std::string& scenario_path, const std::vector<std::string>& overrides,
-              const std::string& out_dir, const std::string& lcm_url) {
+int RunLaunch(const LaunchOptions& options) {
+  const std::string& scenario_path = options.scenario_path;
+  const std::vector<std::string>& overrides = options.overrides;
+  const std::string& lcm_url = options.lcm_url;
   // Everything an agent must be told that only the plant knows: its own C_i B_i.
   const Scenario given = LoadScenario(scenario_path, overrides);
   Scenario resolved = given;
@@ -238,7 +366,7 @@ int RunLaunch(const std::string& scenario_path, const std::vector<std::string>& 
                                program);
     }
   }
-  const fs::path out = fs::absolute(out_dir);
+  const fs::path out = fs::absolute(options.out_dir);
   const fs::path memory = out / "memory";
   const fs::path logs = out / "logs";
   fs::remove_all(memory);  // a fresh run learns from scratch
@@ -260,6 +388,14 @@ int RunLaunch(const std::string& scenario_path, const std::vector<std::string>& 
 
   std::signal(SIGINT, RememberSignal);
   std::signal(SIGTERM, RememberSignal);
+  // The recorder first, subscribed before any dlc process publishes; it is stopped last.
+  std::vector<Child> recorder;
+  const fs::path lcm_log =
+      options.lcm_log.empty() ? fs::path() : fs::absolute(options.lcm_log).lexically_normal();
+  if (!lcm_log.empty()) {
+    recorder.push_back({"lcm-logger", (logs / "lcm-logger.log").string()});
+    StartRecorder(recorder.front(), lcm_url, lcm_log);
+  }
   std::vector<Child> children;
   children.reserve(given.num_axes() + 2);
   children.push_back({"plant_server", (logs / "plant_server.log").string()});
@@ -284,6 +420,7 @@ int RunLaunch(const std::string& scenario_path, const std::vector<std::string>& 
     if (g_signal != 0) {
       std::cerr << "dlc launch: interrupted; stopping every process\n";
       StopAll(children);
+      StopRecorder(recorder);
       return 130;
     }
     if (pipe_open) {
@@ -309,6 +446,7 @@ int RunLaunch(const std::string& scenario_path, const std::vector<std::string>& 
                   << "; stopping the others. See " << ended->log << ":\n"
                   << Tail(ended->log, 5);
         StopAll(children);
+        StopRecorder(recorder);
         return ExitCode(ended->status) != 0 ? ExitCode(ended->status) : 1;
       }
     }
@@ -317,11 +455,16 @@ int RunLaunch(const std::string& scenario_path, const std::vector<std::string>& 
   WaitAll(children, 3);
   StopAll(children);
   ::close(children[coordinator_index].stdout_pipe);
+  const bool recorded = StopRecorder(recorder);
   if (result == 0) {
     std::cout << "dlc launch: results in " << out.string() << " (errors.csv, history.csv, *.png); "
               << "logs in " << logs.string() << std::endl;
+    if (!lcm_log.empty() && recorded) {
+      std::cout << "dlc launch: LCM log of every channel in " << lcm_log.string()
+                << " (replay: lcm-logplayer " << lcm_log.string() << ")" << std::endl;
+    }
   }
-  return result;
+  return result == 0 && !recorded ? 1 : result;
 }
 
 }  // namespace dlc

@@ -5,11 +5,21 @@
 
 namespace dlc {
 
-/// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL]`: starts plant_server, one
-/// axis_agent per axis and the coordinator as separate processes on this host (inside a private
-/// network namespace when the host has no multicast route), waits for them and leaves the
-/// coordinator's results in DIR. Returns the process exit code.
-int RunLaunch(const std::string& scenario_path, const std::vector<std::string>& overrides,
-              const std::string& out_dir, const std::string& lcm_url);
+/// What `dlc launch` runs and where it leaves the results.
+struct LaunchOptions {
+  std::string scenario_path;           ///< scenario YAML file
+  std::vector<std::string> overrides;  ///< `--set key=value`, in order
+  std::string out_dir;                 ///< results, memory/ and logs/ go here
+  std::string lcm_url;                 ///< LCM provider URL; empty: LCM's default
+  /// When not empty, the real `lcm-logger` records every channel of the run to this file: it
+  /// starts (and is subscribed) before any dlc process and stops (SIGINT) after the last one.
+  std::string lcm_log;
+};
+
+/// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL] [--lcm-log FILE]`: starts
+/// plant_server, one axis_agent per axis and the coordinator as separate processes on this host
+/// (inside a private network namespace when the host has no multicast route), waits for them and
+/// leaves the coordinator's results in DIR. Returns the process exit code.
+int RunLaunch(const LaunchOptions& options);
 
 }  // namespace dlc

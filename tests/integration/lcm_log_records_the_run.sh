@@ -1,0 +1,22 @@
+#!/bin/sh
+# `dlc launch --lcm-log` records the run with the real lcm-logger: reading the log with LCM's own
+# reader (lcm_log_reader), every event decodes as its channel's type, all share one session, the
+# plant's published outputs and the agents' inputs equal the coordinator's history.csv exactly,
+# and each repetition has its START and END, with a STOP at the end.
+set -eu
+for program in dlc plant_server axis_agent coordinator lcm_log_reader; do
+  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
+done
+command -v lcm-logger >/dev/null 2>&1 ||
+  { echo "lcm-logger is not installed (apt-get install liblcm-bin)" >&2; exit 77; }
+out=$DLC_TEST_OUT
+rm -rf "$out"
+mkdir -p "$out"
+
+repetitions=3
+"$DLC_BIN/dlc" launch "$DLC_SOURCE_DIR/scenarios/example1.yaml" --set plant.coupling=5 \
+  --set repetitions=$repetitions --lcm-log "$out/run.lcm" --out "$out/launch" \
+  > "$out/launch.log" 2>&1 || { cat "$out/launch.log"; exit 1; }
+grep -q "LCM log of every channel in $out/run.lcm" "$out/launch.log" ||
+  { cat "$out/launch.log"; echo "dlc launch did not say where the LCM log is" >&2; exit 1; }
+"$DLC_BIN/lcm_log_reader" "$out/run.lcm" "$out/launch/history.csv" 2 $repetitions
