@@ -252,7 +252,13 @@ void StartRecorder(Child& recorder, const std::string& lcm_url, const fs::path& 
     throw std::runtime_error("dlc launch: --lcm-log needs lcm-logger, which is not on PATH; "
                              "install it: apt-get install liblcm-bin");
   }
-  fs::create_directories(log_file.parent_path());
+  std::error_code error;
+  fs::create_directories(log_file.parent_path(), error);
+  if (error) {
+    throw std::runtime_error("dlc launch: --lcm-log " + log_file.string() + ": cannot create " +
+                             log_file.parent_path().string() + " (" + error.message() +
+                             "); choose a writable path");
+  }
   std::vector<std::string> argv = {logger, "--force"};
   if (!lcm_url.empty()) argv.push_back("--lcm-url=" + lcm_url);
   argv.push_back(log_file.string());
