@@ -109,8 +109,5 @@ dlc_add_integration_test(NAME dead_peer_names_the_channel COMMAND dead_peer_name
 
 # Recording: dlc launch --lcm-log runs the real lcm-logger; the log equals the run's history.csv.
 dlc_add_integration_program(NAME lcm_log_reader SOURCES lcm_log_reader.cc)
-# LCM's generated C++ decodes a double through an int64_t* (lcm_coretypes.h): with the decode
-# inlined next to the read, -O3's strict aliasing returns the value from before the decode.
-target_compile_options(lcm_log_reader PRIVATE -fno-strict-aliasing)
 dlc_add_integration_test(NAME lcm_log_records_the_run COMMAND lcm_log_records_the_run.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator lcm_log_reader)
