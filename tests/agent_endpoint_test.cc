@@ -3,7 +3,6 @@
 #include "axis_agent/agent_endpoint.h"
 
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -11,12 +10,13 @@
 
 #include "axis_agent/axis_learner.h"
 #include "core/scenario.h"
+#include "tests/repetition_message.h"
+#include "tests/test_support.h"
 
 namespace dlc {
 namespace {
 
 using std::chrono::seconds;
-namespace fs = std::filesystem;
 
 struct RecordingOutbox : AgentEndpoint::Outbox {
   std::vector<axis_input_t> inputs;
@@ -39,13 +39,7 @@ double Measured(int rep, int k) { return std::sin(0.3 * k + rep) * 0.01 * rep + 
 
 class AgentEndpointTest : public ::testing::Test {
  protected:
-  AgentEndpointTest() : scenario_(Example1()), p_(scenario_.steps()) {
-    dir_ = fs::temp_directory_path() /
-           ("agent_endpoint_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-  }
-  ~AgentEndpointTest() override { fs::remove_all(dir_); }
+  AgentEndpointTest() : scenario_(Example1()), p_(scenario_.steps()) {}
 
   std::unique_ptr<AgentEndpoint> NewAgent(RecordingOutbox& outbox, const AgentStore* store) {
     AgentEndpoint::Options options;
@@ -54,12 +48,7 @@ class AgentEndpointTest : public ::testing::Test {
                                            OutputKind::kPosition, outbox, store, options, t0_);
   }
   repetition_t Repetition(int rep, int8_t phase, int64_t session = kSession) const {
-    repetition_t m{};
-    m.session = session;
-    m.rep = rep;
-    m.steps = p_;
-    m.phase = phase;
-    return m;
+    return test::RepetitionMessage(session, rep, p_, phase);
   }
   static axis_output_t Output(int rep, int k, int64_t session = kSession) {
     axis_output_t m{};
@@ -98,7 +87,7 @@ class AgentEndpointTest : public ::testing::Test {
 
   Scenario scenario_;
   int p_;
-  fs::path dir_;
+  const test::FreshDir dir_{test::CurrentTestName()};
   AgentEndpoint::TimePoint t0_{};
 };
 
@@ -255,7 +244,7 @@ TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearE
 }
 
 TEST(AgentStoreTest, ReportsRoundTripBitForBit) {
-  const fs::path dir = fs::temp_directory_path() / ("agent_store_test_" + std::to_string(::getpid()));
+  const test::FreshDir dir("agent_store");
   AgentStore store(dir.string(), 0);
   AxisRepetitionReport report;
   report.rep = 3;
@@ -274,7 +263,6 @@ TEST(AgentStoreTest, ReportsRoundTripBitForBit) {
   EXPECT_EQ(loaded->desired, report.desired);
   EXPECT_EQ(loaded->output, report.output);
   EXPECT_EQ(loaded->input, report.input);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,7 +1,5 @@
 #include "axis_agent/axis_learner.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +9,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/test_support.h"
 
 namespace dlc {
 namespace {
@@ -110,9 +110,8 @@ TEST(AxisLearner, RestoreResumesExactly) {
     reports.push_back(uninterrupted.FinishRepetition());
   }
 
-  char pattern[] = "/tmp/dlc_axis_learner_test.XXXXXX";
-  ASSERT_NE(::mkdtemp(pattern), nullptr);
-  const std::string path = std::string(pattern) + "/axis1.mem";
+  const test::FreshDir dir("restart");
+  const std::string path = (dir / "axis1.mem").string();
   {
     AxisLearner first_life = make();
     for (int j = 1; j <= 3; ++j) {
@@ -139,8 +138,6 @@ TEST(AxisLearner, RestoreResumesExactly) {
     EXPECT_EQ(report.rms_error, reports[j - 1].rms_error);
   }
   EXPECT_TRUE(second_life.memory() == uninterrupted.memory());
-  ::unlink(path.c_str());
-  ::rmdir(pattern);
 }
 
 TEST(AxisLearner, PreconditionsThrow) {

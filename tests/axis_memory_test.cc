@@ -1,13 +1,12 @@
 #include "axis_agent/axis_memory.h"
 
-#include <dirent.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -17,6 +16,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/test_support.h"
 
 namespace dlc {
 namespace {
@@ -44,29 +45,15 @@ void ExpectBitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 class AxisMemoryTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/dlc_axis_memory_test.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    for (const std::string& name : Listing()) ::unlink((dir_ + "/" + name).c_str());
-    ::rmdir(dir_.c_str());
-  }
-
   std::vector<std::string> Listing() const {
     std::vector<std::string> names;
-    if (DIR* dir = ::opendir(dir_.c_str())) {
-      while (const dirent* entry = ::readdir(dir)) {
-        const std::string name = entry->d_name;
-        if (name != "." && name != "..") names.push_back(name);
-      }
-      ::closedir(dir);
+    for (const auto& entry : std::filesystem::directory_iterator(dir_.path())) {
+      names.push_back(entry.path().filename().string());
     }
     return names;
   }
 
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
 
   static std::string Read(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -102,7 +89,7 @@ class AxisMemoryTest : public ::testing::Test {
     return memory;
   }
 
-  std::string dir_;
+  const test::FreshDir dir_{test::CurrentTestName()};
 };
 
 TEST_F(AxisMemoryTest, RoundTripIsBitExact) {
@@ -220,7 +207,7 @@ TEST_F(AxisMemoryTest, ForeignFilesAreRejected) {
   Write(empty, "");
   EXPECT_THAT(LoadError(empty), HasSubstr(empty));
 
-  EXPECT_THAT(LoadError(dir_), HasSubstr(dir_));  // a directory is not a memory
+  EXPECT_THAT(LoadError(dir_.string()), HasSubstr(dir_.string()));  // a directory is not a memory
 }
 
 TEST_F(AxisMemoryTest, SaveFailuresNameThePath) {

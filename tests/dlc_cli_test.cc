@@ -1,7 +1,6 @@
 // The built `dlc` command, run as a user would: files, exit codes and one-line errors.
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -13,44 +12,18 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using dlc::test::FreshDir;
+using dlc::test::IsPng;
+using dlc::test::Lines;
 
 const std::string kDlc = std::string(DLC_BINARY_DIR) + "/bin/dlc";
 const std::string kExample1 = std::string(DLC_SOURCE_DIR) + "/scenarios/example1.yaml";
 const std::string kExample2 = std::string(DLC_SOURCE_DIR) + "/scenarios/example2.yaml";
-
-// An empty directory of its own for one test, removed with everything in it afterwards.
-class FreshDir {
- public:
-  explicit FreshDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("dlc_cli_test_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~FreshDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  FreshDir(const FreshDir&) = delete;
-  FreshDir& operator=(const FreshDir&) = delete;
-  operator const fs::path&() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  std::string string() const { return path_.string(); }
-  const char* c_str() const { return path_.c_str(); }
-
- private:
-  fs::path path_;
-};
-
-std::vector<std::string> Lines(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
 
 struct Outcome {
   int exit_code = -1;
@@ -69,13 +42,6 @@ Outcome RunDlc(const std::vector<std::string>& args, const fs::path& dir) {
   outcome.out = Lines(dir / "stdout.txt");
   outcome.err = Lines(dir / "stderr.txt");
   return outcome;
-}
-
-bool IsPng(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  char signature[8] = {};
-  in.read(signature, sizeof(signature));
-  return in && std::string(signature, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }
 
 TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {

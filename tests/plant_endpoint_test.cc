@@ -9,6 +9,7 @@
 
 #include "core/scenario.h"
 #include "plant_server/plant.h"
+#include "tests/repetition_message.h"
 
 namespace dlc {
 namespace {
@@ -46,12 +47,7 @@ class PlantEndpointTest : public ::testing::Test {
     return options;
   }
   repetition_t Repetition(int rep, int8_t phase, int64_t session = kSession) const {
-    repetition_t m{};
-    m.session = session;
-    m.rep = rep;
-    m.steps = p_;
-    m.phase = phase;
-    return m;
+    return test::RepetitionMessage(session, rep, p_, phase);
   }
   static axis_input_t Input(int rep, int step, double u, int64_t session = kSession,
                             bool restart = false) {

@@ -4,7 +4,6 @@
 #include "coordinator/repetition_coordinator.h"
 
 #include <deque>
-#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -17,6 +16,7 @@
 #include "axis_agent/agent_store.h"
 #include "cli/study.h"
 #include "plant_server/plant_endpoint.h"
+#include "tests/test_support.h"
 
 namespace dlc {
 namespace {
@@ -255,9 +255,7 @@ RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate
   LossyNetwork net(drop, duplicate, seed);
   std::mt19937 killer(seed + 1000);
   const int victim = scenario.num_axes() - 1;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-      ("lockstep_protocol_test_" + std::to_string(::getpid()) + "_" + std::to_string(seed));
-  std::filesystem::remove_all(dir);
+  const test::FreshDir dir("lockstep_protocol_" + std::to_string(seed));
   std::vector<std::unique_ptr<AgentStore>> stores;
   for (int i = 0; i < scenario.num_axes(); ++i) {
     stores.push_back(std::make_unique<AgentStore>(dir.string(), i));
@@ -316,7 +314,6 @@ RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate
   record.sample_time = scenario.sample_time;
   record.num_axes = scenario.num_axes();
   record.repetitions = coordinator.repetitions();
-  std::filesystem::remove_all(dir);
   return record;
 }
 

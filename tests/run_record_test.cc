@@ -2,7 +2,6 @@
 
 #include "coordinator/run_record.h"
 
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -13,49 +12,16 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_support.h"
+
 namespace dlc {
 namespace {
 
 namespace fs = std::filesystem;
-
-// An empty directory of its own for one test, removed with everything in it afterwards.
-class FreshDir {
- public:
-  explicit FreshDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("dlc_run_record_test_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~FreshDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  FreshDir(const FreshDir&) = delete;
-  FreshDir& operator=(const FreshDir&) = delete;
-  operator const fs::path&() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  std::string string() const { return path_.string(); }
-  const char* c_str() const { return path_.c_str(); }
-
- private:
-  fs::path path_;
-};
-
-std::vector<std::string> Lines(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream stream(line);
-  for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.push_back("");  // a trailing empty field
-  return fields;
-}
+using test::Fields;
+using test::FreshDir;
+using test::IsPng;
+using test::Lines;
 
 double Parse(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
 
@@ -155,13 +121,6 @@ TEST(RunRecordTest, CsvToAnUnwritablePathThrowsNamingIt) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
-}
-
-bool IsPng(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char signature[8] = {};
-  in.read(signature, sizeof(signature));
-  return in && std::string(signature, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }
 
 TEST(RunRecordTest, PlotsArePngFilesPerAxisAndPerRepetition) {

@@ -3,7 +3,6 @@
 #include "core/scenario.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -11,6 +10,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/test_support.h"
 
 namespace dlc {
 namespace {
@@ -310,14 +311,6 @@ TEST(ScenarioValidationTest, RobotRangesNameTheKey) {
 
 class ScenarioFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("dlc_scenario_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
     fs::create_directories(fs::path(path).parent_path());
@@ -341,7 +334,7 @@ class ScenarioFileTest : public ::testing::Test {
     return Example1With({{from, to}});
   }
 
-  fs::path dir_;
+  const test::FreshDir dir_{test::CurrentTestName()};
 };
 
 TEST_F(ScenarioFileTest, UnknownKeysAnywhereAreRejectedWithTheKnownOnes) {

@@ -3,20 +3,19 @@
 #include "core/trajectory.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "tests/test_support.h"
+
 namespace dlc {
 namespace {
 
-namespace fs = std::filesystem;
 
 TEST(TrajectoryTest, ShapesMatchTheSpecCheckValues) {
   const Trajectory s1 = Trajectory::Shape("s1");
@@ -138,14 +137,6 @@ TEST(TrajectoryTest, SamplesAreTheTrajectoryAtMultiplesOfTheSampleTime) {
 
 class TrajectoryCsvTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("dlc_trajectory_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
@@ -178,7 +169,7 @@ class TrajectoryCsvTest : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  const test::FreshDir dir_{test::CurrentTestName()};
 };
 
 TEST_F(TrajectoryCsvTest, RoundTripReproducesTheRowsAndInterpolatesBetween) {

@@ -1,0 +1,80 @@
+#pragma once
+
+// Helpers the tests share: a scratch folder per test and reading back the text files the code
+// under test writes. Header-only, so that every tests/*_test.cc program can include it as is.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace dlc {
+namespace test {
+
+/// An empty folder of its own under the system's temp directory, removed with everything in it
+/// when this object goes. The folder's name holds `name` and the process id, so tests running
+/// at the same time (ctest -j runs each test in its own process) never share one.
+class FreshDir {
+ public:
+  explicit FreshDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("dlc_test_" + std::to_string(::getpid()) + "_" + name)) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~FreshDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  FreshDir(const FreshDir&) = delete;
+  FreshDir& operator=(const FreshDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  operator const std::filesystem::path&() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+  std::string string() const { return path_.string(); }
+  const char* c_str() const { return path_.c_str(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// The name of the running gtest test, e.g. to name its FreshDir.
+/// Precondition: called while a test runs (in a fixture's constructor, SetUp or body).
+inline std::string CurrentTestName() {
+  return ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
+
+/// The lines of a text file, without their '\n'; none when it cannot be read.
+inline std::vector<std::string> Lines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// The comma-separated fields of one CSV line; a trailing comma gives a last, empty field.
+inline std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream stream(line);
+  for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.push_back("");
+  return fields;
+}
+
+/// True when the file starts with the 8-byte PNG signature.
+inline bool IsPng(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char signature[8] = {};
+  in.read(signature, sizeof(signature));
+  return in && std::string(signature, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+}  // namespace test
+}  // namespace dlc
