@@ -15,8 +15,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "transport/ping_pong.h"
-#include "transport/private_netns.h"
+#include "bench/bench_support.h"
 
 namespace dlc {
 namespace {
@@ -81,19 +80,7 @@ BENCHMARK(BM_LockStepLoopTwoAxesUdpm)
     ->Unit(benchmark::kMillisecond);
 
 void BM_LcmPingPongUdpm(benchmark::State& state) {
-  PingPongOptions options;
-  options.round_trips = static_cast<int>(state.range(0));
-  long round_trips = 0;
-  double seconds = 0;
-  for (auto _ : state) {
-    const PingPongResult r = MeasureLcmPingPong(options);
-    state.SetIterationTime(r.seconds);
-    round_trips += r.round_trips;
-    seconds += r.seconds;
-  }
-  g_round_trips_per_second = round_trips / seconds;
-  state.counters["round_trips_per_s"] = g_round_trips_per_second;
-  state.counters["us_per_round_trip"] = 1e6 * seconds / round_trips;
+  g_round_trips_per_second = bench::RunPingPong(state).round_trips_per_second();
 }
 BENCHMARK(BM_LcmPingPongUdpm)->Arg(5000)->Iterations(2)->UseManualTime()->Unit(benchmark::kMillisecond);
 
@@ -101,21 +88,11 @@ BENCHMARK(BM_LcmPingPongUdpm)->Arg(5000)->Iterations(2)->UseManualTime()->Unit(b
 }  // namespace dlc
 
 int main(int argc, char** argv) {
-  if (!dlc::InsidePrivateNetworkNamespace()) {
-    const std::string error = dlc::EnterPrivateNetworkNamespace();
-    if (!error.empty()) {
-      std::fprintf(stderr, "lockstep_bench: %s\n", error.c_str());
-      return 1;
-    }
-  }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  if (dlc::g_samples_per_second > 0 && dlc::g_round_trips_per_second > 0) {
+  const int exit_code = dlc::bench::RunBenchmarksInPrivateNetwork(argc, argv, "lockstep_bench");
+  if (exit_code == 0 && dlc::g_samples_per_second > 0 && dlc::g_round_trips_per_second > 0) {
     std::printf("lock-step: %.0f samples/s, bare LCM ping-pong: %.0f round trips/s, ratio %.2f\n",
                 dlc::g_samples_per_second, dlc::g_round_trips_per_second,
                 dlc::g_samples_per_second / dlc::g_round_trips_per_second);
   }
-  return 0;
+  return exit_code;
 }
