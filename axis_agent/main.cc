@@ -21,6 +21,7 @@
 #include "transport/channels.h"
 #include "transport/endpoint_driver.h"
 #include "transport/lcm_node.h"
+#include "transport/process_main.h"
 
 namespace dlc {
 namespace {
@@ -47,27 +48,21 @@ class LcmAgentOutbox final : public AgentEndpoint::Outbox {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc axis_agent: one axis's learning controller, over LCM"};
-  std::string scenario_path, lcm_url, memory_dir;
-  std::vector<std::string> overrides;
+  ProcessOptions common;
+  common.AddTo(app);
+  std::string memory_dir;
   int axis = -1;
-  double peer_timeout = 10.0;
-  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--axis", axis, "this agent's axis, from 0")->required();
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--memory", memory_dir, "folder for the learning memory (resume on restart)");
-  app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")
-      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
-  try {
-    const Scenario scenario = LoadScenario(scenario_path, overrides);
+  const std::string who = "axis_agent " + std::to_string(axis);
+  return RunReportingErrors(who, [&] {
+    const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
     if (axis < 0 || axis >= scenario.num_axes()) {
       std::cerr << "axis_agent: --axis " << axis << ": the scenario has axes 0.."
                 << scenario.num_axes() - 1 << '\n';
-      return 2;
+      return kExitBadUsage;
     }
     const AxisSpec& spec = scenario.axes[axis];
     const std::string prefix = "axes." + std::to_string(axis);
@@ -75,17 +70,16 @@ int Main(int argc, char** argv) {
       std::cerr << "axis_agent: " << prefix << ".input_influence not given; dlc launch passes "
                 << "it, or run dlc analyze to see it (then --set " << prefix
                 << ".input_influence=VALUE)\n";
-      return 2;
+      return kExitBadUsage;
     }
     AxisLearner learner = MakeAxisLearner(scenario, axis);
     std::optional<AgentStore> store;
     if (!memory_dir.empty()) store.emplace(memory_dir, axis);
 
-    LcmNode node(lcm_url);
+    LcmNode node(common.lcm_url);
     LcmAgentOutbox outbox(node, axis);
     AgentEndpoint::Options options;
-    options.peer_timeout = std::chrono::duration_cast<ProtocolClock::duration>(
-        std::chrono::duration<double>(peer_timeout));
+    options.peer_timeout = common.peer_timeout();
     options.repetition_channel = RepetitionChannel();
     options.output_channel = AxisOutputChannel(axis);
 
@@ -103,31 +97,13 @@ int Main(int argc, char** argv) {
     AgentEndpoint endpoint(std::move(learner), scenario.learning.output, outbox,
                            store ? &*store : nullptr, options, ProtocolClock::now());
     driver.Attach(&endpoint);
-    std::cerr << "axis_agent " << axis << ": " << scenario.name << ", p = " << scenario.steps()
+    std::cerr << who << ": " << scenario.name << ", p = " << scenario.steps()
               << ", next repetition " << endpoint.learner().next_repetition()
               << (memory_dir.empty() ? std::string(", no --memory") : ", memory " + memory_dir)
               << ", LCM " << node.url() << '\n';
     const bool interrupted = driver.Run();
-    std::cerr << endpoint.Summary() << ", undecodable " << node.decode_failures();
-    const LcmNode::InjectedFaults& faults = node.injected_faults();
-    if (faults.delayed + faults.dropped + faults.duplicated > 0) {  // $DLC_LCM_FAULTS of a test
-      std::cerr << ", injected receive faults: delayed " << faults.delayed << ", dropped "
-                << faults.dropped << ", duplicated " << faults.duplicated;
-    }
-    std::cerr << '\n';
-    if (interrupted) {
-      std::cerr << "axis_agent " << axis << ": interrupted\n";
-      return 130;
-    }
-    if (!endpoint.failure().empty()) {
-      std::cerr << endpoint.failure() << '\n';
-      return 1;
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "axis_agent " << axis << ": " << e.what() << '\n';
-    return 1;
-  }
+    return ReportEndOfRun(who, node, endpoint.Summary(), interrupted, endpoint.failure());
+  });
 }
 
 }  // namespace

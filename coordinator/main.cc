@@ -19,6 +19,7 @@
 #include "transport/channels.h"
 #include "transport/endpoint_driver.h"
 #include "transport/lcm_node.h"
+#include "transport/process_main.h"
 
 namespace dlc {
 namespace {
@@ -46,28 +47,20 @@ int64_t NewSession() {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
-  std::string scenario_path, lcm_url, out_dir;
-  std::vector<std::string> overrides;
-  double peer_timeout = 10.0;
-  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
+  ProcessOptions common;
+  common.AddTo(app);
+  std::string out_dir;
   app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
-  app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")
-      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
-  try {
-    const Scenario scenario = LoadScenario(scenario_path, overrides);
+  return RunReportingErrors("coordinator", [&] {
+    const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
     std::filesystem::create_directories(out_dir);
 
-    LcmNode node(lcm_url);
+    LcmNode node(common.lcm_url);
     LcmCoordinatorOutbox outbox(node);
     RepetitionCoordinator::Options options;
-    options.peer_timeout = std::chrono::duration_cast<ProtocolClock::duration>(
-        std::chrono::duration<double>(peer_timeout));
+    options.peer_timeout = common.peer_timeout();
     options.status_channel = PlantStatusChannel();
     for (int i = 0; i < scenario.num_axes(); ++i) {
       options.report_channels.push_back(AxisReportChannel(i));
@@ -102,14 +95,9 @@ int Main(int argc, char** argv) {
         ProtocolClock::now());
     driver.Attach(&coordinator);
     const bool interrupted = driver.Run();
-    std::cerr << coordinator.Summary() << ", undecodable " << node.decode_failures() << '\n';
-    if (interrupted) {
-      std::cerr << "coordinator: interrupted\n";
-      return 130;
-    }
-    if (!coordinator.failure().empty()) {
-      std::cerr << coordinator.failure() << '\n';
-      return 1;
+    if (const int exit_code = ReportEndOfRun("coordinator", node, coordinator.Summary(),
+                                             interrupted, coordinator.failure())) {
+      return exit_code;
     }
 
     RunRecord record;
@@ -120,17 +108,14 @@ int Main(int argc, char** argv) {
     WriteErrorsCsv(record, (out / "errors.csv").string());
     WriteHistoryCsv(record, (out / "history.csv").string());
     std::string title = scenario.name;  // the same title as dlc simulate's plots
-    for (const std::string& assignment : overrides) title += " " + assignment;
+    for (const std::string& assignment : common.overrides) title += " " + assignment;
     const std::vector<std::string> plots =
         WritePlots(record, scenario.plot_repetitions, out_dir, title);
     std::cout << "results: " << (out / "errors.csv").string() << ", "
               << (out / "history.csv").string() << '\n';
     for (const std::string& plot : plots) std::cout << "plot: " << plot << '\n';
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "coordinator: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "transport/channels.h"
 #include "transport/endpoint_driver.h"
 #include "transport/lcm_node.h"
+#include "transport/process_main.h"
 
 namespace dlc {
 namespace {
@@ -42,32 +43,24 @@ class LcmPlantOutbox final : public PlantEndpoint::Outbox {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc plant_server: the plant of a dlc run, over LCM"};
-  std::string scenario_path, lcm_url;
-  std::vector<std::string> overrides;
-  double peer_timeout = 10.0, retransmit_ms = 20.0;
-  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
-  app.add_option("--peer-timeout", peer_timeout, "seconds to wait for a silent peer")
-      ->check(CLI::PositiveNumber);
+  ProcessOptions common;
+  common.AddTo(app);
+  double retransmit_ms = 20.0;
   app.add_option("--retransmit-ms", retransmit_ms, "ms before a late axis's output is sent again")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
-  try {
-    const Scenario scenario = LoadScenario(scenario_path, overrides);
+  return RunReportingErrors("plant_server", [&] {
+    const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
     std::unique_ptr<Plant> plant = MakePlant(scenario);
     const int num_axes = plant->num_axes();
 
-    LcmNode node(lcm_url);
+    LcmNode node(common.lcm_url);
     LcmPlantOutbox outbox(node, num_axes);
     PlantEndpoint::Options options;
     options.retransmit_interval = std::chrono::duration_cast<ProtocolClock::duration>(
         std::chrono::duration<double, std::milli>(retransmit_ms));
-    options.peer_timeout = std::chrono::duration_cast<ProtocolClock::duration>(
-        std::chrono::duration<double>(peer_timeout));
+    options.peer_timeout = common.peer_timeout();
     options.repetition_channel = RepetitionChannel();
     for (int i = 0; i < num_axes; ++i) options.input_channels.push_back(AxisInputChannel(i));
 
@@ -89,20 +82,9 @@ int Main(int argc, char** argv) {
     std::cerr << "plant_server: " << scenario.name << ", " << num_axes << " axes, p = "
               << scenario.steps() << ", LCM " << node.url() << '\n';
     const bool interrupted = driver.Run();
-    std::cerr << endpoint.Summary() << ", undecodable " << node.decode_failures() << '\n';
-    if (interrupted) {
-      std::cerr << "plant_server: interrupted\n";
-      return 130;
-    }
-    if (!endpoint.failure().empty()) {
-      std::cerr << endpoint.failure() << '\n';
-      return 1;
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "plant_server: " << e.what() << '\n';
-    return 1;
-  }
+    return ReportEndOfRun("plant_server", node, endpoint.Summary(), interrupted,
+                          endpoint.failure());
+  });
 }
 
 }  // namespace

@@ -1,0 +1,53 @@
+#include "transport/process_main.h"
+
+#include <chrono>
+#include <exception>
+#include <iostream>
+
+namespace dlc {
+
+void ProcessOptions::AddTo(CLI::App& app) {
+  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
+  app.add_option("--peer-timeout", peer_timeout_seconds, "seconds to wait for a silent peer")
+      ->check(CLI::PositiveNumber);
+}
+
+ProtocolClock::duration ProcessOptions::peer_timeout() const {
+  return std::chrono::duration_cast<ProtocolClock::duration>(
+      std::chrono::duration<double>(peer_timeout_seconds));
+}
+
+int ReportEndOfRun(const std::string& who, const LcmNode& node, const std::string& summary,
+                   bool interrupted, const std::string& failure) {
+  std::cerr << summary << ", undecodable " << node.decode_failures();
+  const LcmNode::InjectedFaults& faults = node.injected_faults();
+  if (faults.delayed + faults.dropped + faults.duplicated > 0) {  // $DLC_LCM_FAULTS of a test
+    std::cerr << ", injected receive faults: delayed " << faults.delayed << ", dropped "
+              << faults.dropped << ", duplicated " << faults.duplicated;
+  }
+  std::cerr << '\n';
+  if (interrupted) {
+    std::cerr << who << ": interrupted\n";
+    return kExitInterrupted;
+  }
+  if (!failure.empty()) {
+    std::cerr << failure << '\n';
+    return kExitFailed;
+  }
+  return 0;
+}
+
+int RunReportingErrors(const std::string& who, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << '\n';
+    return kExitFailed;
+  }
+}
+
+}  // namespace dlc

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/protocol_counters.h"
+#include "transport/lcm_node.h"
+
+namespace dlc {
+
+/// What plant_server, axis_agent and coordinator share in main(): the options every process of
+/// a run takes alike, how a run's end is reported and which exit code it gives.
+
+/// The command-line options common to the run's processes. They must all be given the same
+/// scenario and --set options (dlc launch does so).
+struct ProcessOptions {
+  std::string scenario_path;
+  std::vector<std::string> overrides;  // --set key=value, in the order given
+  std::string lcm_url;                 // empty: LCM's default (or $LCM_DEFAULT_URL)
+  double peer_timeout_seconds = 10.0;
+
+  /// Adds --scenario (required), --set (repeatable), --lcm-url and --peer-timeout to `app`,
+  /// bound to these fields.
+  void AddTo(CLI::App& app);
+
+  /// --peer-timeout as the protocol clock's duration.
+  ProtocolClock::duration peer_timeout() const;
+};
+
+/// Exit codes of the run's processes.
+inline constexpr int kExitFailed = 1;        // the run failed; the reason is on stderr
+inline constexpr int kExitBadUsage = 2;      // options that cannot work together; one line says why
+inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM ended it first
+
+/// Reports on stderr how an endpoint's run ended: one line with `summary`, the node's count of
+/// undecodable messages and any receive faults injected by $DLC_LCM_FAULTS; then
+/// "<who>: interrupted" or `failure`, if either. Returns kExitInterrupted, kExitFailed, or 0
+/// when the endpoint finished without failure.
+int ReportEndOfRun(const std::string& who, const LcmNode& node, const std::string& summary,
+                   bool interrupted, const std::string& failure);
+
+/// Runs `body` and returns its exit code; an exception escaping it becomes one line
+/// "<who>: <what>" on stderr and kExitFailed.
+int RunReportingErrors(const std::string& who, const std::function<int()>& body);
+
+}  // namespace dlc
