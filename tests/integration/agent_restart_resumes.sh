@@ -4,12 +4,9 @@
 # any repetition it could not record again, and errors.csv equals `dlc simulate`'s to 1e-12.
 # Example 1, a = 5, T = 0.004 (p = 250) so that a repetition takes long enough to be cut.
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
-for program in dlc plant_server axis_agent coordinator; do
-  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
-done
-out=$DLC_TEST_OUT
-rm -rf "$out"
+. "$(dirname "$0")/common.sh"
+require_programs dlc plant_server axis_agent coordinator
+fresh_out
 mkdir -p "$out/logs" "$out/memory"
 scenario=$DLC_SOURCE_DIR/scenarios/example1.yaml
 # C_i B_i of Example 1 (C_i, B_i = 1), given to every process alike (dlc launch computes it).
@@ -17,7 +14,7 @@ set -- --set plant.coupling=5 --set sample_time=0.004 --set repetitions=30 \
   --set "plots.repetitions=[1,30]" \
   --set axes.0.input_influence=0.099 --set axes.1.input_influence=0.077
 
-"$DLC_BIN/dlc" simulate "$scenario" "$@" --out "$out/simulate" > "$out/simulate.log" 2>&1
+simulate "$out" "$scenario" "$@"
 
 "$DLC_BIN/plant_server" --scenario "$scenario" "$@" > "$out/logs/plant.log" 2>&1 &
 plant=$!

@@ -1,6 +1,7 @@
-# Sourced by the emulated-hosts tests (sh): four "machines" on one emulated Ethernet segment.
+# Sourced by the emulated-hosts tests (sh), after common.sh: four "machines" on one emulated
+# Ethernet segment.
 # shellcheck shell=sh disable=SC2154,SC2015
-# ($here and $out come from the sourcing test; `A && B || exit` is meant.)
+# ($here, $out and common.sh's functions come from the sourcing test; `A && B || exit` is meant.)
 #
 #   namespace <prefix>-switch: bridge br0 (multicast snooping off: a plain hub for 239.x)
 #   namespace <prefix>-plant   eth0 10.77.0.1/24 ──veth── port-plant  ┐
@@ -116,10 +117,8 @@ emulated_hosts_study() {
   mkdir -p "$dir/logs"
   url='udpm://239.255.76.67:7667?ttl=1'
 
-  "$DLC_BIN/dlc" simulate "$scenario" "$@" --out "$dir/simulate" > "$dir/simulate.log" 2>&1 ||
-    { cat "$dir/simulate.log"; exit 1; }
-  "$DLC_BIN/dlc" analyze "$scenario" "$@" --out "$dir/analysis" > "$dir/analysis.log" 2>&1 ||
-    { cat "$dir/analysis.log"; exit 1; }
+  simulate "$dir" "$scenario" "$@"
+  run_logged "$dir/analysis.log" "$DLC_BIN/dlc" analyze "$scenario" "$@" --out "$dir/analysis"
   # analysis.json (nlohmann's dump: shortest round-trip decimals) has the top-level array
   # "input_influence": [C_0B_0, C_1B_1]; the per-axis objects hold scalars, not arrays.
   influences=$(tr -d ' \n' < "$dir/analysis/analysis.json" |

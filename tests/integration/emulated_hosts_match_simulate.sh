@@ -8,15 +8,11 @@
 # The agents' eth0 packet counters show the messages really crossed the bridge.
 # Needs root (creates its own namespaces; registered NO_NETNS); otherwise exits 77 (SKIP).
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
-for program in dlc plant_server axis_agent coordinator; do
-  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
-done
-out=$DLC_TEST_OUT
+. "$(dirname "$0")/common.sh"
+require_programs dlc plant_server axis_agent coordinator
 . "$here/emulated_hosts.sh"
 emulated_hosts_up
-rm -rf "$out"
-mkdir -p "$out"
+fresh_out
 
 emulated_hosts_study example1_a5 "$DLC_SOURCE_DIR/scenarios/example1.yaml" \
   --set plant.coupling=5 --set repetitions=10 --set "plots.repetitions=[1,10]"

@@ -14,11 +14,9 @@
 #     (libnetfilter-queue-dev) or the kernel has no NFQUEUE.
 # Needs root (creates its own namespaces; registered NO_NETNS); otherwise exits 77 (SKIP).
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
+. "$(dirname "$0")/common.sh"
 mode=${1:-fault_plan}
-for program in dlc plant_server axis_agent coordinator; do
-  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
-done
+require_programs dlc plant_server axis_agent coordinator
 case $mode in
   fault_plan) ;;
   nfqueue)
@@ -27,11 +25,9 @@ case $mode in
     command -v iptables > /dev/null 2>&1 || { echo "SKIP: no iptables" >&2; exit 77; } ;;
   *) echo "usage: $0 fault_plan|nfqueue" >&2; exit 2 ;;
 esac
-out=$DLC_TEST_OUT
 . "$here/emulated_hosts.sh"
 emulated_hosts_up
-rm -rf "$out"
-mkdir -p "$out"
+fresh_out
 example1() {
   emulated_hosts_study example1_a5 "$DLC_SOURCE_DIR/scenarios/example1.yaml" \
     --set plant.coupling=5 --set repetitions=10 --set "plots.repetitions=[1,10]"

@@ -4,29 +4,23 @@
 # out-of-range repetitions and steps, undecodable bytes. The run's errors.csv still equals
 # `dlc simulate`'s to 1e-12, and the endpoints show they saw and ignored the rogue.
 set -eu
-here=$(cd "$(dirname "$0")" && pwd)
-for program in dlc plant_server axis_agent coordinator rogue_publisher; do
-  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
-done
-out=$DLC_TEST_OUT
-rm -rf "$out"
-mkdir -p "$out"
+. "$(dirname "$0")/common.sh"
+require_programs dlc plant_server axis_agent coordinator rogue_publisher
+fresh_out
 scenario=$DLC_SOURCE_DIR/scenarios/example1.yaml
 
-"$DLC_BIN/dlc" simulate "$scenario" --set plant.coupling=5 --out "$out/simulate" > "$out/simulate.log" 2>&1
+simulate "$out" "$scenario" --set plant.coupling=5
 
 "$DLC_BIN/rogue_publisher" --axes 2 --steps 50 2> "$out/rogue.log" &
 rogue=$!
 trap 'kill $rogue 2>/dev/null || true' EXIT
-status=0
-"$DLC_BIN/dlc" launch "$scenario" --set plant.coupling=5 --out "$out/launch" > "$out/launch.log" 2>&1 || status=$?
+launch "$out" "$DLC_BIN/dlc" launch "$scenario" --set plant.coupling=5
 kill -TERM $rogue
 wait $rogue || { echo "the rogue never saw the run:"; cat "$out/rogue.log"; exit 1; }
 trap - EXIT
-[ $status -eq 0 ] || { cat "$out/launch.log"; exit 1; }
 cat "$out/rogue.log"
 
-"$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/launch/errors.csv"
+expect_same_errors "$out"
 # Every endpoint heard the rogue: each log's summary counts foreign-session messages.
 for log in plant_server axis_agent0 axis_agent1 coordinator; do
   foreign=$(sed -n 's/.*(foreign session \([0-9]*\),.*/\1/p' "$out/launch/logs/$log.log" | tail -n 1)

@@ -1,0 +1,64 @@
+# Sourced (sh) by the integration tests that run dlc's programs; sets $here (this folder).
+# shellcheck shell=sh
+#
+#   require_programs PROGRAM...  exits 1, naming the target to build, unless each PROGRAM is
+#                                built in $DLC_BIN
+#   fresh_out                    $out = $DLC_TEST_OUT, emptied
+#   run_logged LOG COMMAND...    COMMAND with its output in LOG; shows LOG and exits 1 if it fails
+#   simulate DIR SCENARIO [--set k=v]...
+#                                `dlc simulate` into DIR/simulate (log DIR/simulate.log)
+#   launch DIR COMMAND...        COMMAND is `$DLC_BIN/dlc launch SCENARIO [--set k=v]...`,
+#                                perhaps behind a wrapper that passes its arguments on
+#                                (scripts/lossy_link ... --, env NAME=VALUE); runs it with
+#                                `--out DIR/launch` appended (log DIR/launch.log). Exits 77 (skip)
+#                                when it does, else 1 showing the logs when it fails.
+#   expect_same_errors DIR       DIR/launch/errors.csv equals DIR/simulate/errors.csv to 1e-12
+#   plant_retransmissions DIR    how often that launch's plant_server sent an output again
+# Every DIR is created when needed.
+
+here=$(cd "$(dirname "$0")" && pwd)
+
+require_programs() {
+  for program in "$@"; do
+    [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
+  done
+}
+
+fresh_out() {
+  out=$DLC_TEST_OUT
+  rm -rf "$out"
+  mkdir -p "$out"
+}
+
+run_logged() {
+  log=$1
+  shift
+  "$@" > "$log" 2>&1 || { cat "$log"; exit 1; }
+}
+
+simulate() {
+  dir=$1
+  shift
+  mkdir -p "$dir"
+  run_logged "$dir/simulate.log" "$DLC_BIN/dlc" simulate "$@" --out "$dir/simulate"
+}
+
+launch() {
+  dir=$1
+  shift
+  mkdir -p "$dir"
+  status=0
+  "$@" --out "$dir/launch" > "$dir/launch.log" 2>&1 || status=$?
+  [ $status -ne 77 ] || { cat "$dir/launch.log"; exit 77; }
+  [ $status -eq 0 ] || { cat "$dir/launch.log"; tail -n 3 "$dir"/launch/logs/*.log; exit 1; }
+}
+
+expect_same_errors() {
+  "$here/compare_errors.sh" "$1/simulate/errors.csv" "$1/launch/errors.csv"
+}
+
+plant_retransmissions() {
+  log=$1/launch/logs/plant_server.log
+  grep -h 'retransmissions' "$log" >&2
+  sed -n 's/.*retransmissions \([0-9]*\),.*/\1/p' "$log"
+}
