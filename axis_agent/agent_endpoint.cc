@@ -65,17 +65,11 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
 
 void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
-  if (!coordinator_.bound()) {
-    if (message.phase != repetition_t::START && message.phase != repetition_t::END) {
-      ++ignored_.foreign_session;
-      return;
-    }
-    coordinator_.Bind(message.session);
-  } else if (!coordinator_.IsOurs(message.session)) {
+  const bool opens = message.phase == repetition_t::START || message.phase == repetition_t::END;
+  if (!coordinator_.Admit(message.session, opens, now)) {
     ++ignored_.foreign_session;
     return;
   }
-  coordinator_.Heard(now);
   const int next = learner_.next_repetition();
   switch (message.phase) {
     case repetition_t::START:

@@ -32,6 +32,19 @@ class CoordinatorWatch {
   bool IsOurs(int64_t session) const { return bound_ && session == session_; }
   /// The coordinator spoke (in our session) at `now`.
   void Heard(TimePoint now) { heard_ = now; }
+  /// The check every DLC_REPETITION message passes first: true, and Heard(now), for a message of
+  /// our session, or for the first message when `may_open` (it opens the session: Bind); false
+  /// (another session's, or one that may not open it) otherwise.
+  bool Admit(int64_t session, bool may_open, TimePoint now) {
+    if (!bound_) {
+      if (!may_open) return false;
+      Bind(session);
+    } else if (!IsOurs(session)) {
+      return false;
+    }
+    Heard(now);
+    return true;
+  }
 
   /// When Silence() may first become non-empty.
   TimePoint deadline() const { return heard_ + timeout_; }

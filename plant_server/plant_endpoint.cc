@@ -30,22 +30,17 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
 
 void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
-  if (!coordinator_.bound()) {
-    // Only a START can open a session: an END or STOP of a run we never saw is not ours.
-    if (message.phase != repetition_t::START) {
-      ++ignored_.foreign_session;
-      return;
-    }
-    if (message.steps != plant_->steps() || message.rep < 1) {
-      ++ignored_.out_of_range;
-      return;
-    }
-    coordinator_.Bind(message.session);
-  } else if (!coordinator_.IsOurs(message.session)) {
+  // Only a START can open a session (an END or STOP of a run we never saw is not ours), and
+  // only one this plant can run.
+  const bool opens = message.phase == repetition_t::START;
+  if (opens && !coordinator_.bound() && (message.steps != plant_->steps() || message.rep < 1)) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  if (!coordinator_.Admit(message.session, opens, now)) {
     ++ignored_.foreign_session;
     return;
   }
-  coordinator_.Heard(now);
   switch (message.phase) {
     case repetition_t::START:
       if (message.steps != plant_->steps()) {
