@@ -2,12 +2,9 @@
 # A process whose peer never appears (or goes away) ends on its own, non-zero, with one line
 # naming the channel it waited on — real processes over udpm in this private namespace.
 set -eu
-for program in plant_server axis_agent coordinator; do
-  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
-done
-out=$DLC_TEST_OUT
-rm -rf "$out"
-mkdir -p "$out"
+. "$(dirname "$0")/common.sh"
+require_programs plant_server axis_agent coordinator
+fresh_out
 scenario="$DLC_SOURCE_DIR/scenarios/example1.yaml"
 
 # expect NAME EXPECTED_TEXT COMMAND...: COMMAND must fail within its bound and say EXPECTED_TEXT.

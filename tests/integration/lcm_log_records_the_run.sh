@@ -4,14 +4,11 @@
 # plant's published outputs and the agents' inputs equal the coordinator's history.csv exactly,
 # and each repetition has its START and END, with a STOP at the end.
 set -eu
-for program in dlc plant_server axis_agent coordinator lcm_log_reader; do
-  [ -x "$DLC_BIN/$program" ] || { echo "build $program first (target dlc_integration)" >&2; exit 1; }
-done
+. "$(dirname "$0")/common.sh"
+require_programs dlc plant_server axis_agent coordinator lcm_log_reader
 command -v lcm-logger >/dev/null 2>&1 ||
   { echo "lcm-logger is not installed (apt-get install liblcm-bin)" >&2; exit 77; }
-out=$DLC_TEST_OUT
-rm -rf "$out"
-mkdir -p "$out"
+fresh_out
 
 repetitions=3
 "$DLC_BIN/dlc" launch "$DLC_SOURCE_DIR/scenarios/example1.yaml" --set plant.coupling=5 \
