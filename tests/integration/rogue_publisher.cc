@@ -3,10 +3,13 @@
 // messages of a foreign session on every channel (including START/END/STOP and other axes'
 // inputs, outputs and reports), messages of the real session (learned from DLC_REPETITION) for
 // repetitions and steps out of range, and undecodable bytes. It never sends a message that a
-// correct endpoint could take for a legitimate one. It starts once it has heard the real run's
-// DLC_REPETITION (endpoints adopt the first session they hear). Prints what it sent at exit.
+// correct endpoint could take for a legitimate one. It starts once every agent has answered the
+// real run's plant (an AXIS<i>_INPUT of the real session for each axis): endpoints adopt the
+// first session they hear, and one that subscribed after the coordinator's first START would
+// otherwise hear the rogue's foreign START first. Prints what it sent at exit.
 #include <cstdlib>
 #include <iostream>
+#include <set>
 #include <string>
 
 #include "dlc/axis_input_t.hpp"
@@ -25,12 +28,14 @@ struct Rogue {
   int steps;
   int64_t real_session = 0;
   int real_rep = 0;
+  std::set<int> answering_axes;  // axes whose agent sent an input of the real session
   long sent = 0;
   int64_t foreign = 0x5eed0000deadbeefLL;
 
   void Burst() {
-    // Only once the run is under way: a process adopts the first session it hears.
-    if (real_session == 0) return;
+    // Only once every endpoint is bound to the real session: a process adopts the first session
+    // it hears.
+    if (real_session == 0 || static_cast<int>(answering_axes.size()) < axes) return;
     for (int64_t session : {foreign, real_session}) {
       if (session == 0) continue;
       const bool is_foreign = session == foreign;
@@ -116,6 +121,13 @@ int main(int argc, char** argv) {
       rogue.real_rep = m.rep;
     }
   });
+  for (int i = 0; i < axes; ++i) {
+    node.Subscribe<dlc::axis_input_t>(
+        dlc::AxisInputChannel(i), [&rogue, i](const dlc::axis_input_t& m) {
+          // Not its own: the rogue's real-session inputs have step < 0.
+          if (m.session == rogue.real_session && m.step >= 0) rogue.answering_axes.insert(i);
+        });
+  }
   boost::asio::steady_timer timer(node.io());
   Arm(timer, rogue);
   node.Run();
