@@ -31,14 +31,10 @@ class LcmAgentOutbox final : public AgentEndpoint::Outbox {
   LcmAgentOutbox(LcmNode& node, int axis)
       : node_(node), input_channel_(AxisInputChannel(axis)), report_channel_(AxisReportChannel(axis)) {}
   void SendInput(const axis_input_t& message) override {
-    axis_input_t stamped = message;
-    stamped.utime = LcmNode::NowMicros();
-    node_.Publish(input_channel_, stamped);
+    PublishStamped(node_, input_channel_, message);
   }
   void SendReport(const axis_report_t& message) override {
-    axis_report_t stamped = message;
-    stamped.utime = LcmNode::NowMicros();
-    node_.Publish(report_channel_, stamped);
+    PublishStamped(node_, report_channel_, message);
   }
 
  private:

@@ -28,9 +28,7 @@ class LcmCoordinatorOutbox final : public RepetitionCoordinator::Outbox {
  public:
   explicit LcmCoordinatorOutbox(LcmNode& node) : node_(node) {}
   void SendRepetition(const repetition_t& message) override {
-    repetition_t stamped = message;
-    stamped.utime = LcmNode::NowMicros();
-    node_.Publish(RepetitionChannel(), stamped);
+    PublishStamped(node_, RepetitionChannel(), message);
   }
 
  private:

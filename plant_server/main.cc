@@ -26,14 +26,10 @@ class LcmPlantOutbox final : public PlantEndpoint::Outbox {
     for (int i = 0; i < num_axes; ++i) output_channels_.push_back(AxisOutputChannel(i));
   }
   void SendOutput(int axis, const axis_output_t& message) override {
-    axis_output_t stamped = message;
-    stamped.utime = LcmNode::NowMicros();
-    node_.Publish(output_channels_[axis], stamped);
+    PublishStamped(node_, output_channels_[axis], message);
   }
   void SendStatus(const plant_status_t& message) override {
-    plant_status_t stamped = message;
-    stamped.utime = LcmNode::NowMicros();
-    node_.Publish(PlantStatusChannel(), stamped);
+    PublishStamped(node_, PlantStatusChannel(), message);
   }
 
  private:

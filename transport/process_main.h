@@ -30,6 +30,14 @@ struct ProcessOptions {
   ProtocolClock::duration peer_timeout() const;
 };
 
+/// Publishes `message` on `channel` with utime set to now: what every outbox of the run's
+/// processes does with the messages its endpoint hands it.
+template <class Msg>
+void PublishStamped(LcmNode& node, const std::string& channel, Msg message) {
+  message.utime = LcmNode::NowMicros();
+  node.Publish(channel, message);
+}
+
 /// Exit codes of the run's processes.
 inline constexpr int kExitFailed = 1;        // the run failed; the reason is on stderr
 inline constexpr int kExitBadUsage = 2;      // options that cannot work together; one line says why
