@@ -37,6 +37,7 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
       recorded_(steps_ + 1, false),
       coordinator_(options_.repetition_channel, options_.peer_timeout, now),
       plant_heard_(now) {
+  if (options_.session != 0) coordinator_.Pin(options_.session);
   if (options_.output_channel.empty()) {
     options_.output_channel = "AXIS" + std::to_string(learner_.axis()) + "_OUTPUT";
   }

@@ -55,6 +55,8 @@ class AgentEndpoint {
   struct Options {
     Duration peer_timeout = std::chrono::seconds(10);
     std::string repetition_channel = "DLC_REPETITION";
+    /// Non-zero: the run's session, given up front; no other session is ever adopted.
+    int64_t session = 0;
     std::string output_channel;  ///< for failure messages; default AXIS<i>_OUTPUT
   };
 

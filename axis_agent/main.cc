@@ -76,6 +76,7 @@ int Main(int argc, char** argv) {
     LcmAgentOutbox outbox(node, axis);
     AgentEndpoint::Options options;
     options.peer_timeout = common.peer_timeout();
+    options.session = common.session;
     options.repetition_channel = RepetitionChannel();
     options.output_channel = AxisOutputChannel(axis);
 

@@ -26,6 +26,7 @@
 #include "cli/study.h"
 #include "plant_server/plant.h"
 #include "transport/private_netns.h"
+#include "transport/process_main.h"
 
 namespace dlc {
 
@@ -379,8 +380,12 @@ int RunLaunch(const LaunchOptions& options) {
   fs::create_directories(memory);
   fs::create_directories(logs);
 
+  // The run's session, given to every process up front: nothing of another session, not even a
+  // message heard before the coordinator's first START, can open the run.
+  const std::string session = std::to_string(NewSessionId());
   auto common = [&](const std::string& program, const std::vector<std::string>& sets) {
-    std::vector<std::string> argv = {(bin / program).string(), "--scenario", scenario_path};
+    std::vector<std::string> argv = {(bin / program).string(), "--scenario", scenario_path,
+                                     "--session", session};
     for (const std::string& s : sets) {
       argv.push_back("--set");
       argv.push_back(s);

@@ -6,8 +6,6 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <limits>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -35,14 +33,6 @@ class LcmCoordinatorOutbox final : public RepetitionCoordinator::Outbox {
   LcmNode& node_;
 };
 
-int64_t NewSession() {
-  std::random_device entropy;
-  std::mt19937_64 generator((static_cast<uint64_t>(entropy()) << 32) ^ entropy() ^
-                            static_cast<uint64_t>(LcmNode::NowMicros()));
-  std::uniform_int_distribution<int64_t> any(1, std::numeric_limits<int64_t>::max());
-  return any(generator);
-}
-
 int Main(int argc, char** argv) {
   CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
   ProcessOptions common;
@@ -64,7 +54,7 @@ int Main(int argc, char** argv) {
       options.report_channels.push_back(AxisReportChannel(i));
     }
     RepetitionCoordinator::Run run;
-    run.session = NewSession();
+    run.session = common.session != 0 ? common.session : NewSessionId();
     run.num_axes = scenario.num_axes();
     run.steps = scenario.steps();
     run.repetitions = scenario.repetitions;

@@ -32,12 +32,16 @@ class CoordinatorWatch {
   bool IsOurs(int64_t session) const { return bound_ && session == session_; }
   /// The coordinator spoke (in our session) at `now`.
   void Heard(TimePoint now) { heard_ = now; }
+  /// Accepts only `session`, the run's id given to every process up front (dlc launch does):
+  /// then no other session can open the run, not even one heard first.
+  void Pin(int64_t session) { pinned_ = session; }
+
   /// The check every DLC_REPETITION message passes first: true, and Heard(now), for a message of
   /// our session, or for the first message when `may_open` (it opens the session: Bind); false
   /// (another session's, or one that may not open it) otherwise.
   bool Admit(int64_t session, bool may_open, TimePoint now) {
     if (!bound_) {
-      if (!may_open) return false;
+      if (!may_open || (pinned_ != 0 && session != pinned_)) return false;
       Bind(session);
     } else if (!IsOurs(session)) {
       return false;
@@ -57,6 +61,7 @@ class CoordinatorWatch {
   TimePoint heard_;  // last message of our session, or construction before any
   bool bound_ = false;
   int64_t session_ = 0;
+  int64_t pinned_ = 0;  // 0: adopt the first session that may open the run
 };
 
 }  // namespace dlc

@@ -16,7 +16,7 @@ add_custom_command(
 add_custom_target(dlc_lcmtypes_cpp DEPENDS ${DLC_LCM_HEADERS})
 add_library(dlc_lcmtypes INTERFACE)
 add_dependencies(dlc_lcmtypes dlc_lcmtypes_cpp)
-target_include_directories(dlc_lcmtypes INTERFACE ${DLC_LCM_GEN_DIR} ${LCM_INCLUDE_DIRS})
+target_include_directories(dlc_lcmtypes SYSTEM INTERFACE ${DLC_LCM_GEN_DIR} ${LCM_INCLUDE_DIRS})
 # lcm_coretypes.h (1.3.1) decodes doubles through an int64_t*: with strict aliasing, inlined
 # decodes were seen to read 0.0 at -O3. Every user of the generated types gets the safe rule.
 target_compile_options(dlc_lcmtypes INTERFACE -fno-strict-aliasing)

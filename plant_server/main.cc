@@ -57,6 +57,7 @@ int Main(int argc, char** argv) {
     options.retransmit_interval = std::chrono::duration_cast<ProtocolClock::duration>(
         std::chrono::duration<double, std::milli>(retransmit_ms));
     options.peer_timeout = common.peer_timeout();
+    options.session = common.session;
     options.repetition_channel = RepetitionChannel();
     for (int i = 0; i < num_axes; ++i) options.input_channels.push_back(AxisInputChannel(i));
 

@@ -21,6 +21,7 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       answered_(num_axes_, false),
       coordinator_(options_.repetition_channel, options_.peer_timeout, now),
       axis_heard_(num_axes_, now) {
+  if (options_.session != 0) coordinator_.Pin(options_.session);
   if (options_.input_channels.empty()) {
     for (int i = 0; i < num_axes_; ++i) {
       options_.input_channels.push_back("AXIS" + std::to_string(i) + "_INPUT");

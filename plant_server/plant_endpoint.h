@@ -52,6 +52,8 @@ class PlantEndpoint {
     Duration retransmit_interval = std::chrono::milliseconds(20);
     Duration peer_timeout = std::chrono::seconds(10);
     std::string repetition_channel = "DLC_REPETITION";
+    /// Non-zero: the run's session, given up front; no other session is ever adopted.
+    int64_t session = 0;
     /// input_channels[i] names AXIS<i>_INPUT in failure messages; defaults when empty.
     std::vector<std::string> input_channels;
   };

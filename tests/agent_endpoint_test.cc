@@ -41,9 +41,11 @@ class AgentEndpointTest : public ::testing::Test {
  protected:
   AgentEndpointTest() : scenario_(Example1()), p_(scenario_.steps()) {}
 
-  std::unique_ptr<AgentEndpoint> NewAgent(RecordingOutbox& outbox, const AgentStore* store) {
+  std::unique_ptr<AgentEndpoint> NewAgent(RecordingOutbox& outbox, const AgentStore* store,
+                                          int64_t pinned_session = 0) {
     AgentEndpoint::Options options;
     options.peer_timeout = seconds(10);
+    options.session = pinned_session;
     return std::make_unique<AgentEndpoint>(MakeAxisLearner(scenario_, kAxis),
                                            OutputKind::kPosition, outbox, store, options, t0_);
   }
@@ -159,6 +161,25 @@ TEST_F(AgentEndpointTest, ForeignSessionAndStaleRepetitionsAreIgnoredAndCounted)
   EXPECT_EQ(agent->ignored().out_of_range, 2);
   agent->OnRepetition(Repetition(1, repetition_t::STOP), t0_);
   EXPECT_TRUE(agent->stopped());
+}
+
+TEST_F(AgentEndpointTest, APinnedSessionIgnoresAForeignRunHeardFirst) {
+  RecordingOutbox outbox;
+  std::unique_ptr<AgentEndpoint> agent = NewAgent(outbox, nullptr, kSession);
+  agent->OnRepetition(Repetition(1, repetition_t::START, kSession + 1), PlantTime());  // a rogue
+  agent->OnOutput(Output(1, 0, kSession + 1), PlantTime());
+  EXPECT_TRUE(outbox.inputs.empty()) << "nothing of a foreign run may be answered";
+  EXPECT_EQ(agent->ignored().foreign_session, 2);
+  agent->OnRepetition(Repetition(1, repetition_t::START), PlantTime());
+  agent->OnOutput(Output(1, 0), PlantTime());
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  EXPECT_EQ(outbox.inputs.front().session, kSession);
+
+  // Unpinned, the same rogue would have opened the run.
+  RecordingOutbox unpinned_outbox;
+  std::unique_ptr<AgentEndpoint> unpinned = NewAgent(unpinned_outbox, nullptr);
+  unpinned->OnRepetition(Repetition(1, repetition_t::START, kSession + 1), PlantTime());
+  EXPECT_EQ(unpinned->session(), kSession + 1);
 }
 
 TEST_F(AgentEndpointTest, RestartedMidRepetitionItAsksForTheRepetitionAgainAndResumes) {

@@ -131,6 +131,26 @@ TEST_F(PlantEndpointTest, ForeignSessionIsIgnoredAndCounted) {
   EXPECT_TRUE(endpoint_.stopped());
 }
 
+TEST_F(PlantEndpointTest, WithoutAPinnedSessionTheFirstStartOpensTheRun) {
+  // The default (processes started by hand): whoever's START comes first is adopted.
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START, kSession + 1), t0_);
+  EXPECT_EQ(endpoint_.session(), kSession + 1);
+}
+
+TEST_F(PlantEndpointTest, APinnedSessionIgnoresAForeignStartHeardFirst) {
+  PlantEndpoint::Options options = Options();
+  options.session = kSession;
+  RecordingOutbox outbox;
+  PlantEndpoint pinned(MakePlant(scenario_), outbox, options, t0_);
+  pinned.OnRepetition(Repetition(1, repetition_t::START, kSession + 1), t0_);  // a rogue first
+  EXPECT_TRUE(outbox.outputs.empty()) << "a foreign START must not reset or run the plant";
+  EXPECT_EQ(pinned.ignored().foreign_session, 1);
+  pinned.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  EXPECT_EQ(pinned.session(), kSession);
+  ASSERT_EQ(outbox.outputs.size(), 2u);  // step 0 of rep 1, one output per axis
+  EXPECT_EQ(outbox.outputs.front().second.session, kSession);
+}
+
 TEST_F(PlantEndpointTest, StaleAndOutOfRangeMessagesChangeNothing) {
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
   for (int k = 0; k <= p_; ++k) {

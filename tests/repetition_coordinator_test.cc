@@ -308,8 +308,12 @@ RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate
   }
   EXPECT_TRUE(coordinator.finished());
   EXPECT_TRUE(coordinator.failure().empty()) << coordinator.failure();
-  if (drop > 0) EXPECT_GT(plant.retransmissions(), 0);
-  if (duplicate > 0) EXPECT_GT(plant.ignored().duplicate + plant.ignored().stale, 0);
+  if (drop > 0) {
+    EXPECT_GT(plant.retransmissions(), 0);
+  }
+  if (duplicate > 0) {
+    EXPECT_GT(plant.ignored().duplicate + plant.ignored().stale, 0);
+  }
   RunRecord record;
   record.sample_time = scenario.sample_time;
   record.num_axes = scenario.num_axes();

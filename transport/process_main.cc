@@ -3,6 +3,8 @@
 #include <chrono>
 #include <exception>
 #include <iostream>
+#include <limits>
+#include <random>
 
 namespace dlc {
 
@@ -14,6 +16,18 @@ void ProcessOptions::AddTo(CLI::App& app) {
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--peer-timeout", peer_timeout_seconds, "seconds to wait for a silent peer")
       ->check(CLI::PositiveNumber);
+  app.add_option("--session", session,
+                 "the run's session id, the same for every process (dlc launch draws one); "
+                 "0: the coordinator draws one, the others adopt the first they hear")
+      ->check(CLI::NonNegativeNumber);
+}
+
+int64_t NewSessionId() {
+  std::random_device entropy;
+  std::mt19937_64 generator((static_cast<uint64_t>(entropy()) << 32) ^ entropy() ^
+                            static_cast<uint64_t>(LcmNode::NowMicros()));
+  std::uniform_int_distribution<int64_t> any(1, std::numeric_limits<int64_t>::max());
+  return any(generator);
 }
 
 ProtocolClock::duration ProcessOptions::peer_timeout() const {

@@ -21,14 +21,20 @@ struct ProcessOptions {
   std::vector<std::string> overrides;  // --set key=value, in the order given
   std::string lcm_url;                 // empty: LCM's default (or $LCM_DEFAULT_URL)
   double peer_timeout_seconds = 10.0;
+  /// --session: the run's id. The coordinator uses it; the plant and the agents accept no other.
+  /// 0 (the default): the coordinator draws one, the others adopt the first they hear.
+  int64_t session = 0;
 
-  /// Adds --scenario (required), --set (repeatable), --lcm-url and --peer-timeout to `app`,
+  /// Adds --scenario (required), --set (repeatable), --lcm-url, --peer-timeout and --session to `app`,
   /// bound to these fields.
   void AddTo(CLI::App& app);
 
   /// --peer-timeout as the protocol clock's duration.
   ProtocolClock::duration peer_timeout() const;
 };
+
+/// A new random session id, non-zero.
+int64_t NewSessionId();
 
 /// Publishes `message` on `channel` with utime set to now: what every outbox of the run's
 /// processes does with the messages its endpoint hands it.

@@ -78,6 +78,9 @@ dlc_add_integration_test(NAME reordering_lockstep_matches_simulate
 dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_program(NAME rogue_publisher SOURCES rogue_publisher.cc)
+# Its empty reports let GCC 12 fold the encoded size to a constant and then warn about the
+# (never taken) array loops of lcm_coretypes.h: a known false positive of -Warray-bounds.
+target_compile_options(rogue_publisher PRIVATE -Wno-array-bounds)
 dlc_add_integration_test(NAME rogue_does_not_change_results COMMAND rogue_does_not_change_results.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator rogue_publisher)
 dlc_add_integration_test(NAME agent_restart_resumes COMMAND agent_restart_resumes.sh

@@ -28,7 +28,7 @@ struct Rogue {
   int steps;
   int64_t real_session = 0;
   int real_rep = 0;
-  std::set<int> answering_axes;  // axes whose agent sent an input of the real session
+  std::set<int> answering_axes = {};  // axes whose agent sent an input of the real session
   long sent = 0;
   int64_t foreign = 0x5eed0000deadbeefLL;
 
