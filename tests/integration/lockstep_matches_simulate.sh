@@ -1,7 +1,8 @@
 #!/bin/sh
 # The real processes (dlc launch: plant_server, two axis_agents, coordinator over udpm in this
 # private network namespace) give the same errors.csv as the in-process `dlc simulate`, to 1e-12:
-# Example 1 with a = 5 (51 repetitions) and Example 2, the nonlinear robot (4 repetitions).
+# Example 1 with a = 5 (51 repetitions), Example 2, the nonlinear robot (4 repetitions), and the
+# three-axis chain (three agents; 10 repetitions).
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -19,3 +20,4 @@ check() {
 check example1_a5 "$DLC_SOURCE_DIR/scenarios/example1.yaml" --set plant.coupling=5
 check example2 "$DLC_SOURCE_DIR/scenarios/example2.yaml" --set repetitions=4 \
   --set "plots.repetitions=[1,2,4]"
+check three_axis_chain "$DLC_SOURCE_DIR/scenarios/three_axis_chain.yaml" --set repetitions=10
