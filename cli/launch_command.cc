@@ -81,7 +81,10 @@ int ExitCode(int status) {
 }
 
 /// Forks and execs `argv` with stdout and stderr to the child's log (or stdout to a pipe).
-void Spawn(Child& child, const std::vector<std::string>& argv, bool pipe_stdout) {
+/// Forks and execs `argv` with its output in child.log (stdout piped back if `pipe_stdout`), at
+/// nice value `niceness`: set before exec, so every thread the program starts inherits it.
+void Spawn(Child& child, const std::vector<std::string>& argv, bool pipe_stdout,
+           int niceness = 0) {
   int pipe_fds[2] = {-1, -1};
   if (pipe_stdout && ::pipe(pipe_fds) != 0) {
     throw std::runtime_error(std::string("dlc launch: pipe: ") + std::strerror(errno));
@@ -95,6 +98,7 @@ void Spawn(Child& child, const std::vector<std::string>& argv, bool pipe_stdout)
   if (pid < 0) throw std::runtime_error(std::string("dlc launch: fork: ") + std::strerror(errno));
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive dlc launch
+    if (niceness != 0) ::setpriority(PRIO_PROCESS, 0, niceness);  // checked by the parent
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
     ::dup2(pipe_stdout ? pipe_fds[1] : log_fd, STDOUT_FILENO);
@@ -263,13 +267,14 @@ void StartRecorder(Child& recorder, const std::string& lcm_url, const fs::path& 
   std::vector<std::string> argv = {logger, "--force"};
   if (!lcm_url.empty()) argv.push_back("--lcm-url=" + lcm_url);
   argv.push_back(log_file.string());
-  Spawn(recorder, argv, false);
+  Spawn(recorder, argv, false, kRecorderNice);
   // lcm-logger 1.3.1 keeps LCM's default subscription queue (30 messages) and LCM drops, silently,
   // what arrives while the queue is full: on a busy host the lock-step burst outruns it. A higher
   // priority keeps it ahead (measured: 6 of 20 runs lost messages at nice 0, none of 20 at -10).
-  if (::setpriority(PRIO_PROCESS, recorder.pid, kRecorderNice) != 0) {
-    std::cerr << "dlc launch: cannot raise lcm-logger's priority (" << std::strerror(errno)
-              << "); on a busy host it may miss messages. Fix: run as root" << std::endl;
+  errno = 0;
+  if (::getpriority(PRIO_PROCESS, recorder.pid) != kRecorderNice && errno == 0) {
+    std::cerr << "dlc launch: cannot raise lcm-logger's priority; on a busy host it may miss "
+                 "messages. Fix: run as root" << std::endl;
   }
 
   const int port = UdpmPort(lcm_url);
