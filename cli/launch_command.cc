@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -81,10 +82,11 @@ int ExitCode(int status) {
 }
 
 /// Forks and execs `argv` with stdout and stderr to the child's log (or stdout to a pipe).
-/// Forks and execs `argv` with its output in child.log (stdout piped back if `pipe_stdout`), at
-/// nice value `niceness`: set before exec, so every thread the program starts inherits it.
+/// Forks and execs `argv` with its output in child.log (stdout piped back if `pipe_stdout`).
+/// With `ahead`, the program runs ahead of every normal process: the lowest real-time priority
+/// (SCHED_FIFO 1), set before exec so that every thread it starts inherits it (needs root).
 void Spawn(Child& child, const std::vector<std::string>& argv, bool pipe_stdout,
-           int niceness = 0) {
+           bool ahead = false) {
   int pipe_fds[2] = {-1, -1};
   if (pipe_stdout && ::pipe(pipe_fds) != 0) {
     throw std::runtime_error(std::string("dlc launch: pipe: ") + std::strerror(errno));
@@ -98,7 +100,11 @@ void Spawn(Child& child, const std::vector<std::string>& argv, bool pipe_stdout,
   if (pid < 0) throw std::runtime_error(std::string("dlc launch: fork: ") + std::strerror(errno));
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive dlc launch
-    if (niceness != 0) ::setpriority(PRIO_PROCESS, 0, niceness);  // checked by the parent
+    if (ahead) {
+      sched_param realtime{};
+      realtime.sched_priority = 1;
+      ::sched_setscheduler(0, SCHED_FIFO, &realtime);  // the parent checks that it took
+    }
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
     ::dup2(pipe_stdout ? pipe_fds[1] : log_fd, STDOUT_FILENO);
@@ -246,9 +252,6 @@ bool OwnsUdpSocketOnPort(pid_t pid, int port) {
   return false;
 }
 
-/// The nice value of lcm-logger (see StartRecorder); the dlc processes keep 0.
-constexpr int kRecorderNice = -10;
-
 /// Starts lcm-logger recording every channel of `lcm_url` to `log_file` and waits (at most 10 s)
 /// until it is subscribed, so that it sees the run's first message.
 void StartRecorder(Child& recorder, const std::string& lcm_url, const fs::path& log_file) {
@@ -267,14 +270,14 @@ void StartRecorder(Child& recorder, const std::string& lcm_url, const fs::path& 
   std::vector<std::string> argv = {logger, "--force"};
   if (!lcm_url.empty()) argv.push_back("--lcm-url=" + lcm_url);
   argv.push_back(log_file.string());
-  Spawn(recorder, argv, false, kRecorderNice);
+  Spawn(recorder, argv, false, /*ahead=*/true);
   // lcm-logger 1.3.1 keeps LCM's default subscription queue (30 messages) and LCM drops, silently,
-  // what arrives while the queue is full: on a busy host the lock-step burst outruns it. A higher
-  // priority keeps it ahead (measured: 6 of 20 runs lost messages at nice 0, none of 20 at -10).
-  errno = 0;
-  if (::getpriority(PRIO_PROCESS, recorder.pid) != kRecorderNice && errno == 0) {
-    std::cerr << "dlc launch: cannot raise lcm-logger's priority; on a busy host it may miss "
-                 "messages. Fix: run as root" << std::endl;
+  // what arrives while the queue is full: on a busy host the lock-step burst outruns it. Running
+  // it ahead keeps it complete (measured with two CPU hogs on 2 cores: nice -10 lost messages
+  // in 3 of 10 runs, SCHED_FIFO in none of 12).
+  if (::sched_getscheduler(recorder.pid) != SCHED_FIFO) {
+    std::cerr << "dlc launch: cannot run lcm-logger at real-time priority; on a busy host it may "
+                 "miss messages. Fix: run as root" << std::endl;
   }
 
   const int port = UdpmPort(lcm_url);
