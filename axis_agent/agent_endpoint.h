@@ -21,7 +21,8 @@ namespace dlc {
 /// One axis agent's side of the lock-step protocol, as a plain class (no LCM): decoded messages
 /// in, messages out through an Outbox, time given by the caller. axis_agent's main wires it.
 ///
-/// The agent adopts the session of the first START or END it hears on DLC_REPETITION (the
+/// The agent accepts only Options::session when given; otherwise it adopts the session of the
+/// first START or END it hears on DLC_REPETITION (the
 /// coordinator repeats its current phase as a heartbeat, so a restarted agent learns it within
 /// one heartbeat). With n = the learner's next repetition (completed + 1):
 ///

@@ -19,7 +19,8 @@ namespace dlc {
 /// The plant's side of the lock-step repetition protocol, as a plain class: decoded messages in,
 /// messages out through an Outbox, time given by the caller. plant_server's main wires it to LCM.
 ///
-/// State machine (session s is adopted from the first START on DLC_REPETITION):
+/// State machine (session s is Options::session when given, else adopted from the first START
+/// on DLC_REPETITION):
 ///
 ///   IDLE --START(s,j)--> RUNNING(j, k=0): Reset(); publish AXIS<i>_OUTPUT(j,0) for every i
 ///   RUNNING(j,k) --AXIS<i>_INPUT(j,k)--> store u_i(k); once every axis has answered step k:
