@@ -5,25 +5,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "axis_agent/report_message.h"
 #include "core/text_format.h"
 
 namespace dlc {
-
-axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session) {
-  axis_report_t message;
-  message.utime = 0;
-  message.session = session;
-  message.rep = report.rep;
-  message.axis = report.axis;
-  message.max_abs_error = report.max_abs_error;
-  message.rms_error = report.rms_error;
-  message.num_samples = static_cast<int32_t>(report.desired.size());
-  message.desired.assign(report.desired.data(), report.desired.data() + report.desired.size());
-  message.output.assign(report.output.data(), report.output.data() + report.output.size());
-  message.num_inputs = static_cast<int32_t>(report.input.size());
-  message.input.assign(report.input.data(), report.input.data() + report.input.size());
-  return message;
-}
 
 AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& outbox,
                              const AgentStore* store, Options options, TimePoint now)

@@ -112,7 +112,4 @@ class AgentEndpoint {
   int64_t restart_requests_ = 0;
 };
 
-/// The wire form of a report.
-axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session);
-
 }  // namespace dlc

@@ -4,27 +4,10 @@
 #include <sstream>
 #include <utility>
 
+#include "axis_agent/report_message.h"
 #include "core/text_format.h"
 
 namespace dlc {
-
-namespace {
-Eigen::VectorXd ToVector(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-}  // namespace
-
-AxisRepetitionReport FromMessage(const axis_report_t& message) {
-  AxisRepetitionReport report;
-  report.rep = message.rep;
-  report.axis = message.axis;
-  report.max_abs_error = message.max_abs_error;
-  report.rms_error = message.rms_error;
-  report.desired = ToVector(message.desired);
-  report.output = ToVector(message.output);
-  report.input = ToVector(message.input);
-  return report;
-}
 
 RepetitionCoordinator::RepetitionCoordinator(
     Run run, Outbox& outbox, Options options,

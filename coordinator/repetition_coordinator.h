@@ -103,7 +103,4 @@ class RepetitionCoordinator {
   IgnoredMessages ignored_;
 };
 
-/// A report as received. Precondition: the message is well formed (sizes agree).
-AxisRepetitionReport FromMessage(const axis_report_t& message);
-
 }  // namespace dlc

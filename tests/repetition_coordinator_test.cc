@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "axis_agent/agent_endpoint.h"
+#include "axis_agent/report_message.h"
 #include "axis_agent/agent_store.h"
 #include "cli/study.h"
 #include "plant_server/plant_endpoint.h"
