@@ -14,7 +14,7 @@ option(DLC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DLC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # --- third-party (Debian packages; scripts/test installs them) ---------------
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
@@ -27,16 +27,43 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-include_directories(${CMAKE_SOURCE_DIR})
+# dlc_add_library(NAME SOURCES file... [DEPS target...]): a static library of this project whose
+# headers are included as "room/file.h" from the source tree (and from include/ once installed).
+function(dlc_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:include>)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  set_property(GLOBAL APPEND PROPERTY DLC_LIBRARIES ${name})
+endfunction()
 
-add_subdirectory(lcmtypes)
-add_subdirectory(core)
-add_subdirectory(plant_server)
-add_subdirectory(axis_agent)
-add_subdirectory(coordinator)
-add_subdirectory(transport)
-add_subdirectory(cli)
+# dlc_add_program(NAME SOURCES file... [DEPS target...]): an executable in build/bin.
+function(dlc_add_program name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  if(TARGET CLI11::CLI11)
+    target_link_libraries(${name} PRIVATE CLI11::CLI11)
+  endif()
+  set_property(GLOBAL APPEND PROPERTY DLC_PROGRAMS ${name})
+endfunction()
+
+# The rooms (docs/architecture.md): models (core, the plant and learning models, run records)
+# know nothing of transport; transport and protocol know no model; the endpoints join a model
+# to the protocol; the programs join an endpoint to a bus.
+add_subdirectory(lcmtypes)      # message definitions (generated C++, Java jar)
+add_subdirectory(core)          # trajectories, scenarios, lifted analysis, shared values
+add_subdirectory(transport)     # the bus interface, in-memory and LCM buses, netns
+add_subdirectory(protocol)      # channels, session watch, report wire form, outboxes, wiring
+add_subdirectory(plant_server)  # plant models; the plant endpoint and plant_server
+add_subdirectory(axis_agent)    # learning models; the agent endpoint and axis_agent
+add_subdirectory(coordinator)   # run records; the coordinator endpoint and coordinator
+add_subdirectory(cli)           # the in-process study and the dlc command
 add_subdirectory(tools)
+
+include(cmake/dlc_model_check.cmake)
+dlc_check_models_free_of_transport(dlc_core dlc_learning dlc_plant_models dlc_run_record dlc_study)
 
 if(DLC_BUILD_TESTS)
   enable_testing()

@@ -1,10 +1,9 @@
-# dlc_agent: learning laws, the axis memory and the agent's protocol endpoint (no LCM).
-# Must not depend on dlc_plant: an agent knows only its own axis.
-file(GLOB DLC_AGENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER DLC_AGENT_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
-add_library(dlc_agent STATIC ${DLC_AGENT_SOURCES})
-target_link_libraries(dlc_agent PUBLIC dlc_core dlc_lcmtypes)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
-  add_executable(axis_agent main.cc)
-  target_link_libraries(axis_agent PRIVATE dlc_agent dlc_transport)
-endif()
+# dlc_learning: learning laws, the axis learner and its memory (no LCM). Must not depend on the
+# plant models: an agent knows only its own axis.
+dlc_add_library(dlc_learning
+  SOURCES agent_store.cc axis_learner.cc axis_memory.cc learning_law.cc
+  DEPS dlc_core)
+
+# dlc_agent_endpoint: one agent's side of the protocol; axis_agent: it over LCM.
+dlc_add_library(dlc_agent_endpoint SOURCES agent_endpoint.cc DEPS dlc_learning dlc_protocol)
+dlc_add_program(axis_agent SOURCES main.cc DEPS dlc_agent_endpoint dlc_lcm_bus)

@@ -5,8 +5,9 @@
 #include <stdexcept>
 #include <utility>
 
-#include "axis_agent/report_message.h"
+#include "protocol/report_message.h"
 #include "core/text_format.h"
+#include "protocol/channels.h"
 
 namespace dlc {
 
@@ -20,12 +21,9 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
       steps_(learner_.steps()),
       y_(Eigen::VectorXd::Zero(steps_ + 1)),
       recorded_(steps_ + 1, false),
-      coordinator_(options_.repetition_channel, options_.peer_timeout, now),
+      coordinator_(RepetitionChannel(), options_.peer_timeout, now),
       plant_heard_(now) {
   if (options_.session != 0) coordinator_.Pin(options_.session);
-  if (options_.output_channel.empty()) {
-    options_.output_channel = "AXIS" + std::to_string(learner_.axis()) + "_OUTPUT";
-  }
   if (store_ == nullptr) return;
   if (std::optional<AxisMemory> memory = store_->LoadMemory()) learner_.Restore(*memory);
   const int next = learner_.next_repetition();
@@ -147,7 +145,7 @@ void AgentEndpoint::OnTimer(TimePoint now) {
     Fail(silence);
   } else if (coordinator_.bound() && coordinator_start_rep_ == learner_.next_repetition() &&
              now - plant_heard_ >= options_.peer_timeout) {
-    Fail("no message on " + options_.output_channel + " for rep " +
+    Fail("no message on " + AxisOutputChannel(learner_.axis()) + " for rep " +
          std::to_string(coordinator_start_rep_) + " within " + FormatSeconds(options_.peer_timeout) +
          ": is plant_server running?");
   }

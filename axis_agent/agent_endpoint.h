@@ -9,8 +9,9 @@
 #include "axis_agent/agent_store.h"
 #include "axis_agent/axis_learner.h"
 #include "core/output_kind.h"
-#include "core/coordinator_watch.h"
-#include "core/protocol_counters.h"
+#include "protocol/coordinator_watch.h"
+#include "protocol/outboxes.h"
+#include "protocol/protocol_counters.h"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "dlc/axis_report_t.hpp"
@@ -46,19 +47,12 @@ class AgentEndpoint {
   using TimePoint = ProtocolClock::time_point;
   using Duration = ProtocolClock::duration;
 
-  class Outbox {
-   public:
-    virtual ~Outbox() = default;
-    virtual void SendInput(const axis_input_t& message) = 0;
-    virtual void SendReport(const axis_report_t& message) = 0;
-  };
+  using Outbox = AgentOutbox;
 
   struct Options {
     Duration peer_timeout = std::chrono::seconds(10);
-    std::string repetition_channel = "DLC_REPETITION";
     /// Non-zero: the run's session, given up front; no other session is ever adopted.
     int64_t session = 0;
-    std::string output_channel;  ///< for failure messages; default AXIS<i>_OUTPUT
   };
 
   /// Resumes from `store` (may be null: nothing is saved) when it holds a memory: the learner is

@@ -4,20 +4,10 @@
 
 #include "axis_agent/axis_memory.h"
 #include "axis_agent/learning_law.h"
+#include "core/axis_report.h"
 #include "core/scenario.h"
 
 namespace dlc {
-
-/// What one axis did in one repetition.
-struct AxisRepetitionReport {
-  int rep = 0;   ///< 1-based
-  int axis = 0;  ///< 0-based
-  double max_abs_error = 0.0;  ///< max_k |e(k)|, k = 1..p
-  double rms_error = 0.0;      ///< sqrt(mean_k e(k)²), k = 1..p
-  Eigen::VectorXd desired;     ///< y*(k), k = 0..p
-  Eigen::VectorXd output;      ///< y(k), k = 0..p
-  Eigen::VectorXd input;       ///< u(k), k = 0..p-1, as applied
-};
 
 /// One axis's learning controller, driven sample by sample. It knows its own desired trajectory
 /// and learning law, nothing of the plant or of other axes. Invariant: input().size() == p.

@@ -18,29 +18,14 @@
 #include "axis_agent/agent_store.h"
 #include "axis_agent/axis_learner.h"
 #include "core/scenario.h"
-#include "transport/channels.h"
+#include "protocol/outboxes.h"
+#include "protocol/wiring.h"
 #include "transport/endpoint_driver.h"
-#include "transport/lcm_node.h"
+#include "transport/process_bus.h"
 #include "transport/process_main.h"
 
 namespace dlc {
 namespace {
-
-class LcmAgentOutbox final : public AgentEndpoint::Outbox {
- public:
-  LcmAgentOutbox(LcmNode& node, int axis)
-      : node_(node), input_channel_(AxisInputChannel(axis)), report_channel_(AxisReportChannel(axis)) {}
-  void SendInput(const axis_input_t& message) override {
-    PublishStamped(node_, input_channel_, message);
-  }
-  void SendReport(const axis_report_t& message) override {
-    PublishStamped(node_, report_channel_, message);
-  }
-
- private:
-  LcmNode& node_;
-  std::string input_channel_, report_channel_;
-};
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc axis_agent: one axis's learning controller, over LCM"};
@@ -72,34 +57,24 @@ int Main(int argc, char** argv) {
     std::optional<AgentStore> store;
     if (!memory_dir.empty()) store.emplace(memory_dir, axis);
 
-    LcmNode node(common.lcm_url);
-    LcmAgentOutbox outbox(node, axis);
+    ProcessBus process_bus(common.lcm_url);
+    Bus& bus = process_bus.bus();
+    BusAgentOutbox outbox(bus, axis);
     AgentEndpoint::Options options;
     options.peer_timeout = common.peer_timeout();
     options.session = common.session;
-    options.repetition_channel = RepetitionChannel();
-    options.output_channel = AxisOutputChannel(axis);
 
-    EndpointDriver<AgentEndpoint> driver(node);
-    driver.Subscribe<repetition_t>(
-        RepetitionChannel(),
-        [](AgentEndpoint& e, const repetition_t& m, ProtocolClock::time_point now) {
-          e.OnRepetition(m, now);
-        });
-    driver.Subscribe<axis_output_t>(
-        AxisOutputChannel(axis),
-        [](AgentEndpoint& e, const axis_output_t& m, ProtocolClock::time_point now) {
-          e.OnOutput(m, now);
-        });
+    EndpointDriver<AgentEndpoint> driver(bus);
+    WireAgent(driver, axis);
     AgentEndpoint endpoint(std::move(learner), scenario.learning.output, outbox,
-                           store ? &*store : nullptr, options, ProtocolClock::now());
+                           store ? &*store : nullptr, options, bus.Now());
     driver.Attach(&endpoint);
     std::cerr << who << ": " << scenario.name << ", p = " << scenario.steps()
               << ", next repetition " << endpoint.learner().next_repetition()
               << (memory_dir.empty() ? std::string(", no --memory") : ", memory " + memory_dir)
-              << ", LCM " << node.url() << '\n';
+              << ", LCM " << bus.url() << '\n';
     const bool interrupted = driver.Run();
-    return ReportEndOfRun(who, node, endpoint.Summary(), interrupted, endpoint.failure());
+    return ReportEndOfRun(who, bus, endpoint.Summary(), interrupted, endpoint.failure());
   });
 }
 

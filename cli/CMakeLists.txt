@@ -1,15 +1,8 @@
-# dlc_study: the in-process study and analysis glue (knows plants and agents);
-# `dlc`: the command (simulate, analyze, launch).
-file(GLOB DLC_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER DLC_STUDY_SOURCES EXCLUDE REGEX ".*/dlc_main\\.cc$")
-add_library(dlc_study STATIC ${DLC_STUDY_SOURCES})
-target_link_libraries(dlc_study PUBLIC dlc_plant dlc_agent dlc_coordinator dlc_core)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dlc_main.cc)
-  add_executable(dlc dlc_main.cc)
-  target_link_libraries(dlc PRIVATE dlc_study)
-  if(TARGET CLI11::CLI11)
-    target_link_libraries(dlc PRIVATE CLI11::CLI11)
-  endif()
-endif()
-# dlc launch enters a private network namespace (transport/private_netns.h) when needed.
-target_link_libraries(dlc_study PUBLIC dlc_transport)
+# dlc_study: the in-process study, simulate and analyze (models only, no LCM).
+# dlc_launch: `dlc launch` (processes, the private network namespace, lcm-logger).
+# `dlc`: the command; it links no LCM library.
+dlc_add_library(dlc_study
+  SOURCES analyze_command.cc simulate_command.cc study.cc
+  DEPS dlc_plant_models dlc_learning dlc_run_record dlc_core)
+dlc_add_library(dlc_launch SOURCES launch_command.cc DEPS dlc_study dlc_netns dlc_protocol)
+dlc_add_program(dlc SOURCES dlc_main.cc DEPS dlc_study dlc_launch)

@@ -27,7 +27,7 @@
 #include "cli/study.h"
 #include "plant_server/plant.h"
 #include "transport/private_netns.h"
-#include "transport/process_main.h"
+#include "protocol/session.h"
 
 namespace dlc {
 

@@ -14,24 +14,15 @@
 #include "coordinator/repetition_coordinator.h"
 #include "coordinator/run_record.h"
 #include "core/scenario.h"
-#include "transport/channels.h"
+#include "protocol/outboxes.h"
+#include "protocol/session.h"
+#include "protocol/wiring.h"
 #include "transport/endpoint_driver.h"
-#include "transport/lcm_node.h"
+#include "transport/process_bus.h"
 #include "transport/process_main.h"
 
 namespace dlc {
 namespace {
-
-class LcmCoordinatorOutbox final : public RepetitionCoordinator::Outbox {
- public:
-  explicit LcmCoordinatorOutbox(LcmNode& node) : node_(node) {}
-  void SendRepetition(const repetition_t& message) override {
-    PublishStamped(node_, RepetitionChannel(), message);
-  }
-
- private:
-  LcmNode& node_;
-};
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
@@ -45,14 +36,11 @@ int Main(int argc, char** argv) {
     const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
     std::filesystem::create_directories(out_dir);
 
-    LcmNode node(common.lcm_url);
-    LcmCoordinatorOutbox outbox(node);
+    ProcessBus process_bus(common.lcm_url);
+    Bus& bus = process_bus.bus();
+    BusCoordinatorOutbox outbox(bus);
     RepetitionCoordinator::Options options;
     options.peer_timeout = common.peer_timeout();
-    options.status_channel = PlantStatusChannel();
-    for (int i = 0; i < scenario.num_axes(); ++i) {
-      options.report_channels.push_back(AxisReportChannel(i));
-    }
     RepetitionCoordinator::Run run;
     run.session = common.session != 0 ? common.session : NewSessionId();
     run.num_axes = scenario.num_axes();
@@ -60,30 +48,19 @@ int Main(int argc, char** argv) {
     run.repetitions = scenario.repetitions;
     run.tolerance = scenario.tolerance;
 
-    EndpointDriver<RepetitionCoordinator> driver(node);
-    driver.Subscribe<plant_status_t>(
-        PlantStatusChannel(),
-        [](RepetitionCoordinator& c, const plant_status_t& m, ProtocolClock::time_point now) {
-          c.OnPlantStatus(m, now);
-        });
-    for (int i = 0; i < scenario.num_axes(); ++i) {
-      driver.Subscribe<axis_report_t>(
-          AxisReportChannel(i),
-          [i](RepetitionCoordinator& c, const axis_report_t& m, ProtocolClock::time_point now) {
-            c.OnReport(i, m, now);
-          });
-    }
+    EndpointDriver<RepetitionCoordinator> driver(bus);
+    WireCoordinator(driver, run.num_axes);
     std::cerr << "coordinator: " << scenario.name << ", session " << run.session << ", "
-              << run.num_axes << " axes, p = " << run.steps << ", LCM " << node.url() << '\n';
+              << run.num_axes << " axes, p = " << run.steps << ", LCM " << bus.url() << '\n';
     RepetitionCoordinator coordinator(
         run, outbox, options,
         [&scenario](const std::vector<AxisRepetitionReport>& reports) {
           std::cout << ProgressLine(reports, scenario.repetitions) << std::endl;
         },
-        ProtocolClock::now());
+        bus.Now());
     driver.Attach(&coordinator);
     const bool interrupted = driver.Run();
-    if (const int exit_code = ReportEndOfRun("coordinator", node, coordinator.Summary(),
+    if (const int exit_code = ReportEndOfRun("coordinator", bus, coordinator.Summary(),
                                              interrupted, coordinator.failure())) {
       return exit_code;
     }

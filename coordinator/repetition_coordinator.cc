@@ -4,8 +4,9 @@
 #include <sstream>
 #include <utility>
 
-#include "axis_agent/report_message.h"
+#include "protocol/report_message.h"
 #include "core/text_format.h"
+#include "protocol/channels.h"
 
 namespace dlc {
 
@@ -18,9 +19,6 @@ RepetitionCoordinator::RepetitionCoordinator(
       on_repetition_(std::move(on_repetition)),
       pending_(run.num_axes),
       reported_(run.num_axes, false) {
-  for (int i = static_cast<int>(options_.report_channels.size()); i < run_.num_axes; ++i) {
-    options_.report_channels.push_back("AXIS" + std::to_string(i) + "_REPORT");
-  }
   plant_heard_ = now;
   Enter(run_.repetitions >= 1 ? Phase::kStarting : Phase::kStopping, now);
 }
@@ -90,7 +88,7 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
     case Phase::kStarting:
     case Phase::kRunning:
       if (now - plant_heard_ >= options_.peer_timeout) {
-        Fail("no reply on " + options_.status_channel + " to START(" + std::to_string(rep_) +
+        Fail("no reply on " + PlantStatusChannel() + " to START(" + std::to_string(rep_) +
              ") for " + FormatSeconds(options_.peer_timeout) + ": is plant_server running (same " +
              "scenario, same --lcm-url)?");
         return;
@@ -100,7 +98,7 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
     case Phase::kEnding:
       for (int i = 0; i < run_.num_axes; ++i) {
         if (!reported_[i] && now - phase_since_ >= options_.peer_timeout) {
-          Fail("no report on " + options_.report_channels[i] + " for rep " +
+          Fail("no report on " + AxisReportChannel(i) + " for rep " +
                std::to_string(rep_) + " within " + FormatSeconds(options_.peer_timeout) +
                ": is axis_agent --axis " + std::to_string(i) + " running?");
           return;

@@ -4,8 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "axis_agent/axis_learner.h"
-#include "core/protocol_counters.h"
+#include "core/axis_report.h"
+#include "protocol/outboxes.h"
+#include "protocol/protocol_counters.h"
 #include "dlc/axis_report_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
@@ -33,18 +34,12 @@ class RepetitionCoordinator {
   using TimePoint = ProtocolClock::time_point;
   using Duration = ProtocolClock::duration;
 
-  class Outbox {
-   public:
-    virtual ~Outbox() = default;
-    virtual void SendRepetition(const repetition_t& message) = 0;
-  };
+  using Outbox = CoordinatorOutbox;
 
   struct Options {
     Duration heartbeat = std::chrono::milliseconds(50);
     Duration peer_timeout = std::chrono::seconds(10);
     int stop_repeats = 5;
-    std::string status_channel = "PLANT_STATUS";
-    std::vector<std::string> report_channels;  ///< default AXIS<i>_REPORT
   };
 
   struct Run {

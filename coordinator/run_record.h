@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "axis_agent/axis_learner.h"
+#include "core/axis_report.h"
 
 namespace dlc {
 

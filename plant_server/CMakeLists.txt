@@ -1,9 +1,9 @@
-# dlc_plant: the plant interface and models, and the plant's protocol endpoint (no LCM).
-file(GLOB DLC_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER DLC_PLANT_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
-add_library(dlc_plant STATIC ${DLC_PLANT_SOURCES})
-target_link_libraries(dlc_plant PUBLIC dlc_core dlc_lcmtypes)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
-  add_executable(plant_server main.cc)
-  target_link_libraries(plant_server PRIVATE dlc_plant dlc_transport)
-endif()
+# dlc_plant_models: the Plant interface and the models (coupled LTI, polar robot), no LCM.
+dlc_add_library(dlc_plant_models
+  SOURCES coupled_lti_plant.cc ltv_discretization.cc plant.cc plant_factory.cc
+          polar_robot_dynamics.cc polar_robot_plant.cc
+  DEPS dlc_core)
+
+# dlc_plant_endpoint: the plant's side of the protocol; plant_server: it over LCM.
+dlc_add_library(dlc_plant_endpoint SOURCES plant_endpoint.cc DEPS dlc_plant_models dlc_protocol)
+dlc_add_program(plant_server SOURCES main.cc DEPS dlc_plant_endpoint dlc_lcm_bus)

@@ -12,30 +12,14 @@
 #include "core/scenario.h"
 #include "plant_server/plant.h"
 #include "plant_server/plant_endpoint.h"
-#include "transport/channels.h"
+#include "protocol/outboxes.h"
+#include "protocol/wiring.h"
 #include "transport/endpoint_driver.h"
-#include "transport/lcm_node.h"
+#include "transport/process_bus.h"
 #include "transport/process_main.h"
 
 namespace dlc {
 namespace {
-
-class LcmPlantOutbox final : public PlantEndpoint::Outbox {
- public:
-  explicit LcmPlantOutbox(LcmNode& node, int num_axes) : node_(node) {
-    for (int i = 0; i < num_axes; ++i) output_channels_.push_back(AxisOutputChannel(i));
-  }
-  void SendOutput(int axis, const axis_output_t& message) override {
-    PublishStamped(node_, output_channels_[axis], message);
-  }
-  void SendStatus(const plant_status_t& message) override {
-    PublishStamped(node_, PlantStatusChannel(), message);
-  }
-
- private:
-  LcmNode& node_;
-  std::vector<std::string> output_channels_;
-};
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc plant_server: the plant of a dlc run, over LCM"};
@@ -51,35 +35,23 @@ int Main(int argc, char** argv) {
     std::unique_ptr<Plant> plant = MakePlant(scenario);
     const int num_axes = plant->num_axes();
 
-    LcmNode node(common.lcm_url);
-    LcmPlantOutbox outbox(node, num_axes);
+    ProcessBus process_bus(common.lcm_url);
+    Bus& bus = process_bus.bus();
+    BusPlantOutbox outbox(bus, num_axes);
     PlantEndpoint::Options options;
     options.retransmit_interval = std::chrono::duration_cast<ProtocolClock::duration>(
         std::chrono::duration<double, std::milli>(retransmit_ms));
     options.peer_timeout = common.peer_timeout();
     options.session = common.session;
-    options.repetition_channel = RepetitionChannel();
-    for (int i = 0; i < num_axes; ++i) options.input_channels.push_back(AxisInputChannel(i));
 
-    EndpointDriver<PlantEndpoint> driver(node);
-    driver.Subscribe<repetition_t>(
-        RepetitionChannel(),
-        [](PlantEndpoint& e, const repetition_t& m, ProtocolClock::time_point now) {
-          e.OnRepetition(m, now);
-        });
-    for (int i = 0; i < num_axes; ++i) {
-      driver.Subscribe<axis_input_t>(
-          AxisInputChannel(i),
-          [i](PlantEndpoint& e, const axis_input_t& m, ProtocolClock::time_point now) {
-            e.OnInput(i, m, now);
-          });
-    }
-    PlantEndpoint endpoint(std::move(plant), outbox, options, ProtocolClock::now());
+    EndpointDriver<PlantEndpoint> driver(bus);
+    WirePlant(driver, num_axes);
+    PlantEndpoint endpoint(std::move(plant), outbox, options, bus.Now());
     driver.Attach(&endpoint);
     std::cerr << "plant_server: " << scenario.name << ", " << num_axes << " axes, p = "
-              << scenario.steps() << ", LCM " << node.url() << '\n';
+              << scenario.steps() << ", LCM " << bus.url() << '\n';
     const bool interrupted = driver.Run();
-    return ReportEndOfRun("plant_server", node, endpoint.Summary(), interrupted,
+    return ReportEndOfRun("plant_server", bus, endpoint.Summary(), interrupted,
                           endpoint.failure());
   });
 }

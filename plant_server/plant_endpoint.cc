@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/text_format.h"
+#include "protocol/channels.h"
 
 namespace dlc {
 
@@ -19,14 +20,9 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       outputs_(num_axes_),
       inputs_(Eigen::VectorXd::Zero(num_axes_)),
       answered_(num_axes_, false),
-      coordinator_(options_.repetition_channel, options_.peer_timeout, now),
+      coordinator_(RepetitionChannel(), options_.peer_timeout, now),
       axis_heard_(num_axes_, now) {
   if (options_.session != 0) coordinator_.Pin(options_.session);
-  if (options_.input_channels.empty()) {
-    for (int i = 0; i < num_axes_; ++i) {
-      options_.input_channels.push_back("AXIS" + std::to_string(i) + "_INPUT");
-    }
-  }
 }
 
 void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
@@ -139,7 +135,7 @@ void PlantEndpoint::OnTimer(TimePoint now) {
   if (state_ != plant_status_t::RUNNING) return;
   for (int i = 0; i < num_axes_; ++i) {
     if (!answered_[i] && now - axis_heard_[i] >= options_.peer_timeout) {
-      Fail("no reply on " + options_.input_channels[i] + " to rep " + std::to_string(rep_) +
+      Fail("no reply on " + AxisInputChannel(i) + " to rep " + std::to_string(rep_) +
            " step " + std::to_string(plant_->step()) + " for " + FormatSeconds(options_.peer_timeout) +
            ": is axis_agent --axis " + std::to_string(i) + " running?");
       return;

@@ -6,8 +6,9 @@
 
 #include <Eigen/Dense>
 
-#include "core/coordinator_watch.h"
-#include "core/protocol_counters.h"
+#include "protocol/coordinator_watch.h"
+#include "protocol/outboxes.h"
+#include "protocol/protocol_counters.h"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "dlc/plant_status_t.hpp"
@@ -42,21 +43,13 @@ class PlantEndpoint {
   using TimePoint = ProtocolClock::time_point;
   using Duration = ProtocolClock::duration;
 
-  class Outbox {
-   public:
-    virtual ~Outbox() = default;
-    virtual void SendOutput(int axis, const axis_output_t& message) = 0;
-    virtual void SendStatus(const plant_status_t& message) = 0;
-  };
+  using Outbox = PlantOutbox;
 
   struct Options {
     Duration retransmit_interval = std::chrono::milliseconds(20);
     Duration peer_timeout = std::chrono::seconds(10);
-    std::string repetition_channel = "DLC_REPETITION";
     /// Non-zero: the run's session, given up front; no other session is ever adopted.
     int64_t session = 0;
-    /// input_channels[i] names AXIS<i>_INPUT in failure messages; defaults when empty.
-    std::vector<std::string> input_channels;
   };
 
   /// `plant` must outlive nothing: the endpoint owns it. `outbox` must outlive the endpoint.

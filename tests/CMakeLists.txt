@@ -1,13 +1,12 @@
 # Every tests/*_test.cc is one GoogleTest program linked against all dlc libraries.
 include(GoogleTest)
+set(DLC_TEST_LIBRARIES dlc_study dlc_launch dlc_plant_endpoint dlc_agent_endpoint dlc_coordinator
+                       dlc_lcm_bus dlc_netns)
 file(GLOB DLC_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(test_source ${DLC_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE dlc_study GTest::gtest GTest::gtest_main)
-  if(TARGET dlc_transport)
-    target_link_libraries(${test_name} PRIVATE dlc_transport)
-  endif()
+  target_link_libraries(${test_name} PRIVATE ${DLC_TEST_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE
     DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

@@ -1,6 +1,7 @@
 // RepetitionCoordinator driven message by message, and the whole lock-step protocol (plant,
-// agents, coordinator endpoints) over an in-memory network that loses, duplicates and reorders
-// messages: its record must equal the in-process study's bit for bit.
+// agents, coordinator endpoints, each on its own InMemoryBus and wired as the processes are)
+// over an in-memory network that loses, duplicates and reorders messages: its record must equal
+// the in-process study's bit for bit.
 #include "coordinator/repetition_coordinator.h"
 
 #include <deque>
@@ -13,11 +14,15 @@
 #include <gtest/gtest.h>
 
 #include "axis_agent/agent_endpoint.h"
-#include "axis_agent/report_message.h"
 #include "axis_agent/agent_store.h"
 #include "cli/study.h"
 #include "plant_server/plant_endpoint.h"
+#include "protocol/outboxes.h"
+#include "protocol/report_message.h"
+#include "protocol/wiring.h"
 #include "tests/test_support.h"
+#include "transport/endpoint_driver.h"
+#include "transport/in_memory_bus.h"
 
 namespace dlc {
 namespace {
@@ -175,149 +180,93 @@ TEST(ReportMessageTest, FromMessageInvertsToMessage) {
 
 // --- the three endpoints over an unreliable in-memory network ---------------------------------
 
-/// Delivers messages after a random delay (so they are reordered), drops and duplicates some,
-/// all from a fixed seed. Virtual time: nothing here sleeps.
-class LossyNetwork {
- public:
-  LossyNetwork(double drop, double duplicate, unsigned seed)
-      : drop_(drop), duplicate_(duplicate), random_(seed) {}
-
-  void Post(std::function<void(TimePoint)> deliver) {
-    const int copies = Chance(duplicate_) ? 2 : 1;
-    for (int c = 0; c < copies; ++c) {
-      if (Chance(drop_)) continue;
-      const auto delay = std::chrono::microseconds(std::uniform_int_distribution<int>(10, 3000)(random_));
-      queue_.emplace(now_ + delay, deliver);
-    }
+/// One axis_agent process on the in-memory network: its bus, outbox, driver and endpoint, wired
+/// as axis_agent's main wires them. Destroying it is a SIGKILL: what it did not save is lost.
+struct AgentProcess {
+  AgentProcess(InMemoryNetwork& net, const Scenario& scenario, int axis, const AgentStore* store)
+      : bus(net, "axis_agent" + std::to_string(axis)),
+        outbox(bus, axis),
+        driver(bus),
+        endpoint(MakeAxisLearner(scenario, axis), scenario.learning.output, outbox, store,
+                 AgentEndpoint::Options{}, bus.Now()) {
+    WireAgent(driver, axis);
+    driver.Attach(&endpoint);
   }
-  bool empty() const { return queue_.empty(); }
-  TimePoint next() const { return queue_.begin()->first; }
-  TimePoint now() const { return now_; }
-  void DeliverNext() {
-    auto it = queue_.begin();
-    now_ = it->first;
-    auto deliver = std::move(it->second);
-    queue_.erase(it);
-    deliver(now_);
-  }
-  void AdvanceTo(TimePoint t) { now_ = std::max(now_, t); }
-
- private:
-  bool Chance(double p) { return std::uniform_real_distribution<double>(0, 1)(random_) < p; }
-  double drop_, duplicate_;
-  std::mt19937 random_;
-  TimePoint now_{};
-  std::multimap<TimePoint, std::function<void(TimePoint)>> queue_;
+  InMemoryBus bus;
+  BusAgentOutbox outbox;
+  EndpointDriver<AgentEndpoint> driver;
+  AgentEndpoint endpoint;
 };
 
-struct Wiring : PlantEndpoint::Outbox, RepetitionCoordinator::Outbox {
-  LossyNetwork* net;
-  PlantEndpoint* plant = nullptr;
-  std::vector<std::unique_ptr<AgentEndpoint>>* agents = nullptr;
-  RepetitionCoordinator* coordinator = nullptr;
-
-  std::vector<TimePoint> down_until;  // an agent being restarted hears nothing
-
-  bool Up(int axis, TimePoint t) const { return t >= down_until[axis]; }
-  void SendOutput(int axis, const axis_output_t& m) override {
-    net->Post([this, axis, m](TimePoint t) {
-      if (Up(axis, t)) (*agents)[axis]->OnOutput(m, t);
-    });
-  }
-  void SendStatus(const plant_status_t& m) override {
-    net->Post([this, m](TimePoint t) { coordinator->OnPlantStatus(m, t); });
-  }
-  void SendRepetition(const repetition_t& m) override {
-    net->Post([this, m](TimePoint t) {
-      plant->OnRepetition(m, t);
-      for (size_t i = 0; i < agents->size(); ++i) {
-        if (Up(static_cast<int>(i), t)) (*agents)[i]->OnRepetition(m, t);
-      }
-    });
-  }
-};
-
-struct AgentWiring : AgentEndpoint::Outbox {
-  int axis;
-  Wiring* w;
-  void SendInput(const axis_input_t& m) override {
-    w->net->Post([this, m](TimePoint t) { w->plant->OnInput(axis, m, t); });
-  }
-  void SendReport(const axis_report_t& m) override {
-    w->net->Post([this, m](TimePoint t) { w->coordinator->OnReport(axis, m, t); });
-  }
-};
-
-/// Runs the endpoints over `LossyNetwork`. With kill_probability > 0, after each delivery agent
-/// `victim` is, with that probability, destroyed (SIGKILL) and 30 ms later replaced by a new
-/// endpoint resuming from the same AgentStore folder; returns how often in `kills`.
+/// Runs the endpoints, each on its own InMemoryBus, over an InMemoryNetwork that loses,
+/// duplicates and reorders (latency 10 µs to 3 ms) from `seed`. With kill_probability > 0, after
+/// each delivery agent `victim` is, with that probability, destroyed (SIGKILL) and 30 ms later
+/// replaced by a new process resuming from the same AgentStore folder; returns how often in
+/// `kills`.
 RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate, unsigned seed,
                          double kill_probability = 0.0, int* kills = nullptr) {
-  LossyNetwork net(drop, duplicate, seed);
+  InMemoryNetwork::Options link;
+  link.drop = drop;
+  link.duplicate = duplicate;
+  link.min_latency = std::chrono::microseconds(10);
+  link.max_latency = std::chrono::microseconds(3000);
+  link.seed = seed;
+  InMemoryNetwork net(link);
   std::mt19937 killer(seed + 1000);
-  const int victim = scenario.num_axes() - 1;
+  const int m = scenario.num_axes();
+  const int victim = m - 1;
   const test::FreshDir dir("lockstep_protocol_" + std::to_string(seed));
   std::vector<std::unique_ptr<AgentStore>> stores;
-  for (int i = 0; i < scenario.num_axes(); ++i) {
-    stores.push_back(std::make_unique<AgentStore>(dir.string(), i));
-  }
-  Wiring wiring;
-  wiring.net = &net;
-  wiring.down_until.assign(scenario.num_axes(), TimePoint{});
-  std::vector<std::unique_ptr<AgentEndpoint>> agents;
-  std::vector<std::unique_ptr<AgentWiring>> agent_wiring;
-  PlantEndpoint plant(MakePlant(scenario), wiring, PlantEndpoint::Options{}, net.now());
-  for (int i = 0; i < scenario.num_axes(); ++i) {
-    agent_wiring.push_back(std::make_unique<AgentWiring>());
-    agent_wiring.back()->axis = i;
-    agent_wiring.back()->w = &wiring;
-    agents.push_back(std::make_unique<AgentEndpoint>(
-        MakeAxisLearner(scenario, i), scenario.learning.output, *agent_wiring.back(),
-        stores[i].get(), AgentEndpoint::Options{}, net.now()));
-  }
-  wiring.plant = &plant;
-  wiring.agents = &agents;
-  RepetitionCoordinator::Run run{kSession, scenario.num_axes(), scenario.steps(),
-                                 scenario.repetitions, scenario.tolerance};
-  RepetitionCoordinator coordinator(run, wiring, RepetitionCoordinator::Options{}, {}, net.now());
-  wiring.coordinator = &coordinator;
+  for (int i = 0; i < m; ++i) stores.push_back(std::make_unique<AgentStore>(dir.string(), i));
 
-  // Events in time order: deliveries, and each endpoint's timer at its deadline.
-  for (long events = 0; !coordinator.finished() && events < 10000000; ++events) {
-    TimePoint timer = std::min(plant.next_deadline(), coordinator.next_deadline());
-    for (auto& a : agents) timer = std::min(timer, a->next_deadline());
-    if (!net.empty() && net.next() <= timer) {
-      net.DeliverNext();
-      if (kill_probability > 0 && net.now() >= wiring.down_until[victim] &&
-          std::uniform_real_distribution<double>(0, 1)(killer) < kill_probability) {
-        // Killed now; the restarted process is up 30 ms later with only what it saved.
-        wiring.down_until[victim] = net.now() + milliseconds(30);
-        agents[victim] = std::make_unique<AgentEndpoint>(
-            MakeAxisLearner(scenario, victim), scenario.learning.output,
-            *agent_wiring[victim], stores[victim].get(), AgentEndpoint::Options{},
-            wiring.down_until[victim]);
-        if (kills != nullptr) ++*kills;
-      }
-    } else {
-      net.AdvanceTo(timer);
-      plant.OnTimer(net.now());
-      coordinator.OnTimer(net.now());
-      for (auto& a : agents) a->OnTimer(net.now());
-    }
-    EXPECT_TRUE(plant.failure().empty()) << plant.failure();
-    if (!plant.failure().empty()) break;
+  InMemoryBus plant_bus(net, "plant_server");
+  BusPlantOutbox plant_outbox(plant_bus, m);
+  EndpointDriver<PlantEndpoint> plant_driver(plant_bus);
+  WirePlant(plant_driver, m);
+  PlantEndpoint plant(MakePlant(scenario), plant_outbox, PlantEndpoint::Options{}, net.now());
+  plant_driver.Attach(&plant);
+
+  std::vector<std::unique_ptr<AgentProcess>> agents;
+  for (int i = 0; i < m; ++i) {
+    agents.push_back(std::make_unique<AgentProcess>(net, scenario, i, stores[i].get()));
   }
+
+  InMemoryBus coordinator_bus(net, "coordinator");
+  BusCoordinatorOutbox coordinator_outbox(coordinator_bus);
+  EndpointDriver<RepetitionCoordinator> coordinator_driver(coordinator_bus);
+  WireCoordinator(coordinator_driver, m);
+  RepetitionCoordinator::Run run{kSession, m, scenario.steps(), scenario.repetitions,
+                                 scenario.tolerance};
+  RepetitionCoordinator coordinator(run, coordinator_outbox, RepetitionCoordinator::Options{}, {},
+                                    net.now());
+  coordinator_driver.Attach(&coordinator);
+
+  if (kill_probability > 0) {
+    net.SetAfterEachDelivery([&] {
+      if (!agents[victim] || std::uniform_real_distribution<double>(0, 1)(killer) >= kill_probability) {
+        return;
+      }
+      agents[victim].reset();  // killed now; up again 30 ms later with only what it saved
+      if (kills != nullptr) ++*kills;
+      net.ScheduleAt(net.now() + milliseconds(30), [&] {
+        agents[victim] = std::make_unique<AgentProcess>(net, scenario, victim, stores[victim].get());
+      });
+    });
+  }
+  net.RunUntil([&] { return coordinator.finished() || !plant.failure().empty(); }, 10000000);
+  EXPECT_TRUE(plant.failure().empty()) << plant.failure();
   EXPECT_TRUE(coordinator.finished());
   EXPECT_TRUE(coordinator.failure().empty()) << coordinator.failure();
   if (drop > 0) {
     EXPECT_GT(plant.retransmissions(), 0);
+    EXPECT_GT(net.dropped(), 0);
   }
   if (duplicate > 0) {
     EXPECT_GT(plant.ignored().duplicate + plant.ignored().stale, 0);
   }
   RunRecord record;
   record.sample_time = scenario.sample_time;
-  record.num_axes = scenario.num_axes();
+  record.num_axes = m;
   record.repetitions = coordinator.repetitions();
   return record;
 }

@@ -1,31 +1,44 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <utility>
 
-#include "core/protocol_counters.h"
-#include "transport/lcm_node.h"
+#include "transport/bus.h"
 
 namespace dlc {
 
 /// Runs one protocol endpoint (PlantEndpoint, AgentEndpoint, RepetitionCoordinator: anything
-/// with OnTimer(now), next_deadline() and finished()) on an LcmNode: message handlers get the
-/// current time, one Asio timer is kept armed at the endpoint's next deadline, and the loop ends
-/// when the endpoint has finished (or on SIGINT/SIGTERM).
+/// with OnTimer(now), next_deadline() and finished()) on a Bus: message handlers get the bus's
+/// current time, one bus timer is kept armed at the endpoint's next deadline, and the loop ends
+/// when the endpoint has finished (or on SIGINT/SIGTERM for a process bus).
+///
+/// Precondition: the bus outlives the driver, and the driver outlives every Run() of the bus
+/// (its subscriptions point here).
 template <class Endpoint>
 class EndpointDriver {
  public:
-  explicit EndpointDriver(LcmNode& node) : node_(node), timer_(node.io()) {}
+  explicit EndpointDriver(Bus& bus) : bus_(bus) {}
+  ~EndpointDriver() {
+    if (armed_) bus_.Cancel(timer_);
+  }
+  EndpointDriver(const EndpointDriver&) = delete;
+  EndpointDriver& operator=(const EndpointDriver&) = delete;
 
-  /// The endpoint to drive; must be set before Run() and outlive it.
-  void Attach(Endpoint* endpoint) { endpoint_ = endpoint; }
+  Bus& bus() { return bus_; }
+
+  /// The endpoint to drive; must be set before Run() and outlive it. Arms its timer.
+  void Attach(Endpoint* endpoint) {
+    endpoint_ = endpoint;
+    Update();
+  }
 
   /// Subscribes `channel`; each message is handed to `handle(endpoint, message, now)`.
   template <class Msg, class Handle>
   void Subscribe(const std::string& channel, Handle handle) {
-    node_.Subscribe<Msg>(channel, [this, handle](const Msg& message) {
+    bus_.Subscribe<Msg>(channel, [this, handle](const Msg& message) {
       if (endpoint_ == nullptr || endpoint_->finished()) return;
-      handle(*endpoint_, message, ProtocolClock::now());
+      handle(*endpoint_, message, bus_.Now());
       Update();
     });
   }
@@ -34,33 +47,32 @@ class EndpointDriver {
   bool Run() {
     Update();
     if (endpoint_->finished()) return false;
-    return node_.Run();
+    return bus_.Run();
   }
 
  private:
   void Update() {
     if (endpoint_->finished()) {
-      node_.Stop();
+      bus_.Stop();
       return;
     }
-    const ProtocolClock::time_point deadline = endpoint_->next_deadline();
+    const Bus::TimePoint deadline = endpoint_->next_deadline();
     if (armed_ && deadline == armed_at_) return;
+    if (armed_) bus_.Cancel(timer_);
     armed_ = true;
     armed_at_ = deadline;
-    timer_.expires_at(deadline);  // cancels the previous wait
-    timer_.async_wait([this](const boost::system::error_code& error) {
-      if (error) return;  // re-armed or cancelled
+    timer_ = bus_.ScheduleAt(deadline, [this] {
       armed_ = false;
-      endpoint_->OnTimer(ProtocolClock::now());
+      endpoint_->OnTimer(bus_.Now());
       Update();
     });
   }
 
-  LcmNode& node_;
+  Bus& bus_;
   Endpoint* endpoint_ = nullptr;
-  boost::asio::steady_timer timer_;
+  Bus::TimerId timer_ = 0;
   bool armed_ = false;
-  ProtocolClock::time_point armed_at_{};
+  Bus::TimePoint armed_at_{};
 };
 
 }  // namespace dlc

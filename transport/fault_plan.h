@@ -6,7 +6,7 @@
 
 namespace dlc {
 
-/// Faults an LcmNode injects into what it receives, to test a protocol against a bad network
+/// Faults a FaultyBus injects into what it receives, to test a protocol against a bad network
 /// without one: each message, independently per subscription, is duplicated with probability
 /// `duplicate`; each copy is then lost with probability `drop`, or else held back with
 /// probability `delay` for a uniform time in (0, max_delay] (so messages get reordered).

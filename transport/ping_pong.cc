@@ -10,7 +10,7 @@
 
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
-#include "transport/lcm_node.h"
+#include "transport/lcm_bus.h"
 
 namespace dlc {
 namespace {
@@ -22,7 +22,7 @@ constexpr int kStopStep = -1;  // a ping with this step ends the echo process
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the measuring process
   int status = 0;
   try {
-    LcmNode node(options.url);
+    LcmBus node(options.url);
     boost::asio::steady_timer idle(node.io());
     auto arm_idle = [&] {
       idle.expires_after(options.timeout);
@@ -65,7 +65,7 @@ PingPongResult MeasureLcmPingPong(const PingPongOptions& options) {
   if (options.round_trips <= 0 || options.warmup < 1) {
     throw std::invalid_argument("ping-pong needs round_trips >= 1 and warmup >= 1");
   }
-  const std::int64_t session = (static_cast<std::int64_t>(::getpid()) << 32) ^ LcmNode::NowMicros();
+  const std::int64_t session = (static_cast<std::int64_t>(::getpid()) << 32) ^ WallClockMicros();
   std::fflush(nullptr);  // don't let the child flush the parent's buffered output again
   const pid_t child = ::fork();
   if (child < 0) throw std::runtime_error("ping-pong: fork failed");
@@ -76,7 +76,7 @@ PingPongResult MeasureLcmPingPong(const PingPongOptions& options) {
   bool child_reaped = false;
   int child_status = 0;
   {
-    LcmNode node(options.url);
+    LcmBus node(options.url);
     boost::asio::steady_timer retransmit(node.io());
     boost::asio::steady_timer deadline(node.io());
     const int total = options.warmup + options.round_trips;
@@ -85,7 +85,7 @@ PingPongResult MeasureLcmPingPong(const PingPongOptions& options) {
 
     auto send_ping = [&](int step) {
       axis_output_t ping{};
-      ping.utime = LcmNode::NowMicros();
+      ping.utime = WallClockMicros();
       ping.session = session;
       ping.rep = 1;
       ping.step = step;

@@ -32,8 +32,8 @@ inline constexpr char kPongChannel[] = "DLC_PONG";
 
 /// Forks an echo process that answers every axis_output_t on DLC_PING with an axis_input_t on
 /// DLC_PONG (same session, rep, step), then plays ping-pong with it, one message in flight, both
-/// sides on an LcmNode. Reaps the echo process before returning.
-/// Precondition: call it from a single-threaded process (it forks), with no LcmNode alive.
+/// sides on an LcmBus. Reaps the echo process before returning.
+/// Precondition: call it from a single-threaded process (it forks), with no LcmBus alive.
 /// Throws std::runtime_error naming the channel when the echo never answers, or when it died.
 PingPongResult MeasureLcmPingPong(const PingPongOptions& options = {});
 

@@ -3,8 +3,6 @@
 #include <chrono>
 #include <exception>
 #include <iostream>
-#include <limits>
-#include <random>
 
 namespace dlc {
 
@@ -22,24 +20,16 @@ void ProcessOptions::AddTo(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
 }
 
-int64_t NewSessionId() {
-  std::random_device entropy;
-  std::mt19937_64 generator((static_cast<uint64_t>(entropy()) << 32) ^ entropy() ^
-                            static_cast<uint64_t>(LcmNode::NowMicros()));
-  std::uniform_int_distribution<int64_t> any(1, std::numeric_limits<int64_t>::max());
-  return any(generator);
-}
-
-ProtocolClock::duration ProcessOptions::peer_timeout() const {
-  return std::chrono::duration_cast<ProtocolClock::duration>(
+BusClock::duration ProcessOptions::peer_timeout() const {
+  return std::chrono::duration_cast<BusClock::duration>(
       std::chrono::duration<double>(peer_timeout_seconds));
 }
 
-int ReportEndOfRun(const std::string& who, const LcmNode& node, const std::string& summary,
+int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure) {
-  std::cerr << summary << ", undecodable " << node.decode_failures();
-  const LcmNode::InjectedFaults& faults = node.injected_faults();
-  if (faults.delayed + faults.dropped + faults.duplicated > 0) {  // $DLC_LCM_FAULTS of a test
+  std::cerr << summary << ", undecodable " << bus.decode_failures();
+  const InjectedFaults faults = bus.injected_faults();
+  if (faults.total() > 0) {  // $DLC_LCM_FAULTS of a test
     std::cerr << ", injected receive faults: delayed " << faults.delayed << ", dropped "
               << faults.dropped << ", duplicated " << faults.duplicated;
   }

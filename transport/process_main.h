@@ -6,8 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/protocol_counters.h"
-#include "transport/lcm_node.h"
+#include "transport/bus.h"
 
 namespace dlc {
 
@@ -30,30 +29,19 @@ struct ProcessOptions {
   void AddTo(CLI::App& app);
 
   /// --peer-timeout as the protocol clock's duration.
-  ProtocolClock::duration peer_timeout() const;
+  BusClock::duration peer_timeout() const;
 };
-
-/// A new random session id, non-zero.
-int64_t NewSessionId();
-
-/// Publishes `message` on `channel` with utime set to now: what every outbox of the run's
-/// processes does with the messages its endpoint hands it.
-template <class Msg>
-void PublishStamped(LcmNode& node, const std::string& channel, Msg message) {
-  message.utime = LcmNode::NowMicros();
-  node.Publish(channel, message);
-}
 
 /// Exit codes of the run's processes.
 inline constexpr int kExitFailed = 1;        // the run failed; the reason is on stderr
 inline constexpr int kExitBadUsage = 2;      // options that cannot work together; one line says why
 inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM ended it first
 
-/// Reports on stderr how an endpoint's run ended: one line with `summary`, the node's count of
+/// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
 /// undecodable messages and any receive faults injected by $DLC_LCM_FAULTS; then
 /// "<who>: interrupted" or `failure`, if either. Returns kExitInterrupted, kExitFailed, or 0
 /// when the endpoint finished without failure.
-int ReportEndOfRun(const std::string& who, const LcmNode& node, const std::string& summary,
+int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure);
 
 /// Runs `body` and returns its exit code; an exception escaping it becomes one line

@@ -12,7 +12,7 @@
 #   DLC_TEST_OUT (a fresh-per-build folder ${DLC_BINARY_DIR}/integration/<name> for its files).
 # DEPENDS lists the targets it runs; a script should check they exist and say which to build.
 #   dlc_add_integration_program(NAME tool SOURCES a.cc...)  builds ${DLC_BIN}/tool linked to the
-#   dlc libraries (dlc_study + dlc_transport).
+#   dlc libraries (DLC_TEST_LIBRARIES).
 set(DLC_INTEGRATION_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(DLC_IN_NETNS ${CMAKE_SOURCE_DIR}/scripts/in_netns)
 if(NOT DEFINED DLC_JAR)
@@ -22,7 +22,7 @@ endif()
 function(dlc_add_integration_program)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
-  target_link_libraries(${ARG_NAME} PRIVATE dlc_study dlc_transport)
+  target_link_libraries(${ARG_NAME} PRIVATE ${DLC_TEST_LIBRARIES})
   target_compile_definitions(${ARG_NAME} PRIVATE
     DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}")
 endfunction()

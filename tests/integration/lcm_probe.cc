@@ -22,8 +22,8 @@
 #include "dlc/axis_report_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
-#include "transport/channels.h"
-#include "transport/lcm_node.h"
+#include "protocol/channels.h"
+#include "transport/lcm_bus.h"
 
 namespace dlc {
 namespace {
@@ -75,9 +75,9 @@ Options Parse(int argc, char** argv) {
   return o;
 }
 
-void PublishRound(LcmNode& node, int round, int axes) {
+void PublishRound(LcmBus& node, int round, int axes) {
   repetition_t repetition{};
-  repetition.utime = LcmNode::NowMicros();
+  repetition.utime = WallClockMicros();
   repetition.session = kSession;
   repetition.rep = round;
   repetition.steps = 100;
@@ -85,7 +85,7 @@ void PublishRound(LcmNode& node, int round, int axes) {
   node.Publish(RepetitionChannel(), repetition);
 
   plant_status_t status{};
-  status.utime = LcmNode::NowMicros();
+  status.utime = WallClockMicros();
   status.session = kSession;
   status.rep = round;
   status.step = 7;
@@ -96,7 +96,7 @@ void PublishRound(LcmNode& node, int round, int axes) {
 
   for (int i = 0; i < axes; ++i) {
     axis_output_t output{};
-    output.utime = LcmNode::NowMicros();
+    output.utime = WallClockMicros();
     output.session = kSession;
     output.rep = round;
     output.step = 10 + i;
@@ -105,7 +105,7 @@ void PublishRound(LcmNode& node, int round, int axes) {
     node.Publish(AxisOutputChannel(i), output);
 
     axis_input_t input{};
-    input.utime = LcmNode::NowMicros();
+    input.utime = WallClockMicros();
     input.session = kSession;
     input.rep = round;
     input.step = 20 + i;
@@ -114,7 +114,7 @@ void PublishRound(LcmNode& node, int round, int axes) {
     node.Publish(AxisInputChannel(i), input);
 
     axis_report_t report{};
-    report.utime = LcmNode::NowMicros();
+    report.utime = WallClockMicros();
     report.session = kSession;
     report.rep = round;
     report.axis = i;
@@ -130,7 +130,7 @@ void PublishRound(LcmNode& node, int round, int axes) {
 }
 
 int Publish(const Options& o) {
-  LcmNode node(o.url);
+  LcmBus node(o.url);
   for (int round = 1; round <= o.rounds; ++round) {
     PublishRound(node, round, o.axes);
     ::usleep(static_cast<useconds_t>(o.interval_ms) * 1000);
@@ -139,7 +139,7 @@ int Publish(const Options& o) {
   stop.session = kSession;
   stop.phase = repetition_t::STOP;
   for (int i = 0; i < 20; ++i) {  // UDP may lose some; the counter needs one
-    stop.utime = LcmNode::NowMicros();
+    stop.utime = WallClockMicros();
     node.Publish(RepetitionChannel(), stop);
     ::usleep(2000);
   }
@@ -151,7 +151,7 @@ int Publish(const Options& o) {
 }
 
 int Count(const Options& o) {
-  LcmNode node(o.url);
+  LcmBus node(o.url);
   std::map<std::string, long> counts;
   auto counter = [&](const std::string& channel) {
     counts[channel] = 0;

@@ -17,13 +17,13 @@
 #include "dlc/axis_report_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
-#include "transport/channels.h"
-#include "transport/lcm_node.h"
+#include "protocol/channels.h"
+#include "transport/lcm_bus.h"
 
 namespace {
 
 struct Rogue {
-  dlc::LcmNode& node;
+  dlc::LcmBus& node;
   int axes;
   int steps;
   int64_t real_session = 0;
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
     else if (flag == "--axes") axes = std::atoi(argv[i + 1]);
     else if (flag == "--steps") steps = std::atoi(argv[i + 1]);
   }
-  dlc::LcmNode node(url);
+  dlc::LcmBus node(url);
   Rogue rogue{node, axes, steps};
   node.Subscribe<dlc::repetition_t>(dlc::RepetitionChannel(), [&rogue](const dlc::repetition_t& m) {
     if (m.session != rogue.foreign) {

@@ -1,4 +1,4 @@
-#include "core/coordinator_watch.h"
+#include "protocol/coordinator_watch.h"
 
 #include "core/text_format.h"
 

@@ -4,11 +4,13 @@
 #include <cstdint>
 #include <string>
 
+#include "transport/bus.h"
+
 namespace dlc {
 
 /// The clock the repetition protocol's endpoints reason with. Endpoints never read it
 /// themselves: every handler is given `now`, so tests drive time explicitly.
-using ProtocolClock = std::chrono::steady_clock;
+using ProtocolClock = BusClock;
 
 /// Why a protocol message was dropped. Every endpoint counts them; none of them changes state.
 struct IgnoredMessages {

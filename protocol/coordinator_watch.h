@@ -4,7 +4,7 @@
 #include <string>
 #include <utility>
 
-#include "core/protocol_counters.h"
+#include "protocol/protocol_counters.h"
 
 namespace dlc {
 

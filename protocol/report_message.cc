@@ -1,4 +1,4 @@
-#include "axis_agent/report_message.h"
+#include "protocol/report_message.h"
 
 namespace dlc {
 namespace {

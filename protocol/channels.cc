@@ -1,4 +1,4 @@
-#include "transport/channels.h"
+#include "protocol/channels.h"
 
 #include <stdexcept>
 

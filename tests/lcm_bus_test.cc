@@ -1,8 +1,8 @@
-// LcmNode over memq:// (in-process, no network): round trips, exact channels, decode-failure
-// counting, timers and signals on the same loop. The udpm parts (no-route error, ping-pong
+// LcmBus over memq:// (in-process, no network): round trips, exact channels, decode-failure
+// counting, timers and signals on the same loop; FaultyBus's injected faults over it. The udpm parts (no-route error, ping-pong
 // between two processes) run in a forked child inside a private network namespace and are
 // skipped when namespaces are unavailable.
-#include "transport/lcm_node.h"
+#include "transport/lcm_bus.h"
 
 #include <sched.h>
 #include <sys/wait.h>
@@ -20,8 +20,10 @@
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "dlc/axis_report_t.hpp"
-#include "transport/channels.h"
+#include "protocol/channels.h"
+#include "transport/faulty_bus.h"
 #include "transport/ping_pong.h"
+#include "transport/process_bus.h"
 #include "transport/private_netns.h"
 
 namespace dlc {
@@ -46,42 +48,37 @@ std::vector<std::uint8_t> Encode(const axis_output_t& m) {
   return bytes;
 }
 
-// Runs `node` until a handler stops it, with a safety deadline so the test always ends.
-// Returns false if the deadline, not a handler, ended the run.
-bool RunBounded(LcmNode& node, std::chrono::milliseconds limit = std::chrono::seconds(5)) {
+// Runs `node` until a handler stops it, with a safety deadline (a bus timer) so the test always
+// ends. Returns false if the deadline, not a handler, ended the run.
+bool RunBounded(Bus& node, std::chrono::milliseconds limit = std::chrono::seconds(5)) {
   bool timed_out = false;
-  boost::asio::steady_timer deadline(node.io(), limit);
-  deadline.async_wait([&](const boost::system::error_code& e) {
-    if (!e) {
-      timed_out = true;
-      node.Stop();
-    }
+  const Bus::TimerId deadline = node.ScheduleAt(node.Now() + limit, [&] {
+    timed_out = true;
+    node.Stop();
   });
   node.Run();
-  deadline.cancel();
+  node.Cancel(deadline);
   return !timed_out;
 }
 
 // Runs `node` until `done()` holds (checked every millisecond), at most 10 s. Returns done().
-bool RunUntil(LcmNode& node, const std::function<bool()>& done) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  boost::asio::steady_timer poll(node.io());
+bool RunUntil(Bus& node, const std::function<bool()>& done) {
+  const auto deadline = node.Now() + std::chrono::seconds(10);
   std::function<void()> check = [&] {
-    if (done() || std::chrono::steady_clock::now() > deadline) {
+    if (done() || node.Now() > deadline) {
       node.Stop();
       return;
     }
-    poll.expires_after(std::chrono::milliseconds(1));
-    poll.async_wait([&](const boost::system::error_code& e) { if (!e) check(); });
+    node.ScheduleAt(node.Now() + std::chrono::milliseconds(1), check);
   };
-  boost::asio::post(node.io(), check);
+  node.ScheduleAt(node.Now(), check);
   node.Run();
   return done();
 }
 
 // A sentinel message after the ones under test: when it arrives, everything before it has been
 // dispatched (memq keeps order), so a test can assert what was and wasn't delivered.
-void PublishSentinelAndRun(LcmNode& node) {
+void PublishSentinelAndRun(Bus& node) {
   bool seen = false;
   node.Subscribe<axis_input_t>("SENTINEL", [&](const axis_input_t&) {
     seen = true;
@@ -101,8 +98,8 @@ TEST(ChannelsTest, NamesFollowTheProtocol) {
   EXPECT_THROW(AxisOutputChannel(-1), std::invalid_argument);
 }
 
-TEST(LcmNodeTest, RoundTripDeliversEveryField) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, RoundTripDeliversEveryField) {
+  LcmBus node(kMemq);
   std::vector<axis_output_t> received;
   node.Subscribe<axis_output_t>(AxisOutputChannel(0), [&](const axis_output_t& m) {
     received.push_back(m);
@@ -127,8 +124,8 @@ TEST(LcmNodeTest, RoundTripDeliversEveryField) {
   EXPECT_EQ(node.url(), "memq://");
 }
 
-TEST(LcmNodeTest, VariableLengthMessageRoundTrips) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, VariableLengthMessageRoundTrips) {
+  LcmBus node(kMemq);
   axis_report_t sent{};
   sent.session = 9;
   sent.rep = 2;
@@ -151,8 +148,8 @@ TEST(LcmNodeTest, VariableLengthMessageRoundTrips) {
   EXPECT_EQ(got.axis, 1);
 }
 
-TEST(LcmNodeTest, EveryHandlerOfAChannelGetsTheMessage) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, EveryHandlerOfAChannelGetsTheMessage) {
+  LcmBus node(kMemq);
   int first = 0, second = 0;
   node.Subscribe<axis_output_t>("X", [&](const axis_output_t&) { ++first; });
   node.Subscribe<axis_output_t>("X", [&](const axis_output_t&) { ++second; });
@@ -162,8 +159,8 @@ TEST(LcmNodeTest, EveryHandlerOfAChannelGetsTheMessage) {
   EXPECT_EQ(second, 1);
 }
 
-TEST(LcmNodeTest, UndecodableMessagesAreCountedAndNeverDelivered) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, UndecodableMessagesAreCountedAndNeverDelivered) {
+  LcmBus node(kMemq);
   const std::string channel = AxisOutputChannel(0);
   std::vector<int> delivered_steps;
   node.Subscribe<axis_output_t>(channel,
@@ -191,8 +188,8 @@ TEST(LcmNodeTest, UndecodableMessagesAreCountedAndNeverDelivered) {
   EXPECT_EQ(node.messages_delivered(), 2);  // the valid output and the sentinel
 }
 
-TEST(LcmNodeTest, SubscriptionsAreExactNamesNotPatterns) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, SubscriptionsAreExactNamesNotPatterns) {
+  LcmBus node(kMemq);
   int delivered = 0;
   node.Subscribe<axis_output_t>("AXIS1_OUTPUT", [&](const axis_output_t&) { ++delivered; });
   for (const char* other : {"AXIS10_OUTPUT", "AXIS1_OUTPUTS", "XAXIS1_OUTPUT", "AXIS0_OUTPUT"}) {
@@ -208,8 +205,8 @@ TEST(LcmNodeTest, SubscriptionsAreExactNamesNotPatterns) {
   }
 }
 
-TEST(LcmNodeTest, TimersAndMessagesShareOneLoopAndRunResumes) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, TimersAndMessagesShareOneLoopAndRunResumes) {
+  LcmBus node(kMemq);
   std::vector<std::string> events;
   boost::asio::steady_timer first_timer(node.io(), std::chrono::milliseconds(1));
   boost::asio::steady_timer second_timer(node.io());
@@ -234,8 +231,8 @@ TEST(LcmNodeTest, TimersAndMessagesShareOneLoopAndRunResumes) {
   EXPECT_EQ(events, (std::vector<std::string>{"timer", "tick", "second timer"}));
 }
 
-TEST(LcmNodeTest, StopBeforeRunEndsTheNextRunAtOnce) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, StopBeforeRunEndsTheNextRunAtOnce) {
+  LcmBus node(kMemq);
   bool fired = false;
   boost::asio::steady_timer timer(node.io(), std::chrono::seconds(10));
   timer.async_wait([&](const boost::system::error_code& e) { fired = !e; });
@@ -244,8 +241,8 @@ TEST(LcmNodeTest, StopBeforeRunEndsTheNextRunAtOnce) {
   EXPECT_FALSE(fired);
 }
 
-TEST(LcmNodeTest, SigtermEndsRunAndSaysSo) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, SigtermEndsRunAndSaysSo) {
+  LcmBus node(kMemq);
   boost::asio::post(node.io(), [] { std::raise(SIGTERM); });
   bool timed_out = false;
   boost::asio::steady_timer deadline(node.io(), std::chrono::seconds(5));
@@ -259,8 +256,8 @@ TEST(LcmNodeTest, SigtermEndsRunAndSaysSo) {
   EXPECT_FALSE(timed_out);
 }
 
-TEST(LcmNodeTest, HandlerExceptionLeavesRunAndTheNodeKeepsWorking) {
-  LcmNode node(kMemq);
+TEST(LcmBusTest, HandlerExceptionLeavesRunAndTheNodeKeepsWorking) {
+  LcmBus node(kMemq);
   int good = 0;
   node.Subscribe<axis_output_t>("BAD", [](const axis_output_t&) {
     throw std::runtime_error("handler failed");
@@ -281,10 +278,10 @@ TEST(LcmNodeTest, HandlerExceptionLeavesRunAndTheNodeKeepsWorking) {
   EXPECT_EQ(good, 1);
 }
 
-TEST(LcmNodeTest, BadUrlIsOneClearError) {
+TEST(LcmBusTest, BadUrlIsOneClearError) {
   try {
-    LcmNode node("nosuchprovider://x");
-    FAIL() << "constructed an LcmNode on a bogus URL";
+    LcmBus node("nosuchprovider://x");
+    FAIL() << "constructed an LcmBus on a bogus URL";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("nosuchprovider://x"), std::string::npos) << e.what();
   }
@@ -293,7 +290,7 @@ TEST(LcmNodeTest, BadUrlIsOneClearError) {
 // --- injected receive faults (memq: the only losses are the injected ones) ---------------------
 
 // Publishes steps 0..n-1 on "X" and runs until the sentinel; returns the steps delivered.
-std::vector<int> DeliveredSteps(LcmNode& node, int n) {
+std::vector<int> DeliveredSteps(Bus& node, int n) {
   std::vector<int> steps;
   node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
   for (int k = 0; k < n; ++k) node.Publish("X", MakeOutput(k));
@@ -317,11 +314,11 @@ TEST(FaultPlanTest, ParsesEveryKeyAndRejectsNonsense) {
   }
 }
 
-TEST(LcmNodeFaultsTest, DropOneLosesEverythingOfThatSubscription) {
-  LcmNode node(kMemq);
+TEST(FaultyBusTest, DropOneLosesEverythingOfThatSubscription) {
+  LcmBus lcm(kMemq);
   FaultPlan plan;
   plan.drop = 1;
-  node.SetReceiveFaults(plan);
+  FaultyBus node(lcm, plan);
   std::vector<int> steps;
   node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
   for (int k = 0; k < 10; ++k) node.Publish("X", MakeOutput(k));
@@ -332,21 +329,21 @@ TEST(LcmNodeFaultsTest, DropOneLosesEverythingOfThatSubscription) {
   EXPECT_EQ(node.messages_delivered(), 0);
 }
 
-TEST(LcmNodeFaultsTest, DuplicateOneDeliversEachMessageTwiceInOrder) {
-  LcmNode node(kMemq);
+TEST(FaultyBusTest, DuplicateOneDeliversEachMessageTwiceInOrder) {
+  LcmBus lcm(kMemq);
   FaultPlan plan;
   plan.duplicate = 1;
-  node.SetReceiveFaults(plan);
+  FaultyBus node(lcm, plan);
   EXPECT_EQ(DeliveredSteps(node, 4), (std::vector<int>{0, 0, 1, 1, 2, 2, 3, 3}));
   EXPECT_EQ(node.injected_faults().duplicated, 5);  // and the sentinel
 }
 
-TEST(LcmNodeFaultsTest, RandomDropsFollowTheProbability) {
-  LcmNode node(kMemq);
+TEST(FaultyBusTest, RandomDropsFollowTheProbability) {
+  LcmBus lcm(kMemq);
   FaultPlan plan;
   plan.drop = 0.3;
   plan.seed = 11;
-  node.SetReceiveFaults(plan);
+  FaultyBus node(lcm, plan);
   constexpr int n = 2000;
   std::vector<int> steps;
   node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
@@ -360,12 +357,12 @@ TEST(LcmNodeFaultsTest, RandomDropsFollowTheProbability) {
   EXPECT_TRUE(std::is_sorted(steps.begin(), steps.end()));  // losses do not reorder
 }
 
-TEST(LcmNodeFaultsTest, DelaysReorderButLoseNothing) {
-  LcmNode node(kMemq);
+TEST(FaultyBusTest, DelaysReorderButLoseNothing) {
+  LcmBus lcm(kMemq);
   FaultPlan plan;
   plan.delay = 0.5;
   plan.max_delay = std::chrono::milliseconds(5);
-  node.SetReceiveFaults(plan);
+  FaultyBus node(lcm, plan);
   constexpr int n = 200;
   std::vector<int> steps;
   node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) {
@@ -382,14 +379,14 @@ TEST(LcmNodeFaultsTest, DelaysReorderButLoseNothing) {
   EXPECT_GT(node.injected_faults().delayed, 0);
 }
 
-TEST(LcmNodeFaultsTest, SameSeedSameDecisions) {
+TEST(FaultyBusTest, SameSeedSameDecisions) {
   auto run = [](std::uint64_t seed) {
-    LcmNode node(kMemq);
+    LcmBus lcm(kMemq);
     FaultPlan plan;
     plan.drop = 0.5;
     plan.duplicate = 0.2;
     plan.seed = seed;
-    node.SetReceiveFaults(plan);
+    FaultyBus node(lcm, plan);
     std::vector<int> steps;
     node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) { steps.push_back(m.step); });
     for (int k = 0; k < 100; ++k) node.Publish("X", MakeOutput(k));
@@ -404,13 +401,16 @@ TEST(LcmNodeFaultsTest, SameSeedSameDecisions) {
   EXPECT_NE(run(5), run(6));
 }
 
-TEST(LcmNodeFaultsTest, EnvironmentPlanAppliesToNewNodes) {
+TEST(FaultyBusTest, EnvironmentPlanAppliesToProcessBuses) {
   ::setenv("DLC_LCM_FAULTS", "duplicate=1", 1);
-  LcmNode node(kMemq);
+  ProcessBus node(kMemq);
   ::unsetenv("DLC_LCM_FAULTS");
-  EXPECT_EQ(DeliveredSteps(node, 2), (std::vector<int>{0, 0, 1, 1}));
+  EXPECT_EQ(DeliveredSteps(node.bus(), 2), (std::vector<int>{0, 0, 1, 1}));
+  EXPECT_EQ(node.bus().injected_faults().duplicated, 3);  // and the sentinel
+  ProcessBus plain(kMemq);
+  EXPECT_EQ(DeliveredSteps(plain.bus(), 2), (std::vector<int>{0, 1}));
   ::setenv("DLC_LCM_FAULTS", "drop=2", 1);
-  EXPECT_THROW(LcmNode bad(kMemq), std::invalid_argument);
+  EXPECT_THROW(ProcessBus bad(kMemq), std::invalid_argument);
   ::unsetenv("DLC_LCM_FAULTS");
 }
 
@@ -424,14 +424,14 @@ bool CanCreateNetworkNamespaces() {
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-TEST(LcmNodeUdpmTest, NoMulticastRouteNamesTheFix) {
+TEST(LcmBusUdpmTest, NoMulticastRouteNamesTheFix) {
   if (!CanCreateNetworkNamespaces()) GTEST_SKIP() << "no network namespaces here";
   EXPECT_EXIT(
       {
         // A fresh namespace has lo down and no route at all: udpm cannot start.
         if (::unshare(CLONE_NEWNET) != 0) ::_exit(2);
         try {
-          LcmNode node("udpm://239.255.76.67:7667?ttl=0");
+          LcmBus node("udpm://239.255.76.67:7667?ttl=0");
         } catch (const std::runtime_error& e) {
           std::fprintf(stderr, "%s\n", e.what());
           ::_exit(0);
@@ -441,7 +441,7 @@ TEST(LcmNodeUdpmTest, NoMulticastRouteNamesTheFix) {
       ::testing::ExitedWithCode(0), "udpm needs a multicast route: run inside scripts/in_netns");
 }
 
-TEST(LcmNodeUdpmTest, PingPongBetweenTwoProcessesCompletes) {
+TEST(LcmBusUdpmTest, PingPongBetweenTwoProcessesCompletes) {
   if (!CanCreateNetworkNamespaces()) GTEST_SKIP() << "no network namespaces here";
   EXPECT_EXIT(
       {

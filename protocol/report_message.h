@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-#include "axis_agent/axis_learner.h"
+#include "core/axis_report.h"
 #include "dlc/axis_report_t.hpp"
 
 namespace dlc {

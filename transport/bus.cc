@@ -1,0 +1,45 @@
+#include "transport/bus.h"
+
+#include <stdexcept>
+
+namespace dlc {
+
+void Bus::CheckChannelName(const std::string& channel) {
+  bool ok = !channel.empty();
+  for (char c : channel) {
+    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       c == '_';
+    ok = ok && plain;
+  }
+  if (!ok) {
+    throw std::invalid_argument("channel '" + channel +
+                                "' is not a plain name: use only letters, digits and '_' "
+                                "(subscriptions are exact, never patterns)");
+  }
+}
+
+bool Bus::PublishRaw(const std::string& channel, const void* data, std::size_t size) {
+  CheckChannelName(channel);
+  if (!DoPublish(channel, data, size)) {
+    ++publish_failures_;
+    return false;
+  }
+  return true;
+}
+
+void Bus::SubscribeRaw(const std::string& channel, RawHandler handler) {
+  CheckChannelName(channel);
+  DoSubscribe(channel, std::move(handler));
+}
+
+long Bus::decode_failures(const std::string& channel) const {
+  const auto it = decode_failures_by_channel_.find(channel);
+  return it == decode_failures_by_channel_.end() ? 0 : it->second;
+}
+
+void Bus::CountDecodeFailure(const std::string& channel) {
+  ++decode_failures_;
+  ++decode_failures_by_channel_[channel];
+}
+
+}  // namespace dlc
