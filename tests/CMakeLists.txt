@@ -14,3 +14,9 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+
+# Build-level checks.
+add_test(NAME models_have_no_lcm
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build/models_have_no_lcm.sh ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR})
+set_tests_properties(models_have_no_lcm PROPERTIES LABELS build TIMEOUT 60)
