@@ -8,16 +8,10 @@
 #include <Eigen/Dense>
 
 #include "core/output_kind.h"
+#include "core/scenario_error.h"
 #include "core/trajectory.h"
 
 namespace dlc {
-
-/// A scenario that cannot be used. what() is one line naming the key and the fix, e.g.
-/// "scenarios/x.yaml: sample_time: must be > 0 (got -0.1); set e.g. sample_time=0.02".
-class ScenarioError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 enum class LearningRule { kIntegral, kAlternating, kAlternatingEigenvalue, kMatrix };
 LearningRule ParseLearningRule(const std::string& name);  ///< throws std::invalid_argument
