@@ -6,6 +6,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/learning_rules.h"
+#include "core/plant_types.h"
 #include "core/scenario_overrides.h"
 #include "core/scenario_schema.h"
 #include "core/text_format.h"
@@ -14,10 +16,6 @@
 namespace dlc {
 namespace {
 
-const std::vector<std::string> kPlantTypes = {"coupled_lti", "polar_robot"};
-const std::vector<std::string> kRobotModels = {"nonlinear", "linearized"};
-const std::vector<std::string> kRules = {"integral", "alternating", "alternating_eigenvalue",
-                                         "matrix"};
 const std::vector<std::string> kInitialInputs = {"zero", "desired"};
 const std::vector<std::string> kOutputs = {"position", "velocity"};
 const std::vector<std::string> kShapes = {"s1", "s2"};
@@ -25,107 +23,14 @@ const std::vector<std::string> kShapes = {"s1", "s2"};
 // ---------------------------------------------------------------------------------------------
 // Validation into the Scenario struct.
 
-void ReadCoupledLti(const MapView& plant, CoupledLtiSpec& lti) {
-  const Reporter& reporter = plant.reporter();
-  const std::string example = "[{A: 0.905, B: 1, C: 0.099}]";
-  int state_dimension = 0;
-  int index = 0;
-  for (const YAML::Node& item : ListItems(plant.Require("subsystems", "subsystems: " + example),
-                                          plant.key("subsystems"), reporter, example)) {
-    const MapView view(item, plant.key("subsystems") + "." + std::to_string(index++), reporter);
-    view.RequireKnownKeys(kSubsystemKeys);
-    LtiSubsystem subsystem;
-    subsystem.A =
-        view.Matrix(view.Require("A", "A: [[0.905]]"), view.key("A"), MapView::Flat::kReject);
-    subsystem.B =
-        view.Matrix(view.Require("B", "B: [[1.0]]"), view.key("B"), MapView::Flat::kColumn);
-    subsystem.C =
-        view.Matrix(view.Require("C", "C: [[0.099]]"), view.key("C"), MapView::Flat::kRow);
-    const int n = static_cast<int>(subsystem.A.rows());
-    if (subsystem.A.cols() != n) {
-      reporter.Fail(view.key("A"), "must be square, got " + std::to_string(n) + "x" +
-                                       std::to_string(subsystem.A.cols()));
-    }
-    if (subsystem.B.rows() != n || subsystem.B.cols() != 1) {
-      reporter.Fail(view.key("B"), "must be " + std::to_string(n) +
-                                       "x1 (one input, as many rows as A), got " +
-                                       std::to_string(subsystem.B.rows()) + "x" +
-                                       std::to_string(subsystem.B.cols()));
-    }
-    if (subsystem.C.rows() != 1 || subsystem.C.cols() != n) {
-      reporter.Fail(view.key("C"), "must be 1x" + std::to_string(n) +
-                                       " (one output, as many columns as A), got " +
-                                       std::to_string(subsystem.C.rows()) + "x" +
-                                       std::to_string(subsystem.C.cols()));
-    }
-    state_dimension += n;
-    lti.subsystems.push_back(std::move(subsystem));
-  }
-
-  lti.coupling = plant.Double("coupling", 0.0);
-  const std::string dims = std::to_string(state_dimension) + "x" + std::to_string(state_dimension);
-  if (std::optional<YAML::Node> node = plant.Get("coupling_matrix")) {
-    lti.coupling_matrix = plant.Matrix(*node, plant.key("coupling_matrix"), MapView::Flat::kReject);
-    if (lti.coupling_matrix.rows() != state_dimension ||
-        lti.coupling_matrix.cols() != state_dimension) {
-      plant.reporter().Fail(plant.key("coupling_matrix"),
-                            "must be " + dims + " (the total state dimension), got " +
-                                std::to_string(lti.coupling_matrix.rows()) + "x" +
-                                std::to_string(lti.coupling_matrix.cols()));
-    }
-  } else if (lti.coupling != 0.0) {
-    plant.reporter().Fail(plant.key("coupling_matrix"),
-                          "missing but coupling is " + FormatNumber(lti.coupling, 12) + "; give the " + dims +
-                              " matrix the coupling multiplies");
-  } else {
-    lti.coupling_matrix = Eigen::MatrixXd::Zero(state_dimension, state_dimension);
-  }
-}
-
-void ReadPolarRobot(const MapView& plant, PolarRobotSpec& robot) {
-  robot.model = plant.Choice("model", kRobotModels, "nonlinear") == "nonlinear"
-                    ? PolarRobotSpec::Model::kNonlinear
-                    : PolarRobotSpec::Model::kLinearized;
-  auto positive = [&](const std::string& name, double fallback) {
-    const double value = plant.Double(name, fallback);
-    if (!(value > 0.0)) {
-      plant.reporter().Fail(plant.key(name), "must be > 0 (got " + FormatNumber(value, 12) + "); set e.g. " +
-                                                 name + "=" + FormatNumber(fallback, 12));
-    }
-    return value;
-  };
-  robot.mass_base = positive("mass_base", robot.mass_base);
-  robot.mass_load = plant.Double("mass_load", robot.mass_load);
-  if (robot.mass_load < 0.0) {
-    plant.reporter().Fail(plant.key("mass_load"),
-                          "must be >= 0 (got " + FormatNumber(robot.mass_load, 12) + ")");
-  }
-  robot.load_offset = plant.Double("load_offset", robot.load_offset);
-  robot.inertia = positive("inertia", robot.inertia);
-  robot.kp_r = plant.Double("kp_r", robot.kp_r);
-  robot.kd_r = plant.Double("kd_r", robot.kd_r);
-  robot.kp_theta = plant.Double("kp_theta", robot.kp_theta);
-  robot.kd_theta = plant.Double("kd_theta", robot.kd_theta);
-  robot.integration_tolerance = positive("integration_tolerance", robot.integration_tolerance);
-  if (robot.integration_tolerance >= 1e-3) {
-    plant.reporter().Fail(plant.key("integration_tolerance"),
-                          "must be < 1e-3 for meaningful results (got " +
-                              FormatNumber(robot.integration_tolerance, 12) + "); use e.g. 1e-11");
-  }
-}
-
 void ReadPlant(const MapView& plant, PlantSpec& spec) {
-  plant.Require("type", "type: coupled_lti (or polar_robot)");
-  const std::string type = plant.Choice("type", kPlantTypes, "");
-  if (type == "coupled_lti") {
-    plant.RequireKnownKeys(kCoupledLtiKeys, " for type coupled_lti");
-    spec.type = PlantSpec::Type::kCoupledLti;
-    ReadCoupledLti(plant, spec.lti);
-  } else {
-    plant.RequireKnownKeys(kPolarRobotKeys, " for type polar_robot");
-    spec.type = PlantSpec::Type::kPolarRobot;
-    ReadPolarRobot(plant, spec.robot);
-  }
+  const std::vector<std::string> names = PlantTypeNames();
+  plant.Require("type", "type: " + names.front() + " (or " +
+                            Join(std::vector<std::string>(names.begin() + 1, names.end())) + ")");
+  const PlantTypeDescriptor& type = *FindPlantType(plant.Choice("type", names, ""));
+  plant.RequireKnownKeys(type.keys, " for type " + type.name);
+  spec.type = type.type;
+  type.read(plant, spec);
 }
 
 std::string Directory(const std::string& path) {
@@ -177,48 +82,10 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path) {
   return spec;
 }
 
-/// The matrix rule needs, per axis, exactly one of a p×p lower-triangular L_i or its first column.
-void CheckLearningMatrices(const Scenario& scenario, const Reporter& reporter) {
-  const int p = scenario.steps();
-  for (int i = 0; i < scenario.num_axes(); ++i) {
-    const AxisSpec& axis = scenario.axes[i];
-    const std::string key = "axes." + std::to_string(i);
-    if (axis.learning_matrix.has_value() == axis.learning_column.has_value()) {
-      reporter.Fail(key, axis.learning_matrix ? "give learning_matrix or learning_column, not both"
-                                              : "learning.rule matrix needs learning_matrix (" +
-                                                    std::to_string(p) + "x" + std::to_string(p) +
-                                                    ", lower-triangular) or learning_column (" +
-                                                    std::to_string(p) + " numbers)");
-    }
-    if (axis.learning_matrix) {
-      const Eigen::MatrixXd& L = *axis.learning_matrix;
-      if (L.rows() != p || L.cols() != p) {
-        reporter.Fail(key + ".learning_matrix",
-                      "must be " + std::to_string(p) + "x" + std::to_string(p) +
-                          " (p = duration / sample_time), got " + std::to_string(L.rows()) + "x" +
-                          std::to_string(L.cols()));
-      }
-      const Eigen::MatrixXd upper = L.triangularView<Eigen::StrictlyUpper>();
-      Eigen::Index row = 0, col = 0;
-      if (upper.cwiseAbs().maxCoeff(&row, &col) > 0.0) {
-        reporter.Fail(key + ".learning_matrix",
-                      "must be lower-triangular (a causal update), but entry (" +
-                          std::to_string(row) + ", " + std::to_string(col) + ") is " +
-                          FormatNumber(L(row, col), 12) + "; set the entries above the diagonal to 0");
-      }
-    }
-    if (axis.learning_column && axis.learning_column->size() != p) {
-      reporter.Fail(key + ".learning_column", "must have " + std::to_string(p) +
-                                                  " numbers (p = duration / sample_time), got " +
-                                                  std::to_string(axis.learning_column->size()));
-    }
-  }
-}
-
 LearningSpec ReadLearning(const MapView& learning) {
   learning.RequireKnownKeys(kLearningKeys);
   LearningSpec spec;
-  spec.rule = ParseLearningRule(learning.Choice("rule", kRules, ToString(spec.rule)));
+  spec.rule = ParseLearningRule(learning.Choice("rule", LearningRuleNames(), ToString(spec.rule)));
   spec.eigenvalue = learning.Double("eigenvalue", spec.eigenvalue);
   spec.initial_input = learning.Choice("initial_input", kInitialInputs, "zero") == "zero"
                            ? InitialInput::kZero
@@ -319,27 +186,27 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
     scenario.axes.push_back(
         ReadAxis(MapView(item, "axes." + std::to_string(index++), reporter), path));
   }
-  const int plant_axes = scenario.plant.type == PlantSpec::Type::kCoupledLti
-                             ? static_cast<int>(scenario.plant.lti.subsystems.size())
-                             : 2;
-  if (scenario.num_axes() != plant_axes) {
+  const PlantTypeDescriptor& plant_type = PlantTypeOf(scenario.plant);
+  if (scenario.num_axes() != plant_type.num_axes(scenario.plant)) {
     reporter.Fail("axes", "has " + std::to_string(scenario.num_axes()) + " items but the plant " +
-                              (scenario.plant.type == PlantSpec::Type::kCoupledLti
-                                   ? "has " + std::to_string(plant_axes) + " subsystems"
-                                   : std::string("polar_robot has 2 joints (r, theta)")) +
+                              plant_type.describe_axes(scenario.plant) +
                               "; give one axis per plant input");
   }
 
   if (std::optional<YAML::Node> learning = top.Get("learning")) {
     scenario.learning = ReadLearning(MapView(*learning, "learning", reporter));
   }
-  if (scenario.learning.output == OutputKind::kVelocity &&
-      scenario.plant.type == PlantSpec::Type::kCoupledLti) {
-    reporter.Fail("learning.output",
-                  "velocity needs a plant that measures velocities (polar_robot); the "
-                  "coupled_lti plant has position outputs only; use learning.output=position");
+  if (scenario.learning.output == OutputKind::kVelocity && !plant_type.has_velocity) {
+    std::vector<std::string> with_velocity;
+    for (const PlantTypeDescriptor& type : PlantTypes()) {
+      if (type.has_velocity) with_velocity.push_back(type.name);
+    }
+    reporter.Fail("learning.output", "velocity needs a plant that measures velocities (" +
+                                         Join(with_velocity) + "); the " + plant_type.name +
+                                         " plant has position outputs only; use "
+                                         "learning.output=position");
   }
-  if (scenario.learning.rule == LearningRule::kMatrix) CheckLearningMatrices(scenario, reporter);
+  if (const auto check = LearningRuleOf(scenario.learning.rule).check) check(scenario, reporter);
 
   if (std::optional<YAML::Node> plots_node = top.Get("plots")) {
     const MapView plots(*plots_node, "plots", reporter);
@@ -352,28 +219,6 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
 }
 
 }  // namespace
-
-LearningRule ParseLearningRule(const std::string& name) {
-  if (name == "integral") return LearningRule::kIntegral;
-  if (name == "alternating") return LearningRule::kAlternating;
-  if (name == "alternating_eigenvalue") return LearningRule::kAlternatingEigenvalue;
-  if (name == "matrix") return LearningRule::kMatrix;
-  throw std::invalid_argument("unknown learning rule '" + name + "': use one of " + Join(kRules));
-}
-
-std::string ToString(LearningRule rule) {
-  switch (rule) {
-    case LearningRule::kIntegral:
-      return "integral";
-    case LearningRule::kAlternating:
-      return "alternating";
-    case LearningRule::kAlternatingEigenvalue:
-      return "alternating_eigenvalue";
-    case LearningRule::kMatrix:
-      return "matrix";
-  }
-  return "unknown";
-}
 
 int Scenario::steps() const { return static_cast<int>(std::lround(duration / sample_time)); }
 

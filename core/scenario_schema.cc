@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <map>
 
+#include "core/plant_types.h"
+#include "core/yaml_view.h"
+
 namespace dlc {
 namespace {
 
@@ -18,12 +21,6 @@ std::vector<std::string> Union(std::vector<std::string> a, const std::vector<std
 const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_time",
                                            "duration", "tolerance",   "plant",
                                            "axes",     "learning",    "plots"};
-const std::vector<std::string> kCoupledLtiKeys = {"type", "subsystems", "coupling",
-                                                  "coupling_matrix"};
-const std::vector<std::string> kPolarRobotKeys = {
-    "type", "model", "mass_base", "mass_load", "load_offset",          "inertia",
-    "kp_r", "kd_r",  "kp_theta",  "kd_theta",  "integration_tolerance"};
-const std::vector<std::string> kSubsystemKeys = {"A", "B", "C"};
 const std::vector<std::string> kAxisKeys = {"trajectory",      "offset",          "scale",
                                             "trajectory_csv",  "input_influence", "gain",
                                             "learning_matrix", "learning_column"};
@@ -33,22 +30,30 @@ const std::vector<std::string> kPlotsKeys = {"repetitions"};
 
 const std::vector<std::string>* MapKeys(const std::string& pattern,
                                         const std::string& plant_type) {
-  if (pattern == "plant" && plant_type == "coupled_lti") return &kCoupledLtiKeys;
-  if (pattern == "plant" && plant_type == "polar_robot") return &kPolarRobotKeys;
-  static const std::map<std::string, std::vector<std::string>> maps = {
-      {"", kTopKeys},
-      {"plant", Union(kCoupledLtiKeys, kPolarRobotKeys)},
-      {"plant.subsystems.#", kSubsystemKeys},
-      {"axes.#", kAxisKeys},
-      {"learning", kLearningKeys},
-      {"plots", kPlotsKeys},
-  };
+  if (pattern == "plant") {
+    if (const PlantTypeDescriptor* type = FindPlantType(plant_type)) return &type->keys;
+  }
+  static const std::map<std::string, std::vector<std::string>> maps = [] {
+    std::map<std::string, std::vector<std::string>> maps = {
+        {"", kTopKeys},
+        {"axes.#", kAxisKeys},
+        {"learning", kLearningKeys},
+        {"plots", kPlotsKeys},
+    };
+    for (const PlantTypeDescriptor& type : PlantTypes()) {
+      maps["plant"] = Union(maps["plant"], type.keys);
+      for (const auto& [nested, keys] : type.nested_keys) {
+        maps[Child("plant", nested)] = Union(maps[Child("plant", nested)], keys);
+      }
+    }
+    return maps;
+  }();
   auto it = maps.find(pattern);
   return it == maps.end() ? nullptr : &it->second;
 }
 
 bool IsListOfMaps(const std::string& pattern) {
-  return pattern == "plant.subsystems" || pattern == "axes";
+  return MapKeys(Child(pattern, "#")) != nullptr;
 }
 
 }  // namespace dlc

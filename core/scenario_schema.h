@@ -8,17 +8,17 @@ namespace dlc {
 // The schema: which keys each map of a scenario may hold. One table serves both the strict
 // validation (unknown keys) and the --set check (a key missing from the file may be added only
 // if the schema knows it). List items are written "#" in a key pattern, e.g. "axes.#.gain".
+// The keys of the plant map and of the maps inside it come from the plant types
+// (plant_types.h), each of which owns its own.
 
 extern const std::vector<std::string> kTopKeys;
-extern const std::vector<std::string> kCoupledLtiKeys;
-extern const std::vector<std::string> kPolarRobotKeys;
-extern const std::vector<std::string> kSubsystemKeys;
 extern const std::vector<std::string> kAxisKeys;
 extern const std::vector<std::string> kLearningKeys;
 extern const std::vector<std::string> kPlotsKeys;
 
 /// Keys of the map at `pattern`, or nullptr when `pattern` is not a map of the schema. The plant
-/// map gets the keys of every plant type unless `plant_type` names one.
+/// map gets the keys of every plant type unless `plant_type` names one; then the result is that
+/// type's own PlantTypeDescriptor::keys.
 const std::vector<std::string>* MapKeys(const std::string& pattern,
                                         const std::string& plant_type = "");
 
