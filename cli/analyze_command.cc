@@ -14,6 +14,7 @@
 #include "cli/study.h"
 #include "coordinator/run_record.h"
 #include "core/lifted_analysis.h"
+#include "core/plant_types.h"
 #include "plant_server/plant.h"
 
 namespace dlc {
@@ -39,10 +40,6 @@ std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXcd& per_
     return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
   });
   return values;
-}
-
-bool IsSampledContinuous(const Scenario& scenario) {
-  return scenario.plant.type == PlantSpec::Type::kPolarRobot;
 }
 
 std::string Fixed(const char* format, double value) {
@@ -244,7 +241,7 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
             << Fixed("%.6g", analysis.coupled_condition_max) << "\n";
 
   std::vector<std::string> written;
-  if (IsSampledContinuous(scenario)) {
+  if (PlantTypeOf(scenario.plant).sampled_continuous) {
     const Eigen::MatrixXcd eigenvalues = StepEigenvalues(model);
     json input_matrix = json::array(), step_eigenvalues = json::array();
     for (int k = 0; k < model.steps(); ++k) {
