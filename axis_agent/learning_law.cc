@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "core/learning_rules.h"
 #include "core/text_format.h"
 
 namespace dlc {
@@ -204,40 +205,68 @@ double LearningGain(const LearningSpec& learning, const AxisSpec& axis) {
   return Gain(learning, axis, "");
 }
 
-LearningLaw MakeLearningLaw(const Scenario& scenario, int axis) {
+const LearningLawFactories& BuiltinLearningLawFactories() {
+  static const LearningLawFactories factories = {
+      {"integral",
+       [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
+         return LearningLaw::Integral(Gain(learning, spec, Key(axis, "")), steps);
+       }},
+      {"alternating",
+       [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
+         return LearningLaw::Alternating(Gain(learning, spec, Key(axis, "")), steps);
+       }},
+      {"alternating_eigenvalue",
+       [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
+         return LearningLaw::AlternatingEigenvalue(
+             learning.eigenvalue, InputInfluence(learning, spec, Key(axis, "")), steps);
+       }},
+      {"matrix", [](const LearningSpec&, const AxisSpec& spec, int axis, int steps) {
+         return MatrixLaw(spec, axis, steps);
+       }},
+  };
+  return factories;
+}
+
+std::vector<std::string> LearningRulesWithoutLaw(const LearningLawFactories& factories) {
+  std::vector<std::string> missing;
+  for (const LearningRuleDescriptor& rule : LearningRules()) {
+    if (factories.count(rule.name) == 0) missing.push_back(rule.name);
+  }
+  return missing;
+}
+
+LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,
+                            const LearningLawFactories& factories) {
   const std::string where = Where(scenario);
   if (axis < 0 || axis >= scenario.num_axes()) {
     throw ScenarioError(where + "axes: no axis " + std::to_string(axis) + " (the scenario has " +
                         std::to_string(scenario.num_axes()) + ")");
   }
-  const AxisSpec& spec = scenario.axes[axis];
-  const LearningSpec& learning = scenario.learning;
   const int steps = scenario.steps();
-  const std::string prefix = Key(axis, "");
   if (steps <= 0) {
     throw ScenarioError(where + "duration: gives p = " + std::to_string(steps) +
                         " steps at sample_time " + FormatNumber(scenario.sample_time) +
                         "; make duration at least one sample_time");
   }
+  const std::string& rule = LearningRuleOf(scenario.learning.rule).name;
+  const auto factory = factories.find(rule);
+  if (factory == factories.end()) {
+    throw ScenarioError(where + "learning.rule: " + rule +
+                        " has no learning law in this build (no factory in "
+                        "axis_agent/learning_law.cc)");
+  }
   try {
-    switch (learning.rule) {
-      case LearningRule::kIntegral:
-        return LearningLaw::Integral(Gain(learning, spec, prefix), steps);
-      case LearningRule::kAlternating:
-        return LearningLaw::Alternating(Gain(learning, spec, prefix), steps);
-      case LearningRule::kAlternatingEigenvalue:
-        return LearningLaw::AlternatingEigenvalue(
-            learning.eigenvalue, InputInfluence(learning, spec, prefix), steps);
-      case LearningRule::kMatrix:
-        return MatrixLaw(spec, axis, steps);
-    }
+    return factory->second(scenario.learning, scenario.axes[axis], axis, steps);
   } catch (const ScenarioError& e) {
     // The helpers name the key; only this level knows the scenario's file.
     throw ScenarioError(where + e.what());
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(where + "learning: " + e.what());
   }
-  throw ScenarioError(where + "learning.rule: unknown rule");
+}
+
+LearningLaw MakeLearningLaw(const Scenario& scenario, int axis) {
+  return MakeLearningLaw(scenario, axis, BuiltinLearningLawFactories());
 }
 
 }  // namespace dlc

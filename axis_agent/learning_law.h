@@ -1,5 +1,9 @@
 #pragma once
 
+#include <map>
+#include <string>
+#include <vector>
+
 #include <Eigen/Dense>
 
 #include "core/scenario.h"
@@ -39,8 +43,28 @@ class LearningLaw {
 /// Precondition for the computed case: axis.input_influence is set and non-zero.
 double LearningGain(const LearningSpec& learning, const AxisSpec& axis);
 
-/// The law a scenario gives axis `axis` (its rule, gain and p). Throws ScenarioError when the
-/// axis lacks what its rule needs (input_influence, a learning matrix of size p, ...).
+/// Builds axis `axis`'s law under one rule from its spec, the learning spec and p (> 0).
+/// Throws ScenarioError naming the key (without the file) when the axis lacks what the rule
+/// needs, or std::invalid_argument from the law itself.
+using LearningLawFactory = LearningLaw (*)(const LearningSpec& learning, const AxisSpec& spec,
+                                           int axis, int steps);
+
+/// Learning law factories by rule name (LearningRuleDescriptor::name, core/learning_rules.h).
+using LearningLawFactories = std::map<std::string, LearningLawFactory>;
+
+/// The law of every rule, the table MakeLearningLaw(scenario, axis) uses.
+const LearningLawFactories& BuiltinLearningLawFactories();
+
+/// The rules of LearningRules() that `factories` cannot build, in LearningRules() order.
+std::vector<std::string> LearningRulesWithoutLaw(const LearningLawFactories& factories);
+
+/// The law a scenario gives axis `axis` (its rule, gain and p), built by `factories`. Throws
+/// ScenarioError when the axis lacks what its rule needs (input_influence, a learning matrix of
+/// size p, ...) or when `factories` has no law for the rule.
+LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,
+                            const LearningLawFactories& factories);
+
+/// MakeLearningLaw with BuiltinLearningLawFactories().
 LearningLaw MakeLearningLaw(const Scenario& scenario, int axis);
 
 }  // namespace dlc

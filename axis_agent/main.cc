@@ -17,6 +17,7 @@
 #include "axis_agent/agent_endpoint.h"
 #include "axis_agent/agent_store.h"
 #include "axis_agent/axis_learner.h"
+#include "core/learning_rules.h"
 #include "core/scenario.h"
 #include "transport/channels.h"
 #include "transport/endpoint_driver.h"
@@ -62,7 +63,7 @@ int Main(int argc, char** argv) {
     }
     const AxisSpec& spec = scenario.axes[axis];
     const std::string prefix = "axes." + std::to_string(axis);
-    if (scenario.learning.rule != LearningRule::kMatrix && !spec.gain && !spec.input_influence) {
+    if (NeedsInputInfluence(scenario.learning.rule) && !spec.gain && !spec.input_influence) {
       std::cerr << "axis_agent: " << prefix << ".input_influence not given; dlc launch passes "
                 << "it, or run dlc analyze to see it (then --set " << prefix
                 << ".input_influence=VALUE)\n";

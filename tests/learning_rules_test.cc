@@ -1,0 +1,69 @@
+// The learning rule registry of core (core/learning_rules.h) names every rule once, and the
+// agents' table of laws (axis_agent/learning_law.h) builds exactly those rules.
+#include "core/learning_rules.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "axis_agent/learning_law.h"
+
+namespace dlc {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(LearningRulesTest, EveryRuleRoundTripsThroughItsName) {
+  std::set<std::string> names;
+  for (const LearningRuleDescriptor& rule : LearningRules()) {
+    EXPECT_TRUE(names.insert(rule.name).second) << "two rules named " << rule.name;
+    EXPECT_EQ(ParseLearningRule(rule.name), rule.rule);
+    EXPECT_EQ(ToString(rule.rule), rule.name);
+    EXPECT_EQ(&LearningRuleOf(rule.rule), &rule);
+  }
+  EXPECT_EQ(LearningRuleNames(), (std::vector<std::string>{"integral", "alternating",
+                                                           "alternating_eigenvalue", "matrix"}));
+  EXPECT_THROW(LearningRuleOf(static_cast<LearningRule>(99)), std::logic_error);
+}
+
+TEST(LearningRulesTest, OnlyTheMatrixRuleDoesWithoutInputInfluence) {
+  EXPECT_TRUE(NeedsInputInfluence(LearningRule::kIntegral));
+  EXPECT_TRUE(NeedsInputInfluence(LearningRule::kAlternating));
+  EXPECT_TRUE(NeedsInputInfluence(LearningRule::kAlternatingEigenvalue));
+  EXPECT_FALSE(NeedsInputInfluence(LearningRule::kMatrix));
+  EXPECT_NE(LearningRuleOf(LearningRule::kMatrix).check, nullptr);  // sizes against p
+}
+
+TEST(LearningRulesTest, EveryRuleHasALawAndEveryLawARule) {
+  EXPECT_TRUE(LearningRulesWithoutLaw(BuiltinLearningLawFactories()).empty());
+  const std::vector<std::string> names = LearningRuleNames();
+  for (const auto& [name, factory] : BuiltinLearningLawFactories()) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  }
+}
+
+TEST(LearningRulesTest, ARuleWithoutALawIsRefused) {
+  LearningLawFactories without_matrix = BuiltinLearningLawFactories();
+  without_matrix.erase("matrix");
+  EXPECT_EQ(LearningRulesWithoutLaw(without_matrix), (std::vector<std::string>{"matrix"}));
+  Scenario scenario;
+  scenario.source = "s.yaml";
+  scenario.learning.rule = LearningRule::kMatrix;
+  scenario.axes.resize(1);
+  scenario.axes[0].learning_column = Eigen::VectorXd::Ones(scenario.steps());
+  EXPECT_EQ(MakeLearningLaw(scenario, 0).matrix()(0, 0), 1.0);  // the builtin table builds it
+  try {
+    MakeLearningLaw(scenario, 0, without_matrix);
+    FAIL() << "expected ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("s.yaml: learning.rule: matrix has no learning law"));
+  }
+}
+
+}  // namespace
+}  // namespace dlc
