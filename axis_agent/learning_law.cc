@@ -207,20 +207,21 @@ double LearningGain(const LearningSpec& learning, const AxisSpec& axis) {
 
 const LearningLawFactories& BuiltinLearningLawFactories() {
   static const LearningLawFactories factories = {
-      {"integral",
+      {LearningRuleOf(LearningRule::kIntegral).name,
        [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
          return LearningLaw::Integral(Gain(learning, spec, Key(axis, "")), steps);
        }},
-      {"alternating",
+      {LearningRuleOf(LearningRule::kAlternating).name,
        [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
          return LearningLaw::Alternating(Gain(learning, spec, Key(axis, "")), steps);
        }},
-      {"alternating_eigenvalue",
+      {LearningRuleOf(LearningRule::kAlternatingEigenvalue).name,
        [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
          return LearningLaw::AlternatingEigenvalue(
              learning.eigenvalue, InputInfluence(learning, spec, Key(axis, "")), steps);
        }},
-      {"matrix", [](const LearningSpec&, const AxisSpec& spec, int axis, int steps) {
+      {LearningRuleOf(LearningRule::kMatrix).name,
+       [](const LearningSpec&, const AxisSpec& spec, int axis, int steps) {
          return MatrixLaw(spec, axis, steps);
        }},
   };

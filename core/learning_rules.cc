@@ -52,11 +52,11 @@ const std::vector<LearningRuleDescriptor>& LearningRules() {
   // A new rule is one line here, one LearningRule value, and one law in
   // axis_agent/learning_law.cc (learning_law_test fails until it exists).
   static const std::vector<LearningRuleDescriptor> rules = {
-      {LearningRule::kIntegral, "integral", {"gain", "input_influence"}, nullptr},
-      {LearningRule::kAlternating, "alternating", {"gain", "input_influence"}, nullptr},
+      {LearningRule::kIntegral, "integral", {"input_influence", "gain"}, nullptr},
+      {LearningRule::kAlternating, "alternating", {"input_influence", "gain"}, nullptr},
       {LearningRule::kAlternatingEigenvalue,
        "alternating_eigenvalue",
-       {"gain", "input_influence"},
+       {"input_influence", "gain"},
        nullptr},
       {LearningRule::kMatrix,
        "matrix",

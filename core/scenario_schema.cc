@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "core/learning_rules.h"
 #include "core/plant_types.h"
 #include "core/yaml_view.h"
 
@@ -21,9 +22,12 @@ std::vector<std::string> Union(std::vector<std::string> a, const std::vector<std
 const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_time",
                                            "duration", "tolerance",   "plant",
                                            "axes",     "learning",    "plots"};
-const std::vector<std::string> kAxisKeys = {"trajectory",      "offset",          "scale",
-                                            "trajectory_csv",  "input_influence", "gain",
-                                            "learning_matrix", "learning_column"};
+// An axis's trajectory keys, then the keys its learning law may read, which the rules own.
+const std::vector<std::string> kAxisKeys = [] {
+  std::vector<std::string> keys = {"trajectory", "offset", "scale", "trajectory_csv"};
+  for (const LearningRuleDescriptor& rule : LearningRules()) keys = Union(keys, rule.axis_keys);
+  return keys;
+}();
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
                                                 "refuse_unstable"};
 const std::vector<std::string> kPlotsKeys = {"repetitions"};

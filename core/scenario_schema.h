@@ -9,7 +9,8 @@ namespace dlc {
 // validation (unknown keys) and the --set check (a key missing from the file may be added only
 // if the schema knows it). List items are written "#" in a key pattern, e.g. "axes.#.gain".
 // The keys of the plant map and of the maps inside it come from the plant types
-// (plant_types.h), each of which owns its own.
+// (plant_types.h), and the keys an axis's learning law reads from the learning rules
+// (learning_rules.h): each owns its own.
 
 extern const std::vector<std::string> kTopKeys;
 extern const std::vector<std::string> kAxisKeys;

@@ -3,7 +3,9 @@
 #include <memory>
 #include <string>
 
+#include "core/coupled_lti_type.h"
 #include "core/plant_types.h"
+#include "core/polar_robot_type.h"
 #include "core/yaml_view.h"
 #include "plant_server/coupled_lti_plant.h"
 #include "plant_server/polar_robot_plant.h"
@@ -41,8 +43,8 @@ std::unique_ptr<Plant> MakePolarRobotPlant(const Scenario& scenario) {
 
 const PlantFactories& BuiltinPlantFactories() {
   static const PlantFactories factories = {
-      {"coupled_lti", MakeCoupledLtiPlant},
-      {"polar_robot", MakePolarRobotPlant},
+      {CoupledLtiType().name, MakeCoupledLtiPlant},
+      {PolarRobotType().name, MakePolarRobotPlant},
   };
   return factories;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "axis_agent/learning_law.h"
+#include "core/scenario_schema.h"
 
 namespace dlc {
 namespace {
@@ -37,6 +38,23 @@ TEST(LearningRulesTest, OnlyTheMatrixRuleDoesWithoutInputInfluence) {
   EXPECT_TRUE(NeedsInputInfluence(LearningRule::kAlternatingEigenvalue));
   EXPECT_FALSE(NeedsInputInfluence(LearningRule::kMatrix));
   EXPECT_NE(LearningRuleOf(LearningRule::kMatrix).check, nullptr);  // sizes against p
+}
+
+TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryKeysAndTheRulesKeys) {
+  std::vector<std::string> expected = {"trajectory", "offset", "scale", "trajectory_csv"};
+  for (const LearningRuleDescriptor& rule : LearningRules()) {
+    for (const std::string& key : rule.axis_keys) {
+      if (std::find(expected.begin(), expected.end(), key) == expected.end()) {
+        expected.push_back(key);
+      }
+    }
+  }
+  ASSERT_NE(MapKeys("axes.#"), nullptr);
+  EXPECT_EQ(*MapKeys("axes.#"), expected);
+  // The order "known keys here" lists them in, as before the rules owned them.
+  EXPECT_EQ(expected, (std::vector<std::string>{"trajectory", "offset", "scale", "trajectory_csv",
+                                                "input_influence", "gain", "learning_matrix",
+                                                "learning_column"}));
 }
 
 TEST(LearningRulesTest, EveryRuleHasALawAndEveryLawARule) {
