@@ -27,6 +27,7 @@ void ReadPlant(const MapView& plant, PlantSpec& spec) {
   const std::vector<std::string> names = PlantTypeNames();
   plant.Require("type", "type: " + names.front() + " (or " +
                             Join(std::vector<std::string>(names.begin() + 1, names.end())) + ")");
+  // Choice() accepts only the registered names, so the type is found.
   const PlantTypeDescriptor& type = *FindPlantType(plant.Choice("type", names, ""));
   plant.RequireKnownKeys(type.keys, " for type " + type.name);
   spec.type = type.type;
