@@ -3,489 +3,35 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <map>
-#include <set>
-#include <sstream>
 #include <utility>
 
+#include "core/learning_rules.h"
+#include "core/plant_types.h"
+#include "core/scenario_overrides.h"
+#include "core/scenario_schema.h"
 #include "core/text_format.h"
+#include "core/yaml_view.h"
 
 namespace dlc {
 namespace {
 
-// ---------------------------------------------------------------------------------------------
-// The schema: which keys each map may hold. One table serves both the strict validation (unknown
-// keys) and the --set check (a key missing from the file may be added only if the schema knows
-// it). List items are written "#" in a key pattern, e.g. "axes.#.gain".
-
-const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_time",
-                                           "duration", "tolerance",   "plant",
-                                           "axes",     "learning",    "plots"};
-const std::vector<std::string> kCoupledLtiKeys = {"type", "subsystems", "coupling",
-                                                  "coupling_matrix"};
-const std::vector<std::string> kPolarRobotKeys = {
-    "type", "model", "mass_base", "mass_load", "load_offset",          "inertia",
-    "kp_r", "kd_r",  "kp_theta",  "kd_theta",  "integration_tolerance"};
-const std::vector<std::string> kSubsystemKeys = {"A", "B", "C"};
-const std::vector<std::string> kAxisKeys = {"trajectory",      "offset",          "scale",
-                                            "trajectory_csv",  "input_influence", "gain",
-                                            "learning_matrix", "learning_column"};
-const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
-                                                "refuse_unstable"};
-const std::vector<std::string> kPlotsKeys = {"repetitions"};
-
-const std::vector<std::string> kPlantTypes = {"coupled_lti", "polar_robot"};
-const std::vector<std::string> kRobotModels = {"nonlinear", "linearized"};
-const std::vector<std::string> kRules = {"integral", "alternating", "alternating_eigenvalue",
-                                         "matrix"};
 const std::vector<std::string> kInitialInputs = {"zero", "desired"};
 const std::vector<std::string> kOutputs = {"position", "velocity"};
 const std::vector<std::string> kShapes = {"s1", "s2"};
 
-std::vector<std::string> Union(std::vector<std::string> a, const std::vector<std::string>& b) {
-  for (const std::string& key : b) {
-    if (std::find(a.begin(), a.end(), key) == a.end()) a.push_back(key);
-  }
-  return a;
-}
-
-/// Keys of the map at `pattern`, or nullptr when `pattern` is not a map of the schema. The plant
-/// map gets the keys of every plant type unless `plant_type` names one.
-const std::vector<std::string>* MapKeys(const std::string& pattern,
-                                        const std::string& plant_type = "") {
-  if (pattern == "plant" && plant_type == "coupled_lti") return &kCoupledLtiKeys;
-  if (pattern == "plant" && plant_type == "polar_robot") return &kPolarRobotKeys;
-  static const std::map<std::string, std::vector<std::string>> maps = {
-      {"", kTopKeys},
-      {"plant", Union(kCoupledLtiKeys, kPolarRobotKeys)},
-      {"plant.subsystems.#", kSubsystemKeys},
-      {"axes.#", kAxisKeys},
-      {"learning", kLearningKeys},
-      {"plots", kPlotsKeys},
-  };
-  auto it = maps.find(pattern);
-  return it == maps.end() ? nullptr : &it->second;
-}
-
-bool IsListOfMaps(const std::string& pattern) {
-  return pattern == "plant.subsystems" || pattern == "axes";
-}
-
-std::string Join(const std::vector<std::string>& items, const std::string& separator = ", ") {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
-  return out;
-}
-
-std::string Child(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Errors: one line, "FILE: KEY: problem; fix".
-
-class Reporter {
- public:
-  explicit Reporter(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void Fail(const std::string& key, const std::string& message) const {
-    throw ScenarioError(file_ + ": " + (key.empty() ? std::string("(top level)") : key) + ": " +
-                        message);
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
-
-std::string Describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "an undefined value";
-  }
-}
-
-/// Finds `key` in a map node without yaml-cpp's insert-on-lookup.
-std::optional<YAML::Node> Find(const YAML::Node& map, const std::string& key) {
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
-  }
-  return std::nullopt;
-}
-
-/// A map of the scenario under validation: typed access by key, and the strict key check.
-class MapView {
- public:
-  MapView(const YAML::Node& node, std::string path, const Reporter& reporter)
-      : node_(node), path_(std::move(path)), reporter_(reporter) {
-    if (!node_.IsMap()) reporter_.Fail(path_, "expected a map of keys, got " + Describe(node_));
-  }
-
-  /// Every key must be one of `known`, and appear once.
-  void RequireKnownKeys(const std::vector<std::string>& known,
-                        const std::string& context = "") const {
-    std::set<std::string> seen;
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      if (!it->first.IsScalar()) reporter_.Fail(path_, "map keys must be plain names");
-      const std::string key = it->first.Scalar();
-      if (std::find(known.begin(), known.end(), key) == known.end()) {
-        reporter_.Fail(Child(path_, key),
-                       "unknown key" + context + "; known keys here: " + Join(known));
-      }
-      if (!seen.insert(key).second) {
-        reporter_.Fail(Child(path_, key), "appears twice; keep one");
-      }
-    }
-  }
-
-  std::optional<YAML::Node> Get(const std::string& key) const {
-    std::optional<YAML::Node> found = Find(node_, key);
-    if (found && found->IsNull()) return std::nullopt;  // `key:` with no value means "default"
-    return found;
-  }
-  YAML::Node Require(const std::string& key, const std::string& example) const {
-    std::optional<YAML::Node> found = Get(key);
-    if (!found) reporter_.Fail(Child(path_, key), "missing; add it, e.g. " + example);
-    return *found;
-  }
-  bool Has(const std::string& key) const { return Get(key).has_value(); }
-
-  std::string key(const std::string& name) const { return Child(path_, name); }
-  const std::string& path() const { return path_; }
-  const Reporter& reporter() const { return reporter_; }
-
-  double Double(const std::string& name, double fallback) const {
-    std::optional<YAML::Node> node = Get(name);
-    return node ? AsDouble(*node, key(name)) : fallback;
-  }
-  std::optional<double> OptionalDouble(const std::string& name) const {
-    std::optional<YAML::Node> node = Get(name);
-    if (!node) return std::nullopt;
-    return AsDouble(*node, key(name));
-  }
-  int Int(const std::string& name, int fallback) const {
-    std::optional<YAML::Node> node = Get(name);
-    return node ? AsInt(*node, key(name)) : fallback;
-  }
-  bool Bool(const std::string& name, bool fallback) const {
-    std::optional<YAML::Node> node = Get(name);
-    if (!node) return fallback;
-    bool value = false;
-    if (!node->IsScalar() || !YAML::convert<bool>::decode(*node, value)) {
-      reporter_.Fail(key(name), "expected true or false, got " + Describe(*node));
-    }
-    return value;
-  }
-  std::string String(const std::string& name, const std::string& fallback) const {
-    std::optional<YAML::Node> node = Get(name);
-    if (!node) return fallback;
-    if (!node->IsScalar()) reporter_.Fail(key(name), "expected a name, got " + Describe(*node));
-    return node->Scalar();
-  }
-  /// One of `choices`; the error lists them.
-  std::string Choice(const std::string& name, const std::vector<std::string>& choices,
-                     const std::string& fallback) const {
-    const std::string value = String(name, fallback);
-    if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
-      reporter_.Fail(key(name), "unknown value '" + value + "'; use one of " + Join(choices));
-    }
-    return value;
-  }
-
-  double AsDouble(const YAML::Node& node, const std::string& key) const {
-    double value = 0.0;
-    if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
-      reporter_.Fail(key, "expected a number, got " + Describe(node));
-    }
-    if (!std::isfinite(value)) {
-      reporter_.Fail(key, "must be a finite number (got " + Describe(node) + ")");
-    }
-    return value;
-  }
-  int AsInt(const YAML::Node& node, const std::string& key) const {
-    int value = 0;
-    if (!node.IsScalar() || !YAML::convert<int>::decode(node, value)) {
-      reporter_.Fail(key, "expected an integer, got " + Describe(node));
-    }
-    return value;
-  }
-
-  /// A matrix: a list of equal-length rows, or a scalar for 1×1. A flat list of numbers is a
-  /// vector, shaped by `flat` (a column for B, a row for C; an error where neither makes sense).
-  enum class Flat { kReject, kColumn, kRow };
-  Eigen::MatrixXd Matrix(const YAML::Node& node, const std::string& key, Flat flat) const {
-    if (node.IsScalar()) return Eigen::MatrixXd::Constant(1, 1, AsDouble(node, key));
-    if (!node.IsSequence() || node.size() == 0) {
-      reporter_.Fail(
-          key, "expected a matrix (a list of rows, e.g. [[1, 0], [0, 1]]), got " + Describe(node));
-    }
-    if (!node[0].IsSequence()) {
-      if (flat == Flat::kReject) {
-        reporter_.Fail(key, "expected a matrix as a list of rows, e.g. [[1, 0], [0, 1]]");
-      }
-      const Eigen::VectorXd vector = Vector(node, key);
-      if (flat == Flat::kColumn) return vector;
-      return vector.transpose();
-    }
-    const int rows = static_cast<int>(node.size());
-    const int cols = static_cast<int>(node[0].size());
-    Eigen::MatrixXd matrix(rows, cols);
-    for (int i = 0; i < rows; ++i) {
-      const std::string row_key = key + "." + std::to_string(i);
-      if (!node[i].IsSequence() || static_cast<int>(node[i].size()) != cols) {
-        reporter_.Fail(row_key, "every row needs " + std::to_string(cols) +
-                                    " numbers, like row 0 (got " + Describe(node[i]) + ")");
-      }
-      for (int j = 0; j < cols; ++j) {
-        matrix(i, j) = AsDouble(node[i][j], row_key + "." + std::to_string(j));
-      }
-    }
-    return matrix;
-  }
-  Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() == 0) {
-      reporter_.Fail(key, "expected a list of numbers, got " + Describe(node));
-    }
-    Eigen::VectorXd vector(node.size());
-    for (size_t i = 0; i < node.size(); ++i) {
-      vector(i) = AsDouble(node[i], key + "." + std::to_string(i));
-    }
-    return vector;
-  }
-
- private:
-  YAML::Node node_;
-  std::string path_;
-  const Reporter& reporter_;
-};
-
-std::vector<YAML::Node> ListItems(const YAML::Node& node, const std::string& key,
-                                  const Reporter& reporter, const std::string& example) {
-  if (!node.IsSequence() || node.size() == 0) {
-    reporter.Fail(key, "expected a non-empty list, e.g. " + example + "; got " + Describe(node));
-  }
-  return std::vector<YAML::Node>(node.begin(), node.end());
-}
-
-// ---------------------------------------------------------------------------------------------
-// --set key=value on the YAML tree, before validation.
-
-void ApplyOverride(YAML::Node& root, const std::string& assignment, const Reporter& reporter) {
-  const size_t equals = assignment.find('=');
-  if (equals == std::string::npos || equals == 0) {
-    reporter.Fail("--set " + assignment, "expected key=value, e.g. --set plant.coupling=5");
-  }
-  const std::string key = assignment.substr(0, equals);
-  const std::string text = assignment.substr(equals + 1);
-  const std::string where = key + " (from --set)";
-
-  YAML::Node value;
-  try {
-    value = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    reporter.Fail(where, "value '" + text + "' is not valid YAML (" + e.msg +
-                             "); quote it or fix the brackets");
-  }
-
-  std::vector<std::string> segments;
-  {
-    std::stringstream in(key);
-    std::string segment;
-    while (std::getline(in, segment, '.')) segments.push_back(segment);
-    if (key.back() == '.') segments.push_back("");
-  }
-
-  YAML::Node current = root;  // a handle; reset() moves it, operator= would overwrite content
-  std::string path, pattern;
-  for (size_t i = 0; i < segments.size(); ++i) {
-    const std::string& segment = segments[i];
-    const bool last = i + 1 == segments.size();
-    if (segment.empty()) reporter.Fail(where, "empty key segment; write keys like plant.coupling");
-    const std::string child_path = Child(path, segment);
-
-    if (current.IsMap()) {
-      if (std::optional<YAML::Node> child = Find(current, segment)) {
-        if (last) {
-          current[segment] = value;
-          return;
-        }
-        current.reset(*child);
-      } else {
-        // The plant's keys depend on its type (as set so far, earlier --set included).
-        std::string plant_type;
-        if (pattern == "plant") {
-          std::optional<YAML::Node> type = Find(current, "type");
-          if (type && type->IsScalar()) plant_type = type->Scalar();
-        }
-        const std::vector<std::string>* known = MapKeys(pattern, plant_type);
-        if (known == nullptr) {
-          reporter.Fail(where, path + " has no sub-keys; set " + path + " itself");
-        }
-        if (std::find(known->begin(), known->end(), segment) == known->end()) {
-          const std::string for_type =
-              known != MapKeys(pattern) ? " for type " + plant_type : std::string();
-          reporter.Fail(where, "unknown key" + for_type + "; known keys here: " + Join(*known));
-        }
-        if (last) {
-          current[segment] = value;
-          return;
-        }
-        if (MapKeys(Child(pattern, segment)) == nullptr) {
-          reporter.Fail(where, child_path + " is not in the file; set it whole, e.g. --set " +
-                                   child_path + "=[...]");
-        }
-        current[segment] = YAML::Node(YAML::NodeType::Map);
-        current.reset(current[segment]);
-      }
-      pattern = Child(pattern, segment);
-    } else if (current.IsSequence()) {
-      const bool is_index =
-          segment.size() <= 6 && std::all_of(segment.begin(), segment.end(),
-                                             [](unsigned char c) { return std::isdigit(c); });
-      const size_t size = current.size();
-      if (!is_index) {
-        reporter.Fail(where, "'" + segment + "' is not an index of the list " + path + "; use 0.." +
-                                 std::to_string(size ? size - 1 : 0));
-      }
-      const size_t index = std::stoul(segment);
-      if (index < size) {
-        if (last) {
-          current[index] = value;
-          return;
-        }
-        current.reset(current[index]);
-      } else if (index == size && IsListOfMaps(pattern)) {
-        // Appending one item, e.g. a third axis: validation checks it is complete.
-        current.push_back(last ? value : YAML::Node(YAML::NodeType::Map));
-        if (last) return;
-        current.reset(current[index]);
-      } else {
-        reporter.Fail(where, "index " + segment + " is out of range: " + path + " has " +
-                                 std::to_string(size) + " items");
-      }
-      pattern = Child(pattern, "#");
-    } else {
-      reporter.Fail(where, (path.empty() ? std::string("the file") : path) +
-                               " is a single value, not a map or list; set " +
-                               (path.empty() ? key : path) + " itself");
-    }
-    path = child_path;
-  }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Validation into the Scenario struct.
 
-void ReadCoupledLti(const MapView& plant, CoupledLtiSpec& lti) {
-  const Reporter& reporter = plant.reporter();
-  const std::string example = "[{A: 0.905, B: 1, C: 0.099}]";
-  int state_dimension = 0;
-  int index = 0;
-  for (const YAML::Node& item : ListItems(plant.Require("subsystems", "subsystems: " + example),
-                                          plant.key("subsystems"), reporter, example)) {
-    const MapView view(item, plant.key("subsystems") + "." + std::to_string(index++), reporter);
-    view.RequireKnownKeys(kSubsystemKeys);
-    LtiSubsystem subsystem;
-    subsystem.A =
-        view.Matrix(view.Require("A", "A: [[0.905]]"), view.key("A"), MapView::Flat::kReject);
-    subsystem.B =
-        view.Matrix(view.Require("B", "B: [[1.0]]"), view.key("B"), MapView::Flat::kColumn);
-    subsystem.C =
-        view.Matrix(view.Require("C", "C: [[0.099]]"), view.key("C"), MapView::Flat::kRow);
-    const int n = static_cast<int>(subsystem.A.rows());
-    if (subsystem.A.cols() != n) {
-      reporter.Fail(view.key("A"), "must be square, got " + std::to_string(n) + "x" +
-                                       std::to_string(subsystem.A.cols()));
-    }
-    if (subsystem.B.rows() != n || subsystem.B.cols() != 1) {
-      reporter.Fail(view.key("B"), "must be " + std::to_string(n) +
-                                       "x1 (one input, as many rows as A), got " +
-                                       std::to_string(subsystem.B.rows()) + "x" +
-                                       std::to_string(subsystem.B.cols()));
-    }
-    if (subsystem.C.rows() != 1 || subsystem.C.cols() != n) {
-      reporter.Fail(view.key("C"), "must be 1x" + std::to_string(n) +
-                                       " (one output, as many columns as A), got " +
-                                       std::to_string(subsystem.C.rows()) + "x" +
-                                       std::to_string(subsystem.C.cols()));
-    }
-    state_dimension += n;
-    lti.subsystems.push_back(std::move(subsystem));
-  }
-
-  lti.coupling = plant.Double("coupling", 0.0);
-  const std::string dims = std::to_string(state_dimension) + "x" + std::to_string(state_dimension);
-  if (std::optional<YAML::Node> node = plant.Get("coupling_matrix")) {
-    lti.coupling_matrix = plant.Matrix(*node, plant.key("coupling_matrix"), MapView::Flat::kReject);
-    if (lti.coupling_matrix.rows() != state_dimension ||
-        lti.coupling_matrix.cols() != state_dimension) {
-      plant.reporter().Fail(plant.key("coupling_matrix"),
-                            "must be " + dims + " (the total state dimension), got " +
-                                std::to_string(lti.coupling_matrix.rows()) + "x" +
-                                std::to_string(lti.coupling_matrix.cols()));
-    }
-  } else if (lti.coupling != 0.0) {
-    plant.reporter().Fail(plant.key("coupling_matrix"),
-                          "missing but coupling is " + FormatNumber(lti.coupling, 12) + "; give the " + dims +
-                              " matrix the coupling multiplies");
-  } else {
-    lti.coupling_matrix = Eigen::MatrixXd::Zero(state_dimension, state_dimension);
-  }
-}
-
-void ReadPolarRobot(const MapView& plant, PolarRobotSpec& robot) {
-  robot.model = plant.Choice("model", kRobotModels, "nonlinear") == "nonlinear"
-                    ? PolarRobotSpec::Model::kNonlinear
-                    : PolarRobotSpec::Model::kLinearized;
-  auto positive = [&](const std::string& name, double fallback) {
-    const double value = plant.Double(name, fallback);
-    if (!(value > 0.0)) {
-      plant.reporter().Fail(plant.key(name), "must be > 0 (got " + FormatNumber(value, 12) + "); set e.g. " +
-                                                 name + "=" + FormatNumber(fallback, 12));
-    }
-    return value;
-  };
-  robot.mass_base = positive("mass_base", robot.mass_base);
-  robot.mass_load = plant.Double("mass_load", robot.mass_load);
-  if (robot.mass_load < 0.0) {
-    plant.reporter().Fail(plant.key("mass_load"),
-                          "must be >= 0 (got " + FormatNumber(robot.mass_load, 12) + ")");
-  }
-  robot.load_offset = plant.Double("load_offset", robot.load_offset);
-  robot.inertia = positive("inertia", robot.inertia);
-  robot.kp_r = plant.Double("kp_r", robot.kp_r);
-  robot.kd_r = plant.Double("kd_r", robot.kd_r);
-  robot.kp_theta = plant.Double("kp_theta", robot.kp_theta);
-  robot.kd_theta = plant.Double("kd_theta", robot.kd_theta);
-  robot.integration_tolerance = positive("integration_tolerance", robot.integration_tolerance);
-  if (robot.integration_tolerance >= 1e-3) {
-    plant.reporter().Fail(plant.key("integration_tolerance"),
-                          "must be < 1e-3 for meaningful results (got " +
-                              FormatNumber(robot.integration_tolerance, 12) + "); use e.g. 1e-11");
-  }
-}
-
 void ReadPlant(const MapView& plant, PlantSpec& spec) {
-  plant.Require("type", "type: coupled_lti (or polar_robot)");
-  const std::string type = plant.Choice("type", kPlantTypes, "");
-  if (type == "coupled_lti") {
-    plant.RequireKnownKeys(kCoupledLtiKeys, " for type coupled_lti");
-    spec.type = PlantSpec::Type::kCoupledLti;
-    ReadCoupledLti(plant, spec.lti);
-  } else {
-    plant.RequireKnownKeys(kPolarRobotKeys, " for type polar_robot");
-    spec.type = PlantSpec::Type::kPolarRobot;
-    ReadPolarRobot(plant, spec.robot);
-  }
+  const std::vector<std::string> names = PlantTypeNames();
+  plant.Require("type", "type: " + names.front() + " (or " +
+                            Join(std::vector<std::string>(names.begin() + 1, names.end())) + ")");
+  // Choice() accepts only the registered names, so the type is found.
+  const PlantTypeDescriptor& type = *FindPlantType(plant.Choice("type", names, ""));
+  plant.RequireKnownKeys(type.keys, " for type " + type.name);
+  spec.type = type.type;
+  type.read(plant, spec);
 }
 
 std::string Directory(const std::string& path) {
@@ -537,48 +83,10 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path) {
   return spec;
 }
 
-/// The matrix rule needs, per axis, exactly one of a p×p lower-triangular L_i or its first column.
-void CheckLearningMatrices(const Scenario& scenario, const Reporter& reporter) {
-  const int p = scenario.steps();
-  for (int i = 0; i < scenario.num_axes(); ++i) {
-    const AxisSpec& axis = scenario.axes[i];
-    const std::string key = "axes." + std::to_string(i);
-    if (axis.learning_matrix.has_value() == axis.learning_column.has_value()) {
-      reporter.Fail(key, axis.learning_matrix ? "give learning_matrix or learning_column, not both"
-                                              : "learning.rule matrix needs learning_matrix (" +
-                                                    std::to_string(p) + "x" + std::to_string(p) +
-                                                    ", lower-triangular) or learning_column (" +
-                                                    std::to_string(p) + " numbers)");
-    }
-    if (axis.learning_matrix) {
-      const Eigen::MatrixXd& L = *axis.learning_matrix;
-      if (L.rows() != p || L.cols() != p) {
-        reporter.Fail(key + ".learning_matrix",
-                      "must be " + std::to_string(p) + "x" + std::to_string(p) +
-                          " (p = duration / sample_time), got " + std::to_string(L.rows()) + "x" +
-                          std::to_string(L.cols()));
-      }
-      const Eigen::MatrixXd upper = L.triangularView<Eigen::StrictlyUpper>();
-      Eigen::Index row = 0, col = 0;
-      if (upper.cwiseAbs().maxCoeff(&row, &col) > 0.0) {
-        reporter.Fail(key + ".learning_matrix",
-                      "must be lower-triangular (a causal update), but entry (" +
-                          std::to_string(row) + ", " + std::to_string(col) + ") is " +
-                          FormatNumber(L(row, col), 12) + "; set the entries above the diagonal to 0");
-      }
-    }
-    if (axis.learning_column && axis.learning_column->size() != p) {
-      reporter.Fail(key + ".learning_column", "must have " + std::to_string(p) +
-                                                  " numbers (p = duration / sample_time), got " +
-                                                  std::to_string(axis.learning_column->size()));
-    }
-  }
-}
-
 LearningSpec ReadLearning(const MapView& learning) {
   learning.RequireKnownKeys(kLearningKeys);
   LearningSpec spec;
-  spec.rule = ParseLearningRule(learning.Choice("rule", kRules, ToString(spec.rule)));
+  spec.rule = ParseLearningRule(learning.Choice("rule", LearningRuleNames(), ToString(spec.rule)));
   spec.eigenvalue = learning.Double("eigenvalue", spec.eigenvalue);
   spec.initial_input = learning.Choice("initial_input", kInitialInputs, "zero") == "zero"
                            ? InitialInput::kZero
@@ -679,27 +187,27 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
     scenario.axes.push_back(
         ReadAxis(MapView(item, "axes." + std::to_string(index++), reporter), path));
   }
-  const int plant_axes = scenario.plant.type == PlantSpec::Type::kCoupledLti
-                             ? static_cast<int>(scenario.plant.lti.subsystems.size())
-                             : 2;
-  if (scenario.num_axes() != plant_axes) {
+  const PlantTypeDescriptor& plant_type = PlantTypeOf(scenario.plant);
+  if (scenario.num_axes() != plant_type.num_axes(scenario.plant)) {
     reporter.Fail("axes", "has " + std::to_string(scenario.num_axes()) + " items but the plant " +
-                              (scenario.plant.type == PlantSpec::Type::kCoupledLti
-                                   ? "has " + std::to_string(plant_axes) + " subsystems"
-                                   : std::string("polar_robot has 2 joints (r, theta)")) +
+                              plant_type.describe_axes(scenario.plant) +
                               "; give one axis per plant input");
   }
 
   if (std::optional<YAML::Node> learning = top.Get("learning")) {
     scenario.learning = ReadLearning(MapView(*learning, "learning", reporter));
   }
-  if (scenario.learning.output == OutputKind::kVelocity &&
-      scenario.plant.type == PlantSpec::Type::kCoupledLti) {
-    reporter.Fail("learning.output",
-                  "velocity needs a plant that measures velocities (polar_robot); the "
-                  "coupled_lti plant has position outputs only; use learning.output=position");
+  if (scenario.learning.output == OutputKind::kVelocity && !plant_type.has_velocity) {
+    std::vector<std::string> with_velocity;
+    for (const PlantTypeDescriptor& type : PlantTypes()) {
+      if (type.has_velocity) with_velocity.push_back(type.name);
+    }
+    reporter.Fail("learning.output", "velocity needs a plant that measures velocities (" +
+                                         Join(with_velocity) + "); the " + plant_type.name +
+                                         " plant has position outputs only; use "
+                                         "learning.output=position");
   }
-  if (scenario.learning.rule == LearningRule::kMatrix) CheckLearningMatrices(scenario, reporter);
+  if (const auto check = LearningRuleOf(scenario.learning.rule).check) check(scenario, reporter);
 
   if (std::optional<YAML::Node> plots_node = top.Get("plots")) {
     const MapView plots(*plots_node, "plots", reporter);
@@ -712,28 +220,6 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
 }
 
 }  // namespace
-
-LearningRule ParseLearningRule(const std::string& name) {
-  if (name == "integral") return LearningRule::kIntegral;
-  if (name == "alternating") return LearningRule::kAlternating;
-  if (name == "alternating_eigenvalue") return LearningRule::kAlternatingEigenvalue;
-  if (name == "matrix") return LearningRule::kMatrix;
-  throw std::invalid_argument("unknown learning rule '" + name + "': use one of " + Join(kRules));
-}
-
-std::string ToString(LearningRule rule) {
-  switch (rule) {
-    case LearningRule::kIntegral:
-      return "integral";
-    case LearningRule::kAlternating:
-      return "alternating";
-    case LearningRule::kAlternatingEigenvalue:
-      return "alternating_eigenvalue";
-    case LearningRule::kMatrix:
-      return "matrix";
-  }
-  return "unknown";
-}
 
 int Scenario::steps() const { return static_cast<int>(std::lround(duration / sample_time)); }
 
