@@ -1,5 +1,8 @@
-# dlc_core: trajectories, scenarios, lifted analysis and shared value types.
+# dlc_core: trajectories, scenarios (YAML view, schema, --set overrides, validation), the plant
+# type and learning rule registries, lifted analysis and shared value types.
 # Knows Eigen and yaml-cpp; nothing of plants' internals, learning memory or LCM.
 dlc_add_library(dlc_core
-  SOURCES lifted_analysis.cc output_kind.cc scenario.cc text_format.cc trajectory.cc
+  SOURCES coupled_lti_type.cc learning_rules.cc lifted_analysis.cc output_kind.cc plant_types.cc
+          polar_robot_type.cc scenario.cc scenario_overrides.cc scenario_schema.cc text_format.cc
+          trajectory.cc yaml_view.cc
   DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,6 +1,6 @@
 # dlc_plant_models: the Plant interface and the models (coupled LTI, polar robot), no LCM.
 dlc_add_library(dlc_plant_models
-  SOURCES coupled_lti_plant.cc ltv_discretization.cc plant.cc plant_factory.cc
+  SOURCES coupled_lti_plant.cc ltv_discretization.cc plant.cc plant_registry.cc
           polar_robot_dynamics.cc polar_robot_plant.cc
   DEPS dlc_core)
 

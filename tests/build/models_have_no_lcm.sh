@@ -11,7 +11,7 @@ commands="$bin/compile_commands.json"
 cd "$src"
 models=(core/*.cc axis_agent/learning_law.cc axis_agent/axis_learner.cc axis_agent/axis_memory.cc
         axis_agent/agent_store.cc plant_server/coupled_lti_plant.cc plant_server/plant.cc
-        plant_server/plant_factory.cc plant_server/polar_robot_plant.cc
+        plant_server/plant_registry.cc plant_server/polar_robot_plant.cc
         plant_server/polar_robot_dynamics.cc plant_server/ltv_discretization.cc
         coordinator/run_record.cc cli/study.cc cli/simulate_command.cc cli/analyze_command.cc)
 status=0
