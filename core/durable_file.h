@@ -1,0 +1,66 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace dlc {
+
+/// Durable text files: written atomically, numbers stored losslessly, contents checksummed.
+/// Every file a process must find intact after a crash or a restart (an agent's memory, its
+/// outputs, its report) is written with these, so that a reader sees the old file or the new
+/// one, never a mix, and a damaged file is refused instead of being learned from.
+
+/// A durable file that could not be written or read: what() is "<path>: <problem>", and both
+/// parts are kept, so that a caller can say more (e.g. which file it was and how to fix it).
+class DurableFileError : public std::runtime_error {
+ public:
+  DurableFileError(const std::string& path, const std::string& problem)
+      : std::runtime_error(path + ": " + problem), path_(path), problem_(problem) {}
+  const std::string& path() const { return path_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string path_;
+  std::string problem_;
+};
+
+/// Writes `content` to `path` atomically: a unique temporary file beside the target, every byte
+/// written and fsynced, renamed over the target, then the folder fsynced so that the rename
+/// lasts. The file gets mode 0644. On failure the old file (if any) is left as it was, no
+/// temporary remains, and DurableFileError is thrown.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+/// The contents of the regular file `path`, or nullopt when it does not exist. Throws
+/// DurableFileError when it exists but is not a regular file or cannot be read.
+std::optional<std::string> ReadFileIfExists(const std::string& path);
+
+/// `value` as text that ParseHexFloat() turns back into the very same bits: printf's %a
+/// (exact for every finite double, -0.0 and denormals included) for numbers and ±inf, and
+/// "nan <16 hex digits of the raw bits>" for a NaN, which keeps its sign and payload.
+std::string FormatHexFloat(double value);
+
+/// Parses FormatHexFloat()'s text (or any number strtod reads). Returns nullopt unless `text`
+/// is exactly one number, without surrounding spaces.
+std::optional<double> ParseHexFloat(const std::string& text);
+
+/// The 64-bit FNV-1a hash of `bytes`: cheap, and any changed byte changes it.
+uint64_t Fnv1a64(std::string_view bytes);
+
+/// A checksummed file: `body` followed by the lines "checksum <16 hex digits>" (FNV-1a 64 of
+/// every byte of the body) and "end". The checksum catches corruption, the end line truncation.
+/// Precondition: `body` is not empty and ends with '\n' (a header line at least).
+std::string WithChecksum(const std::string& body);
+
+/// What VerifyChecksum() found in a file made by WithChecksum().
+struct ChecksumVerdict {
+  std::string body;     ///< the bytes above the checksum line; meaningful when problem is empty
+  std::string problem;  ///< empty when intact; else what is wrong, e.g. "corrupt: checksum ..."
+};
+
+/// Checks that `text` is a body followed by its correct checksum line and the end line.
+ChecksumVerdict VerifyChecksum(const std::string& text);
+
+}  // namespace dlc

@@ -1,0 +1,197 @@
+// core/durable_file.h: lossless numbers, atomic writes, checksums that catch every damage.
+
+#include "core/durable_file.h"
+
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/test_support.h"
+
+namespace dlc {
+namespace {
+
+using ::testing::HasSubstr;
+
+uint64_t Bits(double value) {
+  uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+double FromBits(uint64_t bits) {
+  double value;
+  std::memcpy(&value, &bits, sizeof value);
+  return value;
+}
+
+std::string Read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+void Write(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
+std::vector<std::string> Listing(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void ExpectRoundTrip(double value) {
+  const std::string text = FormatHexFloat(value);
+  const std::optional<double> parsed = ParseHexFloat(text);
+  ASSERT_TRUE(parsed.has_value()) << text;
+  EXPECT_EQ(Bits(*parsed), Bits(value)) << text;
+}
+
+TEST(HexFloatTest, SpecialValuesRoundTripBitForBit) {
+  using limits = std::numeric_limits<double>;
+  for (const double value :
+       {0.0, -0.0, 0.1, 1.0 / 3.0, -2.0 / 7.0, 1e300, -1e-300, limits::max(), limits::lowest(),
+        limits::min(), limits::denorm_min(), -limits::denorm_min(), -4.9e-320,
+        std::nextafter(limits::min(), 0.0), std::nextafter(1.0, 2.0), limits::infinity(),
+        -limits::infinity(), limits::quiet_NaN(), -limits::quiet_NaN(),
+        FromBits(0x7ff0000000000001ull),    // signalling NaN, smallest payload
+        FromBits(0xfff0000000000123ull),    // negative signalling NaN with a payload
+        FromBits(0x7ff8dead0000beefull)}) {  // quiet NaN with a payload
+    ExpectRoundTrip(value);
+  }
+  EXPECT_TRUE(std::signbit(*ParseHexFloat(FormatHexFloat(-0.0))));
+}
+
+TEST(HexFloatTest, RandomBitPatternsRoundTrip) {
+  std::mt19937_64 random(20240601);
+  for (int i = 0; i < 100000; ++i) ExpectRoundTrip(FromBits(random()));
+}
+
+TEST(HexFloatTest, RejectsAnythingButOneNumber) {
+  for (const std::string text : {"", " 0x1p+0", "0x1p+0 ", "0x1p+0x", "one", "nan 12",
+                                 "nan 7ff8000000000000 ", "nan 7ff800000000000g",
+                                 "nan 0000000000000001" /* bits of a denormal, not a NaN */}) {
+    EXPECT_FALSE(ParseHexFloat(text).has_value()) << "'" << text << "'";
+  }
+  EXPECT_EQ(*ParseHexFloat("0.25"), 0.25);  // decimal text still reads
+}
+
+TEST(ChecksumTest, MatchesFnv1a64) {
+  // Published FNV-1a 64 test vectors.
+  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ull);
+}
+
+TEST(ChecksumTest, IntactTextGivesItsBody) {
+  const std::string body = "some-format 1\nvalue 0x1p-3\n";
+  const std::string text = WithChecksum(body);
+  EXPECT_EQ(text.substr(0, body.size()), body);
+  EXPECT_THAT(text.substr(body.size()), ::testing::MatchesRegex("checksum [0-9a-f]{16}\nend\n"));
+  const ChecksumVerdict verdict = VerifyChecksum(text);
+  EXPECT_EQ(verdict.problem, "");
+  EXPECT_EQ(verdict.body, body);
+}
+
+TEST(ChecksumTest, EveryFlippedBitAndEveryTruncationIsDetected) {
+  const std::string text = WithChecksum("some-format 1\nrep 3\ny 2\n0x1.8p+0\n-0x0p+0\n");
+  for (size_t i = 0; i < text.size(); ++i) {
+    for (int bit = 0; bit < 8; ++bit) {
+      std::string damaged = text;
+      damaged[i] = static_cast<char>(damaged[i] ^ (1 << bit));
+      EXPECT_NE(VerifyChecksum(damaged).problem, "") << "byte " << i << " bit " << bit;
+    }
+  }
+  for (size_t length = 0; length < text.size(); ++length) {
+    EXPECT_NE(VerifyChecksum(text.substr(0, length)).problem, "") << "length " << length;
+  }
+  EXPECT_THAT(VerifyChecksum(text.substr(0, text.size() - 1)).problem, HasSubstr("truncated"));
+  std::string corrupt = text;
+  corrupt[text.find("rep 3") + 4] = '4';
+  EXPECT_THAT(VerifyChecksum(corrupt).problem, HasSubstr("corrupt: checksum"));
+}
+
+class WriteFileAtomicallyTest : public ::testing::Test {
+ protected:
+  const test::FreshDir dir_{test::CurrentTestName()};
+};
+
+TEST_F(WriteFileAtomicallyTest, WritesReplacesAndLeavesNoTemporary) {
+  const std::string path = (dir_ / "file").string();
+  WriteFileAtomically(path, "first\n");
+  EXPECT_EQ(Read(path), "first\n");
+  WriteFileAtomically(path, std::string(100000, 'x'));
+  EXPECT_EQ(Read(path), std::string(100000, 'x'));
+  EXPECT_EQ(Listing(dir_), std::vector<std::string>{"file"});
+  struct stat info;
+  ASSERT_EQ(::stat(path.c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0644u);
+  EXPECT_EQ(ReadFileIfExists(path), std::string(100000, 'x'));
+}
+
+// A write that fails half way (the file size limit, which binds root as well) must leave the
+// old file as it was and no temporary behind, and say which file it was.
+TEST_F(WriteFileAtomicallyTest, FailedWriteLeavesTheOldFileIntact) {
+  const std::string path = (dir_ / "file").string();
+  WriteFileAtomically(path, "old contents\n");
+
+  rlimit saved;
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto saved_handler = std::signal(SIGXFSZ, SIG_IGN);  // write() then fails with EFBIG
+  rlimit small = saved;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string message = "(no error)";
+  try {
+    WriteFileAtomically(path, std::string(10000, 'n'));
+  } catch (const DurableFileError& e) {
+    message = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, saved_handler);
+
+  EXPECT_THAT(message, HasSubstr(path));
+  EXPECT_THAT(message, HasSubstr("cannot write"));
+  EXPECT_EQ(Read(path), "old contents\n");
+  EXPECT_EQ(Listing(dir_), std::vector<std::string>{"file"});
+}
+
+TEST_F(WriteFileAtomicallyTest, MissingFolderIsNamed) {
+  const std::string path = (dir_ / "no_such_dir" / "file").string();
+  try {
+    WriteFileAtomically(path, "x");
+    FAIL() << "expected DurableFileError";
+  } catch (const DurableFileError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_THAT(e.what(), HasSubstr(path));
+  }
+}
+
+TEST_F(WriteFileAtomicallyTest, ReadFileIfExists) {
+  EXPECT_FALSE(ReadFileIfExists((dir_ / "absent").string()).has_value());
+  EXPECT_THROW(ReadFileIfExists(dir_.string()), DurableFileError);  // a folder is not a file
+}
+
+}  // namespace
+}  // namespace dlc
