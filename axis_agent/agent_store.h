@@ -11,14 +11,17 @@
 namespace dlc {
 
 /// An agent's durable state in its --memory folder, so that a restarted agent (same folder)
-/// resumes exactly where it was. Three files, each written atomically (temporary, fsync, rename):
+/// resumes exactly where it was. Three files, each written atomically (WriteFileAtomically) and
+/// checksummed (AgentFileWriter's layout):
 ///   axis<i>.memory   the AxisMemory after the last repetition learned from (AxisMemory::Save);
 ///   axis<i>.outputs  y(0..p) of the repetition being finished, written before the agent
 ///                    acknowledges the last sample (so the plant's DONE means "every agent can
 ///                    learn from this repetition, even after a restart");
 ///   axis<i>.report   the report of the last repetition learned from, written before the memory,
 ///                    so a repeated END is answered with the same report after a restart.
-/// Every double is stored losslessly (hexadecimal floating point).
+/// Every double is stored losslessly (FormatHexFloat). A damaged file (corrupt, truncated, of
+/// another format) is refused on load with std::runtime_error naming the file and the fix:
+/// delete the --memory folder.
 class AgentStore {
  public:
   struct Outputs {
@@ -44,9 +47,5 @@ class AgentStore {
   std::string dir_;
   int axis_;
 };
-
-/// Writes `content` to `path` atomically: a temporary file in the same folder, fsync, rename,
-/// fsync of the folder. Throws std::runtime_error naming the path on failure.
-void WriteFileAtomically(const std::string& path, const std::string& content);
 
 }  // namespace dlc

@@ -14,8 +14,9 @@ struct AxisMemory {
   Eigen::VectorXd input;          ///< u^{j+1}(k), k = 0 .. p-1: the input for the next repetition
   Eigen::VectorXd last_error;     ///< e^j(k+1), k = 0 .. p-1 (empty before repetition 1 ends)
 
-  /// Writes the memory to `path` atomically (temporary file, fsync, rename), losslessly (every
-  /// double round-trips bit for bit). Throws std::runtime_error naming the path on failure.
+  /// Writes the memory to `path` atomically (WriteFileAtomically), losslessly (every double
+  /// round-trips bit for bit) and checksummed. Throws std::runtime_error naming the path on
+  /// failure.
   void Save(const std::string& path) const;
   /// Reads a memory written by Save(). Returns nullopt when `path` does not exist; throws
   /// std::runtime_error naming the path and the problem when it is corrupt or truncated.

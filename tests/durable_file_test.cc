@@ -1,4 +1,5 @@
-// core/durable_file.h: lossless numbers, atomic writes, checksums that catch every damage.
+// core/durable_file.h and the agent files built on it: lossless numbers, atomic writes, and
+// every damaged agent file refused with the file's name and the fix.
 
 #include "core/durable_file.h"
 
@@ -12,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -21,6 +23,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "axis_agent/agent_store.h"
 #include "tests/test_support.h"
 
 namespace dlc {
@@ -191,6 +194,145 @@ TEST_F(WriteFileAtomicallyTest, MissingFolderIsNamed) {
 TEST_F(WriteFileAtomicallyTest, ReadFileIfExists) {
   EXPECT_FALSE(ReadFileIfExists((dir_ / "absent").string()).has_value());
   EXPECT_THROW(ReadFileIfExists(dir_.string()), DurableFileError);  // a folder is not a file
+}
+
+// Each of an agent's three files, saved by AgentStore, then damaged on disk.
+class AgentFilesTest : public ::testing::Test {
+ protected:
+  struct AgentFile {
+    std::string suffix;
+    std::function<void()> load;
+  };
+
+  void SaveAll() {
+    AxisMemory memory;
+    memory.axis = kAxis;
+    memory.completed_repetitions = 4;
+    memory.input = Eigen::VectorXd::LinSpaced(6, -1.0, 1.0);
+    memory.last_error = Eigen::VectorXd::Constant(6, 1.0 / 3.0);
+    store_.SaveMemory(memory);
+    store_.SaveOutputs({4, Eigen::VectorXd::LinSpaced(7, 0.125, 7.0 / 9.0)});
+    AxisRepetitionReport report;
+    report.rep = 4;
+    report.axis = kAxis;
+    report.max_abs_error = 0.1 + 0.2;
+    report.rms_error = 1.0 / 7.0;
+    report.desired = Eigen::VectorXd::LinSpaced(7, 0.0, 1.0);
+    report.output = Eigen::VectorXd::LinSpaced(7, 0.1, 0.9);
+    report.input = Eigen::VectorXd::LinSpaced(6, 3.0, 4.0);
+    store_.SaveReport(report);
+  }
+
+  std::vector<AgentFile> Files() const {
+    return {{".memory", [this] { store_.LoadMemory(); }},
+            {".outputs", [this] { store_.LoadOutputs(); }},
+            {".report", [this] { store_.LoadReport(); }}};
+  }
+
+  std::string Path(const std::string& suffix) const {
+    return (dir_ / ("axis" + std::to_string(kAxis) + suffix)).string();
+  }
+
+  // Loading must fail naming the file and the fix; returns the message.
+  static std::string LoadError(const AgentFile& file) {
+    try {
+      file.load();
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+
+  static constexpr int kAxis = 1;
+  const test::FreshDir dir_{test::CurrentTestName()};
+  const AgentStore store_{dir_.string(), kAxis};
+};
+
+TEST_F(AgentFilesTest, OutputsRoundTripBitForBit) {
+  const Eigen::VectorXd y = (Eigen::VectorXd(6) << -0.0, std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::infinity(),
+                             FromBits(0xfff0000000000123ull), 0.1, -1e300)
+                                .finished();
+  store_.SaveOutputs({9, y});
+  const std::optional<AgentStore::Outputs> loaded = store_.LoadOutputs();
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->rep, 9);
+  ASSERT_EQ(loaded->y.size(), y.size());
+  for (Eigen::Index k = 0; k < y.size(); ++k) EXPECT_EQ(Bits(loaded->y(k)), Bits(y(k))) << k;
+}
+
+TEST_F(AgentFilesTest, EveryFileIsChecksummed) {
+  SaveAll();
+  for (const AgentFile& file : Files()) {
+    const std::string text = Read(Path(file.suffix));
+    EXPECT_THAT(text, ::testing::MatchesRegex("(.|\n)*\nchecksum [0-9a-f]{16}\nend\n"))
+        << file.suffix;
+  }
+}
+
+TEST_F(AgentFilesTest, AChangedDigitIsDetected) {
+  SaveAll();
+  for (const AgentFile& file : Files()) {
+    const std::string path = Path(file.suffix);
+    const std::string text = Read(path);
+    // The last digit of the first number line (a hexfloat "0x1.…p…" or "-0x1.…p…").
+    const size_t number = text.find("\n0x") != std::string::npos ? text.find("\n0x")
+                                                                  : text.find("\n-0x");
+    ASSERT_NE(number, std::string::npos) << file.suffix;
+    const size_t digit = text.find('p', number) - 1;
+    std::string corrupt = text;
+    corrupt[digit] = corrupt[digit] == '1' ? '2' : '1';
+    Write(path, corrupt);
+    const std::string message = LoadError(file);
+    EXPECT_THAT(message, HasSubstr(path)) << file.suffix;
+    EXPECT_THAT(message, HasSubstr("checksum")) << file.suffix;
+    EXPECT_THAT(message, HasSubstr("delete the --memory folder")) << file.suffix;
+  }
+}
+
+TEST_F(AgentFilesTest, EveryFlippedByteIsDetected) {
+  SaveAll();
+  for (const AgentFile& file : Files()) {
+    const std::string path = Path(file.suffix);
+    const std::string text = Read(path);
+    for (size_t i = 0; i < text.size(); ++i) {
+      std::string damaged = text;
+      damaged[i] = static_cast<char>(damaged[i] ^ 0x01);
+      Write(path, damaged);
+      const std::string message = LoadError(file);
+      ASSERT_THAT(message, HasSubstr(path)) << file.suffix << " byte " << i;
+      ASSERT_THAT(message, HasSubstr("delete the --memory folder")) << file.suffix << " byte " << i;
+    }
+  }
+}
+
+TEST_F(AgentFilesTest, EveryTruncationIsDetected) {
+  SaveAll();
+  for (const AgentFile& file : Files()) {
+    const std::string path = Path(file.suffix);
+    const std::string text = Read(path);
+    for (size_t length = 0; length < text.size(); ++length) {
+      Write(path, text.substr(0, length));
+      const std::string message = LoadError(file);
+      ASSERT_THAT(message, HasSubstr(path)) << file.suffix << " length " << length;
+      ASSERT_THAT(message, HasSubstr("delete the --memory folder"))
+          << file.suffix << " length " << length;
+    }
+  }
+}
+
+TEST_F(AgentFilesTest, AnOlderFormatIsRefused) {
+  Write(Path(".outputs"), "dlc-axis-outputs 1\nrep 1\ny 1 0x1p+0\nend\n");
+  const std::string message = LoadError(Files()[1]);
+  EXPECT_THAT(message, HasSubstr(Path(".outputs")));
+  EXPECT_THAT(message, HasSubstr("unsupported format"));
+  EXPECT_THAT(message, HasSubstr("delete the --memory folder"));
+}
+
+TEST_F(AgentFilesTest, MissingFilesAreNothingToResume) {
+  EXPECT_FALSE(store_.LoadMemory().has_value());
+  EXPECT_FALSE(store_.LoadOutputs().has_value());
+  EXPECT_FALSE(store_.LoadReport().has_value());
 }
 
 }  // namespace

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace dlc {
+
+/// The layout shared by every file an agent keeps (axis<i>.memory, .outputs, .report): text, one
+/// item per line, so that a human can read it and a diff shows what changed:
+///   <format> <version>      the header, e.g. "dlc-axis-memory 1"
+///   <key> <value>           fields: a non-negative integer, or a number (FormatHexFloat)
+///   <name> <n>              a vector: followed by n lines of one number each (FormatHexFloat)
+///   checksum <16 hex>       WithChecksum(): FNV-1a 64 of every byte above
+///   end
+/// Every double round-trips bit for bit; the file is written atomically.
+class AgentFileWriter {
+ public:
+  AgentFileWriter(const std::string& format, int version);
+
+  void Integer(const std::string& key, long value);
+  void Real(const std::string& key, double value);
+  void Vector(const std::string& name, const Eigen::VectorXd& values);
+
+  /// Writes the file with its checksum to `path` (WriteFileAtomically; throws DurableFileError).
+  void WriteTo(const std::string& path) const;
+
+ private:
+  std::ostringstream body_;
+};
+
+/// Reads a file written by AgentFileWriter, item by item in the order written. Every problem is
+/// thrown as `error(problem)`, the problem naming the line, so the caller decides how a damaged
+/// file is reported (which file it is, how to fix it).
+class AgentFileReader {
+ public:
+  using ErrorFactory = std::function<std::runtime_error(const std::string& problem)>;
+
+  /// Reads `path`: nullopt when it does not exist. Otherwise checks, before anything else is
+  /// read, that its header is "<format> <version>" (`kind`, e.g. "axis memory", names the file
+  /// in that error) and that its checksum matches; throws `error(problem)` when not.
+  static std::optional<AgentFileReader> Open(const std::string& path, const std::string& format,
+                                             int version, const std::string& kind,
+                                             ErrorFactory error);
+
+  /// A line "<key> <non-negative integer>".
+  long Integer(const std::string& key);
+  /// A line "<key> <number>".
+  double Real(const std::string& key);
+  /// A line "<name> <n>", then n numbers.
+  Eigen::VectorXd Vector(const std::string& name);
+  /// The n numbers of a vector whose line "<name> <n>" was read with Integer().
+  Eigen::VectorXd Values(const std::string& name, long size);
+  /// Checks that nothing but the checksum line follows.
+  void ExpectEnd();
+
+  /// `problem` at the current line, as `error` makes it.
+  std::runtime_error Fail(const std::string& problem) const;
+
+ private:
+  AgentFileReader(const std::string& text, ErrorFactory error);
+  std::string Next(const std::string& expecting);
+
+  std::istringstream in_;
+  ErrorFactory error_;
+  int line_ = 0;
+};
+
+}  // namespace dlc
