@@ -161,10 +161,9 @@ std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
                                                  const std::vector<double>& sample_times) {
   std::vector<SampleTimeSweepRow> rows;
   for (double sample_time : sample_times) {
-    Scenario at_t = scenario;
-    at_t.sample_time = sample_time;
-    const std::unique_ptr<Plant> plant = MakePlant(at_t);
-    ResolveInputInfluences(at_t, *plant);
+    Scenario sampled = scenario;
+    sampled.sample_time = sample_time;
+    const auto [at_t, plant] = PrepareStudy(std::move(sampled), RefuseUnstable::kNever);
     const LiftedAnalysis analysis = AnalyzeScenario(at_t, *plant);
     SampleTimeSweepRow row;
     row.sample_time = sample_time;
@@ -181,9 +180,8 @@ std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
 void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>& overrides,
                 const std::string& out_dir) {
   const Scenario loaded = LoadScenario(scenario_path, overrides);
-  Scenario scenario = loaded;
-  const std::unique_ptr<Plant> plant = MakePlant(scenario);
-  ResolveInputInfluences(scenario, *plant);
+  // The analysis reports a divergence rather than refusing it.
+  const auto [scenario, plant] = PrepareStudy(loaded, RefuseUnstable::kNever);
   const LiftedAnalysis analysis = AnalyzeScenario(scenario, *plant);
   const SampledLinearModel model = plant->Linearize(scenario.learning.output);
   const std::string title = StudyTitle(scenario.name, overrides);

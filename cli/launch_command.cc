@@ -16,7 +16,6 @@
 #include "cli/lcm_recorder.h"
 #include "cli/lcm_url.h"
 #include "cli/study.h"
-#include "plant_server/plant.h"
 #include "transport/private_netns.h"
 #include "transport/process_main.h"
 
@@ -49,19 +48,7 @@ int RunLaunch(const LaunchOptions& options) {
   const std::string& lcm_url = options.lcm_url;
   // Everything an agent must be told that only the plant knows: its own C_i B_i.
   const Scenario given = LoadScenario(scenario_path, overrides);
-  Scenario resolved = given;
-  {
-    const std::unique_ptr<Plant> plant = MakePlant(resolved);
-    ResolveInputInfluences(resolved, *plant);
-    if (resolved.learning.refuse_unstable) {
-      const double radius = AnalyzeScenario(resolved, *plant).spectral_radius;
-      if (!(radius < 1.0)) {
-        throw ScenarioError(given.source + ": learning.eigenvalue: learning diverges (spectral "
-                            "radius " + std::to_string(radius) + " >= 1); choose an eigenvalue "
-                            "with |λ| < 1 or set learning.refuse_unstable=false");
-      }
-    }
-  }
+  const Scenario resolved = PrepareStudy(given).scenario;
   std::vector<std::string> agent_overrides = overrides;
   for (int i = 0; i < given.num_axes(); ++i) {
     if (given.axes[i].input_influence || given.axes[i].gain || !resolved.axes[i].input_influence) {

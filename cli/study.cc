@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "axis_agent/axis_learner.h"
 #include "axis_agent/learning_law.h"
@@ -35,9 +36,7 @@ LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant) {
   return AnalyzeLifted(plant.Linearize(scenario.learning.output), learning);
 }
 
-RunRecord RunInProcessStudy(
-    Scenario scenario,
-    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition) {
+PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
   std::unique_ptr<Plant> plant = MakePlant(scenario);
   const int m = scenario.num_axes();
   if (plant->num_axes() != m) {
@@ -47,7 +46,7 @@ RunRecord RunInProcessStudy(
   }
   ResolveInputInfluences(scenario, *plant);
 
-  if (scenario.learning.refuse_unstable) {
+  if (refuse == RefuseUnstable::kAsScenarioSays && scenario.learning.refuse_unstable) {
     const double radius = AnalyzeScenario(scenario, *plant).spectral_radius;
     if (!(radius < 1.0)) {
       char radius_text[32];
@@ -57,12 +56,22 @@ RunRecord RunInProcessStudy(
                           "or set learning.refuse_unstable=false");
     }
   }
+  return {std::move(scenario), std::move(plant)};
+}
+
+RunRecord RunInProcessStudy(
+    Scenario given,
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition) {
+  const PreparedStudy study = PrepareStudy(std::move(given));
+  const Scenario& scenario = study.scenario;
+  Plant& plant = *study.plant;
+  const int m = scenario.num_axes();
 
   std::vector<AxisLearner> learners;
   learners.reserve(m);
   for (int i = 0; i < m; ++i) learners.push_back(MakeAxisLearner(scenario, i));
 
-  const int p = plant->steps();
+  const int p = plant.steps();
   const OutputKind output = scenario.learning.output;
   RunRecord record;
   record.sample_time = scenario.sample_time;
@@ -71,16 +80,16 @@ RunRecord RunInProcessStudy(
   Eigen::VectorXd input(m);
   // Each learner sees only its own joint's measurement, as its agent process would.
   auto record_outputs = [&](int k) {
-    const std::vector<JointMeasurement> measured = plant->Measure();
+    const std::vector<JointMeasurement> measured = plant.Measure();
     for (int i = 0; i < m; ++i) learners[i].RecordOutput(k, SelectOutput(measured[i], output));
   };
 
   for (int rep = 1; rep <= scenario.repetitions; ++rep) {
-    plant->Reset();
+    plant.Reset();
     for (int k = 0; k < p; ++k) {
       record_outputs(k);
       for (int i = 0; i < m; ++i) input(i) = learners[i].Input(k);
-      plant->Step(input);
+      plant.Step(input);
     }
     record_outputs(p);
 

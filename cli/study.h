@@ -18,6 +18,26 @@ void ResolveInputInfluences(Scenario& scenario, const Plant& plant);
 /// Precondition: input influences resolved.
 LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant);
 
+/// A scenario made ready to run or analyze: its plant, and every axis's input influence C_iB_i
+/// that the scenario leaves open resolved from that plant.
+struct PreparedStudy {
+  Scenario scenario;             ///< the given scenario, input influences resolved
+  std::unique_ptr<Plant> plant;  ///< never null
+};
+
+/// Whether PrepareStudy() applies the scenario's learning.refuse_unstable.
+enum class RefuseUnstable {
+  kAsScenarioSays,  ///< refuse when learning.refuse_unstable is set and learning diverges
+  kNever,           ///< e.g. for the analysis itself, which reports the divergence
+};
+
+/// Makes the scenario's plant, checks that it has one axis per scenario axis, resolves the open
+/// input influences (ResolveInputInfluences()) and, as `refuse` says, refuses diverging
+/// learning. Throws ScenarioError naming the scenario, the key and the fix when the axis count
+/// differs or learning diverges (spectral radius of the lifted E >= 1) and is refused.
+PreparedStudy PrepareStudy(Scenario scenario,
+                           RefuseUnstable refuse = RefuseUnstable::kAsScenarioSays);
+
 /// Runs the whole study in one process: for each repetition, reset the plant, step it with
 /// every learner's input, feed each learner its own axis's output, finish the repetition.
 /// Calls `on_repetition` after each repetition (progress). Stops early at scenario.tolerance.

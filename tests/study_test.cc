@@ -248,5 +248,40 @@ TEST(StudyTest, RefuseUnstableLetsConvergentLearningRun) {
   EXPECT_EQ(RunInProcessStudy(scenario).repetitions.size(), 51u);
 }
 
+TEST(StudyTest, PrepareStudyResolvesInfluencesAndRefusesOnlyWhenAsked) {
+  Scenario scenario = LoadScenario(kExample1, {"plant.coupling=5"});
+  scenario.learning.eigenvalue = 2.5;
+  scenario.learning.refuse_unstable = true;
+  // The same resolution as by hand: the plant's C·B(0) diagonal.
+  Scenario by_hand = scenario;
+  ResolveInputInfluences(by_hand, *MakePlant(by_hand));
+
+  const PreparedStudy analyzed = PrepareStudy(scenario, RefuseUnstable::kNever);
+  ASSERT_NE(analyzed.plant, nullptr);
+  EXPECT_EQ(analyzed.plant->num_axes(), 2);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(analyzed.scenario.axes[i].input_influence.has_value());
+    EXPECT_EQ(*analyzed.scenario.axes[i].input_influence, *by_hand.axes[i].input_influence);
+  }
+  try {
+    PrepareStudy(scenario);
+    FAIL() << "expected ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("spectral radius 2.5 >= 1"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(StudyTest, PrepareStudyRefusesAMissingAxis) {
+  Scenario scenario = LoadScenario(kExample1, {});
+  scenario.axes.pop_back();
+  try {
+    PrepareStudy(scenario, RefuseUnstable::kNever);
+    FAIL() << "expected ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("axes: "), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace dlc
