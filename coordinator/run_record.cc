@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/durable_file.h"
+
 namespace dlc {
 namespace {
 
@@ -196,7 +198,7 @@ void RunGnuplot(const std::string& script, const std::string& log) {
 }
 
 void WriteErrorsCsv(const RunRecord& record, const std::string& path) {
-  std::ofstream out = OpenForWriting(path);
+  std::ostringstream out;
   out << "rep,axis,max_abs_error,rms_error\n";
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     for (const AxisRepetitionReport& report : reports) {
@@ -204,11 +206,11 @@ void WriteErrorsCsv(const RunRecord& record, const std::string& path) {
           << Full(report.rms_error) << "\n";
     }
   }
-  CloseChecked(out, path);
+  WriteFileAtomically(path, out.str());
 }
 
 void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
-  std::ofstream out = OpenForWriting(path);
+  std::ostringstream out;
   out << "rep,axis,k,t,y_desired,y,error,u\n";
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     for (const AxisRepetitionReport& report : reports) {
@@ -228,7 +230,7 @@ void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
       }
     }
   }
-  CloseChecked(out, path);
+  WriteFileAtomically(path, out.str());
 }
 
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,

@@ -14,6 +14,10 @@ struct RunRecord {
   std::vector<std::vector<AxisRepetitionReport>> repetitions;  ///< [rep-1][axis]
 };
 
+// Both CSVs are written atomically (WriteFileAtomically): a reader sees the whole file or none,
+// even when the writer is killed half way. Both throw std::runtime_error naming the path when
+// the file cannot be written.
+
 /// DIR/errors.csv: `rep,axis,max_abs_error,rms_error` (rep from 1, axis from 0), full precision.
 void WriteErrorsCsv(const RunRecord& record, const std::string& path);
 /// DIR/history.csv: `rep,axis,k,t,y_desired,y,error,u` for k = 0..p (u empty at k = p).

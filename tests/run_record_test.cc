@@ -112,6 +112,19 @@ TEST(RunRecordTest, HistoryCsvRejectsInconsistentReports) {
   EXPECT_THROW(WriteHistoryCsv(record, path.string()), std::invalid_argument);
 }
 
+// A CSV is replaced whole or not at all: a failed write keeps the previous run's file.
+TEST(RunRecordTest, AFailedHistoryKeepsThePreviousFile) {
+  const FreshDir dir("kept_history");
+  const fs::path path = dir / "history.csv";
+  WriteHistoryCsv(MakeRecord(1, 1, 4), path.string());
+  const std::vector<std::string> before = Lines(path);
+  RunRecord bad = MakeRecord(2, 1, 4);
+  bad.repetitions[0][0].output.conservativeResize(3);  // fails before any row is complete
+  EXPECT_THROW(WriteHistoryCsv(bad, path.string()), std::invalid_argument);
+  EXPECT_EQ(Lines(path), before);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+}
+
 TEST(RunRecordTest, CsvToAnUnwritablePathThrowsNamingIt) {
   const RunRecord record = MakeRecord(1, 1, 4);
   const std::string path = "/nonexistent_dir_for_dlc_test/errors.csv";
