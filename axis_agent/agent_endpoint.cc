@@ -23,6 +23,10 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
       recorded_(steps_ + 1, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
       plant_heard_(now) {
+  if (!(options_.sample_time > 0.0)) {
+    throw std::invalid_argument("agent endpoint: Options::sample_time must be > 0 (the T of "
+                                "the agent's configuration)");
+  }
   if (options_.session != 0) coordinator_.Pin(options_.session);
   if (store_ == nullptr) return;
   if (std::optional<AxisMemory> memory = store_->LoadMemory()) learner_.Restore(*memory);
@@ -57,10 +61,13 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   const int next = learner_.next_repetition();
   switch (message.phase) {
     case repetition_t::START:
-      if (message.steps != steps_) {
+      if (message.steps != steps_ || message.sample_time != options_.sample_time) {
         Fail("the coordinator runs " + std::to_string(message.steps) +
-             " samples per repetition, this agent's scenario " + std::to_string(steps_) +
-             ": give every process the same scenario and --set options");
+             " samples per repetition of T = " + FormatShortest(message.sample_time) +
+             " s, this agent's configuration " + std::to_string(steps_) + " of T = " +
+             FormatShortest(options_.sample_time) +
+             " s: give every process the files of one dlc split (or the same scenario and "
+             "--set options)");
         return;
       }
       if (message.rep != coordinator_start_rep_) {

@@ -51,6 +51,9 @@ class AgentEndpoint {
 
   struct Options {
     Duration peer_timeout = std::chrono::seconds(10);
+    /// T [s] of the agent's configuration (> 0): a START of our session announcing another T
+    /// (or another p than the learner's) ends the agent with a clear failure.
+    double sample_time = 0.0;
     /// Non-zero: the run's session, given up front; no other session is ever adopted.
     int64_t session = 0;
   };

@@ -101,28 +101,32 @@ void AxisLearner::Restore(const AxisMemory& memory) {
   recorded_.setConstant(false);
 }
 
+Eigen::VectorXd DesiredSamples(const AxisConfig& config) {
+  const Trajectory& trajectory = config.spec.trajectory;
+  const double T = config.sample_time;
+  const int p = config.steps();
+  return config.learning.output == OutputKind::kPosition ? trajectory.SamplePositions(T, p)
+                                                         : trajectory.SampleVelocities(T, p);
+}
+
 Eigen::VectorXd DesiredSamples(const Scenario& scenario, int axis) {
-  if (axis < 0 || axis >= scenario.num_axes()) {
-    throw ScenarioError((scenario.source.empty() ? "" : scenario.source + ": ") + "axes: no axis " +
-                        std::to_string(axis) + " (the scenario has " +
-                        std::to_string(scenario.num_axes()) + ")");
-  }
-  const Trajectory& trajectory = scenario.axes[axis].trajectory;
-  const double T = scenario.sample_time;
-  const int p = scenario.steps();
-  return scenario.learning.output == OutputKind::kPosition ? trajectory.SamplePositions(T, p)
-                                                           : trajectory.SampleVelocities(T, p);
+  return DesiredSamples(AxisConfigOf(scenario, axis));
+}
+
+AxisLearner MakeAxisLearner(const AxisConfig& config) {
+  // Validates p first.
+  LearningLaw law = MakeLearningLaw(config, BuiltinLearningLawFactories());
+  Eigen::VectorXd desired = DesiredSamples(config);
+  const int p = law.steps();
+  // u^1(k) = y*(k+1): "simply commanding the desired trajectory in the learning control input".
+  Eigen::VectorXd initial = config.learning.initial_input == InitialInput::kDesired
+                                ? Eigen::VectorXd(desired.tail(p))
+                                : Eigen::VectorXd::Zero(p);
+  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial));
 }
 
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis) {
-  LearningLaw law = MakeLearningLaw(scenario, axis);  // validates axis and p first
-  Eigen::VectorXd desired = DesiredSamples(scenario, axis);
-  const int p = law.steps();
-  // u^1(k) = y*(k+1): "simply commanding the desired trajectory in the learning control input".
-  Eigen::VectorXd initial = scenario.learning.initial_input == InitialInput::kDesired
-                                ? Eigen::VectorXd(desired.tail(p))
-                                : Eigen::VectorXd::Zero(p);
-  return AxisLearner(axis, std::move(desired), std::move(law), std::move(initial));
+  return MakeAxisLearner(AxisConfigOf(scenario, axis));  // validates the axis
 }
 
 }  // namespace dlc

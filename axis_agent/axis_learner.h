@@ -48,7 +48,13 @@ class AxisLearner {
 /// Precondition: the axis's gain or input_influence is resolved. Throws ScenarioError.
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis);
 
+/// The learner an agent's configuration gives it (what MakeAxisLearner(scenario, axis) builds
+/// from AxisConfigOf(scenario, axis)). Throws ScenarioError.
+AxisLearner MakeAxisLearner(const AxisConfig& config);
+
 /// The desired samples y*(k), k = 0..p, of an axis's learned output.
 Eigen::VectorXd DesiredSamples(const Scenario& scenario, int axis);
+/// The desired samples y*(k), k = 0..p, of an agent's configuration.
+Eigen::VectorXd DesiredSamples(const AxisConfig& config);
 
 }  // namespace dlc

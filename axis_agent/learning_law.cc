@@ -37,10 +37,6 @@ std::string Key(int axis, const std::string& field) {
   return "axes." + std::to_string(axis) + "." + field;
 }
 
-// "<source>: " when the scenario came from a file, so errors name it.
-std::string Where(const Scenario& scenario) {
-  return scenario.source.empty() ? std::string() : scenario.source + ": ";
-}
 
 // C_i B_i for the eigenvalue-based rules: given, or implied by a direct gain φ = (1 − λ)/(C_i B_i).
 // `prefix` is the key prefix that error messages name ("axes.0." or "").
@@ -236,20 +232,15 @@ std::vector<std::string> LearningRulesWithoutLaw(const LearningLawFactories& fac
   return missing;
 }
 
-LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,
-                            const LearningLawFactories& factories) {
-  const std::string where = Where(scenario);
-  if (axis < 0 || axis >= scenario.num_axes()) {
-    throw ScenarioError(where + "axes: no axis " + std::to_string(axis) + " (the scenario has " +
-                        std::to_string(scenario.num_axes()) + ")");
-  }
-  const int steps = scenario.steps();
+LearningLaw MakeLearningLaw(const AxisConfig& config, const LearningLawFactories& factories) {
+  const std::string where = config.source.empty() ? std::string() : config.source + ": ";
+  const int steps = config.steps();
   if (steps <= 0) {
     throw ScenarioError(where + "duration: gives p = " + std::to_string(steps) +
-                        " steps at sample_time " + FormatNumber(scenario.sample_time) +
+                        " steps at sample_time " + FormatNumber(config.sample_time) +
                         "; make duration at least one sample_time");
   }
-  const std::string& rule = LearningRuleOf(scenario.learning.rule).name;
+  const std::string& rule = LearningRuleOf(config.learning.rule).name;
   const auto factory = factories.find(rule);
   if (factory == factories.end()) {
     throw ScenarioError(where + "learning.rule: " + rule +
@@ -257,13 +248,18 @@ LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,
                         "axis_agent/learning_law.cc)");
   }
   try {
-    return factory->second(scenario.learning, scenario.axes[axis], axis, steps);
+    return factory->second(config.learning, config.spec, config.axis, steps);
   } catch (const ScenarioError& e) {
     // The helpers name the key; only this level knows the scenario's file.
     throw ScenarioError(where + e.what());
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(where + "learning: " + e.what());
   }
+}
+
+LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,
+                            const LearningLawFactories& factories) {
+  return MakeLearningLaw(AxisConfigOf(scenario, axis), factories);
 }
 
 LearningLaw MakeLearningLaw(const Scenario& scenario, int axis) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/process_config.h"
 #include "core/scenario.h"
 
 namespace dlc {
@@ -66,5 +67,9 @@ LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,
 
 /// MakeLearningLaw with BuiltinLearningLawFactories().
 LearningLaw MakeLearningLaw(const Scenario& scenario, int axis);
+
+/// The law an agent's configuration gives it, built by `factories`; the scenario forms above
+/// take the axis's part of the scenario (AxisConfigOf) and come here. Throws like them.
+LearningLaw MakeLearningLaw(const AxisConfig& config, const LearningLawFactories& factories);
 
 }  // namespace dlc

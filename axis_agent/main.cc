@@ -1,8 +1,9 @@
-// axis_agent --scenario S --axis I [--set key=value]... [--lcm-url URL] [--memory DIR]
-//            [--peer-timeout SECONDS]
+// axis_agent --config axisI.yaml [--lcm-url URL] [--memory DIR] [--peer-timeout SECONDS]
+// axis_agent --scenario S --axis I [--set key=value]... [...]
 //
 // One axis's learning controller as a process. It knows only its own axis (its trajectory, its
-// learning law, its own C_i B_i) and subscribes to exactly AXIS<I>_OUTPUT and DLC_REPETITION.
+// learning law, its own C_i B_i: the file `dlc split` writes for it, AxisConfig) and subscribes
+// to exactly AXIS<I>_OUTPUT and DLC_REPETITION.
 // With --memory it saves what it learned after every repetition and resumes from it when
 // started again (see agent_endpoint.h for the protocol).
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "axis_agent/agent_store.h"
 #include "axis_agent/axis_learner.h"
 #include "core/learning_rules.h"
+#include "core/process_config.h"
 #include "core/scenario.h"
 #include "protocol/outboxes.h"
 #include "protocol/wiring.h"
@@ -34,27 +36,45 @@ int Main(int argc, char** argv) {
   common.AddTo(app);
   std::string memory_dir;
   int axis = -1;
-  app.add_option("--axis", axis, "this agent's axis, from 0")->required();
+  app.add_option("--axis", axis, "this agent's axis, from 0 (with --scenario; a --config file "
+                 "names its own)");
   app.add_option("--memory", memory_dir, "folder for the learning memory (resume on restart)");
   CLI11_PARSE(app, argc, argv);
+  if (const std::string missing = common.MissingInput(); !missing.empty()) {
+    std::cerr << "axis_agent: " << missing << '\n';
+    return kExitBadUsage;
+  }
 
-  const std::string who = "axis_agent " + std::to_string(axis);
-  return RunReportingErrors(who, [&] {
-    const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
-    if (axis < 0 || axis >= scenario.num_axes()) {
-      std::cerr << "axis_agent: --axis " << axis << ": the scenario has axes 0.."
-                << scenario.num_axes() - 1 << '\n';
-      return kExitBadUsage;
+  return RunReportingErrors("axis_agent", [&] {
+    AxisConfig config;
+    std::string prefix = "axis_spec";
+    if (!common.config_path.empty()) {
+      config = LoadAxisConfig(common.config_path);
+      if (axis >= 0 && axis != config.axis) {
+        std::cerr << "axis_agent: --axis " << axis << " but " << common.config_path
+                  << " is axis " << config.axis << "'s file; drop --axis\n";
+        return kExitBadUsage;
+      }
+    } else {
+      const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
+      if (axis < 0 || axis >= scenario.num_axes()) {
+        std::cerr << "axis_agent: --axis " << axis << ": the scenario has axes 0.."
+                  << scenario.num_axes() - 1 << '\n';
+        return kExitBadUsage;
+      }
+      config = AxisConfigOf(scenario, axis);
+      prefix = "axes." + std::to_string(axis);
     }
-    const AxisSpec& spec = scenario.axes[axis];
-    const std::string prefix = "axes." + std::to_string(axis);
-    if (NeedsInputInfluence(scenario.learning.rule) && !spec.gain && !spec.input_influence) {
-      std::cerr << "axis_agent: " << prefix << ".input_influence not given; dlc launch passes "
+    axis = config.axis;
+    const std::string who = "axis_agent " + std::to_string(axis);
+    if (NeedsInputInfluence(config.learning.rule) && !config.spec.gain &&
+        !config.spec.input_influence) {
+      std::cerr << who << ": " << prefix << ".input_influence not given; dlc split writes "
                 << "it, or run dlc analyze to see it (then --set " << prefix
                 << ".input_influence=VALUE)\n";
       return kExitBadUsage;
     }
-    AxisLearner learner = MakeAxisLearner(scenario, axis);
+    AxisLearner learner = MakeAxisLearner(config);
     std::optional<AgentStore> store;
     if (!memory_dir.empty()) store.emplace(memory_dir, axis);
 
@@ -64,13 +84,15 @@ int Main(int argc, char** argv) {
     AgentEndpoint::Options options;
     options.peer_timeout = common.peer_timeout();
     options.session = common.session;
+    options.sample_time = config.sample_time;
 
     EndpointDriver<AgentEndpoint> driver(bus);
     WireAgent(driver, axis);
-    AgentEndpoint endpoint(std::move(learner), scenario.learning.output, outbox,
+    AgentEndpoint endpoint(std::move(learner), config.learning.output, outbox,
                            store ? &*store : nullptr, options, bus.Now());
     driver.Attach(&endpoint);
-    std::cerr << who << ": " << scenario.name << ", p = " << scenario.steps()
+    std::cerr << who << ": " << config.name << ", p = " << config.steps() << ", T = "
+              << config.sample_time << " s"
               << ", next repetition " << endpoint.learner().next_repetition()
               << (memory_dir.empty() ? std::string(", no --memory") : ", memory " + memory_dir)
               << ", LCM " << bus.url() << '\n';

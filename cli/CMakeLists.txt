@@ -2,7 +2,7 @@
 # no LCM). dlc_launch: `dlc launch`: child processes, the lcm-logger recorder, LCM URLs, the
 # private network namespace. `dlc`: the command; it links no LCM library.
 dlc_add_library(dlc_study
-  SOURCES analyze_command.cc simulate_command.cc study.cc
+  SOURCES analyze_command.cc simulate_command.cc split_command.cc study.cc
   DEPS dlc_plant_models dlc_learning dlc_run_record dlc_core)
 dlc_add_library(dlc_launch
   SOURCES child_process.cc launch_command.cc lcm_recorder.cc lcm_url.cc

@@ -10,6 +10,7 @@
 #include "cli/analyze_command.h"
 #include "cli/launch_command.h"
 #include "cli/simulate_command.h"
+#include "cli/split_command.h"
 #include "core/scenario.h"
 
 namespace {
@@ -48,10 +49,10 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, launch)"};
+  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch)"};
   app.require_subcommand(1);
 
-  CommonArguments simulate_args, analyze_args, launch_args;
+  CommonArguments simulate_args, analyze_args, split_args, launch_args;
   std::string lcm_url, lcm_log;
   CLI::App* simulate = app.add_subcommand(
       "simulate", "run the study in one process; writes errors.csv, history.csv and plots");
@@ -59,6 +60,10 @@ int main(int argc, char** argv) {
   CLI::App* analyze = app.add_subcommand(
       "analyze", "lifted-system analysis (spectral radius, conditions); writes analysis.json");
   AddCommonArguments(analyze, &analyze_args);
+  CLI::App* split = app.add_subcommand(
+      "split", "write each process's own file (plant.yaml, axis<i>.yaml, coordinator.yaml) "
+               "for a run on separate machines");
+  AddCommonArguments(split, &split_args);
   CLI::App* launch = app.add_subcommand(
       "launch", "run plant_server, one axis_agent per axis and the coordinator over LCM");
   AddCommonArguments(launch, &launch_args);
@@ -81,6 +86,8 @@ int main(int argc, char** argv) {
       dlc::RunSimulate(simulate_args.scenario, simulate_args.overrides, simulate_args.out_dir);
     } else if (*analyze) {
       dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir);
+    } else if (*split) {
+      dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
     } else if (*launch) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
                              lcm_url, lcm_log});

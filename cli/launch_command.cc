@@ -16,6 +16,7 @@
 #include "cli/lcm_recorder.h"
 #include "cli/lcm_url.h"
 #include "cli/study.h"
+#include "core/process_config.h"
 #include "transport/private_netns.h"
 #include "protocol/session.h"
 
@@ -43,21 +44,11 @@ bool Forward(ChildProcess& coordinator, std::ofstream& log) {
 }  // namespace
 
 int RunLaunch(const LaunchOptions& options) {
-  const std::string& scenario_path = options.scenario_path;
-  const std::vector<std::string>& overrides = options.overrides;
   const std::string& lcm_url = options.lcm_url;
-  // Everything an agent must be told that only the plant knows: its own C_i B_i.
-  const Scenario given = LoadScenario(scenario_path, overrides);
-  const Scenario resolved = PrepareStudy(given).scenario;
-  std::vector<std::string> agent_overrides = overrides;
-  for (int i = 0; i < given.num_axes(); ++i) {
-    if (given.axes[i].input_influence || given.axes[i].gain || !resolved.axes[i].input_influence) {
-      continue;
-    }
-    char value[64];
-    std::snprintf(value, sizeof value, "%.17g", *resolved.axes[i].input_influence);
-    agent_overrides.push_back("axes." + std::to_string(i) + ".input_influence=" + value);
-  }
+  // Every process gets only its own file of the split, as on separate machines: the agents
+  // their own axis and C_i B_i (which only the plant knows), the coordinator p, T and counts.
+  const Scenario resolved =
+      PrepareStudy(LoadScenario(options.scenario_path, options.overrides)).scenario;
 
   // Multicast needs a multicast route; without one, keep the run inside a private namespace.
   if (IsMulticastUrl(lcm_url) && !InsidePrivateNetworkNamespace() && !HasMulticastRoute()) {
@@ -86,17 +77,15 @@ int RunLaunch(const LaunchOptions& options) {
   fs::remove_all(memory);  // a fresh run learns from scratch
   fs::create_directories(memory);
   fs::create_directories(logs);
+  const SplitFiles split =
+      WriteSplit(options.scenario_path, options.overrides, resolved, (out / "config").string());
 
   // The run's session, given to every process up front: nothing of another session, not even a
   // message heard before the coordinator's first START, can open the run.
   const std::string session = std::to_string(NewSessionId());
-  auto common = [&](const std::string& program, const std::vector<std::string>& sets) {
-    std::vector<std::string> argv = {(bin / program).string(), "--scenario", scenario_path,
-                                     "--session", session};
-    for (const std::string& s : sets) {
-      argv.push_back("--set");
-      argv.push_back(s);
-    }
+  auto common = [&](const std::string& program, const std::string& config) {
+    std::vector<std::string> argv = {(bin / program).string(), "--config", config, "--session",
+                                     session};
     if (!lcm_url.empty()) {
       argv.push_back("--lcm-url");
       argv.push_back(lcm_url);
@@ -115,18 +104,18 @@ int RunLaunch(const LaunchOptions& options) {
     StartRecorder(recorder.front(), lcm_url, lcm_log);
   }
   std::vector<ChildProcess> children;
-  children.reserve(given.num_axes() + 2);
+  children.reserve(resolved.num_axes() + 2);
   children.push_back({"plant_server", (logs / "plant_server.log").string()});
-  Spawn(children.back(), common("plant_server", overrides), false);
-  for (int i = 0; i < given.num_axes(); ++i) {
+  Spawn(children.back(), common("plant_server", split.plant), false);
+  for (int i = 0; i < resolved.num_axes(); ++i) {
     const std::string name = "axis_agent" + std::to_string(i);
     children.push_back({name, (logs / (name + ".log")).string()});
-    std::vector<std::string> argv = common("axis_agent", agent_overrides);
-    argv.insert(argv.end(), {"--axis", std::to_string(i), "--memory", memory.string()});
+    std::vector<std::string> argv = common("axis_agent", split.axes[i]);
+    argv.insert(argv.end(), {"--memory", memory.string()});
     Spawn(children.back(), argv, false);
   }
   children.push_back({"coordinator", (logs / "coordinator.log").string()});
-  std::vector<std::string> coordinator_argv = common("coordinator", overrides);
+  std::vector<std::string> coordinator_argv = common("coordinator", split.coordinator);
   coordinator_argv.insert(coordinator_argv.end(), {"--out", out.string()});
   Spawn(children.back(), coordinator_argv, true);
   const size_t coordinator_index = children.size() - 1;

@@ -1,4 +1,5 @@
-// coordinator --scenario S [--set key=value]... [--lcm-url URL] --out DIR [--peer-timeout S]
+// coordinator --config coordinator.yaml --out DIR [--lcm-url URL] [--peer-timeout S]
+// coordinator --scenario S [--set key=value]... --out DIR [...]
 //
 // Says when each repetition starts and ends, collects the agents' reports, prints one progress
 // line per repetition and writes DIR/errors.csv, DIR/history.csv and the plots, like
@@ -13,6 +14,7 @@
 
 #include "coordinator/repetition_coordinator.h"
 #include "coordinator/run_record.h"
+#include "core/process_config.h"
 #include "core/scenario.h"
 #include "protocol/outboxes.h"
 #include "protocol/session.h"
@@ -31,9 +33,21 @@ int Main(int argc, char** argv) {
   std::string out_dir;
   app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
   CLI11_PARSE(app, argc, argv);
+  if (const std::string missing = common.MissingInput(); !missing.empty()) {
+    std::cerr << "coordinator: " << missing << '\n';
+    return kExitBadUsage;
+  }
 
   return RunReportingErrors("coordinator", [&] {
-    const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
+    CoordinatorConfig config;
+    if (!common.config_path.empty()) {
+      config = LoadCoordinatorConfig(common.config_path);
+    } else {
+      const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
+      std::string title = scenario.name;
+      for (const std::string& assignment : common.overrides) title += " " + assignment;
+      config = CoordinatorConfigOf(scenario, title);
+    }
     std::filesystem::create_directories(out_dir);
 
     ProcessBus process_bus(common.lcm_url);
@@ -43,19 +57,21 @@ int Main(int argc, char** argv) {
     options.peer_timeout = common.peer_timeout();
     RepetitionCoordinator::Run run;
     run.session = common.session != 0 ? common.session : NewSessionId();
-    run.num_axes = scenario.num_axes();
-    run.steps = scenario.steps();
-    run.repetitions = scenario.repetitions;
-    run.tolerance = scenario.tolerance;
+    run.num_axes = config.num_axes;
+    run.steps = config.steps();
+    run.repetitions = config.repetitions;
+    run.tolerance = config.tolerance;
+    run.sample_time = config.sample_time;
 
     EndpointDriver<RepetitionCoordinator> driver(bus);
     WireCoordinator(driver, run.num_axes);
-    std::cerr << "coordinator: " << scenario.name << ", session " << run.session << ", "
-              << run.num_axes << " axes, p = " << run.steps << ", LCM " << bus.url() << '\n';
+    std::cerr << "coordinator: " << config.name << ", session " << run.session << ", "
+              << run.num_axes << " axes, p = " << run.steps << ", T = " << run.sample_time
+              << " s, LCM " << bus.url() << '\n';
     RepetitionCoordinator coordinator(
         run, outbox, options,
-        [&scenario](const std::vector<AxisRepetitionReport>& reports) {
-          std::cout << ProgressLine(reports, scenario.repetitions) << std::endl;
+        [&config](const std::vector<AxisRepetitionReport>& reports) {
+          std::cout << ProgressLine(reports, config.repetitions) << std::endl;
         },
         bus.Now());
     driver.Attach(&coordinator);
@@ -66,16 +82,15 @@ int Main(int argc, char** argv) {
     }
 
     RunRecord record;
-    record.sample_time = scenario.sample_time;
-    record.num_axes = scenario.num_axes();
+    record.sample_time = config.sample_time;
+    record.num_axes = config.num_axes;
     record.repetitions = coordinator.repetitions();
     const std::filesystem::path out(out_dir);
     WriteErrorsCsv(record, (out / "errors.csv").string());
     WriteHistoryCsv(record, (out / "history.csv").string());
-    std::string title = scenario.name;  // the same title as dlc simulate's plots
-    for (const std::string& assignment : common.overrides) title += " " + assignment;
+    // The same title as dlc simulate's plots.
     const std::vector<std::string> plots =
-        WritePlots(record, scenario.plot_repetitions, out_dir, title);
+        WritePlots(record, config.plot_repetitions, out_dir, config.title);
     std::cout << "results: " << (out / "errors.csv").string() << ", "
               << (out / "history.csv").string() << '\n';
     for (const std::string& plot : plots) std::cout << "plot: " << plot << '\n';

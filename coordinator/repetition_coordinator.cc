@@ -150,6 +150,7 @@ void RepetitionCoordinator::Publish(int8_t phase) {
   message.session = run_.session;
   message.rep = rep_;
   message.steps = run_.steps;
+  message.sample_time = run_.sample_time;
   message.phase = phase;
   outbox_.SendRepetition(message);
 }

@@ -48,6 +48,7 @@ class RepetitionCoordinator {
     int steps = 0;        ///< p
     int repetitions = 0;
     double tolerance = 0.0;
+    double sample_time = 0.0;  ///< T [s], announced with p in every repetition_t
   };
 
   enum class Phase { kStarting, kRunning, kEnding, kStopping, kFinished };

@@ -1,5 +1,6 @@
 #include "core/text_format.h"
 
+#include <charconv>
 #include <sstream>
 
 namespace dlc {
@@ -9,6 +10,12 @@ std::string FormatNumber(double value, int precision) {
   out.precision(precision);
   out << value;
   return out.str();
+}
+
+std::string FormatShortest(double value) {
+  char text[32];
+  const std::to_chars_result result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
 }
 
 std::string FormatSeconds(std::chrono::steady_clock::duration duration) {

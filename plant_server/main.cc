@@ -29,9 +29,17 @@ int Main(int argc, char** argv) {
   app.add_option("--retransmit-ms", retransmit_ms, "ms before a late axis's output is sent again")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  if (const std::string missing = common.MissingInput(); !missing.empty()) {
+    std::cerr << "plant_server: " << missing << '\n';
+    return kExitBadUsage;
+  }
 
   return RunReportingErrors("plant_server", [&] {
-    const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
+    // The plant's file of a dlc split is a whole scenario: the robot knows its own physics and
+    // every joint servo's reference.
+    const Scenario scenario =
+        common.config_path.empty() ? LoadScenario(common.scenario_path, common.overrides)
+                                   : LoadScenario(common.config_path);
     std::unique_ptr<Plant> plant = MakePlant(scenario);
     const int num_axes = plant->num_axes();
 
@@ -49,7 +57,8 @@ int Main(int argc, char** argv) {
     PlantEndpoint endpoint(std::move(plant), outbox, options, bus.Now());
     driver.Attach(&endpoint);
     std::cerr << "plant_server: " << scenario.name << ", " << num_axes << " axes, p = "
-              << scenario.steps() << ", LCM " << bus.url() << '\n';
+              << scenario.steps() << ", T = " << scenario.sample_time << " s, LCM " << bus.url()
+              << '\n';
     const bool interrupted = driver.Run();
     return ReportEndOfRun("plant_server", bus, endpoint.Summary(), interrupted,
                           endpoint.failure());

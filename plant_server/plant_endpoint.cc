@@ -28,9 +28,12 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
 void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
   // Only a START can open a session (an END or STOP of a run we never saw is not ours), and
-  // only one this plant can run.
+  // only one this plant can run: before the session is known, a START of another p or T may be
+  // anybody's (it is remembered for the failure message); in our session it is a wrong setup.
   const bool opens = message.phase == repetition_t::START;
-  if (opens && !coordinator_.bound() && (message.steps != plant_->steps() || message.rep < 1)) {
+  const bool fits = message.steps == plant_->steps() && message.sample_time == plant_->sample_time();
+  if (opens && !coordinator_.bound() && !coordinator_.pinned() && (!fits || message.rep < 1)) {
+    if (!fits) unfit_start_ = SamplingMismatch(message);
     ++ignored_.out_of_range;
     return;
   }
@@ -40,8 +43,8 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   }
   switch (message.phase) {
     case repetition_t::START:
-      if (message.steps != plant_->steps()) {
-        ++ignored_.out_of_range;
+      if (!fits) {
+        Fail(SamplingMismatch(message));
       } else if (state_ == plant_status_t::IDLE ||
                  (state_ == plant_status_t::DONE && message.rep == rep_ + 1)) {
         StartRepetition(message.rep, now);
@@ -129,7 +132,7 @@ void PlantEndpoint::OnTimer(TimePoint now) {
   if (finished()) return;
   const std::string silence = coordinator_.Silence(now);
   if (!silence.empty()) {
-    Fail(silence);
+    Fail(unfit_start_.empty() ? silence : silence + " (heard only: " + unfit_start_ + ")");
     return;
   }
   if (state_ != plant_status_t::RUNNING) return;
@@ -202,6 +205,14 @@ void PlantEndpoint::SendStatus() {
 }
 
 void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " + why; }
+
+std::string PlantEndpoint::SamplingMismatch(const repetition_t& message) const {
+  return "the coordinator runs p = " + std::to_string(message.steps) + " samples of T = " +
+         FormatShortest(message.sample_time) + " s, this plant p = " +
+         std::to_string(plant_->steps()) + " of T = " + FormatShortest(plant_->sample_time()) +
+         " s: give every process the files of one dlc split (or the same scenario and --set "
+         "options)";
+}
 
 std::string PlantEndpoint::Summary() const {
   return "plant_server: session " + std::to_string(coordinator_.session()) + ", last rep " +

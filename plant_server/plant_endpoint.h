@@ -82,6 +82,8 @@ class PlantEndpoint {
   void PublishStep(TimePoint now);
   void SendStatus();
   void Fail(const std::string& why);
+  // One line saying that `message`'s p or T is not this plant's, and the fix.
+  std::string SamplingMismatch(const repetition_t& message) const;
 
   std::unique_ptr<Plant> plant_;
   Outbox& outbox_;
@@ -99,6 +101,7 @@ class PlantEndpoint {
 
   bool stopped_ = false;
   std::string failure_;
+  std::string unfit_start_;  // the last START of another p or T heard before the session
   IgnoredMessages ignored_;
   int64_t retransmissions_ = 0;
   int64_t restarts_ = 0;

@@ -22,6 +22,8 @@ class CoordinatorWatch {
       : channel_(std::move(channel)), timeout_(timeout), heard_(now) {}
 
   bool bound() const { return bound_; }
+  /// True when the run's session was given up front (Pin).
+  bool pinned() const { return pinned_ != 0; }
   int64_t session() const { return session_; }
   /// Adopts the run's session. Precondition: !bound().
   void Bind(int64_t session) {

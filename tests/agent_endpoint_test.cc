@@ -46,11 +46,12 @@ class AgentEndpointTest : public ::testing::Test {
     AgentEndpoint::Options options;
     options.peer_timeout = seconds(10);
     options.session = pinned_session;
+    options.sample_time = scenario_.sample_time;
     return std::make_unique<AgentEndpoint>(MakeAxisLearner(scenario_, kAxis),
                                            OutputKind::kPosition, outbox, store, options, t0_);
   }
   repetition_t Repetition(int rep, int8_t phase, int64_t session = kSession) const {
-    return test::RepetitionMessage(session, rep, p_, phase);
+    return test::RepetitionMessage(session, rep, p_, phase, scenario_.sample_time);
   }
   static axis_output_t Output(int rep, int k, int64_t session = kSession) {
     axis_output_t m{};
@@ -252,6 +253,16 @@ TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearE
   start.steps = p_ + 1;
   agent->OnRepetition(start, t0_);
   EXPECT_NE(agent->failure().find("samples per repetition"), std::string::npos);
+
+  // The same p at another sample time is another maneuver: refused with both Ts named.
+  auto other_t = NewAgent(outbox, nullptr);
+  repetition_t start_t = Repetition(1, repetition_t::START);
+  start_t.sample_time = scenario_.sample_time / 2;
+  other_t->OnRepetition(start_t, t0_);
+  EXPECT_NE(other_t->failure().find("T = 0.01 s, this agent's configuration 50 of T = 0.02 s"),
+            std::string::npos)
+      << other_t->failure();
+  EXPECT_NE(other_t->failure().find("dlc split"), std::string::npos);
 
   auto silent = NewAgent(outbox, nullptr);
   silent->OnTimer(t0_ + seconds(10));

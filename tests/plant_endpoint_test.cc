@@ -28,6 +28,7 @@ constexpr int64_t kSession = 0x1234567890abcdefLL;
 // lcm-gen's constants have no out-of-line definition: copy them before gtest binds references.
 constexpr int8_t kRunning = plant_status_t::RUNNING;
 constexpr int8_t kDone = plant_status_t::DONE;
+constexpr int8_t kIdle = plant_status_t::IDLE;
 
 Scenario Example1() {
   return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml", {"plant.coupling=5"});
@@ -47,7 +48,7 @@ class PlantEndpointTest : public ::testing::Test {
     return options;
   }
   repetition_t Repetition(int rep, int8_t phase, int64_t session = kSession) const {
-    return test::RepetitionMessage(session, rep, p_, phase);
+    return test::RepetitionMessage(session, rep, p_, phase, scenario_.sample_time);
   }
   static axis_input_t Input(int rep, int step, double u, int64_t session = kSession,
                             bool restart = false) {
@@ -233,6 +234,32 @@ TEST_F(PlantEndpointTest, SilentPeersEndItWithAnErrorNamingTheChannel) {
   waiting.OnRepetition(Repetition(1, repetition_t::START), t0_ + seconds(9));  // heartbeat
   waiting.OnTimer(t0_ + seconds(10));
   EXPECT_NE(waiting.failure().find("AXIS1_INPUT"), std::string::npos) << waiting.failure();
+}
+
+TEST_F(PlantEndpointTest, AStartOfAnotherSampleTimeIsRefusedInOurSessionAndIgnoredBeforeIt) {
+  // Before the session is known, a START of another T may be anybody's: ignored, not obeyed.
+  repetition_t other = Repetition(1, repetition_t::START);
+  other.sample_time = scenario_.sample_time * 2;
+  endpoint_.OnRepetition(other, t0_);
+  EXPECT_EQ(endpoint_.state(), kIdle);
+  EXPECT_TRUE(endpoint_.failure().empty());
+  EXPECT_EQ(endpoint_.ignored().out_of_range, 1);
+  // ... and if nothing else comes, the timeout says what was heard.
+  endpoint_.OnTimer(t0_ + seconds(10));
+  EXPECT_NE(endpoint_.failure().find("T = 0.04 s, this plant p = 50 of T = 0.02 s"),
+            std::string::npos)
+      << endpoint_.failure();
+
+  // With the run's session given up front, the same START is a wrong setup: one clear line.
+  PlantEndpoint::Options pinned = Options();
+  pinned.session = kSession;
+  PlantEndpoint strict(MakePlant(scenario_), outbox_, pinned, t0_);
+  strict.OnRepetition(other, t0_);
+  EXPECT_NE(strict.failure().find("the coordinator runs p = 50 samples of T = 0.04 s"),
+            std::string::npos)
+      << strict.failure();
+  EXPECT_NE(strict.failure().find("dlc split"), std::string::npos);
+  EXPECT_EQ(strict.state(), kIdle);
 }
 
 }  // namespace

@@ -180,6 +180,12 @@ TEST(ReportMessageTest, FromMessageInvertsToMessage) {
 
 // --- the three endpoints over an unreliable in-memory network ---------------------------------
 
+AgentEndpoint::Options AgentOptions(const Scenario& scenario) {
+  AgentEndpoint::Options options;
+  options.sample_time = scenario.sample_time;
+  return options;
+}
+
 /// One axis_agent process on the in-memory network: its bus, outbox, driver and endpoint, wired
 /// as axis_agent's main wires them. Destroying it is a SIGKILL: what it did not save is lost.
 struct AgentProcess {
@@ -188,7 +194,7 @@ struct AgentProcess {
         outbox(bus, axis),
         driver(bus),
         endpoint(MakeAxisLearner(scenario, axis), scenario.learning.output, outbox, store,
-                 AgentEndpoint::Options{}, bus.Now()) {
+                 AgentOptions(scenario), bus.Now()) {
     WireAgent(driver, axis);
     driver.Attach(&endpoint);
   }
@@ -236,7 +242,7 @@ RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate
   EndpointDriver<RepetitionCoordinator> coordinator_driver(coordinator_bus);
   WireCoordinator(coordinator_driver, m);
   RepetitionCoordinator::Run run{kSession, m, scenario.steps(), scenario.repetitions,
-                                 scenario.tolerance};
+                                 scenario.tolerance, scenario.sample_time};
   RepetitionCoordinator coordinator(run, coordinator_outbox, RepetitionCoordinator::Options{}, {},
                                     net.now());
   coordinator_driver.Attach(&coordinator);

@@ -7,10 +7,15 @@
 namespace dlc {
 
 void ProcessOptions::AddTo(CLI::App& app) {
-  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  CLI::Option* scenario =
+      app.add_option("--scenario", scenario_path, "scenario YAML file (the whole study)");
+  CLI::Option* config = app.add_option(
+      "--config", config_path, "this process's file of a dlc split (instead of --scenario)");
+  scenario->excludes(config);
   app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
       ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->excludes(config);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--peer-timeout", peer_timeout_seconds, "seconds to wait for a silent peer")
       ->check(CLI::PositiveNumber);
@@ -18,6 +23,14 @@ void ProcessOptions::AddTo(CLI::App& app) {
                  "the run's session id, the same for every process (dlc launch draws one); "
                  "0: the coordinator draws one, the others adopt the first they hear")
       ->check(CLI::NonNegativeNumber);
+}
+
+std::string ProcessOptions::MissingInput() const {
+  if (scenario_path.empty() && config_path.empty()) {
+    return "give --scenario FILE (the whole study) or --config FILE (this process's file of a "
+           "dlc split)";
+  }
+  return "";
 }
 
 BusClock::duration ProcessOptions::peer_timeout() const {

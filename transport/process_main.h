@@ -17,6 +17,7 @@ namespace dlc {
 /// scenario and --set options (dlc launch does so).
 struct ProcessOptions {
   std::string scenario_path;
+  std::string config_path;             // --config: the process's file of a dlc split
   std::vector<std::string> overrides;  // --set key=value, in the order given
   std::string lcm_url;                 // empty: LCM's default (or $LCM_DEFAULT_URL)
   double peer_timeout_seconds = 10.0;
@@ -24,9 +25,11 @@ struct ProcessOptions {
   /// 0 (the default): the coordinator draws one, the others adopt the first they hear.
   int64_t session = 0;
 
-  /// Adds --scenario (required), --set (repeatable), --lcm-url, --peer-timeout and --session to `app`,
-  /// bound to these fields.
+  /// Adds --scenario or --config (one of them; --set only with --scenario), --set
+  /// (repeatable), --lcm-url, --peer-timeout and --session to `app`, bound to these fields.
   void AddTo(CLI::App& app);
+  /// After parsing: "" when --scenario or --config was given, else the line saying what to give.
+  std::string MissingInput() const;
 
   /// --peer-timeout as the protocol clock's duration.
   BusClock::duration peer_timeout() const;

@@ -13,7 +13,8 @@ models=(core/*.cc axis_agent/learning_law.cc axis_agent/axis_learner.cc axis_age
         axis_agent/agent_store.cc axis_agent/agent_file.cc plant_server/coupled_lti_plant.cc plant_server/plant.cc
         plant_server/plant_registry.cc plant_server/polar_robot_plant.cc
         plant_server/polar_robot_dynamics.cc plant_server/ltv_discretization.cc
-        coordinator/run_record.cc cli/study.cc cli/simulate_command.cc cli/analyze_command.cc)
+        coordinator/run_record.cc cli/study.cc cli/simulate_command.cc cli/analyze_command.cc
+        cli/split_command.cc)
 status=0
 python3 - "$commands" "$src" "${models[@]}" <<'PY' || status=1
 import json, sys

@@ -28,6 +28,7 @@ struct Rogue {
   int steps;
   int64_t real_session = 0;
   int real_rep = 0;
+  double real_sample_time = 0;  // the run's T, copied like its session: only the rep is wrong
   std::set<int> answering_axes = {};  // axes whose agent sent an input of the real session
   long sent = 0;
   int64_t foreign = 0x5eed0000deadbeefLL;
@@ -46,6 +47,7 @@ struct Rogue {
       r.session = session;
       r.rep = is_foreign ? rep : -3;
       r.steps = steps;
+      r.sample_time = real_sample_time;
       for (int8_t phase : {dlc::repetition_t::START, dlc::repetition_t::END,
                            dlc::repetition_t::STOP}) {
         if (!is_foreign && phase == dlc::repetition_t::STOP) continue;  // STOP has no rep check
@@ -119,6 +121,7 @@ int main(int argc, char** argv) {
     if (m.session != rogue.foreign) {
       rogue.real_session = m.session;
       rogue.real_rep = m.rep;
+      rogue.real_sample_time = m.sample_time;
     }
   });
   for (int i = 0; i < axes; ++i) {

@@ -1,0 +1,228 @@
+#include "core/process_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "core/durable_file.h"
+#include "core/scenario_readers.h"
+#include "core/scenario_schema.h"
+#include "core/text_format.h"
+#include "core/yaml_view.h"
+
+namespace dlc {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kAxisRole[] = "axis_agent";
+constexpr char kCoordinatorRole[] = "coordinator";
+const std::vector<std::string> kAxisConfigKeys = {"role",        "name",     "axis",
+                                                  "sample_time", "duration", "learning",
+                                                  "axis_spec"};
+const std::vector<std::string> kCoordinatorConfigKeys = {
+    "role", "name", "title", "repetitions", "sample_time", "duration", "tolerance", "axes",
+    "plots"};
+
+int Steps(double duration, double sample_time) {
+  return static_cast<int>(std::lround(duration / sample_time));
+}
+
+// The role line every per-process file starts with; a file of another process, or a whole
+// scenario, is refused naming what it is and what to give instead.
+void RequireRole(const MapView& top, const std::string& role, const std::string& program,
+                 const std::string& file_name) {
+  const Reporter& reporter = top.reporter();
+  if (role == kAxisRole && top.Has("plant")) {
+    reporter.Fail("plant", "an agent's file holds only its own axis, nothing of the plant; "
+                           "give the plant to plant_server (dlc split writes plant.yaml and "
+                           "axis<i>.yaml from a scenario)");
+  }
+  const std::optional<YAML::Node> given = top.Get("role");
+  if (!given) {
+    reporter.Fail("role", "missing: " + program + " --config takes the " + file_name +
+                              " that dlc split writes (role: " + role + "); a whole scenario "
+                              "goes to --scenario");
+  }
+  const std::string actual = top.String("role", "");
+  if (actual != role) {
+    reporter.Fail("role", "this is " + actual + "'s file; " + program + " --config takes " +
+                              file_name + " (role: " + role + ")");
+  }
+}
+
+// A number written so that reading it back gives the same double.
+std::string Exact(double value) { return FormatShortest(value); }
+
+// Copies a CSV trajectory next to the split files and points `axis` at the copy, so that the
+// folder is complete: copy it to another machine and it still works.
+void CopyTrajectoryCsv(YAML::Node axis, const std::string& scenario_path, const fs::path& out) {
+  const std::optional<YAML::Node> csv = Find(axis, "trajectory_csv");
+  if (!csv || !csv->IsScalar()) return;
+  fs::path source = csv->Scalar();
+  if (source.is_relative()) source = fs::path(scenario_path).parent_path() / source;
+  const fs::path target = out / source.filename();
+  if (fs::absolute(source).lexically_normal() != fs::absolute(target).lexically_normal()) {
+    fs::copy_file(source, target, fs::copy_options::overwrite_existing);
+  }
+  axis["trajectory_csv"] = source.filename().string();
+}
+
+void WriteYaml(const std::string& path, const std::string& comment, const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Comment(comment) << YAML::Newline << node;
+  if (!out.good()) throw std::runtime_error(path + ": cannot write YAML: " + out.GetLastError());
+  WriteFileAtomically(path, std::string(out.c_str()) + "\n");
+}
+
+}  // namespace
+
+int AxisConfig::steps() const { return Steps(duration, sample_time); }
+int CoordinatorConfig::steps() const { return Steps(duration, sample_time); }
+
+AxisConfig AxisConfigOf(const Scenario& scenario, int axis) {
+  if (axis < 0 || axis >= scenario.num_axes()) {
+    throw ScenarioError((scenario.source.empty() ? "" : scenario.source + ": ") + "axes: no axis " +
+                        std::to_string(axis) + " (the scenario has " +
+                        std::to_string(scenario.num_axes()) + ")");
+  }
+  AxisConfig config;
+  config.name = scenario.name;
+  config.source = scenario.source;
+  config.axis = axis;
+  config.sample_time = scenario.sample_time;
+  config.duration = scenario.duration;
+  config.spec = scenario.axes[axis];
+  config.learning = scenario.learning;
+  return config;
+}
+
+CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::string& title) {
+  CoordinatorConfig config;
+  config.name = scenario.name;
+  config.title = title;
+  config.source = scenario.source;
+  config.repetitions = scenario.repetitions;
+  config.num_axes = scenario.num_axes();
+  config.sample_time = scenario.sample_time;
+  config.duration = scenario.duration;
+  config.tolerance = scenario.tolerance;
+  config.plot_repetitions = scenario.plot_repetitions;
+  return config;
+}
+
+AxisConfig LoadAxisConfig(const std::string& path) {
+  const YAML::Node root = LoadYamlMap(path, "configuration", "(role, axis, sample_time, ...)");
+  const Reporter reporter(path);
+  const MapView top(root, "", reporter);
+  RequireRole(top, kAxisRole, "axis_agent", "axis<i>.yaml");
+  top.RequireKnownKeys(kAxisConfigKeys);
+  AxisConfig config;
+  config.source = path;
+  config.name = top.String("name", Stem(path));
+  config.axis = top.Int("axis", -1);
+  if (config.axis < 0) reporter.Fail("axis", "required: this agent's axis, from 0");
+  ReadSampling(top, config.sample_time, config.duration);
+  if (std::optional<YAML::Node> learning = top.Get("learning")) {
+    config.learning = ReadLearning(MapView(*learning, "learning", reporter));
+  }
+  config.spec = ReadAxis(
+      MapView(top.Require("axis_spec", "axis_spec: {trajectory: s1, input_influence: 0.1}"),
+              "axis_spec", reporter),
+      path);
+  return config;
+}
+
+CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
+  const YAML::Node root = LoadYamlMap(path, "configuration", "(role, repetitions, axes, ...)");
+  const Reporter reporter(path);
+  const MapView top(root, "", reporter);
+  RequireRole(top, kCoordinatorRole, "coordinator", "coordinator.yaml");
+  top.RequireKnownKeys(kCoordinatorConfigKeys);
+  CoordinatorConfig config;
+  config.source = path;
+  config.name = top.String("name", Stem(path));
+  config.title = top.String("title", config.name);
+  ReadRunKeys(top, config.repetitions, config.sample_time, config.duration, config.tolerance);
+  config.num_axes = top.Int("axes", 0);
+  if (config.num_axes < 1) reporter.Fail("axes", "required: the number of axes (>= 1)");
+  if (std::optional<YAML::Node> plots_node = top.Get("plots")) {
+    const MapView plots(*plots_node, "plots", reporter);
+    plots.RequireKnownKeys(kPlotsKeys);
+    config.plot_repetitions = ReadPlotRepetitions(&plots, config.repetitions, reporter);
+  } else {
+    config.plot_repetitions = ReadPlotRepetitions(nullptr, config.repetitions, reporter);
+  }
+  return config;
+}
+
+SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::string>& overrides,
+                      const Scenario& resolved, const std::string& out_dir) {
+  const fs::path out(out_dir);
+  std::error_code error;
+  fs::create_directories(out, error);
+  if (error) throw std::runtime_error(out_dir + ": cannot create the folder: " + error.message());
+  std::string how = "dlc split " + scenario_path;
+  for (const std::string& assignment : overrides) how += " --set " + assignment;
+
+  YAML::Node tree = LoadScenarioTree(scenario_path, overrides);
+  SplitFiles files;
+  // Every axis's C_i B_i in full precision, so no process needs the others' knowledge.
+  YAML::Node axes = tree["axes"];
+  for (int i = 0; i < resolved.num_axes(); ++i) {
+    YAML::Node axis = axes[i];
+    if (resolved.axes[i].input_influence) {
+      axis["input_influence"] = Exact(*resolved.axes[i].input_influence);
+    }
+    CopyTrajectoryCsv(axis, scenario_path, out);
+  }
+  if (!Find(tree, "name")) tree["name"] = resolved.name;
+
+  files.plant = (out / "plant.yaml").string();
+  WriteYaml(files.plant, "plant_server --config: the plant and every axis's servo reference (" +
+                             how + ")",
+            tree);
+
+  YAML::Node learning = Find(tree, "learning").value_or(YAML::Node(YAML::NodeType::Map));
+  learning.remove("refuse_unstable");  // a question for the whole study, not for one agent
+  for (int i = 0; i < resolved.num_axes(); ++i) {
+    YAML::Node config(YAML::NodeType::Map);
+    config["role"] = kAxisRole;
+    config["name"] = resolved.name;
+    config["axis"] = i;
+    config["sample_time"] = Exact(resolved.sample_time);
+    config["duration"] = Exact(resolved.duration);
+    if (learning.size() > 0) config["learning"] = learning;
+    config["axis_spec"] = axes[i];
+    files.axes.push_back((out / ("axis" + std::to_string(i) + ".yaml")).string());
+    WriteYaml(files.axes.back(),
+              "axis_agent --config: axis " + std::to_string(i) +
+                  " only, nothing of the plant (" + how + ")",
+              config);
+  }
+
+  YAML::Node coordinator(YAML::NodeType::Map);
+  coordinator["role"] = kCoordinatorRole;
+  coordinator["name"] = resolved.name;
+  std::string title = resolved.name;
+  for (const std::string& assignment : overrides) title += " " + assignment;
+  coordinator["title"] = title;
+  coordinator["repetitions"] = resolved.repetitions;
+  coordinator["sample_time"] = Exact(resolved.sample_time);
+  coordinator["duration"] = Exact(resolved.duration);
+  coordinator["tolerance"] = Exact(resolved.tolerance);
+  coordinator["axes"] = resolved.num_axes();
+  YAML::Node plot_list(YAML::NodeType::Sequence);
+  for (int rep : resolved.plot_repetitions) plot_list.push_back(rep);
+  coordinator["plots"]["repetitions"] = plot_list;
+  files.coordinator = (out / "coordinator.yaml").string();
+  WriteYaml(files.coordinator, "coordinator --config: repetitions, p and T, nothing of the "
+                               "dynamics or of learning (" + how + ")",
+            coordinator);
+  return files;
+}
+
+}  // namespace dlc

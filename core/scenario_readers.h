@@ -1,0 +1,44 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/scenario.h"
+#include "core/yaml_view.h"
+
+namespace dlc {
+
+// The readers of a scenario's parts, shared by the scenario (scenario.h) and by the
+// per-process configurations dlc split writes (process_config.h), so that a key means the same
+// and fails with the same line in both. Each fails through the view's Reporter (ScenarioError
+// naming the key and the fix).
+
+/// One axis map (trajectory or trajectory_csv, offset, scale, input_influence, gain, learning
+/// matrix or column). A relative trajectory_csv is relative to `source_path`'s folder.
+AxisSpec ReadAxis(const MapView& axis, const std::string& source_path);
+/// The learning map (rule, eigenvalue, initial_input, output, refuse_unstable).
+LearningSpec ReadLearning(const MapView& learning);
+/// plots.repetitions (`plots` may be null: the default list), numbers beyond `repetitions`
+/// skipped, sorted, unique.
+std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
+                                     const Reporter& reporter);
+/// sample_time and duration (defaults: the values passed in), checked: both > 0 and duration a
+/// whole number of samples.
+void ReadSampling(const MapView& top, double& sample_time, double& duration);
+/// repetitions (>= 1), the sampling (ReadSampling) and tolerance (>= 0).
+void ReadRunKeys(const MapView& top, int& repetitions, double& sample_time, double& duration,
+                 double& tolerance);
+/// The file name without folder and extension: a study's default name.
+std::string Stem(const std::string& path);
+/// Loads `path` as YAML and checks it is a map; `kind` ("scenario", "configuration") and
+/// `example_keys` ("(name, plant, axes, ...)") word the errors.
+YAML::Node LoadYamlMap(const std::string& path, const std::string& kind,
+                       const std::string& example_keys);
+
+/// A scenario file's YAML after the `--set` overrides, before validation (LoadScenario reads
+/// it; dlc split writes it out again).
+YAML::Node LoadScenarioTree(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace dlc
