@@ -38,11 +38,12 @@ function(dlc_add_library name)
   set_property(GLOBAL APPEND PROPERTY DLC_LIBRARIES ${name})
 endfunction()
 
-# dlc_add_program(NAME SOURCES file... [DEPS target...]): an executable in build/bin.
+# dlc_add_program(NAME SOURCES file... [DEPS target...]): an executable in build/bin, with the
+# command-line behaviour every program shares (dlc_command_line, cli/command_line.h).
 function(dlc_add_program name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} dlc_command_line)
   if(TARGET CLI11::CLI11)
     target_link_libraries(${name} PRIVATE CLI11::CLI11)
   endif()

@@ -30,29 +30,34 @@ namespace {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc axis_agent: one axis's learning controller, over LCM"};
+  ConfigureCommandLine(app, "axis_agent");
   ProcessOptions common;
   common.AddTo(app);
   std::string memory_dir;
   int axis = -1;
-  app.add_option("--axis", axis, "this agent's axis, from 0")->required();
+  app.add_option("--axis", axis, "this agent's axis, from 0")
+      ->required()
+      ->default_str("")  // required: no default to show
+      ->check(NonNegativeNumber());
   app.add_option("--memory", memory_dir, "folder for the learning memory (resume on restart)");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
 
   const std::string who = "axis_agent " + std::to_string(axis);
   return RunReportingErrors(who, [&] {
     const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
-    if (axis < 0 || axis >= scenario.num_axes()) {
-      std::cerr << "axis_agent: --axis " << axis << ": the scenario has axes 0.."
-                << scenario.num_axes() - 1 << '\n';
-      return kExitBadUsage;
+    if (axis >= scenario.num_axes()) {
+      return ReportError("axis_agent", "--axis " + std::to_string(axis) +
+                                           ": the scenario has axes 0.." +
+                                           std::to_string(scenario.num_axes() - 1),
+                         kExitBadUsage);
     }
     const AxisSpec& spec = scenario.axes[axis];
     const std::string prefix = "axes." + std::to_string(axis);
     if (NeedsInputInfluence(scenario.learning.rule) && !spec.gain && !spec.input_influence) {
-      std::cerr << "axis_agent: " << prefix << ".input_influence not given; dlc launch passes "
-                << "it, or run dlc analyze to see it (then --set " << prefix
-                << ".input_influence=VALUE)\n";
-      return kExitBadUsage;
+      return ReportError("axis_agent", prefix + ".input_influence not given; dlc launch passes " +
+                                           "it, or run dlc analyze to see it (then --set " +
+                                           prefix + ".input_influence=VALUE)",
+                         kExitBadUsage);
     }
     AxisLearner learner = MakeAxisLearner(scenario, axis);
     std::optional<AgentStore> store;

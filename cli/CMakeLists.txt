@@ -1,6 +1,13 @@
 # dlc_study: the in-process study (prepared once: study.h), simulate and analyze (models only,
 # no LCM). dlc_launch: `dlc launch`: child processes, the lcm-logger recorder, LCM URLs, the
-# private network namespace. `dlc`: the command; it links no LCM library.
+# private network namespace. `dlc`: the command; it links no LCM library. dlc_command_line: what
+# every program does alike on its command line (exit codes, --version, --help, one-line errors);
+# CLI11, no LCM; dlc_add_program links it.
+dlc_add_library(dlc_command_line SOURCES command_line.cc)
+target_compile_definitions(dlc_command_line PRIVATE DLC_PROJECT_VERSION="${PROJECT_VERSION}")
+if(TARGET CLI11::CLI11)
+  target_link_libraries(dlc_command_line PUBLIC CLI11::CLI11)
+endif()
 dlc_add_library(dlc_study
   SOURCES analyze_command.cc simulate_command.cc study.cc
   DEPS dlc_plant_models dlc_learning dlc_run_record dlc_core)

@@ -1,32 +1,17 @@
 // `dlc`: simulate, analyze and launch decentralized learning-control studies.
 
-#include <exception>
-#include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/analyze_command.h"
+#include "cli/command_line.h"
 #include "cli/launch_command.h"
 #include "cli/simulate_command.h"
-#include "core/scenario.h"
 
 namespace {
-
-// Exit codes: 0 success, 1 a runtime failure, 2 bad usage or a bad scenario.
-constexpr int kRuntimeError = 1;
-constexpr int kUsageError = 2;
-
-// Errors are one line on stderr, so that scripts and tests can quote them.
-int ReportError(const std::string& message, int code) {
-  std::string line = message;
-  for (char& c : line) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  std::cerr << "dlc: error: " << line << std::endl;
-  return code;
-}
 
 struct CommonArguments {
   std::string scenario;
@@ -40,6 +25,7 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
       ->check(CLI::ExistingFile);
   command->add_option("--set", arguments->overrides,
                       "override a scenario key, e.g. --set plant.coupling=5 (repeatable)")
+      ->default_str("")  // none: not "[]"
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command->add_option("--out", arguments->out_dir, "output directory")->required();
@@ -49,6 +35,7 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 
 int main(int argc, char** argv) {
   CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, launch)"};
+  dlc::ConfigureCommandLine(app, "dlc");
   app.require_subcommand(1);
 
   CommonArguments simulate_args, analyze_args, launch_args;
@@ -66,17 +53,12 @@ int main(int argc, char** argv) {
   launch->add_option("--lcm-log", lcm_log,
                      "also record every channel with lcm-logger to this LCM log file");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return ReportError(std::string(e.what()) + " (see dlc --help)", kUsageError);
+  if (const std::optional<int> exit_code = dlc::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
   }
 
-  try {
+  // A dlc::ScenarioError exits 2, any other failure 1; either is one line "dlc: error: ...".
+  return dlc::RunReportingErrors("dlc", [&] {
     if (*simulate) {
       dlc::RunSimulate(simulate_args.scenario, simulate_args.overrides, simulate_args.out_dir);
     } else if (*analyze) {
@@ -85,10 +67,6 @@ int main(int argc, char** argv) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
                              lcm_url, lcm_log});
     }
-  } catch (const dlc::ScenarioError& e) {
-    return ReportError(e.what(), kUsageError);
-  } catch (const std::exception& e) {
-    return ReportError(e.what(), kRuntimeError);
-  }
-  return 0;
+    return dlc::kExitOk;
+  });
 }

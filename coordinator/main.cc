@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,11 +27,12 @@ namespace {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
+  ConfigureCommandLine(app, "coordinator");
   ProcessOptions common;
   common.AddTo(app);
   std::string out_dir;
   app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
 
   return RunReportingErrors("coordinator", [&] {
     const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);

@@ -4,6 +4,7 @@
 // (see plant_endpoint.h for the protocol); exits when the coordinator sends STOP.
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,12 +24,13 @@ namespace {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc plant_server: the plant of a dlc run, over LCM"};
+  ConfigureCommandLine(app, "plant_server");
   ProcessOptions common;
   common.AddTo(app);
   double retransmit_ms = 20.0;
   app.add_option("--retransmit-ms", retransmit_ms, "ms before a late axis's output is sent again")
-      ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+      ->check(PositiveNumber());
+  if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
 
   return RunReportingErrors("plant_server", [&] {
     const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);

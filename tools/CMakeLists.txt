@@ -4,7 +4,7 @@
 pkg_check_modules(NETFILTER_QUEUE QUIET IMPORTED_TARGET libnetfilter_queue)
 if(NETFILTER_QUEUE_FOUND)
   add_executable(nfqueue_delay nfqueue_delay.cc)
-  target_link_libraries(nfqueue_delay PRIVATE PkgConfig::NETFILTER_QUEUE)
+  target_link_libraries(nfqueue_delay PRIVATE PkgConfig::NETFILTER_QUEUE dlc_command_line)
   if(TARGET CLI11::CLI11)
     target_link_libraries(nfqueue_delay PRIVATE CLI11::CLI11)
   endif()

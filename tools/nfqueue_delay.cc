@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <queue>
 #include <random>
 #include <stdexcept>
@@ -31,6 +32,8 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "cli/command_line.h"
 
 namespace dlc {
 namespace {
@@ -166,6 +169,7 @@ class NfQueueDelayer {
 
 int Main(int argc, char** argv) {
   CLI::App app{"nfqueue_delay: hold the packets of an NFQUEUE queue for a while (latency)"};
+  ConfigureCommandLine(app, "nfqueue_delay");
   int queue = 0;
   double delay_ms = 0, jitter_ms = 0;
   std::uint64_t seed = 1;
@@ -173,18 +177,19 @@ int Main(int argc, char** argv) {
       ->check(CLI::Range(0, 65535));
   app.add_option("--delay-ms", delay_ms, "fixed delay of every packet [ms]")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->default_str("")  // required: no default to show
+      ->check(NonNegativeNumber());
   app.add_option("--jitter-ms", jitter_ms, "plus a uniform delay in [0, J] ms (reorders)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
   app.add_option("--seed", seed, "seed of the jitter");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
 
   struct sigaction action {};
   action.sa_handler = RequestStop;  // no SA_RESTART: poll returns EINTR
   sigemptyset(&action.sa_mask);
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
-  try {
+  return RunReportingErrors("nfqueue_delay", [&] {
     const auto to_duration = [](double ms) {
       return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms));
     };
@@ -192,11 +197,8 @@ int Main(int argc, char** argv) {
     std::cout << "nfqueue_delay: queue " << queue << " ready" << std::endl;
     delayer.Run();
     std::cout << delayer.Summary() << std::endl;
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "nfqueue_delay: " << e.what() << '\n';
-    return 1;
-  }
+    return kExitOk;
+  });
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include "transport/process_main.h"
 
 #include <chrono>
-#include <exception>
 #include <iostream>
 
 namespace dlc {
@@ -9,15 +8,16 @@ namespace dlc {
 void ProcessOptions::AddTo(CLI::App& app) {
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
+      ->default_str("")  // none: not "[]"
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--peer-timeout", peer_timeout_seconds, "seconds to wait for a silent peer")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   app.add_option("--session", session,
                  "the run's session id, the same for every process (dlc launch draws one); "
                  "0: the coordinator draws one, the others adopt the first they hear")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
 }
 
 BusClock::duration ProcessOptions::peer_timeout() const {
@@ -43,15 +43,6 @@ int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& su
     return kExitFailed;
   }
   return 0;
-}
-
-int RunReportingErrors(const std::string& who, const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const std::exception& e) {
-    std::cerr << who << ": " << e.what() << '\n';
-    return kExitFailed;
-  }
 }
 
 }  // namespace dlc

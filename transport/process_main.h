@@ -1,17 +1,18 @@
 #pragma once
 
-#include <functional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/command_line.h"
 #include "transport/bus.h"
 
 namespace dlc {
 
 /// What plant_server, axis_agent and coordinator share in main(): the options every process of
-/// a run takes alike, how a run's end is reported and which exit code it gives.
+/// a run takes alike, how a run's end is reported and which exit code it gives. The exit codes,
+/// the parsing and RunReportingErrors are those of every program (cli/command_line.h).
 
 /// The command-line options common to the run's processes. They must all be given the same
 /// scenario and --set options (dlc launch does so).
@@ -32,20 +33,11 @@ struct ProcessOptions {
   BusClock::duration peer_timeout() const;
 };
 
-/// Exit codes of the run's processes.
-inline constexpr int kExitFailed = 1;        // the run failed; the reason is on stderr
-inline constexpr int kExitBadUsage = 2;      // options that cannot work together; one line says why
-inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM ended it first
-
 /// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
 /// undecodable messages and any receive faults injected by $DLC_LCM_FAULTS; then
 /// "<who>: interrupted" or `failure`, if either. Returns kExitInterrupted, kExitFailed, or 0
 /// when the endpoint finished without failure.
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure);
-
-/// Runs `body` and returns its exit code; an exception escaping it becomes one line
-/// "<who>: <what>" on stderr and kExitFailed.
-int RunReportingErrors(const std::string& who, const std::function<int()>& body);
 
 }  // namespace dlc
