@@ -8,7 +8,8 @@ foreach(test_source ${DLC_UNIT_TESTS})
   add_executable(${test_name} ${test_source})
   target_link_libraries(${test_name} PRIVATE ${DLC_TEST_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE
-    DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    DLC_PROJECT_VERSION="${PROJECT_VERSION}")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)

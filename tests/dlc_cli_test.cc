@@ -1,4 +1,6 @@
-// The built `dlc` command, run as a user would: files, exit codes and one-line errors.
+// The built `dlc` command, run as a user would: files, exit codes and one-line errors; and the
+// command-line behaviour every program shares (cli/command_line.h): exit codes, --version,
+// --help with the defaults and errors of exactly one line.
 
 #include <sys/wait.h>
 
@@ -21,7 +23,8 @@ using dlc::test::FreshDir;
 using dlc::test::IsPng;
 using dlc::test::Lines;
 
-const std::string kDlc = std::string(DLC_BINARY_DIR) + "/bin/dlc";
+const std::string kBin = std::string(DLC_BINARY_DIR) + "/bin/";
+const std::string kDlc = kBin + "dlc";
 const std::string kExample1 = std::string(DLC_SOURCE_DIR) + "/scenarios/example1.yaml";
 const std::string kExample2 = std::string(DLC_SOURCE_DIR) + "/scenarios/example2.yaml";
 
@@ -30,9 +33,10 @@ struct Outcome {
   std::vector<std::string> out, err;
 };
 
-// Runs `dlc ARGS` with stdout and stderr captured in `dir`. Arguments are single-quoted.
-Outcome RunDlc(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = kDlc;
+// Runs `PROGRAM ARGS` with stdout and stderr captured in `dir`. Arguments are single-quoted.
+Outcome RunProgram(const std::string& program, const std::vector<std::string>& args,
+                   const fs::path& dir) {
+  std::string command = program;
   for (const std::string& arg : args) command += " '" + arg + "'";
   command += " > '" + (dir / "stdout.txt").string() + "' 2> '" + (dir / "stderr.txt").string() +
              "' < /dev/null";
@@ -42,6 +46,10 @@ Outcome RunDlc(const std::vector<std::string>& args, const fs::path& dir) {
   outcome.out = Lines(dir / "stdout.txt");
   outcome.err = Lines(dir / "stderr.txt");
   return outcome;
+}
+
+Outcome RunDlc(const std::vector<std::string>& args, const fs::path& dir) {
+  return RunProgram(kDlc, args, dir);
 }
 
 TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
@@ -187,6 +195,161 @@ TEST(DlcCliTest, AnalyzeRobotSweepsSampleTimesAndPlots) {
   }
   EXPECT_TRUE(IsPng(out / "input_matrix.png"));
   EXPECT_TRUE(IsPng(out / "step_eigenvalues.png"));
+}
+
+// --- The behaviour every program shares, one table row per program ---------------------------
+
+// One program and the arguments that provoke each behaviour. "@DIR@" stands for the test's
+// scratch folder; an empty list: the program has no such case.
+struct ProgramCli {
+  std::string program;
+  std::vector<std::string> unknown_option;  // has --bogus, and lacks a required option too
+  std::vector<std::string> bad_number;      // a number out of range
+  std::string bad_number_message;           // what the error line says about it
+  std::vector<std::string> missing_scenario;  // a scenario file that does not exist
+  std::string help_option, help_default;      // --help shows this option with this default
+};
+
+const std::vector<ProgramCli>& Programs() {
+  static const std::vector<ProgramCli> programs = {
+      {"dlc", {"simulate", "--bogus"}, {}, "", {"simulate", "@DIR@/nope.yaml", "--out", "@DIR@/out"},
+       "", ""},
+      {"plant_server", {"--bogus"}, {"--scenario", kExample1, "--peer-timeout", "-1"},
+       "--peer-timeout: must be > 0 (got -1)", {"--scenario", "@DIR@/nope.yaml"},
+       "--retransmit-ms", "20"},
+      {"axis_agent", {"--bogus", "--axis", "0"},
+       {"--scenario", kExample1, "--axis", "0", "--peer-timeout", "-1"},
+       "--peer-timeout: must be > 0 (got -1)", {"--scenario", "@DIR@/nope.yaml", "--axis", "0"},
+       "--peer-timeout", "10"},
+      {"coordinator", {"--bogus", "--out", "@DIR@/out"},
+       {"--scenario", kExample1, "--out", "@DIR@/out", "--session", "-3"},
+       "--session: must be >= 0 (got -3)", {"--scenario", "@DIR@/nope.yaml", "--out", "@DIR@/out"},
+       "--peer-timeout", "10"},
+      {"nfqueue_delay", {"--bogus"}, {"--delay-ms", "-5"}, "--delay-ms: must be >= 0 (got -5)", {},
+       "--seed", "1"},
+  };
+  return programs;
+}
+
+class ProgramCliTest : public ::testing::TestWithParam<ProgramCli> {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(binary())) GTEST_SKIP() << binary() << " is not built";
+  }
+  std::string binary() const { return kBin + GetParam().program; }
+  Outcome RunIt(std::vector<std::string> args) const {
+    for (std::string& arg : args) {
+      const std::size_t at = arg.find("@DIR@");
+      if (at != std::string::npos) arg.replace(at, 5, dir_.string());
+    }
+    return RunProgram(binary(), args, dir_);
+  }
+  // A usage error: exit 2, exactly one line on stderr, "<program>: error: ... (see <program>
+  // --help)" containing `needle`, nothing on stdout.
+  void ExpectUsageError(const Outcome& run, const std::string& needle) const {
+    const std::string& program = GetParam().program;
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_TRUE(run.out.empty()) << run.out.front();
+    ASSERT_EQ(run.err.size(), 1u) << "stderr has " << run.err.size() << " lines";
+    const std::string& line = run.err.front();
+    EXPECT_EQ(line.rfind(program + ": error: ", 0), 0u) << line;
+    const std::string see = " (see " + program + " --help)";
+    EXPECT_TRUE(line.size() > see.size() && line.compare(line.size() - see.size(), see.size(),
+                                                         see) == 0)
+        << line;
+    EXPECT_NE(line.find(needle), std::string::npos) << line;
+  }
+
+  // "HelpShowsTheDefaults/dlc" -> "HelpShowsTheDefaults_dlc": one folder, removed whole.
+  static std::string FolderName() {
+    std::string name = dlc::test::CurrentTestName();
+    for (char& c : name) {
+      if (c == '/') c = '_';
+    }
+    return name;
+  }
+  const FreshDir dir_{FolderName()};
+};
+
+TEST_P(ProgramCliTest, NoArgumentsIsOneUsageErrorLine) {
+  const std::string needle = GetParam().program == "dlc"        ? "a subcommand is required"
+                             : GetParam().program == "nfqueue_delay" ? "--delay-ms is required"
+                                                                     : "--scenario is required";
+  ExpectUsageError(RunIt({}), needle);
+}
+
+TEST_P(ProgramCliTest, UnknownOptionIsNamedBeforeTheMissingRequiredOne) {
+  const Outcome run = RunIt(GetParam().unknown_option);
+  ExpectUsageError(run, "unknown option '--bogus'");
+  if (!run.err.empty()) {
+    EXPECT_EQ(run.err.front().find("required"), std::string::npos) << run.err.front();
+  }
+}
+
+TEST_P(ProgramCliTest, BadNumberIsAShortLine) {
+  if (GetParam().bad_number.empty()) GTEST_SKIP() << "no numeric option";
+  const Outcome run = RunIt(GetParam().bad_number);
+  ExpectUsageError(run, GetParam().bad_number_message);
+  // Not CLI11's "Value -1 not in range 0.000000 to 1797693134862315708...".
+  if (!run.err.empty()) {
+    EXPECT_LT(run.err.front().size(), 120u) << run.err.front();
+  }
+}
+
+TEST_P(ProgramCliTest, MissingScenarioFileIsExit2WithOneLine) {
+  if (GetParam().missing_scenario.empty()) GTEST_SKIP() << "takes no scenario";
+  const Outcome run = RunIt(GetParam().missing_scenario);
+  EXPECT_EQ(run.exit_code, 2);
+  ASSERT_EQ(run.err.size(), 1u) << "stderr has " << run.err.size() << " lines";
+  EXPECT_EQ(run.err.front().rfind(GetParam().program, 0), 0u) << run.err.front();
+  EXPECT_NE(run.err.front().find(": error: "), std::string::npos) << run.err.front();
+  EXPECT_NE(run.err.front().find((dir_ / "nope.yaml").string()), std::string::npos)
+      << run.err.front();
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_P(ProgramCliTest, VersionPrintsTheProjectVersion) {
+  const Outcome run = RunIt({"--version"});
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_TRUE(run.err.empty()) << run.err.front();
+  ASSERT_EQ(run.out.size(), 1u);
+  EXPECT_EQ(run.out.front(), GetParam().program + " " + DLC_PROJECT_VERSION);
+}
+
+TEST_P(ProgramCliTest, HelpShowsTheDefaults) {
+  const Outcome run = RunIt({"--help"});
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_TRUE(run.err.empty()) << run.err.front();
+  ASSERT_FALSE(run.out.empty());
+  EXPECT_NE(run.out.front().find(GetParam().program), std::string::npos) << run.out.front();
+  if (GetParam().help_option.empty()) return;
+  bool found = false;
+  for (const std::string& line : run.out) {
+    if (line.find("  " + GetParam().help_option + " ") == std::string::npos) continue;
+    found = true;
+    // CLI11 shows a default as "--peer-timeout FLOAT:POSITIVE=10".
+    const std::string shown = "=" + GetParam().help_default;
+    const std::size_t at = line.find(shown);
+    ASSERT_NE(at, std::string::npos) << line;
+    const std::size_t after = at + shown.size();
+    EXPECT_TRUE(after == line.size() || line[after] == ' ') << line;
+  }
+  EXPECT_TRUE(found) << "no line for " << GetParam().help_option;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPrograms, ProgramCliTest, ::testing::ValuesIn(Programs()),
+                         [](const ::testing::TestParamInfo<ProgramCli>& info) {
+                           return info.param.program;
+                         });
+
+TEST(DlcCliTest, UnknownSubcommandListsTheSubcommands) {
+  const FreshDir dir("frob");
+  const Outcome run = RunDlc({"frob"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  ASSERT_EQ(run.err.size(), 1u);
+  EXPECT_EQ(run.err.front(),
+            "dlc: error: unknown subcommand 'frob'; use simulate, analyze or launch "
+            "(see dlc --help)");
 }
 
 }  // namespace
