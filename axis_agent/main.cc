@@ -32,17 +32,19 @@ namespace {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc axis_agent: one axis's learning controller, over LCM"};
+  ConfigureCommandLine(app, "axis_agent");
   ProcessOptions common;
   common.AddTo(app);
   std::string memory_dir;
   int axis = -1;
   app.add_option("--axis", axis, "this agent's axis, from 0 (with --scenario; a --config file "
-                 "names its own)");
+                 "names its own)")
+      ->default_str("")  // no default to show
+      ->check(NonNegativeNumber());
   app.add_option("--memory", memory_dir, "folder for the learning memory (resume on restart)");
-  CLI11_PARSE(app, argc, argv);
-  if (const std::string missing = common.MissingInput(); !missing.empty()) {
-    std::cerr << "axis_agent: " << missing << '\n';
-    return kExitBadUsage;
+  if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
+  if (const std::string missing = common.MissingInput("axis_agent"); !missing.empty()) {
+    return ReportError("axis_agent", missing, kExitBadUsage);
   }
 
   return RunReportingErrors("axis_agent", [&] {
@@ -51,16 +53,18 @@ int Main(int argc, char** argv) {
     if (!common.config_path.empty()) {
       config = LoadAxisConfig(common.config_path);
       if (axis >= 0 && axis != config.axis) {
-        std::cerr << "axis_agent: --axis " << axis << " but " << common.config_path
-                  << " is axis " << config.axis << "'s file; drop --axis\n";
-        return kExitBadUsage;
+        return ReportError("axis_agent", "--axis " + std::to_string(axis) + " but " +
+                                             common.config_path + " is axis " +
+                                             std::to_string(config.axis) + "'s file; drop --axis",
+                           kExitBadUsage);
       }
     } else {
       const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
       if (axis < 0 || axis >= scenario.num_axes()) {
-        std::cerr << "axis_agent: --axis " << axis << ": the scenario has axes 0.."
-                  << scenario.num_axes() - 1 << '\n';
-        return kExitBadUsage;
+        return ReportError("axis_agent", "--axis " + std::to_string(axis) +
+                                             ": the scenario has axes 0.." +
+                                             std::to_string(scenario.num_axes() - 1),
+                           kExitBadUsage);
       }
       config = AxisConfigOf(scenario, axis);
       prefix = "axes." + std::to_string(axis);
@@ -69,10 +73,10 @@ int Main(int argc, char** argv) {
     const std::string who = "axis_agent " + std::to_string(axis);
     if (NeedsInputInfluence(config.learning.rule) && !config.spec.gain &&
         !config.spec.input_influence) {
-      std::cerr << who << ": " << prefix << ".input_influence not given; dlc split writes "
-                << "it, or run dlc analyze to see it (then --set " << prefix
-                << ".input_influence=VALUE)\n";
-      return kExitBadUsage;
+      return ReportError(who, prefix + ".input_influence not given; dlc split writes it, or run "
+                                       "dlc analyze to see it (then --set " + prefix +
+                                       ".input_influence=VALUE)",
+                         kExitBadUsage);
     }
     AxisLearner learner = MakeAxisLearner(config);
     std::optional<AgentStore> store;

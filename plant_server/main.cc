@@ -4,6 +4,7 @@
 // (see plant_endpoint.h for the protocol); exits when the coordinator sends STOP.
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,15 +24,15 @@ namespace {
 
 int Main(int argc, char** argv) {
   CLI::App app{"dlc plant_server: the plant of a dlc run, over LCM"};
+  ConfigureCommandLine(app, "plant_server");
   ProcessOptions common;
   common.AddTo(app);
   double retransmit_ms = 20.0;
   app.add_option("--retransmit-ms", retransmit_ms, "ms before a late axis's output is sent again")
-      ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
-  if (const std::string missing = common.MissingInput(); !missing.empty()) {
-    std::cerr << "plant_server: " << missing << '\n';
-    return kExitBadUsage;
+      ->check(PositiveNumber());
+  if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
+  if (const std::string missing = common.MissingInput("plant_server"); !missing.empty()) {
+    return ReportError("plant_server", missing, kExitBadUsage);
   }
 
   return RunReportingErrors("plant_server", [&] {

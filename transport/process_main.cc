@@ -1,7 +1,6 @@
 #include "transport/process_main.h"
 
 #include <chrono>
-#include <exception>
 #include <iostream>
 
 namespace dlc {
@@ -13,22 +12,23 @@ void ProcessOptions::AddTo(CLI::App& app) {
       "--config", config_path, "this process's file of a dlc split (instead of --scenario)");
   scenario->excludes(config);
   app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)")
+      ->default_str("")  // none: not "[]"
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->excludes(config);
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: LCM's, or $LCM_DEFAULT_URL)");
   app.add_option("--peer-timeout", peer_timeout_seconds, "seconds to wait for a silent peer")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   app.add_option("--session", session,
                  "the run's session id, the same for every process (dlc launch draws one); "
                  "0: the coordinator draws one, the others adopt the first they hear")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
 }
 
-std::string ProcessOptions::MissingInput() const {
+std::string ProcessOptions::MissingInput(const std::string& program) const {
   if (scenario_path.empty() && config_path.empty()) {
-    return "give --scenario FILE (the whole study) or --config FILE (this process's file of a "
-           "dlc split)";
+    return "--scenario or --config is required: the whole study, or this process's file of a "
+           "dlc split (see " + program + " --help)";
   }
   return "";
 }
@@ -56,15 +56,6 @@ int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& su
     return kExitFailed;
   }
   return 0;
-}
-
-int RunReportingErrors(const std::string& who, const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const std::exception& e) {
-    std::cerr << who << ": " << e.what() << '\n';
-    return kExitFailed;
-  }
 }
 
 }  // namespace dlc

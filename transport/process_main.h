@@ -1,17 +1,18 @@
 #pragma once
 
-#include <functional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/command_line.h"
 #include "transport/bus.h"
 
 namespace dlc {
 
 /// What plant_server, axis_agent and coordinator share in main(): the options every process of
-/// a run takes alike, how a run's end is reported and which exit code it gives.
+/// a run takes alike, how a run's end is reported and which exit code it gives. The exit codes,
+/// the parsing and RunReportingErrors are those of every program (cli/command_line.h).
 
 /// The command-line options common to the run's processes. They must all be given the same
 /// scenario and --set options (dlc launch does so).
@@ -28,17 +29,13 @@ struct ProcessOptions {
   /// Adds --scenario or --config (one of them; --set only with --scenario), --set
   /// (repeatable), --lcm-url, --peer-timeout and --session to `app`, bound to these fields.
   void AddTo(CLI::App& app);
-  /// After parsing: "" when --scenario or --config was given, else the line saying what to give.
-  std::string MissingInput() const;
+  /// After parsing: "" when --scenario or --config was given, else the usage error's text
+  /// saying what to give (ending "(see <program> --help)").
+  std::string MissingInput(const std::string& program) const;
 
   /// --peer-timeout as the protocol clock's duration.
   BusClock::duration peer_timeout() const;
 };
-
-/// Exit codes of the run's processes.
-inline constexpr int kExitFailed = 1;        // the run failed; the reason is on stderr
-inline constexpr int kExitBadUsage = 2;      // options that cannot work together; one line says why
-inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM ended it first
 
 /// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
 /// undecodable messages and any receive faults injected by $DLC_LCM_FAULTS; then
@@ -46,9 +43,5 @@ inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM ended it first
 /// when the endpoint finished without failure.
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure);
-
-/// Runs `body` and returns its exit code; an exception escaping it becomes one line
-/// "<who>: <what>" on stderr and kExitFailed.
-int RunReportingErrors(const std::string& who, const std::function<int()>& body);
 
 }  // namespace dlc
