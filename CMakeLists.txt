@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(DLC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DLC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+include(GNUInstallDirs)  # install destinations (cmake/dlc_install.cmake, lcmtypes/)
 
 # --- third-party (Debian packages; scripts/test installs them) ---------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -64,6 +65,7 @@ add_subdirectory(tools)
 
 include(cmake/dlc_model_check.cmake)
 dlc_check_models_free_of_transport(dlc_core dlc_learning dlc_plant_models dlc_run_record dlc_study)
+include(cmake/dlc_install.cmake)  # install(), dlcConfig.cmake, CPack (DEB)
 
 if(DLC_BUILD_TESTS)
   enable_testing()

@@ -16,7 +16,14 @@ add_custom_command(
 add_custom_target(dlc_lcmtypes_cpp DEPENDS ${DLC_LCM_HEADERS})
 add_library(dlc_lcmtypes INTERFACE)
 add_dependencies(dlc_lcmtypes dlc_lcmtypes_cpp)
-target_include_directories(dlc_lcmtypes SYSTEM INTERFACE ${DLC_LCM_GEN_DIR} ${LCM_INCLUDE_DIRS})
+target_include_directories(dlc_lcmtypes SYSTEM INTERFACE
+  $<BUILD_INTERFACE:${DLC_LCM_GEN_DIR}> "$<BUILD_INTERFACE:${LCM_INCLUDE_DIRS}>")
+# Installed: the headers are in include/dlc/, and LCM's include dirs are those of the consumer's
+# PkgConfig::LCM (dlcConfig.cmake makes it with pkg_check_modules). An imported target's include
+# dirs are system include dirs anyway.
+target_include_directories(dlc_lcmtypes INTERFACE
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:$<TARGET_PROPERTY:PkgConfig::LCM,INTERFACE_INCLUDE_DIRECTORIES>>)
 # lcm_coretypes.h (1.3.1) decodes doubles through an int64_t*: with strict aliasing, inlined
 # decodes were seen to read 0.0 at -O3. Every user of the generated types gets the safe rule.
 target_compile_options(dlc_lcmtypes INTERFACE -fno-strict-aliasing)
@@ -40,4 +47,13 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
   set(DLC_JAR ${DLC_JAR} PARENT_SCOPE)  # for the integration tests (lcm-spy)
 else()
   message(STATUS "No JDK or lcm.jar: lcmtypes.jar (for lcm-spy) is not built")
+endif()
+
+# Installed: the generated C++ headers in include/dlc/ (as the sources include them, "dlc/x.hpp"),
+# the definitions in share/dlc/lcmtypes/, the jar in share/java/dlc-lcmtypes.jar.
+install(FILES ${DLC_LCM_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dlc)
+install(FILES ${DLC_LCM_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/dlc/lcmtypes)
+if(TARGET dlc_lcmtypes_jar)
+  install(FILES ${CMAKE_BINARY_DIR}/lcmtypes.jar DESTINATION ${CMAKE_INSTALL_DATADIR}/java
+          RENAME dlc-lcmtypes.jar)
 endif()
