@@ -11,6 +11,7 @@ foreach(test_source ${DLC_UNIT_TESTS})
     DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 endforeach()
+add_subdirectory(package)  # label package: install tree, find_package(dlc), the .deb
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()

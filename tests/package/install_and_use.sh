@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# Installs the build into a fresh prefix and uses it as a stranger would: every file where the
+# README says, a CMake project outside the tree (consumer/) that finds dlc with find_package and
+# runs Example 1 (a = 5) in process through dlc::dlc_study, and the installed programs.
+# Usage: install_and_use.sh SOURCE_DIR BINARY_DIR VERSION CMAKE CXX_COMPILER "LIBRARIES"
+set -euo pipefail
+src="$1" bin="$2" version="$3" cmake="$4" cxx="$5" libraries="$6"
+work="$bin/package_test/install_and_use"
+prefix="$work/prefix"
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+echo "== cmake --install $bin --prefix $prefix"
+"$cmake" --install "$bin" --prefix "$prefix" > "$work/install.log" ||
+  { cat "$work/install.log"; fail "cmake --install failed"; }
+
+echo "== the installed files"
+for program in dlc plant_server axis_agent coordinator; do
+  [ -x "$prefix/bin/$program" ] || fail "bin/$program not installed"
+done
+if [ -x "$bin/bin/nfqueue_delay" ]; then
+  [ -x "$prefix/bin/nfqueue_delay" ] || fail "bin/nfqueue_delay was built but not installed"
+fi
+cmakedir=$(dirname "$(find "$prefix" -path '*/cmake/dlc/dlcConfig.cmake' | head -1)")
+[ -f "$cmakedir/dlcConfig.cmake" ] || fail "no lib/cmake/dlc/dlcConfig.cmake"
+[ -f "$cmakedir/dlcConfigVersion.cmake" ] || fail "no lib/cmake/dlc/dlcConfigVersion.cmake"
+[ -f "$cmakedir/dlcTargets.cmake" ] || fail "no lib/cmake/dlc/dlcTargets.cmake"
+libdir=$(dirname "$cmakedir")
+libdir=$(dirname "$libdir")
+for library in $libraries; do
+  [ -f "$libdir/lib$library.a" ] || fail "$libdir/lib$library.a not installed"
+done
+for room in core transport protocol plant_server axis_agent coordinator cli; do
+  for header in "$src/$room"/*.h; do
+    cmp -s "$header" "$prefix/include/$room/$(basename "$header")" ||
+      fail "include/$room/$(basename "$header") missing or different"
+  done
+done
+for lcm in "$src"/lcmtypes/*.lcm; do
+  name=$(basename "$lcm" .lcm)
+  [ -f "$prefix/include/dlc/$name.hpp" ] || fail "include/dlc/$name.hpp (generated) not installed"
+  cmp -s "$lcm" "$prefix/share/dlc/lcmtypes/$name.lcm" || fail "share/dlc/lcmtypes/$name.lcm"
+done
+if [ -f "$bin/lcmtypes.jar" ]; then
+  cmp -s "$bin/lcmtypes.jar" "$prefix/share/java/dlc-lcmtypes.jar" ||
+    fail "share/java/dlc-lcmtypes.jar missing or different from build/lcmtypes.jar"
+fi
+for scenario in "$src"/scenarios/*; do
+  cmp -s "$scenario" "$prefix/share/dlc/scenarios/$(basename "$scenario")" ||
+    fail "share/dlc/scenarios/$(basename "$scenario") missing or different"
+done
+cmp -s "$src/docs/paper-spec.md" "$prefix/share/doc/dlc/paper-spec.md" ||
+  fail "share/doc/dlc/paper-spec.md missing or different"
+if grep -rqs -e "$bin" -e "$src" "$cmakedir"; then
+  grep -rn -e "$bin" -e "$src" "$cmakedir" >&2
+  fail "the installed CMake package names the build or source tree"
+fi
+
+echo "== a project outside dlc: find_package(dlc), dlc::dlc_study"
+launcher=()
+command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+"$cmake" -S "$src/tests/package/consumer" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER="$cxx" "${launcher[@]}" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF "-DDLC_EXPECTED_TARGETS=${libraries// /;}" \
+  > "$work/consumer_configure.log" 2>&1 ||
+  { cat "$work/consumer_configure.log"; fail "the consumer project does not configure"; }
+found=$(sed -n 's/^dlc_DIR:PATH=//p' "$work/consumer/CMakeCache.txt")
+[ "$found" = "$cmakedir" ] || fail "find_package(dlc) found $found, not $cmakedir"
+"$cmake" --build "$work/consumer" -j2 > "$work/consumer_build.log" 2>&1 ||
+  { cat "$work/consumer_build.log"; fail "the consumer project does not build"; }
+"$work/consumer/dlc_consumer" "$prefix/share/dlc/scenarios/example1.yaml" ||
+  fail "the consumer's Example 1 (a = 5) run"
+
+echo "== the installed programs"
+if out=$("$prefix/bin/dlc" --version 2>&1); then
+  grep -qF "$version" <<< "$out" || fail "dlc --version says '$out', not $version"
+  echo "dlc --version: $out"
+else
+  echo "dlc --version is not in this build yet (said: $out): checked --help only"
+fi
+"$prefix/bin/dlc" --help > "$work/dlc_help.txt" 2>&1 || fail "installed dlc --help failed"
+grep -q simulate "$work/dlc_help.txt" || fail "installed dlc --help does not list simulate"
+for program in plant_server axis_agent coordinator; do
+  "$prefix/bin/$program" --help > /dev/null 2>&1 || fail "installed $program --help failed"
+done
+(cd "$work" && "$prefix/bin/dlc" simulate "$prefix/share/dlc/scenarios/example1.yaml" \
+   --out "$work/out" > "$work/simulate.log" 2>&1) ||
+  { cat "$work/simulate.log"; fail "installed dlc simulate failed"; }
+[ -f "$work/out/errors.csv" ] || fail "no errors.csv"
+[ -f "$work/out/history.csv" ] || fail "no history.csv"
+rows=$(tail -n +2 "$work/out/errors.csv" | grep -c .)
+[ "$rows" -eq 102 ] || fail "errors.csv has $rows data rows, expected 2*51"
+head -1 "$work/out/errors.csv" | grep -qx 'rep,axis,max_abs_error,rms_error' ||
+  fail "errors.csv header: $(head -1 "$work/out/errors.csv")"
+echo "installed dlc, its CMake package and its scenarios work from $prefix"
