@@ -12,6 +12,7 @@ foreach(test_source ${DLC_UNIT_TESTS})
     DLC_PROJECT_VERSION="${PROJECT_VERSION}")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 endforeach()
+add_subdirectory(package)  # label package: install tree, find_package(dlc), the .deb
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
