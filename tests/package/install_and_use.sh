@@ -73,12 +73,11 @@ found=$(sed -n 's/^dlc_DIR:PATH=//p' "$work/consumer/CMakeCache.txt")
   fail "the consumer's Example 1 (a = 5) run"
 
 echo "== the installed programs"
-if out=$("$prefix/bin/dlc" --version 2>&1); then
-  grep -qF "$version" <<< "$out" || fail "dlc --version says '$out', not $version"
-  echo "dlc --version: $out"
-else
-  echo "dlc --version is not in this build yet (said: $out): checked --help only"
-fi
+for program in dlc plant_server axis_agent coordinator; do
+  out=$("$prefix/bin/$program" --version 2>&1) || fail "installed $program --version failed: $out"
+  [ "$out" = "$program $version" ] || fail "$program --version says '$out', not '$program $version'"
+done
+echo "--version: $version for every installed program"
 "$prefix/bin/dlc" --help > "$work/dlc_help.txt" 2>&1 || fail "installed dlc --help failed"
 grep -q simulate "$work/dlc_help.txt" || fail "installed dlc --help does not list simulate"
 for program in plant_server axis_agent coordinator; do
