@@ -199,8 +199,8 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
     config["axis_spec"] = axes[i];
     files.axes.push_back((out / ("axis" + std::to_string(i) + ".yaml")).string());
     WriteYaml(files.axes.back(),
-              "axis_agent --config: axis " + std::to_string(i) +
-                  " only, nothing of the plant (" + how + ")",
+              "axis_agent --config: axis " + std::to_string(i) + " of " + resolved.name +
+                  " only, nothing of the plant (written by dlc split)",
               config);
   }
 

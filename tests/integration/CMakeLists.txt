@@ -114,3 +114,7 @@ dlc_add_integration_test(NAME dead_peer_names_the_channel COMMAND dead_peer_name
 dlc_add_integration_program(NAME lcm_log_reader SOURCES lcm_log_reader.cc)
 dlc_add_integration_test(NAME lcm_log_records_the_run COMMAND lcm_log_records_the_run.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator lcm_log_reader)
+
+# dlc split: each process's own file, and a run of another T refused by plant and agent.
+dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_enforced.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)

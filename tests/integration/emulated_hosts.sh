@@ -100,10 +100,10 @@ emulated_hosts_rx() {
   ip netns exec "$emulated_hosts_prefix-$1" cat /sys/class/net/eth0/statistics/rx_packets
 }
 
-# emulated_hosts_study NAME SCENARIO [--set k=v]...: what a user does on four machines. The
-# agents' C_i B_i come from `dlc analyze`'s analysis.json (what dlc launch computes and passes:
-# only the plant knows it), then plant_server, axis_agent --axis 0 and 1 and coordinator start
-# on their own hosts with the same scenario, the same --set and --lcm-url 'udpm://...?ttl=1'.
+# emulated_hosts_study NAME SCENARIO [--set k=v]...: what a user does on four machines: `dlc
+# split` once (each process's own file; the agents' C_i B_i, which only the plant knows, are
+# in their axis<i>.yaml), each file copied to its host, then plant_server, axis_agent 0 and 1
+# and coordinator start there with --config and --lcm-url 'udpm://...?ttl=1'.
 # Extra environment for the agents only: $emulated_hosts_agent_env (one NAME=VALUE, e.g.
 # DLC_LCM_FAULTS=...). The sourcing script sets $here (this folder) and $out (its output folder).
 # Checks: the coordinator ends with status 0 and the others end by themselves, with status 0;
@@ -118,38 +118,40 @@ emulated_hosts_study() {
   url='udpm://239.255.76.67:7667?ttl=1'
 
   simulate "$dir" "$scenario" "$@"
-  run_logged "$dir/analysis.log" "$DLC_BIN/dlc" analyze "$scenario" "$@" --out "$dir/analysis"
-  # analysis.json (nlohmann's dump: shortest round-trip decimals) has the top-level array
-  # "input_influence": [C_0B_0, C_1B_1]; the per-axis objects hold scalars, not arrays.
-  influences=$(tr -d ' \n' < "$dir/analysis/analysis.json" |
-               sed -n 's/.*"input_influence":\[\([^]]*\)\].*/\1/p')
-  steps=$(tr -d ' \n' < "$dir/analysis/analysis.json" | sed -n 's/.*"steps":\([0-9]*\).*/\1/p')
+  run_logged "$dir/split.log" "$DLC_BIN/dlc" split "$scenario" "$@" --out "$dir/split"
   repetitions=$(($(wc -l < "$dir/simulate/errors.csv") - 1))
   repetitions=$((repetitions / 2))
-  influence0=${influences%%,*}
-  influence1=${influences#*,}
-  [ -n "$influence0" ] && [ -n "$influence1" ] && [ "$influence1" != "$influences" ] && [ -n "$steps" ] ||
-    { echo "$name: no input_influence/steps in $dir/analysis/analysis.json" >&2; exit 1; }
-  echo "$name: C_0B_0 = $influence0, C_1B_1 = $influence1 (from analysis.json), p = $steps"
+  steps=$(awk -F, 'NR > 1 { n++ } END { print n }' "$dir/simulate/history.csv")
+  steps=$((steps / (2 * repetitions) - 1))
+  # One folder per host, holding only that host's file: nothing else of the study is there.
+  for host in plant agent0 agent1 coord; do mkdir -p "$dir/host_$host"; done
+  cp "$dir/split/plant.yaml" "$dir/host_plant/"
+  cp "$dir/split/axis0.yaml" "$dir/host_agent0/"
+  cp "$dir/split/axis1.yaml" "$dir/host_agent1/"
+  cp "$dir/split/coordinator.yaml" "$dir/host_coord/"
+  if grep -q '^plant:' "$dir/host_agent0/axis0.yaml" "$dir/host_agent1/axis1.yaml"; then
+    echo "$name: an agent's file holds the plant" >&2; exit 1
+  fi
+  echo "$name: split into plant.yaml, axis0.yaml, axis1.yaml, coordinator.yaml; p = $steps"
 
   outer_pids=$emulated_hosts_pids  # e.g. a test's helpers, which outlive this run
   rx0_before=$(emulated_hosts_rx agent0)
   rx1_before=$(emulated_hosts_rx agent1)
   emulated_hosts_run plant "$dir/logs/plant_server.log" \
-    "$DLC_BIN/plant_server" --scenario "$scenario" "$@" --lcm-url "$url"
+    "$DLC_BIN/plant_server" --config "$dir/host_plant/plant.yaml" --lcm-url "$url"
   plant_pid=$last_pid
   agent_pids=""
   for axis in 0 1; do
-    eval "influence=\$influence$axis"
     mkdir -p "$dir/agent$axis/memory"
     emulated_hosts_run "agent$axis" "$dir/logs/axis_agent$axis.log" \
-      env ${emulated_hosts_agent_env:+"$emulated_hosts_agent_env"} "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" \
-      --set "axes.$axis.input_influence=$influence" --lcm-url "$url" \
-      --axis "$axis" --memory "$dir/agent$axis/memory"
+      env ${emulated_hosts_agent_env:+"$emulated_hosts_agent_env"} "$DLC_BIN/axis_agent" \
+      --config "$dir/host_agent$axis/axis$axis.yaml" --lcm-url "$url" \
+      --memory "$dir/agent$axis/memory"
     agent_pids="$agent_pids $last_pid"
   done
   emulated_hosts_run coord "$dir/logs/coordinator.log" \
-    "$DLC_BIN/coordinator" --scenario "$scenario" "$@" --lcm-url "$url" --out "$dir/distributed"
+    "$DLC_BIN/coordinator" --config "$dir/host_coord/coordinator.yaml" --lcm-url "$url" \
+    --out "$dir/distributed"
   coordinator_pid=$last_pid
 
   status=0
