@@ -3,7 +3,7 @@
 # Lock-step over emulated separate machines (emulated_hosts.sh) with latency, which this kernel
 # cannot add with netem. errors.csv must still equal `dlc simulate`'s to 1e-12 (Example 1 with
 # a = 5, 10 repetitions; Example 2, 4 repetitions), and the latency must really have applied.
-#   fault_plan: each agent's LcmNode holds back every message it receives for a uniform time in
+#   fault_plan: each agent's bus (a FaultyBus) holds back every message it receives for a uniform time in
 #     (0, 5] ms ($DLC_LCM_FAULTS delay=1, see transport/fault_plan.h), so messages also get
 #     reordered; each agent must report at least one delayed message per step and repetition.
 #   nfqueue: latency in the kernel, for every process: on the plant's and both agents' hosts an

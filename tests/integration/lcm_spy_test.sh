@@ -1,6 +1,6 @@
 #!/bin/sh
 # The real lcm-spy, with the project's lcmtypes.jar, runs under Xvfb and decodes every dlc
-# channel that the C++ side (lcm_probe, through LcmNode) publishes.
+# channel that the C++ side (lcm_probe, through LcmBus) publishes.
 #
 # Inside a private network namespace (ctest wraps this in scripts/in_netns):
 #  1. Xvfb on a free display; lcm-spy on it with CLASSPATH=lcmtypes.jar:jchart2d.jar.
