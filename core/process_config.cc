@@ -54,6 +54,21 @@ void RequireRole(const MapView& top, const std::string& role, const std::string&
   }
 }
 
+// A per-process file opened for reading: YAML map, the right role, only known keys.
+struct ConfigFile {
+  ConfigFile(const std::string& path, const std::string& role, const std::string& program,
+             const std::string& file_name, const std::vector<std::string>& keys)
+      : root(LoadYamlMap(path, "configuration", "(role, ...) written by dlc split")),
+        reporter(path),
+        top(root, "", reporter) {
+    RequireRole(top, role, program, file_name);
+    top.RequireKnownKeys(keys);
+  }
+  YAML::Node root;
+  Reporter reporter;
+  MapView top;
+};
+
 // A number written so that reading it back gives the same double.
 std::string Exact(double value) { return FormatShortest(value); }
 
@@ -115,11 +130,9 @@ CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::strin
 }
 
 AxisConfig LoadAxisConfig(const std::string& path) {
-  const YAML::Node root = LoadYamlMap(path, "configuration", "(role, axis, sample_time, ...)");
-  const Reporter reporter(path);
-  const MapView top(root, "", reporter);
-  RequireRole(top, kAxisRole, "axis_agent", "axis<i>.yaml");
-  top.RequireKnownKeys(kAxisConfigKeys);
+  const ConfigFile file(path, kAxisRole, "axis_agent", "axis<i>.yaml", kAxisConfigKeys);
+  const Reporter& reporter = file.reporter;
+  const MapView& top = file.top;
   AxisConfig config;
   config.source = path;
   config.name = top.String("name", Stem(path));
@@ -137,11 +150,10 @@ AxisConfig LoadAxisConfig(const std::string& path) {
 }
 
 CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
-  const YAML::Node root = LoadYamlMap(path, "configuration", "(role, repetitions, axes, ...)");
-  const Reporter reporter(path);
-  const MapView top(root, "", reporter);
-  RequireRole(top, kCoordinatorRole, "coordinator", "coordinator.yaml");
-  top.RequireKnownKeys(kCoordinatorConfigKeys);
+  const ConfigFile file(path, kCoordinatorRole, "coordinator", "coordinator.yaml",
+                        kCoordinatorConfigKeys);
+  const Reporter& reporter = file.reporter;
+  const MapView& top = file.top;
   CoordinatorConfig config;
   config.source = path;
   config.name = top.String("name", Stem(path));
@@ -149,13 +161,7 @@ CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
   ReadRunKeys(top, config.repetitions, config.sample_time, config.duration, config.tolerance);
   config.num_axes = top.Int("axes", 0);
   if (config.num_axes < 1) reporter.Fail("axes", "required: the number of axes (>= 1)");
-  if (std::optional<YAML::Node> plots_node = top.Get("plots")) {
-    const MapView plots(*plots_node, "plots", reporter);
-    plots.RequireKnownKeys(kPlotsKeys);
-    config.plot_repetitions = ReadPlotRepetitions(&plots, config.repetitions, reporter);
-  } else {
-    config.plot_repetitions = ReadPlotRepetitions(nullptr, config.repetitions, reporter);
-  }
+  config.plot_repetitions = ReadPlots(top, config.repetitions);
   return config;
 }
 

@@ -73,13 +73,7 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
   }
   if (const auto check = LearningRuleOf(scenario.learning.rule).check) check(scenario, reporter);
 
-  if (std::optional<YAML::Node> plots_node = top.Get("plots")) {
-    const MapView plots(*plots_node, "plots", reporter);
-    plots.RequireKnownKeys(kPlotsKeys);
-    scenario.plot_repetitions = ReadPlotRepetitions(&plots, scenario.repetitions, reporter);
-  } else {
-    scenario.plot_repetitions = ReadPlotRepetitions(nullptr, scenario.repetitions, reporter);
-  }
+  scenario.plot_repetitions = ReadPlots(top, scenario.repetitions);
   return scenario;
 }
 

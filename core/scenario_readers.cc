@@ -126,6 +126,14 @@ std::string Stem(const std::string& path) {
   return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
 }
 
+std::vector<int> ReadPlots(const MapView& top, int repetitions) {
+  const std::optional<YAML::Node> node = top.Get("plots");
+  if (!node) return ReadPlotRepetitions(nullptr, repetitions, top.reporter());
+  const MapView plots(*node, "plots", top.reporter());
+  plots.RequireKnownKeys(kPlotsKeys);
+  return ReadPlotRepetitions(&plots, repetitions, top.reporter());
+}
+
 void ReadSampling(const MapView& top, double& sample_time, double& duration) {
   sample_time = top.Double("sample_time", sample_time);
   if (!(sample_time > 0.0)) {

@@ -24,6 +24,8 @@ LearningSpec ReadLearning(const MapView& learning);
 /// skipped, sorted, unique.
 std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
                                      const Reporter& reporter);
+/// The plots map of `top` (only `repetitions`), or the default list when it is absent.
+std::vector<int> ReadPlots(const MapView& top, int repetitions);
 /// sample_time and duration (defaults: the values passed in), checked: both > 0 and duration a
 /// whole number of samples.
 void ReadSampling(const MapView& top, double& sample_time, double& duration);

@@ -23,18 +23,8 @@ namespace dlc {
 namespace {
 
 using ::testing::HasSubstr;
-
-uint64_t Bits(double value) {
-  uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-
-double FromBits(uint64_t bits) {
-  double value;
-  std::memcpy(&value, &bits, sizeof value);
-  return value;
-}
+using test::Bits;
+using test::FromBits;
 
 void ExpectBitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   ASSERT_EQ(a.size(), b.size());

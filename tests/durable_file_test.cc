@@ -30,18 +30,8 @@ namespace dlc {
 namespace {
 
 using ::testing::HasSubstr;
-
-uint64_t Bits(double value) {
-  uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-
-double FromBits(uint64_t bits) {
-  double value;
-  std::memcpy(&value, &bits, sizeof value);
-  return value;
-}
+using test::Bits;
+using test::FromBits;
 
 std::string Read(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

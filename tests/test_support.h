@@ -3,6 +3,8 @@
 // Helpers the tests share: a scratch folder per test and reading back the text files the code
 // under test writes. Header-only, so that every tests/*_test.cc program can include it as is.
 
+#include <cstdint>
+#include <cstring>
 #include <unistd.h>
 
 #include <filesystem>
@@ -20,6 +22,19 @@ namespace test {
 /// An empty folder of its own under the system's temp directory, removed with everything in it
 /// when this object goes. The folder's name holds `name` and the process id, so tests running
 /// at the same time (ctest -j runs each test in its own process) never share one.
+/// The bits of a double, and back: for bit-for-bit comparisons (-0.0, NaN payloads).
+inline uint64_t Bits(double value) {
+  uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+inline double FromBits(uint64_t bits) {
+  double value;
+  std::memcpy(&value, &bits, sizeof value);
+  return value;
+}
+
 class FreshDir {
  public:
   explicit FreshDir(const std::string& name)

@@ -14,6 +14,9 @@
 #                                when it does, else 1 showing the logs when it fails.
 #   expect_same_errors DIR       DIR/launch/errors.csv equals DIR/simulate/errors.csv to 1e-12
 #   plant_retransmissions DIR    how often that launch's plant_server sent an output again
+#   expect_exit NAME STATUS TEXT COMMAND...
+#                                COMMAND (log $out/NAME.log) must end within 20 s with STATUS
+#                                (`nonzero`: any failure but the timeout's) and say TEXT
 # Every DIR is created when needed.
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -34,6 +37,21 @@ run_logged() {
   log=$1
   shift
   "$@" > "$log" 2>&1 || { cat "$log"; exit 1; }
+}
+
+expect_exit() {
+  name=$1 want=$2 text=$3
+  shift 3
+  status=0
+  timeout 20 "$@" > "$out/$name.log" 2>&1 || status=$?
+  if [ "$want" = nonzero ]; then
+    [ "$status" -ne 0 ] && [ "$status" -ne 124 ]
+  else
+    [ "$status" -eq "$want" ]
+  fi || { echo "$name: expected exit $want within 20 s, got $status" >&2; cat "$out/$name.log" >&2; exit 1; }
+  grep -qF -- "$text" "$out/$name.log" ||
+    { echo "$name: the error does not say '$text':" >&2; cat "$out/$name.log" >&2; exit 1; }
+  echo "$name: exit $status, $(grep -F -- "$text" "$out/$name.log" | head -n 1)"
 }
 
 simulate() {

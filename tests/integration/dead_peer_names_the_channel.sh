@@ -7,38 +7,19 @@ require_programs plant_server axis_agent coordinator
 fresh_out
 scenario="$DLC_SOURCE_DIR/scenarios/example1.yaml"
 
-# expect NAME EXPECTED_TEXT COMMAND...: COMMAND must fail within its bound and say EXPECTED_TEXT.
-expect() {
-  name=$1 expected=$2
-  shift 2
-  status=0
-  timeout 20 "$@" > "$out/$name.log" 2>&1 || status=$?
-  if [ "$status" -eq 0 ] || [ "$status" -eq 124 ]; then
-    echo "$name: expected a failure exit within its peer timeout, got status $status" >&2
-    cat "$out/$name.log" >&2
-    exit 1
-  fi
-  if ! grep -q "$expected" "$out/$name.log"; then
-    echo "$name: the error does not say '$expected':" >&2
-    cat "$out/$name.log" >&2
-    exit 1
-  fi
-  echo "$name: exit $status, $(grep "$expected" "$out/$name.log" | head -n 1)"
-}
-
-expect agent_alone "no START on DLC_REPETITION" \
+expect_exit agent_alone nonzero "no START on DLC_REPETITION" \
   "$DLC_BIN/axis_agent" --scenario "$scenario" --axis 0 --set axes.0.input_influence=0.099 \
   --peer-timeout 1
-expect plant_alone "no START on DLC_REPETITION" \
+expect_exit plant_alone nonzero "no START on DLC_REPETITION" \
   "$DLC_BIN/plant_server" --scenario "$scenario" --peer-timeout 1
-expect coordinator_alone "no reply on PLANT_STATUS" \
+expect_exit coordinator_alone nonzero "no reply on PLANT_STATUS" \
   "$DLC_BIN/coordinator" --scenario "$scenario" --out "$out/coordinator_alone" --peer-timeout 1
 
 # With the plant but no agents: the plant names the first axis's input channel.
 "$DLC_BIN/coordinator" --scenario "$scenario" --out "$out/no_agents" --peer-timeout 3 \
   > "$out/no_agents_coordinator.log" 2>&1 &
 coordinator=$!
-expect plant_without_agents "no reply on AXIS0_INPUT" \
+expect_exit plant_without_agents nonzero "no reply on AXIS0_INPUT" \
   "$DLC_BIN/plant_server" --scenario "$scenario" --peer-timeout 1
 status=0
 wait "$coordinator" || status=$?

@@ -16,29 +16,9 @@ run_logged "$out/split_b.log" "$DLC_BIN/dlc" split "$scenario" --set sample_time
   --set duration=0.5 --out "$out/b"
 grep -q '^sample_time: 0.01$' "$out/b/axis0.yaml" || { cat "$out/b/axis0.yaml"; exit 1; }
 
-# expect NAME STATUS TEXT COMMAND...: COMMAND ends with STATUS within 20 s and says TEXT in one
-# stderr line.
-expect() {
-  name=$1 want=$2 text=$3
-  shift 3
-  status=0
-  timeout 20 "$@" > "$out/$name.log" 2>&1 || status=$?
-  if [ "$status" -ne "$want" ]; then
-    echo "$name: expected exit $want, got $status" >&2
-    cat "$out/$name.log" >&2
-    exit 1
-  fi
-  if ! grep -qF "$text" "$out/$name.log"; then
-    echo "$name: the error does not say '$text':" >&2
-    cat "$out/$name.log" >&2
-    exit 1
-  fi
-  echo "$name: exit $status, $(grep -F "$text" "$out/$name.log" | head -n 1)"
-}
-
-expect agent_given_the_plant 2 "plant: an agent's file holds only its own axis, nothing of the plant" \
+expect_exit agent_given_the_plant 2 "plant: an agent's file holds only its own axis, nothing of the plant" \
   "$DLC_BIN/axis_agent" --config "$out/a/plant.yaml"
-expect agent_given_the_coordinator 2 "this is coordinator's file; axis_agent --config takes axis<i>.yaml" \
+expect_exit agent_given_the_coordinator 2 "this is coordinator's file; axis_agent --config takes axis<i>.yaml" \
   "$DLC_BIN/axis_agent" --config "$out/a/coordinator.yaml"
 
 # One run (coordinator and plant of split a, session pinned) heard by an agent of split b.
@@ -46,9 +26,9 @@ session=4242
 "$DLC_BIN/coordinator" --config "$out/a/coordinator.yaml" --session $session --out "$out/run" \
   --peer-timeout 4 > "$out/coordinator.log" 2>&1 &
 coordinator=$!
-expect agent_of_another_t 1 "T = 0.02 s, this agent's configuration 50 of T = 0.01 s" \
+expect_exit agent_of_another_t 1 "T = 0.02 s, this agent's configuration 50 of T = 0.01 s" \
   "$DLC_BIN/axis_agent" --config "$out/b/axis0.yaml" --session $session --peer-timeout 4
-expect plant_of_another_t 1 "the coordinator runs p = 50 samples of T = 0.02 s, this plant p = 50 of T = 0.01 s" \
+expect_exit plant_of_another_t 1 "the coordinator runs p = 50 samples of T = 0.02 s, this plant p = 50 of T = 0.01 s" \
   "$DLC_BIN/plant_server" --config "$out/b/plant.yaml" --session $session --peer-timeout 4
 status=0
 wait "$coordinator" || status=$?
