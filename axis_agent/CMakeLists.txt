@@ -6,4 +6,4 @@ dlc_add_library(dlc_learning
 
 # dlc_agent_endpoint: one agent's side of the protocol; axis_agent: it over LCM.
 dlc_add_library(dlc_agent_endpoint SOURCES agent_endpoint.cc DEPS dlc_learning dlc_protocol)
-dlc_add_program(axis_agent SOURCES main.cc DEPS dlc_agent_endpoint dlc_lcm_bus)
+dlc_add_program(axis_agent SOURCES main.cc DEPS dlc_agent_endpoint dlc_lcm_bus dlc_process_main)

@@ -25,7 +25,7 @@
 #include "protocol/wiring.h"
 #include "transport/endpoint_driver.h"
 #include "transport/process_bus.h"
-#include "transport/process_main.h"
+#include "cli/process_main.h"
 
 namespace dlc {
 namespace {

@@ -2,4 +2,4 @@
 # repetition state machine, an endpoint knowing nothing of dynamics or learning.
 dlc_add_library(dlc_run_record SOURCES run_record.cc DEPS dlc_core)
 dlc_add_library(dlc_coordinator SOURCES repetition_coordinator.cc DEPS dlc_protocol)
-dlc_add_program(coordinator SOURCES main.cc DEPS dlc_coordinator dlc_run_record dlc_lcm_bus)
+dlc_add_program(coordinator SOURCES main.cc DEPS dlc_coordinator dlc_run_record dlc_lcm_bus dlc_process_main)

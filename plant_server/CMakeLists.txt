@@ -6,4 +6,4 @@ dlc_add_library(dlc_plant_models
 
 # dlc_plant_endpoint: the plant's side of the protocol; plant_server: it over LCM.
 dlc_add_library(dlc_plant_endpoint SOURCES plant_endpoint.cc DEPS dlc_plant_models dlc_protocol)
-dlc_add_program(plant_server SOURCES main.cc DEPS dlc_plant_endpoint dlc_lcm_bus)
+dlc_add_program(plant_server SOURCES main.cc DEPS dlc_plant_endpoint dlc_lcm_bus dlc_process_main)

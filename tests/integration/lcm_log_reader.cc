@@ -31,6 +31,7 @@
 #include "dlc/axis_report_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
+#include "protocol/channels.h"
 
 namespace {
 
@@ -43,12 +44,12 @@ struct ChannelInfo {
 
 std::map<std::string, ChannelInfo> ExpectedChannels(int axes) {
   std::map<std::string, ChannelInfo> channels = {
-      {"DLC_REPETITION", {Type::kRepetition, -1}}, {"PLANT_STATUS", {Type::kPlantStatus, -1}}};
+      {dlc::RepetitionChannel(), {Type::kRepetition, -1}},
+      {dlc::PlantStatusChannel(), {Type::kPlantStatus, -1}}};
   for (int i = 0; i < axes; ++i) {
-    const std::string axis = "AXIS" + std::to_string(i);
-    channels[axis + "_OUTPUT"] = {Type::kAxisOutput, i};
-    channels[axis + "_INPUT"] = {Type::kAxisInput, i};
-    channels[axis + "_REPORT"] = {Type::kAxisReport, i};
+    channels[dlc::AxisOutputChannel(i)] = {Type::kAxisOutput, i};
+    channels[dlc::AxisInputChannel(i)] = {Type::kAxisInput, i};
+    channels[dlc::AxisReportChannel(i)] = {Type::kAxisReport, i};
   }
   return channels;
 }
@@ -221,7 +222,7 @@ int main(int argc, char** argv) {
   }
   // The logger was subscribed before the run began: the first dlc message is rep 1's START
   // (every other process speaks only after it).
-  if (first_channel != "DLC_REPETITION" || repetition_messages.empty() ||
+  if (first_channel != dlc::RepetitionChannel() || repetition_messages.empty() ||
       repetition_messages.front().rep != 1 ||
       repetition_messages.front().phase != dlc::repetition_t::START) {
     problem("the first dlc message in the log is not rep 1's START (it is on " + first_channel +

@@ -1,4 +1,4 @@
-#include "transport/process_main.h"
+#include "cli/process_main.h"
 
 #include <chrono>
 #include <iostream>
