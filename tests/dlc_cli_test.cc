@@ -210,6 +210,9 @@ struct ProgramCli {
   std::string help_option, help_default;      // --help shows this option with this default
 };
 
+// ctest lists a case by its program, not by gtest's dump of the struct's bytes.
+void PrintTo(const ProgramCli& cli, std::ostream* out) { *out << cli.program; }
+
 const std::vector<ProgramCli>& Programs() {
   static const std::vector<ProgramCli> programs = {
       {"dlc", {"simulate", "--bogus"}, {}, "", {"simulate", "@DIR@/nope.yaml", "--out", "@DIR@/out"},
