@@ -22,3 +22,6 @@ add_test(NAME models_have_no_lcm
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build/models_have_no_lcm.sh ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR})
 set_tests_properties(models_have_no_lcm PROPERTIES LABELS build TIMEOUT 60)
+add_test(NAME compare_errors_self_test
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build/compare_errors_self_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(compare_errors_self_test PROPERTIES LABELS build TIMEOUT 60)
