@@ -8,6 +8,7 @@
 #include "protocol/channels.h"
 #include "protocol/protocol_counters.h"
 #include "transport/endpoint_driver.h"
+#include "transport/lcm_wire_bounds.h"
 
 namespace dlc {
 

@@ -9,6 +9,7 @@
 
 #include "dlc/axis_output_t.hpp"
 #include "transport/faulty_bus.h"
+#include "transport/lcm_wire_bounds.h"
 
 namespace dlc {
 namespace {

@@ -22,6 +22,7 @@
 #include "dlc/axis_report_t.hpp"
 #include "protocol/channels.h"
 #include "transport/faulty_bus.h"
+#include "transport/lcm_wire_bounds.h"
 #include "transport/ping_pong.h"
 #include "transport/process_bus.h"
 #include "transport/private_netns.h"

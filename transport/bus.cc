@@ -42,4 +42,9 @@ void Bus::CountDecodeFailure(const std::string& channel) {
   ++decode_failures_by_channel_[channel];
 }
 
+void Bus::CountOutOfBounds(const std::string& channel) {
+  ++out_of_bounds_;
+  CountDecodeFailure(channel);
+}
+
 }  // namespace dlc

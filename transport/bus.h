@@ -3,9 +3,12 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "transport/wire_bounds.h"
 
 namespace dlc {
 
@@ -31,7 +34,9 @@ struct InjectedFaults {
 /// Implementations: LcmBus (LCM on a Boost.Asio loop), InMemoryBus (a seeded lossy network in
 /// virtual time, for tests and studies) and FaultyBus (wraps any bus and injects receive
 /// faults). Messages are bytes; Publish<Msg>/Subscribe<Msg> encode and decode lcm-gen types
-/// (a message that does not decode is counted and never delivered).
+/// (a message that does not decode is counted and never delivered). Subscribe<Msg> checks the
+/// bytes against WireBounds<Msg> (transport/wire_bounds.h) before the generated decoder runs:
+/// the decoder trusts the array counts it reads, so a forged count must never reach it.
 ///
 /// Threading: everything except Stop() must be called from the thread that runs the loop (or
 /// before it runs).
@@ -58,7 +63,10 @@ class Bus {
   template <class Msg>
   bool Publish(const std::string& channel, const Msg& message);
   /// Decodes every message of `channel` as Msg; one that is not exactly one valid Msg is
-  /// counted in decode_failures() and dropped.
+  /// counted in decode_failures() and dropped. Bytes whose size or array counts do not fit
+  /// WireBounds<Msg> are refused before decoding (nothing is allocated for them) and also
+  /// counted in out_of_bounds(). Precondition: WireBounds<Msg> is specialized and visible
+  /// (transport/lcm_wire_bounds.h for the dlc types); otherwise this does not compile.
   template <class Msg>
   void Subscribe(const std::string& channel, std::function<void(const Msg&)> handler);
 
@@ -81,6 +89,9 @@ class Bus {
   /// Messages that arrived but could not be decoded (all channels / one channel).
   long decode_failures() const { return decode_failures_; }
   long decode_failures(const std::string& channel) const;
+  /// Of decode_failures(): messages refused by WireBounds before decoding (a size or an array
+  /// count that does not fit the bytes: truncated, padded or forged).
+  long out_of_bounds() const { return out_of_bounds_; }
   /// Messages decoded and handed to handlers (all channels).
   long messages_delivered() const { return messages_delivered_; }
   long publish_failures() const { return publish_failures_; }
@@ -95,9 +106,11 @@ class Bus {
 
  private:
   void CountDecodeFailure(const std::string& channel);
+  void CountOutOfBounds(const std::string& channel);
 
   std::map<std::string, long> decode_failures_by_channel_;
   long decode_failures_ = 0;
+  long out_of_bounds_ = 0;
   long messages_delivered_ = 0;
   long publish_failures_ = 0;
 };
@@ -117,6 +130,11 @@ template <class Msg>
 void Bus::Subscribe(const std::string& channel, std::function<void(const Msg&)> handler) {
   SubscribeRaw(channel, [this, channel, handler = std::move(handler)](const std::uint8_t* data,
                                                                       std::size_t size) {
+    if (size > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
+        !WireBounds<Msg>::Check(data, size)) {
+      CountOutOfBounds(channel);
+      return;
+    }
     Msg message;
     const int length = static_cast<int>(size);
     if (message.decode(data, 0, length) != length) {

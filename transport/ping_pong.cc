@@ -11,6 +11,7 @@
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "transport/lcm_bus.h"
+#include "transport/lcm_wire_bounds.h"
 
 namespace dlc {
 namespace {

@@ -24,6 +24,7 @@
 #include "dlc/repetition_t.hpp"
 #include "protocol/channels.h"
 #include "transport/lcm_bus.h"
+#include "transport/lcm_wire_bounds.h"
 
 namespace dlc {
 namespace {
