@@ -1,9 +1,10 @@
 #include "axis_agent/axis_learner.h"
 
-#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "core/tracking_error.h"
 
 namespace dlc {
 namespace {
@@ -55,15 +56,14 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
                            Count(recorded_.size() - recorded_.count()) + " of " +
                            Count(recorded_.size()) + " missing)");
   }
-  const int p = steps();
-  // e(k) = y*(k) − y(k) for k = 1..p; element k − 1 pairs with input u(k − 1).
-  const Eigen::VectorXd error = desired_.tail(p) - outputs_.tail(p);
+  const Eigen::VectorXd error = TrackingError(desired_, outputs_);
+  const ErrorNorms norms = ErrorNormsOf(error);  // what the coordinator checks the report by
 
   AxisRepetitionReport report;
   report.rep = next_repetition();
   report.axis = axis();
-  report.max_abs_error = error.cwiseAbs().maxCoeff();
-  report.rms_error = std::sqrt(error.squaredNorm() / p);
+  report.max_abs_error = norms.max_abs;
+  report.rms_error = norms.rms;
   report.desired = desired_;
   report.output = outputs_;
   report.input = memory_.input;

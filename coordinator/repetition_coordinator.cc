@@ -1,9 +1,11 @@
 #include "coordinator/repetition_coordinator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <utility>
 
+#include "core/tracking_error.h"
 #include "protocol/report_message.h"
 #include "core/text_format.h"
 #include "protocol/channels.h"
@@ -51,10 +53,12 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     ++(message.rep <= rep_ ? ignored_.stale : ignored_.out_of_range);
     return;
   }
+  const auto samples = static_cast<std::size_t>(run_.steps) + 1;
   const bool well_formed =
-      axis >= 0 && axis < run_.num_axes && message.axis == axis &&
+      axis >= 0 && axis < run_.num_axes && message.axis == axis && run_.steps >= 1 &&
       message.num_samples == run_.steps + 1 && message.num_inputs == run_.steps &&
-      message.desired.size() == message.output.size();
+      message.desired.size() == samples && message.output.size() == samples &&
+      message.input.size() == samples - 1;
   if (!well_formed) {
     ++ignored_.out_of_range;
     return;
@@ -63,8 +67,13 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     ++ignored_.duplicate;
     return;
   }
+  std::optional<AxisRepetitionReport> checked = Checked(FromMessage(message));
+  if (!checked) {
+    ++ignored_.rejected;
+    return;
+  }
   reported_[axis] = true;
-  pending_[axis] = FromMessage(message);
+  pending_[axis] = std::move(*checked);
   if (!std::all_of(reported_.begin(), reported_.end(), [](bool r) { return r; })) return;
 
   done_.push_back(pending_);
@@ -80,6 +89,27 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     ++rep_;
     Enter(Phase::kStarting, now);
   }
+}
+
+std::optional<AxisRepetitionReport> RepetitionCoordinator::Checked(AxisRepetitionReport report) {
+  if (!report.desired.allFinite() || !report.output.allFinite() || !report.input.allFinite() ||
+      !std::isfinite(report.max_abs_error) || !std::isfinite(report.rms_error)) {
+    return std::nullopt;
+  }
+  const ErrorNorms norms = ErrorNormsOf(TrackingError(report.desired, report.output));
+  // The agent computes the same norms with the same function, so in one build they agree to
+  // the bit; the margin is for an agent built elsewhere (another summation order for the rms).
+  const auto agrees = [](double reported, double computed) {
+    return std::abs(reported - computed) <= 1e-10 * std::abs(computed);
+  };
+  if (!std::isfinite(norms.max_abs) || !std::isfinite(norms.rms) ||
+      !agrees(report.max_abs_error, norms.max_abs) || !agrees(report.rms_error, norms.rms)) {
+    return std::nullopt;
+  }
+  // Recorded as computed here: errors.csv never holds a number only the agent vouches for.
+  report.max_abs_error = norms.max_abs;
+  report.rms_error = norms.rms;
+  return report;
 }
 
 void RepetitionCoordinator::OnTimer(TimePoint now) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,9 @@ namespace dlc {
 ///   STOPPING    : publish STOP `stop_repeats` times, one heartbeat apart; then finished()
 ///
 /// Messages of another session, another repetition, duplicates and malformed reports are
-/// ignored and counted. No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
+/// ignored and counted. A report is checked before it is recorded: every number finite, and
+/// its max|e| and rms the ones its own y* and y give (ErrorNormsOf, the learner's function);
+/// one that is not is counted as rejected and the axis stays unreported. No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
 /// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel.
 class RepetitionCoordinator {
  public:
@@ -76,6 +79,10 @@ class RepetitionCoordinator {
   std::string Summary() const;
 
  private:
+  /// `report` with the errors computed from its samples, or nothing when a number is not
+  /// finite or the reported errors are not those of the samples (to 1e-10, relative).
+  /// Precondition: desired and output have run_.steps + 1 >= 2 samples.
+  static std::optional<AxisRepetitionReport> Checked(AxisRepetitionReport report);
   void Publish(int8_t phase);
   void Enter(Phase phase, TimePoint now);
   void Fail(const std::string& why);

@@ -18,13 +18,22 @@ struct IgnoredMessages {
   int64_t stale = 0;            ///< an earlier repetition or step than the one running
   int64_t duplicate = 0;        ///< already applied (answered again where the protocol says so)
   int64_t out_of_range = 0;     ///< a later repetition/step than possible, bad axis or size
+  /// Well addressed but refused for what it says: a non-finite number, a report whose errors
+  /// are not those of its own samples.
+  int64_t rejected = 0;
+  /// A duplicate that disagrees with what was already applied (the first is kept): a forgery
+  /// or a broken peer, since a retransmission repeats the same value.
+  int64_t conflicting = 0;
 
-  int64_t total() const { return foreign_session + stale + duplicate + out_of_range; }
+  int64_t total() const {
+    return foreign_session + stale + duplicate + out_of_range + rejected + conflicting;
+  }
   std::string ToString() const {
     return "ignored " + std::to_string(total()) + " (foreign session " +
            std::to_string(foreign_session) + ", stale " + std::to_string(stale) +
            ", duplicate " + std::to_string(duplicate) + ", out of range " +
-           std::to_string(out_of_range) + ")";
+           std::to_string(out_of_range) + ", rejected " + std::to_string(rejected) +
+           ", conflicting " + std::to_string(conflicting) + ")";
   }
 };
 

@@ -6,6 +6,7 @@
 
 #include <deque>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -16,6 +17,7 @@
 #include "axis_agent/agent_endpoint.h"
 #include "axis_agent/agent_store.h"
 #include "cli/study.h"
+#include "core/tracking_error.h"
 #include "plant_server/plant_endpoint.h"
 #include "protocol/outboxes.h"
 #include "protocol/report_message.h"
@@ -49,15 +51,19 @@ plant_status_t Status(int rep, int8_t state, int64_t session = kSession) {
   return m;
 }
 
+// A genuine report (its errors are those of its samples, as the coordinator checks) whose
+// max|e| is exactly `max_abs_error`: y* = 0 and y(k) = −max_abs_error · k/p, so e(p) is it.
 axis_report_t Report(int rep, int axis, double max_abs_error, int steps,
                      int64_t session = kSession) {
   AxisRepetitionReport r;
   r.rep = rep;
   r.axis = axis;
-  r.max_abs_error = max_abs_error;
-  r.rms_error = max_abs_error / 2;
-  r.desired = Eigen::VectorXd::LinSpaced(steps + 1, 0, 1);
-  r.output = r.desired * 0.5;
+  r.desired = Eigen::VectorXd::Zero(steps + 1);
+  r.output.resize(steps + 1);
+  for (int k = 0; k <= steps; ++k) r.output(k) = -max_abs_error * (static_cast<double>(k) / steps);
+  const ErrorNorms norms = ErrorNormsOf(TrackingError(r.desired, r.output));
+  r.max_abs_error = norms.max_abs;
+  r.rms_error = norms.rms;
   r.input = Eigen::VectorXd::Constant(steps, axis + rep);
   return ToMessage(r, session);
 }
@@ -133,6 +139,36 @@ TEST_F(CoordinatorTest, IgnoresForeignSessionsAndMalformedReports) {
   EXPECT_TRUE(progress_.empty());
   EXPECT_EQ(c->ignored().foreign_session, 2);
   EXPECT_EQ(c->ignored().out_of_range, 3);
+}
+
+TEST_F(CoordinatorTest, RecordsOnlyReportsWhoseErrorsAreThoseOfTheirOwnSamples) {
+  auto c = Make(1);
+  c->OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+  const axis_report_t genuine = Report(1, 0, 0.5, 5);
+  EXPECT_EQ(genuine.max_abs_error, 0.5);
+  axis_report_t made_up = genuine;
+  made_up.max_abs_error = 0.01;  // "converged", but the samples say 0.5
+  c->OnReport(0, made_up, t0_);
+  axis_report_t made_up_rms = genuine;
+  made_up_rms.rms_error *= 0.5;
+  c->OnReport(0, made_up_rms, t0_);
+  axis_report_t nan = genuine;
+  nan.output[2] = std::numeric_limits<double>::quiet_NaN();
+  c->OnReport(0, nan, t0_);
+  axis_report_t nan_errors = genuine;
+  nan_errors.max_abs_error = nan_errors.rms_error = std::numeric_limits<double>::quiet_NaN();
+  c->OnReport(0, nan_errors, t0_);
+  axis_report_t infinite_input = genuine;
+  infinite_input.input[0] = std::numeric_limits<double>::infinity();
+  c->OnReport(0, infinite_input, t0_);
+  EXPECT_EQ(c->ignored().rejected, 5);
+  EXPECT_EQ(c->ignored().duplicate, 0) << "a refused report must leave the axis unreported";
+  c->OnReport(0, genuine, t0_);
+  c->OnReport(1, Report(1, 1, 0.25, 5), t0_);
+  ASSERT_EQ(progress_.size(), 1u);
+  EXPECT_EQ(progress_[0][0].max_abs_error, 0.5);
+  EXPECT_EQ(progress_[0][0].rms_error, genuine.rms_error);
+  EXPECT_EQ(c->ignored().rejected, 5);
 }
 
 TEST_F(CoordinatorTest, StopsEarlyWhenEveryAxisIsBelowTheTolerance) {
