@@ -1,6 +1,7 @@
 #include "axis_agent/agent_endpoint.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -120,6 +121,13 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
     ++ignored_.out_of_range;
     return;
   }
+  // Before the plant counts as heard: one NaN learned from would stay in the memory for good.
+  // The velocity is NaN when the plant has none, which matters only when it is learned.
+  if (!std::isfinite(message.position) ||
+      (output_ == OutputKind::kVelocity && !std::isfinite(message.velocity))) {
+    ++ignored_.rejected;
+    return;
+  }
   plant_heard_ = now;
   const int k = message.step;
   if (!has_outputs_before(k)) {
@@ -128,10 +136,16 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
     return;
   }
   const double y = SelectOutput(JointMeasurement{message.position, message.velocity}, output_);
-  if (recorded_[k]) ++ignored_.duplicate;  // a retransmission: recorded again, answered again
-  learner_.RecordOutput(k, y);
-  y_(k) = y;
-  recorded_[k] = true;
+  if (recorded_[k]) {
+    // A retransmission, or the plant running the repetition again for another agent: either
+    // way the same value (the plant is deterministic). A different one is a forgery or a
+    // broken plant; the first stays, so that no message can rewrite a recorded sample.
+    ++(y == y_(k) ? ignored_.duplicate : ignored_.conflicting);
+  } else {
+    learner_.RecordOutput(k, y);
+    y_(k) = y;
+    recorded_[k] = true;
+  }
   if (k < steps_) {
     SendInput(message.rep, k, learner_.Input(k), false);
     return;

@@ -29,7 +29,9 @@ namespace dlc {
 ///
 ///   AXIS<i>_OUTPUT(j = n, k): record y(k), answer AXIS<i>_INPUT(n, k, u(k)); at k = p first
 ///        save y(0..p) (AgentStore outputs file), then answer with an ack. A duplicate output is
-///        recorded again (same value) and answered again with the same input.
+///        answered again with the same input; the first value recorded is kept (a duplicate of
+///        another value is counted as conflicting). An output whose learned value (or position)
+///        is not finite is counted as rejected and changes nothing, not even the plant's timer.
 ///   AXIS<i>_OUTPUT(n, k) while some y(0..k-1) is missing (the agent was restarted in the middle
 ///        of rep n): answer with restart = 1; the plant runs rep n again from step 0. The agent's
 ///        input for n is its saved memory's, so the re-run reproduces the same samples.

@@ -191,7 +191,8 @@ std::string RepetitionCoordinator::Summary() const {
   return "coordinator: session " + std::to_string(run_.session) + ", repetitions " +
          std::to_string(done_.size()) + ", " + ignored_.ToString() + "; plant: ignored " +
          std::to_string(plant_status_.ignored_messages) + ", retransmissions " +
-         std::to_string(plant_status_.retransmissions);
+         std::to_string(plant_status_.retransmissions) + ", restarts " +
+         std::to_string(plant_status_.restarts);
 }
 
 }  // namespace dlc

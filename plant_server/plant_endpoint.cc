@@ -21,7 +21,8 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       inputs_(Eigen::VectorXd::Zero(num_axes_)),
       answered_(num_axes_, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
-      axis_heard_(num_axes_, now) {
+      axis_heard_(num_axes_, now),
+      restarts_by_axis_(num_axes_, 0) {
   if (options_.session != 0) coordinator_.Pin(options_.session);
 }
 
@@ -47,6 +48,8 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
         Fail(SamplingMismatch(message));
       } else if (state_ == plant_status_t::IDLE ||
                  (state_ == plant_status_t::DONE && message.rep == rep_ + 1)) {
+        restarts_this_rep_ = 0;
+        std::fill(restarts_by_axis_.begin(), restarts_by_axis_.end(), 0);
         StartRepetition(message.rep, now);
       } else if (message.rep == rep_) {
         ++ignored_.duplicate;  // the coordinator's heartbeat: tell it where we are
@@ -99,20 +102,39 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
     ++ignored_.out_of_range;
     return;
   }
+  // Checked before the axis counts as heard: an agent answering NaN is not alive. Acks and
+  // restart requests carry an unused u, which the agent sends as 0: non-finite there is as
+  // wrong as anywhere.
+  if (!std::isfinite(message.u)) {
+    ++ignored_.rejected;
+    return;
+  }
   axis_heard_[axis] = now;
   if (message.restart) {
     // The agent lost its record of rep j; its input for j is unchanged (it learns only from a
     // complete repetition), so running j again from the start reproduces the same samples.
     ++restarts_;
+    ++restarts_this_rep_;
+    ++restarts_by_axis_[axis];
+    most_restarts_in_a_rep_ = std::max(most_restarts_in_a_rep_, restarts_this_rep_);
+    if (restarts_this_rep_ > options_.max_restarts_per_repetition) {
+      // Name the axis that asked most: the one that kept asking, not whoever came last.
+      const int worst = static_cast<int>(
+          std::max_element(restarts_by_axis_.begin(), restarts_by_axis_.end()) -
+          restarts_by_axis_.begin());
+      Fail("rep " + std::to_string(rep_) + " was restarted " + std::to_string(restarts_this_rep_) +
+           " times (more than " + std::to_string(options_.max_restarts_per_repetition) + "), " +
+           std::to_string(restarts_by_axis_[worst]) + " of them asked on " +
+           AxisInputChannel(worst) + ": is axis_agent --axis " + std::to_string(worst) +
+           " crashing in a loop, or is someone else publishing restart = 1 on " +
+           AxisInputChannel(worst) + "?");
+      return;
+    }
     StartRepetition(rep_, now);
     return;
   }
   if (answered_[axis]) {
     ++ignored_.duplicate;
-    return;
-  }
-  if (k < plant_->steps() && !std::isfinite(message.u)) {
-    ++ignored_.out_of_range;
     return;
   }
   answered_[axis] = true;
@@ -201,6 +223,7 @@ void PlantEndpoint::SendStatus() {
   status.state = state_;
   status.ignored_messages = ignored_.total();
   status.retransmissions = retransmissions_;
+  status.restarts = restarts_;
   outbox_.SendStatus(status);
 }
 
@@ -217,7 +240,8 @@ std::string PlantEndpoint::SamplingMismatch(const repetition_t& message) const {
 std::string PlantEndpoint::Summary() const {
   return "plant_server: session " + std::to_string(coordinator_.session()) + ", last rep " +
          std::to_string(rep_) + ", " + ignored_.ToString() + ", retransmissions " +
-         std::to_string(retransmissions_) + ", repetitions restarted " + std::to_string(restarts_);
+         std::to_string(retransmissions_) + ", repetitions restarted " + std::to_string(restarts_) + " (most in one repetition " +
+         std::to_string(most_restarts_in_a_rep_) + ")";
 }
 
 }  // namespace dlc

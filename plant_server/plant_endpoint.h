@@ -28,7 +28,10 @@ namespace dlc {
 ///        k < p: Step(u(k)), k+1, publish every AXIS<i>_OUTPUT(j,k+1)
 ///        k = p: (the answers are acks: every agent has all of rep j's outputs) --> DONE(j)
 ///   RUNNING(j,k) --AXIS<i>_INPUT(j,k,restart)--> RUNNING(j,0): an agent was restarted and lost
-///        part of rep j; its input for j is unchanged, so running j again gives the same result
+///        part of rep j; its input for j is unchanged, so running j again gives the same result.
+///        More than Options::max_restarts_per_repetition of them in one repetition end the
+///        endpoint with failure() naming the axis (a restart costs a whole repetition, so an
+///        unbounded number is a denial of service, not a recovery)
 ///   RUNNING(j,k) --retransmit timer--> AXIS<i>_OUTPUT(j,k) again for every axis not answered
 ///   DONE(j) --START(s,j+1)--> RUNNING(j+1, 0)
 ///   any --STOP(s)--> stopped()
@@ -36,7 +39,8 @@ namespace dlc {
 /// Every START/END that is not new (the coordinator's heartbeat) is answered with PLANT_STATUS,
 /// so a lost status is recovered. Messages of another session, an earlier repetition or step
 /// (stale), a step already answered (duplicate) or a later one (out of range) change nothing and
-/// are counted. A peer silent for `peer_timeout` (no DLC_REPETITION at all, or no AXIS<i>_INPUT
+/// are counted; so is an input whose u is not finite (it does not count as hearing the axis).
+/// A peer silent for `peer_timeout` (no DLC_REPETITION at all, or no AXIS<i>_INPUT
 /// while the plant waits for it) ends the endpoint with failure() naming the channel.
 class PlantEndpoint {
  public:
@@ -50,6 +54,12 @@ class PlantEndpoint {
     Duration peer_timeout = std::chrono::seconds(10);
     /// Non-zero: the run's session, given up front; no other session is ever adopted.
     int64_t session = 0;
+    /// Restart requests accepted per repetition (all axes); one more ends the endpoint with
+    /// failure(). A killed agent needs about one per kill: repetition_coordinator_test's agent,
+    /// killed after 1 % of all deliveries (400 kills in 32 repetitions), needed up to 33 in one
+    /// repetition. A sender asking at every step (64,590 re-runs in 25 s before this bound) is
+    /// stopped after 100.
+    int max_restarts_per_repetition = 100;
   };
 
   /// `plant` must outlive nothing: the endpoint owns it. `outbox` must outlive the endpoint.
@@ -73,7 +83,9 @@ class PlantEndpoint {
   int64_t session() const { return coordinator_.session(); }
   const IgnoredMessages& ignored() const { return ignored_; }
   int64_t retransmissions() const { return retransmissions_; }
+  /// Repetitions run again from step 0 (restart requests accepted), in all / in the current one.
   int64_t restarts() const { return restarts_; }
+  int restarts_this_repetition() const { return restarts_this_rep_; }
   /// One line for the log at exit: counters.
   std::string Summary() const;
 
@@ -105,6 +117,9 @@ class PlantEndpoint {
   IgnoredMessages ignored_;
   int64_t retransmissions_ = 0;
   int64_t restarts_ = 0;
+  int restarts_this_rep_ = 0;       // of rep_
+  std::vector<int> restarts_by_axis_;  // of rep_, by the axis that asked
+  int most_restarts_in_a_rep_ = 0;  // the largest restarts_this_rep_ so far
 };
 
 }  // namespace dlc

@@ -275,6 +275,72 @@ TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearE
   EXPECT_NE(no_plant->failure().find("AXIS1_OUTPUT"), std::string::npos) << no_plant->failure();
 }
 
+TEST_F(AgentEndpointTest, ANonFiniteOutputIsRejectedNeverLearnedAndIsNoSignOfThePlant) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  Feed(*agent, 1, 0, 2);
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    axis_output_t m = Output(1, 3);
+    m.position = bad;
+    agent->OnOutput(m, t0_ + seconds(5));
+  }
+  EXPECT_EQ(outbox.inputs.size(), 3u) << "a rejected output is not answered";
+  EXPECT_EQ(agent->ignored().rejected, 3);
+  // Only NaN came from the plant since t0: the agent must still say the plant is silent.
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_ + seconds(9));
+  EXPECT_EQ(agent->next_deadline(), t0_ + seconds(10));
+
+  // The genuine outputs still make the uninterrupted learner's report, and no NaN reaches the
+  // memory.
+  Feed(*agent, 1, 3, p_);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_ + seconds(9));
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  ExpectSame(outbox.reports[0], Truth(1)[0]);
+  EXPECT_TRUE(agent->learner().memory().input.allFinite());
+}
+
+TEST_F(AgentEndpointTest, AVelocityLearnerRejectsANonFiniteVelocity) {
+  RecordingOutbox outbox;
+  AgentEndpoint::Options options;
+  options.sample_time = scenario_.sample_time;
+  AgentEndpoint agent(MakeAxisLearner(scenario_, kAxis), OutputKind::kVelocity, outbox, nullptr,
+                      options, t0_);
+  agent.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  axis_output_t m = Output(1, 0);  // velocity NaN: a plant without velocity
+  agent.OnOutput(m, t0_);
+  EXPECT_TRUE(outbox.inputs.empty());
+  EXPECT_EQ(agent.ignored().rejected, 1);
+  m.velocity = 0.5;
+  agent.OnOutput(m, t0_);
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  EXPECT_EQ(agent.ignored().rejected, 1);
+}
+
+TEST_F(AgentEndpointTest, ADuplicateWithAnotherValueKeepsTheFirstAndIsCountedAsAConflict) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  Feed(*agent, 1, 0, 3);
+  axis_output_t forged = Output(1, 3);
+  forged.position += 1.0;
+  agent->OnOutput(forged, t0_);
+  ASSERT_EQ(outbox.inputs.size(), 5u);
+  EXPECT_EQ(outbox.inputs[4].step, 3) << "answered again, as for any duplicate";
+  EXPECT_EQ(outbox.inputs[4].u, outbox.inputs[3].u);
+  EXPECT_EQ(agent->ignored().conflicting, 1);
+  EXPECT_EQ(agent->ignored().duplicate, 0);
+  Feed(*agent, 1, 4, p_);
+  axis_output_t forged_last = Output(1, p_);
+  forged_last.position = -1.0;
+  agent->OnOutput(forged_last, t0_);
+  EXPECT_EQ(outbox.inputs.back().step, p_);  // the ack again
+  EXPECT_EQ(agent->ignored().conflicting, 2);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  ExpectSame(outbox.reports[0], Truth(1)[0]);  // learned from the genuine samples
+}
+
 TEST(AgentStoreTest, ReportsRoundTripBitForBit) {
   const test::FreshDir dir("agent_store");
   AgentStore store(dir.string(), 0);

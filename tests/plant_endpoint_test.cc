@@ -2,6 +2,7 @@
 // with is the same kind of plant stepped directly with the same inputs.
 #include "plant_server/plant_endpoint.h"
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -220,6 +221,60 @@ TEST_F(PlantEndpointTest, RestartRequestRunsTheRepetitionAgainFromStepZero) {
     endpoint_.OnInput(1, Input(1, k, U(1, k)), t0_);
   }
   EXPECT_EQ(LastOutput(0).position, y3) << "the re-run must reproduce the same samples";
+}
+
+TEST_F(PlantEndpointTest, ANonFiniteInputIsRejectedAndIsNoSignOfTheAgent) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  endpoint_.OnInput(0, Input(1, 0, U(0, 0)), t0_ + seconds(5));
+  endpoint_.OnInput(1, Input(1, 0, NAN), t0_ + seconds(5));
+  endpoint_.OnInput(1, Input(1, 0, INFINITY), t0_ + seconds(6));
+  endpoint_.OnInput(1, Input(1, 0, NAN, kSession, /*restart=*/true), t0_ + seconds(7));
+  EXPECT_EQ(endpoint_.step(), 0);
+  EXPECT_EQ(endpoint_.restarts(), 0);
+  EXPECT_EQ(endpoint_.ignored().rejected, 3);
+  EXPECT_EQ(endpoint_.next_deadline(), t0_ + milliseconds(20)) << "retransmission";
+  // Axis 1 was last heard at the START: it times out at t0 + 10 s, the NaNs notwithstanding.
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_ + seconds(9));  // heartbeat
+  endpoint_.OnTimer(t0_ + seconds(10));
+  EXPECT_NE(endpoint_.failure().find("AXIS1_INPUT"), std::string::npos) << endpoint_.failure();
+}
+
+TEST_F(PlantEndpointTest, RestartsAreCountedAndBoundedPerRepetition) {
+  EXPECT_EQ(PlantEndpoint::Options().max_restarts_per_repetition, 100);
+  PlantEndpoint::Options options = Options();
+  options.max_restarts_per_repetition = 20;
+  PlantEndpoint endpoint(MakePlant(scenario_), outbox_, options, t0_);
+  endpoint.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  for (int i = 1; i <= 20; ++i) {
+    endpoint.OnInput(1, Input(1, 0, 0.0, kSession, true), t0_);
+    ASSERT_TRUE(endpoint.failure().empty()) << i << ": " << endpoint.failure();
+  }
+  EXPECT_EQ(endpoint.restarts(), 20);
+  EXPECT_EQ(endpoint.restarts_this_repetition(), 20);
+  EXPECT_EQ(outbox_.statuses.back().restarts, 20);  // on PLANT_STATUS
+  // The bound is per repetition: rep 2 may be restarted 20 times again.
+  for (int k = 0; k <= p_; ++k) {
+    endpoint.OnInput(0, Input(1, k, U(0, k)), t0_);
+    endpoint.OnInput(1, Input(1, k, U(1, k)), t0_);
+  }
+  ASSERT_EQ(endpoint.state(), kDone);
+  endpoint.OnRepetition(Repetition(2, repetition_t::START), t0_);
+  EXPECT_EQ(endpoint.restarts_this_repetition(), 0);
+  for (int i = 1; i <= 19; ++i) endpoint.OnInput(0, Input(2, 0, 0.0, kSession, true), t0_);
+  endpoint.OnInput(1, Input(2, 0, 0.0, kSession, true), t0_);
+  EXPECT_TRUE(endpoint.failure().empty());
+  // One more: the plant gives up, naming the axis that kept asking (not the last one).
+  endpoint.OnInput(1, Input(2, 0, 0.0, kSession, true), t0_);
+  EXPECT_NE(endpoint.failure().find("restarted 21 times (more than 20), 19 of them asked on "
+                                     "AXIS0_INPUT"),
+            std::string::npos)
+      << endpoint.failure();
+  EXPECT_NE(endpoint.failure().find("axis_agent --axis 0"), std::string::npos);
+  EXPECT_EQ(endpoint.failure().find('\n'), std::string::npos) << "one line";
+  EXPECT_EQ(endpoint.restarts(), 41);
+  EXPECT_NE(endpoint.Summary().find("repetitions restarted 41 (most in one repetition 21)"),
+            std::string::npos)
+      << endpoint.Summary();
 }
 
 TEST_F(PlantEndpointTest, SilentPeersEndItWithAnErrorNamingTheChannel) {
