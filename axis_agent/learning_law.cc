@@ -116,15 +116,17 @@ LearningLaw MatrixLaw(const AxisSpec& spec, int axis, int steps) {
 LearningLaw LearningLaw::Integral(double gain, int steps) {
   RequirePositiveSteps(steps);
   RequireFinite(gain, "gain");
-  return LearningLaw(Form::kDiagonal, gain * Eigen::MatrixXd::Identity(steps, steps));
+  LearningLaw law(Form::kDiagonal, steps);
+  law.coefficients_ = Eigen::VectorXd::Constant(steps, gain);
+  return law;
 }
 
 LearningLaw LearningLaw::Alternating(double gain, int steps) {
   RequirePositiveSteps(steps);
   RequireFinite(gain, "gain");
-  Eigen::VectorXd column(steps);
-  for (int m = 0; m < steps; ++m) column(m) = (m % 2 == 0) ? gain : -gain;
-  return LearningLaw(Form::kAlternating, LowerToeplitz(column));
+  LearningLaw law(Form::kAlternating, steps);
+  law.gain_ = gain;
+  return law;
 }
 
 LearningLaw LearningLaw::AlternatingEigenvalue(double eigenvalue, double input_influence,
@@ -135,12 +137,13 @@ LearningLaw LearningLaw::AlternatingEigenvalue(double eigenvalue, double input_i
     throw std::invalid_argument("learning law: input_influence (C_i B_i) must be finite and "
                                 "non-zero");
   }
-  Eigen::VectorXd diagonal(steps);
+  LearningLaw law(Form::kDiagonal, steps);
+  law.coefficients_.resize(steps);
   for (int k = 0; k < steps; ++k) {
     const double lambda_k = (k % 2 == 0) ? eigenvalue : -eigenvalue;
-    diagonal(k) = (1.0 - lambda_k) / input_influence;
+    law.coefficients_(k) = (1.0 - lambda_k) / input_influence;
   }
-  return LearningLaw(Form::kDiagonal, diagonal.asDiagonal());
+  return law;
 }
 
 LearningLaw LearningLaw::FromMatrix(Eigen::MatrixXd learning_matrix) {
@@ -161,7 +164,9 @@ LearningLaw LearningLaw::FromMatrix(Eigen::MatrixXd learning_matrix) {
         std::to_string(col) + ") above the diagonal is " +
         FormatNumber(learning_matrix(row, col)) + "; set it to 0");
   }
-  return LearningLaw(Form::kGeneral, std::move(learning_matrix));
+  LearningLaw law(Form::kDense, static_cast<int>(rows));
+  law.dense_ = std::move(learning_matrix);
+  return law;
 }
 
 LearningLaw LearningLaw::FromColumn(const Eigen::VectorXd& first_column) {
@@ -169,7 +174,9 @@ LearningLaw LearningLaw::FromColumn(const Eigen::VectorXd& first_column) {
   if (!first_column.allFinite()) {
     throw std::invalid_argument("learning column has non-finite entries");
   }
-  return LearningLaw(Form::kGeneral, LowerToeplitz(first_column));
+  LearningLaw law(Form::kToeplitz, static_cast<int>(first_column.size()));
+  law.coefficients_ = first_column;
+  return law;
 }
 
 Eigen::VectorXd LearningLaw::Correction(const Eigen::VectorXd& error) const {
@@ -179,22 +186,46 @@ Eigen::VectorXd LearningLaw::Correction(const Eigen::VectorXd& error) const {
   }
   switch (form_) {
     case Form::kDiagonal:
-      return matrix_.diagonal().cwiseProduct(error);
+      return coefficients_.cwiseProduct(error);
     case Form::kAlternating: {
       // δu(k) = φ e(k+1) − δu(k−1), δu(−1) = 0: the Toeplitz product in O(p).
-      const double gain = matrix_(0, 0);
       Eigen::VectorXd correction(error.size());
       double previous = 0.0;
       for (Eigen::Index k = 0; k < error.size(); ++k) {
-        previous = gain * error(k) - previous;
+        previous = gain_ * error(k) - previous;
         correction(k) = previous;
       }
       return correction;
     }
-    case Form::kGeneral:
+    case Form::kToeplitz: {
+      // δu(k) = Σ_{m=0..k} c(m) e(k−m): row k of the Toeplitz L, without storing L.
+      Eigen::VectorXd correction(error.size());
+      for (Eigen::Index k = 0; k < error.size(); ++k) {
+        correction(k) = coefficients_.head(k + 1).dot(error.head(k + 1).reverse());
+      }
+      return correction;
+    }
+    case Form::kDense:
       break;
   }
-  return matrix_.triangularView<Eigen::Lower>() * error;
+  return dense_.triangularView<Eigen::Lower>() * error;
+}
+
+Eigen::MatrixXd LearningLaw::matrix() const {
+  switch (form_) {
+    case Form::kDiagonal:
+      return coefficients_.asDiagonal();
+    case Form::kAlternating: {
+      Eigen::VectorXd column(steps_);
+      for (int m = 0; m < steps_; ++m) column(m) = (m % 2 == 0) ? gain_ : -gain_;
+      return LowerToeplitz(column);
+    }
+    case Form::kToeplitz:
+      return LowerToeplitz(coefficients_);
+    case Form::kDense:
+      break;
+  }
+  return dense_;
 }
 
 double LearningGain(const LearningSpec& learning, const AxisSpec& axis) {

@@ -13,6 +13,10 @@ namespace dlc {
 
 /// One axis's learning law u^{j+1} = u^j + L e^j (paper-spec §2), with L lower-triangular p×p.
 /// Element k of an error vector is e(k+1), of an input vector u(k), k = 0 .. p-1.
+///
+/// A law stores only what its rule needs, so that p can reach 10^5 and beyond: the diagonal
+/// (integral, alternating_eigenvalue, O(p)), the gain (alternating, O(1)), the first column
+/// (FromColumn, O(p)); only FromMatrix keeps a dense p×p matrix.
 class LearningLaw {
  public:
   /// φ·I.
@@ -23,21 +27,32 @@ class LearningLaw {
   static LearningLaw AlternatingEigenvalue(double eigenvalue, double input_influence, int steps);
   /// Any lower-triangular L. Throws std::invalid_argument if it is not square lower-triangular.
   static LearningLaw FromMatrix(Eigen::MatrixXd learning_matrix);
-  /// Toeplitz lower-triangular L from its first column.
+  /// Toeplitz lower-triangular L from its first column (kept as the column alone).
   static LearningLaw FromColumn(const Eigen::VectorXd& first_column);
 
-  /// δu = L e, computed recursively (O(p)) for the alternating rule. Precondition:
-  /// error.size() == steps().
+  /// δu = L e: O(p) for the diagonal and alternating laws (the alternating one by its
+  /// recursion), O(p²) time and no p×p storage for a Toeplitz column, the dense triangular
+  /// product for FromMatrix. Precondition: error.size() == steps().
   Eigen::VectorXd Correction(const Eigen::VectorXd& error) const;
-  /// The lifted p×p matrix L.
-  const Eigen::MatrixXd& matrix() const { return matrix_; }
-  int steps() const { return static_cast<int>(matrix_.rows()); }
+  /// The lifted p×p matrix L, built on each call except for FromMatrix: O(p²) time and memory
+  /// (80 GB at p = 10^5). Only the lifted analysis, itself O(p³), needs it; learning does not.
+  Eigen::MatrixXd matrix() const;
+  int steps() const { return steps_; }
 
  private:
-  enum class Form { kDiagonal, kAlternating, kGeneral };
-  LearningLaw(Form form, Eigen::MatrixXd matrix) : form_(form), matrix_(std::move(matrix)) {}
+  enum class Form {
+    kDiagonal,     // L = diag(coefficients_)
+    kAlternating,  // L Toeplitz with first column gain_, −gain_, gain_, …
+    kToeplitz,     // L Toeplitz with first column coefficients_
+    kDense,        // L = dense_
+  };
+  LearningLaw(Form form, int steps) : form_(form), steps_(steps) {}
+
   Form form_;
-  Eigen::MatrixXd matrix_;
+  int steps_;
+  double gain_ = 0.0;              // kAlternating only
+  Eigen::VectorXd coefficients_;   // kDiagonal, kToeplitz: p entries
+  Eigen::MatrixXd dense_;          // kDense only: p×p, lower-triangular
 };
 
 /// The gain φ = (1 − λ)/(C_i B_i) unless the axis gives φ directly.

@@ -1,5 +1,6 @@
 #include "axis_agent/learning_law.h"
 
+#include <chrono>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -135,6 +136,75 @@ TEST(LearningLaw, CorrectionRejectsWrongSize) {
   EXPECT_THROW(law.Correction(Eigen::VectorXd::Zero(4)), std::invalid_argument);
   EXPECT_THROW(LearningLaw::Integral(1.0, 0), std::invalid_argument);
   EXPECT_THROW(LearningLaw::AlternatingEigenvalue(0.66, 0.0, 5), std::invalid_argument);
+}
+
+// The laws of rules integral, alternating and alternating_eigenvalue, and a law from a column,
+// store O(p): at p = 10^6 a dense L would be 8e12 bytes, so building one would throw
+// std::bad_alloc (or exhaust the machine) instead of returning.
+TEST(LearningLaw, StructuredLawsBuildWithoutADenseMatrix) {
+  const int p = 1000000;
+  EXPECT_EQ(LearningLaw::Integral(2.0, p).steps(), p);
+  EXPECT_EQ(LearningLaw::Alternating(2.0, p).steps(), p);
+  EXPECT_EQ(LearningLaw::AlternatingEigenvalue(0.66, 0.099, p).steps(), p);
+  EXPECT_EQ(LearningLaw::FromColumn(Eigen::VectorXd::Ones(p)).steps(), p);
+}
+
+// At p = 10^5 the O(p) corrections take microseconds to milliseconds; the bound of a second
+// only catches an O(p²) regression (10^10 operations), with room for a loaded machine.
+// Each correction is checked against the rule written out naively: its first entries against
+// a small-p law (L is causal, so they depend only on the first errors) and the naive sums, and
+// entries at the far end against the rule's sum evaluated directly for that row.
+TEST(LearningLaw, StructuredCorrectionsAtLargePMatchTheNaiveRule) {
+  const int p = 100000, small = 60;
+  const double gain = 0.34 / 0.077, lambda = 0.66, influence = 0.099;
+  const Eigen::VectorXd e = RandomVector(p, 13);
+  const Eigen::VectorXd e_small = e.head(small);
+
+  const auto start = std::chrono::steady_clock::now();
+  const LearningLaw integral = LearningLaw::Integral(gain, p);
+  const LearningLaw alternating = LearningLaw::Alternating(gain, p);
+  const LearningLaw eigenvalue = LearningLaw::AlternatingEigenvalue(lambda, influence, p);
+  const Eigen::VectorXd du_integral = integral.Correction(e);
+  const Eigen::VectorXd du_alternating = alternating.Correction(e);
+  const Eigen::VectorXd du_eigenvalue = eigenvalue.Correction(e);
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+  EXPECT_LT(elapsed.count(), 1.0);
+
+  // integral: φ e.
+  EXPECT_EQ(du_integral, Eigen::VectorXd(gain * e));
+  // alternating: the small law's matrix product and the alternating sum, then late rows.
+  const LearningLaw alternating_small = LearningLaw::Alternating(gain, small);
+  EXPECT_LT((du_alternating.head(small) - alternating_small.matrix() * e_small)
+                .cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((du_alternating.head(small) - AlternatingSum(gain, e_small)).cwiseAbs().maxCoeff(),
+            1e-12);
+  for (int k : {p - 2, p - 1}) {
+    double sum = 0.0;
+    for (int m = 0; m <= k; ++m) sum += gain * (m % 2 == 0 ? 1.0 : -1.0) * e(k - m);
+    EXPECT_NEAR(du_alternating(k), sum, 1e-9) << "k = " << k;
+  }
+  // alternating_eigenvalue: φ_k = (1 ∓ λ)/(C_i B_i) e(k+1), alternating from + at k = 0.
+  const LearningLaw eigenvalue_small = LearningLaw::AlternatingEigenvalue(lambda, influence, small);
+  EXPECT_LT((du_eigenvalue.head(small) - eigenvalue_small.matrix() * e_small)
+                .cwiseAbs().maxCoeff(), 1e-14);
+  for (int k : {0, 1, p - 2, p - 1}) {
+    const double phi = (k % 2 == 0 ? 1.0 - lambda : 1.0 + lambda) / influence;
+    EXPECT_NEAR(du_eigenvalue(k), phi * e(k), 1e-13) << "k = " << k;
+  }
+}
+
+// A law from a column multiplies by its Toeplitz L without storing it: the same as the dense
+// product of the matrix it stands for.
+TEST(LearningLaw, FromColumnCorrectionEqualsTheDenseProduct) {
+  const int p = 40;
+  const Eigen::VectorXd column = RandomVector(p, 17);
+  const LearningLaw law = LearningLaw::FromColumn(column);
+  const Eigen::MatrixXd L = law.matrix();
+  for (int k = 0; k < p; ++k) {
+    for (int l = 0; l < p; ++l) EXPECT_EQ(L(k, l), l <= k ? column(k - l) : 0.0);
+  }
+  const Eigen::VectorXd e = RandomVector(p, 19);
+  EXPECT_LT((law.Correction(e) - L * e).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 TEST(LearningGain, FromEigenvalueOrDirect) {
