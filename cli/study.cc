@@ -14,14 +14,15 @@ void ResolveInputInfluences(Scenario& scenario, const Plant& plant) {
   for (const AxisSpec& axis : scenario.axes) all_known = all_known && axis.input_influence;
   if (all_known) return;  // linearizing a nonlinear plant is not free: skip it when unneeded
 
-  const SampledLinearModel model = plant.Linearize(scenario.learning.output);
-  if (model.num_axes() != scenario.num_axes() || model.steps() == 0) {
+  // O(1) for the builtin plants: only B(0) is needed, not the linearization of all p steps.
+  const Eigen::MatrixXd first_step = plant.FirstStepInfluence(scenario.learning.output);
+  if (first_step.rows() != scenario.num_axes() || first_step.cols() != scenario.num_axes()) {
     throw ScenarioError(scenario.source + ": axes: the scenario has " +
                         std::to_string(scenario.num_axes()) + " axes but the plant has " +
-                        std::to_string(model.num_axes()) + "; give one axis per plant input");
+                        std::to_string(first_step.rows()) + "; give one axis per plant input");
   }
   // What axis i alone would measure one step after a unit pulse on its own input.
-  const Eigen::VectorXd influence = (model.C * model.B.front()).diagonal();
+  const Eigen::VectorXd influence = first_step.diagonal();
   for (int i = 0; i < scenario.num_axes(); ++i) {
     if (!scenario.axes[i].input_influence) scenario.axes[i].input_influence = influence(i);
   }

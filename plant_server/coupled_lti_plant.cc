@@ -83,16 +83,29 @@ std::vector<JointMeasurement> CoupledLtiPlant::Measure() const {
   return measurements;
 }
 
-SampledLinearModel CoupledLtiPlant::Linearize(OutputKind output) const {
+namespace {
+
+void RequirePosition(OutputKind output) {
   if (output != OutputKind::kPosition) {
     throw std::invalid_argument(
         "coupled_lti plant has no velocity output; use learning.output=position");
   }
+}
+
+}  // namespace
+
+SampledLinearModel CoupledLtiPlant::Linearize(OutputKind output) const {
+  RequirePosition(output);
   SampledLinearModel model;
   model.A.assign(steps(), A_);
   model.B.assign(steps(), B_);
   model.C = C_;
   return model;
+}
+
+Eigen::MatrixXd CoupledLtiPlant::FirstStepInfluence(OutputKind output) const {
+  RequirePosition(output);
+  return C_ * B_;
 }
 
 void CoupledLtiPlant::DoReset() { x_.setZero(); }

@@ -32,6 +32,8 @@ class CoupledLtiPlant final : public Plant {
   bool has_velocity() const override { return false; }
   /// The exact model, the same A, B at every step. Only OutputKind::kPosition exists.
   SampledLinearModel Linearize(OutputKind output) const override;
+  /// C·B, without Linearize()'s p copies of A and B.
+  Eigen::MatrixXd FirstStepInfluence(OutputKind output) const override;
 
  private:
   void DoReset() override;

@@ -5,6 +5,12 @@
 
 namespace dlc {
 
+Eigen::MatrixXd Plant::FirstStepInfluence(OutputKind output) const {
+  const SampledLinearModel model = Linearize(output);
+  if (model.steps() == 0) return Eigen::MatrixXd(0, 0);
+  return model.C * model.B.front();
+}
+
 void Plant::Reset() {
   DoReset();
   step_ = 0;

@@ -40,6 +40,12 @@ class Plant {
   /// `output` of each axis. Throws std::invalid_argument when the plant lacks that output.
   virtual SampledLinearModel Linearize(OutputKind output) const = 0;
 
+  /// C·B(0) of Linearize(output), num_axes() × num_axes(): what each output measures one
+  /// sample after a unit pulse on each input at the start of the maneuver. This default builds
+  /// the whole Linearize() (O(p)); plants that know B(0) directly override it so that resolving
+  /// the input influences stays O(1) at any p. Throws like Linearize().
+  virtual Eigen::MatrixXd FirstStepInfluence(OutputKind output) const;
+
  protected:
   Plant(double sample_time, int steps) : sample_time_(sample_time), steps_(steps) {}
   virtual void DoReset() = 0;

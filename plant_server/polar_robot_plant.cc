@@ -48,11 +48,20 @@ SampledLinearModel PolarRobotPlant::Linearize(OutputKind output) const {
     model.A.push_back(sample.A);
     model.B.push_back(sample.B);
   }
-  const int offset = output == OutputKind::kPosition ? 0 : 1;
-  model.C = Eigen::MatrixXd::Zero(2, 4);
-  model.C(0, offset) = 1.0;      // r or ṙ
-  model.C(1, 2 + offset) = 1.0;  // θ or θ̇
+  model.C = OutputMatrix(output);
   return model;
+}
+
+Eigen::MatrixXd PolarRobotPlant::FirstStepInfluence(OutputKind output) const {
+  return OutputMatrix(output) * sampled_.front().B;  // steps >= 1: the constructor checks it
+}
+
+Eigen::MatrixXd PolarRobotPlant::OutputMatrix(OutputKind output) {
+  const int offset = output == OutputKind::kPosition ? 0 : 1;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2, 4);
+  C(0, offset) = 1.0;      // r or ṙ
+  C(1, 2 + offset) = 1.0;  // θ or θ̇
+  return C;
 }
 
 void PolarRobotPlant::DoReset() {

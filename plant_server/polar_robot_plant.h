@@ -37,6 +37,8 @@ class PolarRobotPlant final : public Plant {
   /// A(k), B(k) of the sampled linearization; C picks r and θ (kPosition) or ṙ and θ̇
   /// (kVelocity) from δx = [r−r*, ṙ−ṙ*, θ−θ*, θ̇−θ̇*].
   SampledLinearModel Linearize(OutputKind output) const override;
+  /// C·B(0) from the stored first sample, without copying all p of them.
+  Eigen::MatrixXd FirstStepInfluence(OutputKind output) const override;
 
   const PolarRobotDynamics& dynamics() const { return dynamics_; }
   /// The sampled linearization with its repetitive disturbance w(k).
@@ -45,6 +47,8 @@ class PolarRobotPlant final : public Plant {
  private:
   void DoReset() override;
   void DoStep(const Eigen::VectorXd& input) override;
+  // C of Linearize(output): r and θ, or ṙ and θ̇, from δx.
+  static Eigen::MatrixXd OutputMatrix(OutputKind output);
 
   PolarRobotDynamics dynamics_;
   PolarRobotSpec::Model model_;

@@ -129,6 +129,14 @@ TEST(CoupledLtiPlantTest, LinearizeReturnsTheExactModelAtEveryStep) {
   EXPECT_TRUE(model.C.isApprox(C, 1e-15));
 }
 
+// What ResolveInputInfluences reads: C·B(0), the same as from the full model, without it.
+TEST(CoupledLtiPlantTest, FirstStepInfluenceIsCBOfTheModel) {
+  const CoupledLtiPlant plant(Example1(5.0), kSampleTime, kSteps);
+  const SampledLinearModel model = plant.Linearize(OutputKind::kPosition);
+  EXPECT_EQ(plant.FirstStepInfluence(OutputKind::kPosition), model.C * model.B.front());
+  EXPECT_THROW(plant.FirstStepInfluence(OutputKind::kVelocity), std::invalid_argument);
+}
+
 TEST(CoupledLtiPlantTest, HasNoVelocityOutput) {
   CoupledLtiPlant plant(Example1(0.5), kSampleTime, kSteps);
   EXPECT_FALSE(plant.has_velocity());

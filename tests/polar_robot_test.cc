@@ -239,6 +239,15 @@ TEST(PolarRobotTest, DiscretizationAtRestMatchesTheMatrixExponential) {
   }
 }
 
+// What ResolveInputInfluences reads: C·B(0), the same as from the full model, without it.
+TEST(PolarRobotTest, FirstStepInfluenceIsCBOfTheModel) {
+  const PolarRobotPlant plant = MakeRobot(Model::kNonlinear, 0.1);
+  for (OutputKind output : {OutputKind::kPosition, OutputKind::kVelocity}) {
+    const SampledLinearModel model = plant.Linearize(output);
+    EXPECT_EQ(plant.FirstStepInfluence(output), model.C * model.B.front());
+  }
+}
+
 TEST(PolarRobotTest, DiscretizationMatchesAProductOfMidpointExponentials) {
   // A second method: freeze the coefficients at the midpoint of each of many sub-intervals and
   // compose the exact sub-interval maps (second order in the sub-interval length).
