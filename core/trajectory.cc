@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -10,15 +9,21 @@
 namespace dlc {
 namespace {
 
-// The first-third blend and its derivatives, in terms of s = tau / h.
+// The first-third blend and its derivatives, in terms of s = tau / h (paper-spec §1), in Horner
+// form: the nonlinear robot evaluates them at every Runge-Kutta stage, and std::pow was most of
+// its study's time. Same polynomials: p = v·h·(2.5 s⁴ − 3 s⁵ + s⁶), ṗ = v·(10 s³ − 15 s⁴ + 6 s⁵),
+// p̈ = (v/h)·(30 s² − 60 s³ + 30 s⁴) = (v/h)·30 s²(1 − s)², the factored form being exact where
+// the expanded one cancels (s → 1).
 double BlendPosition(double v, double h, double s) {
-  return v * h * (2.5 * std::pow(s, 4) - 3.0 * std::pow(s, 5) + std::pow(s, 6));
+  const double s2 = s * s;
+  return v * h * (s2 * s2 * (2.5 + s * (-3.0 + s)));
 }
 double BlendVelocity(double v, double s) {
-  return v * (10.0 * std::pow(s, 3) - 15.0 * std::pow(s, 4) + 6.0 * std::pow(s, 5));
+  return v * (s * s * s * (10.0 + s * (-15.0 + 6.0 * s)));
 }
 double BlendAcceleration(double v, double h, double s) {
-  return v / h * (30.0 * s * s - 60.0 * std::pow(s, 3) + 30.0 * std::pow(s, 4));
+  const double s_rest = s * (1.0 - s);
+  return v / h * (30.0 * s_rest * s_rest);
 }
 
 }  // namespace

@@ -26,6 +26,51 @@ TEST(TrajectoryTest, ShapesMatchTheSpecCheckValues) {
   EXPECT_NEAR(s2.Position(0.3), 0.200111, 1e-6);
 }
 
+// The blend of paper-spec §1 as the spec writes it, with std::pow: the reference that the
+// Horner form in core/trajectory.cc must reproduce. s = τ/h.
+double PowBlendPosition(double v, double h, double s) {
+  return v * h * (2.5 * std::pow(s, 4) - 3.0 * std::pow(s, 5) + std::pow(s, 6));
+}
+double PowBlendVelocity(double v, double s) {
+  return v * (10.0 * std::pow(s, 3) - 15.0 * std::pow(s, 4) + 6.0 * std::pow(s, 5));
+}
+// The acceleration's terms, which cancel to 0 at s = 1: compared to the size of the terms.
+double PowBlendAccelerationTerms(double v, double h, double s, double* term_size) {
+  const double a = 30.0 * s * s, b = 60.0 * std::pow(s, 3), c = 30.0 * std::pow(s, 4);
+  *term_size = v / h * (a + b + c);
+  return v / h * (a - b + c);
+}
+
+TEST(TrajectoryTest, BlendsEqualTheSpecsPowerFormAtManyPoints) {
+  for (const Ramp& ramp : {Ramp{0.0, 1.0, 1.0}, Ramp{0.0, 0.5, 0.5}, Ramp{0.5, 1.0, -0.5},
+                           Ramp{0.2, 0.8, 0.3}}) {
+    const double duration = ramp.t1 - ramp.t0, h = duration / 3.0;
+    const double v = 1.5 * ramp.distance / duration;
+    const int n = 5000;
+    for (int i = 1; i < n; ++i) {
+      // s as Ramp computes it from t, so that only the polynomial's evaluation is compared.
+      const double rising = ramp.t0 + h * i / n, falling = ramp.t1 - h * i / n;
+      const double s_rising = (rising - ramp.t0) / h;
+      const double s_falling = (duration - (falling - ramp.t0)) / h;
+      const double position = PowBlendPosition(v, h, s_rising);
+      const double mirrored = ramp.distance - PowBlendPosition(v, h, s_falling);
+      EXPECT_NEAR(ramp.Position(rising), position, 1e-12 * std::abs(position)) << rising;
+      EXPECT_NEAR(ramp.Position(falling), mirrored, 1e-12 * std::abs(mirrored)) << falling;
+      const double velocity = PowBlendVelocity(v, s_rising);
+      const double velocity_falling = PowBlendVelocity(v, s_falling);
+      EXPECT_NEAR(ramp.Velocity(rising), velocity, 1e-12 * std::abs(velocity)) << rising;
+      EXPECT_NEAR(ramp.Velocity(falling), velocity_falling, 1e-12 * std::abs(velocity_falling))
+          << falling;
+      double terms = 0.0, terms_falling = 0.0;
+      const double acceleration = PowBlendAccelerationTerms(v, h, s_rising, &terms);
+      const double deceleration = -PowBlendAccelerationTerms(v, h, s_falling, &terms_falling);
+      EXPECT_NEAR(ramp.Acceleration(rising), acceleration, 1e-12 * std::abs(terms)) << rising;
+      EXPECT_NEAR(ramp.Acceleration(falling), deceleration, 1e-12 * std::abs(terms_falling))
+          << falling;
+    }
+  }
+}
+
 TEST(TrajectoryTest, ShapesHaveTheirEndPointsAndHoldOutsideTheManeuver) {
   const Trajectory s1 = Trajectory::Shape("s1");
   const Trajectory s2 = Trajectory::Shape("s2");
