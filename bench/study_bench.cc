@@ -1,6 +1,7 @@
 // The in-process study's speed: repetitions per second for both examples, the cost of one
 // learning update and of the lifted analysis as the number of steps p grows.
 
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,17 @@ void BM_StudyRobotNonlinear(benchmark::State& state) {
 BENCHMARK(BM_StudyExample1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StudyRobotLinearized)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StudyRobotNonlinear)->Unit(benchmark::kMillisecond);
+
+// Example 1 (a = 5) over its 1 s maneuver at T = 1/p, 3 repetitions: how the study itself,
+// without dlc simulate's CSVs and plots, scales with p. scripts/bench_simulate_scale runs each p
+// in a process of its own to read its peak memory.
+void BM_StudyExample1Scale(benchmark::State& state) {
+  std::ostringstream sample_time;
+  sample_time.precision(17);
+  sample_time << "sample_time=" << 1.0 / static_cast<double>(state.range(0));
+  RunStudy(state, kExample1, {"plant.coupling=5", sample_time.str(), "repetitions=3"});
+}
+BENCHMARK(BM_StudyExample1Scale)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 // One learning update δu = L e of one axis (the work an agent does at a repetition's end).
 void BM_LearningCorrectionAlternating(benchmark::State& state) {
