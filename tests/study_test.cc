@@ -147,6 +147,18 @@ TEST(StudyTest, RobotInputInfluenceMatchesThePlantsPulseResponse) {
   }
 }
 
+// Nothing on the study's path is p × p: at p = 10^5 one dense L_i or lifted matrix would be
+// 80 GB (std::bad_alloc), while every rule's learning is O(p).
+TEST(StudyTest, Example1RunsAtOneHundredThousandStepsForEveryRecursiveRule) {
+  for (const char* rule : {"alternating", "integral", "alternating_eigenvalue"}) {
+    const RunRecord record = RunInProcessStudy(LoadScenario(
+        kExample1, {"plant.coupling=5", "sample_time=0.00001", "repetitions=2",
+                    std::string("learning.rule=") + rule}));
+    ASSERT_EQ(record.repetitions.size(), 2u) << rule;
+    EXPECT_EQ(record.repetitions.back().front().input.size(), 100000) << rule;
+  }
+}
+
 TEST(StudyTest, Example1ConvergesForStrongCouplingAndAxis1IgnoresIt) {
   const RunRecord strong = RunInProcessStudy(LoadScenario(kExample1, {"plant.coupling=5"}));
   const RunRecord none = RunInProcessStudy(LoadScenario(kExample1, {"plant.coupling=0"}));
