@@ -1,7 +1,8 @@
 #include "core/text_format.h"
 
-#include <charconv>
 #include <sstream>
+
+#include "core/text_buffer.h"
 
 namespace dlc {
 
@@ -12,11 +13,7 @@ std::string FormatNumber(double value, int precision) {
   return out.str();
 }
 
-std::string FormatShortest(double value) {
-  char text[32];
-  const std::to_chars_result result = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, result.ptr);
-}
+std::string FormatShortest(double value) { return (TextBuffer() << value).str(); }
 
 std::string FormatSeconds(std::chrono::steady_clock::duration duration) {
   return FormatNumber(std::chrono::duration<double>(duration).count()) + " s";

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace dlc {
+
+/// Text built by appending, every number written in place by std::to_chars: no std::string, no
+/// stream and no locale per number. For files of many numbers (history.csv has a million at
+/// p = 10,000), where formatting, not the study, would otherwise be most of a run's cost.
+///
+/// A double is written as the shortest text that reads back (strtod) as exactly that double,
+/// bit for bit: 0.1, 0.30000000000000004, 1e-300, -0, 5e-324; the same text as FormatShortest().
+class TextBuffer {
+ public:
+  /// Reserves room for `bytes` characters: a caller that knows the size avoids regrowing.
+  explicit TextBuffer(std::size_t bytes = 0) { text_.reserve(bytes); }
+
+  TextBuffer& operator<<(char c) {
+    text_.push_back(c);
+    return *this;
+  }
+  TextBuffer& operator<<(std::string_view text) {
+    text_.append(text);
+    return *this;
+  }
+  TextBuffer& operator<<(const char* text) { return *this << std::string_view(text); }
+  TextBuffer& operator<<(int value) { return AppendInteger(value); }
+  TextBuffer& operator<<(long value) { return AppendInteger(value); }
+  TextBuffer& operator<<(unsigned long value) { return AppendInteger(value); }
+  /// Shortest round-trip form.
+  TextBuffer& operator<<(double value);
+
+  const std::string& str() const { return text_; }
+  std::size_t size() const { return text_.size(); }
+  /// The text, moved out (no copy of a file-sized string); the buffer is left empty.
+  std::string Release() { return std::exchange(text_, {}); }
+
+ private:
+  template <typename Integer>
+  TextBuffer& AppendInteger(Integer value);
+
+  std::string text_;
+};
+
+}  // namespace dlc
