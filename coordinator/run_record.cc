@@ -13,26 +13,17 @@
 #include <stdexcept>
 
 #include "core/durable_file.h"
+#include "core/text_buffer.h"
 
 namespace dlc {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Full precision: every double written round-trips through strtod.
-std::string Full(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
-}
-
-std::ofstream OpenForWriting(const std::string& path) {
+void WriteText(const std::string& text, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  return out;
-}
-
-void CloseChecked(std::ofstream& out, const std::string& path) {
+  out << text;
   out.close();
   if (!out) throw std::runtime_error(path + ": write failed");
 }
@@ -49,6 +40,8 @@ std::string ShellQuoted(const std::string& text) {
   }
   return quoted + "'";
 }
+
+const char* kGnuplotMissing = "gnuplot not found: apt-get install gnuplot-nox";
 
 bool GnuplotOnPath() {
   const char* path = std::getenv("PATH");
@@ -84,87 +77,95 @@ Eigen::VectorXd ErrorHistory(const AxisRepetitionReport& report) {
   return report.desired - report.output;
 }
 
+// Once at the top of the one script: `reset` between plots keeps the terminal and the output.
 const char* kTerminal = "set terminal pngcairo size 900,600 enhanced font 'Sans,10'\n";
 
-std::string WriteErrorHistoryPlot(const RunRecord& record, const std::vector<int>& chosen,
-                                  int axis, const fs::path& dir, const std::string& title) {
+// Writes the data of error_history_axis<axis>.png, appends its plot to `script` and returns
+// the PNG's path.
+std::string AddErrorHistoryPlot(const RunRecord& record, const std::vector<int>& chosen, int axis,
+                                const fs::path& dir, const std::string& title,
+                                std::ostringstream& script) {
   const std::string stem = "error_history_axis" + std::to_string(axis);
   const fs::path data = dir / (stem + ".dat");
-  const fs::path script = dir / (stem + ".gp");
   const fs::path png = dir / (stem + ".png");
 
   // Columns: t, then e(k) of each chosen repetition.
   const int p = static_cast<int>(record.repetitions.front()[axis].desired.size()) - 1;
-  std::ofstream out = OpenForWriting(data.string());
+  TextBuffer out;
   out << "# t";
   for (int rep : chosen) out << " rep" << rep;
-  out << "\n";
+  out << '\n';
   std::vector<Eigen::VectorXd> errors;
   for (int rep : chosen) errors.push_back(ErrorHistory(record.repetitions[rep - 1][axis]));
   for (int k = 0; k <= p; ++k) {
-    out << Full(k * record.sample_time);
-    for (const Eigen::VectorXd& e : errors) out << ' ' << Full(e(k));
-    out << "\n";
+    out << k * record.sample_time;
+    for (const Eigen::VectorXd& e : errors) out << ' ' << e(k);
+    out << '\n';
   }
-  CloseChecked(out, data.string());
+  WriteText(out.str(), data.string());
 
-  std::ofstream gp = OpenForWriting(script.string());
-  gp << kTerminal << "set output " << GnuplotQuoted(png.string()) << "\n"
-     << "set title " << GnuplotQuoted(title + " - axis " + std::to_string(axis) + ": error e(k)")
-     << " noenhanced\n"
-     << "set xlabel 't [s]'\nset ylabel 'error y* - y'\nset grid\nset key outside right\n"
-     << "plot ";
+  script << "reset\nset output " << GnuplotQuoted(png.string()) << "\n"
+         << "set title "
+         << GnuplotQuoted(title + " - axis " + std::to_string(axis) + ": error e(k)")
+         << " noenhanced\n"
+         << "set xlabel 't [s]'\nset ylabel 'error y* - y'\nset grid\nset key outside right\n"
+         << "plot ";
   for (size_t c = 0; c < chosen.size(); ++c) {
-    if (c > 0) gp << ", \\\n     ";
-    gp << GnuplotQuoted(data.string()) << " using 1:" << c + 2 << " with linespoints pt 7 ps 0.5"
-       << " title 'rep " << chosen[c] << "'";
+    if (c > 0) script << ", \\\n     ";
+    script << GnuplotQuoted(data.string()) << " using 1:" << c + 2
+           << " with linespoints pt 7 ps 0.5 title 'rep " << chosen[c] << "'";
   }
-  gp << "\n";
-  CloseChecked(gp, script.string());
-
-  RunGnuplot(script.string(), (dir / (stem + ".log")).string());
+  script << "\n";
   return png.string();
 }
 
-std::string WriteErrorPerRepetitionPlot(const RunRecord& record, const fs::path& dir,
-                                        const std::string& title) {
+// Writes the data of error_per_repetition.png, appends its plot to `script` and returns the
+// PNG's path.
+std::string AddErrorPerRepetitionPlot(const RunRecord& record, const fs::path& dir,
+                                      const std::string& title, std::ostringstream& script) {
   const std::string stem = "error_per_repetition";
   const fs::path data = dir / (stem + ".dat");
-  const fs::path script = dir / (stem + ".gp");
   const fs::path png = dir / (stem + ".png");
 
   // Columns: rep, then max_abs_error of each axis.
-  std::ofstream out = OpenForWriting(data.string());
+  TextBuffer out;
   out << "# rep";
   for (int axis = 0; axis < record.num_axes; ++axis) out << " axis" << axis;
-  out << "\n";
+  out << '\n';
   for (size_t r = 0; r < record.repetitions.size(); ++r) {
     out << r + 1;
     for (const AxisRepetitionReport& report : record.repetitions[r]) {
-      out << ' ' << Full(report.max_abs_error);
+      out << ' ' << report.max_abs_error;
     }
-    out << "\n";
+    out << '\n';
   }
-  CloseChecked(out, data.string());
+  WriteText(out.str(), data.string());
 
-  std::ofstream gp = OpenForWriting(script.string());
-  gp << kTerminal << "set output " << GnuplotQuoted(png.string()) << "\n"
-     << "set title " << GnuplotQuoted(title + ": max |e| per repetition") << " noenhanced\n"
-     << "set xlabel 'repetition'\nset ylabel 'max_k |e(k)|' noenhanced\n"
-     << "set logscale y\nset format y '10^{%L}'\nset grid\nset key top right\n"
-     << "set xrange [0.5:" << record.repetitions.size() + 0.5 << "]\n"
-     << "plot ";
+  script << "reset\nset output " << GnuplotQuoted(png.string()) << "\n"
+         << "set title " << GnuplotQuoted(title + ": max |e| per repetition") << " noenhanced\n"
+         << "set xlabel 'repetition'\nset ylabel 'max_k |e(k)|' noenhanced\n"
+         << "set logscale y\nset format y '10^{%L}'\nset grid\nset key top right\n"
+         << "set xrange [0.5:" << record.repetitions.size() + 0.5 << "]\n"
+         << "plot ";
   for (int axis = 0; axis < record.num_axes; ++axis) {
-    if (axis > 0) gp << ", \\\n     ";
+    if (axis > 0) script << ", \\\n     ";
     // Exact zeros have no logarithm: leave them out rather than fail.
-    gp << GnuplotQuoted(data.string()) << " using 1:($" << axis + 2 << " > 0 ? $" << axis + 2
-       << " : 1/0) with linespoints pt 7 ps 0.6 title 'axis " << axis << "'";
+    script << GnuplotQuoted(data.string()) << " using 1:($" << axis + 2 << " > 0 ? $"
+           << axis + 2 << " : 1/0) with linespoints pt 7 ps 0.6 title 'axis " << axis << "'";
   }
-  gp << "\n";
-  CloseChecked(gp, script.string());
-
-  RunGnuplot(script.string(), (dir / (stem + ".log")).string());
+  script << "\n";
   return png.string();
+}
+
+// The last line of gnuplot's messages that says something: gnuplot stops at the first error,
+// which it prints last, after any warnings, as "<script>" line <n>: <what>.
+std::string LastMessage(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t^") != std::string::npos) last = line;
+  }
+  return last;
 }
 
 }  // namespace
@@ -180,16 +181,14 @@ std::string GnuplotQuoted(const std::string& text) {
 
 void RunGnuplot(const std::string& script, const std::string& log) {
   if (!GnuplotOnPath()) {
-    throw std::runtime_error("gnuplot not found: apt-get install gnuplot-nox");
+    throw std::runtime_error(kGnuplotMissing);
   }
   const std::string command =
       "gnuplot " + ShellQuoted(script) + " > " + ShellQuoted(log) + " 2>&1";
   const int status = std::system(command.c_str());
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::ifstream in(log);
-    std::string first_line;
-    std::getline(in, first_line);
-    throw std::runtime_error("gnuplot failed on " + script + " (see " + log + "): " + first_line);
+    throw std::runtime_error("gnuplot failed on " + script + " (see " + log +
+                             "): " + LastMessage(log));
   }
   std::error_code ignored;
   if (fs::is_regular_file(log, ignored) && fs::file_size(log, ignored) == 0) {
@@ -197,20 +196,27 @@ void RunGnuplot(const std::string& script, const std::string& log) {
   }
 }
 
-void WriteErrorsCsv(const RunRecord& record, const std::string& path) {
-  std::ostringstream out;
+std::string ErrorsCsv(const RunRecord& record) {
+  size_t rows = 0;
+  for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) rows += reports.size();
+  TextBuffer out(64 + rows * 56);  // about the widest row: two 24-character doubles
   out << "rep,axis,max_abs_error,rms_error\n";
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     for (const AxisRepetitionReport& report : reports) {
-      out << report.rep << ',' << report.axis << ',' << Full(report.max_abs_error) << ','
-          << Full(report.rms_error) << "\n";
+      out << report.rep << ',' << report.axis << ',' << report.max_abs_error << ','
+          << report.rms_error << '\n';
     }
   }
-  WriteFileAtomically(path, out.str());
+  return out.Release();
 }
 
-void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
-  std::ostringstream out;
+std::string HistoryCsv(const RunRecord& record) {
+  size_t rows = 0;
+  for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
+    for (const AxisRepetitionReport& report : reports) rows += report.input.size() + 1;
+  }
+  // Reserved once: at p = 10,000 the text is over 100 MB, and regrowing it would copy it all.
+  TextBuffer out(64 + rows * 100);
   out << "rep,axis,k,t,y_desired,y,error,u\n";
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     for (const AxisRepetitionReport& report : reports) {
@@ -221,16 +227,23 @@ void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
                                     ": desired/output need p + 1 samples for p inputs");
       }
       for (int k = 0; k <= p; ++k) {
-        out << report.rep << ',' << report.axis << ',' << k << ','
-            << Full(k * record.sample_time) << ',' << Full(report.desired(k)) << ','
-            << Full(report.output(k)) << ',' << Full(report.desired(k) - report.output(k))
-            << ',';
-        if (k < p) out << Full(report.input(k));
-        out << "\n";
+        out << report.rep << ',' << report.axis << ',' << k << ',' << k * record.sample_time
+            << ',' << report.desired(k) << ',' << report.output(k) << ','
+            << report.desired(k) - report.output(k) << ',';
+        if (k < p) out << report.input(k);
+        out << '\n';
       }
     }
   }
-  WriteFileAtomically(path, out.str());
+  return out.Release();
+}
+
+void WriteErrorsCsv(const RunRecord& record, const std::string& path) {
+  WriteFileAtomically(path, ErrorsCsv(record));
+}
+
+void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
+  WriteFileAtomically(path, HistoryCsv(record));
 }
 
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
@@ -238,13 +251,26 @@ std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<i
   if (record.repetitions.empty()) {
     throw std::invalid_argument("WritePlots: the record has no repetitions to plot");
   }
+  if (!GnuplotOnPath()) throw std::runtime_error(kGnuplotMissing);
   fs::create_directories(dir);
   const std::vector<int> chosen = ChosenRepetitions(record, repetitions);
+  // One script, one gnuplot process for every plot: starting gnuplot (and cairo's fonts) costs
+  // far more than drawing, so one process per plot made the plots most of a run's time.
+  std::ostringstream script;
+  script << kTerminal;
   std::vector<std::string> written;
   for (int axis = 0; axis < record.num_axes; ++axis) {
-    written.push_back(WriteErrorHistoryPlot(record, chosen, axis, dir, title));
+    written.push_back(AddErrorHistoryPlot(record, chosen, axis, dir, title, script));
   }
-  written.push_back(WriteErrorPerRepetitionPlot(record, dir, title));
+  written.push_back(AddErrorPerRepetitionPlot(record, dir, title, script));
+  script << "unset output\n";  // closes, and so completes, the last PNG
+  const fs::path script_path = fs::path(dir) / "plots.gp";
+  WriteText(script.str(), script_path.string());
+  try {
+    RunGnuplot(script_path.string(), (fs::path(dir) / "plots.log").string());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) + "; --no-plots leaves the plots out");
+  }
   return written;
 }
 

@@ -18,13 +18,23 @@ struct RunRecord {
 // even when the writer is killed half way. Both throw std::runtime_error naming the path when
 // the file cannot be written.
 
+// Every double in them is the shortest text that strtod reads back as exactly that double
+// (TextBuffer), so a CSV written by one process equals, bit for bit, what another computed.
+
 /// DIR/errors.csv: `rep,axis,max_abs_error,rms_error` (rep from 1, axis from 0), full precision.
 void WriteErrorsCsv(const RunRecord& record, const std::string& path);
-/// DIR/history.csv: `rep,axis,k,t,y_desired,y,error,u` for k = 0..p (u empty at k = p).
+/// DIR/history.csv: `rep,axis,k,t,y_desired,y,error,u` for k = 0..p (u empty at k = p). Throws
+/// std::invalid_argument, writing nothing, when a report's sample counts disagree.
 void WriteHistoryCsv(const RunRecord& record, const std::string& path);
-/// PNG plots via gnuplot in `dir`: error_history_axis<i>.png (the chosen repetitions' e(k)
-/// against t) and error_per_repetition.png (max_abs_error per repetition, log scale).
-/// Returns the files written. Throws std::runtime_error when gnuplot is missing or fails.
+/// The texts those write.
+std::string ErrorsCsv(const RunRecord& record);
+std::string HistoryCsv(const RunRecord& record);
+
+/// PNG plots in `dir`, all drawn by one gnuplot process: error_history_axis<i>.png (the chosen
+/// repetitions' e(k) against t) and error_per_repetition.png (max_abs_error per repetition, log
+/// scale); their data in <stem>.dat, the one script in plots.gp (gnuplot's messages, if any, in
+/// plots.log). Returns the PNGs written. Throws std::runtime_error when gnuplot is missing
+/// (RunGnuplot()'s message) or fails (naming plots.gp, plots.log and gnuplot's error).
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
                                     const std::string& dir, const std::string& title);
 

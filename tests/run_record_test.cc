@@ -3,6 +3,7 @@
 #include "coordinator/run_record.h"
 
 
+#include <cfloat>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@ namespace dlc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Bits;
 using test::Fields;
 using test::FreshDir;
 using test::IsPng;
@@ -160,6 +162,126 @@ TEST(RunRecordTest, PlotsArePngFilesPerAxisAndPerRepetition) {
   const AxisRepetitionReport& rep5 = record.repetitions[4][1];
   EXPECT_EQ(t, 8 * record.sample_time);
   EXPECT_EQ(e5, rep5.desired(8) - rep5.output(8));
+}
+
+// Values a lossy or hand-rolled formatter gets wrong: no exact decimal, the extremes of the
+// range, denormals, a negative zero.
+const std::vector<double> kHardValues = {0.1,     1.0 / 3.0, 0.30000000000000004, 1e-300,
+                                         -0.0,    5e-324,    DBL_MIN / 3,         DBL_MIN,
+                                         DBL_MAX, -2.0 / 3, 123456789.0123,       1e22,
+                                         0.0};
+
+TEST(RunRecordTest, CsvNumbersParseBackBitForBit) {
+  RunRecord record = MakeRecord(1, 1, static_cast<int>(kHardValues.size()));
+  record.sample_time = 0.1;  // k * 0.1 is 0.30000000000000004 at k = 3
+  AxisRepetitionReport& report = record.repetitions[0][0];
+  for (size_t i = 0; i < kHardValues.size(); ++i) {
+    report.desired(i) = kHardValues[i];
+    report.output(i) = kHardValues[kHardValues.size() - 1 - i];
+    report.input(i) = -kHardValues[i];
+  }
+  report.max_abs_error = 5e-324;
+  report.rms_error = -0.0;
+  const FreshDir dir("bit_for_bit");
+  WriteErrorsCsv(record, (dir / "errors.csv").string());
+  WriteHistoryCsv(record, (dir / "history.csv").string());
+
+  const std::vector<std::string> errors = Lines(dir / "errors.csv");
+  ASSERT_EQ(errors.size(), 2u);
+  const std::vector<std::string> e = Fields(errors[1]);
+  ASSERT_EQ(e.size(), 4u);
+  EXPECT_EQ(Bits(Parse(e[2])), Bits(report.max_abs_error)) << e[2];
+  EXPECT_EQ(Bits(Parse(e[3])), Bits(report.rms_error)) << e[3];
+
+  const std::vector<std::string> history = Lines(dir / "history.csv");
+  ASSERT_EQ(history.size(), 1u + report.desired.size());
+  for (int k = 0; k < report.desired.size(); ++k) {
+    const std::vector<std::string> f = Fields(history[1 + k]);
+    ASSERT_EQ(f.size(), 8u) << history[1 + k];
+    EXPECT_EQ(Bits(Parse(f[3])), Bits(k * record.sample_time)) << f[3];
+    EXPECT_EQ(Bits(Parse(f[4])), Bits(report.desired(k))) << f[4];
+    EXPECT_EQ(Bits(Parse(f[5])), Bits(report.output(k))) << f[5];
+    EXPECT_EQ(Bits(Parse(f[6])), Bits(report.desired(k) - report.output(k))) << f[6];
+    if (k < report.input.size()) {
+      EXPECT_EQ(Bits(Parse(f[7])), Bits(report.input(k))) << f[7];
+    }
+  }
+  // Shortest, not 17 digits: 0.1 is written "0.1".
+  EXPECT_EQ(Fields(history[1])[4], "0.1");
+}
+
+// A directory holding a `gnuplot` that logs each start to `count` and then runs `body`.
+void WriteFakeGnuplot(const fs::path& dir, const std::string& body) {
+  const fs::path fake = dir / "gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\necho started >> '" << (dir / "count").string() << "'\n"
+                      << body << "\n";
+  fs::permissions(fake, fs::perms::owner_all);
+}
+
+// Puts `dir` first on PATH for the life of the object.
+class PathPrefix {
+ public:
+  explicit PathPrefix(const fs::path& dir) : saved_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+    ::setenv("PATH", (dir.string() + ":" + saved_).c_str(), 1);
+  }
+  ~PathPrefix() { ::setenv("PATH", saved_.c_str(), 1); }
+  const std::string& saved() const { return saved_; }
+
+ private:
+  std::string saved_;
+};
+
+TEST(RunRecordTest, OneGnuplotProcessDrawsEveryPlot) {
+  const RunRecord record = MakeRecord(6, 3, 8);
+  const FreshDir dir("one_gnuplot");
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  const fs::path out = dir / "out";
+  PathPrefix prefix(bin);
+  WriteFakeGnuplot(bin, "PATH='" + prefix.saved() + "' exec gnuplot \"$@\"");
+  const std::vector<std::string> written = WritePlots(record, {}, out.string(), "one process");
+
+  const std::vector<std::string> expected = {(out / "error_history_axis0.png").string(),
+                                             (out / "error_history_axis1.png").string(),
+                                             (out / "error_history_axis2.png").string(),
+                                             (out / "error_per_repetition.png").string()};
+  EXPECT_EQ(written, expected);
+  for (const std::string& png : expected) {
+    EXPECT_TRUE(IsPng(png)) << png;
+    EXPECT_GT(fs::file_size(png), 1000u) << png;
+  }
+  EXPECT_EQ(Lines(bin / "count").size(), 1u) << "gnuplot started more than once";
+  // One script, one `set output` per PNG, in the order returned.
+  std::vector<std::string> scripts, outputs;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
+    if (entry.path().extension() == ".gp") scripts.push_back(entry.path().filename());
+  }
+  EXPECT_EQ(scripts, std::vector<std::string>{"plots.gp"});
+  for (const std::string& line : Lines(out / "plots.gp")) {
+    if (line.rfind("set output '", 0) == 0) outputs.push_back(line.substr(12, line.size() - 13));
+  }
+  EXPECT_EQ(outputs, expected);
+  EXPECT_FALSE(fs::exists(out / "plots.log")) << "gnuplot said nothing: no log is left";
+}
+
+TEST(RunRecordTest, FailingGnuplotIsOneLineNamingTheScriptAndTheWayOut) {
+  const RunRecord record = MakeRecord(2, 1, 4);
+  const FreshDir dir("gnuplot_fails");
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  PathPrefix prefix(bin);
+  WriteFakeGnuplot(bin, "echo 'warning: something' >&2\necho '\"plots.gp\" line 9: bad' >&2\n"
+                        "echo >&2\nexit 1");
+  const fs::path out = dir / "out";
+  try {
+    WritePlots(record, {1}, out.string(), "t");
+    ADD_FAILURE() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "gnuplot failed on " + (out / "plots.gp").string() + " (see " +
+                  (out / "plots.log").string() +
+                  "): \"plots.gp\" line 9: bad; --no-plots leaves the plots out");
+  }
 }
 
 TEST(RunRecordTest, PlotsWithoutGnuplotSayHowToInstallIt) {
