@@ -14,6 +14,8 @@
 
 namespace {
 
+const char* kNoPlotsHelp = "write only the CSVs: no plots, no gnuplot run (nor needed)";
+
 struct CommonArguments {
   std::string scenario;
   std::vector<std::string> overrides;
@@ -41,9 +43,11 @@ int main(int argc, char** argv) {
 
   CommonArguments simulate_args, analyze_args, split_args, launch_args;
   std::string lcm_url, lcm_log;
+  bool simulate_no_plots = false, launch_no_plots = false;
   CLI::App* simulate = app.add_subcommand(
       "simulate", "run the study in one process; writes errors.csv, history.csv and plots");
   AddCommonArguments(simulate, &simulate_args);
+  simulate->add_flag("--no-plots", simulate_no_plots, kNoPlotsHelp);
   CLI::App* analyze = app.add_subcommand(
       "analyze", "lifted-system analysis (spectral radius, conditions); writes analysis.json");
   AddCommonArguments(analyze, &analyze_args);
@@ -57,6 +61,7 @@ int main(int argc, char** argv) {
   launch->add_option("--lcm-url", lcm_url, "LCM provider URL (default: LCM's own)");
   launch->add_option("--lcm-log", lcm_log,
                      "also record every channel with lcm-logger to this LCM log file");
+  launch->add_flag("--no-plots", launch_no_plots, kNoPlotsHelp);
 
   if (const std::optional<int> exit_code = dlc::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
@@ -65,14 +70,15 @@ int main(int argc, char** argv) {
   // A dlc::ScenarioError exits 2, any other failure 1; either is one line "dlc: error: ...".
   return dlc::RunReportingErrors("dlc", [&] {
     if (*simulate) {
-      dlc::RunSimulate(simulate_args.scenario, simulate_args.overrides, simulate_args.out_dir);
+      dlc::RunSimulate(simulate_args.scenario, simulate_args.overrides, simulate_args.out_dir,
+                       !simulate_no_plots);
     } else if (*analyze) {
       dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir);
     } else if (*split) {
       dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
     } else if (*launch) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
-                             lcm_url, lcm_log});
+                             lcm_url, lcm_log, !launch_no_plots});
     }
     return dlc::kExitOk;
   });

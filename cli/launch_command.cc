@@ -117,6 +117,7 @@ int RunLaunch(const LaunchOptions& options) {
   children.push_back({"coordinator", (logs / "coordinator.log").string()});
   std::vector<std::string> coordinator_argv = common("coordinator", split.coordinator);
   coordinator_argv.insert(coordinator_argv.end(), {"--out", out.string()});
+  if (!options.plots) coordinator_argv.push_back("--no-plots");
   Spawn(children.back(), coordinator_argv, true);
   const size_t coordinator_index = children.size() - 1;
 
@@ -164,7 +165,8 @@ int RunLaunch(const LaunchOptions& options) {
   ::close(children[coordinator_index].stdout_pipe);
   const bool recorded = StopRecorder(recorder);
   if (result == 0) {
-    std::cout << "dlc launch: results in " << out.string() << " (errors.csv, history.csv, *.png); "
+    std::cout << "dlc launch: results in " << out.string() << " (errors.csv, history.csv"
+              << (options.plots ? ", *.png); " : "); ")
               << "logs in " << logs.string() << std::endl;
     if (!lcm_log.empty() && recorded) {
       std::cout << "dlc launch: LCM log of every channel in " << lcm_log.string()

@@ -14,9 +14,12 @@ struct LaunchOptions {
   /// When not empty, the real `lcm-logger` records every channel of the run to this file: it
   /// starts (and is subscribed) before any dlc process and stops (SIGINT) after the last one.
   std::string lcm_log;
+  /// False (--no-plots): the coordinator writes only the CSVs and runs no gnuplot.
+  bool plots = true;
 };
 
-/// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL] [--lcm-log FILE]`: starts
+/// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL] [--lcm-log FILE] [--no-plots]`:
+/// starts
 /// plant_server, one axis_agent per axis and the coordinator as separate processes on this host
 /// (inside a private network namespace when the host has no multicast route), waits for them and
 /// leaves the coordinator's results in DIR. Returns the process exit code.

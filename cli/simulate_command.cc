@@ -14,7 +14,7 @@ std::string StudyTitle(const std::string& name, const std::vector<std::string>& 
 }
 
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
-                 const std::string& out_dir) {
+                 const std::string& out_dir, bool plots) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
   std::filesystem::create_directories(out_dir);
 
@@ -29,6 +29,7 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   WriteErrorsCsv(record, errors);
   WriteHistoryCsv(record, history);
   std::cout << "wrote " << errors << "\nwrote " << history << std::endl;
+  if (!plots) return;
   for (const std::string& png : WritePlots(record, scenario.plot_repetitions, out_dir,
                                            StudyTitle(scenario.name, overrides))) {
     std::cout << "wrote " << png << "\n";

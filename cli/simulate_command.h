@@ -5,11 +5,12 @@
 
 namespace dlc {
 
-/// `dlc simulate SCENARIO [--set key=value]... --out DIR`: runs the study in one process,
-/// printing one progress line per repetition, and writes DIR/errors.csv, DIR/history.csv and
-/// the error plots. Throws ScenarioError for a bad scenario, std::runtime_error otherwise.
+/// `dlc simulate SCENARIO [--set key=value]... --out DIR [--no-plots]`: runs the study in one
+/// process, printing one progress line per repetition, and writes DIR/errors.csv,
+/// DIR/history.csv and, unless `plots` is false, the error plots (WritePlots(); without them
+/// gnuplot is not needed). Throws ScenarioError for a bad scenario, std::runtime_error otherwise.
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
-                 const std::string& out_dir);
+                 const std::string& out_dir, bool plots = true);
 
 /// A plot title naming the scenario and the overrides, e.g. "example1 plant.coupling=5".
 std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides);

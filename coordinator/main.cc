@@ -1,9 +1,10 @@
-// coordinator --config coordinator.yaml --out DIR [--lcm-url URL] [--peer-timeout S]
-// coordinator --scenario S [--set key=value]... --out DIR [...]
+// coordinator --config coordinator.yaml --out DIR [--no-plots] [--lcm-url URL] [--peer-timeout S]
+// coordinator --scenario S [--set key=value]... --out DIR [--no-plots] [...]
 //
 // Says when each repetition starts and ends, collects the agents' reports, prints one progress
 // line per repetition and writes DIR/errors.csv, DIR/history.csv and the plots, like
-// `dlc simulate`. Knows nothing of dynamics or learning (see repetition_coordinator.h).
+// `dlc simulate` (with --no-plots only the CSVs, and gnuplot is not needed). Knows nothing of
+// dynamics or learning (see repetition_coordinator.h).
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -34,6 +35,8 @@ int Main(int argc, char** argv) {
   common.AddTo(app);
   std::string out_dir;
   app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
+  bool no_plots = false;
+  app.add_flag("--no-plots", no_plots, "write only the CSVs: no plots, no gnuplot run (nor needed)");
   if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
   if (const std::string missing = common.MissingInput("coordinator"); !missing.empty()) {
     return ReportError("coordinator", missing, kExitBadUsage);
@@ -89,12 +92,14 @@ int Main(int argc, char** argv) {
     const std::filesystem::path out(out_dir);
     WriteErrorsCsv(record, (out / "errors.csv").string());
     WriteHistoryCsv(record, (out / "history.csv").string());
-    // The same title as dlc simulate's plots.
-    const std::vector<std::string> plots =
-        WritePlots(record, config.plot_repetitions, out_dir, config.title);
     std::cout << "results: " << (out / "errors.csv").string() << ", "
-              << (out / "history.csv").string() << '\n';
-    for (const std::string& plot : plots) std::cout << "plot: " << plot << '\n';
+              << (out / "history.csv").string() << std::endl;
+    if (no_plots) return 0;
+    // The same title as dlc simulate's plots.
+    for (const std::string& plot :
+         WritePlots(record, config.plot_repetitions, out_dir, config.title)) {
+      std::cout << "plot: " << plot << '\n';
+    }
     return 0;
   });
 }

@@ -102,6 +102,45 @@ TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
   EXPECT_TRUE(named_errors_csv);
 }
 
+// --no-plots: the CSVs, no plot and no gnuplot, which need not even be installed.
+TEST(DlcCliTest, SimulateWithNoPlotsWritesTheCsvsWithoutGnuplot) {
+  const FreshDir dir("no_plots");
+  const fs::path out = dir / "out";
+  const fs::path empty_bin = dir / "bin";  // PATH holds no gnuplot
+  fs::create_directories(empty_bin);
+  const Outcome run = RunProgram("PATH='" + empty_bin.string() + "' " + kDlc,
+                                 {"simulate", kExample1, "--no-plots", "--out", out.string()},
+                                 dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  EXPECT_TRUE(run.err.empty()) << run.err.front();
+  EXPECT_EQ(Lines(out / "errors.csv").size(), 1u + 51 * 2);
+  EXPECT_EQ(Lines(out / "history.csv").size(), 1u + 51 * 2 * (50 + 1));
+  std::vector<std::string> others;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
+    const std::string name = entry.path().filename();
+    if (name != "errors.csv" && name != "history.csv") others.push_back(name);
+  }
+  EXPECT_TRUE(others.empty()) << "also wrote " << others.front();
+}
+
+TEST(DlcCliTest, NoPlotsIsInTheHelpOfEveryProgramThatPlots) {
+  const FreshDir dir("no_plots_help");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{kDlc, "simulate", "--help"},
+        std::vector<std::string>{kDlc, "launch", "--help"},
+        std::vector<std::string>{kBin + "coordinator", "--help"}}) {
+    if (!fs::exists(args[0])) continue;  // coordinator not built
+    const Outcome run =
+        RunProgram(args[0], std::vector<std::string>(args.begin() + 1, args.end()), dir);
+    EXPECT_EQ(run.exit_code, 0) << args[0] << " " << args[1];
+    bool listed = false;
+    for (const std::string& line : run.out) {
+      listed = listed || line.find("--no-plots") != std::string::npos;
+    }
+    EXPECT_TRUE(listed) << args[0] << " " << args[1] << " --help lists no --no-plots";
+  }
+}
+
 // A bad invocation exits non-zero with exactly one error line containing `needle`.
 void ExpectOneLineError(const Outcome& run, int exit_code, const std::string& needle) {
   EXPECT_EQ(run.exit_code, exit_code);
