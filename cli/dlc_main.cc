@@ -11,10 +11,9 @@
 #include "cli/launch_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
+#include "coordinator/run_record.h"
 
 namespace {
-
-const char* kNoPlotsHelp = "write only the CSVs: no plots, no gnuplot run (nor needed)";
 
 struct CommonArguments {
   std::string scenario;
@@ -47,7 +46,7 @@ int main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand(
       "simulate", "run the study in one process; writes errors.csv, history.csv and plots");
   AddCommonArguments(simulate, &simulate_args);
-  simulate->add_flag("--no-plots", simulate_no_plots, kNoPlotsHelp);
+  simulate->add_flag("--no-plots", simulate_no_plots, dlc::kNoPlotsHelp);
   CLI::App* analyze = app.add_subcommand(
       "analyze", "lifted-system analysis (spectral radius, conditions); writes analysis.json");
   AddCommonArguments(analyze, &analyze_args);
@@ -61,7 +60,7 @@ int main(int argc, char** argv) {
   launch->add_option("--lcm-url", lcm_url, "LCM provider URL (default: LCM's own)");
   launch->add_option("--lcm-log", lcm_log,
                      "also record every channel with lcm-logger to this LCM log file");
-  launch->add_flag("--no-plots", launch_no_plots, kNoPlotsHelp);
+  launch->add_flag("--no-plots", launch_no_plots, dlc::kNoPlotsHelp);
 
   if (const std::optional<int> exit_code = dlc::ParseCommandLine(app, argc, argv)) {
     return *exit_code;

@@ -36,7 +36,7 @@ int Main(int argc, char** argv) {
   std::string out_dir;
   app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
   bool no_plots = false;
-  app.add_flag("--no-plots", no_plots, "write only the CSVs: no plots, no gnuplot run (nor needed)");
+  app.add_flag("--no-plots", no_plots, kNoPlotsHelp);
   if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
   if (const std::string missing = common.MissingInput("coordinator"); !missing.empty()) {
     return ReportError("coordinator", missing, kExitBadUsage);

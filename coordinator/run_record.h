@@ -38,6 +38,10 @@ std::string HistoryCsv(const RunRecord& record);
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
                                     const std::string& dir, const std::string& title);
 
+/// --help of --no-plots, alike in every program that writes a run's results (dlc simulate, dlc
+/// launch, coordinator): they then write the CSVs and never call WritePlots().
+inline constexpr char kNoPlotsHelp[] = "write only the CSVs: no plots, no gnuplot run (nor needed)";
+
 /// Runs `gnuplot script_path`, its messages going to `log_path`. Throws std::runtime_error
 /// ("gnuplot not found: apt-get install gnuplot-nox") when gnuplot is missing, or naming the
 /// script and the log when it fails.
