@@ -254,8 +254,9 @@ std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<i
   if (!GnuplotOnPath()) throw std::runtime_error(kGnuplotMissing);
   fs::create_directories(dir);
   const std::vector<int> chosen = ChosenRepetitions(record, repetitions);
-  // One script, one gnuplot process for every plot: starting gnuplot (and cairo's fonts) costs
-  // far more than drawing, so one process per plot made the plots most of a run's time.
+  // One script, one gnuplot process for every plot: starting gnuplot (its libraries, cairo's
+  // fonts) costs about twice what drawing one plot does (README, Benchmarks), so a process per
+  // plot paid that start m + 1 times.
   std::ostringstream script;
   script << kTerminal;
   std::vector<std::string> written;
