@@ -41,6 +41,18 @@ bool Forward(ChildProcess& coordinator, std::ofstream& log) {
   return true;
 }
 
+/// After a run that did not finish: the coordinator keeps the repetitions done (errors.csv,
+/// history.csv, no plots) when it is stopped; say so, or that there are none.
+void SayWhereThePartialResultsAre(const fs::path& out, const std::string& coordinator_log) {
+  if (fs::exists(out / "errors.csv")) {
+    std::cerr << "dlc launch: partial results (the repetitions done) in "
+              << (out / "errors.csv").string() << " and " << (out / "history.csv").string()
+              << "; see " << coordinator_log << "\n";
+  } else {
+    std::cerr << "dlc launch: no repetition completed, no results\n";
+  }
+}
+
 }  // namespace
 
 int RunLaunch(const LaunchOptions& options) {
@@ -75,6 +87,8 @@ int RunLaunch(const LaunchOptions& options) {
   const fs::path memory = out / "memory";
   const fs::path logs = out / "logs";
   fs::remove_all(memory);  // a fresh run learns from scratch
+  // ... and an earlier run's results are not mistaken for this one's (partial ones included).
+  for (const char* result : {"errors.csv", "history.csv"}) fs::remove(out / result);
   fs::create_directories(memory);
   fs::create_directories(logs);
   const SplitFiles split =
@@ -129,6 +143,7 @@ int RunLaunch(const LaunchOptions& options) {
       std::cerr << "dlc launch: interrupted; stopping every process\n";
       StopAll(children);
       StopRecorder(recorder);
+      SayWhereThePartialResultsAre(out, children[coordinator_index].log);
       return 130;
     }
     if (pipe_open) {
@@ -155,6 +170,7 @@ int RunLaunch(const LaunchOptions& options) {
                   << Tail(ended->log, 5);
         StopAll(children);
         StopRecorder(recorder);
+        SayWhereThePartialResultsAre(out, children[coordinator_index].log);
         return ExitCode(ended->status) != 0 ? ExitCode(ended->status) : 1;
       }
     }

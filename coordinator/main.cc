@@ -80,16 +80,24 @@ int Main(int argc, char** argv) {
         bus.Now());
     driver.Attach(&coordinator);
     const bool interrupted = driver.Run();
-    if (const int exit_code = ReportEndOfRun("coordinator", bus, coordinator.Summary(),
-                                             interrupted, coordinator.failure())) {
-      return exit_code;
-    }
+    const int exit_code = ReportEndOfRun("coordinator", bus, coordinator.Summary(), interrupted,
+                                         coordinator.failure());
 
     RunRecord record;
     record.sample_time = config.sample_time;
     record.num_axes = config.num_axes;
     record.repetitions = coordinator.repetitions();
     const std::filesystem::path out(out_dir);
+    if (exit_code != 0) {
+      // Interrupted or failed: keep what was done, said to be partial, and no plots.
+      if (record.repetitions.empty()) return exit_code;
+      WriteErrorsCsv(record, (out / "errors.csv").string());
+      WriteHistoryCsv(record, (out / "history.csv").string());
+      std::cerr << "coordinator: partial results: " << record.repetitions.size() << " of "
+                << config.repetitions << " repetitions in " << (out / "errors.csv").string()
+                << ", " << (out / "history.csv").string() << std::endl;
+      return exit_code;
+    }
     WriteErrorsCsv(record, (out / "errors.csv").string());
     WriteHistoryCsv(record, (out / "history.csv").string());
     std::cout << "results: " << (out / "errors.csv").string() << ", "

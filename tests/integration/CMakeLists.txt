@@ -118,3 +118,8 @@ dlc_add_integration_test(NAME lcm_log_records_the_run COMMAND lcm_log_records_th
 # dlc split: each process's own file, and a run of another T refused by plant and agent.
 dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_enforced.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+
+# Ctrl-C keeps the repetitions done, equal to dlc simulate's, and says they are partial.
+dlc_add_integration_test(NAME interrupted_run_keeps_partial_results
+                         COMMAND interrupted_run_keeps_partial_results.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
