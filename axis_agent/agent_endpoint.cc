@@ -80,6 +80,7 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       } else if (message.rep > next) {
         ++ignored_.out_of_range;
       }
+      CheckMemoryFitsTheRun(message.rep, now);
       break;
     case repetition_t::END:
       coordinator_start_rep_ = 0;
@@ -178,6 +179,29 @@ AgentEndpoint::TimePoint AgentEndpoint::next_deadline() const {
     deadline = std::min(deadline, plant_heard_ + options_.peer_timeout);
   }
   return deadline;
+}
+
+void AgentEndpoint::CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now) {
+  // While the coordinator runs rep j, every agent has learned j - 1 or j (the coordinator moves
+  // on only with every report), so j is next or next - 1. Anything else, said again for longer
+  // than a delayed copy could explain, is a memory of another run (or one lost on a restart).
+  const int next = learner_.next_repetition();
+  const bool fits = coordinator_rep < 1 || coordinator_rep == next || coordinator_rep == next - 1;
+  if (fits) {
+    unfit_since_.reset();
+    return;
+  }
+  if (!unfit_since_) unfit_since_ = now;
+  if (now - *unfit_since_ < kUnfitMemoryGrace) return;
+  const int learned = learner_.memory().completed_repetitions;
+  const std::string where = store_ != nullptr ? store_->dir() : std::string("(no --memory)");
+  Fail("the run is at repetition " + std::to_string(coordinator_rep) + " but this agent's " +
+       "memory " + where + " has learned " + std::to_string(learned) + " repetition" +
+       (learned == 1 ? "" : "s") + ": " +
+       (coordinator_rep < next ? "it is another run's memory; give a fresh --memory folder "
+                                 "(or delete " + where + ")"
+                               : "it lost what it learned (restarted without its --memory "
+                                 "folder?); restart the run"));
 }
 
 bool AgentEndpoint::has_outputs_before(int k) const {

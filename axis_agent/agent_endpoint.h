@@ -84,6 +84,11 @@ class AgentEndpoint {
 
  private:
   bool has_outputs_before(int k) const;
+  // Fails when the coordinator keeps running a repetition this agent's memory cannot be at.
+  void CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now);
+  // How long a START that does not fit the memory may go on before it is refused: longer than
+  // any delayed or reordered copy, shorter than the peer timeout.
+  static constexpr Duration kUnfitMemoryGrace = std::chrono::milliseconds(500);
   void FinishRepetition();
   void SendReport();
   void SendInput(int rep, int step, double u, bool restart);
@@ -103,6 +108,7 @@ class AgentEndpoint {
 
   CoordinatorWatch coordinator_;   // the run's session; is the coordinator alive?
   int coordinator_start_rep_ = 0;  // the repetition the coordinator last said was running
+  std::optional<TimePoint> unfit_since_;  // first START since then that the memory cannot fit
   TimePoint plant_heard_;          // last useful output, or when rep n was started
 
   bool stopped_ = false;

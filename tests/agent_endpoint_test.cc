@@ -16,6 +16,7 @@
 namespace dlc {
 namespace {
 
+using std::chrono::milliseconds;
 using std::chrono::seconds;
 
 struct RecordingOutbox : AgentEndpoint::Outbox {
@@ -361,6 +362,60 @@ TEST(AgentStoreTest, ReportsRoundTripBitForBit) {
   EXPECT_EQ(loaded->desired, report.desired);
   EXPECT_EQ(loaded->output, report.output);
   EXPECT_EQ(loaded->input, report.input);
+}
+
+TEST_F(AgentEndpointTest, AMemoryOfAnotherRunIsRefusedWithinASecondNamingIt) {
+  AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    for (int rep = 1; rep <= 2; ++rep) {
+      agent->OnRepetition(Repetition(rep, repetition_t::START), t0_);
+      Feed(*agent, rep, 0, p_);
+      agent->OnRepetition(Repetition(rep, repetition_t::END), t0_);
+    }
+  }  // the first run ends; a second run starts with the same --memory folder
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, &store);
+  ASSERT_EQ(agent->learner().next_repetition(), 3);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  EXPECT_TRUE(agent->failure().empty()) << "one START could be a delayed copy";
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_ + milliseconds(300));
+  EXPECT_TRUE(agent->failure().empty());
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_ + milliseconds(550));
+  EXPECT_NE(agent->failure().find("the run is at repetition 1 but this agent's memory " +
+                                  dir_.string() + " has learned 2 repetitions: it is another "
+                                  "run's memory; give a fresh --memory folder"),
+            std::string::npos)
+      << agent->failure();
+}
+
+TEST_F(AgentEndpointTest, ADelayedStartOfAnEarlierRepetitionIsNoReasonToFail) {
+  AgentStore store(dir_.string(), kAxis);
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, &store);
+  for (int rep = 1; rep <= 2; ++rep) {
+    agent->OnRepetition(Repetition(rep, repetition_t::START), t0_);
+    Feed(*agent, rep, 0, p_);
+    agent->OnRepetition(Repetition(rep, repetition_t::END), t0_);
+  }
+  // next = 3: a late copy of START(1), then the run goes on with START(3) for seconds.
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  for (int i = 1; i <= 40; ++i) {
+    agent->OnRepetition(Repetition(3, repetition_t::START), t0_ + milliseconds(50 * i));
+  }
+  EXPECT_TRUE(agent->failure().empty()) << agent->failure();
+  EXPECT_EQ(agent->ignored().stale, 1);
+}
+
+TEST_F(AgentEndpointTest, AnAgentThatLostItsMemoryIsRefusedWhenTheRunIsAhead) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);  // restarted without --memory in the middle of a run
+  agent->OnRepetition(Repetition(5, repetition_t::START), t0_);
+  agent->OnRepetition(Repetition(5, repetition_t::START), t0_ + milliseconds(600));
+  EXPECT_NE(agent->failure().find("has learned 0 repetitions: it lost what it learned"),
+            std::string::npos)
+      << agent->failure();
 }
 
 }  // namespace
