@@ -63,6 +63,14 @@ class AgentEndpointTest : public ::testing::Test {
     m.velocity = NAN;
     return m;
   }
+  /// Runs repetitions 1..n through `agent` as the coordinator and plant would.
+  void LearnRepetitions(AgentEndpoint& agent, int n) const {
+    for (int rep = 1; rep <= n; ++rep) {
+      agent.OnRepetition(Repetition(rep, repetition_t::START), t0_);
+      Feed(agent, rep, 0, p_);
+      agent.OnRepetition(Repetition(rep, repetition_t::END), t0_);
+    }
+  }
   /// Feeds rep's outputs k = from..to, one message each.
   static void Feed(AgentEndpoint& agent, int rep, int from, int to) {
     for (int k = from; k <= to; ++k) agent.OnOutput(Output(rep, k), PlantTime());
@@ -369,11 +377,7 @@ TEST_F(AgentEndpointTest, AMemoryOfAnotherRunIsRefusedWithinASecondNamingIt) {
   {
     RecordingOutbox outbox;
     auto agent = NewAgent(outbox, &store);
-    for (int rep = 1; rep <= 2; ++rep) {
-      agent->OnRepetition(Repetition(rep, repetition_t::START), t0_);
-      Feed(*agent, rep, 0, p_);
-      agent->OnRepetition(Repetition(rep, repetition_t::END), t0_);
-    }
+    LearnRepetitions(*agent, 2);
   }  // the first run ends; a second run starts with the same --memory folder
   RecordingOutbox outbox;
   auto agent = NewAgent(outbox, &store);
@@ -394,11 +398,7 @@ TEST_F(AgentEndpointTest, ADelayedStartOfAnEarlierRepetitionIsNoReasonToFail) {
   AgentStore store(dir_.string(), kAxis);
   RecordingOutbox outbox;
   auto agent = NewAgent(outbox, &store);
-  for (int rep = 1; rep <= 2; ++rep) {
-    agent->OnRepetition(Repetition(rep, repetition_t::START), t0_);
-    Feed(*agent, rep, 0, p_);
-    agent->OnRepetition(Repetition(rep, repetition_t::END), t0_);
-  }
+  LearnRepetitions(*agent, 2);
   // next = 3: a late copy of START(1), then the run goes on with START(3) for seconds.
   agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
   for (int i = 1; i <= 40; ++i) {
