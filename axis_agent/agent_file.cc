@@ -77,13 +77,17 @@ std::string AgentFileReader::Next(const std::string& expecting) {
   return line;
 }
 
-long AgentFileReader::Integer(const std::string& key) {
+std::string AgentFileReader::ValueOf(const std::string& key, const std::string& kind) {
   const std::string line = Next(key);
   const std::string expected_start = key + " ";
   if (line.rfind(expected_start, 0) != 0) {
-    throw Fail("expected '" + key + " <n>', got '" + Shorten(line) + "'");
+    throw Fail("expected '" + key + " " + kind + "', got '" + Shorten(line) + "'");
   }
-  const std::string number = line.substr(expected_start.size());
+  return line.substr(expected_start.size());
+}
+
+long AgentFileReader::Integer(const std::string& key) {
+  const std::string number = ValueOf(key, "<n>");
   char* end = nullptr;
   errno = 0;
   const long value = std::strtol(number.c_str(), &end, 10);
@@ -94,13 +98,9 @@ long AgentFileReader::Integer(const std::string& key) {
 }
 
 double AgentFileReader::Real(const std::string& key) {
-  const std::string line = Next(key);
-  const std::string expected_start = key + " ";
-  if (line.rfind(expected_start, 0) != 0) {
-    throw Fail("expected '" + key + " <number>', got '" + Shorten(line) + "'");
-  }
-  const std::optional<double> value = ParseHexFloat(line.substr(expected_start.size()));
-  if (!value) throw Fail("bad number '" + Shorten(line) + "'");
+  const std::string text = ValueOf(key, "<number>");
+  const std::optional<double> value = ParseHexFloat(text);
+  if (!value) throw Fail("bad number '" + Shorten(key + " " + text) + "'");
   return *value;
 }
 

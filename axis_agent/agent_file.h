@@ -64,6 +64,8 @@ class AgentFileReader {
  private:
   AgentFileReader(const std::string& text, ErrorFactory error);
   std::string Next(const std::string& expecting);
+  // The text after "<key> " on the next line; `kind` ("<n>") words the error when it is not there.
+  std::string ValueOf(const std::string& key, const std::string& kind);
 
   std::istringstream in_;
   ErrorFactory error_;
