@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/simulate_command.h"
+#include "core/process_config.h"
 #include "cli/study.h"
 #include "coordinator/run_record.h"
 #include "core/lifted_analysis.h"

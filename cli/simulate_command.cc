@@ -4,14 +4,9 @@
 #include <iostream>
 
 #include "cli/study.h"
+#include "core/process_config.h"
 
 namespace dlc {
-
-std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides) {
-  std::string title = name;
-  for (const std::string& assignment : overrides) title += " " + assignment;
-  return title;
-}
 
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
                  const std::string& out_dir, bool plots) {

@@ -12,7 +12,4 @@ namespace dlc {
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
                  const std::string& out_dir, bool plots = true);
 
-/// A plot title naming the scenario and the overrides, e.g. "example1 plant.coupling=5".
-std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides);
-
 }  // namespace dlc

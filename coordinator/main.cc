@@ -48,9 +48,7 @@ int Main(int argc, char** argv) {
       config = LoadCoordinatorConfig(common.config_path);
     } else {
       const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
-      std::string title = scenario.name;
-      for (const std::string& assignment : common.overrides) title += " " + assignment;
-      config = CoordinatorConfigOf(scenario, title);
+      config = CoordinatorConfigOf(scenario, StudyTitle(scenario.name, common.overrides));
     }
     std::filesystem::create_directories(out_dir);
 

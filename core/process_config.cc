@@ -95,6 +95,12 @@ void WriteYaml(const std::string& path, const std::string& comment, const YAML::
 
 }  // namespace
 
+std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides) {
+  std::string title = name;
+  for (const std::string& assignment : overrides) title += " " + assignment;
+  return title;
+}
+
 int AxisConfig::steps() const { return Steps(duration, sample_time); }
 int CoordinatorConfig::steps() const { return Steps(duration, sample_time); }
 
@@ -214,9 +220,7 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   YAML::Node coordinator(YAML::NodeType::Map);
   coordinator["role"] = kCoordinatorRole;
   coordinator["name"] = resolved.name;
-  std::string title = resolved.name;
-  for (const std::string& assignment : overrides) title += " " + assignment;
-  coordinator["title"] = title;
+  coordinator["title"] = StudyTitle(resolved.name, overrides);
   coordinator["repetitions"] = resolved.repetitions;
   coordinator["sample_time"] = Exact(resolved.sample_time);
   coordinator["duration"] = Exact(resolved.duration);

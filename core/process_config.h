@@ -41,6 +41,10 @@ struct CoordinatorConfig {
   int steps() const;
 };
 
+/// A plot title naming the study and its --set overrides, e.g. "example1 plant.coupling=5":
+/// the same for simulate's, analyze's and the coordinator's plots.
+std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides);
+
 /// The part of `scenario` that axis `axis`'s agent knows. Throws ScenarioError for an axis the
 /// scenario does not have.
 AxisConfig AxisConfigOf(const Scenario& scenario, int axis);
