@@ -1,7 +1,7 @@
 # Every tests/*_test.cc is one GoogleTest program linked against all dlc libraries.
 include(GoogleTest)
 set(DLC_TEST_LIBRARIES dlc_study dlc_launch dlc_plant_endpoint dlc_agent_endpoint dlc_coordinator
-                       dlc_lcm_bus dlc_netns dlc_process_main)
+                       dlc_lcm_bus dlc_netns dlc_process_main dlc_realtime)
 file(GLOB DLC_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(test_source ${DLC_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
