@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "protocol/protocol_mode_wire.h"
 #include "protocol/report_message.h"
 #include "core/text_format.h"
 #include "protocol/channels.h"
@@ -47,6 +48,11 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
         learner_.RecordOutput(k, y_(k));
         recorded_[k] = true;
       }
+      if (saved->applied.size() > 0) {
+        applied_ = saved->applied;
+        held_ = saved->held;
+        learner_.RecordAppliedInput(applied_);
+      }
       saved_outputs_rep_ = next;
     }
   }
@@ -62,12 +68,14 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   const int next = learner_.next_repetition();
   switch (message.phase) {
     case repetition_t::START:
-      if (message.steps != steps_ || message.sample_time != options_.sample_time) {
+      if (message.steps != steps_ || message.sample_time != options_.sample_time ||
+          message.mode != WireMode(options_.protocol.mode)) {
         Fail("the coordinator runs " + std::to_string(message.steps) +
-             " samples per repetition of T = " + FormatShortest(message.sample_time) +
-             " s, this agent's configuration " + std::to_string(steps_) + " of T = " +
-             FormatShortest(options_.sample_time) +
-             " s: give every process the files of one dlc split (or the same scenario and "
+             " samples per repetition of T = " + FormatShortest(message.sample_time) + " s in " +
+             WireModeName(message.mode) + " mode, this agent's configuration " +
+             std::to_string(steps_) + " of T = " + FormatShortest(options_.sample_time) +
+             " s in " + ToString(options_.protocol.mode) +
+             " mode: give every process the files of one dlc split (or the same scenario and "
              "--set options)");
         return;
       }
@@ -81,6 +89,12 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
         ++ignored_.out_of_range;
       }
       CheckMemoryFitsTheRun(message.rep, now);
+      // Batch: the table goes with every START of n until n's history is in (a lost table,
+      // or a plant that heard START after it, gets the next one).
+      if (options_.protocol.mode == ProtocolMode::kBatch && message.rep == next &&
+          saved_outputs_rep_ != next && !finished()) {
+        SendTable(next);
+      }
       break;
     case repetition_t::END:
       coordinator_start_rep_ = 0;
@@ -131,6 +145,16 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
   }
   plant_heard_ = now;
   const int k = message.step;
+  if (options_.protocol.mode == ProtocolMode::kRealtime) {
+    // The plant holds what does not come in time: answer at once, from memory; the history
+    // says afterwards what really happened.
+    if (k < steps_) SendInput(message.rep, k, learner_.Input(k), false);
+    return;
+  }
+  if (options_.protocol.mode == ProtocolMode::kBatch) {
+    ++ignored_.out_of_range;  // a batch plant sends no per-sample outputs
+    return;
+  }
   if (!has_outputs_before(k)) {
     ++restart_requests_;
     SendInput(message.rep, k, 0.0, /*restart=*/true);
@@ -151,13 +175,77 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
     SendInput(message.rep, k, learner_.Input(k), false);
     return;
   }
-  // The ack of the last sample tells the plant "I can learn from this repetition": make that
-  // true across a restart before saying it.
-  if (store_ != nullptr && saved_outputs_rep_ != message.rep) {
-    store_->SaveOutputs(AgentStore::Outputs{message.rep, y_});
+  SaveOutputsThenAck(message.rep);
+}
+
+void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
+  if (finished()) return;
+  if (!coordinator_.IsOurs(message.session)) {
+    ++ignored_.foreign_session;
+    return;
   }
-  saved_outputs_rep_ = message.rep;
-  SendInput(message.rep, k, 0.0, false);
+  const int next = learner_.next_repetition();
+  if (message.rep < next) {
+    ++ignored_.stale;
+    return;
+  }
+  const auto samples = static_cast<std::size_t>(steps_) + 1;
+  if (options_.protocol.mode == ProtocolMode::kLockstep || message.rep > next ||
+      message.num_samples != steps_ + 1 || message.num_inputs != steps_ ||
+      message.position.size() != samples || message.velocity.size() != samples ||
+      message.input.size() != samples - 1 || message.held.size() != samples - 1) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  Eigen::VectorXd y(steps_ + 1);
+  for (int k = 0; k <= steps_; ++k) {
+    y(k) = SelectOutput(JointMeasurement{message.position[k], message.velocity[k]}, output_);
+  }
+  const Eigen::Map<const Eigen::VectorXd> applied(message.input.data(), steps_);
+  const bool flags = std::all_of(message.held.begin(), message.held.end(),
+                                 [](std::int8_t h) { return h == 0 || h == 1; });
+  // As for a per-sample output: nothing non-finite is learned from, or counts as the plant.
+  if (!y.allFinite() || !applied.allFinite() || !flags) {
+    ++ignored_.rejected;
+    return;
+  }
+  plant_heard_ = now;
+  if (saved_outputs_rep_ == message.rep) {
+    // Our acknowledgement was lost: the same history again. Another one is a forgery or a
+    // broken plant, and the first stays.
+    const bool same = y == y_ && applied_.size() == applied.size() && applied == applied_ &&
+                      message.held == held_;
+    ++(same ? ignored_.duplicate
+            : ignored_.conflicting);
+    SendInput(message.rep, steps_, 0.0, false);
+    return;
+  }
+  y_ = y;
+  for (int k = 0; k <= steps_; ++k) {
+    learner_.RecordOutput(k, y(k));
+    recorded_[k] = true;
+  }
+  applied_ = applied;
+  held_ = message.held;
+  learner_.RecordAppliedInput(applied_);
+  SaveOutputsThenAck(message.rep);
+}
+
+void AgentEndpoint::SaveOutputsThenAck(int rep) {
+  // The ack of the last sample (or of the history) tells the plant "I can learn from this
+  // repetition": make that true across a restart before saying it.
+  if (store_ != nullptr && saved_outputs_rep_ != rep) {
+    store_->SaveOutputs(AgentStore::Outputs{rep, y_, applied_, held_});
+  }
+  saved_outputs_rep_ = rep;
+  SendInput(rep, steps_, 0.0, false);
+}
+
+AgentEndpoint::Duration AgentEndpoint::plant_timeout() const {
+  if (options_.protocol.mode != ProtocolMode::kBatch) return options_.peer_timeout;
+  return options_.peer_timeout +
+         std::chrono::duration_cast<Duration>(std::chrono::duration<double>(
+             steps_ * options_.sample_time * options_.protocol.time_scale));
 }
 
 void AgentEndpoint::OnTimer(TimePoint now) {
@@ -166,17 +254,23 @@ void AgentEndpoint::OnTimer(TimePoint now) {
   if (!silence.empty()) {
     Fail(silence);
   } else if (coordinator_.bound() && coordinator_start_rep_ == learner_.next_repetition() &&
-             now - plant_heard_ >= options_.peer_timeout) {
-    Fail("no message on " + AxisOutputChannel(learner_.axis()) + " for rep " +
-         std::to_string(coordinator_start_rep_) + " within " + FormatSeconds(options_.peer_timeout) +
-         ": is plant_server running?");
+             now - plant_heard_ >= plant_timeout()) {
+    const int axis = learner_.axis();
+    Fail("no message on " +
+         (options_.protocol.mode == ProtocolMode::kLockstep
+              ? AxisOutputChannel(axis)
+              : options_.protocol.mode == ProtocolMode::kBatch
+                    ? AxisHistoryChannel(axis)
+                    : AxisOutputChannel(axis) + " or " + AxisHistoryChannel(axis)) +
+         " for rep " + std::to_string(coordinator_start_rep_) + " within " +
+         FormatSeconds(plant_timeout()) + ": is plant_server running?");
   }
 }
 
 AgentEndpoint::TimePoint AgentEndpoint::next_deadline() const {
   TimePoint deadline = coordinator_.deadline();
   if (coordinator_.bound() && coordinator_start_rep_ == learner_.next_repetition()) {
-    deadline = std::min(deadline, plant_heard_ + options_.peer_timeout);
+    deadline = std::min(deadline, plant_heard_ + plant_timeout());
   }
   return deadline;
 }
@@ -210,6 +304,9 @@ bool AgentEndpoint::has_outputs_before(int k) const {
 
 void AgentEndpoint::FinishRepetition() {
   AxisRepetitionReport report = learner_.FinishRepetition();
+  if (std::find(held_.begin(), held_.end(), 1) != held_.end()) report.held = held_;
+  applied_.resize(0);
+  held_.clear();
   // Report before memory: a memory that says "learned from j" always has j's report beside it.
   if (store_ != nullptr) {
     store_->SaveReport(report);
@@ -231,6 +328,17 @@ void AgentEndpoint::SendInput(int rep, int step, double u, bool restart) {
   input.u = u;
   input.restart = restart ? 1 : 0;
   outbox_.SendInput(input);
+}
+
+void AgentEndpoint::SendTable(int rep) {
+  axis_table_t table;
+  table.utime = 0;
+  table.session = coordinator_.session();
+  table.rep = rep;
+  table.num_inputs = steps_;
+  const Eigen::VectorXd& u = learner_.memory().input;
+  table.input.assign(u.data(), u.data() + u.size());
+  outbox_.SendTable(table);
 }
 
 void AgentEndpoint::Fail(const std::string& why) {

@@ -9,9 +9,11 @@
 #include "axis_agent/agent_store.h"
 #include "axis_agent/axis_learner.h"
 #include "core/output_kind.h"
+#include "core/protocol_mode.h"
 #include "protocol/coordinator_watch.h"
 #include "protocol/outboxes.h"
 #include "protocol/protocol_counters.h"
+#include "dlc/axis_history_t.hpp"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "dlc/axis_report_t.hpp"
@@ -40,7 +42,16 @@ namespace dlc {
 ///   END(n-1) (a repeated END, also after a restart): publish the saved report again.
 ///   STOP: stopped().
 /// Everything else (another session, j < n stale, j > n out of range, k outside 0..p) is
-/// ignored and counted. Because the plant reports DONE(n) only after every agent acked step p,
+/// ignored and counted.
+///
+/// protocol.mode realtime: AXIS<i>_OUTPUT(n, k < p) is answered with u(k) at once, nothing
+/// recorded, no restart (a missed sample is the plant's to hold). batch: START(n) is answered
+/// with AXIS<i>_TABLE(n), u(0..p-1), at every repeated START until n's history is in. In both,
+/// AXIS<i>_HISTORY(n) is what the agent learns from: y(0..p), and the inputs really applied
+/// (AxisLearner::RecordAppliedInput), saved (AgentStore outputs file) before it is acknowledged
+/// with AXIS<i>_INPUT(n, p); a repeated history is acknowledged again.
+///
+/// Because the plant reports DONE(n) only after every agent acked step p (or its history),
 /// and an ack is sent only after y(0..p) is on disk, every agent can learn from a repetition
 /// the coordinator ends, even one restarted after its ack: no agent learns from a repetition
 /// another agent has to run again, and the run's results equal an uninterrupted one's.
@@ -58,6 +69,9 @@ class AgentEndpoint {
     double sample_time = 0.0;
     /// Non-zero: the run's session, given up front; no other session is ever adopted.
     int64_t session = 0;
+    /// protocol.mode (a START of another ends the agent, like another p or T) and time_scale:
+    /// a batch agent waits for its history up to peer_timeout plus the playing, p T time_scale.
+    ProtocolSpec protocol;
   };
 
   /// Resumes from `store` (may be null: nothing is saved) when it holds a memory: the learner is
@@ -68,6 +82,8 @@ class AgentEndpoint {
 
   void OnRepetition(const repetition_t& message, TimePoint now);
   void OnOutput(const axis_output_t& message, TimePoint now);
+  /// AXIS<i>_HISTORY (realtime, batch).
+  void OnHistory(const axis_history_t& message, TimePoint now);
   /// Call at (or after) next_deadline(): peer timeouts.
   void OnTimer(TimePoint now);
   TimePoint next_deadline() const;
@@ -92,6 +108,11 @@ class AgentEndpoint {
   void FinishRepetition();
   void SendReport();
   void SendInput(int rep, int step, double u, bool restart);
+  void SendTable(int rep);
+  // The record of repetition `rep`'s y(0..p) (and applied input) is on disk: acknowledge it.
+  void SaveOutputsThenAck(int rep);
+  // How long the plant may be silent while rep n runs: batch adds the playing.
+  Duration plant_timeout() const;
   void Fail(const std::string& why);
 
   AxisLearner learner_;
@@ -103,6 +124,8 @@ class AgentEndpoint {
 
   Eigen::VectorXd y_;            // y(k) of the running repetition, as recorded
   std::vector<bool> recorded_;
+  Eigen::VectorXd applied_;            // the plant's applied input (realtime, batch), or empty
+  std::vector<std::int8_t> held_;      // and which samples it held
   int saved_outputs_rep_ = 0;    // the repetition whose y(0..p) is on disk
   std::optional<AxisRepetitionReport> last_report_;  // of repetition n-1
 

@@ -10,10 +10,27 @@ namespace dlc {
 
 namespace {
 
-// Formats 2 (AgentFileWriter's layout, checksummed); format 1 had no checksum.
+// Format 3: the applied and held inputs (protocol modes); 2 was AgentFileWriter's layout,
+// checksummed; format 1 had no checksum.
 constexpr const char* kOutputsFormat = "dlc-axis-outputs";
 constexpr const char* kReportFormat = "dlc-axis-report";
-constexpr int kVersion = 2;
+constexpr int kVersion = 3;
+
+// Held flags as a vector of 0/1 numbers (the file layout's one array type).
+Eigen::VectorXd HeldVector(const std::vector<std::int8_t>& held) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(held.size()));
+  for (std::size_t k = 0; k < held.size(); ++k) v(static_cast<Eigen::Index>(k)) = held[k];
+  return v;
+}
+
+std::vector<std::int8_t> HeldFlags(const Eigen::VectorXd& v, const AgentFileReader& file) {
+  std::vector<std::int8_t> held;
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    if (v(k) != 0.0 && v(k) != 1.0) throw file.Fail("held flags are 0 or 1");
+    held.push_back(static_cast<std::int8_t>(v(k)));
+  }
+  return held;
+}
 
 // The one way out of a damaged agent file: start afresh.
 std::runtime_error Damaged(const std::string& path, const std::string& problem) {
@@ -61,6 +78,8 @@ std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
   Outputs outputs;
   outputs.rep = static_cast<int>(file->Integer("rep"));
   outputs.y = file->Vector("y");
+  outputs.applied = file->Vector("applied");
+  outputs.held = HeldFlags(file->Vector("held"), *file);
   file->ExpectEnd();
   return outputs;
 }
@@ -69,6 +88,8 @@ void AgentStore::SaveOutputs(const Outputs& outputs) const {
   AgentFileWriter file(kOutputsFormat, kVersion);
   file.Integer("rep", outputs.rep);
   file.Vector("y", outputs.y);
+  file.Vector("applied", outputs.applied);
+  file.Vector("held", HeldVector(outputs.held));
   file.WriteTo(Path(".outputs"));
 }
 
@@ -85,6 +106,7 @@ std::optional<AxisRepetitionReport> AgentStore::LoadReport() const {
   report.desired = file->Vector("desired");
   report.output = file->Vector("output");
   report.input = file->Vector("input");
+  report.held = HeldFlags(file->Vector("held"), *file);
   file->ExpectEnd();
   return report;
 }
@@ -98,6 +120,7 @@ void AgentStore::SaveReport(const AxisRepetitionReport& report) const {
   file.Vector("desired", report.desired);
   file.Vector("output", report.output);
   file.Vector("input", report.input);
+  file.Vector("held", HeldVector(report.held));
   file.WriteTo(Path(".report"));
 }
 

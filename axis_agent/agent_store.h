@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -27,6 +29,10 @@ class AgentStore {
   struct Outputs {
     int rep = 0;
     Eigen::VectorXd y;  ///< y(k), k = 0..p
+    /// What the plant applied and held (protocol.mode realtime and batch: its history), p
+    /// samples each; empty when the agent applied its own memory's input (lockstep).
+    Eigen::VectorXd applied;
+    std::vector<std::int8_t> held;
   };
 
   /// Creates `dir` if needed. Throws std::runtime_error naming the folder when it can't.

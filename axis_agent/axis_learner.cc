@@ -46,6 +46,15 @@ void AxisLearner::RecordOutput(int k, double y) {
 
 bool AxisLearner::has_all_outputs() const { return recorded_.all(); }
 
+void AxisLearner::RecordAppliedInput(const Eigen::VectorXd& applied) {
+  if (applied.size() != steps()) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis()) + ": applied input has " +
+                                Count(applied.size()) + " samples, expected p = " +
+                                Count(steps()));
+  }
+  applied_ = applied;
+}
+
 AxisRepetitionReport AxisLearner::FinishRepetition() {
   if (!has_all_outputs()) {
     Eigen::Index first_missing = 0;
@@ -66,6 +75,8 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
   report.rms_error = norms.rms;
   report.desired = desired_;
   report.output = outputs_;
+  if (applied_) memory_.input = std::move(*applied_);
+  applied_.reset();
   report.input = memory_.input;
 
   memory_.input += law_.Correction(error);

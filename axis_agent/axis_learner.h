@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include <Eigen/Dense>
 
 #include "axis_agent/axis_memory.h"
@@ -26,8 +28,15 @@ class AxisLearner {
   /// Records y(k), k = 0..p, of the running repetition. Recording a step again overwrites it.
   void RecordOutput(int k, double y);
   bool has_all_outputs() const;
-  /// Learns from the running repetition: reports its errors, sets u ← u + L e and clears the
-  /// recorded outputs. Precondition: has_all_outputs().
+  /// The input the plant really applied in the running repetition, u~(k), k = 0..p-1, when it is
+  /// not Input(k) (protocol.mode realtime: a late input was replaced by the held previous one).
+  /// FinishRepetition then learns from it, u ← u~ + L e: e was caused by u~, and the update
+  /// contracts e only from the input that caused it (the lifted e^{j+1} = (I - P L) e^j assumes
+  /// u^{j+1} - u^j = L e^j, with u^j the input applied). Reports u~. Throws
+  /// std::invalid_argument unless it has p samples.
+  void RecordAppliedInput(const Eigen::VectorXd& applied);
+  /// Learns from the running repetition: reports its errors, sets u ← u + L e (u the applied
+  /// input) and clears the recorded outputs. Precondition: has_all_outputs().
   AxisRepetitionReport FinishRepetition();
 
   const AxisMemory& memory() const { return memory_; }
@@ -41,6 +50,7 @@ class AxisLearner {
   AxisMemory memory_;
   Eigen::VectorXd outputs_;                 // y(k) of the running repetition
   Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
+  std::optional<Eigen::VectorXd> applied_;  // u~ of the running repetition, when recorded
 };
 
 /// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity

@@ -89,6 +89,7 @@ int Main(int argc, char** argv) {
     options.peer_timeout = common.peer_timeout();
     options.session = common.session;
     options.sample_time = config.sample_time;
+    options.protocol = config.protocol;
 
     EndpointDriver<AgentEndpoint> driver(bus);
     WireAgent(driver, axis);

@@ -18,6 +18,7 @@
 #include "coordinator/run_record.h"
 #include "core/process_config.h"
 #include "core/scenario.h"
+#include "core/text_format.h"
 #include "protocol/outboxes.h"
 #include "protocol/session.h"
 #include "protocol/wiring.h"
@@ -64,12 +65,13 @@ int Main(int argc, char** argv) {
     run.repetitions = config.repetitions;
     run.tolerance = config.tolerance;
     run.sample_time = config.sample_time;
+    run.mode = config.protocol.mode;
 
     EndpointDriver<RepetitionCoordinator> driver(bus);
     WireCoordinator(driver, run.num_axes);
     std::cerr << "coordinator: " << config.name << ", session " << run.session << ", "
               << run.num_axes << " axes, p = " << run.steps << ", T = " << run.sample_time
-              << " s, LCM " << bus.url() << '\n';
+              << " s, " << ToString(run.mode) << ", LCM " << bus.url() << '\n';
     RepetitionCoordinator coordinator(
         run, outbox, options,
         [&config](const std::vector<AxisRepetitionReport>& reports) {
@@ -86,6 +88,22 @@ int Main(int argc, char** argv) {
     record.num_axes = config.num_axes;
     record.repetitions = coordinator.repetitions();
     const std::filesystem::path out(out_dir);
+    const plant_status_t& plant = coordinator.plant_status();
+    PlantRunStats stats;
+    stats.mode = ToString(config.protocol.mode);
+    stats.time_scale = config.protocol.time_scale;
+    stats.retransmissions = plant.retransmissions;
+    stats.restarts = plant.restarts;
+    stats.misses = plant.total_misses;
+    stats.overruns = plant.overruns;
+    stats.steps_timed = plant.steps_timed;
+    stats.lateness_p50 = plant.lateness_p50;
+    stats.lateness_p99 = plant.lateness_p99;
+    stats.lateness_max = plant.lateness_max;
+    stats.ignored = plant.ignored_messages;
+    if (!record.repetitions.empty()) {
+      WritePlantStatsCsv(stats, (out / "plant_stats.csv").string());
+    }
     if (exit_code != 0) {
       // Interrupted or failed: keep what was done, said to be partial, and no plots.
       if (record.repetitions.empty()) return exit_code;
@@ -99,7 +117,15 @@ int Main(int argc, char** argv) {
     WriteErrorsCsv(record, (out / "errors.csv").string());
     WriteHistoryCsv(record, (out / "history.csv").string());
     std::cout << "results: " << (out / "errors.csv").string() << ", "
-              << (out / "history.csv").string() << std::endl;
+              << (out / "history.csv").string() << ", " << (out / "plant_stats.csv").string()
+              << std::endl;
+    if (config.protocol.clocked() || config.protocol.mode == ProtocolMode::kRealtime) {
+      std::cout << "plant clock: " << stats.steps_timed << " steps timed, lateness p50 "
+                << FormatShortest(stats.lateness_p50 * 1e6) << " us, p99 "
+                << FormatShortest(stats.lateness_p99 * 1e6) << " us, max "
+                << FormatShortest(stats.lateness_max * 1e6) << " us, overruns " << stats.overruns
+                << "; inputs missed " << stats.misses << std::endl;
+    }
     if (no_plots) return 0;
     // The same title as dlc simulate's plots.
     for (const std::string& plot :

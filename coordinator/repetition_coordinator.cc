@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/tracking_error.h"
+#include "protocol/protocol_mode_wire.h"
 #include "protocol/report_message.h"
 #include "core/text_format.h"
 #include "protocol/channels.h"
@@ -20,7 +21,8 @@ RepetitionCoordinator::RepetitionCoordinator(
       options_(std::move(options)),
       on_repetition_(std::move(on_repetition)),
       pending_(run.num_axes),
-      reported_(run.num_axes, false) {
+      reported_(run.num_axes, false),
+      done_misses_(run.num_axes, 0) {
   plant_heard_ = now;
   Enter(run_.repetitions >= 1 ? Phase::kStarting : Phase::kStopping, now);
 }
@@ -39,6 +41,14 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
   plant_status_ = message;
   const bool running = message.state == plant_status_t::RUNNING;
   const bool done = message.state == plant_status_t::DONE;
+  if (done) {
+    if (message.num_axes == run_.num_axes && message.misses.size() == done_misses_.size()) {
+      done_misses_ = message.misses;
+    } else {
+      ++ignored_.out_of_range;
+      return;
+    }
+  }
   if (phase_ == Phase::kStarting && (running || done)) Enter(Phase::kRunning, now);
   if (phase_ == Phase::kRunning && done) Enter(Phase::kEnding, now);
 }
@@ -68,7 +78,7 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     return;
   }
   std::optional<AxisRepetitionReport> checked = Checked(FromMessage(message));
-  if (!checked) {
+  if (!checked || checked->misses() != done_misses_[axis]) {
     ++ignored_.rejected;
     return;
   }
@@ -181,6 +191,7 @@ void RepetitionCoordinator::Publish(int8_t phase) {
   message.rep = rep_;
   message.steps = run_.steps;
   message.sample_time = run_.sample_time;
+  message.mode = WireMode(run_.mode);
   message.phase = phase;
   outbox_.SendRepetition(message);
 }

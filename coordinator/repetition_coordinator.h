@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/axis_report.h"
+#include "core/protocol_mode.h"
 #include "protocol/outboxes.h"
 #include "protocol/protocol_counters.h"
 #include "dlc/axis_report_t.hpp"
@@ -30,7 +31,8 @@ namespace dlc {
 /// Messages of another session, another repetition, duplicates and malformed reports are
 /// ignored and counted. A report is checked before it is recorded: every number finite, and
 /// its max|e| and rms the ones its own y* and y give (ErrorNormsOf, the learner's function);
-/// one that is not is counted as rejected and the axis stays unreported. No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
+/// one that is not is counted as rejected and the axis stays unreported. So is one whose held
+/// inputs are not as many as the misses the plant counted for that axis (PLANT_STATUS DONE). No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
 /// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel.
 class RepetitionCoordinator {
  public:
@@ -52,6 +54,7 @@ class RepetitionCoordinator {
     int repetitions = 0;
     double tolerance = 0.0;
     double sample_time = 0.0;  ///< T [s], announced with p in every repetition_t
+    ProtocolMode mode = ProtocolMode::kLockstep;  ///< announced likewise
   };
 
   enum class Phase { kStarting, kRunning, kEnding, kStopping, kFinished };
@@ -100,6 +103,7 @@ class RepetitionCoordinator {
   int stops_sent_ = 0;
   std::vector<AxisRepetitionReport> pending_;  // this repetition's reports, by axis
   std::vector<bool> reported_;
+  std::vector<int32_t> done_misses_;  // the plant's misses by axis, from its DONE(rep_)
   std::vector<std::vector<AxisRepetitionReport>> done_;
   plant_status_t plant_status_{};
   std::string failure_;

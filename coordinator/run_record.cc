@@ -200,11 +200,11 @@ std::string ErrorsCsv(const RunRecord& record) {
   size_t rows = 0;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) rows += reports.size();
   TextBuffer out(64 + rows * 56);  // about the widest row: two 24-character doubles
-  out << "rep,axis,max_abs_error,rms_error\n";
+  out << "rep,axis,max_abs_error,rms_error,misses\n";
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     for (const AxisRepetitionReport& report : reports) {
       out << report.rep << ',' << report.axis << ',' << report.max_abs_error << ','
-          << report.rms_error << '\n';
+          << report.rms_error << ',' << report.misses() << '\n';
     }
   }
   return out.Release();
@@ -217,7 +217,7 @@ std::string HistoryCsv(const RunRecord& record) {
   }
   // Reserved once: at p = 10,000 the text is over 100 MB, and regrowing it would copy it all.
   TextBuffer out(64 + rows * 100);
-  out << "rep,axis,k,t,y_desired,y,error,u\n";
+  out << "rep,axis,k,t,y_desired,y,error,u,held\n";
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     for (const AxisRepetitionReport& report : reports) {
       const int p = static_cast<int>(report.input.size());
@@ -226,11 +226,20 @@ std::string HistoryCsv(const RunRecord& record) {
                                     " axis " + std::to_string(report.axis) +
                                     ": desired/output need p + 1 samples for p inputs");
       }
+      if (!report.held.empty() && static_cast<int>(report.held.size()) != p) {
+        throw std::invalid_argument("WriteHistoryCsv: rep " + std::to_string(report.rep) +
+                                    " axis " + std::to_string(report.axis) +
+                                    ": held needs p entries (or none)");
+      }
       for (int k = 0; k <= p; ++k) {
         out << report.rep << ',' << report.axis << ',' << k << ',' << k * record.sample_time
             << ',' << report.desired(k) << ',' << report.output(k) << ','
             << report.desired(k) - report.output(k) << ',';
-        if (k < p) out << report.input(k);
+        if (k < p) {
+          out << report.input(k) << ',' << (report.held.empty() ? 0 : int{report.held[k]});
+        } else {
+          out << ',';
+        }
         out << '\n';
       }
     }
@@ -244,6 +253,17 @@ void WriteErrorsCsv(const RunRecord& record, const std::string& path) {
 
 void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
   WriteFileAtomically(path, HistoryCsv(record));
+}
+
+void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path) {
+  TextBuffer out;
+  out << "mode,time_scale,retransmissions,restarts,misses,overruns,steps_timed,lateness_p50_s,"
+         "lateness_p99_s,lateness_max_s,ignored\n"
+      << stats.mode << ',' << stats.time_scale << ',' << stats.retransmissions << ','
+      << stats.restarts << ',' << stats.misses << ',' << stats.overruns << ','
+      << stats.steps_timed << ',' << stats.lateness_p50 << ',' << stats.lateness_p99 << ','
+      << stats.lateness_max << ',' << stats.ignored << '\n';
+  WriteFileAtomically(path, out.Release());
 }
 
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,

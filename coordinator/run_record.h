@@ -21,14 +21,32 @@ struct RunRecord {
 // Every double in them is the shortest text that strtod reads back as exactly that double
 // (TextBuffer), so a CSV written by one process equals, bit for bit, what another computed.
 
-/// DIR/errors.csv: `rep,axis,max_abs_error,rms_error` (rep from 1, axis from 0), full precision.
+/// DIR/errors.csv: `rep,axis,max_abs_error,rms_error,misses` (rep from 1, axis from 0), full
+/// precision; misses = the held inputs (protocol.mode realtime; else 0).
 void WriteErrorsCsv(const RunRecord& record, const std::string& path);
-/// DIR/history.csv: `rep,axis,k,t,y_desired,y,error,u` for k = 0..p (u empty at k = p). Throws
+/// DIR/history.csv: `rep,axis,k,t,y_desired,y,error,u,held` for k = 0..p (u and held empty at
+/// k = p; held 1 where u(k) is the previous sample's input, held by the plant). Throws
 /// std::invalid_argument, writing nothing, when a report's sample counts disagree.
 void WriteHistoryCsv(const RunRecord& record, const std::string& path);
 /// The texts those write.
 std::string ErrorsCsv(const RunRecord& record);
 std::string HistoryCsv(const RunRecord& record);
+
+/// What the plant said of the whole run on its last PLANT_STATUS, with the run's protocol.
+struct PlantRunStats {
+  std::string mode;          ///< protocol.mode
+  double time_scale = 1.0;   ///< protocol.time_scale
+  long retransmissions = 0;  ///< outputs or histories the plant sent again
+  long restarts = 0;         ///< repetitions run again for an agent's restart request
+  long misses = 0;           ///< inputs held because they missed their deadline
+  long overruns = 0;         ///< clocked steps a whole period late
+  long steps_timed = 0;      ///< clocked steps; the lateness is over these
+  double lateness_p50 = 0.0, lateness_p99 = 0.0, lateness_max = 0.0;  ///< [s]
+  long ignored = 0;          ///< messages the plant ignored
+};
+/// DIR/plant_stats.csv: a header (those fields' names, lateness as lateness_p50_s etc.) and one
+/// row; written atomically.
+void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path);
 
 /// PNG plots in `dir`, all drawn by one gnuplot process: error_history_axis<i>.png (the chosen
 /// repetitions' e(k) against t) and error_per_repetition.png (max_abs_error per repetition, log

@@ -1,5 +1,9 @@
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
 #include <Eigen/Dense>
 
 namespace dlc {
@@ -14,6 +18,12 @@ struct AxisRepetitionReport {
   Eigen::VectorXd desired;     ///< y*(k), k = 0..p
   Eigen::VectorXd output;      ///< y(k), k = 0..p
   Eigen::VectorXd input;       ///< u(k), k = 0..p-1, as applied
+  /// held[k] = 1 where the plant held the previous input because u(k) missed its deadline
+  /// (protocol.mode realtime); empty when nothing can be held (every other mode, a study).
+  std::vector<std::int8_t> held;
+
+  /// Inputs that missed their deadline: the held samples.
+  int misses() const { return static_cast<int>(std::count(held.begin(), held.end(), 1)); }
 };
 
 }  // namespace dlc

@@ -22,10 +22,10 @@ constexpr char kAxisRole[] = "axis_agent";
 constexpr char kCoordinatorRole[] = "coordinator";
 const std::vector<std::string> kAxisConfigKeys = {"role",        "name",     "axis",
                                                   "sample_time", "duration", "learning",
-                                                  "axis_spec"};
+                                                  "axis_spec",   "protocol"};
 const std::vector<std::string> kCoordinatorConfigKeys = {
     "role", "name", "title", "repetitions", "sample_time", "duration", "tolerance", "axes",
-    "plots"};
+    "plots", "protocol"};
 
 int Steps(double duration, double sample_time) {
   return static_cast<int>(std::lround(duration / sample_time));
@@ -93,6 +93,14 @@ void WriteYaml(const std::string& path, const std::string& comment, const YAML::
   WriteFileAtomically(path, std::string(out.c_str()) + "\n");
 }
 
+// The protocol section of an agent's and the coordinator's file.
+YAML::Node ProtocolNode(const ProtocolSpec& protocol) {
+  YAML::Node node(YAML::NodeType::Map);
+  node["mode"] = ToString(protocol.mode);
+  node["time_scale"] = Exact(protocol.time_scale);
+  return node;
+}
+
 }  // namespace
 
 std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides) {
@@ -118,6 +126,7 @@ AxisConfig AxisConfigOf(const Scenario& scenario, int axis) {
   config.duration = scenario.duration;
   config.spec = scenario.axes[axis];
   config.learning = scenario.learning;
+  config.protocol = scenario.protocol;
   return config;
 }
 
@@ -132,6 +141,7 @@ CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::strin
   config.duration = scenario.duration;
   config.tolerance = scenario.tolerance;
   config.plot_repetitions = scenario.plot_repetitions;
+  config.protocol = scenario.protocol;
   return config;
 }
 
@@ -145,6 +155,7 @@ AxisConfig LoadAxisConfig(const std::string& path) {
   config.axis = top.Int("axis", -1);
   if (config.axis < 0) reporter.Fail("axis", "required: this agent's axis, from 0");
   ReadSampling(top, config.sample_time, config.duration);
+  config.protocol = ReadProtocol(top);
   if (std::optional<YAML::Node> learning = top.Get("learning")) {
     config.learning = ReadLearning(MapView(*learning, "learning", reporter));
   }
@@ -168,6 +179,7 @@ CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
   config.num_axes = top.Int("axes", 0);
   if (config.num_axes < 1) reporter.Fail("axes", "required: the number of axes (>= 1)");
   config.plot_repetitions = ReadPlots(top, config.repetitions);
+  config.protocol = ReadProtocol(top);
   return config;
 }
 
@@ -210,6 +222,7 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
     config["duration"] = Exact(resolved.duration);
     if (learning.size() > 0) config["learning"] = learning;
     config["axis_spec"] = axes[i];
+    config["protocol"] = ProtocolNode(resolved.protocol);
     files.axes.push_back((out / ("axis" + std::to_string(i) + ".yaml")).string());
     WriteYaml(files.axes.back(),
               "axis_agent --config: axis " + std::to_string(i) + " of " + resolved.name +
@@ -229,6 +242,7 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   YAML::Node plot_list(YAML::NodeType::Sequence);
   for (int rep : resolved.plot_repetitions) plot_list.push_back(rep);
   coordinator["plots"]["repetitions"] = plot_list;
+  coordinator["protocol"] = ProtocolNode(resolved.protocol);
   files.coordinator = (out / "coordinator.yaml").string();
   WriteYaml(files.coordinator, "coordinator --config: repetitions, p and T, nothing of the "
                                "dynamics or of learning (" + how + ")",

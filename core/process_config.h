@@ -21,6 +21,8 @@ struct AxisConfig {
   double duration = 1.0;
   AxisSpec spec;
   LearningSpec learning;
+  /// protocol: the mode, and time_scale (how long a batch agent waits for its history).
+  ProtocolSpec protocol;
 
   int steps() const;
 };
@@ -37,6 +39,7 @@ struct CoordinatorConfig {
   double duration = 1.0;
   double tolerance = 0.0;
   std::vector<int> plot_repetitions;
+  ProtocolSpec protocol;  ///< the mode is announced to every process
 
   int steps() const;
 };

@@ -41,6 +41,7 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
   ReadRunKeys(top, scenario.repetitions, scenario.sample_time, scenario.duration,
               scenario.tolerance);
 
+  scenario.protocol = ReadProtocol(top);
   ReadPlant(MapView(top.Require("plant", "plant: {type: coupled_lti, ...}"), "plant", reporter),
             scenario.plant);
 

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "core/output_kind.h"
+#include "core/protocol_mode.h"
 #include "core/scenario_error.h"
 #include "core/trajectory.h"
 
@@ -86,6 +87,7 @@ struct Scenario {
   std::vector<AxisSpec> axes;
   LearningSpec learning;
   std::vector<int> plot_repetitions;  ///< repetitions drawn in the error-history plots
+  ProtocolSpec protocol;  ///< how the processes of a distributed run exchange a repetition
 
   int steps() const;
   int num_axes() const { return static_cast<int>(axes.size()); }

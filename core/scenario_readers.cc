@@ -80,6 +80,28 @@ LearningSpec ReadLearning(const MapView& learning) {
   return spec;
 }
 
+ProtocolSpec ReadProtocol(const MapView& top) {
+  ProtocolSpec spec;
+  const std::optional<YAML::Node> node = top.Get("protocol");
+  if (!node) return spec;
+  const MapView protocol(*node, "protocol", top.reporter());
+  protocol.RequireKnownKeys(kProtocolKeys);
+  spec.mode = ParseProtocolMode(
+      protocol.Choice("mode", {"lockstep", "realtime", "batch"}, ToString(spec.mode)));
+  spec.time_scale = protocol.Double("time_scale", spec.time_scale);
+  if (!(spec.time_scale >= 0.0) || !std::isfinite(spec.time_scale)) {
+    top.reporter().Fail("protocol.time_scale",
+                        "must be a finite number >= 0 (got " + FormatNumber(spec.time_scale, 12) +
+                            "); 1 runs at real speed, 0.1 ten times faster");
+  }
+  if (spec.mode == ProtocolMode::kRealtime && spec.time_scale == 0.0) {
+    top.reporter().Fail("protocol.time_scale",
+                        "0 means no clock, but realtime steps on one; set time_scale > 0 (1 is "
+                        "real speed), or mode=batch to play as fast as the plant can");
+  }
+  return spec;
+}
+
 /// Repetition numbers, or `last` for the final one; default [1, 2, 3, 5, 10, last]. Numbers
 /// beyond the run's repetitions are skipped, so `--set repetitions=5` works with any list.
 std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,

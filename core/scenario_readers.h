@@ -26,6 +26,9 @@ std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
                                      const Reporter& reporter);
 /// The plots map of `top` (only `repetitions`), or the default list when it is absent.
 std::vector<int> ReadPlots(const MapView& top, int repetitions);
+/// The protocol map of `top` (mode, time_scale), or the defaults (lockstep) when absent. Refuses
+/// time_scale < 0, and realtime with time_scale 0 (a clock needs a period).
+ProtocolSpec ReadProtocol(const MapView& top);
 /// sample_time and duration (defaults: the values passed in), checked: both > 0 and duration a
 /// whole number of samples.
 void ReadSampling(const MapView& top, double& sample_time, double& duration);

@@ -21,7 +21,8 @@ std::vector<std::string> Union(std::vector<std::string> a, const std::vector<std
 
 const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_time",
                                            "duration", "tolerance",   "plant",
-                                           "axes",     "learning",    "plots"};
+                                           "axes",     "learning",    "plots",
+                                           "protocol"};
 // An axis's trajectory keys, then the keys its learning law may read, which the rules own.
 const std::vector<std::string> kAxisKeys = [] {
   std::vector<std::string> keys = {"trajectory", "offset", "scale", "trajectory_csv"};
@@ -31,6 +32,7 @@ const std::vector<std::string> kAxisKeys = [] {
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
                                                 "refuse_unstable"};
 const std::vector<std::string> kPlotsKeys = {"repetitions"};
+const std::vector<std::string> kProtocolKeys = {"mode", "time_scale"};
 
 const std::vector<std::string>* MapKeys(const std::string& pattern,
                                         const std::string& plant_type) {
@@ -43,6 +45,7 @@ const std::vector<std::string>* MapKeys(const std::string& pattern,
         {"axes.#", kAxisKeys},
         {"learning", kLearningKeys},
         {"plots", kPlotsKeys},
+        {"protocol", kProtocolKeys},
     };
     for (const PlantTypeDescriptor& type : PlantTypes()) {
       maps["plant"] = Union(maps["plant"], type.keys);

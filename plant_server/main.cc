@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/scenario.h"
+#include "core/text_format.h"
 #include "plant_server/plant.h"
 #include "plant_server/plant_endpoint.h"
 #include "protocol/outboxes.h"
@@ -52,14 +53,20 @@ int Main(int argc, char** argv) {
         std::chrono::duration<double, std::milli>(retransmit_ms));
     options.peer_timeout = common.peer_timeout();
     options.session = common.session;
+    options.mode = scenario.protocol.mode;
+    options.time_scale = scenario.protocol.time_scale;
 
     EndpointDriver<PlantEndpoint> driver(bus);
     WirePlant(driver, num_axes);
     PlantEndpoint endpoint(std::move(plant), outbox, options, bus.Now());
     driver.Attach(&endpoint);
     std::cerr << "plant_server: " << scenario.name << ", " << num_axes << " axes, p = "
-              << scenario.steps() << ", T = " << scenario.sample_time << " s, LCM " << bus.url()
-              << '\n';
+              << scenario.steps() << ", T = " << scenario.sample_time << " s, "
+              << ToString(scenario.protocol.mode)
+              << (scenario.protocol.clocked()
+                      ? " on a clock of period T x " + FormatShortest(scenario.protocol.time_scale)
+                      : std::string())
+              << ", LCM " << bus.url() << '\n';
     const bool interrupted = driver.Run();
     return ReportEndOfRun("plant_server", bus, endpoint.Summary(), interrupted,
                           endpoint.failure());

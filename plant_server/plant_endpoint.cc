@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "core/text_format.h"
+#include "protocol/protocol_mode_wire.h"
 #include "protocol/channels.h"
 
 namespace dlc {
@@ -22,8 +24,19 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       answered_(num_axes_, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
       axis_heard_(num_axes_, now),
+      positions_(num_axes_),
+      velocities_(num_axes_),
+      applied_(num_axes_),
+      held_(num_axes_),
+      tables_(num_axes_),
+      has_table_(num_axes_, false),
+      misses_this_rep_(num_axes_, 0),
       restarts_by_axis_(num_axes_, 0) {
   if (options_.session != 0) coordinator_.Pin(options_.session);
+  if (!(options_.time_scale >= 0.0) ||
+      (options_.mode == ProtocolMode::kRealtime && options_.time_scale == 0.0)) {
+    throw std::invalid_argument("plant endpoint: time_scale must be >= 0, and > 0 in realtime");
+  }
 }
 
 void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
@@ -32,7 +45,9 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   // only one this plant can run: before the session is known, a START of another p or T may be
   // anybody's (it is remembered for the failure message); in our session it is a wrong setup.
   const bool opens = message.phase == repetition_t::START;
-  const bool fits = message.steps == plant_->steps() && message.sample_time == plant_->sample_time();
+  const bool fits = message.steps == plant_->steps() &&
+                    message.sample_time == plant_->sample_time() &&
+                    message.mode == WireMode(options_.mode);
   if (opens && !coordinator_.bound() && !coordinator_.pinned() && (!fits || message.rep < 1)) {
     if (!fits) unfit_start_ = SamplingMismatch(message);
     ++ignored_.out_of_range;
@@ -93,6 +108,34 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
     ++ignored_.out_of_range;
     return;
   }
+  if (stage_ != Stage::kLockstep) {
+    // Realtime inputs while playing; acknowledgements of the histories. No restarts: a played
+    // repetition never runs again (a restarted agent gets the whole history instead).
+    const bool ack = stage_ == Stage::kDelivering && message.step == plant_->steps();
+    const bool input = stage_ == Stage::kPlaying && options_.mode == ProtocolMode::kRealtime &&
+                       message.step == plant_->step() && message.step < plant_->steps();
+    if (message.restart || (!ack && !input)) {
+      ++(message.step < plant_->step() ? ignored_.stale : ignored_.out_of_range);
+      return;
+    }
+    if (!std::isfinite(message.u)) {
+      ++ignored_.rejected;
+      return;
+    }
+    axis_heard_[axis] = now;
+    if (answered_[axis]) {
+      ++ignored_.duplicate;
+      return;
+    }
+    answered_[axis] = true;
+    if (input) {
+      inputs_(axis) = message.u;  // applied at the step's deadline
+    } else if (std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; })) {
+      state_ = plant_status_t::DONE;
+      SendStatus();
+    }
+    return;
+  }
   const int k = plant_->step();
   if (message.step < k) {
     ++ignored_.stale;
@@ -150,6 +193,53 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
   }
 }
 
+void PlantEndpoint::OnTable(int axis, const axis_table_t& message, TimePoint now) {
+  if (finished()) return;
+  if (axis < 0 || axis >= num_axes_) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  if (!coordinator_.IsOurs(message.session)) {
+    ++ignored_.foreign_session;
+    return;
+  }
+  if (options_.mode != ProtocolMode::kBatch || message.rep > rep_ ||
+      (message.rep == rep_ && state_ == plant_status_t::IDLE)) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  if (message.rep < rep_ || state_ == plant_status_t::DONE) {
+    ++ignored_.stale;  // a repeated table of a repetition every agent has the history of
+    return;
+  }
+  const auto p = static_cast<std::size_t>(plant_->steps());
+  if (message.num_inputs != plant_->steps() || message.input.size() != p) {
+    ++ignored_.out_of_range;
+    return;
+  }
+  const Eigen::Map<const Eigen::VectorXd> table(message.input.data(), plant_->steps());
+  if (!table.allFinite()) {
+    ++ignored_.rejected;  // before the axis counts as heard, as for a lock-step input
+    return;
+  }
+  axis_heard_[axis] = now;
+  if (has_table_[axis]) {
+    // The agent sends its table at every repeated START until it has the history; the first
+    // table stays, so that no message can change a repetition once it is in.
+    ++(table == tables_[axis] ? ignored_.duplicate : ignored_.conflicting);
+    if (stage_ == Stage::kDelivering && !answered_[axis]) {
+      SendHistory(axis);  // it asks again: it lacks the history (lost, or it was restarted)
+      ++retransmissions_;
+    }
+    return;
+  }
+  tables_[axis] = table;
+  has_table_[axis] = true;
+  if (std::all_of(has_table_.begin(), has_table_.end(), [](bool h) { return h; })) {
+    BeginPlaying(now);
+  }
+}
+
 void PlantEndpoint::OnTimer(TimePoint now) {
   if (finished()) return;
   const std::string silence = coordinator_.Silence(now);
@@ -158,18 +248,23 @@ void PlantEndpoint::OnTimer(TimePoint now) {
     return;
   }
   if (state_ != plant_status_t::RUNNING) return;
+  if (stage_ == Stage::kPlaying) PlayDueSteps(now);
   for (int i = 0; i < num_axes_; ++i) {
-    if (!answered_[i] && now - axis_heard_[i] >= options_.peer_timeout) {
-      Fail("no reply on " + AxisInputChannel(i) + " to rep " + std::to_string(rep_) +
-           " step " + std::to_string(plant_->step()) + " for " + FormatSeconds(options_.peer_timeout) +
+    if (WaitingFor(i) && now - axis_heard_[i] >= options_.peer_timeout) {
+      Fail(WaitDescription(i) + " for " + FormatSeconds(options_.peer_timeout) +
            ": is axis_agent --axis " + std::to_string(i) + " running?");
       return;
     }
   }
-  if (now >= retransmit_at_) {
+  const bool retransmits = stage_ == Stage::kLockstep || stage_ == Stage::kDelivering;
+  if (retransmits && now >= retransmit_at_) {
     for (int i = 0; i < num_axes_; ++i) {
       if (!answered_[i]) {
-        outbox_.SendOutput(i, outputs_[i]);
+        if (stage_ == Stage::kLockstep) {
+          outbox_.SendOutput(i, outputs_[i]);
+        } else {
+          SendHistory(i);
+        }
         ++retransmissions_;
       }
     }
@@ -180,12 +275,47 @@ void PlantEndpoint::OnTimer(TimePoint now) {
 PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
   TimePoint deadline = coordinator_.deadline();
   if (coordinator_.bound() && state_ == plant_status_t::RUNNING) {
-    deadline = std::min(deadline, retransmit_at_);
+    if (stage_ == Stage::kLockstep || stage_ == Stage::kDelivering) {
+      deadline = std::min(deadline, retransmit_at_);
+    }
+    if (stage_ == Stage::kPlaying) deadline = std::min(deadline, step_deadline_);
     for (int i = 0; i < num_axes_; ++i) {
-      if (!answered_[i]) deadline = std::min(deadline, axis_heard_[i] + options_.peer_timeout);
+      if (WaitingFor(i)) deadline = std::min(deadline, axis_heard_[i] + options_.peer_timeout);
     }
   }
   return deadline;
+}
+
+bool PlantEndpoint::WaitingFor(int axis) const {
+  switch (stage_) {
+    case Stage::kLockstep:
+    case Stage::kDelivering:
+      return !answered_[axis];
+    case Stage::kCollecting:
+      return !has_table_[axis];
+    case Stage::kPlaying:
+      return false;  // the clock goes on without anyone
+  }
+  return false;
+}
+
+std::string PlantEndpoint::WaitDescription(int axis) const {
+  const std::string rep = "rep " + std::to_string(rep_);
+  switch (stage_) {
+    case Stage::kCollecting:
+      return "no input table on " + AxisTableChannel(axis) + " for " + rep;
+    case Stage::kDelivering:
+      return "no acknowledgement on " + AxisInputChannel(axis) + " of " +
+             AxisHistoryChannel(axis) + " for " + rep;
+    default:
+      return "no reply on " + AxisInputChannel(axis) + " to " + rep + " step " +
+             std::to_string(plant_->step());
+  }
+}
+
+PlantEndpoint::Duration PlantEndpoint::period() const {
+  return std::chrono::duration_cast<Duration>(
+      std::chrono::duration<double>(plant_->sample_time() * options_.time_scale));
 }
 
 void PlantEndpoint::StartRepetition(int rep, TimePoint now) {
@@ -193,8 +323,113 @@ void PlantEndpoint::StartRepetition(int rep, TimePoint now) {
   state_ = plant_status_t::RUNNING;
   plant_->Reset();
   std::fill(axis_heard_.begin(), axis_heard_.end(), now);
-  PublishStep(now);
+  std::fill(misses_this_rep_.begin(), misses_this_rep_.end(), 0);
+  switch (options_.mode) {
+    case ProtocolMode::kLockstep:
+      stage_ = Stage::kLockstep;
+      PublishStep(now);
+      break;
+    case ProtocolMode::kRealtime:
+      BeginPlaying(now);
+      PublishStep(now);
+      break;
+    case ProtocolMode::kBatch:
+      stage_ = Stage::kCollecting;
+      std::fill(has_table_.begin(), has_table_.end(), false);
+      break;
+  }
   SendStatus();
+}
+
+void PlantEndpoint::BeginPlaying(TimePoint now) {
+  stage_ = Stage::kPlaying;
+  const int p = plant_->steps();
+  for (int i = 0; i < num_axes_; ++i) {
+    positions_[i].resize(p + 1);
+    velocities_[i].resize(p + 1);
+    applied_[i].resize(p);
+    held_[i].assign(p, 0);
+  }
+  RecordMeasurement();
+  std::fill(answered_.begin(), answered_.end(), false);
+  inputs_.setZero();
+  if (options_.mode == ProtocolMode::kBatch && options_.time_scale == 0.0) {
+    while (plant_->step() < p) PlayStep();  // as fast as the plant can
+    EnterDelivering(now);
+    return;
+  }
+  step_deadline_ = now + period();
+}
+
+void PlantEndpoint::RecordMeasurement() {
+  const std::vector<JointMeasurement> measured = plant_->Measure();
+  const int k = plant_->step();
+  const bool velocity = plant_->has_velocity();
+  for (int i = 0; i < num_axes_; ++i) {
+    positions_[i](k) = measured[i].position;
+    velocities_[i](k) = velocity ? measured[i].velocity : std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+void PlantEndpoint::PlayStep() {
+  const int k = plant_->step();
+  for (int i = 0; i < num_axes_; ++i) {
+    double u;
+    if (options_.mode == ProtocolMode::kBatch) {
+      u = tables_[i](k);
+    } else if (answered_[i]) {
+      u = inputs_(i);
+    } else {
+      // Missed: the actuator keeps what it had, the previous sample's input (at k = 0 the
+      // servo alone, no learned input yet).
+      u = k > 0 ? applied_[i](k - 1) : 0.0;
+      held_[i][k] = 1;
+      ++misses_this_rep_[i];
+      ++total_misses_;
+    }
+    applied_[i](k) = u;
+    inputs_(i) = u;
+  }
+  plant_->Step(inputs_);
+  RecordMeasurement();
+  std::fill(answered_.begin(), answered_.end(), false);
+}
+
+void PlantEndpoint::PlayDueSteps(TimePoint now) {
+  const Duration each = period();
+  while (stage_ == Stage::kPlaying && now >= step_deadline_) {
+    lateness_.Record(now - step_deadline_, each);
+    PlayStep();
+    step_deadline_ += each;  // absolute deadlines: a late step does not delay the next ones
+    if (plant_->step() == plant_->steps()) {
+      EnterDelivering(now);
+    } else if (options_.mode == ProtocolMode::kRealtime) {
+      PublishStep(now);
+    }
+  }
+}
+
+void PlantEndpoint::EnterDelivering(TimePoint now) {
+  stage_ = Stage::kDelivering;
+  std::fill(answered_.begin(), answered_.end(), false);
+  std::fill(axis_heard_.begin(), axis_heard_.end(), now);
+  for (int i = 0; i < num_axes_; ++i) SendHistory(i);
+  retransmit_at_ = now + options_.retransmit_interval;
+}
+
+void PlantEndpoint::SendHistory(int axis) {
+  axis_history_t history;
+  history.utime = 0;
+  history.session = coordinator_.session();
+  history.rep = rep_;
+  history.num_samples = plant_->steps() + 1;
+  history.position.assign(positions_[axis].data(), positions_[axis].data() + positions_[axis].size());
+  history.velocity.assign(velocities_[axis].data(),
+                          velocities_[axis].data() + velocities_[axis].size());
+  history.num_inputs = plant_->steps();
+  history.input.assign(applied_[axis].data(), applied_[axis].data() + applied_[axis].size());
+  history.held = held_[axis];
+  outbox_.SendHistory(axis, history);
 }
 
 void PlantEndpoint::PublishStep(TimePoint now) {
@@ -224,6 +459,14 @@ void PlantEndpoint::SendStatus() {
   status.ignored_messages = ignored_.total();
   status.retransmissions = retransmissions_;
   status.restarts = restarts_;
+  status.num_axes = num_axes_;
+  status.misses.assign(misses_this_rep_.begin(), misses_this_rep_.end());
+  status.total_misses = total_misses_;
+  status.steps_timed = lateness_.count();
+  status.lateness_p50 = lateness_.Quantile(0.5);
+  status.lateness_p99 = lateness_.Quantile(0.99);
+  status.lateness_max = lateness_.max();
+  status.overruns = lateness_.overruns();
   outbox_.SendStatus(status);
 }
 
@@ -231,9 +474,10 @@ void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " +
 
 std::string PlantEndpoint::SamplingMismatch(const repetition_t& message) const {
   return "the coordinator runs p = " + std::to_string(message.steps) + " samples of T = " +
-         FormatShortest(message.sample_time) + " s, this plant p = " +
-         std::to_string(plant_->steps()) + " of T = " + FormatShortest(plant_->sample_time()) +
-         " s: give every process the files of one dlc split (or the same scenario and --set "
+         FormatShortest(message.sample_time) + " s in " + WireModeName(message.mode) +
+         " mode, this plant p = " + std::to_string(plant_->steps()) + " of T = " +
+         FormatShortest(plant_->sample_time()) + " s in " + ToString(options_.mode) +
+         " mode: give every process the files of one dlc split (or the same scenario and --set "
          "options)";
 }
 
@@ -241,7 +485,11 @@ std::string PlantEndpoint::Summary() const {
   return "plant_server: session " + std::to_string(coordinator_.session()) + ", last rep " +
          std::to_string(rep_) + ", " + ignored_.ToString() + ", retransmissions " +
          std::to_string(retransmissions_) + ", repetitions restarted " + std::to_string(restarts_) + " (most in one repetition " +
-         std::to_string(most_restarts_in_a_rep_) + ")";
+         std::to_string(most_restarts_in_a_rep_) + ")" +
+         (options_.mode == ProtocolMode::kLockstep
+              ? std::string()
+              : ", " + ToString(options_.mode) + ": misses " + std::to_string(total_misses_) +
+                    (lateness_.count() > 0 ? ", " + lateness_.Summary() : std::string()));
 }
 
 }  // namespace dlc

@@ -6,22 +6,26 @@
 
 #include <Eigen/Dense>
 
+#include "core/lateness_stats.h"
+#include "core/protocol_mode.h"
 #include "protocol/coordinator_watch.h"
 #include "protocol/outboxes.h"
 #include "protocol/protocol_counters.h"
+#include "dlc/axis_history_t.hpp"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
+#include "dlc/axis_table_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
 #include "plant_server/plant.h"
 
 namespace dlc {
 
-/// The plant's side of the lock-step repetition protocol, as a plain class: decoded messages in,
-/// messages out through an Outbox, time given by the caller. plant_server's main wires it to LCM.
+/// The plant's side of the repetition protocol, as a plain class: decoded messages in, messages
+/// out through an Outbox, time given by the caller. plant_server's main wires it to LCM.
 ///
-/// State machine (session s is Options::session when given, else adopted from the first START
-/// on DLC_REPETITION):
+/// State machine of protocol.mode lockstep (session s is Options::session when given, else
+/// adopted from the first START on DLC_REPETITION):
 ///
 ///   IDLE --START(s,j)--> RUNNING(j, k=0): Reset(); publish AXIS<i>_OUTPUT(j,0) for every i
 ///   RUNNING(j,k) --AXIS<i>_INPUT(j,k)--> store u_i(k); once every axis has answered step k:
@@ -35,6 +39,23 @@ namespace dlc {
 ///   RUNNING(j,k) --retransmit timer--> AXIS<i>_OUTPUT(j,k) again for every axis not answered
 ///   DONE(j) --START(s,j+1)--> RUNNING(j+1, 0)
 ///   any --STOP(s)--> stopped()
+///
+/// protocol.mode realtime: the plant steps on its clock, not on the inputs. With period
+/// P = T * time_scale and t0 the time START(j) was heard:
+///   START(j): Reset(); publish every AXIS<i>_OUTPUT(j, 0)
+///   at t0 + (k+1) P, k = 0..p-1: u_i(k) = the AXIS<i>_INPUT(j, k) heard by then, or else u_i(k-1)
+///        held (0 at k = 0) and counted as a miss of axis i; Step(u(k)); publish AXIS<i>_OUTPUT(j,
+///        k+1). Inputs for an earlier step come too late and are counted stale.
+///   after step p: publish AXIS<i>_HISTORY(j) (y, the applied u, which were held) to every axis,
+///        again every retransmit interval until AXIS<i>_INPUT(j, p) acknowledges it --> DONE(j)
+/// protocol.mode batch: no per-sample traffic.
+///   START(j): Reset(); wait for every AXIS<i>_TABLE(j) (the agents send it again at every
+///        repeated START, so a lost table comes again); then play it, on the clock as above
+///        (time_scale > 0) or at once (time_scale 0); then the histories as in realtime.
+///   A table again while the histories wait for acknowledgement: that agent lacks its history
+///   (lost, or the agent was restarted): it is sent again at once.
+/// The clocked steps' lateness (how long after t0 + (k+1) P each ran) is kept for the run
+/// (timing()); a step a whole period late is an overrun.
 ///
 /// Every START/END that is not new (the coordinator's heartbeat) is answered with PLANT_STATUS,
 /// so a lost status is recovered. Messages of another session, an earlier repetition or step
@@ -60,6 +81,11 @@ class PlantEndpoint {
     /// repetition. A sender asking at every step (64,590 re-runs in 25 s before this bound) is
     /// stopped after 100.
     int max_restarts_per_repetition = 100;
+    /// protocol.mode, checked against every repetition_t: a run of another mode is refused.
+    ProtocolMode mode = ProtocolMode::kLockstep;
+    /// The clock's period is T * time_scale (protocol.time_scale). Realtime needs > 0; batch
+    /// plays at once with 0; lockstep has no clock.
+    double time_scale = 1.0;
   };
 
   /// `plant` must outlive nothing: the endpoint owns it. `outbox` must outlive the endpoint.
@@ -68,6 +94,8 @@ class PlantEndpoint {
   void OnRepetition(const repetition_t& message, TimePoint now);
   /// An AXIS<axis>_INPUT message (the channel's axis, not a field of the message).
   void OnInput(int axis, const axis_input_t& message, TimePoint now);
+  /// An AXIS<axis>_TABLE message (batch).
+  void OnTable(int axis, const axis_table_t& message, TimePoint now);
   /// Call at (or after) next_deadline(): retransmissions and peer timeouts.
   void OnTimer(TimePoint now);
   TimePoint next_deadline() const;
@@ -86,12 +114,36 @@ class PlantEndpoint {
   /// Repetitions run again from step 0 (restart requests accepted), in all / in the current one.
   int64_t restarts() const { return restarts_; }
   int restarts_this_repetition() const { return restarts_this_rep_; }
+  /// Inputs that missed their deadline (realtime), in all and by axis in the current repetition.
+  int64_t misses() const { return total_misses_; }
+  const std::vector<int>& misses_this_repetition() const { return misses_this_rep_; }
+  /// How late the clocked steps ran (realtime; batch with time_scale > 0).
+  const LatenessStats& timing() const { return lateness_; }
   /// One line for the log at exit: counters.
   std::string Summary() const;
 
  private:
+  // Where a running repetition is. kLockstep: waiting for step k's inputs. kCollecting (batch):
+  // waiting for the tables. kPlaying (realtime, batch): stepping on the clock. kDelivering
+  // (realtime, batch): the histories sent, waiting for their acknowledgements.
+  enum class Stage { kLockstep, kCollecting, kPlaying, kDelivering };
+
   void StartRepetition(int rep, TimePoint now);
   void PublishStep(TimePoint now);
+  // Measures the current step into the repetition's history (realtime, batch).
+  void RecordMeasurement();
+  // Starts playing the repetition (realtime at its START; batch once every table is in).
+  void BeginPlaying(TimePoint now);
+  // One step of a played repetition: the inputs the mode gives sample k (table, heard or held).
+  void PlayStep();
+  // The clocked steps due at `now`, each timed against its deadline.
+  void PlayDueSteps(TimePoint now);
+  void EnterDelivering(TimePoint now);
+  void SendHistory(int axis);
+  // True while the repetition waits for something from `axis`, which may time out.
+  bool WaitingFor(int axis) const;
+  std::string WaitDescription(int axis) const;
+  Duration period() const;
   void SendStatus();
   void Fail(const std::string& why);
   // One line saying that `message`'s p or T is not this plant's, and the fix.
@@ -110,6 +162,17 @@ class PlantEndpoint {
   TimePoint retransmit_at_;
   CoordinatorWatch coordinator_;        // the run's session; is the coordinator alive?
   std::vector<TimePoint> axis_heard_;   // last useful AXIS<i>_INPUT, or start of the wait
+
+  Stage stage_ = Stage::kLockstep;
+  TimePoint step_deadline_;             // kPlaying: when step k is applied
+  std::vector<Eigen::VectorXd> positions_, velocities_;  // y(0..p) by axis (realtime, batch)
+  std::vector<Eigen::VectorXd> applied_;                 // u(0..p-1) by axis, as applied
+  std::vector<std::vector<int8_t>> held_;                // by axis and sample
+  std::vector<Eigen::VectorXd> tables_;                  // batch: each axis's table
+  std::vector<bool> has_table_;
+  std::vector<int> misses_this_rep_;
+  int64_t total_misses_ = 0;
+  LatenessStats lateness_;
 
   bool stopped_ = false;
   std::string failure_;

@@ -18,6 +18,8 @@ std::string AxisChannel(int axis, const char* suffix) {
 std::string RepetitionChannel() { return "DLC_REPETITION"; }
 std::string AxisOutputChannel(int axis) { return AxisChannel(axis, "OUTPUT"); }
 std::string AxisInputChannel(int axis) { return AxisChannel(axis, "INPUT"); }
+std::string AxisTableChannel(int axis) { return AxisChannel(axis, "TABLE"); }
+std::string AxisHistoryChannel(int axis) { return AxisChannel(axis, "HISTORY"); }
 std::string AxisReportChannel(int axis) { return AxisChannel(axis, "REPORT"); }
 std::string PlantStatusChannel() { return "PLANT_STATUS"; }
 

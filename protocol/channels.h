@@ -13,6 +13,11 @@ std::string RepetitionChannel();
 std::string AxisOutputChannel(int axis);
 /// Agent `axis` -> plant: axis_input_t, the learning input for one sample.
 std::string AxisInputChannel(int axis);
+/// Agent `axis` -> plant: axis_table_t, the whole input of one repetition (protocol.mode batch).
+std::string AxisTableChannel(int axis);
+/// Plant -> agent `axis`: axis_history_t, what was applied and measured in one repetition
+/// (protocol.mode realtime and batch).
+std::string AxisHistoryChannel(int axis);
 /// Agent `axis` -> coordinator: axis_report_t, the result of one repetition.
 std::string AxisReportChannel(int axis);
 /// Plant -> coordinator: plant_status_t.

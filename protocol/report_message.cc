@@ -1,5 +1,7 @@
 #include "protocol/report_message.h"
 
+#include <algorithm>
+
 namespace dlc {
 namespace {
 
@@ -26,6 +28,8 @@ axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session) {
   message.output = ToStdVector(report.output);
   message.num_inputs = static_cast<int32_t>(report.input.size());
   message.input = ToStdVector(report.input);
+  // Always p entries on the wire (the count is num_inputs'): none held when the report has none.
+  message.held = report.held.empty() ? std::vector<int8_t>(report.input.size(), 0) : report.held;
   return message;
 }
 
@@ -38,6 +42,9 @@ AxisRepetitionReport FromMessage(const axis_report_t& message) {
   report.desired = ToEigenVector(message.desired);
   report.output = ToEigenVector(message.output);
   report.input = ToEigenVector(message.input);
+  if (std::any_of(message.held.begin(), message.held.end(), [](int8_t h) { return h != 0; })) {
+    report.held = message.held;
+  }
   return report;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 
+#include "dlc/axis_history_t.hpp"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "dlc/axis_report_t.hpp"
+#include "dlc/axis_table_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
 #include "protocol/channels.h"
@@ -16,7 +18,8 @@ namespace dlc {
 // axis_agent, coordinator, the tests and the benchmarks all use. Templates over the endpoint
 // type, so that this room needs none of the endpoints' code (and their models) to link.
 
-/// The plant hears DLC_REPETITION (OnRepetition) and every AXIS<i>_INPUT (OnInput(i, ...)).
+/// The plant hears DLC_REPETITION (OnRepetition), every AXIS<i>_INPUT (OnInput(i, ...)) and
+/// every AXIS<i>_TABLE (OnTable(i, ...)).
 template <class PlantEndpointT>
 void WirePlant(EndpointDriver<PlantEndpointT>& driver, int num_axes) {
   using Now = ProtocolClock::time_point;
@@ -27,10 +30,14 @@ void WirePlant(EndpointDriver<PlantEndpointT>& driver, int num_axes) {
     driver.template Subscribe<axis_input_t>(
         AxisInputChannel(i),
         [i](PlantEndpointT& e, const axis_input_t& m, Now now) { e.OnInput(i, m, now); });
+    driver.template Subscribe<axis_table_t>(
+        AxisTableChannel(i),
+        [i](PlantEndpointT& e, const axis_table_t& m, Now now) { e.OnTable(i, m, now); });
   }
 }
 
-/// Agent `axis` hears DLC_REPETITION and its own AXIS<axis>_OUTPUT, nothing else.
+/// Agent `axis` hears DLC_REPETITION and its own AXIS<axis>_OUTPUT and AXIS<axis>_HISTORY,
+/// nothing else.
 template <class AgentEndpointT>
 void WireAgent(EndpointDriver<AgentEndpointT>& driver, int axis) {
   using Now = ProtocolClock::time_point;
@@ -40,6 +47,9 @@ void WireAgent(EndpointDriver<AgentEndpointT>& driver, int axis) {
   driver.template Subscribe<axis_output_t>(
       AxisOutputChannel(axis),
       [](AgentEndpointT& e, const axis_output_t& m, Now now) { e.OnOutput(m, now); });
+  driver.template Subscribe<axis_history_t>(
+      AxisHistoryChannel(axis),
+      [](AgentEndpointT& e, const axis_history_t& m, Now now) { e.OnHistory(m, now); });
 }
 
 /// The coordinator hears PLANT_STATUS and every AXIS<i>_REPORT (OnReport(i, ...)).

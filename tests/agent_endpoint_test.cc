@@ -22,7 +22,9 @@ using std::chrono::seconds;
 struct RecordingOutbox : AgentEndpoint::Outbox {
   std::vector<axis_input_t> inputs;
   std::vector<axis_report_t> reports;
+  std::vector<axis_table_t> tables;
   void SendInput(const axis_input_t& m) override { inputs.push_back(m); }
+  void SendTable(const axis_table_t& m) override { tables.push_back(m); }
   void SendReport(const axis_report_t& m) override { reports.push_back(m); }
 };
 
@@ -268,7 +270,7 @@ TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearE
   repetition_t start_t = Repetition(1, repetition_t::START);
   start_t.sample_time = scenario_.sample_time / 2;
   other_t->OnRepetition(start_t, t0_);
-  EXPECT_NE(other_t->failure().find("T = 0.01 s, this agent's configuration 50 of T = 0.02 s"),
+  EXPECT_NE(other_t->failure().find("T = 0.01 s in lockstep mode, this agent's configuration 50 of T = 0.02 s"),
             std::string::npos)
       << other_t->failure();
   EXPECT_NE(other_t->failure().find("dlc split"), std::string::npos);

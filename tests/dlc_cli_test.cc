@@ -72,7 +72,7 @@ TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
 
   const std::vector<std::string> errors = Lines(out / "errors.csv");
   ASSERT_EQ(errors.size(), 1u + 51 * 2);
-  EXPECT_EQ(errors.front(), "rep,axis,max_abs_error,rms_error");
+  EXPECT_EQ(errors.front(), "rep,axis,max_abs_error,rms_error,misses");
   // The acceptance: every axis below 1e-3 at repetition 51.
   for (size_t row = errors.size() - 2; row < errors.size(); ++row) {
     std::stringstream fields(errors[row]);
@@ -86,9 +86,9 @@ TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
 
   const std::vector<std::string> history = Lines(out / "history.csv");
   ASSERT_EQ(history.size(), 1u + 51 * 2 * (50 + 1));
-  EXPECT_EQ(history.front(), "rep,axis,k,t,y_desired,y,error,u");
+  EXPECT_EQ(history.front(), "rep,axis,k,t,y_desired,y,error,u,held");
   EXPECT_EQ(history.back().substr(0, 10), "51,1,50,1,");
-  EXPECT_EQ(history.back().back(), ',');  // no u at k = p
+  EXPECT_EQ(history.back().substr(history.back().size() - 2), ",,");  // no u, no held at k = p
 
   for (const char* png : {"error_history_axis0.png", "error_history_axis1.png",
                           "error_per_repetition.png"}) {

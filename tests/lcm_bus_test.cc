@@ -136,6 +136,7 @@ TEST(LcmBusTest, VariableLengthMessageRoundTrips) {
   sent.output = {0.0, 0.11, 0.19, 0.31};
   sent.num_inputs = 3;
   sent.input = {1.0, -2.0, 3.5};
+  sent.held = {0, 1, 0};
   axis_report_t got{};
   node.Subscribe<axis_report_t>(AxisReportChannel(1), [&](const axis_report_t& m) {
     got = m;
@@ -146,6 +147,7 @@ TEST(LcmBusTest, VariableLengthMessageRoundTrips) {
   EXPECT_EQ(got.desired, sent.desired);
   EXPECT_EQ(got.output, sent.output);
   EXPECT_EQ(got.input, sent.input);
+  EXPECT_EQ(got.held, sent.held);
   EXPECT_EQ(got.axis, 1);
 }
 

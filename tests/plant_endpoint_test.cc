@@ -21,7 +21,9 @@ using std::chrono::seconds;
 struct RecordingOutbox : PlantEndpoint::Outbox {
   std::vector<std::pair<int, axis_output_t>> outputs;
   std::vector<plant_status_t> statuses;
+  std::vector<std::pair<int, axis_history_t>> histories;
   void SendOutput(int axis, const axis_output_t& m) override { outputs.emplace_back(axis, m); }
+  void SendHistory(int axis, const axis_history_t& m) override { histories.emplace_back(axis, m); }
   void SendStatus(const plant_status_t& m) override { statuses.push_back(m); }
 };
 
@@ -301,7 +303,7 @@ TEST_F(PlantEndpointTest, AStartOfAnotherSampleTimeIsRefusedInOurSessionAndIgnor
   EXPECT_EQ(endpoint_.ignored().out_of_range, 1);
   // ... and if nothing else comes, the timeout says what was heard.
   endpoint_.OnTimer(t0_ + seconds(10));
-  EXPECT_NE(endpoint_.failure().find("T = 0.04 s, this plant p = 50 of T = 0.02 s"),
+  EXPECT_NE(endpoint_.failure().find("T = 0.04 s in lockstep mode, this plant p = 50 of T = 0.02 s"),
             std::string::npos)
       << endpoint_.failure();
 

@@ -43,11 +43,14 @@ struct RecordingOutbox : RepetitionCoordinator::Outbox {
   void SendRepetition(const repetition_t& m) override { sent.push_back(m); }
 };
 
-plant_status_t Status(int rep, int8_t state, int64_t session = kSession) {
+/// The plant's status for a run of `num_axes` axes, none of whose inputs was missed.
+plant_status_t Status(int rep, int8_t state, int64_t session = kSession, int num_axes = 2) {
   plant_status_t m{};
   m.session = session;
   m.rep = rep;
   m.state = state;
+  m.num_axes = num_axes;
+  m.misses.assign(num_axes, 0);
   return m;
 }
 

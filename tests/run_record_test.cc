@@ -42,6 +42,10 @@ RunRecord MakeRecord(int repetitions, int axes, int p) {
       report.output = report.desired.array() - std::pow(0.37, rep) / (axis + 3.0) *
                                                    Eigen::ArrayXd::LinSpaced(p + 1, 0.0, 1.0);
       report.input = Eigen::VectorXd::LinSpaced(p, 1.0 / 3.0, 2.0 / 3.0) * rep;
+      if (axis == 1 && rep % 2 == 0) {  // some with held inputs (a realtime run), some without
+        report.held.assign(p, 0);
+        for (int k = 0; k < p; k += 3) report.held[k] = 1;
+      }
       const Eigen::VectorXd e = (report.desired - report.output).tail(p);
       report.max_abs_error = e.cwiseAbs().maxCoeff();
       report.rms_error = std::sqrt(e.squaredNorm() / p);
@@ -59,16 +63,17 @@ TEST(RunRecordTest, ErrorsCsvHasTheHeaderAndRoundTripsEveryValue) {
   WriteErrorsCsv(record, path.string());
   const std::vector<std::string> lines = Lines(path);
   ASSERT_EQ(lines.size(), 1u + 4 * 2);
-  EXPECT_EQ(lines[0], "rep,axis,max_abs_error,rms_error");
+  EXPECT_EQ(lines[0], "rep,axis,max_abs_error,rms_error,misses");
   for (int rep = 1; rep <= 4; ++rep) {
     for (int axis = 0; axis < 2; ++axis) {
       const std::vector<std::string> fields = Fields(lines[1 + (rep - 1) * 2 + axis]);
-      ASSERT_EQ(fields.size(), 4u);
+      ASSERT_EQ(fields.size(), 5u);
       EXPECT_EQ(fields[0], std::to_string(rep));
       EXPECT_EQ(fields[1], std::to_string(axis));
       const AxisRepetitionReport& report = record.repetitions[rep - 1][axis];
       EXPECT_EQ(Parse(fields[2]), report.max_abs_error);  // bit for bit
       EXPECT_EQ(Parse(fields[3]), report.rms_error);
+      EXPECT_EQ(fields[4], std::to_string(report.misses()));
     }
   }
 }
@@ -81,14 +86,14 @@ TEST(RunRecordTest, HistoryCsvHasOneRowPerSampleAndNoInputAtTheLastStep) {
   WriteHistoryCsv(record, path.string());
   const std::vector<std::string> lines = Lines(path);
   ASSERT_EQ(lines.size(), 1u + repetitions * axes * (p + 1));
-  EXPECT_EQ(lines[0], "rep,axis,k,t,y_desired,y,error,u");
+  EXPECT_EQ(lines[0], "rep,axis,k,t,y_desired,y,error,u,held");
   size_t row = 1;
   for (int rep = 1; rep <= repetitions; ++rep) {
     for (int axis = 0; axis < axes; ++axis) {
       const AxisRepetitionReport& report = record.repetitions[rep - 1][axis];
       for (int k = 0; k <= p; ++k, ++row) {
         const std::vector<std::string> f = Fields(lines[row]);
-        ASSERT_EQ(f.size(), 8u) << lines[row];
+        ASSERT_EQ(f.size(), 9u) << lines[row];
         EXPECT_EQ(f[0], std::to_string(rep));
         EXPECT_EQ(f[1], std::to_string(axis));
         EXPECT_EQ(f[2], std::to_string(k));
@@ -98,8 +103,10 @@ TEST(RunRecordTest, HistoryCsvHasOneRowPerSampleAndNoInputAtTheLastStep) {
         EXPECT_EQ(Parse(f[6]), report.desired(k) - report.output(k));
         if (k < p) {
           EXPECT_EQ(Parse(f[7]), report.input(k));
+          EXPECT_EQ(f[8], report.held.empty() ? "0" : std::to_string(report.held[k]));
         } else {
           EXPECT_EQ(f[7], "") << "u(p) does not exist";
+          EXPECT_EQ(f[8], "");
         }
       }
     }
@@ -189,7 +196,7 @@ TEST(RunRecordTest, CsvNumbersParseBackBitForBit) {
   const std::vector<std::string> errors = Lines(dir / "errors.csv");
   ASSERT_EQ(errors.size(), 2u);
   const std::vector<std::string> e = Fields(errors[1]);
-  ASSERT_EQ(e.size(), 4u);
+  ASSERT_EQ(e.size(), 5u);
   EXPECT_EQ(Bits(Parse(e[2])), Bits(report.max_abs_error)) << e[2];
   EXPECT_EQ(Bits(Parse(e[3])), Bits(report.rms_error)) << e[3];
 
@@ -197,7 +204,7 @@ TEST(RunRecordTest, CsvNumbersParseBackBitForBit) {
   ASSERT_EQ(history.size(), 1u + report.desired.size());
   for (int k = 0; k < report.desired.size(); ++k) {
     const std::vector<std::string> f = Fields(history[1 + k]);
-    ASSERT_EQ(f.size(), 8u) << history[1 + k];
+    ASSERT_EQ(f.size(), 9u) << history[1 + k];
     EXPECT_EQ(Bits(Parse(f[3])), Bits(k * record.sample_time)) << f[3];
     EXPECT_EQ(Bits(Parse(f[4])), Bits(report.desired(k))) << f[4];
     EXPECT_EQ(Bits(Parse(f[5])), Bits(report.output(k))) << f[5];

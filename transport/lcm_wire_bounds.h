@@ -3,9 +3,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "dlc/axis_history_t.hpp"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "dlc/axis_report_t.hpp"
+#include "dlc/axis_table_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
 #include "transport/wire_bounds.h"
@@ -22,32 +24,51 @@ template <>
 struct WireBounds<axis_output_t> : wire::FixedSize<axis_output_t> {};
 template <>
 struct WireBounds<axis_input_t> : wire::FixedSize<axis_input_t> {};
-template <>
-struct WireBounds<plant_status_t> : wire::FixedSize<plant_status_t> {};
+// The variable-size types, walked field by field in the order of their .lcm definition (int64 8,
+// int32 4, double 8, int8 1 bytes). wire_bounds_test checks every walk against the generated
+// encoder, so a changed .lcm cannot drift silently.
 
-/// axis_report_t (lcmtypes/axis_report_t.lcm): the fixed fields, num_samples, desired and
-/// output (num_samples doubles each), num_inputs, input (num_inputs doubles). True only when
-/// both counts are >= 0 and the message's encoded size is exactly `size`.
+/// plant_status_t: utime, session, rep, step, state, ignored, retransmissions, restarts;
+/// num_axes, misses[num_axes] (int32); total_misses, steps_timed, 3 doubles, overruns.
+template <>
+struct WireBounds<plant_status_t> {
+  static bool Check(const std::uint8_t* data, std::size_t size) {
+    wire::Walker w(data, size);
+    return wire::HasFingerprint<plant_status_t>(data, size) && w.Fixed(8 + 8 + 4 + 4 + 1 + 8 + 8 + 8) &&
+           w.Counted(4) && w.Fixed(8 + 8 + 3 * 8 + 8) && w.AtEnd();
+  }
+};
+
+/// axis_report_t: utime, session, rep, axis, max_abs_error, rms_error; num_samples, desired and
+/// output (doubles); num_inputs, input (double) and held (int8). 64-bit arithmetic: 2 * 8 *
+/// (2^31 - 1) does not fit an int, which is how LCM's own check is fooled.
 template <>
 struct WireBounds<axis_report_t> {
   static bool Check(const std::uint8_t* data, std::size_t size) {
-    // Offsets after the fingerprint, in the order of lcmtypes/axis_report_t.lcm: utime, session
-    // (int64), rep, axis (int32), max_abs_error, rms_error (double). wire_bounds_test checks them
-    // against the generated encoder, so a changed .lcm cannot drift silently.
-    constexpr std::uint64_t kNumSamplesAt = 8 + 8 + 8 + 4 + 4 + 8 + 8;
-    if (!wire::HasFingerprint<axis_report_t>(data, size)) return false;
-    // 64-bit arithmetic: 2 * 8 * (2^31 - 1) does not fit an int, which is how LCM's own check
-    // is fooled.
-    const std::uint64_t available = size;
-    if (available < kNumSamplesAt + 4) return false;
-    const std::int64_t num_samples = wire::ReadInt32(data, kNumSamplesAt);
-    if (num_samples < 0) return false;
-    const std::uint64_t num_inputs_at =
-        kNumSamplesAt + 4 + 2 * 8 * static_cast<std::uint64_t>(num_samples);
-    if (available < num_inputs_at + 4) return false;
-    const std::int64_t num_inputs = wire::ReadInt32(data, num_inputs_at);
-    if (num_inputs < 0) return false;
-    return available == num_inputs_at + 4 + 8 * static_cast<std::uint64_t>(num_inputs);
+    wire::Walker w(data, size);
+    return wire::HasFingerprint<axis_report_t>(data, size) && w.Fixed(8 + 8 + 4 + 4 + 8 + 8) &&
+           w.Counted(8 + 8) && w.Counted(8 + 1) && w.AtEnd();
+  }
+};
+
+/// axis_table_t: utime, session, rep; num_inputs, input (double).
+template <>
+struct WireBounds<axis_table_t> {
+  static bool Check(const std::uint8_t* data, std::size_t size) {
+    wire::Walker w(data, size);
+    return wire::HasFingerprint<axis_table_t>(data, size) && w.Fixed(8 + 8 + 4) && w.Counted(8) &&
+           w.AtEnd();
+  }
+};
+
+/// axis_history_t: utime, session, rep; num_samples, position and velocity (doubles);
+/// num_inputs, input (double) and held (int8).
+template <>
+struct WireBounds<axis_history_t> {
+  static bool Check(const std::uint8_t* data, std::size_t size) {
+    wire::Walker w(data, size);
+    return wire::HasFingerprint<axis_history_t>(data, size) && w.Fixed(8 + 8 + 4) &&
+           w.Counted(8 + 8) && w.Counted(8 + 1) && w.AtEnd();
   }
 };
 

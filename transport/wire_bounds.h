@@ -57,5 +57,39 @@ struct FixedSize {
   }
 };
 
+/// Walks an encoded message of fixed fields and int32-counted arrays, in the order of its .lcm
+/// definition, without reading past `size` or allocating; every count is checked >= 0 and every
+/// length computed in 64 bits. Starts after the fingerprint. A WireBounds<Msg>::Check is then:
+///
+///   wire::Walker w(data, size);
+///   return HasFingerprint<Msg>(data, size) && w.Fixed(20) && w.Counted(8) && w.AtEnd();
+class Walker {
+ public:
+  Walker(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+
+  /// Skips `bytes` of fixed fields; false when they are not all there.
+  bool Fixed(std::uint64_t bytes) {
+    if (at_ + bytes > size_) return false;
+    at_ += bytes;
+    return true;
+  }
+  /// Reads an int32 count n >= 0, then skips n elements of `bytes_per_element` (the sum over
+  /// every array of that count, e.g. 16 for two double arrays); false when it cannot.
+  bool Counted(std::uint64_t bytes_per_element) {
+    if (at_ + 4 > size_) return false;
+    const std::int64_t count = ReadInt32(data_, at_);
+    if (count < 0) return false;
+    at_ += 4;
+    return Fixed(bytes_per_element * static_cast<std::uint64_t>(count));
+  }
+  /// True when exactly every byte was walked.
+  bool AtEnd() const { return at_ == size_; }
+
+ private:
+  const std::uint8_t* data_;
+  std::uint64_t size_;
+  std::uint64_t at_ = 8;  // after the fingerprint
+};
+
 }  // namespace wire
 }  // namespace dlc

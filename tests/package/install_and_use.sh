@@ -90,6 +90,6 @@ done
 [ -f "$work/out/history.csv" ] || fail "no history.csv"
 rows=$(tail -n +2 "$work/out/errors.csv" | grep -c .)
 [ "$rows" -eq 102 ] || fail "errors.csv has $rows data rows, expected 2*51"
-head -1 "$work/out/errors.csv" | grep -qx 'rep,axis,max_abs_error,rms_error' ||
+head -1 "$work/out/errors.csv" | grep -qx 'rep,axis,max_abs_error,rms_error,misses' ||
   fail "errors.csv header: $(head -1 "$work/out/errors.csv")"
 echo "installed dlc, its CMake package and its scenarios work from $prefix"
