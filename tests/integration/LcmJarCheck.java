@@ -34,6 +34,8 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
       expectedType.put("AXIS" + i + "_OUTPUT", "dlc.axis_output_t");
       expectedType.put("AXIS" + i + "_INPUT", "dlc.axis_input_t");
       expectedType.put("AXIS" + i + "_REPORT", "dlc.axis_report_t");
+      expectedType.put("AXIS" + i + "_TABLE", "dlc.axis_table_t");
+      expectedType.put("AXIS" + i + "_HISTORY", "dlc.axis_history_t");
     }
   }
 
@@ -78,11 +80,18 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
   private static String expect(Object msg, String field, Object value) throws Exception {
     Object actual = get(msg, field);
     boolean same = (actual instanceof double[]) ? Arrays.equals((double[]) actual, (double[]) value)
-                                                 : actual.equals(value);
+                 : (actual instanceof byte[]) ? Arrays.equals((byte[]) actual, (byte[]) value)
+                 : (actual instanceof int[]) ? Arrays.equals((int[]) actual, (int[]) value)
+                 : actual.equals(value);
     if (same) return null;
-    String shown = (actual instanceof double[]) ? Arrays.toString((double[]) actual) : String.valueOf(actual);
-    return field + " = " + shown + ", expected "
-        + ((value instanceof double[]) ? Arrays.toString((double[]) value) : String.valueOf(value));
+    return field + " = " + shown(actual) + ", expected " + shown(value);
+  }
+
+  private static String shown(Object value) {
+    if (value instanceof double[]) return Arrays.toString((double[]) value);
+    if (value instanceof byte[]) return Arrays.toString((byte[]) value);
+    if (value instanceof int[]) return Arrays.toString((int[]) value);
+    return String.valueOf(value);
   }
 
   // The values lcm_probe publishes (SampleValues); null when all match.
@@ -92,10 +101,22 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
     Object[][] fields;
     int axis = channel.startsWith("AXIS") ? Integer.parseInt(channel.substring(4, channel.indexOf('_'))) : 0;
     if (channel.equals("DLC_REPETITION")) {
-      fields = new Object[][] {{"session", 4242L}, {"steps", 100}, {"phase", (byte) 1}};
+      fields = new Object[][] {{"session", 4242L}, {"steps", 100}, {"sample_time", 0.01},
+                               {"mode", (byte) 1}, {"phase", (byte) 1}};
     } else if (channel.equals("PLANT_STATUS")) {
       fields = new Object[][] {{"session", 4242L}, {"step", 7}, {"state", (byte) 1},
-                               {"ignored_messages", 3L}, {"retransmissions", 5L}};
+                               {"ignored_messages", 3L}, {"retransmissions", 5L},
+                               {"num_axes", 2}, {"misses", new int[] {4, 0}},
+                               {"total_misses", 9L}, {"lateness_p99", 2.5e-5}, {"overruns", 1L}};
+    } else if (channel.endsWith("_TABLE")) {
+      fields = new Object[][] {{"session", 4242L}, {"num_inputs", 2},
+                               {"input", new double[] {0.5 + axis, -0.5}}};
+    } else if (channel.endsWith("_HISTORY")) {
+      fields = new Object[][] {{"session", 4242L}, {"num_samples", 3},
+                               {"position", new double[] {0, 0.25 + axis, 0.75}},
+                               {"velocity", new double[] {0, 1, 2}}, {"num_inputs", 2},
+                               {"input", new double[] {axis, axis}},
+                               {"held", new byte[] {0, 1}}};
     } else if (channel.endsWith("_OUTPUT")) {
       fields = new Object[][] {{"session", 4242L}, {"step", 10 + axis}, {"position", 0.5 + axis},
                                {"velocity", -0.25}};
@@ -107,7 +128,8 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
                                {"rms_error", 0.125}, {"num_samples", 3},
                                {"desired", new double[] {0, 0.5, 1}},
                                {"output", new double[] {0, 0.25, 0.75}}, {"num_inputs", 2},
-                               {"input", new double[] {axis, -(double) axis}}};
+                               {"input", new double[] {axis, -(double) axis}},
+                               {"held", new byte[] {0, 1}}};
     }
     for (Object[] f : fields) {
       String problem = expect(msg, (String) f[0], f[1]);

@@ -19,7 +19,9 @@
 
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
+#include "dlc/axis_history_t.hpp"
 #include "dlc/axis_report_t.hpp"
+#include "dlc/axis_table_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
 #include "protocol/channels.h"
@@ -34,7 +36,10 @@ namespace {
 // ignored_messages 3, retransmissions 5; axis_output_t: step 10 + i, position 0.5 + i,
 // velocity -0.25; axis_input_t: step 20 + i, u 1.5 + i, restart 0; axis_report_t: axis i,
 // max_abs_error 0.25, rms_error 0.125, desired {0, 0.5, 1}, output {0, 0.25, 0.75},
-// input {i, -i}.
+// input {i, -i}, held {0, 1}; axis_table_t: input {0.5 + i, -0.5}; axis_history_t: position
+// {0, 0.25 + i, 0.75}, velocity {0, 1, 2}, input {i, i}, held {0, 1}. repetition_t also has
+// sample_time 0.01 and mode REALTIME; plant_status_t num_axes 2, misses {4, 0}, total_misses 9,
+// lateness_p99 2.5e-5, overruns 1.
 constexpr std::int64_t kSession = 4242;
 
 struct Options {
@@ -82,6 +87,8 @@ void PublishRound(LcmBus& node, int round, int axes) {
   repetition.session = kSession;
   repetition.rep = round;
   repetition.steps = 100;
+  repetition.sample_time = 0.01;
+  repetition.mode = repetition_t::REALTIME;
   repetition.phase = repetition_t::START;
   node.Publish(RepetitionChannel(), repetition);
 
@@ -93,6 +100,11 @@ void PublishRound(LcmBus& node, int round, int axes) {
   status.state = plant_status_t::RUNNING;
   status.ignored_messages = 3;
   status.retransmissions = 5;
+  status.num_axes = 2;
+  status.misses = {4, 0};
+  status.total_misses = 9;
+  status.lateness_p99 = 2.5e-5;
+  status.overruns = 1;
   node.Publish(PlantStatusChannel(), status);
 
   for (int i = 0; i < axes; ++i) {
@@ -126,7 +138,28 @@ void PublishRound(LcmBus& node, int round, int axes) {
     report.output = {0.0, 0.25, 0.75};
     report.num_inputs = 2;
     report.input = {static_cast<double>(i), -static_cast<double>(i)};
+    report.held = {0, 1};
     node.Publish(AxisReportChannel(i), report);
+
+    axis_table_t table{};
+    table.utime = WallClockMicros();
+    table.session = kSession;
+    table.rep = round;
+    table.num_inputs = 2;
+    table.input = {0.5 + i, -0.5};
+    node.Publish(AxisTableChannel(i), table);
+
+    axis_history_t history{};
+    history.utime = WallClockMicros();
+    history.session = kSession;
+    history.rep = round;
+    history.num_samples = 3;
+    history.position = {0.0, 0.25 + i, 0.75};
+    history.velocity = {0.0, 1.0, 2.0};
+    history.num_inputs = 2;
+    history.input = {static_cast<double>(i), static_cast<double>(i)};
+    history.held = {0, 1};
+    node.Publish(AxisHistoryChannel(i), history);
   }
 }
 
@@ -171,6 +204,8 @@ int Count(const Options& o) {
     node.Subscribe<axis_output_t>(AxisOutputChannel(i), counter(AxisOutputChannel(i)));
     node.Subscribe<axis_input_t>(AxisInputChannel(i), counter(AxisInputChannel(i)));
     node.Subscribe<axis_report_t>(AxisReportChannel(i), counter(AxisReportChannel(i)));
+    node.Subscribe<axis_table_t>(AxisTableChannel(i), counter(AxisTableChannel(i)));
+    node.Subscribe<axis_history_t>(AxisHistoryChannel(i), counter(AxisHistoryChannel(i)));
   }
   bool timed_out = false;
   boost::asio::steady_timer deadline(node.io(), std::chrono::seconds(o.timeout_s));

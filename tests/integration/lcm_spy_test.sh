@@ -4,7 +4,7 @@
 #
 # Inside a private network namespace (ctest wraps this in scripts/in_netns):
 #  1. Xvfb on a free display; lcm-spy on it with CLASSPATH=lcmtypes.jar:jchart2d.jar.
-#  2. lcm-spy must report that it found the 5 dlc types, and its window must appear.
+#  2. lcm-spy must report that it found the 7 dlc types, and its window must appear.
 #  3. LcmJarCheck (lcm-spy's own LCMTypeDatabase + DataInput constructors, i.e. lcm-spy's
 #     decoding path) must decode every channel of two axes to the right type with the values
 #     lcm_probe sent, while lcm-spy watches the same traffic; and a second lcm-spy, started
@@ -77,7 +77,7 @@ wait_for "lcm-spy to load the dlc types" grep -q "Found .* LCM types" "$work/spy
 found=$(sed -n 's/.*Found \([0-9]*\) LCM types.*/\1/p' "$work/spy.log" | head -1)
 types=$(jar tf "$DLC_JAR" 2>/dev/null | grep -c 'dlc/[a-z_]*_t\.class' || true)
 echo "lcm-spy found $found LCM types; lcmtypes.jar holds $types"
-if [ "$found" -lt 5 ]; then
+if [ "$found" -lt 7 ]; then
   echo "lcm_spy_test: lcm-spy found only $found LCM types: is lcmtypes.jar on CLASSPATH?" >&2
   cat "$work/spy.log" >&2
   exit 1
