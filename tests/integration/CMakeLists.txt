@@ -105,6 +105,11 @@ dlc_add_integration_test(NAME nfqueue_latency_lockstep_matches_simulate
                          COMMAND latency_lockstep_matches_simulate.sh nfqueue
                          TIMEOUT 300 NO_NETNS
                          DEPENDS dlc plant_server axis_agent coordinator ${dlc_nfqueue_delay_target})
+# scripts/latency_study at its smallest: its table's lock-step rows equal dlc simulate.
+dlc_add_integration_test(NAME latency_study_matches_simulate
+                         COMMAND latency_study_matches_simulate.sh
+                         TIMEOUT 300 NO_NETNS
+                         DEPENDS dlc plant_server axis_agent coordinator ${dlc_nfqueue_delay_target})
 
 # A silent or vanished peer ends every process with an error naming the channel.
 dlc_add_integration_test(NAME dead_peer_names_the_channel COMMAND dead_peer_names_the_channel.sh
