@@ -112,7 +112,8 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
     // Realtime inputs while playing; acknowledgements of the histories. No restarts: a played
     // repetition never runs again (a restarted agent gets the whole history instead).
     const bool ack = stage_ == Stage::kDelivering && message.step == plant_->steps();
-    const bool input = stage_ == Stage::kPlaying && options_.mode == ProtocolMode::kRealtime &&
+    const bool input = (stage_ == Stage::kPlaying || stage_ == Stage::kArming) &&
+                       options_.mode == ProtocolMode::kRealtime &&
                        message.step == plant_->step() && message.step < plant_->steps();
     if (message.restart || (!ack && !input)) {
       ++(message.step < plant_->step() ? ignored_.stale : ignored_.out_of_range);
@@ -128,9 +129,11 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
       return;
     }
     answered_[axis] = true;
+    const bool all = std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; });
     if (input) {
       inputs_(axis) = message.u;  // applied at the step's deadline
-    } else if (std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; })) {
+      if (stage_ == Stage::kArming && all) BeginPlaying(now);
+    } else if (all) {
       state_ = plant_status_t::DONE;
       SendStatus();
     }
@@ -256,11 +259,12 @@ void PlantEndpoint::OnTimer(TimePoint now) {
       return;
     }
   }
-  const bool retransmits = stage_ == Stage::kLockstep || stage_ == Stage::kDelivering;
+  const bool retransmits = stage_ == Stage::kLockstep || stage_ == Stage::kArming ||
+                           stage_ == Stage::kDelivering;
   if (retransmits && now >= retransmit_at_) {
     for (int i = 0; i < num_axes_; ++i) {
       if (!answered_[i]) {
-        if (stage_ == Stage::kLockstep) {
+        if (stage_ != Stage::kDelivering) {
           outbox_.SendOutput(i, outputs_[i]);
         } else {
           SendHistory(i);
@@ -275,7 +279,8 @@ void PlantEndpoint::OnTimer(TimePoint now) {
 PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
   TimePoint deadline = coordinator_.deadline();
   if (coordinator_.bound() && state_ == plant_status_t::RUNNING) {
-    if (stage_ == Stage::kLockstep || stage_ == Stage::kDelivering) {
+    if (stage_ == Stage::kLockstep || stage_ == Stage::kArming ||
+        stage_ == Stage::kDelivering) {
       deadline = std::min(deadline, retransmit_at_);
     }
     if (stage_ == Stage::kPlaying) deadline = std::min(deadline, step_deadline_);
@@ -289,6 +294,7 @@ PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
 bool PlantEndpoint::WaitingFor(int axis) const {
   switch (stage_) {
     case Stage::kLockstep:
+    case Stage::kArming:
     case Stage::kDelivering:
       return !answered_[axis];
     case Stage::kCollecting:
@@ -330,19 +336,21 @@ void PlantEndpoint::StartRepetition(int rep, TimePoint now) {
       PublishStep(now);
       break;
     case ProtocolMode::kRealtime:
-      BeginPlaying(now);
+      stage_ = Stage::kArming;
+      BeginHistory();
+      inputs_.setZero();
       PublishStep(now);
       break;
     case ProtocolMode::kBatch:
       stage_ = Stage::kCollecting;
       std::fill(has_table_.begin(), has_table_.end(), false);
+      BeginHistory();
       break;
   }
   SendStatus();
 }
 
-void PlantEndpoint::BeginPlaying(TimePoint now) {
-  stage_ = Stage::kPlaying;
+void PlantEndpoint::BeginHistory() {
   const int p = plant_->steps();
   for (int i = 0; i < num_axes_; ++i) {
     positions_[i].resize(p + 1);
@@ -351,14 +359,17 @@ void PlantEndpoint::BeginPlaying(TimePoint now) {
     held_[i].assign(p, 0);
   }
   RecordMeasurement();
-  std::fill(answered_.begin(), answered_.end(), false);
-  inputs_.setZero();
+}
+
+void PlantEndpoint::BeginPlaying(TimePoint now) {
+  stage_ = Stage::kPlaying;
   if (options_.mode == ProtocolMode::kBatch && options_.time_scale == 0.0) {
-    while (plant_->step() < p) PlayStep();  // as fast as the plant can
+    while (plant_->step() < plant_->steps()) PlayStep();  // as fast as the plant can
     EnterDelivering(now);
     return;
   }
-  step_deadline_ = now + period();
+  step_deadline_ = now;  // step 0 now, step k at now + k P
+  PlayDueSteps(now);
 }
 
 void PlantEndpoint::RecordMeasurement() {
@@ -380,9 +391,9 @@ void PlantEndpoint::PlayStep() {
     } else if (answered_[i]) {
       u = inputs_(i);
     } else {
-      // Missed: the actuator keeps what it had, the previous sample's input (at k = 0 the
-      // servo alone, no learned input yet).
-      u = k > 0 ? applied_[i](k - 1) : 0.0;
+      // Missed: the actuator keeps what it had, the previous sample's input. (k = 0 cannot
+      // miss: the clock starts with every u(0) in.)
+      u = applied_[i](k - 1);
       held_[i][k] = 1;
       ++misses_this_rep_[i];
       ++total_misses_;

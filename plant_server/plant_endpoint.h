@@ -41,17 +41,22 @@ namespace dlc {
 ///   any --STOP(s)--> stopped()
 ///
 /// protocol.mode realtime: the plant steps on its clock, not on the inputs. With period
-/// P = T * time_scale and t0 the time START(j) was heard:
-///   START(j): Reset(); publish every AXIS<i>_OUTPUT(j, 0)
-///   at t0 + (k+1) P, k = 0..p-1: u_i(k) = the AXIS<i>_INPUT(j, k) heard by then, or else u_i(k-1)
-///        held (0 at k = 0) and counted as a miss of axis i; Step(u(k)); publish AXIS<i>_OUTPUT(j,
-///        k+1). Inputs for an earlier step come too late and are counted stale.
+/// P = T * time_scale:
+///   START(j): Reset(); publish every AXIS<i>_OUTPUT(j, 0), again every retransmit interval
+///        until every axis answered it: like a robot at its start pose, the motion starts once
+///        every joint has its first input (and every agent has heard of the run). At that
+///        time t0 the clock starts:
+///   at t0 + k P, k = 0..p-1: u_i(k) = the AXIS<i>_INPUT(j, k) heard by then, or else u_i(k-1)
+///        held and counted as a miss of axis i; Step(u(k)); publish AXIS<i>_OUTPUT(j, k+1). So
+///        each input has one period from its output's publication. Inputs for an earlier step
+///        come too late and are counted stale.
 ///   after step p: publish AXIS<i>_HISTORY(j) (y, the applied u, which were held) to every axis,
 ///        again every retransmit interval until AXIS<i>_INPUT(j, p) acknowledges it --> DONE(j)
 /// protocol.mode batch: no per-sample traffic.
 ///   START(j): Reset(); wait for every AXIS<i>_TABLE(j) (the agents send it again at every
 ///        repeated START, so a lost table comes again); then play it, on the clock as above
-///        (time_scale > 0) or at once (time_scale 0); then the histories as in realtime.
+///        (time_scale > 0, step k at t0 + k P from the last table's arrival t0) or at once
+///        (time_scale 0); then the histories as in realtime.
 ///   A table again while the histories wait for acknowledgement: that agent lacks its history
 ///   (lost, or the agent was restarted): it is sent again at once.
 /// The clocked steps' lateness (how long after t0 + (k+1) P each ran) is kept for the run
@@ -123,16 +128,20 @@ class PlantEndpoint {
   std::string Summary() const;
 
  private:
-  // Where a running repetition is. kLockstep: waiting for step k's inputs. kCollecting (batch):
-  // waiting for the tables. kPlaying (realtime, batch): stepping on the clock. kDelivering
-  // (realtime, batch): the histories sent, waiting for their acknowledgements.
-  enum class Stage { kLockstep, kCollecting, kPlaying, kDelivering };
+  // Where a running repetition is. kLockstep: waiting for step k's inputs. kArming (realtime):
+  // waiting for every axis's u(0). kCollecting (batch): waiting for the tables. kPlaying
+  // (realtime, batch): stepping on the clock. kDelivering (realtime, batch): the histories
+  // sent, waiting for their acknowledgements.
+  enum class Stage { kLockstep, kArming, kCollecting, kPlaying, kDelivering };
 
   void StartRepetition(int rep, TimePoint now);
   void PublishStep(TimePoint now);
   // Measures the current step into the repetition's history (realtime, batch).
   void RecordMeasurement();
-  // Starts playing the repetition (realtime at its START; batch once every table is in).
+  // Sizes the repetition's history and records y(0).
+  void BeginHistory();
+  // Starts the clock (realtime once every u(0) is in; batch once every table is) and plays the
+  // steps due: step 0 at once.
   void BeginPlaying(TimePoint now);
   // One step of a played repetition: the inputs the mode gives sample k (table, heard or held).
   void PlayStep();
