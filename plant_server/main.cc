@@ -1,7 +1,10 @@
 // plant_server --scenario S [--set key=value]... [--lcm-url URL] [--peer-timeout SECONDS]
+//              [--retransmit-ms MS] [--realtime-priority N]
+// plant_server --config plant.yaml [...]
 //
-// Owns the coupled dynamics of a scenario's plant and runs it in lock-step with the axis agents
-// (see plant_endpoint.h for the protocol); exits when the coordinator sends STOP.
+// Owns the coupled dynamics of a scenario's plant and runs it with the axis agents in the
+// scenario's protocol.mode: lock-step, real time on its own clock, or batch (see
+// plant_endpoint.h for the protocol); exits when the coordinator sends STOP.
 #include <chrono>
 #include <iostream>
 #include <optional>
@@ -14,6 +17,7 @@
 #include "core/text_format.h"
 #include "plant_server/plant.h"
 #include "plant_server/plant_endpoint.h"
+#include "plant_server/realtime_scheduling.h"
 #include "protocol/outboxes.h"
 #include "protocol/wiring.h"
 #include "transport/endpoint_driver.h"
@@ -31,12 +35,21 @@ int Main(int argc, char** argv) {
   double retransmit_ms = 20.0;
   app.add_option("--retransmit-ms", retransmit_ms, "ms before a late axis's output is sent again")
       ->check(PositiveNumber());
+  int realtime_priority = 0;
+  app.add_option("--realtime-priority", realtime_priority,
+                 "SCHED_FIFO priority 1..99 and memory locked, for protocol.mode realtime or a "
+                 "clocked batch (needs root or CAP_SYS_NICE; says what it got); 0: normal")
+      ->check(CLI::Range(0, 99));
   if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
   if (const std::string missing = common.MissingInput("plant_server"); !missing.empty()) {
     return ReportError("plant_server", missing, kExitBadUsage);
   }
 
   return RunReportingErrors("plant_server", [&] {
+    // First, before any other thread (the scheduling is per thread, inherited by new ones).
+    if (realtime_priority > 0) {
+      std::cerr << "plant_server: " << RequestRealtimeScheduling(realtime_priority) << '\n';
+    }
     // The plant's file of a dlc split is a whole scenario: the robot knows its own physics and
     // every joint servo's reference.
     const Scenario scenario =

@@ -85,6 +85,10 @@ dlc_add_integration_test(NAME rogue_does_not_change_results COMMAND rogue_does_n
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator rogue_publisher)
 dlc_add_integration_test(NAME agent_restart_resumes COMMAND agent_restart_resumes.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# protocol.mode batch equals dlc simulate under 5 % loss with an agent killed and restarted.
+dlc_add_integration_test(NAME batch_survives_loss_and_agent_kills
+                         COMMAND agent_restart_resumes.sh batch 0.05
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME lossy_lockstep_matches_simulate
                          COMMAND lossy_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)

@@ -1,11 +1,24 @@
 #!/bin/sh
-# SIGKILL an axis agent in the middle of a lock-step run (twice, at different repetitions) and
-# start it again with the same --memory folder: it resumes from its saved memory, the plant runs
-# any repetition it could not record again, and errors.csv equals `dlc simulate`'s to 1e-12.
+# Usage: agent_restart_resumes.sh [lockstep|batch] [DROP]
+# SIGKILL an axis agent in the middle of a run (twice, at different repetitions) and start it
+# again with the same --memory folder: it resumes from its saved memory, and errors.csv equals
+# `dlc simulate`'s to 1e-12.
+#   lockstep (default): the plant runs any repetition the agent could not record again.
+#   batch: protocol.mode batch, the tables played on the plant's clock at a quarter of real
+#     time (0.25 s a repetition, so that a kill lands while one plays); the restarted agent
+#     sends its table again and gets its history again.
+# DROP > 0: every LCM datagram is also lost with probability DROP (scripts/lossy_link, this
+# namespace only), and the firewall must really have dropped some.
 # Example 1, a = 5, T = 0.004 (p = 250) so that a repetition takes long enough to be cut.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
+mode=${1:-lockstep}
+drop=${2:-0}
+case $mode in lockstep | batch) ;; *) echo "usage: $0 [lockstep|batch] [DROP]" >&2; exit 2 ;; esac
+if [ "$drop" != 0 ] && [ -z "${DLC_UNDER_LOSSY_LINK:-}" ]; then
+  DLC_UNDER_LOSSY_LINK=1 exec "$DLC_SOURCE_DIR/scripts/lossy_link" --drop "$drop" -- "$0" "$@"
+fi
 fresh_out
 mkdir -p "$out/logs" "$out/memory"
 scenario=$DLC_SOURCE_DIR/scenarios/example1.yaml
@@ -13,6 +26,7 @@ scenario=$DLC_SOURCE_DIR/scenarios/example1.yaml
 set -- --set plant.coupling=5 --set sample_time=0.004 --set repetitions=30 \
   --set "plots.repetitions=[1,30]" \
   --set axes.0.input_influence=0.099 --set axes.1.input_influence=0.077
+[ "$mode" = lockstep ] || set -- "$@" --set protocol.mode=batch --set protocol.time_scale=0.25
 
 simulate "$out" "$scenario" "$@"
 
@@ -72,4 +86,10 @@ fi
 [ "$resumed" -eq $((kills + 1)) ] || { echo "expected $((kills + 1)) agent starts, saw $resumed" >&2; exit 1; }
 grep -h 'restart' "$out/logs/plant.log" "$out/logs/agent1.log" | tail -n 3
 "$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/distributed/errors.csv"
-echo "agent killed $kills times and restarted: results unchanged"
+if [ "$drop" != 0 ]; then
+  dropped=$(iptables -L INPUT -v -x -n | awk '/statistic/ { n += $1 } END { print n + 0 }')
+  echo "the firewall dropped $dropped LCM datagrams"
+  [ "$dropped" -gt 0 ] || { echo "nothing was dropped: did scripts/lossy_link apply?" >&2; exit 1; }
+fi
+cat "$out/distributed/plant_stats.csv"
+echo "$mode: agent killed $kills times and restarted: results unchanged"
