@@ -115,6 +115,12 @@ dlc_add_integration_test(NAME latency_study_matches_simulate
                          TIMEOUT 300 NO_NETNS
                          DEPENDS dlc plant_server axis_agent coordinator ${dlc_nfqueue_delay_target})
 
+# protocol.mode realtime over emulated hosts: no latency, no miss and simulate's result; 25 ms
+# one-way (> T) in the kernel, misses counted and held inputs in history.csv.
+dlc_add_integration_test(NAME realtime_holds_late_inputs COMMAND realtime_holds_late_inputs.sh
+                         TIMEOUT 300 NO_NETNS
+                         DEPENDS dlc plant_server axis_agent coordinator ${dlc_nfqueue_delay_target})
+
 # A silent or vanished peer ends every process with an error naming the channel.
 dlc_add_integration_test(NAME dead_peer_names_the_channel COMMAND dead_peer_names_the_channel.sh
                          TIMEOUT 120 DEPENDS plant_server axis_agent coordinator)

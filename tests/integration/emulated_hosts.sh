@@ -27,6 +27,7 @@ emulated_hosts_names="plant agent0 agent1 coord"
 emulated_hosts_budget=${emulated_hosts_budget:-240}
 emulated_hosts_pids=""
 emulated_hosts_agent_env=${emulated_hosts_agent_env:-}
+emulated_hosts_compare=${emulated_hosts_compare:-1}
 
 emulated_hosts_skip() {
   echo "SKIP: $*" >&2
@@ -107,8 +108,9 @@ emulated_hosts_rx() {
 # Extra environment for the agents only: $emulated_hosts_agent_env (one NAME=VALUE, e.g.
 # DLC_LCM_FAULTS=...). The sourcing script sets $here (this folder) and $out (its output folder).
 # Checks: the coordinator ends with status 0 and the others end by themselves, with status 0;
-# errors.csv equals `dlc simulate`'s to 1e-12; each agent's eth0 received at least one packet
-# per step and repetition (its AXIS<I>_OUTPUT messages crossed the bridge).
+# errors.csv equals `dlc simulate`'s to 1e-12 (unless $emulated_hosts_compare is 0: a realtime
+# run with misses); each agent's eth0 received at least one packet per step and repetition (its
+# AXIS<I>_OUTPUT messages crossed the bridge). The results are in $out/NAME/distributed.
 emulated_hosts_study() {
   name=$1
   scenario=$2
@@ -184,6 +186,7 @@ emulated_hosts_study() {
       { echo "$name: an agent's eth0 received only $rx packets: LCM did not cross the bridge" >&2; exit 1; }
   done
   grep -h 'LCM udpm' "$dir"/logs/*.log | head -n 4
+  [ "$emulated_hosts_compare" = 1 ] || return 0
   "$here/compare_errors.sh" "$dir/simulate/errors.csv" "$dir/distributed/errors.csv"
   echo "$name: errors.csv over four emulated hosts equals dlc simulate's ($repetitions repetitions x 2 axes)"
 }
