@@ -7,11 +7,7 @@
 // The lock-step rate is timed between the coordinator's first and last progress lines, so
 // process start-up and the first repetition are not counted. Scenario: Example 1 with
 // T = 0.001 s (p = 1000 samples per repetition). Enters a private network namespace itself.
-#include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <string>
-#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -20,51 +16,14 @@
 namespace dlc {
 namespace {
 
-namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
 double g_samples_per_second = 0;
 double g_round_trips_per_second = 0;
-
-struct LockStepResult {
-  long samples = 0;
-  double seconds = 0;
-};
-
-/// Runs `dlc launch` and times the progress lines it echoes from the coordinator.
-LockStepResult RunLockStep(int repetitions, int steps) {
-  const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
-  const fs::path out = fs::temp_directory_path() / "dlc_lockstep_bench";
-  const std::string command =
-      (bin / "dlc").string() + " launch " DLC_SOURCE_DIR "/scenarios/example1.yaml" +
-      " --set plant.coupling=5 --set sample_time=" + std::to_string(1.0 / steps) +
-      " --set repetitions=" + std::to_string(repetitions) + " --set 'plots.repetitions=[1]'" +
-      " --out " + out.string() + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("cannot run " + command);
-  std::vector<Clock::time_point> progress;
-  char line[4096];
-  std::string transcript;
-  while (std::fgets(line, sizeof line, pipe) != nullptr) {
-    transcript += line;
-    if (std::string(line).rfind("rep ", 0) == 0) progress.push_back(Clock::now());
-  }
-  const int status = ::pclose(pipe);
-  fs::remove_all(out);
-  if (status != 0 || static_cast<int>(progress.size()) != repetitions) {
-    throw std::runtime_error("dlc launch failed:\n" + transcript);
-  }
-  LockStepResult result;
-  result.samples = static_cast<long>(repetitions - 1) * (steps + 1);
-  result.seconds = std::chrono::duration<double>(progress.back() - progress.front()).count();
-  return result;
-}
 
 void BM_LockStepLoopTwoAxesUdpm(benchmark::State& state) {
   long samples = 0;
   double seconds = 0;
   for (auto _ : state) {
-    const LockStepResult r = RunLockStep(static_cast<int>(state.range(0)), 1000);
+    const bench::LaunchTiming r = bench::TimeLaunch(static_cast<int>(state.range(0)), 1000);
     state.SetIterationTime(r.seconds);
     samples += r.samples;
     seconds += r.seconds;

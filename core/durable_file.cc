@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -118,10 +119,18 @@ std::string FormatHexFloat(double value) {
   if (std::isnan(value)) {
     // %a prints every NaN as "nan" or "-nan": the payload needs the raw bits.
     std::snprintf(buffer, sizeof buffer, "nan %016" PRIx64, DoubleBits(value));
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%a", value);
+    return buffer;
   }
-  return buffer;
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  // std::to_chars's hex form is %a's without the "0x" (and with the shortest mantissa, which
+  // is as exact): several times faster than snprintf, and an agent writes p numbers a file.
+  char* at = buffer;
+  if (std::signbit(value)) *at++ = '-';
+  *at++ = '0';
+  *at++ = 'x';
+  const std::to_chars_result end =
+      std::to_chars(at, buffer + sizeof buffer, std::fabs(value), std::chars_format::hex);
+  return std::string(buffer, end.ptr);
 }
 
 std::optional<double> ParseHexFloat(const std::string& text) {

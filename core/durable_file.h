@@ -37,8 +37,9 @@ void WriteFileAtomically(const std::string& path, const std::string& content);
 /// DurableFileError when it exists but is not a regular file or cannot be read.
 std::optional<std::string> ReadFileIfExists(const std::string& path);
 
-/// `value` as text that ParseHexFloat() turns back into the very same bits: printf's %a
-/// (exact for every finite double, -0.0 and denormals included) for numbers and ±inf, and
+/// `value` as text that ParseHexFloat() turns back into the very same bits: a C99 hexadecimal
+/// float like printf's %a, e.g. "0x1.8p+1" (exact for every finite double, -0.0 and denormals
+/// included), "inf" and "-inf", and
 /// "nan <16 hex digits of the raw bits>" for a NaN, which keeps its sign and payload.
 std::string FormatHexFloat(double value);
 
