@@ -24,16 +24,21 @@ void AgentFileWriter::Integer(const std::string& key, long value) {
 }
 
 void AgentFileWriter::Real(const std::string& key, double value) {
-  body_ << key << ' ' << FormatHexFloat(value) << '\n';
+  std::array<char, 48> buffer;
+  body_ << key << ' ' << FormatHexFloat(value, buffer) << '\n';
 }
 
 void AgentFileWriter::Vector(const std::string& name, const Eigen::VectorXd& values) {
-  body_ << name << ' ' << values.size() << '\n';
-  for (const double value : values) body_ << FormatHexFloat(value) << '\n';
+  body_ << name << ' ' << static_cast<long>(values.size()) << '\n';
+  body_.Reserve(body_.size() + 26 * static_cast<std::size_t>(values.size()));  // "-0x1.<13>p-1022\n"
+  std::array<char, 48> buffer;
+  for (const double value : values) body_ << FormatHexFloat(value, buffer) << '\n';
 }
 
 void AgentFileWriter::WriteTo(const std::string& path) const {
-  WriteFileAtomically(path, WithChecksum(body_.str()));
+  std::string text = body_.str();  // a copy: WriteTo() is const and may be called again
+  AppendChecksum(text);
+  WriteFileAtomically(path, text);
 }
 
 AgentFileReader::AgentFileReader(const std::string& text, ErrorFactory error)

@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 
+#include "core/text_buffer.h"
+
 namespace dlc {
 
 /// The layout shared by every file an agent keeps (axis<i>.memory, .outputs, .report): text, one
@@ -30,7 +32,7 @@ class AgentFileWriter {
   void WriteTo(const std::string& path) const;
 
  private:
-  std::ostringstream body_;
+  TextBuffer body_;
 };
 
 /// Reads a file written by AgentFileWriter, item by item in the order written. Every problem is

@@ -31,6 +31,7 @@ namespace dlc {
 namespace {
 
 int Main(int argc, char** argv) {
+  KeepFreedMemory();
   CLI::App app{"dlc axis_agent: one axis's learning controller, over LCM"};
   ConfigureCommandLine(app, "axis_agent");
   ProcessOptions common;

@@ -4,6 +4,7 @@ foreach(bench_source ${DLC_BENCHES})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source})
   target_link_libraries(${bench_name} PRIVATE dlc_study dlc_coordinator dlc_plant_endpoint
-                        dlc_agent_endpoint dlc_lcm_bus dlc_netns benchmark::benchmark)
+                        dlc_agent_endpoint dlc_lcm_bus dlc_netns dlc_process_main
+                        benchmark::benchmark)
   target_compile_definitions(${bench_name} PRIVATE DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()

@@ -1,9 +1,16 @@
 #include "cli/process_main.h"
 
+#include <malloc.h>
+
 #include <chrono>
 #include <iostream>
 
 namespace dlc {
+
+void KeepFreedMemory() {
+  ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 64 << 20);
+}
 
 void ProcessOptions::AddTo(CLI::App& app) {
   CLI::Option* scenario =

@@ -37,6 +37,13 @@ struct ProcessOptions {
   BusClock::duration peer_timeout() const;
 };
 
+/// Tells the allocator to keep freed memory for reuse (glibc: no trimming below 64 MiB, no
+/// mmap below 32 MiB) instead of giving it back to the kernel after every repetition. A
+/// process that builds a file, a history or a report of p numbers each repetition otherwise
+/// faults the same pages in again every time: at p = 1000 that was most of an agent's writes'
+/// cost (bench/agent_store_bench). Call once, early in main().
+void KeepFreedMemory();
+
 /// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
 /// undecodable messages and any receive faults injected by $DLC_LCM_FAULTS; then
 /// "<who>: interrupted" or `failure`, if either. Returns kExitInterrupted, kExitFailed, or 0

@@ -30,6 +30,7 @@ namespace dlc {
 namespace {
 
 int Main(int argc, char** argv) {
+  KeepFreedMemory();
   CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
   ConfigureCommandLine(app, "coordinator");
   ProcessOptions common;

@@ -114,23 +114,27 @@ std::optional<std::string> ReadFileIfExists(const std::string& path) {
   return contents.str();
 }
 
-std::string FormatHexFloat(double value) {
-  char buffer[64];
+std::string_view FormatHexFloat(double value, std::array<char, 48>& buffer) {
   if (std::isnan(value)) {
     // %a prints every NaN as "nan" or "-nan": the payload needs the raw bits.
-    std::snprintf(buffer, sizeof buffer, "nan %016" PRIx64, DoubleBits(value));
-    return buffer;
+    const int n = std::snprintf(buffer.data(), buffer.size(), "nan %016" PRIx64, DoubleBits(value));
+    return std::string_view(buffer.data(), static_cast<std::size_t>(n));
   }
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   // std::to_chars's hex form is %a's without the "0x" (and with the shortest mantissa, which
   // is as exact): several times faster than snprintf, and an agent writes p numbers a file.
-  char* at = buffer;
+  char* at = buffer.data();
   if (std::signbit(value)) *at++ = '-';
   *at++ = '0';
   *at++ = 'x';
-  const std::to_chars_result end =
-      std::to_chars(at, buffer + sizeof buffer, std::fabs(value), std::chars_format::hex);
-  return std::string(buffer, end.ptr);
+  const std::to_chars_result end = std::to_chars(at, buffer.data() + buffer.size(),
+                                                 std::fabs(value), std::chars_format::hex);
+  return std::string_view(buffer.data(), static_cast<std::size_t>(end.ptr - buffer.data()));
+}
+
+std::string FormatHexFloat(double value) {
+  std::array<char, 48> buffer;
+  return std::string(FormatHexFloat(value, buffer));
 }
 
 std::optional<double> ParseHexFloat(const std::string& text) {
@@ -163,7 +167,14 @@ uint64_t Fnv1a64(std::string_view bytes) {
 }
 
 std::string WithChecksum(const std::string& body) {
-  return body + kChecksumKey + ChecksumHex(body) + "\n" + kEndLine;
+  std::string text = body;
+  AppendChecksum(text);
+  return text;
+}
+
+void AppendChecksum(std::string& text) {
+  const std::string checksum = ChecksumHex(text);
+  text.append(kChecksumKey).append(checksum).append("\n").append(kEndLine);
 }
 
 ChecksumVerdict VerifyChecksum(const std::string& text) {

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <array>
+#include <string_view>
+
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -42,6 +45,8 @@ std::optional<std::string> ReadFileIfExists(const std::string& path);
 /// included), "inf" and "-inf", and
 /// "nan <16 hex digits of the raw bits>" for a NaN, which keeps its sign and payload.
 std::string FormatHexFloat(double value);
+/// The same text, written into `buffer` (no allocation): a view of it.
+std::string_view FormatHexFloat(double value, std::array<char, 48>& buffer);
 
 /// Parses FormatHexFloat()'s text (or any number strtod reads). Returns nullopt unless `text`
 /// is exactly one number, without surrounding spaces.
@@ -54,6 +59,8 @@ uint64_t Fnv1a64(std::string_view bytes);
 /// every byte of the body) and "end". The checksum catches corruption, the end line truncation.
 /// Precondition: `body` is not empty and ends with '\n' (a header line at least).
 std::string WithChecksum(const std::string& body);
+/// Appends the same two lines to `text` (the body) in place: no copy of a large file's text.
+void AppendChecksum(std::string& text);
 
 /// What VerifyChecksum() found in a file made by WithChecksum().
 struct ChecksumVerdict {

@@ -17,6 +17,8 @@ class TextBuffer {
  public:
   /// Reserves room for `bytes` characters: a caller that knows the size avoids regrowing.
   explicit TextBuffer(std::size_t bytes = 0) { text_.reserve(bytes); }
+  /// Room for `bytes` characters in all (at least), e.g. before appending many numbers.
+  void Reserve(std::size_t bytes) { text_.reserve(bytes); }
 
   TextBuffer& operator<<(char c) {
     text_.push_back(c);

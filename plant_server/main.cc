@@ -28,6 +28,7 @@ namespace dlc {
 namespace {
 
 int Main(int argc, char** argv) {
+  KeepFreedMemory();
   CLI::App app{"dlc plant_server: the plant of a dlc run, over LCM"};
   ConfigureCommandLine(app, "plant_server");
   ProcessOptions common;

@@ -1,0 +1,77 @@
+// What an agent's durable state costs per repetition (AgentStore: the outputs file before the
+// last acknowledgement, the report and the memory at END), at p = 50 and 1000, on the
+// temporary directory's file system and on /dev/shm (tmpfs, where fsync is free), so that the
+// share of fsync and of formatting can be read apart. Each file is written atomically: text,
+// checksum, fsync, rename, fsync of the folder (core/durable_file.h). With the agent's allocator
+// settings (KeepFreedMemory); `agent_store_bench --trimming-allocator` runs with glibc's.
+#include <filesystem>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "axis_agent/agent_store.h"
+#include "cli/process_main.h"
+
+namespace dlc {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Folder(bool tmpfs) {
+  return (tmpfs ? fs::path("/dev/shm") : fs::temp_directory_path()) / "dlc_agent_store_bench";
+}
+
+// One repetition's writes of a realtime or batch agent: outputs (y, applied, held), report
+// (desired, output, input, held) and memory (input, last error).
+void BM_AgentWritesPerRepetition(benchmark::State& state) {
+  const int p = static_cast<int>(state.range(0));
+  const bool tmpfs = state.range(1) != 0;
+  const fs::path dir = Folder(tmpfs);
+  if (tmpfs && !fs::is_directory("/dev/shm")) {
+    state.SkipWithError("no /dev/shm");
+    return;
+  }
+  const AgentStore store(dir.string(), 0);
+  AgentStore::Outputs outputs{1, Eigen::VectorXd::Random(p + 1), Eigen::VectorXd::Random(p),
+                              std::vector<std::int8_t>(p, 0)};
+  AxisRepetitionReport report;
+  report.rep = 1;
+  report.desired = Eigen::VectorXd::Random(p + 1);
+  report.output = Eigen::VectorXd::Random(p + 1);
+  report.input = Eigen::VectorXd::Random(p);
+  AxisMemory memory;
+  memory.completed_repetitions = 1;
+  memory.input = Eigen::VectorXd::Random(p);
+  memory.last_error = Eigen::VectorXd::Random(p);
+  for (auto _ : state) {
+    store.SaveOutputs(outputs);
+    store.SaveReport(report);
+    store.SaveMemory(memory);
+  }
+  fs::remove_all(dir);
+  state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());
+}
+BENCHMARK(BM_AgentWritesPerRepetition)
+    ->Args({50, 0})
+    ->Args({50, 1})
+    ->Args({1000, 0})
+    ->Args({1000, 1})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace dlc
+
+// As in axis_agent's main(): freed memory stays in the process (cli/process_main.h).
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--trimming-allocator") {
+    --argc;
+    ++argv;  // glibc's default, for comparison
+  } else {
+    dlc::KeepFreedMemory();
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
