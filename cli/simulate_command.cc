@@ -12,6 +12,12 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                  const std::string& out_dir, bool plots) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
   std::filesystem::create_directories(out_dir);
+  if (scenario.protocol.mode != ProtocolMode::kLockstep) {
+    // One process has no network and no clock: every mode gives the lock-step result here.
+    std::cerr << "dlc simulate: protocol.mode " << ToString(scenario.protocol.mode)
+              << " is for dlc launch and the separate processes; in one process nothing is "
+                 "late, so this is the run without a single miss\n";
+  }
 
   const RunRecord record =
       RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {

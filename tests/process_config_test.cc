@@ -65,6 +65,8 @@ TEST_P(SplitTest, EachProcessReadsBackExactlyItsPartOfTheScenario) {
     ASSERT_TRUE(config.spec.input_influence.has_value());
     EXPECT_EQ(*config.spec.input_influence, *truth.axes[i].input_influence);  // full precision
     ExpectSameLearner(MakeAxisLearner(config), MakeAxisLearner(truth, i));
+    EXPECT_EQ(config.protocol.mode, truth.protocol.mode);
+    EXPECT_EQ(config.protocol.time_scale, truth.protocol.time_scale);
     // Nothing of the plant, nor of another axis's trajectory parameters.
     const std::string text = Read(split.files.axes[i]);
     for (const char* plant_word : {"plant:", "subsystems", "coupling", "mass_", "kp_"}) {
@@ -79,6 +81,8 @@ TEST_P(SplitTest, EachProcessReadsBackExactlyItsPartOfTheScenario) {
   EXPECT_EQ(coordinator.steps(), truth.steps());
   EXPECT_EQ(coordinator.tolerance, truth.tolerance);
   EXPECT_EQ(coordinator.plot_repetitions, truth.plot_repetitions);
+  EXPECT_EQ(coordinator.protocol.mode, truth.protocol.mode);
+  EXPECT_EQ(coordinator.protocol.time_scale, truth.protocol.time_scale);
 
   // The plant's file is the whole study: run from it, the study is the same bit for bit.
   Scenario from_plant_file = LoadScenario(split.files.plant, {"repetitions=3"});
@@ -97,8 +101,13 @@ TEST_P(SplitTest, EachProcessReadsBackExactlyItsPartOfTheScenario) {
 INSTANTIATE_TEST_SUITE_P(
     Scenarios, SplitTest,
     ::testing::Values(std::make_pair("example1.yaml", std::vector<std::string>{"plant.coupling=5"}),
-                      std::make_pair("example2.yaml", std::vector<std::string>{"sample_time=0.05"}),
-                      std::make_pair("three_axis_chain.yaml", std::vector<std::string>{})));
+                      std::make_pair("example2.yaml",
+                                     std::vector<std::string>{"sample_time=0.05",
+                                                              "protocol.mode=realtime",
+                                                              "protocol.time_scale=0.5"}),
+                      std::make_pair("three_axis_chain.yaml",
+                                     std::vector<std::string>{"protocol.mode=batch",
+                                                              "protocol.time_scale=0"})));
 
 TEST(SplitTest, TheCoordinatorsTitleNamesTheOverridesLikeSimulatesPlots) {
   const FreshDir dir("split_title");

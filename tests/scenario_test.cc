@@ -293,6 +293,26 @@ TEST(ScenarioValidationTest, WrongTypesAndRangesNameTheKeyAndTheFix) {
   }
 }
 
+TEST(ScenarioValidationTest, TheProtocolSectionDefaultsToLockStepAndIsChecked) {
+  const Scenario plain = LoadScenario(kExample1);
+  EXPECT_EQ(plain.protocol.mode, ProtocolMode::kLockstep);
+  EXPECT_FALSE(plain.protocol.clocked());
+  const Scenario realtime = LoadScenario(kExample1, {"protocol.mode=realtime", "protocol.time_scale=0.1"});
+  EXPECT_EQ(realtime.protocol.mode, ProtocolMode::kRealtime);
+  EXPECT_EQ(realtime.protocol.time_scale, 0.1);
+  EXPECT_TRUE(realtime.protocol.clocked());
+  const Scenario fast_batch = LoadScenario(kExample1, {"protocol.mode=batch", "protocol.time_scale=0"});
+  EXPECT_FALSE(fast_batch.protocol.clocked()) << "batch with time_scale 0 plays at once";
+  ExpectError(ErrorOf(kExample1, {"protocol.mode=realtim"}), kExample1, "protocol.mode",
+              {"lockstep, realtime, batch"});
+  ExpectError(ErrorOf(kExample1, {"protocol.time_scale=-1"}), kExample1, "protocol.time_scale",
+              {">= 0"});
+  ExpectError(ErrorOf(kExample1, {"protocol.mode=realtime", "protocol.time_scale=0"}), kExample1,
+              "protocol.time_scale", {"mode=batch"});
+  ExpectError(ErrorOf(kExample1, {"protocol.speed=2"}), kExample1, "protocol.speed",
+              {"mode, time_scale"});
+}
+
 TEST(ScenarioValidationTest, RobotRangesNameTheKey) {
   ExpectError(ErrorOf(kExample2, {"plant.model=rigid"}), kExample2, "plant.model",
               {"nonlinear, linearized"});
