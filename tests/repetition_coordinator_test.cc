@@ -175,6 +175,36 @@ TEST_F(CoordinatorTest, RecordsOnlyReportsWhoseErrorsAreThoseOfTheirOwnSamples) 
   EXPECT_EQ(c->ignored().rejected, 5);
 }
 
+TEST_F(CoordinatorTest, RecordsAReportsMissesOnlyWhenThePlantCountedThem) {
+  auto c = Make(1);
+  plant_status_t done = Status(1, plant_status_t::DONE);
+  done.misses = {0, 2};  // the plant held two of axis 1's inputs
+  c->OnPlantStatus(done, t0_);
+  c->OnReport(0, Report(1, 0, 0.5, 5), t0_);
+  axis_report_t none_held = Report(1, 1, 0.25, 5);
+  c->OnReport(1, none_held, t0_);
+  axis_report_t three_held = none_held;
+  three_held.held = {1, 1, 1, 0, 0};
+  c->OnReport(1, three_held, t0_);
+  EXPECT_EQ(c->ignored().rejected, 2) << "held inputs the plant did not count";
+  ASSERT_TRUE(progress_.empty());
+  axis_report_t two_held = none_held;
+  two_held.held = {0, 1, 0, 1, 0};
+  c->OnReport(1, two_held, t0_);
+  ASSERT_EQ(progress_.size(), 1u);
+  EXPECT_EQ(progress_[0][0].misses(), 0);
+  EXPECT_EQ(progress_[0][1].misses(), 2);
+  EXPECT_EQ(progress_[0][1].held, (std::vector<std::int8_t>{0, 1, 0, 1, 0}));
+}
+
+TEST_F(CoordinatorTest, AnnouncesTheRunsModeInEveryRepetitionMessage) {
+  RepetitionCoordinator::Run run{kSession, 2, 5, 1, 0.0, 0.02, ProtocolMode::kRealtime};
+  RepetitionCoordinator c(run, outbox_, RepetitionCoordinator::Options{}, {}, t0_);
+  ASSERT_FALSE(outbox_.sent.empty());
+  EXPECT_EQ(outbox_.sent.back().mode, int8_t{repetition_t::REALTIME});
+  EXPECT_EQ(outbox_.sent.back().sample_time, 0.02);
+}
+
 TEST_F(CoordinatorTest, StopsEarlyWhenEveryAxisIsBelowTheTolerance) {
   auto c = Make(10, 0.3);
   c->OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
