@@ -61,6 +61,11 @@ int main(int argc, char** argv) {
   launch->add_option("--lcm-log", lcm_log,
                      "also record every channel with lcm-logger to this LCM log file");
   launch->add_flag("--no-plots", launch_no_plots, dlc::kNoPlotsHelp);
+  int realtime_priority = 0;
+  launch->add_option("--realtime-priority", realtime_priority,
+                     "give plant_server SCHED_FIFO at this priority 1..99 and locked memory "
+                     "(realtime, clocked batch; root or CAP_SYS_NICE); 0: normal")
+      ->check(CLI::Range(0, 99));
 
   if (const std::optional<int> exit_code = dlc::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
@@ -77,7 +82,7 @@ int main(int argc, char** argv) {
       dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
     } else if (*launch) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
-                             lcm_url, lcm_log, !launch_no_plots});
+                             lcm_url, lcm_log, !launch_no_plots, realtime_priority});
     }
     return dlc::kExitOk;
   });

@@ -120,7 +120,12 @@ int RunLaunch(const LaunchOptions& options) {
   std::vector<ChildProcess> children;
   children.reserve(resolved.num_axes() + 2);
   children.push_back({"plant_server", (logs / "plant_server.log").string()});
-  Spawn(children.back(), common("plant_server", split.plant), false);
+  std::vector<std::string> plant_argv = common("plant_server", split.plant);
+  if (options.realtime_priority > 0) {
+    plant_argv.insert(plant_argv.end(),
+                      {"--realtime-priority", std::to_string(options.realtime_priority)});
+  }
+  Spawn(children.back(), plant_argv, false);
   for (int i = 0; i < resolved.num_axes(); ++i) {
     const std::string name = "axis_agent" + std::to_string(i);
     children.push_back({name, (logs / (name + ".log")).string()});
@@ -181,7 +186,7 @@ int RunLaunch(const LaunchOptions& options) {
   ::close(children[coordinator_index].stdout_pipe);
   const bool recorded = StopRecorder(recorder);
   if (result == 0) {
-    std::cout << "dlc launch: results in " << out.string() << " (errors.csv, history.csv"
+    std::cout << "dlc launch: results in " << out.string() << " (errors.csv, history.csv, plant_stats.csv"
               << (options.plots ? ", *.png); " : "); ")
               << "logs in " << logs.string() << std::endl;
     if (!lcm_log.empty() && recorded) {

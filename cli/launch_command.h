@@ -16,9 +16,12 @@ struct LaunchOptions {
   std::string lcm_log;
   /// False (--no-plots): the coordinator writes only the CSVs and runs no gnuplot.
   bool plots = true;
+  /// > 0: plant_server --realtime-priority (SCHED_FIFO, locked memory) for a clocked plant.
+  int realtime_priority = 0;
 };
 
-/// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL] [--lcm-log FILE] [--no-plots]`:
+/// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL] [--lcm-log FILE] [--no-plots]
+/// [--realtime-priority N]`:
 /// starts
 /// plant_server, one axis_agent per axis and the coordinator as separate processes on this host
 /// (inside a private network namespace when the host has no multicast route), waits for them and
