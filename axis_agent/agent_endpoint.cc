@@ -48,11 +48,6 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
         learner_.RecordOutput(k, y_(k));
         recorded_[k] = true;
       }
-      if (saved->applied.size() > 0) {
-        applied_ = saved->applied;
-        held_ = saved->held;
-        learner_.RecordAppliedInput(applied_);
-      }
       saved_outputs_rep_ = next;
     }
   }
@@ -91,15 +86,16 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       CheckMemoryFitsTheRun(message.rep, now);
       // Batch: the table goes with every START of n until n's history is in (a lost table,
       // or a plant that heard START after it, gets the next one).
-      if (options_.protocol.mode == ProtocolMode::kBatch && message.rep == next &&
-          saved_outputs_rep_ != next && !finished()) {
+      if (options_.protocol.mode == ProtocolMode::kBatch && message.rep == next && !finished()) {
         SendTable(next);
       }
       break;
     case repetition_t::END:
       coordinator_start_rep_ = 0;
       if (message.rep == next - 1 && last_report_) {
-        ++ignored_.duplicate;  // answered again: the coordinator lacks our report
+        // Lock-step: answered again, the coordinator lacks our report. Realtime and batch:
+        // the answer (the agent learned when the history came).
+        if (options_.protocol.mode == ProtocolMode::kLockstep) ++ignored_.duplicate;
         SendReport();
       } else if (message.rep == next) {
         if (learner_.has_all_outputs()) {
@@ -185,7 +181,8 @@ void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
     return;
   }
   const int next = learner_.next_repetition();
-  if (message.rep < next) {
+  const bool learned = message.rep == next - 1 && last_report_ && last_report_->rep == message.rep;
+  if (message.rep < next && !learned) {
     ++ignored_.stale;
     return;
   }
@@ -210,32 +207,32 @@ void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
     return;
   }
   plant_heard_ = now;
-  if (saved_outputs_rep_ == message.rep) {
-    // Our acknowledgement was lost: the same history again. Another one is a forgery or a
-    // broken plant, and the first stays.
-    const bool same = y == y_ && applied_.size() == applied.size() && applied == applied_ &&
-                      message.held == held_;
-    ++(same ? ignored_.duplicate
-            : ignored_.conflicting);
+  if (learned) {
+    // Our acknowledgement was lost (or we were restarted after learning): the same history
+    // again. Another one is a forgery or a broken plant, and what was learned stays.
+    const AxisRepetitionReport& r = *last_report_;
+    const std::vector<std::int8_t> none(message.held.size(), 0);
+    const bool same = y == r.output && applied == r.input &&
+                      message.held == (r.held.empty() ? none : r.held);
+    ++(same ? ignored_.duplicate : ignored_.conflicting);
     SendInput(message.rep, steps_, 0.0, false);
     return;
   }
-  y_ = y;
-  for (int k = 0; k <= steps_; ++k) {
-    learner_.RecordOutput(k, y(k));
-    recorded_[k] = true;
-  }
-  applied_ = applied;
+  // A played repetition is never run again, so the history is final: learn from it now, the
+  // learned memory on disk before the acknowledgement (the plant's DONE then means "every
+  // agent has learned"), and the report goes at END. No outputs file: one durable write.
+  for (int k = 0; k <= steps_; ++k) learner_.RecordOutput(k, y(k));
+  learner_.RecordAppliedInput(applied);
   held_ = message.held;
-  learner_.RecordAppliedInput(applied_);
-  SaveOutputsThenAck(message.rep);
+  Learn();
+  SendInput(message.rep, steps_, 0.0, false);
 }
 
 void AgentEndpoint::SaveOutputsThenAck(int rep) {
-  // The ack of the last sample (or of the history) tells the plant "I can learn from this
-  // repetition": make that true across a restart before saying it.
+  // The ack of the last sample tells the plant "I can learn from this repetition": make that
+  // true across a restart before saying it.
   if (store_ != nullptr && saved_outputs_rep_ != rep) {
-    store_->SaveOutputs(AgentStore::Outputs{rep, y_, applied_, held_});
+    store_->SaveOutputs(AgentStore::Outputs{rep, y_});
   }
   saved_outputs_rep_ = rep;
   SendInput(rep, steps_, 0.0, false);
@@ -303,9 +300,13 @@ bool AgentEndpoint::has_outputs_before(int k) const {
 }
 
 void AgentEndpoint::FinishRepetition() {
+  Learn();
+  SendReport();
+}
+
+void AgentEndpoint::Learn() {
   AxisRepetitionReport report = learner_.FinishRepetition();
   if (std::find(held_.begin(), held_.end(), 1) != held_.end()) report.held = held_;
-  applied_.resize(0);
   held_.clear();
   // Report before memory: a memory that says "learned from j" always has j's report beside it.
   if (store_ != nullptr) {
@@ -314,7 +315,6 @@ void AgentEndpoint::FinishRepetition() {
   }
   last_report_ = std::move(report);
   std::fill(recorded_.begin(), recorded_.end(), false);
-  SendReport();
 }
 
 void AgentEndpoint::SendReport() { outbox_.SendReport(ToMessage(*last_report_, coordinator_.session())); }

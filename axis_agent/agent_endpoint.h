@@ -47,9 +47,11 @@ namespace dlc {
 /// protocol.mode realtime: AXIS<i>_OUTPUT(n, k < p) is answered with u(k) at once, nothing
 /// recorded, no restart (a missed sample is the plant's to hold). batch: START(n) is answered
 /// with AXIS<i>_TABLE(n), u(0..p-1), at every repeated START until n's history is in. In both,
-/// AXIS<i>_HISTORY(n) is what the agent learns from: y(0..p), and the inputs really applied
-/// (AxisLearner::RecordAppliedInput), saved (AgentStore outputs file) before it is acknowledged
-/// with AXIS<i>_INPUT(n, p); a repeated history is acknowledged again.
+/// AXIS<i>_HISTORY(n) is what the agent learns from, at once (a played repetition is never run
+/// again): y(0..p) and the inputs really applied (AxisLearner::RecordAppliedInput); the report
+/// and the memory are saved, then the history is acknowledged with AXIS<i>_INPUT(n, p), and
+/// END(n) is answered with the saved report. A repeated history of n is acknowledged again (the
+/// same: duplicate; another: conflicting, what was learned stays).
 ///
 /// Because the plant reports DONE(n) only after every agent acked step p (or its history),
 /// and an ack is sent only after y(0..p) is on disk, every agent can learn from a repetition
@@ -105,7 +107,10 @@ class AgentEndpoint {
   // How long a START that does not fit the memory may go on before it is refused: longer than
   // any delayed or reordered copy, shorter than the peer timeout.
   static constexpr Duration kUnfitMemoryGrace = std::chrono::milliseconds(500);
+  // Learns from the running repetition (once), saves report and memory: FinishRepetition also
+  // sends the report (lock-step, at END); a history is learned from at once, reported at END.
   void FinishRepetition();
+  void Learn();
   void SendReport();
   void SendInput(int rep, int step, double u, bool restart);
   void SendTable(int rep);
@@ -124,8 +129,7 @@ class AgentEndpoint {
 
   Eigen::VectorXd y_;            // y(k) of the running repetition, as recorded
   std::vector<bool> recorded_;
-  Eigen::VectorXd applied_;            // the plant's applied input (realtime, batch), or empty
-  std::vector<std::int8_t> held_;      // and which samples it held
+  std::vector<std::int8_t> held_;      // which samples the plant held (realtime), or empty
   int saved_outputs_rep_ = 0;    // the repetition whose y(0..p) is on disk
   std::optional<AxisRepetitionReport> last_report_;  // of repetition n-1
 

@@ -10,7 +10,7 @@ namespace dlc {
 
 namespace {
 
-// Format 3: the applied and held inputs (protocol modes); 2 was AgentFileWriter's layout,
+// Format 3: the report's held inputs (protocol.mode realtime); 2 was AgentFileWriter's layout,
 // checksummed; format 1 had no checksum.
 constexpr const char* kOutputsFormat = "dlc-axis-outputs";
 constexpr const char* kReportFormat = "dlc-axis-report";
@@ -78,8 +78,6 @@ std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
   Outputs outputs;
   outputs.rep = static_cast<int>(file->Integer("rep"));
   outputs.y = file->Vector("y");
-  outputs.applied = file->Vector("applied");
-  outputs.held = HeldFlags(file->Vector("held"), *file);
   file->ExpectEnd();
   return outputs;
 }
@@ -88,8 +86,6 @@ void AgentStore::SaveOutputs(const Outputs& outputs) const {
   AgentFileWriter file(kOutputsFormat, kVersion);
   file.Integer("rep", outputs.rep);
   file.Vector("y", outputs.y);
-  file.Vector("applied", outputs.applied);
-  file.Vector("held", HeldVector(outputs.held));
   file.WriteTo(Path(".outputs"));
 }
 

@@ -18,7 +18,8 @@ namespace dlc {
 ///   axis<i>.memory   the AxisMemory after the last repetition learned from (AxisMemory::Save);
 ///   axis<i>.outputs  y(0..p) of the repetition being finished, written before the agent
 ///                    acknowledges the last sample (so the plant's DONE means "every agent can
-///                    learn from this repetition, even after a restart");
+///                    learn from this repetition, even after a restart"); lock-step only (a
+///                    realtime or batch agent learns when the history comes);
 ///   axis<i>.report   the report of the last repetition learned from, written before the memory,
 ///                    so a repeated END is answered with the same report after a restart.
 /// Every double is stored losslessly (FormatHexFloat). A damaged file (corrupt, truncated, of
@@ -29,10 +30,6 @@ class AgentStore {
   struct Outputs {
     int rep = 0;
     Eigen::VectorXd y;  ///< y(k), k = 0..p
-    /// What the plant applied and held (protocol.mode realtime and batch: its history), p
-    /// samples each; empty when the agent applied its own memory's input (lockstep).
-    Eigen::VectorXd applied;
-    std::vector<std::int8_t> held;
   };
 
   /// Creates `dir` if needed. Throws std::runtime_error naming the folder when it can't.

@@ -1,5 +1,4 @@
-// What an agent's durable state costs per repetition (AgentStore: the outputs file before the
-// last acknowledgement, the report and the memory at END), at p = 50 and 1000, on the
+// What an agent's durable state costs per repetition (AgentStore), at p = 50 and 1000, on the
 // temporary directory's file system and on /dev/shm (tmpfs, where fsync is free), so that the
 // share of fsync and of formatting can be read apart. Each file is written atomically: text,
 // checksum, fsync, rename, fsync of the folder (core/durable_file.h). With the agent's allocator
@@ -21,9 +20,10 @@ fs::path Folder(bool tmpfs) {
   return (tmpfs ? fs::path("/dev/shm") : fs::temp_directory_path()) / "dlc_agent_store_bench";
 }
 
-// One repetition's writes of a realtime or batch agent: outputs (y, applied, held), report
-// (desired, output, input, held) and memory (input, last error).
-void BM_AgentWritesPerRepetition(benchmark::State& state) {
+// One repetition's writes: a lock-step agent saves its outputs before the last acknowledgement,
+// then its report and memory at END; a realtime or batch agent learns when the history comes
+// and saves only the report and the memory.
+void AgentWrites(benchmark::State& state, bool lockstep) {
   const int p = static_cast<int>(state.range(0));
   const bool tmpfs = state.range(1) != 0;
   const fs::path dir = Folder(tmpfs);
@@ -32,8 +32,7 @@ void BM_AgentWritesPerRepetition(benchmark::State& state) {
     return;
   }
   const AgentStore store(dir.string(), 0);
-  AgentStore::Outputs outputs{1, Eigen::VectorXd::Random(p + 1), Eigen::VectorXd::Random(p),
-                              std::vector<std::int8_t>(p, 0)};
+  const AgentStore::Outputs outputs{1, Eigen::VectorXd::Random(p + 1)};
   AxisRepetitionReport report;
   report.rep = 1;
   report.desired = Eigen::VectorXd::Random(p + 1);
@@ -44,18 +43,21 @@ void BM_AgentWritesPerRepetition(benchmark::State& state) {
   memory.input = Eigen::VectorXd::Random(p);
   memory.last_error = Eigen::VectorXd::Random(p);
   for (auto _ : state) {
-    store.SaveOutputs(outputs);
+    if (lockstep) store.SaveOutputs(outputs);
     store.SaveReport(report);
     store.SaveMemory(memory);
   }
   fs::remove_all(dir);
   state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());
 }
-BENCHMARK(BM_AgentWritesPerRepetition)
-    ->Args({50, 0})
-    ->Args({50, 1})
-    ->Args({1000, 0})
-    ->Args({1000, 1})
+
+void BM_LockStepAgentWritesPerRepetition(benchmark::State& state) { AgentWrites(state, true); }
+void BM_HistoryAgentWritesPerRepetition(benchmark::State& state) { AgentWrites(state, false); }
+BENCHMARK(BM_LockStepAgentWritesPerRepetition)
+    ->Args({50, 0})->Args({50, 1})->Args({1000, 0})->Args({1000, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HistoryAgentWritesPerRepetition)
+    ->Args({50, 0})->Args({50, 1})->Args({1000, 0})->Args({1000, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -201,7 +201,7 @@ class AgentFilesTest : public ::testing::Test {
     memory.input = Eigen::VectorXd::LinSpaced(6, -1.0, 1.0);
     memory.last_error = Eigen::VectorXd::Constant(6, 1.0 / 3.0);
     store_.SaveMemory(memory);
-    store_.SaveOutputs({4, Eigen::VectorXd::LinSpaced(7, 0.125, 7.0 / 9.0), {}, {}});
+    store_.SaveOutputs({4, Eigen::VectorXd::LinSpaced(7, 0.125, 7.0 / 9.0)});
     AxisRepetitionReport report;
     report.rep = 4;
     report.axis = kAxis;
@@ -243,26 +243,29 @@ TEST_F(AgentFilesTest, OutputsRoundTripBitForBit) {
                              std::numeric_limits<double>::infinity(),
                              FromBits(0xfff0000000000123ull), 0.1, -1e300)
                                 .finished();
-  store_.SaveOutputs({9, y, {}, {}});
+  store_.SaveOutputs({9, y});
   const std::optional<AgentStore::Outputs> loaded = store_.LoadOutputs();
   ASSERT_TRUE(loaded.has_value());
   EXPECT_EQ(loaded->rep, 9);
   ASSERT_EQ(loaded->y.size(), y.size());
   for (Eigen::Index k = 0; k < y.size(); ++k) EXPECT_EQ(Bits(loaded->y(k)), Bits(y(k))) << k;
-  EXPECT_EQ(loaded->applied.size(), 0);  // lock-step: the memory's own input was applied
-  EXPECT_TRUE(loaded->held.empty());
 }
 
-TEST_F(AgentFilesTest, TheAppliedAndHeldInputsOfAHistoryRoundTrip) {
-  const Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(4, 0.1, 0.7);
-  const Eigen::VectorXd applied = (Eigen::VectorXd(3) << 1.0 / 3.0, 1.0 / 3.0, -2e-310).finished();
-  store_.SaveOutputs({2, y, applied, {0, 1, 0}});
-  const std::optional<AgentStore::Outputs> loaded = store_.LoadOutputs();
+TEST_F(AgentFilesTest, AReportsHeldInputsRoundTrip) {
+  AxisRepetitionReport report;
+  report.rep = 2;
+  report.desired = Eigen::VectorXd::LinSpaced(4, 0.1, 0.7);
+  report.output = report.desired / 3.0;
+  report.input = (Eigen::VectorXd(3) << 1.0 / 3.0, 1.0 / 3.0, -2e-310).finished();
+  report.held = {0, 1, 0};
+  store_.SaveReport(report);
+  const std::optional<AxisRepetitionReport> loaded = store_.LoadReport();
   ASSERT_TRUE(loaded.has_value());
-  EXPECT_EQ(loaded->y, y);
-  ASSERT_EQ(loaded->applied.size(), 3);
-  for (Eigen::Index k = 0; k < 3; ++k) EXPECT_EQ(Bits(loaded->applied(k)), Bits(applied(k)));
-  EXPECT_EQ(loaded->held, (std::vector<std::int8_t>{0, 1, 0}));
+  EXPECT_EQ(loaded->held, report.held);
+  for (Eigen::Index k = 0; k < 3; ++k) EXPECT_EQ(Bits(loaded->input(k)), Bits(report.input(k)));
+  report.held.clear();  // none held: none come back
+  store_.SaveReport(report);
+  EXPECT_TRUE(store_.LoadReport()->held.empty());
 }
 
 TEST_F(AgentFilesTest, EveryFileIsChecksummed) {
