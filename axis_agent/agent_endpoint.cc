@@ -31,11 +31,11 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
   }
   if (options_.session != 0) coordinator_.Pin(options_.session);
   if (store_ == nullptr) return;
-  if (std::optional<AxisMemory> memory = store_->LoadMemory()) learner_.Restore(*memory);
-  const int next = learner_.next_repetition();
-  if (std::optional<AxisRepetitionReport> report = store_->LoadReport()) {
-    if (report->rep == next - 1) last_report_ = std::move(*report);
+  if (std::optional<AgentStore::Learned> learned = store_->LoadLearned()) {
+    learner_.Restore(learned->memory);
+    last_report_ = std::move(learned->report);
   }
+  const int next = learner_.next_repetition();
   if (std::optional<AgentStore::Outputs> saved = store_->LoadOutputs()) {
     if (saved->rep == next) {
       if (saved->y.size() != steps_ + 1) {
@@ -308,11 +308,9 @@ void AgentEndpoint::Learn() {
   AxisRepetitionReport report = learner_.FinishRepetition();
   if (std::find(held_.begin(), held_.end(), 1) != held_.end()) report.held = held_;
   held_.clear();
-  // Report before memory: a memory that says "learned from j" always has j's report beside it.
-  if (store_ != nullptr) {
-    store_->SaveReport(report);
-    store_->SaveMemory(learner_.memory());
-  }
+  // Memory and report in one durable write: a memory that says "learned from j" always has
+  // j's report beside it.
+  if (store_ != nullptr) store_->SaveLearned({learner_.memory(), report});
   last_report_ = std::move(report);
   std::fill(recorded_.begin(), recorded_.end(), false);
 }

@@ -10,11 +10,12 @@ namespace dlc {
 
 namespace {
 
-// Format 3: the report's held inputs (protocol.mode realtime); 2 was AgentFileWriter's layout,
-// checksummed; format 1 had no checksum.
+// Outputs format 2: AgentFileWriter's layout, checksummed (format 1 had none). The learned
+// file: the memory's lines, then the report's (with its held inputs).
 constexpr const char* kOutputsFormat = "dlc-axis-outputs";
-constexpr const char* kReportFormat = "dlc-axis-report";
-constexpr int kVersion = 3;
+constexpr int kOutputsVersion = 2;
+constexpr const char* kLearnedFormat = "dlc-axis-learned";
+constexpr int kLearnedVersion = 1;
 
 // Held flags as a vector of 0/1 numbers (the file layout's one array type).
 Eigen::VectorXd HeldVector(const std::vector<std::int8_t>& held) {
@@ -57,23 +58,67 @@ std::string AgentStore::Path(const std::string& suffix) const {
   return (std::filesystem::path(dir_) / ("axis" + std::to_string(axis_) + suffix)).string();
 }
 
-std::string AgentStore::memory_path() const { return Path(".memory"); }
+std::string AgentStore::learned_path() const { return Path(".learned"); }
 
-std::optional<AxisMemory> AgentStore::LoadMemory() const {
-  try {
-    return AxisMemory::Load(memory_path());
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(std::string(e.what()) +
-                             "; delete the --memory folder to start afresh");
+std::optional<AgentStore::Learned> AgentStore::LoadLearned() const {
+  const std::string path = learned_path();
+  std::optional<AgentFileReader> file =
+      AgentFileReader::Open(path, kLearnedFormat, kLearnedVersion, "axis learned state",
+                            DamagedFile(path));
+  if (!file) {
+    // A folder an older dlc wrote (memory and report apart) must not be taken for a fresh one.
+    for (const char* suffix : {".memory", ".report"}) {
+      if (std::filesystem::exists(Path(suffix))) {
+        throw std::runtime_error(Path(suffix) + ": written by an older dlc (this one keeps " +
+                                 path + "); delete the --memory folder to start afresh");
+      }
+    }
+    return std::nullopt;
   }
+  Learned learned;
+  learned.memory = AxisMemory::ReadFrom(*file);
+  AxisRepetitionReport& report = learned.report;
+  report.rep = static_cast<int>(file->Integer("rep"));
+  report.axis = static_cast<int>(file->Integer("report_axis"));
+  report.max_abs_error = file->Real("max_abs_error");
+  report.rms_error = file->Real("rms_error");
+  report.desired = file->Vector("desired");
+  report.output = file->Vector("output");
+  report.input = file->Vector("reported_input");
+  report.held = HeldFlags(file->Vector("held"), *file);
+  file->ExpectEnd();
+  if (report.rep != learned.memory.completed_repetitions) {
+    throw Damaged(path, "its report is of repetition " + std::to_string(report.rep) +
+                            ", its memory has learned " +
+                            std::to_string(learned.memory.completed_repetitions));
+  }
+  return learned;
 }
 
-void AgentStore::SaveMemory(const AxisMemory& memory) const { memory.Save(memory_path()); }
+void AgentStore::SaveLearned(const Learned& learned) const {
+  const AxisRepetitionReport& report = learned.report;
+  if (report.rep != learned.memory.completed_repetitions) {
+    throw std::invalid_argument("AgentStore::SaveLearned: report of repetition " +
+                                std::to_string(report.rep) + " with a memory that learned " +
+                                std::to_string(learned.memory.completed_repetitions));
+  }
+  AgentFileWriter file(kLearnedFormat, kLearnedVersion);
+  learned.memory.AppendTo(file);
+  file.Integer("rep", report.rep);
+  file.Integer("report_axis", report.axis);
+  file.Real("max_abs_error", report.max_abs_error);
+  file.Real("rms_error", report.rms_error);
+  file.Vector("desired", report.desired);
+  file.Vector("output", report.output);
+  file.Vector("reported_input", report.input);
+  file.Vector("held", HeldVector(report.held));
+  file.WriteTo(learned_path());
+}
 
 std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
   const std::string path = Path(".outputs");
-  std::optional<AgentFileReader> file =
-      AgentFileReader::Open(path, kOutputsFormat, kVersion, "axis outputs", DamagedFile(path));
+  std::optional<AgentFileReader> file = AgentFileReader::Open(
+      path, kOutputsFormat, kOutputsVersion, "axis outputs", DamagedFile(path));
   if (!file) return std::nullopt;
   Outputs outputs;
   outputs.rep = static_cast<int>(file->Integer("rep"));
@@ -83,41 +128,10 @@ std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
 }
 
 void AgentStore::SaveOutputs(const Outputs& outputs) const {
-  AgentFileWriter file(kOutputsFormat, kVersion);
+  AgentFileWriter file(kOutputsFormat, kOutputsVersion);
   file.Integer("rep", outputs.rep);
   file.Vector("y", outputs.y);
   file.WriteTo(Path(".outputs"));
-}
-
-std::optional<AxisRepetitionReport> AgentStore::LoadReport() const {
-  const std::string path = Path(".report");
-  std::optional<AgentFileReader> file =
-      AgentFileReader::Open(path, kReportFormat, kVersion, "axis report", DamagedFile(path));
-  if (!file) return std::nullopt;
-  AxisRepetitionReport report;
-  report.rep = static_cast<int>(file->Integer("rep"));
-  report.axis = static_cast<int>(file->Integer("axis"));
-  report.max_abs_error = file->Real("max_abs_error");
-  report.rms_error = file->Real("rms_error");
-  report.desired = file->Vector("desired");
-  report.output = file->Vector("output");
-  report.input = file->Vector("input");
-  report.held = HeldFlags(file->Vector("held"), *file);
-  file->ExpectEnd();
-  return report;
-}
-
-void AgentStore::SaveReport(const AxisRepetitionReport& report) const {
-  AgentFileWriter file(kReportFormat, kVersion);
-  file.Integer("rep", report.rep);
-  file.Integer("axis", report.axis);
-  file.Real("max_abs_error", report.max_abs_error);
-  file.Real("rms_error", report.rms_error);
-  file.Vector("desired", report.desired);
-  file.Vector("output", report.output);
-  file.Vector("input", report.input);
-  file.Vector("held", HeldVector(report.held));
-  file.WriteTo(Path(".report"));
 }
 
 }  // namespace dlc

@@ -13,18 +13,19 @@
 namespace dlc {
 
 /// An agent's durable state in its --memory folder, so that a restarted agent (same folder)
-/// resumes exactly where it was. Three files, each written atomically (WriteFileAtomically) and
-/// checksummed (AgentFileWriter's layout):
-///   axis<i>.memory   the AxisMemory after the last repetition learned from (AxisMemory::Save);
+/// resumes exactly where it was. Two files, each written atomically (WriteFileAtomically: one
+/// fsync of the file, one of the folder) and checksummed (AgentFileWriter's layout):
+///   axis<i>.learned  the AxisMemory after the last repetition learned from, and that
+///                    repetition's report, in one file: one durable write per repetition holds
+///                    both, so neither can be on disk without the other, and a repeated END is
+///                    answered with the same report after a restart;
 ///   axis<i>.outputs  y(0..p) of the repetition being finished, written before the agent
 ///                    acknowledges the last sample (so the plant's DONE means "every agent can
 ///                    learn from this repetition, even after a restart"); lock-step only (a
-///                    realtime or batch agent learns when the history comes);
-///   axis<i>.report   the report of the last repetition learned from, written before the memory,
-///                    so a repeated END is answered with the same report after a restart.
+///                    realtime or batch agent learns when the history comes).
 /// Every double is stored losslessly (FormatHexFloat). A damaged file (corrupt, truncated, of
 /// another format) is refused on load with std::runtime_error naming the file and the fix:
-/// delete the --memory folder.
+/// delete the --memory folder. So is a folder of an older dlc (axis<i>.memory and .report).
 class AgentStore {
  public:
   struct Outputs {
@@ -35,15 +36,22 @@ class AgentStore {
   /// Creates `dir` if needed. Throws std::runtime_error naming the folder when it can't.
   AgentStore(std::string dir, int axis);
 
-  std::optional<AxisMemory> LoadMemory() const;
-  void SaveMemory(const AxisMemory& memory) const;
+  /// What the agent has learned: its memory after repetition j and j's report.
+  struct Learned {
+    AxisMemory memory;
+    AxisRepetitionReport report;
+  };
+
+  /// Nothing when the agent has learned nothing yet (no file).
+  std::optional<Learned> LoadLearned() const;
+  /// Precondition: learned.report.rep == learned.memory.completed_repetitions (checked:
+  /// std::invalid_argument).
+  void SaveLearned(const Learned& learned) const;
   std::optional<Outputs> LoadOutputs() const;
   void SaveOutputs(const Outputs& outputs) const;
-  std::optional<AxisRepetitionReport> LoadReport() const;
-  void SaveReport(const AxisRepetitionReport& report) const;
 
   const std::string& dir() const { return dir_; }
-  std::string memory_path() const;
+  std::string learned_path() const;
 
  private:
   std::string Path(const std::string& suffix) const;

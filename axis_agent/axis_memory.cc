@@ -42,19 +42,42 @@ bool BitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-void AxisMemory::Save(const std::string& path) const {
+void AxisMemory::AppendTo(AgentFileWriter& file) const {
   if (last_error.size() != 0 && last_error.size() != input.size()) {
-    throw Error(path, "cannot save: last_error has " + std::to_string(last_error.size()) +
-                          " entries, expected 0 or p = " + std::to_string(input.size()));
+    throw std::invalid_argument("cannot save: last_error has " +
+                                std::to_string(last_error.size()) + " entries, expected 0 or p = " +
+                                std::to_string(input.size()));
   }
-  AgentFileWriter file(kFormat, kVersion);
   file.Integer("axis", axis);
   file.Integer("completed_repetitions", completed_repetitions);
   file.Integer("steps", input.size());
   file.Vector("input", input);
   file.Vector("last_error", last_error);
+}
+
+AxisMemory AxisMemory::ReadFrom(AgentFileReader& file) {
+  AxisMemory memory;
+  memory.axis = static_cast<int>(file.Integer("axis"));
+  memory.completed_repetitions = static_cast<int>(file.Integer("completed_repetitions"));
+  const long steps = file.Integer("steps");
+  if (file.Integer("input") != steps) throw file.Fail("input size differs from steps");
+  memory.input = file.Values("input", steps);
+  const long error_size = file.Integer("last_error");
+  if (error_size != 0 && error_size != steps) {
+    throw file.Fail("last_error has " + std::to_string(error_size) + " entries, expected 0 or " +
+                    std::to_string(steps));
+  }
+  memory.last_error = file.Values("last_error", error_size);
+  return memory;
+}
+
+void AxisMemory::Save(const std::string& path) const {
+  AgentFileWriter file(kFormat, kVersion);
   try {
+    AppendTo(file);
     file.WriteTo(path);
+  } catch (const std::invalid_argument& e) {
+    throw Error(path, e.what());
   } catch (const DurableFileError& e) {
     throw Error(path, e.problem());
   }
@@ -65,18 +88,7 @@ std::optional<AxisMemory> AxisMemory::Load(const std::string& path) {
       AgentFileReader::Open(path, kFormat, kVersion, "axis memory",
                             [&path](const std::string& problem) { return Error(path, problem); });
   if (!file) return std::nullopt;
-  AxisMemory memory;
-  memory.axis = static_cast<int>(file->Integer("axis"));
-  memory.completed_repetitions = static_cast<int>(file->Integer("completed_repetitions"));
-  const long steps = file->Integer("steps");
-  if (file->Integer("input") != steps) throw file->Fail("input size differs from steps");
-  memory.input = file->Values("input", steps);
-  const long error_size = file->Integer("last_error");
-  if (error_size != 0 && error_size != steps) {
-    throw file->Fail("last_error has " + std::to_string(error_size) + " entries, expected 0 or " +
-                     std::to_string(steps));
-  }
-  memory.last_error = file->Values("last_error", error_size);
+  AxisMemory memory = ReadFrom(*file);
   file->ExpectEnd();
   return memory;
 }

@@ -7,6 +7,9 @@
 
 namespace dlc {
 
+class AgentFileReader;
+class AgentFileWriter;
+
 /// What an axis has learned: enough to resume after a restart.
 struct AxisMemory {
   int axis = 0;
@@ -21,6 +24,13 @@ struct AxisMemory {
   /// Reads a memory written by Save(). Returns nullopt when `path` does not exist; throws
   /// std::runtime_error naming the path and the problem when it is corrupt or truncated.
   static std::optional<AxisMemory> Load(const std::string& path);
+
+  /// The memory's lines (axis, completed_repetitions, steps, input, last_error), for a file that
+  /// holds more than the memory (AgentStore's). Throws std::invalid_argument when last_error is
+  /// neither empty nor p long.
+  void AppendTo(AgentFileWriter& file) const;
+  /// Reads those lines; throws `file`'s error when they are not a memory.
+  static AxisMemory ReadFrom(AgentFileReader& file);
 };
 
 bool operator==(const AxisMemory& a, const AxisMemory& b);

@@ -21,8 +21,8 @@ fs::path Folder(bool tmpfs) {
 }
 
 // One repetition's writes: a lock-step agent saves its outputs before the last acknowledgement,
-// then its report and memory at END; a realtime or batch agent learns when the history comes
-// and saves only the report and the memory.
+// then what it learned (memory and report, one file) at END; a realtime or batch agent learns
+// when the history comes and saves only what it learned.
 void AgentWrites(benchmark::State& state, bool lockstep) {
   const int p = static_cast<int>(state.range(0));
   const bool tmpfs = state.range(1) != 0;
@@ -39,13 +39,12 @@ void AgentWrites(benchmark::State& state, bool lockstep) {
   report.output = Eigen::VectorXd::Random(p + 1);
   report.input = Eigen::VectorXd::Random(p);
   AxisMemory memory;
-  memory.completed_repetitions = 1;
+  memory.completed_repetitions = 1;  // = report.rep
   memory.input = Eigen::VectorXd::Random(p);
   memory.last_error = Eigen::VectorXd::Random(p);
   for (auto _ : state) {
     if (lockstep) store.SaveOutputs(outputs);
-    store.SaveReport(report);
-    store.SaveMemory(memory);
+    store.SaveLearned({memory, report});
   }
   fs::remove_all(dir);
   state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());

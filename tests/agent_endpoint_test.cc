@@ -352,9 +352,13 @@ TEST_F(AgentEndpointTest, ADuplicateWithAnotherValueKeepsTheFirstAndIsCountedAsA
   ExpectSame(outbox.reports[0], Truth(1)[0]);  // learned from the genuine samples
 }
 
-TEST(AgentStoreTest, ReportsRoundTripBitForBit) {
+TEST(AgentStoreTest, MemoryAndReportRoundTripBitForBitInOneFile) {
   const test::FreshDir dir("agent_store");
   AgentStore store(dir.string(), 0);
+  AxisMemory memory;
+  memory.completed_repetitions = 3;
+  memory.input = Eigen::VectorXd::Random(4) / 3.0;
+  memory.last_error = Eigen::VectorXd::Random(4) * 1e-310;
   AxisRepetitionReport report;
   report.rep = 3;
   report.axis = 0;
@@ -363,15 +367,20 @@ TEST(AgentStoreTest, ReportsRoundTripBitForBit) {
   report.desired = Eigen::VectorXd::Random(5);
   report.output = Eigen::VectorXd::Random(5) * 1e-300;
   report.input = Eigen::VectorXd::Random(4) * 1e300;
-  store.SaveReport(report);
-  const std::optional<AxisRepetitionReport> loaded = store.LoadReport();
-  ASSERT_TRUE(loaded);
+  store.SaveLearned({memory, report});
+  const std::optional<AgentStore::Learned> learned = store.LoadLearned();
+  ASSERT_TRUE(learned);
+  EXPECT_EQ(learned->memory, memory);
+  const AxisRepetitionReport* loaded = &learned->report;
   EXPECT_EQ(loaded->rep, 3);
   EXPECT_EQ(loaded->max_abs_error, report.max_abs_error);
   EXPECT_EQ(loaded->rms_error, report.rms_error);
   EXPECT_EQ(loaded->desired, report.desired);
   EXPECT_EQ(loaded->output, report.output);
   EXPECT_EQ(loaded->input, report.input);
+  // A report of another repetition than the memory's is a programming error.
+  report.rep = 2;
+  EXPECT_THROW(store.SaveLearned({memory, report}), std::invalid_argument);
 }
 
 TEST_F(AgentEndpointTest, AMemoryOfAnotherRunIsRefusedWithinASecondNamingIt) {

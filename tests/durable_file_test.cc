@@ -186,7 +186,7 @@ TEST_F(WriteFileAtomicallyTest, ReadFileIfExists) {
   EXPECT_THROW(ReadFileIfExists(dir_.string()), DurableFileError);  // a folder is not a file
 }
 
-// Each of an agent's three files, saved by AgentStore, then damaged on disk.
+// Each of an agent's two files, saved by AgentStore, then damaged on disk.
 class AgentFilesTest : public ::testing::Test {
  protected:
   struct AgentFile {
@@ -200,7 +200,6 @@ class AgentFilesTest : public ::testing::Test {
     memory.completed_repetitions = 4;
     memory.input = Eigen::VectorXd::LinSpaced(6, -1.0, 1.0);
     memory.last_error = Eigen::VectorXd::Constant(6, 1.0 / 3.0);
-    store_.SaveMemory(memory);
     store_.SaveOutputs({4, Eigen::VectorXd::LinSpaced(7, 0.125, 7.0 / 9.0)});
     AxisRepetitionReport report;
     report.rep = 4;
@@ -210,13 +209,12 @@ class AgentFilesTest : public ::testing::Test {
     report.desired = Eigen::VectorXd::LinSpaced(7, 0.0, 1.0);
     report.output = Eigen::VectorXd::LinSpaced(7, 0.1, 0.9);
     report.input = Eigen::VectorXd::LinSpaced(6, 3.0, 4.0);
-    store_.SaveReport(report);
+    store_.SaveLearned({memory, report});
   }
 
   std::vector<AgentFile> Files() const {
-    return {{".memory", [this] { store_.LoadMemory(); }},
-            {".outputs", [this] { store_.LoadOutputs(); }},
-            {".report", [this] { store_.LoadReport(); }}};
+    return {{".learned", [this] { store_.LoadLearned(); }},
+            {".outputs", [this] { store_.LoadOutputs(); }}};
   }
 
   std::string Path(const std::string& suffix) const {
@@ -258,14 +256,19 @@ TEST_F(AgentFilesTest, AReportsHeldInputsRoundTrip) {
   report.output = report.desired / 3.0;
   report.input = (Eigen::VectorXd(3) << 1.0 / 3.0, 1.0 / 3.0, -2e-310).finished();
   report.held = {0, 1, 0};
-  store_.SaveReport(report);
-  const std::optional<AxisRepetitionReport> loaded = store_.LoadReport();
+  AxisMemory memory;
+  memory.completed_repetitions = 2;
+  memory.input = Eigen::VectorXd::Zero(3);
+  store_.SaveLearned({memory, report});
+  const std::optional<AgentStore::Learned> loaded = store_.LoadLearned();
   ASSERT_TRUE(loaded.has_value());
-  EXPECT_EQ(loaded->held, report.held);
-  for (Eigen::Index k = 0; k < 3; ++k) EXPECT_EQ(Bits(loaded->input(k)), Bits(report.input(k)));
+  EXPECT_EQ(loaded->report.held, report.held);
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    EXPECT_EQ(Bits(loaded->report.input(k)), Bits(report.input(k)));
+  }
   report.held.clear();  // none held: none come back
-  store_.SaveReport(report);
-  EXPECT_TRUE(store_.LoadReport()->held.empty());
+  store_.SaveLearned({memory, report});
+  EXPECT_TRUE(store_.LoadLearned()->report.held.empty());
 }
 
 TEST_F(AgentFilesTest, EveryFileIsChecksummed) {
@@ -337,9 +340,20 @@ TEST_F(AgentFilesTest, AnOlderFormatIsRefused) {
 }
 
 TEST_F(AgentFilesTest, MissingFilesAreNothingToResume) {
-  EXPECT_FALSE(store_.LoadMemory().has_value());
+  EXPECT_FALSE(store_.LoadLearned().has_value());
   EXPECT_FALSE(store_.LoadOutputs().has_value());
-  EXPECT_FALSE(store_.LoadReport().has_value());
+}
+
+TEST_F(AgentFilesTest, AFolderOfAnOlderDlcIsRefusedNotTakenForAFreshOne) {
+  AxisMemory memory;
+  memory.axis = kAxis;
+  memory.completed_repetitions = 7;
+  memory.input = Eigen::VectorXd::Zero(3);
+  memory.Save(Path(".memory"));  // what dlc wrote before the .learned file
+  const std::string message = LoadError(Files()[0]);
+  EXPECT_THAT(message, HasSubstr(Path(".memory")));
+  EXPECT_THAT(message, HasSubstr("older dlc"));
+  EXPECT_THAT(message, HasSubstr("delete the --memory folder"));
 }
 
 }  // namespace
