@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "cli/study.h"
 #include "core/process_config.h"
@@ -30,6 +31,11 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   WriteErrorsCsv(record, errors);
   WriteHistoryCsv(record, history);
   std::cout << "wrote " << errors << "\nwrote " << history << std::endl;
+  if (!record.stopped_by.empty()) {
+    throw std::runtime_error("stopped at " + record.stopped_by + " (the " +
+                             std::to_string(record.repetitions.size()) +
+                             " repetitions done are in errors.csv and history.csv)");
+  }
   if (!plots) return;
   for (const std::string& png : WritePlots(record, scenario.plot_repetitions, out_dir,
                                            StudyTitle(scenario.name, overrides))) {

@@ -102,8 +102,9 @@ RunRecord RunInProcessStudy(
       within_tolerance = within_tolerance && reports.back().max_abs_error < scenario.tolerance;
     }
     if (on_repetition) on_repetition(reports);
+    record.stopped_by = LimitExceeded(reports, scenario.limits);
     record.repetitions.push_back(std::move(reports));
-    if (within_tolerance) break;
+    if (within_tolerance || !record.stopped_by.empty()) break;
   }
   return record;
 }

@@ -40,7 +40,8 @@ PreparedStudy PrepareStudy(Scenario scenario,
 
 /// Runs the whole study in one process: for each repetition, reset the plant, step it with
 /// every learner's input, feed each learner its own axis's output, finish the repetition.
-/// Calls `on_repetition` after each repetition (progress). Stops early at scenario.tolerance.
+/// Calls `on_repetition` after each repetition (progress). Stops early at scenario.tolerance,
+/// and after the first repetition beyond scenario.limits (the record's stopped_by says why).
 /// Throws ScenarioError when learning.refuse_unstable is set and the analysis diverges.
 RunRecord RunInProcessStudy(
     Scenario scenario,

@@ -67,6 +67,7 @@ int Main(int argc, char** argv) {
     run.tolerance = config.tolerance;
     run.sample_time = config.sample_time;
     run.mode = config.protocol.mode;
+    run.limits = config.limits;
 
     EndpointDriver<RepetitionCoordinator> driver(bus);
     WireCoordinator(driver, run.num_axes);

@@ -93,7 +93,12 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
       std::all_of(pending_.begin(), pending_.end(), [this](const AxisRepetitionReport& r) {
         return r.max_abs_error < run_.tolerance;
       });
-  if (rep_ >= run_.repetitions || converged) {
+  const std::string beyond = LimitExceeded(done_.back(), run_.limits);
+  if (!beyond.empty()) {
+    // Stopped like a finished run, so that every process exits; failed once STOP is out.
+    stopped_by_ = "coordinator: stopped at " + beyond;
+    Enter(Phase::kStopping, now);
+  } else if (rep_ >= run_.repetitions || converged) {
     Enter(Phase::kStopping, now);
   } else {
     ++rep_;
@@ -149,6 +154,7 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
     case Phase::kStopping:
       if (stops_sent_ >= options_.stop_repeats) {
         phase_ = Phase::kFinished;
+        failure_ = stopped_by_;
         return;
       }
       Publish(repetition_t::STOP);

@@ -7,6 +7,7 @@
 
 #include "core/axis_report.h"
 #include "core/protocol_mode.h"
+#include "core/run_limits.h"
 #include "protocol/outboxes.h"
 #include "protocol/protocol_counters.h"
 #include "dlc/axis_report_t.hpp"
@@ -27,6 +28,7 @@ namespace dlc {
 ///                 on_repetition(reports) and STARTING(j+1), or STOPPING after `repetitions`
 ///                 repetitions or when every axis's max_abs_error < tolerance (tolerance > 0)
 ///   STOPPING    : publish STOP `stop_repeats` times, one heartbeat apart; then finished()
+///                 (with failure() when a repetition went beyond Run::limits)
 ///
 /// Messages of another session, another repetition, duplicates and malformed reports are
 /// ignored and counted. A report is checked before it is recorded: every number finite, and
@@ -55,6 +57,9 @@ class RepetitionCoordinator {
     double tolerance = 0.0;
     double sample_time = 0.0;  ///< T [s], announced with p in every repetition_t
     ProtocolMode mode = ProtocolMode::kLockstep;  ///< announced likewise
+    /// After a repetition beyond them (LimitExceeded) the run is stopped (STOP as usual) and
+    /// ends with failure() naming the axis.
+    RunLimits limits;
   };
 
   enum class Phase { kStarting, kRunning, kEnding, kStopping, kFinished };
@@ -107,6 +112,7 @@ class RepetitionCoordinator {
   std::vector<std::vector<AxisRepetitionReport>> done_;
   plant_status_t plant_status_{};
   std::string failure_;
+  std::string stopped_by_;  // a limit: failure() once the STOPs are sent
   IgnoredMessages ignored_;
 };
 

@@ -12,6 +12,8 @@ struct RunRecord {
   double sample_time = 0.0;
   int num_axes = 0;
   std::vector<std::vector<AxisRepetitionReport>> repetitions;  ///< [rep-1][axis]
+  /// Why the run stopped before its repetitions (a limit, LimitExceeded()); empty otherwise.
+  std::string stopped_by;
 };
 
 // Both CSVs are written atomically (WriteFileAtomically): a reader sees the whole file or none,

@@ -25,7 +25,7 @@ const std::vector<std::string> kAxisConfigKeys = {"role",        "name",     "ax
                                                   "axis_spec",   "protocol"};
 const std::vector<std::string> kCoordinatorConfigKeys = {
     "role", "name", "title", "repetitions", "sample_time", "duration", "tolerance", "axes",
-    "plots", "protocol"};
+    "plots", "protocol", "limits"};
 
 int Steps(double duration, double sample_time) {
   return static_cast<int>(std::lround(duration / sample_time));
@@ -142,6 +142,7 @@ CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::strin
   config.tolerance = scenario.tolerance;
   config.plot_repetitions = scenario.plot_repetitions;
   config.protocol = scenario.protocol;
+  config.limits = scenario.limits;
   return config;
 }
 
@@ -180,6 +181,7 @@ CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
   if (config.num_axes < 1) reporter.Fail("axes", "required: the number of axes (>= 1)");
   config.plot_repetitions = ReadPlots(top, config.repetitions);
   config.protocol = ReadProtocol(top);
+  config.limits = ReadLimits(top);
   return config;
 }
 
@@ -243,6 +245,10 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   for (int rep : resolved.plot_repetitions) plot_list.push_back(rep);
   coordinator["plots"]["repetitions"] = plot_list;
   coordinator["protocol"] = ProtocolNode(resolved.protocol);
+  if (resolved.limits.any()) {
+    coordinator["limits"]["max_error"] = Exact(resolved.limits.max_error);
+    coordinator["limits"]["max_input"] = Exact(resolved.limits.max_input);
+  }
   files.coordinator = (out / "coordinator.yaml").string();
   WriteYaml(files.coordinator, "coordinator --config: repetitions, p and T, nothing of the "
                                "dynamics or of learning (" + how + ")",

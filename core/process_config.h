@@ -40,6 +40,7 @@ struct CoordinatorConfig {
   double tolerance = 0.0;
   std::vector<int> plot_repetitions;
   ProtocolSpec protocol;  ///< the mode is announced to every process
+  RunLimits limits;       ///< the coordinator stops the run beyond them
 
   int steps() const;
 };

@@ -42,6 +42,7 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
               scenario.tolerance);
 
   scenario.protocol = ReadProtocol(top);
+  scenario.limits = ReadLimits(top);
   ReadPlant(MapView(top.Require("plant", "plant: {type: coupled_lti, ...}"), "plant", reporter),
             scenario.plant);
 

@@ -9,6 +9,7 @@
 
 #include "core/output_kind.h"
 #include "core/protocol_mode.h"
+#include "core/run_limits.h"
 #include "core/scenario_error.h"
 #include "core/trajectory.h"
 
@@ -88,6 +89,7 @@ struct Scenario {
   LearningSpec learning;
   std::vector<int> plot_repetitions;  ///< repetitions drawn in the error-history plots
   ProtocolSpec protocol;  ///< how the processes of a distributed run exchange a repetition
+  RunLimits limits;       ///< where a run stops because learning runs away
 
   int steps() const;
   int num_axes() const { return static_cast<int>(axes.size()); }

@@ -102,6 +102,24 @@ ProtocolSpec ReadProtocol(const MapView& top) {
   return spec;
 }
 
+RunLimits ReadLimits(const MapView& top) {
+  RunLimits limits;
+  const std::optional<YAML::Node> node = top.Get("limits");
+  if (!node) return limits;
+  const MapView map(*node, "limits", top.reporter());
+  map.RequireKnownKeys(kLimitsKeys);
+  for (auto [key, value] : {std::pair<const char*, double*>{"max_error", &limits.max_error},
+                            std::pair<const char*, double*>{"max_input", &limits.max_input}}) {
+    *value = map.Double(key, *value);
+    if (!(*value >= 0.0) || !std::isfinite(*value)) {
+      top.reporter().Fail(std::string("limits.") + key,
+                          "must be a finite number >= 0 (got " + FormatNumber(*value, 12) +
+                              "); 0 is no limit");
+    }
+  }
+  return limits;
+}
+
 /// Repetition numbers, or `last` for the final one; default [1, 2, 3, 5, 10, last]. Numbers
 /// beyond the run's repetitions are skipped, so `--set repetitions=5` works with any list.
 std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,

@@ -29,6 +29,8 @@ std::vector<int> ReadPlots(const MapView& top, int repetitions);
 /// The protocol map of `top` (mode, time_scale), or the defaults (lockstep) when absent. Refuses
 /// time_scale < 0, and realtime with time_scale 0 (a clock needs a period).
 ProtocolSpec ReadProtocol(const MapView& top);
+/// The limits map of `top` (max_error, max_input, each >= 0; 0 is no limit), or none.
+RunLimits ReadLimits(const MapView& top);
 /// sample_time and duration (defaults: the values passed in), checked: both > 0 and duration a
 /// whole number of samples.
 void ReadSampling(const MapView& top, double& sample_time, double& duration);

@@ -22,7 +22,7 @@ std::vector<std::string> Union(std::vector<std::string> a, const std::vector<std
 const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_time",
                                            "duration", "tolerance",   "plant",
                                            "axes",     "learning",    "plots",
-                                           "protocol"};
+                                           "protocol", "limits"};
 // An axis's trajectory keys, then the keys its learning law may read, which the rules own.
 const std::vector<std::string> kAxisKeys = [] {
   std::vector<std::string> keys = {"trajectory", "offset", "scale", "trajectory_csv"};
@@ -33,6 +33,7 @@ const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_i
                                                 "refuse_unstable"};
 const std::vector<std::string> kPlotsKeys = {"repetitions"};
 const std::vector<std::string> kProtocolKeys = {"mode", "time_scale"};
+const std::vector<std::string> kLimitsKeys = {"max_error", "max_input"};
 
 const std::vector<std::string>* MapKeys(const std::string& pattern,
                                         const std::string& plant_type) {
@@ -46,6 +47,7 @@ const std::vector<std::string>* MapKeys(const std::string& pattern,
         {"learning", kLearningKeys},
         {"plots", kPlotsKeys},
         {"protocol", kProtocolKeys},
+        {"limits", kLimitsKeys},
     };
     for (const PlantTypeDescriptor& type : PlantTypes()) {
       maps["plant"] = Union(maps["plant"], type.keys);

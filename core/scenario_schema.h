@@ -17,6 +17,7 @@ extern const std::vector<std::string> kAxisKeys;
 extern const std::vector<std::string> kLearningKeys;
 extern const std::vector<std::string> kPlotsKeys;
 extern const std::vector<std::string> kProtocolKeys;
+extern const std::vector<std::string> kLimitsKeys;
 
 /// Keys of the map at `pattern`, or nullptr when `pattern` is not a map of the schema. The plant
 /// map gets the keys of every plant type unless `plant_type` names one; then the result is that

@@ -176,6 +176,20 @@ TEST(DlcCliTest, RefusedUnstableLearningIsOneErrorLine) {
   ExpectOneLineError(run, 2, "learning.eigenvalue: learning diverges (spectral radius 2.5 >= 1)");
 }
 
+TEST(DlcCliTest, ALearningRunningAwayStopsAtItsLimitWithExit1KeepingTheRepetitionsDone) {
+  const FreshDir dir("limit");
+  const fs::path out = dir / "out";
+  const Outcome run =
+      RunDlc({"simulate", kExample1, "--set", "learning.eigenvalue=1.5", "--set",
+              "limits.max_error=1000", "--out", out.string()},
+             dir);
+  ExpectOneLineError(run, 1, "is beyond limits.max_error 1000");
+  const std::vector<std::string> errors = Lines(out / "errors.csv");
+  EXPECT_GT(errors.size(), 3u);
+  EXPECT_LT(errors.size(), 1u + 51 * 2) << "it ran on past the limit";
+  EXPECT_FALSE(fs::exists(out / "error_per_repetition.png")) << "a stopped run is not plotted";
+}
+
 TEST(DlcCliTest, MissingOutIsAUsageError) {
   const FreshDir dir("missing_out");
   ExpectOneLineError(RunDlc({"simulate", kExample1}, dir), 2, "--out");

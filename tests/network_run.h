@@ -114,7 +114,7 @@ inline RunRecord RunOverNetwork(const Scenario& scenario, double drop, double du
   WireCoordinator(coordinator_driver, m);
   RepetitionCoordinator::Run run{kNetworkSession, m, scenario.steps(), scenario.repetitions,
                                  scenario.tolerance, scenario.sample_time,
-                                 scenario.protocol.mode};
+                                 scenario.protocol.mode, scenario.limits};
   RepetitionCoordinator coordinator(run, coordinator_outbox, RepetitionCoordinator::Options{}, {},
                                     net.now());
   coordinator_driver.Attach(&coordinator);

@@ -83,6 +83,8 @@ TEST_P(SplitTest, EachProcessReadsBackExactlyItsPartOfTheScenario) {
   EXPECT_EQ(coordinator.plot_repetitions, truth.plot_repetitions);
   EXPECT_EQ(coordinator.protocol.mode, truth.protocol.mode);
   EXPECT_EQ(coordinator.protocol.time_scale, truth.protocol.time_scale);
+  EXPECT_EQ(coordinator.limits.max_error, truth.limits.max_error);
+  EXPECT_EQ(coordinator.limits.max_input, truth.limits.max_input);
 
   // The plant's file is the whole study: run from it, the study is the same bit for bit.
   Scenario from_plant_file = LoadScenario(split.files.plant, {"repetitions=3"});
@@ -100,7 +102,10 @@ TEST_P(SplitTest, EachProcessReadsBackExactlyItsPartOfTheScenario) {
 
 INSTANTIATE_TEST_SUITE_P(
     Scenarios, SplitTest,
-    ::testing::Values(std::make_pair("example1.yaml", std::vector<std::string>{"plant.coupling=5"}),
+    ::testing::Values(std::make_pair("example1.yaml",
+                                     std::vector<std::string>{"plant.coupling=5",
+                                                              "limits.max_error=1e3",
+                                                              "limits.max_input=0.25"}),
                       std::make_pair("example2.yaml",
                                      std::vector<std::string>{"sample_time=0.05",
                                                               "protocol.mode=realtime",

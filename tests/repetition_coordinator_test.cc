@@ -205,6 +205,25 @@ TEST_F(CoordinatorTest, AnnouncesTheRunsModeInEveryRepetitionMessage) {
   EXPECT_EQ(outbox_.sent.back().sample_time, 0.02);
 }
 
+TEST_F(CoordinatorTest, ARepetitionBeyondTheLimitsStopsTheRunAndThenFails) {
+  RepetitionCoordinator::Run run{kSession, 2, 5, 10, 0.0, 0.02, ProtocolMode::kLockstep,
+                                 RunLimits{0.4, 0.0}};
+  RepetitionCoordinator::Options options;
+  options.stop_repeats = 2;
+  RepetitionCoordinator c(run, outbox_, options, {}, t0_);
+  c.OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+  c.OnReport(0, Report(1, 0, 0.3, 5), t0_);
+  c.OnReport(1, Report(1, 1, 0.5, 5), t0_);  // beyond 0.4
+  EXPECT_EQ(outbox_.sent.back().phase, kStop) << "every process is told to stop";
+  EXPECT_FALSE(c.finished()) << "the STOPs go out first";
+  for (int i = 1; i <= 5 && !c.finished(); ++i) c.OnTimer(t0_ + milliseconds(50 * i));
+  ASSERT_TRUE(c.finished());
+  EXPECT_NE(c.failure().find("repetition 1, axis 1: max|e| 0.5 is beyond limits.max_error 0.4"),
+            std::string::npos)
+      << c.failure();
+  EXPECT_EQ(c.repetitions().size(), 1u) << "the repetition beyond is recorded";
+}
+
 TEST_F(CoordinatorTest, StopsEarlyWhenEveryAxisIsBelowTheTolerance) {
   auto c = Make(10, 0.3);
   c->OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
