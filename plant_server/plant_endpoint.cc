@@ -85,16 +85,21 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   }
 }
 
-void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now) {
-  if (finished()) return;
+bool PlantEndpoint::IsForUs(int axis, int64_t session) {
+  if (finished()) return false;
   if (axis < 0 || axis >= num_axes_) {
     ++ignored_.out_of_range;
-    return;
+    return false;
   }
-  if (!coordinator_.IsOurs(message.session)) {
+  if (!coordinator_.IsOurs(session)) {
     ++ignored_.foreign_session;
-    return;
+    return false;
   }
+  return true;
+}
+
+void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now) {
+  if (!IsForUs(axis, message.session)) return;
   if (state_ != plant_status_t::RUNNING || message.rep < rep_) {
     // After DONE(j) every input of j is a late duplicate of an ack already counted.
     if (message.rep <= rep_) {
@@ -197,15 +202,7 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
 }
 
 void PlantEndpoint::OnTable(int axis, const axis_table_t& message, TimePoint now) {
-  if (finished()) return;
-  if (axis < 0 || axis >= num_axes_) {
-    ++ignored_.out_of_range;
-    return;
-  }
-  if (!coordinator_.IsOurs(message.session)) {
-    ++ignored_.foreign_session;
-    return;
-  }
+  if (!IsForUs(axis, message.session)) return;
   if (options_.mode != ProtocolMode::kBatch || message.rep > rep_ ||
       (message.rep == rep_ && state_ == plant_status_t::IDLE)) {
     ++ignored_.out_of_range;

@@ -134,6 +134,9 @@ class PlantEndpoint {
   // sent, waiting for their acknowledgements.
   enum class Stage { kLockstep, kArming, kCollecting, kPlaying, kDelivering };
 
+  // False, counting why, for a message of an axis the plant has not or of another session (or
+  // when the endpoint has finished).
+  bool IsForUs(int axis, int64_t session);
   void StartRepetition(int rep, TimePoint now);
   void PublishStep(TimePoint now);
   // Measures the current step into the repetition's history (realtime, batch).

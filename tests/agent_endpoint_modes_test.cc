@@ -12,6 +12,7 @@
 #include "axis_agent/agent_store.h"
 #include "cli/study.h"
 #include "protocol/protocol_mode_wire.h"
+#include "tests/recording_outboxes.h"
 #include "tests/repetition_message.h"
 #include "tests/test_support.h"
 
@@ -20,14 +21,7 @@ namespace {
 
 using std::chrono::seconds;
 
-struct RecordingOutbox : AgentEndpoint::Outbox {
-  std::vector<axis_input_t> inputs;
-  std::vector<axis_table_t> tables;
-  std::vector<axis_report_t> reports;
-  void SendInput(const axis_input_t& m) override { inputs.push_back(m); }
-  void SendTable(const axis_table_t& m) override { tables.push_back(m); }
-  void SendReport(const axis_report_t& m) override { reports.push_back(m); }
-};
+using RecordingOutbox = test::RecordingAgentOutbox;
 
 constexpr int64_t kSession = 99;
 constexpr int kAxis = 0;

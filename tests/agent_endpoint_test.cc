@@ -10,6 +10,7 @@
 
 #include "axis_agent/axis_learner.h"
 #include "core/scenario.h"
+#include "tests/recording_outboxes.h"
 #include "tests/repetition_message.h"
 #include "tests/test_support.h"
 
@@ -19,14 +20,7 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
-struct RecordingOutbox : AgentEndpoint::Outbox {
-  std::vector<axis_input_t> inputs;
-  std::vector<axis_report_t> reports;
-  std::vector<axis_table_t> tables;
-  void SendInput(const axis_input_t& m) override { inputs.push_back(m); }
-  void SendTable(const axis_table_t& m) override { tables.push_back(m); }
-  void SendReport(const axis_report_t& m) override { reports.push_back(m); }
-};
+using RecordingOutbox = test::RecordingAgentOutbox;
 
 constexpr int64_t kSession = 0x0ddba11cafef00dLL;
 constexpr int kAxis = 1;

@@ -10,6 +10,7 @@
 #include "plant_server/plant_endpoint.h"
 #include "plant_server/plant_registry.h"
 #include "protocol/protocol_mode_wire.h"
+#include "tests/recording_outboxes.h"
 #include "tests/repetition_message.h"
 
 namespace dlc {
@@ -18,14 +19,7 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
-struct RecordingOutbox : PlantEndpoint::Outbox {
-  std::vector<std::pair<int, axis_output_t>> outputs;
-  std::vector<std::pair<int, axis_history_t>> histories;
-  std::vector<plant_status_t> statuses;
-  void SendOutput(int axis, const axis_output_t& m) override { outputs.emplace_back(axis, m); }
-  void SendHistory(int axis, const axis_history_t& m) override { histories.emplace_back(axis, m); }
-  void SendStatus(const plant_status_t& m) override { statuses.push_back(m); }
-};
+using RecordingOutbox = test::RecordingPlantOutbox;
 
 constexpr int64_t kSession = 77;
 constexpr int8_t kDone = plant_status_t::DONE;

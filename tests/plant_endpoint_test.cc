@@ -10,6 +10,7 @@
 
 #include "core/scenario.h"
 #include "plant_server/plant.h"
+#include "tests/recording_outboxes.h"
 #include "tests/repetition_message.h"
 
 namespace dlc {
@@ -18,14 +19,7 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
-struct RecordingOutbox : PlantEndpoint::Outbox {
-  std::vector<std::pair<int, axis_output_t>> outputs;
-  std::vector<plant_status_t> statuses;
-  std::vector<std::pair<int, axis_history_t>> histories;
-  void SendOutput(int axis, const axis_output_t& m) override { outputs.emplace_back(axis, m); }
-  void SendHistory(int axis, const axis_history_t& m) override { histories.emplace_back(axis, m); }
-  void SendStatus(const plant_status_t& m) override { statuses.push_back(m); }
-};
+using RecordingOutbox = test::RecordingPlantOutbox;
 
 constexpr int64_t kSession = 0x1234567890abcdefLL;
 // lcm-gen's constants have no out-of-line definition: copy them before gtest binds references.

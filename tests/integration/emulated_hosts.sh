@@ -19,7 +19,8 @@
 #
 # Functions: emulated_hosts_up (exits 77 when it cannot build the network here),
 # emulated_hosts_run NAME LOG COMMAND... (background, bounded by $emulated_hosts_budget seconds;
-# sets $last_pid), emulated_hosts_rx HOST (eth0's rx_packets), emulated_hosts_down,
+# sets $last_pid), emulated_hosts_delay HOST LOG DELAY_MS JITTER_MS SEED (NFQUEUE latency into
+# HOST), emulated_hosts_rx HOST (eth0's rx_packets), emulated_hosts_down,
 # emulated_hosts_study NAME SCENARIO [--set k=v]... (the whole distributed run, see below).
 
 emulated_hosts_prefix=dlcmh-$$
@@ -95,6 +96,27 @@ emulated_hosts_run() {
 # True while process PID runs (an exited child that sh has not waited for yet is a zombie).
 emulated_hosts_alive() {
   [ -r "/proc/$1/stat" ] && ! grep -q '^[0-9]* ([^)]*) Z' "/proc/$1/stat" 2>/dev/null
+}
+
+# emulated_hosts_delay HOST LOG DELAY_MS JITTER_MS SEED: kernel latency into HOST. Starts
+# tools/nfqueue_delay there (its pid is $last_pid, its output in LOG), waits until it has bound
+# NFQUEUE queue 0, then queues every incoming LCM packet to it (iptables INPUT). Without the
+# delayer the kernel would drop what the rule queues, so it must be ready first. Returns 1,
+# having said why, when the delayer cannot bind or iptables has no NFQUEUE target.
+emulated_hosts_delay() {
+  emulated_hosts_run "$1" "$2" "$DLC_BIN/nfqueue_delay" --queue 0 --delay-ms "$3"     --jitter-ms "$4" --seed "$5"
+  tries=0
+  until grep -q ready "$2" 2>/dev/null; do
+    tries=$((tries + 1))
+    if [ $tries -gt 100 ] || ! emulated_hosts_alive "$last_pid"; then
+      cat "$2" >&2
+      echo "nfqueue_delay could not bind an NFQUEUE queue on $1 (kernel without nfnetlink_queue?)" >&2
+      return 1
+    fi
+    sleep 0.05
+  done
+  ip netns exec "$emulated_hosts_prefix-$1" iptables -A INPUT -p udp -d 239.255.76.67     --dport 7667 -j NFQUEUE --queue-num 0 2>/dev/null ||
+    { echo "iptables has no NFQUEUE target here" >&2; return 1; }
 }
 
 emulated_hosts_rx() {

@@ -60,23 +60,10 @@ fi
 delayers=""
 seed=1
 for host in plant agent0 agent1; do
-  emulated_hosts_run "$host" "$out/nfqueue_delay.$host.log" "$DLC_BIN/nfqueue_delay" --queue 0 \
-    --delay-ms 2 --jitter-ms 3 --seed "$seed"
+  emulated_hosts_delay "$host" "$out/nfqueue_delay.$host.log" 2 3 "$seed" ||
+    { echo "SKIP: no kernel latency here" >&2; exit 77; }
   delayers="$delayers $last_pid"
   seed=$((seed + 1))
-  i=0
-  until grep -q ready "$out/nfqueue_delay.$host.log" 2>/dev/null; do
-    i=$((i + 1))
-    if [ $i -gt 100 ] || ! emulated_hosts_alive "$last_pid"; then
-      cat "$out/nfqueue_delay.$host.log" >&2
-      echo "SKIP: nfqueue_delay could not bind an NFQUEUE queue (kernel without nfnetlink_queue?)" >&2
-      exit 77
-    fi
-    sleep 0.05
-  done
-  ip netns exec "$emulated_hosts_prefix-$host" iptables -A INPUT -p udp -d 239.255.76.67 \
-    --dport 7667 -j NFQUEUE --queue-num 0 2>/dev/null ||
-    { echo "SKIP: iptables has no NFQUEUE target here" >&2; exit 77; }
 done
 example1
 messages=$((messages + repetitions * steps))

@@ -36,21 +36,8 @@ echo "realtime_no_latency: 0 misses; $(grep 'plant clock' "$out/realtime_no_late
 
 # 2. 25 ms one-way into the plant and into each agent.
 for host in plant agent0 agent1; do
-  emulated_hosts_run "$host" "$out/nfqueue_delay.$host.log" "$DLC_BIN/nfqueue_delay" --queue 0 \
-    --delay-ms 25 --seed 7
-  i=0
-  until grep -q ready "$out/nfqueue_delay.$host.log" 2>/dev/null; do
-    i=$((i + 1))
-    if [ $i -gt 100 ] || ! emulated_hosts_alive "$last_pid"; then
-      cat "$out/nfqueue_delay.$host.log" >&2
-      echo "SKIP: nfqueue_delay could not bind an NFQUEUE queue (kernel without nfnetlink_queue?)" >&2
-      exit 77
-    fi
-    sleep 0.05
-  done
-  ip netns exec "$emulated_hosts_prefix-$host" iptables -A INPUT -p udp -d 239.255.76.67 \
-    --dport 7667 -j NFQUEUE --queue-num 0 2>/dev/null ||
-    { echo "SKIP: iptables has no NFQUEUE target here" >&2; exit 77; }
+  emulated_hosts_delay "$host" "$out/nfqueue_delay.$host.log" 25 0 7 ||
+    { echo "SKIP: no kernel latency here" >&2; exit 77; }
 done
 emulated_hosts_compare=0
 emulated_hosts_study realtime_25ms "$scenario" "$@"

@@ -1,0 +1,35 @@
+#pragma once
+
+// Outboxes that record what an endpoint sends, for the endpoint tests that drive one endpoint
+// message by message.
+
+#include <utility>
+#include <vector>
+
+#include "protocol/outboxes.h"
+
+namespace dlc {
+namespace test {
+
+/// Everything a PlantEndpoint sent, in order, by kind.
+struct RecordingPlantOutbox : PlantOutbox {
+  std::vector<std::pair<int, axis_output_t>> outputs;
+  std::vector<std::pair<int, axis_history_t>> histories;
+  std::vector<plant_status_t> statuses;
+  void SendOutput(int axis, const axis_output_t& m) override { outputs.emplace_back(axis, m); }
+  void SendHistory(int axis, const axis_history_t& m) override { histories.emplace_back(axis, m); }
+  void SendStatus(const plant_status_t& m) override { statuses.push_back(m); }
+};
+
+/// Everything an AgentEndpoint sent, in order, by kind.
+struct RecordingAgentOutbox : AgentOutbox {
+  std::vector<axis_input_t> inputs;
+  std::vector<axis_table_t> tables;
+  std::vector<axis_report_t> reports;
+  void SendInput(const axis_input_t& m) override { inputs.push_back(m); }
+  void SendTable(const axis_table_t& m) override { tables.push_back(m); }
+  void SendReport(const axis_report_t& m) override { reports.push_back(m); }
+};
+
+}  // namespace test
+}  // namespace dlc
