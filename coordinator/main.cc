@@ -123,9 +123,9 @@ int Main(int argc, char** argv) {
               << std::endl;
     if (config.protocol.clocked() || config.protocol.mode == ProtocolMode::kRealtime) {
       std::cout << "plant clock: " << stats.steps_timed << " steps timed, lateness p50 "
-                << FormatShortest(stats.lateness_p50 * 1e6) << " us, p99 "
-                << FormatShortest(stats.lateness_p99 * 1e6) << " us, max "
-                << FormatShortest(stats.lateness_max * 1e6) << " us, overruns " << stats.overruns
+                << FormatNumber(stats.lateness_p50 * 1e6, 4) << " us, p99 "
+                << FormatNumber(stats.lateness_p99 * 1e6, 4) << " us, max "
+                << FormatNumber(stats.lateness_max * 1e6, 4) << " us, overruns " << stats.overruns
                 << "; inputs missed " << stats.misses << std::endl;
     }
     if (no_plots) return 0;
