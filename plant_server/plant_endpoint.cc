@@ -256,9 +256,7 @@ void PlantEndpoint::OnTimer(TimePoint now) {
       return;
     }
   }
-  const bool retransmits = stage_ == Stage::kLockstep || stage_ == Stage::kArming ||
-                           stage_ == Stage::kDelivering;
-  if (retransmits && now >= retransmit_at_) {
+  if (Retransmits() && now >= retransmit_at_) {
     for (int i = 0; i < num_axes_; ++i) {
       if (!answered_[i]) {
         if (stage_ != Stage::kDelivering) {
@@ -276,16 +274,18 @@ void PlantEndpoint::OnTimer(TimePoint now) {
 PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
   TimePoint deadline = coordinator_.deadline();
   if (coordinator_.bound() && state_ == plant_status_t::RUNNING) {
-    if (stage_ == Stage::kLockstep || stage_ == Stage::kArming ||
-        stage_ == Stage::kDelivering) {
-      deadline = std::min(deadline, retransmit_at_);
-    }
+    if (Retransmits()) deadline = std::min(deadline, retransmit_at_);
     if (stage_ == Stage::kPlaying) deadline = std::min(deadline, step_deadline_);
     for (int i = 0; i < num_axes_; ++i) {
       if (WaitingFor(i)) deadline = std::min(deadline, axis_heard_[i] + options_.peer_timeout);
     }
   }
   return deadline;
+}
+
+bool PlantEndpoint::Retransmits() const {
+  // What is waited for is sent again: an output (lockstep, arming) or a history (delivering).
+  return stage_ == Stage::kLockstep || stage_ == Stage::kArming || stage_ == Stage::kDelivering;
 }
 
 bool PlantEndpoint::WaitingFor(int axis) const {

@@ -152,6 +152,8 @@ class PlantEndpoint {
   void PlayDueSteps(TimePoint now);
   void EnterDelivering(TimePoint now);
   void SendHistory(int axis);
+  // True in the stages whose unanswered messages are sent again every retransmit interval.
+  bool Retransmits() const;
   // True while the repetition waits for something from `axis`, which may time out.
   bool WaitingFor(int axis) const;
   std::string WaitDescription(int axis) const;
