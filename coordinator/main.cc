@@ -121,7 +121,7 @@ int Main(int argc, char** argv) {
     std::cout << "results: " << (out / "errors.csv").string() << ", "
               << (out / "history.csv").string() << ", " << (out / "plant_stats.csv").string()
               << std::endl;
-    if (config.protocol.clocked() || config.protocol.mode == ProtocolMode::kRealtime) {
+    if (config.protocol.clocked()) {
       std::cout << "plant clock: " << stats.steps_timed << " steps timed, lateness p50 "
                 << FormatNumber(stats.lateness_p50 * 1e6, 4) << " us, p99 "
                 << FormatNumber(stats.lateness_p99 * 1e6, 4) << " us, max "

@@ -4,12 +4,25 @@
 
 namespace dlc {
 
+const std::vector<ProtocolMode>& ProtocolModes() {
+  static const std::vector<ProtocolMode> modes = {ProtocolMode::kLockstep, ProtocolMode::kRealtime,
+                                                  ProtocolMode::kBatch};
+  return modes;
+}
+
+std::vector<std::string> ProtocolModeNames() {
+  std::vector<std::string> names;
+  for (ProtocolMode mode : ProtocolModes()) names.push_back(ToString(mode));
+  return names;
+}
+
 ProtocolMode ParseProtocolMode(const std::string& name) {
-  if (name == "lockstep") return ProtocolMode::kLockstep;
-  if (name == "realtime") return ProtocolMode::kRealtime;
-  if (name == "batch") return ProtocolMode::kBatch;
-  throw std::invalid_argument("unknown protocol mode '" + name +
-                              "' (lockstep | realtime | batch)");
+  for (ProtocolMode mode : ProtocolModes()) {
+    if (ToString(mode) == name) return mode;
+  }
+  std::string known;
+  for (const std::string& each : ProtocolModeNames()) known += (known.empty() ? "" : " | ") + each;
+  throw std::invalid_argument("unknown protocol mode '" + name + "' (" + known + ")");
 }
 
 std::string ToString(ProtocolMode mode) {

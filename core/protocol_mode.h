@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace dlc {
 
@@ -19,7 +20,11 @@ enum class ProtocolMode {
   kBatch,
 };
 
-/// "lockstep" | "realtime" | "batch"; throws std::invalid_argument naming the three otherwise.
+/// Every mode, in the order above.
+const std::vector<ProtocolMode>& ProtocolModes();
+/// Their names ("lockstep", "realtime", "batch"): what ToString() gives and the scenario takes.
+std::vector<std::string> ProtocolModeNames();
+/// One of ProtocolModeNames(); throws std::invalid_argument naming them otherwise.
 ProtocolMode ParseProtocolMode(const std::string& name);
 std::string ToString(ProtocolMode mode);
 

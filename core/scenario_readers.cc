@@ -87,7 +87,7 @@ ProtocolSpec ReadProtocol(const MapView& top) {
   const MapView protocol(*node, "protocol", top.reporter());
   protocol.RequireKnownKeys(kProtocolKeys);
   spec.mode = ParseProtocolMode(
-      protocol.Choice("mode", {"lockstep", "realtime", "batch"}, ToString(spec.mode)));
+      protocol.Choice("mode", ProtocolModeNames(), ToString(spec.mode)));
   spec.time_scale = protocol.Double("time_scale", spec.time_scale);
   if (!(spec.time_scale >= 0.0) || !std::isfinite(spec.time_scale)) {
     top.reporter().Fail("protocol.time_scale",

@@ -23,7 +23,7 @@ inline int8_t WireMode(ProtocolMode mode) {
 
 /// The name of a repetition_t.mode value, for error lines ("mode 7" when it is none).
 inline std::string WireModeName(int8_t mode) {
-  for (ProtocolMode m : {ProtocolMode::kLockstep, ProtocolMode::kRealtime, ProtocolMode::kBatch}) {
+  for (ProtocolMode m : ProtocolModes()) {
     if (WireMode(m) == mode) return ToString(m);
   }
   return "mode " + std::to_string(mode);
