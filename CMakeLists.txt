@@ -24,6 +24,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # LCM 1.3.1 ships no CMake package config; lcm.pc needs glib's .pc (libglib2.0-dev).
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # message authentication
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)

@@ -83,7 +83,7 @@ int Main(int argc, char** argv) {
     std::optional<AgentStore> store;
     if (!memory_dir.empty()) store.emplace(memory_dir, axis);
 
-    ProcessBus process_bus(common.lcm_url);
+    ProcessBus process_bus(common.lcm_url, who, common.KeysFor(Role::Axis(axis), 0));
     Bus& bus = process_bus.bus();
     BusAgentOutbox outbox(bus, axis);
     AgentEndpoint::Options options;

@@ -10,7 +10,7 @@ if(TARGET CLI11::CLI11)
 endif()
 # dlc_process_main: what plant_server, axis_agent and coordinator share in main() (their common
 # options, how a run's end on a bus is reported).
-dlc_add_library(dlc_process_main SOURCES process_main.cc DEPS dlc_command_line dlc_bus)
+dlc_add_library(dlc_process_main SOURCES process_main.cc DEPS dlc_command_line dlc_bus dlc_protocol)
 dlc_add_library(dlc_study
   SOURCES analyze_command.cc simulate_command.cc split_command.cc study.cc
   DEPS dlc_plant_models dlc_learning dlc_run_record dlc_core)

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <iostream>
 
+#include "protocol/key_set.h"
+
 namespace dlc {
 
 void KeepFreedMemory() {
@@ -30,6 +32,14 @@ void ProcessOptions::AddTo(CLI::App& app) {
                  "the run's session id, the same for every process (dlc launch draws one); "
                  "0: the coordinator draws one, the others adopt the first they hear")
       ->check(NonNegativeNumber());
+  app.add_option("--keys", keys_path,
+                 "this process's key file of a `dlc keys` set (mode 0600): sign what it sends, "
+                 "accept only what its writer signed; without it nothing is authenticated");
+}
+
+std::optional<AuthPolicy> ProcessOptions::KeysFor(const Role& role, int num_axes) const {
+  if (keys_path.empty()) return std::nullopt;
+  return LoadAuthPolicy(keys_path, role, num_axes);
 }
 
 std::string ProcessOptions::MissingInput(const std::string& program) const {
@@ -48,6 +58,9 @@ BusClock::duration ProcessOptions::peer_timeout() const {
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure) {
   std::cerr << summary << ", undecodable " << bus.decode_failures();
+  if (const AuthRejections* rejected = bus.auth_rejections()) {
+    std::cerr << ", unauthenticated " << rejected->total() << " (" << rejected->ToString() << ")";
+  }
   const InjectedFaults faults = bus.injected_faults();
   if (faults.total() > 0) {  // $DLC_LCM_FAULTS of a test
     std::cerr << ", injected receive faults: delayed " << faults.delayed << ", dropped "

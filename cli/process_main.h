@@ -5,7 +5,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
+
 #include "cli/command_line.h"
+#include "protocol/role.h"
+#include "transport/authenticating_bus.h"
 #include "transport/bus.h"
 
 namespace dlc {
@@ -25,13 +29,21 @@ struct ProcessOptions {
   /// --session: the run's id. The coordinator uses it; the plant and the agents accept no other.
   /// 0 (the default): the coordinator draws one, the others adopt the first they hear.
   int64_t session = 0;
+  /// --keys: this process's key file of a `dlc keys` set; empty: nothing is signed or checked.
+  std::string keys_path;
 
   /// Adds --scenario or --config (one of them; --set only with --scenario), --set
-  /// (repeatable), --lcm-url, --peer-timeout and --session to `app`, bound to these fields.
+  /// (repeatable), --lcm-url, --peer-timeout, --session and --keys to `app`, bound to these
+  /// fields.
   void AddTo(CLI::App& app);
   /// After parsing: "" when --scenario or --config was given, else the usage error's text
   /// saying what to give (ending "(see <program> --help)").
   std::string MissingInput(const std::string& program) const;
+
+  /// The policy of --keys for a process of `role` in a run of `num_axes` axes (0: not known
+  /// here), or nullopt without --keys. Throws std::runtime_error for a file that is missing,
+  /// readable by others, malformed, another role's or another run size's.
+  std::optional<AuthPolicy> KeysFor(const Role& role, int num_axes) const;
 
   /// --peer-timeout as the protocol clock's duration.
   BusClock::duration peer_timeout() const;
@@ -45,7 +57,8 @@ struct ProcessOptions {
 void KeepFreedMemory();
 
 /// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
-/// undecodable messages and any receive faults injected by $DLC_LCM_FAULTS; then
+/// undecodable messages, the messages its keys refused (by reason) and any receive faults
+/// injected by $DLC_LCM_FAULTS; then
 /// "<who>: interrupted" or `failure`, if either. Returns kExitInterrupted, kExitFailed, or 0
 /// when the endpoint finished without failure.
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,

@@ -2,7 +2,7 @@
 # LCM, its headers and flags (lcmtypes adds -fno-strict-aliasing), the bus or the protocol. This
 # check walks each model target's link dependencies at configure time and stops the build when
 # one of them reaches transport; tests/build/models_have_no_lcm.sh checks the compiled result.
-set(DLC_TRANSPORT_TARGETS dlc_lcmtypes PkgConfig::LCM dlc_bus dlc_lcm_bus dlc_protocol)
+set(DLC_TRANSPORT_TARGETS dlc_lcmtypes PkgConfig::LCM dlc_bus dlc_auth dlc_lcm_bus dlc_protocol)
 
 function(_dlc_collect_links target out_var)
   set(seen ${${out_var}})

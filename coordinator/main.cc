@@ -54,7 +54,7 @@ int Main(int argc, char** argv) {
     }
     std::filesystem::create_directories(out_dir);
 
-    ProcessBus process_bus(common.lcm_url);
+    ProcessBus process_bus(common.lcm_url, "coordinator", common.KeysFor(Role::Coordinator(), config.num_axes));
     Bus& bus = process_bus.bus();
     BusCoordinatorOutbox outbox(bus);
     RepetitionCoordinator::Options options;

@@ -59,7 +59,7 @@ int Main(int argc, char** argv) {
     std::unique_ptr<Plant> plant = MakePlant(scenario);
     const int num_axes = plant->num_axes();
 
-    ProcessBus process_bus(common.lcm_url);
+    ProcessBus process_bus(common.lcm_url, "plant_server", common.KeysFor(Role::Plant(), num_axes));
     Bus& bus = process_bus.bus();
     BusPlantOutbox outbox(bus, num_axes);
     PlantEndpoint::Options options;

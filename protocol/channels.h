@@ -1,6 +1,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "protocol/role.h"
 
 namespace dlc {
 
@@ -22,5 +25,17 @@ std::string AxisHistoryChannel(int axis);
 std::string AxisReportChannel(int axis);
 /// Plant -> coordinator: plant_status_t.
 std::string PlantStatusChannel();
+
+/// One channel of a run: its one writer and its readers.
+struct ChannelRoute {
+  std::string channel;
+  Role writer;
+  std::vector<Role> readers;
+};
+
+/// Every channel of a run with `num_axes` axes, who writes it and who reads it: the table the
+/// key set's write authority comes from (protocol/key_set.h). DLC_REPETITION has every other
+/// role as its readers; every other channel has exactly one reader.
+std::vector<ChannelRoute> ChannelRoutes(int num_axes);
 
 }  // namespace dlc

@@ -406,14 +406,14 @@ TEST(FaultyBusTest, SameSeedSameDecisions) {
 
 TEST(FaultyBusTest, EnvironmentPlanAppliesToProcessBuses) {
   ::setenv("DLC_LCM_FAULTS", "duplicate=1", 1);
-  ProcessBus node(kMemq);
+  ProcessBus node(kMemq, "test", std::nullopt);
   ::unsetenv("DLC_LCM_FAULTS");
   EXPECT_EQ(DeliveredSteps(node.bus(), 2), (std::vector<int>{0, 0, 1, 1}));
   EXPECT_EQ(node.bus().injected_faults().duplicated, 3);  // and the sentinel
-  ProcessBus plain(kMemq);
+  ProcessBus plain(kMemq, "test", std::nullopt);
   EXPECT_EQ(DeliveredSteps(plain.bus(), 2), (std::vector<int>{0, 1}));
   ::setenv("DLC_LCM_FAULTS", "drop=2", 1);
-  EXPECT_THROW(ProcessBus bad(kMemq), std::invalid_argument);
+  EXPECT_THROW(ProcessBus bad(kMemq, "test", std::nullopt), std::invalid_argument);
   ::unsetenv("DLC_LCM_FAULTS");
 }
 

@@ -4,6 +4,22 @@
 
 namespace dlc {
 
+std::string AuthRejections::ToString() const {
+  std::string text;
+  const auto add = [&text](long count, const char* reason) {
+    if (count == 0) return;
+    if (!text.empty()) text += ", ";
+    text += std::to_string(count) + " " + reason;
+  };
+  add(malformed, "malformed");
+  add(unsigned_messages, "unsigned");
+  add(foreign_key_set, "foreign key set");
+  add(wrong_writer, "wrong writer");
+  add(bad_tag, "bad tag");
+  add(replayed, "replayed");
+  return text.empty() ? "none" : text;
+}
+
 void Bus::CheckChannelName(const std::string& channel) {
   bool ok = !channel.empty();
   for (char c : channel) {

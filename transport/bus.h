@@ -29,6 +29,21 @@ struct InjectedFaults {
   long total() const { return dropped + duplicated + delayed; }
 };
 
+/// Messages an AuthenticatingBus refused, by reason (transport/authenticating_bus.h).
+struct AuthRejections {
+  long malformed = 0;          ///< too short to carry an auth_t trailer
+  long unsigned_messages = 0;  ///< no key set: sent by a process without --keys
+  long foreign_key_set = 0;    ///< signed in another deployment's key set
+  long wrong_writer = 0;       ///< signed by a role that may not write the channel
+  long bad_tag = 0;            ///< tampered with, or signed with another key
+  long replayed = 0;           ///< counter not newer than the channel's last accepted one
+  long total() const {
+    return malformed + unsigned_messages + foreign_key_set + wrong_writer + bad_tag + replayed;
+  }
+  /// "none", or e.g. "3 unsigned, 1 bad tag" (the non-zero reasons).
+  std::string ToString() const;
+};
+
 /// A message bus as the protocol's endpoints see it: publish and subscribe by exact channel
 /// name, one-shot timers on the bus's clock, and a loop that runs handlers one at a time.
 /// Implementations: LcmBus (LCM on a Boost.Asio loop), InMemoryBus (a seeded lossy network in
@@ -85,6 +100,9 @@ class Bus {
   virtual std::string url() const = 0;
   /// Faults injected into what this bus receives (see FaultyBus).
   virtual InjectedFaults injected_faults() const { return {}; }
+  /// Messages refused for their authentication, or nullptr when this bus checks none (a
+  /// process without --keys).
+  virtual const AuthRejections* auth_rejections() const { return nullptr; }
 
   /// Messages that arrived but could not be decoded (all channels / one channel).
   long decode_failures() const { return decode_failures_; }

@@ -10,6 +10,7 @@
 #include "dlc/axis_table_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
+#include "transport/message_auth.h"
 #include "transport/wire_bounds.h"
 
 namespace dlc {
@@ -26,16 +27,17 @@ template <>
 struct WireBounds<axis_input_t> : wire::FixedSize<axis_input_t> {};
 // The variable-size types, walked field by field in the order of their .lcm definition (int64 8,
 // int32 4, double 8, int8 1 bytes). wire_bounds_test checks every walk against the generated
-// encoder, so a changed .lcm cannot drift silently.
+// encoder, so a changed .lcm cannot drift silently. Every type ends with its auth_t trailer.
+constexpr std::uint64_t kTrailer = AuthTrailer::kSize;
 
 /// plant_status_t: utime, session, rep, step, state, ignored, retransmissions, restarts;
-/// num_axes, misses[num_axes] (int32); total_misses, steps_timed, 3 doubles, overruns.
+/// num_axes, misses[num_axes] (int32); total_misses, steps_timed, 3 doubles, overruns; auth.
 template <>
 struct WireBounds<plant_status_t> {
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<plant_status_t>(data, size) && w.Fixed(8 + 8 + 4 + 4 + 1 + 8 + 8 + 8) &&
-           w.Counted(4) && w.Fixed(8 + 8 + 3 * 8 + 8) && w.AtEnd();
+           w.Counted(4) && w.Fixed(8 + 8 + 3 * 8 + 8 + kTrailer) && w.AtEnd();
   }
 };
 
@@ -47,7 +49,7 @@ struct WireBounds<axis_report_t> {
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<axis_report_t>(data, size) && w.Fixed(8 + 8 + 4 + 4 + 8 + 8) &&
-           w.Counted(8 + 8) && w.Counted(8 + 1) && w.AtEnd();
+           w.Counted(8 + 8) && w.Counted(8 + 1) && w.Fixed(kTrailer) && w.AtEnd();
   }
 };
 
@@ -57,7 +59,7 @@ struct WireBounds<axis_table_t> {
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<axis_table_t>(data, size) && w.Fixed(8 + 8 + 4) && w.Counted(8) &&
-           w.AtEnd();
+           w.Fixed(kTrailer) && w.AtEnd();
   }
 };
 
@@ -68,7 +70,7 @@ struct WireBounds<axis_history_t> {
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<axis_history_t>(data, size) && w.Fixed(8 + 8 + 4) &&
-           w.Counted(8 + 8) && w.Counted(8 + 1) && w.AtEnd();
+           w.Counted(8 + 8) && w.Counted(8 + 1) && w.Fixed(kTrailer) && w.AtEnd();
   }
 };
 
