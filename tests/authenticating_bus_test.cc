@@ -1,0 +1,299 @@
+// Authenticated channels: the auth_t trailer's place, the key set and its files, and the
+// AuthenticatingBus refusing (and counting) unsigned, foreign, tampered, replayed and
+// wrong-writer messages while delivering the genuine ones unchanged.
+#include "transport/authenticating_bus.h"
+
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "dlc/auth_t.hpp"
+#include "dlc/axis_input_t.hpp"
+#include "dlc/axis_output_t.hpp"
+#include "dlc/axis_report_t.hpp"
+#include "dlc/repetition_t.hpp"
+#include "protocol/channels.h"
+#include "protocol/key_set.h"
+#include "test_support.h"
+#include "transport/in_memory_bus.h"
+#include "transport/lcm_wire_bounds.h"
+
+namespace dlc {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Runs `f`, which must throw E whose message contains `part` (the problem's fix).
+template <class E, class F>
+void ExpectThrowsContaining(F f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "did not throw; expected a message with '" << part << "'";
+  } catch (const E& e) {
+    EXPECT_THAT(e.what(), HasSubstr(part));
+  }
+}
+
+std::vector<std::uint8_t> Encode(const auto& message) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(message.getEncodedSize()));
+  EXPECT_EQ(message.encode(bytes.data(), 0, static_cast<int>(bytes.size())),
+            static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+TEST(AuthTrailerTest, IsTheLast84BytesOfEveryMessage) {
+  EXPECT_EQ(auth_t{}._getEncodedSizeNoHash(), static_cast<int>(AuthTrailer::kSize));
+  axis_report_t report{};
+  report.num_samples = 3;
+  report.desired = report.output = {1, 2, 3};
+  report.num_inputs = 2;
+  report.input = {4, 5};
+  report.held = {0, 1};
+  report.auth.key_set = 0x0102030405060708LL;
+  report.auth.signer = auth_t::AXIS0 + 5;
+  report.auth.counter = -2;  // any bits
+  const std::vector<std::uint8_t> bytes = Encode(report);
+  const AuthTrailer trailer = AuthTrailer::Read(bytes.data(), bytes.size());
+  EXPECT_EQ(trailer.key_set, report.auth.key_set);
+  EXPECT_EQ(trailer.signer, report.auth.signer);
+  EXPECT_EQ(trailer.counter, report.auth.counter);
+  // And writing is reading's inverse.
+  std::vector<std::uint8_t> rewritten = bytes;
+  AuthTrailer other{77, 3, 99};
+  other.WriteFields(rewritten.data(), rewritten.size());
+  axis_report_t decoded;
+  ASSERT_EQ(decoded.decode(rewritten.data(), 0, static_cast<int>(rewritten.size())),
+            static_cast<int>(rewritten.size()));
+  EXPECT_EQ(decoded.auth.key_set, 77);
+  EXPECT_EQ(decoded.auth.signer, 3);
+  EXPECT_EQ(decoded.auth.counter, 99);
+  EXPECT_EQ(decoded.input, report.input);
+}
+
+TEST(RoleTest, SignersAreTheAuthTypesConstants) {
+  EXPECT_EQ(Role::Coordinator().signer(), auth_t::COORDINATOR);
+  EXPECT_EQ(Role::Plant().signer(), auth_t::PLANT);
+  EXPECT_EQ(Role::Axis(3).signer(), auth_t::AXIS0 + 3);
+  EXPECT_EQ(Role::Parse("axis12"), Role::Axis(12));
+  EXPECT_EQ(Role::Parse("plant").name(), "plant");
+  EXPECT_THROW(Role::Parse("axis"), std::invalid_argument);
+  EXPECT_THROW(Role::Parse("robot"), std::invalid_argument);
+}
+
+TEST(KeySetTest, EachRoleHoldsOnlyTheKeysOfItsOwnChannels) {
+  const std::vector<KeyFile> files = MakeKeySet(3);
+  ASSERT_EQ(files.size(), 5u);
+  const KeyFile& coordinator = files[0];
+  const KeyFile& plant = files[1];
+  const KeyFile& axis1 = files[3];
+  EXPECT_TRUE(coordinator.has_coordinator_secret);
+  EXPECT_FALSE(plant.has_coordinator_secret);
+  EXPECT_FALSE(axis1.has_coordinator_secret);
+  EXPECT_EQ(axis1.links.size(), 2u);  // the plant and the coordinator, no other axis
+  EXPECT_EQ(axis1.links.count(Role::Axis(0)), 0u);
+  EXPECT_EQ(plant.links.size(), 4u);  // three axes and the coordinator
+  EXPECT_EQ(axis1.links.at(Role::Plant()), plant.links.at(Role::Axis(1)));
+  EXPECT_NE(plant.links.at(Role::Axis(0)), plant.links.at(Role::Axis(1)));
+  for (const KeyFile& f : files) EXPECT_EQ(f.key_set, coordinator.key_set);
+  EXPECT_NE(MakeKeySet(3)[0].key_set, coordinator.key_set);
+
+  // What axis 1 may write: its input, table and report; it reads its output, history and
+  // DLC_REPETITION (which it can check, not sign).
+  const AuthPolicy policy = PolicyFor(axis1);
+  std::vector<std::string> writes, reads;
+  for (const auto& [channel, authority] : policy.channels) {
+    (authority.writer == policy.self ? writes : reads).push_back(channel);
+  }
+  EXPECT_EQ(writes, (std::vector<std::string>{"AXIS1_INPUT", "AXIS1_REPORT", "AXIS1_TABLE"}));
+  EXPECT_EQ(reads, (std::vector<std::string>{"AXIS1_HISTORY", "AXIS1_OUTPUT", "DLC_REPETITION"}));
+  EXPECT_FALSE(policy.channels.at("DLC_REPETITION").key.has_secret);
+}
+
+TEST(KeySetTest, FilesRoundTripAndBadOnesAreRefusedWithTheFix) {
+  const test::FreshDir dir(test::CurrentTestName());
+  const std::vector<KeyFile> files = MakeKeySet(2);
+  const std::string path = dir.string() + "/coordinator.key";
+  WriteKeyFile(path, files[0]);
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  const KeyFile read = ReadKeyFile(path);
+  EXPECT_EQ(read.key_set, files[0].key_set);
+  EXPECT_EQ(read.role, Role::Coordinator());
+  EXPECT_EQ(read.links, files[0].links);
+  EXPECT_EQ(read.coordinator_secret, files[0].coordinator_secret);
+  EXPECT_EQ(read.coordinator_public, files[0].coordinator_public);
+
+  ExpectThrowsContaining<std::runtime_error>([&] { WriteKeyFile(path, files[0]); },
+                                             "never overwritten");
+  ExpectThrowsContaining<std::runtime_error>(
+      [&] { LoadAuthPolicy(path, Role::Plant(), 2); }, "give this process plant.key");
+  ExpectThrowsContaining<std::runtime_error>(
+      [&] { LoadAuthPolicy(path, Role::Coordinator(), 3); }, "--axes 3");
+  ::chmod(path.c_str(), 0644);
+  ExpectThrowsContaining<std::runtime_error>([&] { ReadKeyFile(path); }, "chmod 600");
+  ::chmod(path.c_str(), 0600);
+
+  // One hex digit too few on a link line: the line is named.
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t link = text.find("link plant ");
+  ASSERT_NE(link, std::string::npos);
+  text.erase(link + 11, 1);
+  const std::string bad = dir.string() + "/bad.key";
+  {
+    std::ofstream out(bad);
+    out << text;
+  }
+  ::chmod(bad.c_str(), 0600);
+  ExpectThrowsContaining<std::runtime_error>([&] { ReadKeyFile(bad); }, "64 hex digits");
+}
+
+// A two-axis run's processes on one in-memory network, each with its role's keys, plus a
+// rogue that publishes raw bytes.
+struct Deployment {
+  InMemoryNetwork net;
+  std::vector<KeyFile> keys = MakeKeySet(2);
+  InMemoryBus plant_wire{net, "plant"}, agent0_wire{net, "agent0"}, agent1_wire{net, "agent1"},
+      rogue{net, "rogue"};
+  AuthenticatingBus plant{plant_wire, PolicyFor(keys[1])};
+  AuthenticatingBus agent0{agent0_wire, PolicyFor(keys[2])};
+  AuthenticatingBus agent1{agent1_wire, PolicyFor(keys[3])};
+  std::vector<axis_output_t> at_agent0;
+  std::vector<axis_input_t> at_plant;
+  std::vector<repetition_t> repetitions_at_agent0;
+  std::vector<std::vector<std::uint8_t>> wire0;  // the bytes on AXIS0_OUTPUT, as a sniffer sees
+
+  Deployment() {
+    agent0.Subscribe<axis_output_t>("AXIS0_OUTPUT",
+                                     [this](const axis_output_t& m) { at_agent0.push_back(m); });
+    agent0.Subscribe<repetition_t>(
+        "DLC_REPETITION", [this](const repetition_t& m) { repetitions_at_agent0.push_back(m); });
+    plant.Subscribe<axis_input_t>("AXIS1_INPUT",
+                                  [this](const axis_input_t& m) { at_plant.push_back(m); });
+    rogue.SubscribeRaw("AXIS0_OUTPUT", [this](const std::uint8_t* data, std::size_t size) {
+      wire0.emplace_back(data, data + size);
+    });
+  }
+  void Flush() { net.RunUntil([] { return false; }); }
+};
+
+axis_output_t Output(int step) {
+  axis_output_t m{};
+  m.session = 11;
+  m.rep = 2;
+  m.step = step;
+  m.position = 0.25 * step;
+  m.velocity = -1.5;
+  m.nonce = 1234 + step;
+  return m;
+}
+
+TEST(AuthenticatingBusTest, DeliversWhatTheWriterSignedUnchangedAndOnce) {
+  Deployment d;
+  d.plant.Publish("AXIS0_OUTPUT", Output(0));
+  d.plant.Publish("AXIS0_OUTPUT", Output(1));
+  d.Flush();
+  ASSERT_EQ(d.at_agent0.size(), 2u);
+  EXPECT_EQ(d.at_agent0[1].step, 1);
+  EXPECT_EQ(d.at_agent0[1].position, 0.25);
+  EXPECT_EQ(d.at_agent0[1].nonce, 1235);
+  EXPECT_EQ(d.at_agent0[1].auth.key_set, d.keys[0].key_set);
+  EXPECT_EQ(d.at_agent0[1].auth.signer, auth_t::PLANT);
+  EXPECT_GT(d.at_agent0[1].auth.counter, d.at_agent0[0].auth.counter);
+  EXPECT_EQ(d.agent0.auth_rejections()->total(), 0);
+  EXPECT_EQ(d.agent0.accepted_count(), 2);
+}
+
+TEST(AuthenticatingBusTest, RefusesUnsignedTamperedReplayedAndForeignMessages) {
+  Deployment d;
+  d.plant.Publish("AXIS0_OUTPUT", Output(3));
+  d.Flush();
+  ASSERT_EQ(d.wire0.size(), 1u);
+  const std::vector<std::uint8_t> genuine = d.wire0[0];
+
+  d.rogue.Publish("AXIS0_OUTPUT", Output(4));  // unsigned
+  std::vector<std::uint8_t> tampered = genuine;
+  tampered[30] ^= 1;  // one bit of the payload
+  d.rogue.PublishRaw("AXIS0_OUTPUT", tampered.data(), tampered.size());
+  d.rogue.PublishRaw("AXIS0_OUTPUT", genuine.data(), genuine.size());  // replayed
+  // The same bytes on another channel of the same link key: the channel's name is signed.
+  d.rogue.PublishRaw("AXIS0_HISTORY", genuine.data(), genuine.size());
+  // Another deployment's plant, with its own keys.
+  InMemoryBus other_wire(d.net, "other");
+  AuthenticatingBus other(other_wire, PolicyFor(MakeKeySet(2)[1]));
+  other.Publish("AXIS0_OUTPUT", Output(5));
+  d.Flush();
+
+  EXPECT_EQ(d.at_agent0.size(), 1u);
+  const AuthRejections& r = *d.agent0.auth_rejections();
+  EXPECT_EQ(r.unsigned_messages, 1);
+  EXPECT_EQ(r.bad_tag, 1);
+  EXPECT_EQ(r.replayed, 1);
+  EXPECT_EQ(r.foreign_key_set, 1);
+  EXPECT_EQ(r.total(), 4);  // AXIS0_HISTORY has no subscriber here
+  EXPECT_EQ(r.ToString(), "1 unsigned, 1 foreign key set, 1 bad tag, 1 replayed");
+}
+
+TEST(AuthenticatingBusTest, AnAxisKeyCannotWriteAnotherAxisOrTheRepetition) {
+  Deployment d;
+  axis_input_t input{};
+  input.session = 11;
+  input.rep = 2;
+  input.u = 9.0;
+  // Through its own bus: refused before anything is sent.
+  EXPECT_THROW(d.agent0.Publish("AXIS1_INPUT", input), std::logic_error);
+  EXPECT_THROW(d.agent0.Publish("DLC_REPETITION", repetition_t{}), std::logic_error);
+
+  // Forged by hand with everything axis 0 holds: as itself, or claiming to be axis 1.
+  std::vector<std::uint8_t> bytes = Encode(input);
+  const ChannelKey axis0_link = PolicyFor(d.keys[2]).channels.at("AXIS0_INPUT").key;
+  for (std::int32_t signer : {auth_t::AXIS0 + 0, auth_t::AXIS0 + 1}) {
+    AuthTrailer{d.keys[0].key_set, signer, 1LL << 62}.WriteFields(bytes.data(), bytes.size());
+    WriteTag("AXIS1_INPUT", axis0_link, bytes.data(), bytes.size());
+    d.rogue.PublishRaw("AXIS1_INPUT", bytes.data(), bytes.size());
+  }
+  // A STOP tagged with a link key where a coordinator signature belongs.
+  repetition_t stop{};
+  stop.session = 11;
+  stop.phase = repetition_t::STOP;
+  std::vector<std::uint8_t> stop_bytes = Encode(stop);
+  AuthTrailer{d.keys[0].key_set, auth_t::COORDINATOR, 1LL << 62}.WriteFields(stop_bytes.data(),
+                                                                            stop_bytes.size());
+  WriteTag("DLC_REPETITION", axis0_link, stop_bytes.data(), stop_bytes.size());
+  d.rogue.PublishRaw("DLC_REPETITION", stop_bytes.data(), stop_bytes.size());
+  d.Flush();
+
+  EXPECT_TRUE(d.at_plant.empty());
+  EXPECT_EQ(d.plant.auth_rejections()->wrong_writer, 1);
+  EXPECT_EQ(d.plant.auth_rejections()->bad_tag, 1);
+  EXPECT_TRUE(d.repetitions_at_agent0.empty());
+  EXPECT_EQ(d.agent0.auth_rejections()->bad_tag, 1);
+
+  // The genuine axis 1 still gets through, after the forgeries' huge counters.
+  d.agent1.Publish("AXIS1_INPUT", input);
+  d.Flush();
+  ASSERT_EQ(d.at_plant.size(), 1u);
+  EXPECT_EQ(d.at_plant[0].u, 9.0);
+}
+
+TEST(AuthenticatingBusTest, OnlyTheCoordinatorSignsTheRepetitionAndEveryoneChecksIt) {
+  Deployment d;
+  AuthenticatingBus coordinator(d.rogue, PolicyFor(d.keys[0]));
+  repetition_t start{};
+  start.session = 11;
+  start.rep = 1;
+  start.phase = repetition_t::START;
+  coordinator.Publish("DLC_REPETITION", start);
+  d.Flush();
+  ASSERT_EQ(d.repetitions_at_agent0.size(), 1u);
+  EXPECT_EQ(d.repetitions_at_agent0[0].auth.signer, auth_t::COORDINATOR);
+}
+
+}  // namespace
+}  // namespace dlc
