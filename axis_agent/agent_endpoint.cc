@@ -144,7 +144,7 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
   if (options_.protocol.mode == ProtocolMode::kRealtime) {
     // The plant holds what does not come in time: answer at once, from memory; the history
     // says afterwards what really happened.
-    if (k < steps_) SendInput(message.rep, k, learner_.Input(k), false);
+    if (k < steps_) SendInput(message.rep, k, learner_.Input(k), false, message.nonce);
     return;
   }
   if (options_.protocol.mode == ProtocolMode::kBatch) {
@@ -153,7 +153,7 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
   }
   if (!has_outputs_before(k)) {
     ++restart_requests_;
-    SendInput(message.rep, k, 0.0, /*restart=*/true);
+    SendInput(message.rep, k, 0.0, /*restart=*/true, message.nonce);
     return;
   }
   const double y = SelectOutput(JointMeasurement{message.position, message.velocity}, output_);
@@ -168,10 +168,10 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
     recorded_[k] = true;
   }
   if (k < steps_) {
-    SendInput(message.rep, k, learner_.Input(k), false);
+    SendInput(message.rep, k, learner_.Input(k), false, message.nonce);
     return;
   }
-  SaveOutputsThenAck(message.rep);
+  SaveOutputsThenAck(message.rep, message.nonce);
 }
 
 void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
@@ -215,7 +215,7 @@ void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
     const bool same = y == r.output && applied == r.input &&
                       message.held == (r.held.empty() ? none : r.held);
     ++(same ? ignored_.duplicate : ignored_.conflicting);
-    SendInput(message.rep, steps_, 0.0, false);
+    SendInput(message.rep, steps_, 0.0, false, message.nonce);
     return;
   }
   // A played repetition is never run again, so the history is final: learn from it now, the
@@ -225,17 +225,17 @@ void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
   learner_.RecordAppliedInput(applied);
   held_ = message.held;
   Learn();
-  SendInput(message.rep, steps_, 0.0, false);
+  SendInput(message.rep, steps_, 0.0, false, message.nonce);
 }
 
-void AgentEndpoint::SaveOutputsThenAck(int rep) {
+void AgentEndpoint::SaveOutputsThenAck(int rep, std::int64_t answers) {
   // The ack of the last sample tells the plant "I can learn from this repetition": make that
   // true across a restart before saying it.
   if (store_ != nullptr && saved_outputs_rep_ != rep) {
     store_->SaveOutputs(AgentStore::Outputs{rep, y_});
   }
   saved_outputs_rep_ = rep;
-  SendInput(rep, steps_, 0.0, false);
+  SendInput(rep, steps_, 0.0, false, answers);
 }
 
 AgentEndpoint::Duration AgentEndpoint::plant_timeout() const {
@@ -317,7 +317,7 @@ void AgentEndpoint::Learn() {
 
 void AgentEndpoint::SendReport() { outbox_.SendReport(ToMessage(*last_report_, coordinator_.session())); }
 
-void AgentEndpoint::SendInput(int rep, int step, double u, bool restart) {
+void AgentEndpoint::SendInput(int rep, int step, double u, bool restart, std::int64_t answers) {
   axis_input_t input;
   input.utime = 0;
   input.session = coordinator_.session();
@@ -325,6 +325,7 @@ void AgentEndpoint::SendInput(int rep, int step, double u, bool restart) {
   input.step = step;
   input.u = u;
   input.restart = restart ? 1 : 0;
+  input.answers = answers;
   outbox_.SendInput(input);
 }
 

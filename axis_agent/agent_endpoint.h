@@ -112,10 +112,11 @@ class AgentEndpoint {
   void FinishRepetition();
   void Learn();
   void SendReport();
-  void SendInput(int rep, int step, double u, bool restart);
+  // `answers`: the nonce of the output or history this input replies to.
+  void SendInput(int rep, int step, double u, bool restart, std::int64_t answers);
   void SendTable(int rep);
   // The record of repetition `rep`'s y(0..p) (and applied input) is on disk: acknowledge it.
-  void SaveOutputsThenAck(int rep);
+  void SaveOutputsThenAck(int rep, std::int64_t answers);
   // How long the plant may be silent while rep n runs: batch adds the playing.
   Duration plant_timeout() const;
   void Fail(const std::string& why);

@@ -20,6 +20,8 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       options_(std::move(options)),
       num_axes_(plant_->num_axes()),
       outputs_(num_axes_),
+      history_nonces_(num_axes_, 0),
+      nonces_(std::random_device{}()),
       inputs_(Eigen::VectorXd::Zero(num_axes_)),
       answered_(num_axes_, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
@@ -124,6 +126,7 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
       ++(message.step < plant_->step() ? ignored_.stale : ignored_.out_of_range);
       return;
     }
+    if (!AnswersOurs(axis, message, /*history_ack=*/ack)) return;
     if (!std::isfinite(message.u)) {
       ++ignored_.rejected;
       return;
@@ -153,6 +156,9 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
     ++ignored_.out_of_range;
     return;
   }
+  // An input for step k exists only once output k does: one sent before it (a guess at the
+  // next step) or by someone who never saw it carries another nonce. Restart requests too.
+  if (!AnswersOurs(axis, message, /*history_ack=*/false)) return;
   // Checked before the axis counts as heard: an agent answering NaN is not alive. Acks and
   // restart requests carry an unused u, which the agent sends as 0: non-finite there is as
   // wrong as anywhere.
@@ -421,7 +427,10 @@ void PlantEndpoint::EnterDelivering(TimePoint now) {
   stage_ = Stage::kDelivering;
   std::fill(answered_.begin(), answered_.end(), false);
   std::fill(axis_heard_.begin(), axis_heard_.end(), now);
-  for (int i = 0; i < num_axes_; ++i) SendHistory(i);
+  for (int i = 0; i < num_axes_; ++i) {
+    history_nonces_[i] = NewNonce();
+    SendHistory(i);
+  }
   retransmit_at_ = now + options_.retransmit_interval;
 }
 
@@ -437,7 +446,21 @@ void PlantEndpoint::SendHistory(int axis) {
   history.num_inputs = plant_->steps();
   history.input.assign(applied_[axis].data(), applied_[axis].data() + applied_[axis].size());
   history.held = held_[axis];
+  history.nonce = history_nonces_[axis];
   outbox_.SendHistory(axis, history);
+}
+
+std::int64_t PlantEndpoint::NewNonce() {
+  std::int64_t nonce = 0;
+  while (nonce == 0) nonce = static_cast<std::int64_t>(nonces_());
+  return nonce;
+}
+
+bool PlantEndpoint::AnswersOurs(int axis, const axis_input_t& message, bool history_ack) {
+  const std::int64_t expected = history_ack ? history_nonces_[axis] : outputs_[axis].nonce;
+  if (message.answers == expected) return true;
+  ++ignored_.unbound;
+  return false;
 }
 
 void PlantEndpoint::PublishStep(TimePoint now) {
@@ -451,6 +474,7 @@ void PlantEndpoint::PublishStep(TimePoint now) {
     out.step = plant_->step();
     out.position = measured[i].position;
     out.velocity = velocity ? measured[i].velocity : std::numeric_limits<double>::quiet_NaN();
+    out.nonce = NewNonce();  // retransmissions repeat it: they are the same output
     answered_[i] = false;
     outbox_.SendOutput(i, out);
   }

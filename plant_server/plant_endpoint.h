@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -159,6 +160,11 @@ class PlantEndpoint {
   std::string WaitDescription(int axis) const;
   Duration period() const;
   void SendStatus();
+  // A fresh non-zero nonce for an output or a history.
+  std::int64_t NewNonce();
+  // Whether `message` answers the output (or, for a history's ack, the history) this plant
+  // sent `axis` last; counts it as unbound if not.
+  bool AnswersOurs(int axis, const axis_input_t& message, bool history_ack);
   void Fail(const std::string& why);
   // One line saying that `message`'s p or T is not this plant's, and the fix.
   std::string SamplingMismatch(const repetition_t& message) const;
@@ -171,6 +177,8 @@ class PlantEndpoint {
   int8_t state_ = plant_status_t::IDLE;
   int rep_ = 0;
   std::vector<axis_output_t> outputs_;  // this step's message per axis, for retransmission
+  std::vector<std::int64_t> history_nonces_;  // this repetition's history per axis
+  std::mt19937_64 nonces_;              // never 0 (NewNonce): unpredictable to other hosts
   Eigen::VectorXd inputs_;              // u_i(k) received so far
   std::vector<bool> answered_;          // axis i answered step k
   TimePoint retransmit_at_;

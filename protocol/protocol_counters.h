@@ -24,16 +24,20 @@ struct IgnoredMessages {
   /// A duplicate that disagrees with what was already applied (the first is kept): a forgery
   /// or a broken peer, since a retransmission repeats the same value.
   int64_t conflicting = 0;
+  /// An input that does not carry the nonce of the output or history it answers: stray, early
+  /// (sent before the output it claims to answer existed) or forged.
+  int64_t unbound = 0;
 
   int64_t total() const {
-    return foreign_session + stale + duplicate + out_of_range + rejected + conflicting;
+    return foreign_session + stale + duplicate + out_of_range + rejected + conflicting + unbound;
   }
   std::string ToString() const {
     return "ignored " + std::to_string(total()) + " (foreign session " +
            std::to_string(foreign_session) + ", stale " + std::to_string(stale) +
            ", duplicate " + std::to_string(duplicate) + ", out of range " +
            std::to_string(out_of_range) + ", rejected " + std::to_string(rejected) +
-           ", conflicting " + std::to_string(conflicting) + ")";
+           ", conflicting " + std::to_string(conflicting) + ", unbound " +
+           std::to_string(unbound) + ")";
   }
 };
 

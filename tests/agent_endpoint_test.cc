@@ -57,6 +57,7 @@ class AgentEndpointTest : public ::testing::Test {
     m.step = k;
     m.position = Measured(rep, k);
     m.velocity = NAN;
+    m.nonce = 1000 * rep + k + 1;  // as the plant's: distinct per output
     return m;
   }
   /// Runs repetitions 1..n through `agent` as the coordinator and plant would.
@@ -112,8 +113,10 @@ TEST_F(AgentEndpointTest, AnswersEachOutputWithItsInputAndReportsWhatTheLearnerL
     EXPECT_EQ(outbox.inputs[k].step, k);
     EXPECT_EQ(outbox.inputs[k].u, fresh.Input(k));
     EXPECT_EQ(outbox.inputs[k].restart, 0);
+    EXPECT_EQ(outbox.inputs[k].answers, Output(1, k).nonce);  // bound to what it answers
   }
   EXPECT_EQ(outbox.inputs[p_].step, p_);  // the ack
+  EXPECT_EQ(outbox.inputs[p_].answers, Output(1, p_).nonce);
   agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
   ASSERT_EQ(outbox.reports.size(), 1u);
   const std::vector<AxisRepetitionReport> truth = Truth(2);

@@ -54,6 +54,9 @@ class PlantModesTest : public ::testing::Test {
     m.u = u;
     return m;
   }
+  axis_input_t Bound(int axis, const axis_input_t& input) const {
+    return test::Answering(outbox_, axis, input);
+  }
   static axis_table_t Table(int rep, std::vector<double> u) {
     axis_table_t m{};
     m.session = kSession;
@@ -112,8 +115,8 @@ TEST_F(PlantModesTest, BatchPlaysTheTablesAtOnceAndSendsWhatItApplied) {
     EXPECT_EQ(h.held, std::vector<int8_t>(p_, 0));
   }
   EXPECT_NE(endpoint_->state(), kDone) << "DONE before the histories were acknowledged";
-  endpoint_->OnInput(0, Input(1, p_, 0.0), t0_);
-  endpoint_->OnInput(1, Input(1, p_, 0.0), t0_);
+  endpoint_->OnInput(0, Bound(0, Input(1, p_, 0.0)), t0_);
+  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), t0_);
   EXPECT_EQ(endpoint_->state(), kDone);
   EXPECT_EQ(endpoint_->timing().count(), 0u);
 }
@@ -137,7 +140,7 @@ TEST_F(PlantModesTest, ATableIsKeptOnceInAndARepeatedOneAsksForTheHistoryAgain) 
   ASSERT_EQ(outbox_.histories.size(), 2u);
   EXPECT_EQ(LastHistory(0).input, TableOf(0)) << "the first table stays";
   // Axis 1 acknowledges; axis 0 sends its table again (it lacks the history): sent again.
-  endpoint_->OnInput(1, Input(1, p_, 0.0), t0_);
+  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), t0_);
   endpoint_->OnTable(0, Table(1, TableOf(0)), t0_ + milliseconds(5));
   ASSERT_EQ(outbox_.histories.size(), 3u);
   EXPECT_EQ(outbox_.histories.back().first, 0);
@@ -175,18 +178,18 @@ TEST_F(PlantModesTest, RealtimeHoldsWhatIsLateAndStartsItsClockWithEveryFirstInp
   EXPECT_EQ(outbox_.outputs.size(), 4u);
   EXPECT_EQ(endpoint_->step(), 0);
   const auto go = t0_ + milliseconds(30);
-  endpoint_->OnInput(0, Input(1, 0, 0.5), go);
-  endpoint_->OnInput(1, Input(1, 0, 0.25), go);
+  endpoint_->OnInput(0, Bound(0, Input(1, 0, 0.5)), go);
+  endpoint_->OnInput(1, Bound(1, Input(1, 0, 0.25)), go);
   EXPECT_EQ(endpoint_->step(), 1) << "u(0) applied once every axis has one";
   // Step 1: axis 0 in time, axis 1 late (after the deadline at go + 100 ms).
-  endpoint_->OnInput(0, Input(1, 1, 0.75), go + milliseconds(60));
+  endpoint_->OnInput(0, Bound(0, Input(1, 1, 0.75)), go + milliseconds(60));
   endpoint_->OnTimer(go + milliseconds(100));
   EXPECT_EQ(endpoint_->step(), 2);
-  endpoint_->OnInput(1, Input(1, 1, 0.125), go + milliseconds(101));
+  endpoint_->OnInput(1, Bound(1, Input(1, 1, 0.125)), go + milliseconds(101));
   EXPECT_EQ(endpoint_->ignored().stale, 1) << "too late is stale, not applied";
   for (int k = 2; k < p_; ++k) {
-    endpoint_->OnInput(0, Input(1, k, 0.5), go + milliseconds(100 * k - 10));
-    endpoint_->OnInput(1, Input(1, k, 0.5), go + milliseconds(100 * k - 10));
+    endpoint_->OnInput(0, Bound(0, Input(1, k, 0.5)), go + milliseconds(100 * k - 10));
+    endpoint_->OnInput(1, Bound(1, Input(1, k, 0.5)), go + milliseconds(100 * k - 10));
     endpoint_->OnTimer(go + milliseconds(100 * k));
   }
   ASSERT_EQ(outbox_.histories.size(), 2u);
@@ -197,8 +200,8 @@ TEST_F(PlantModesTest, RealtimeHoldsWhatIsLateAndStartsItsClockWithEveryFirstInp
   EXPECT_EQ(h.held, (std::vector<int8_t>{0, 1, 0, 0, 0}));
   EXPECT_EQ(h.position,
             Truth({{0.5, 0.75, 0.5, 0.5, 0.5}, {0.25, 0.25, 0.5, 0.5, 0.5}})[1]);
-  endpoint_->OnInput(0, Input(1, p_, 0.0), go + milliseconds(450));
-  endpoint_->OnInput(1, Input(1, p_, 0.0), go + milliseconds(450));
+  endpoint_->OnInput(0, Bound(0, Input(1, p_, 0.0)), go + milliseconds(450));
+  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), go + milliseconds(450));
   ASSERT_EQ(endpoint_->state(), kDone);
   EXPECT_EQ(outbox_.statuses.back().misses, (std::vector<int32_t>{0, 1}));
   EXPECT_EQ(outbox_.statuses.back().total_misses, 1);

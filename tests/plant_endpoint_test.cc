@@ -57,6 +57,9 @@ class PlantEndpointTest : public ::testing::Test {
     m.restart = restart ? 1 : 0;
     return m;
   }
+  axis_input_t Bound(int axis, const axis_input_t& input) const {
+    return test::Answering(outbox_, axis, input);
+  }
   /// The last output published for `axis`.
   const axis_output_t& LastOutput(int axis) const {
     for (auto it = outbox_.outputs.rbegin(); it != outbox_.outputs.rend(); ++it) {
@@ -88,9 +91,9 @@ TEST_F(PlantEndpointTest, RunsARepetitionInLockStepLikeThePlantItself) {
       ASSERT_EQ(out.step, k);
       EXPECT_EQ(out.position, y[i].position);  // bit for bit
     }
-    endpoint_.OnInput(0, Input(1, k, U(0, k)), t0_);
+    endpoint_.OnInput(0, Bound(0, Input(1, k, U(0, k))), t0_);
     EXPECT_EQ(endpoint_.step(), k) << "stepped before every axis answered";
-    endpoint_.OnInput(1, Input(1, k, U(1, k)), t0_);
+    endpoint_.OnInput(1, Bound(1, Input(1, k, U(1, k))), t0_);
     if (k < p_) truth->Step(Eigen::Vector2d(U(0, k), U(1, k)));
   }
   EXPECT_EQ(endpoint_.state(), kDone);
@@ -99,14 +102,49 @@ TEST_F(PlantEndpointTest, RunsARepetitionInLockStepLikeThePlantItself) {
   EXPECT_EQ(endpoint_.ignored().total(), 0);
 }
 
+TEST_F(PlantEndpointTest, AnInputThatAnswersNoOutputOfOursIsNeverApplied) {
+  std::unique_ptr<Plant> truth = MakePlant(scenario_);
+  truth->Reset();
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  const std::int64_t nonce0 = LastOutput(0).nonce;
+  ASSERT_NE(nonce0, 0);
+  ASSERT_NE(LastOutput(1).nonce, nonce0);  // each output its own
+  axis_input_t blind = Input(1, 0, 99.0);  // answers nothing
+  endpoint_.OnInput(0, blind, t0_);
+  blind.answers = nonce0 + 1;  // a guess
+  endpoint_.OnInput(0, blind, t0_);
+  EXPECT_EQ(endpoint_.ignored().unbound, 2);
+  // The rogue's input for the next step, sent right after the genuine one of this step and so
+  // before output 1 existed: it can only carry a nonce it has seen.
+  axis_input_t early = Input(1, 1, 99.0);
+  early.answers = nonce0;
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, 1.5)), t0_);
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, 2.5)), t0_);
+  ASSERT_EQ(endpoint_.step(), 1);
+  endpoint_.OnInput(0, early, t0_);  // arrives once the plant is at step 1: still refused
+  EXPECT_EQ(endpoint_.ignored().unbound, 3);
+  endpoint_.OnInput(0, Bound(0, Input(1, 1, -0.5)), t0_);
+  endpoint_.OnInput(1, Bound(1, Input(1, 1, 0.5)), t0_);
+  ASSERT_EQ(endpoint_.step(), 2);
+  truth->Step(Eigen::Vector2d(1.5, 2.5));
+  truth->Step(Eigen::Vector2d(-0.5, 0.5));
+  EXPECT_EQ(LastOutput(0).position, truth->Measure()[0].position);
+  EXPECT_EQ(LastOutput(1).position, truth->Measure()[1].position);
+  // A retransmission is the same output, with the same nonce.
+  const std::int64_t nonce2 = LastOutput(0).nonce;
+  endpoint_.OnTimer(t0_ + milliseconds(25));
+  EXPECT_EQ(LastOutput(0).nonce, nonce2);
+  EXPECT_EQ(endpoint_.ignored().total(), 3);
+}
+
 TEST_F(PlantEndpointTest, DuplicateInputIsIgnoredNotAppliedTwice) {
   std::unique_ptr<Plant> truth = MakePlant(scenario_);
   truth->Reset();
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
-  endpoint_.OnInput(0, Input(1, 0, 1.5), t0_);
-  endpoint_.OnInput(0, Input(1, 0, -7.0), t0_);  // a duplicate must not replace the input
-  endpoint_.OnInput(1, Input(1, 0, 2.5), t0_);
-  endpoint_.OnInput(1, Input(1, 0, 2.5), t0_);   // late duplicate of a step already taken
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, 1.5)), t0_);
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, -7.0)), t0_);  // a duplicate must not replace the input
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, 2.5)), t0_);
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, 2.5)), t0_);   // late duplicate of a step already taken
   truth->Step(Eigen::Vector2d(1.5, 2.5));
   EXPECT_EQ(endpoint_.step(), 1);
   EXPECT_EQ(LastOutput(0).position, truth->Measure()[0].position);
@@ -118,8 +156,8 @@ TEST_F(PlantEndpointTest, DuplicateInputIsIgnoredNotAppliedTwice) {
 TEST_F(PlantEndpointTest, ForeignSessionIsIgnoredAndCounted) {
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
   const size_t sent = outbox_.outputs.size();
-  endpoint_.OnInput(0, Input(1, 0, 1.0, kSession + 1), t0_);
-  endpoint_.OnInput(1, Input(1, 0, 1.0, kSession + 1), t0_);
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, 1.0, kSession + 1)), t0_);
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, 1.0, kSession + 1)), t0_);
   endpoint_.OnRepetition(Repetition(1, repetition_t::STOP, kSession + 1), t0_);
   EXPECT_EQ(endpoint_.step(), 0);
   EXPECT_FALSE(endpoint_.stopped());
@@ -152,16 +190,16 @@ TEST_F(PlantEndpointTest, APinnedSessionIgnoresAForeignStartHeardFirst) {
 TEST_F(PlantEndpointTest, StaleAndOutOfRangeMessagesChangeNothing) {
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
   for (int k = 0; k <= p_; ++k) {
-    endpoint_.OnInput(0, Input(1, k, 0.0), t0_);
-    endpoint_.OnInput(1, Input(1, k, 0.0), t0_);
+    endpoint_.OnInput(0, Bound(0, Input(1, k, 0.0)), t0_);
+    endpoint_.OnInput(1, Bound(1, Input(1, k, 0.0)), t0_);
   }
   ASSERT_EQ(endpoint_.state(), kDone);
   endpoint_.OnRepetition(Repetition(2, repetition_t::START), t0_);
   ASSERT_EQ(endpoint_.rep(), 2);
-  endpoint_.OnInput(0, Input(1, 0, 9.0), t0_);   // rep 1 is over: stale
-  endpoint_.OnInput(0, Input(3, 0, 9.0), t0_);   // rep 3 not begun: out of range
-  endpoint_.OnInput(0, Input(2, 5, 9.0), t0_);   // step 5 not reached: out of range
-  endpoint_.OnInput(7, Input(2, 0, 9.0), t0_);   // no axis 7
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, 9.0)), t0_);   // rep 1 is over: stale
+  endpoint_.OnInput(0, Bound(0, Input(3, 0, 9.0)), t0_);   // rep 3 not begun: out of range
+  endpoint_.OnInput(0, Bound(0, Input(2, 5, 9.0)), t0_);   // step 5 not reached: out of range
+  endpoint_.OnInput(7, Bound(7, Input(2, 0, 9.0)), t0_);   // no axis 7
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);  // stale START
   EXPECT_EQ(endpoint_.step(), 0);
   EXPECT_EQ(endpoint_.ignored().stale, 2);
@@ -170,8 +208,8 @@ TEST_F(PlantEndpointTest, StaleAndOutOfRangeMessagesChangeNothing) {
 
 TEST_F(PlantEndpointTest, RepeatedStartIsAnsweredWithStatusNotAReset) {
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
-  endpoint_.OnInput(0, Input(1, 0, 1.0), t0_);
-  endpoint_.OnInput(1, Input(1, 0, 1.0), t0_);
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, 1.0)), t0_);
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, 1.0)), t0_);
   const size_t statuses = outbox_.statuses.size();
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
   EXPECT_EQ(endpoint_.step(), 1);
@@ -183,7 +221,7 @@ TEST_F(PlantEndpointTest, RepeatedStartIsAnsweredWithStatusNotAReset) {
 
 TEST_F(PlantEndpointTest, RetransmitsOnlyTheLateAxisOutputOnTheTimer) {
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
-  endpoint_.OnInput(0, Input(1, 0, 1.0), t0_);
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, 1.0)), t0_);
   const size_t sent = outbox_.outputs.size();
   EXPECT_EQ(endpoint_.next_deadline(), t0_ + milliseconds(20));
   endpoint_.OnTimer(t0_ + milliseconds(19));
@@ -200,31 +238,31 @@ TEST_F(PlantEndpointTest, RestartRequestRunsTheRepetitionAgainFromStepZero) {
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
   const double y0 = LastOutput(0).position;
   for (int k = 0; k < 3; ++k) {
-    endpoint_.OnInput(0, Input(1, k, U(0, k)), t0_);
-    endpoint_.OnInput(1, Input(1, k, U(1, k)), t0_);
+    endpoint_.OnInput(0, Bound(0, Input(1, k, U(0, k))), t0_);
+    endpoint_.OnInput(1, Bound(1, Input(1, k, U(1, k))), t0_);
   }
   const double y3 = LastOutput(0).position;
-  endpoint_.OnInput(1, Input(1, 2, 0.0, kSession, true), t0_);  // stale: step 2 is past
+  endpoint_.OnInput(1, Bound(1, Input(1, 2, 0.0, kSession, true)), t0_);  // stale: step 2 is past
   EXPECT_EQ(endpoint_.step(), 3);
-  endpoint_.OnInput(1, Input(1, 3, 0.0, kSession, true), t0_);
+  endpoint_.OnInput(1, Bound(1, Input(1, 3, 0.0, kSession, true)), t0_);
   EXPECT_EQ(endpoint_.step(), 0);
   EXPECT_EQ(endpoint_.restarts(), 1);
   EXPECT_EQ(LastOutput(0).step, 0);
   EXPECT_EQ(LastOutput(1).step, 0);
   EXPECT_EQ(LastOutput(0).position, y0);
   for (int k = 0; k < 3; ++k) {
-    endpoint_.OnInput(0, Input(1, k, U(0, k)), t0_);
-    endpoint_.OnInput(1, Input(1, k, U(1, k)), t0_);
+    endpoint_.OnInput(0, Bound(0, Input(1, k, U(0, k))), t0_);
+    endpoint_.OnInput(1, Bound(1, Input(1, k, U(1, k))), t0_);
   }
   EXPECT_EQ(LastOutput(0).position, y3) << "the re-run must reproduce the same samples";
 }
 
 TEST_F(PlantEndpointTest, ANonFiniteInputIsRejectedAndIsNoSignOfTheAgent) {
   endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
-  endpoint_.OnInput(0, Input(1, 0, U(0, 0)), t0_ + seconds(5));
-  endpoint_.OnInput(1, Input(1, 0, NAN), t0_ + seconds(5));
-  endpoint_.OnInput(1, Input(1, 0, INFINITY), t0_ + seconds(6));
-  endpoint_.OnInput(1, Input(1, 0, NAN, kSession, /*restart=*/true), t0_ + seconds(7));
+  endpoint_.OnInput(0, Bound(0, Input(1, 0, U(0, 0))), t0_ + seconds(5));
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, NAN)), t0_ + seconds(5));
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, INFINITY)), t0_ + seconds(6));
+  endpoint_.OnInput(1, Bound(1, Input(1, 0, NAN, kSession, /*restart=*/true)), t0_ + seconds(7));
   EXPECT_EQ(endpoint_.step(), 0);
   EXPECT_EQ(endpoint_.restarts(), 0);
   EXPECT_EQ(endpoint_.ignored().rejected, 3);
@@ -242,7 +280,7 @@ TEST_F(PlantEndpointTest, RestartsAreCountedAndBoundedPerRepetition) {
   PlantEndpoint endpoint(MakePlant(scenario_), outbox_, options, t0_);
   endpoint.OnRepetition(Repetition(1, repetition_t::START), t0_);
   for (int i = 1; i <= 20; ++i) {
-    endpoint.OnInput(1, Input(1, 0, 0.0, kSession, true), t0_);
+    endpoint.OnInput(1, Bound(1, Input(1, 0, 0.0, kSession, true)), t0_);
     ASSERT_TRUE(endpoint.failure().empty()) << i << ": " << endpoint.failure();
   }
   EXPECT_EQ(endpoint.restarts(), 20);
@@ -250,17 +288,17 @@ TEST_F(PlantEndpointTest, RestartsAreCountedAndBoundedPerRepetition) {
   EXPECT_EQ(outbox_.statuses.back().restarts, 20);  // on PLANT_STATUS
   // The bound is per repetition: rep 2 may be restarted 20 times again.
   for (int k = 0; k <= p_; ++k) {
-    endpoint.OnInput(0, Input(1, k, U(0, k)), t0_);
-    endpoint.OnInput(1, Input(1, k, U(1, k)), t0_);
+    endpoint.OnInput(0, Bound(0, Input(1, k, U(0, k))), t0_);
+    endpoint.OnInput(1, Bound(1, Input(1, k, U(1, k))), t0_);
   }
   ASSERT_EQ(endpoint.state(), kDone);
   endpoint.OnRepetition(Repetition(2, repetition_t::START), t0_);
   EXPECT_EQ(endpoint.restarts_this_repetition(), 0);
-  for (int i = 1; i <= 19; ++i) endpoint.OnInput(0, Input(2, 0, 0.0, kSession, true), t0_);
-  endpoint.OnInput(1, Input(2, 0, 0.0, kSession, true), t0_);
+  for (int i = 1; i <= 19; ++i) endpoint.OnInput(0, Bound(0, Input(2, 0, 0.0, kSession, true)), t0_);
+  endpoint.OnInput(1, Bound(1, Input(2, 0, 0.0, kSession, true)), t0_);
   EXPECT_TRUE(endpoint.failure().empty());
   // One more: the plant gives up, naming the axis that kept asking (not the last one).
-  endpoint.OnInput(1, Input(2, 0, 0.0, kSession, true), t0_);
+  endpoint.OnInput(1, Bound(1, Input(2, 0, 0.0, kSession, true)), t0_);
   EXPECT_NE(endpoint.failure().find("restarted 21 times (more than 20), 19 of them asked on "
                                      "AXIS0_INPUT"),
             std::string::npos)
@@ -281,7 +319,7 @@ TEST_F(PlantEndpointTest, SilentPeersEndItWithAnErrorNamingTheChannel) {
   RecordingOutbox outbox;
   PlantEndpoint waiting(MakePlant(scenario_), outbox, Options(), t0_);
   waiting.OnRepetition(Repetition(1, repetition_t::START), t0_);
-  waiting.OnInput(0, Input(1, 0, 1.0), t0_ + seconds(5));
+  waiting.OnInput(0, test::Answering(outbox, 0, Input(1, 0, 1.0)), t0_ + seconds(5));
   waiting.OnRepetition(Repetition(1, repetition_t::START), t0_ + seconds(9));  // heartbeat
   waiting.OnTimer(t0_ + seconds(10));
   EXPECT_NE(waiting.failure().find("AXIS1_INPUT"), std::string::npos) << waiting.failure();

@@ -21,6 +21,26 @@ struct RecordingPlantOutbox : PlantOutbox {
   void SendStatus(const plant_status_t& m) override { statuses.push_back(m); }
 };
 
+/// `input` as a correct agent of `axis` sends it: answering (axis_input_t.answers) the nonce of
+/// the history of its repetition when it acknowledges one, else of the last output of its
+/// repetition and step that `outbox` recorded for the axis. Left 0 when there is none.
+inline axis_input_t Answering(const RecordingPlantOutbox& outbox, int axis, axis_input_t input) {
+  for (auto it = outbox.histories.rbegin(); it != outbox.histories.rend(); ++it) {
+    if (it->first == axis && it->second.rep == input.rep &&
+        input.step == it->second.num_inputs) {
+      input.answers = it->second.nonce;
+      return input;
+    }
+  }
+  for (auto it = outbox.outputs.rbegin(); it != outbox.outputs.rend(); ++it) {
+    if (it->first == axis && it->second.rep == input.rep && it->second.step == input.step) {
+      input.answers = it->second.nonce;
+      return input;
+    }
+  }
+  return input;
+}
+
 /// Everything an AgentEndpoint sent, in order, by kind.
 struct RecordingAgentOutbox : AgentOutbox {
   std::vector<axis_input_t> inputs;

@@ -64,13 +64,13 @@ struct WireBounds<axis_table_t> {
 };
 
 /// axis_history_t: utime, session, rep; num_samples, position and velocity (doubles);
-/// num_inputs, input (double) and held (int8).
+/// num_inputs, input (double) and held (int8); nonce.
 template <>
 struct WireBounds<axis_history_t> {
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<axis_history_t>(data, size) && w.Fixed(8 + 8 + 4) &&
-           w.Counted(8 + 8) && w.Counted(8 + 1) && w.Fixed(kTrailer) && w.AtEnd();
+           w.Counted(8 + 8) && w.Counted(8 + 1) && w.Fixed(8 + kTrailer) && w.AtEnd();
   }
 };
 
