@@ -86,8 +86,14 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       CheckMemoryFitsTheRun(message.rep, now);
       // Batch: the table goes with every START of n until n's history is in (a lost table,
       // or a plant that heard START after it, gets the next one).
-      if (options_.protocol.mode == ProtocolMode::kBatch && message.rep == next && !finished()) {
-        SendTable(next);
+      if (options_.protocol.mode == ProtocolMode::kBatch && !finished()) {
+        if (message.rep == next) {
+          SendTable(next, learner_.memory().input);
+        } else if (Replays(message.rep)) {
+          // A plant restarted after we learned from its history, before every agent had: it
+          // plays the repetition again, with the table it played (our saved report's input).
+          SendTable(message.rep, last_report_->input);
+        }
       }
       break;
     case repetition_t::END:
@@ -124,7 +130,8 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
     return;
   }
   const int next = learner_.next_repetition();
-  if (message.rep < next) {
+  const bool replayed = options_.protocol.mode == ProtocolMode::kRealtime && Replays(message.rep);
+  if (message.rep < next && !replayed) {
     ++ignored_.stale;
     return;
   }
@@ -144,7 +151,11 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
   if (options_.protocol.mode == ProtocolMode::kRealtime) {
     // The plant holds what does not come in time: answer at once, from memory; the history
     // says afterwards what really happened.
-    if (k < steps_) SendInput(message.rep, k, learner_.Input(k), false);
+    // A repetition played again by a restarted plant (we learned from the dead plant's
+    // history) gets the input applied the first time, our saved report's.
+    if (k < steps_) {
+      SendInput(message.rep, k, replayed ? last_report_->input(k) : learner_.Input(k), false);
+    }
     return;
   }
   if (options_.protocol.mode == ProtocolMode::kBatch) {
@@ -328,13 +339,17 @@ void AgentEndpoint::SendInput(int rep, int step, double u, bool restart) {
   outbox_.SendInput(input);
 }
 
-void AgentEndpoint::SendTable(int rep) {
+bool AgentEndpoint::Replays(int rep) const {
+  return rep == learner_.next_repetition() - 1 && last_report_ && last_report_->rep == rep &&
+         last_report_->input.size() == steps_;
+}
+
+void AgentEndpoint::SendTable(int rep, const Eigen::VectorXd& u) {
   axis_table_t table;
   table.utime = 0;
   table.session = coordinator_.session();
   table.rep = rep;
   table.num_inputs = steps_;
-  const Eigen::VectorXd& u = learner_.memory().input;
   table.input.assign(u.data(), u.data() + u.size());
   outbox_.SendTable(table);
 }

@@ -51,7 +51,11 @@ namespace dlc {
 /// again): y(0..p) and the inputs really applied (AxisLearner::RecordAppliedInput); the report
 /// and the memory are saved, then the history is acknowledged with AXIS<i>_INPUT(n, p), and
 /// END(n) is answered with the saved report. A repeated history of n is acknowledged again (the
-/// same: duplicate; another: conflicting, what was learned stays).
+/// same: duplicate; another: conflicting, what was learned stays). A plant killed after some
+/// agents learned from its histories and restarted plays repetition n - 1 again: START(n - 1)
+/// (batch) is then answered with the table of n - 1 and OUTPUT(n - 1, k) (realtime) with its
+/// u(k), both the input the saved report says was applied, so the other agents get the same
+/// history (batch), or one really applied (realtime).
 ///
 /// Because the plant reports DONE(n) only after every agent acked step p (or its history),
 /// and an ack is sent only after y(0..p) is on disk, every agent can learn from a repetition
@@ -113,7 +117,11 @@ class AgentEndpoint {
   void Learn();
   void SendReport();
   void SendInput(int rep, int step, double u, bool restart);
-  void SendTable(int rep);
+  // u(0..p-1) of repetition `rep`.
+  void SendTable(int rep, const Eigen::VectorXd& u);
+  // True when `rep` is the repetition this agent last learned from a played history (realtime,
+  // batch), which a restarted plant plays again: it answers from that report's applied input.
+  bool Replays(int rep) const;
   // The record of repetition `rep`'s y(0..p) (and applied input) is on disk: acknowledge it.
   void SaveOutputsThenAck(int rep);
   // How long the plant may be silent while rep n runs: batch adds the playing.

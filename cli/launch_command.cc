@@ -16,6 +16,7 @@
 #include "cli/lcm_recorder.h"
 #include "cli/lcm_url.h"
 #include "cli/study.h"
+#include "coordinator/run_journal_name.h"
 #include "core/process_config.h"
 #include "transport/private_netns.h"
 #include "protocol/session.h"
@@ -88,7 +89,10 @@ int RunLaunch(const LaunchOptions& options) {
   const fs::path logs = out / "logs";
   fs::remove_all(memory);  // a fresh run learns from scratch
   // ... and an earlier run's results are not mistaken for this one's (partial ones included).
-  for (const char* result : {"errors.csv", "history.csv"}) fs::remove(out / result);
+  // So is the coordinator's journal: a fresh run is not resumed.
+  for (const char* result : {"errors.csv", "history.csv", kRunJournalFileName}) {
+    fs::remove(out / result);
+  }
   fs::create_directories(memory);
   fs::create_directories(logs);
   const SplitFiles split =

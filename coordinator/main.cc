@@ -5,6 +5,12 @@
 // line per repetition and writes DIR/errors.csv, DIR/history.csv and the plots, like
 // `dlc simulate` (with --no-plots only the CSVs, and gnuplot is not needed). Knows nothing of
 // dynamics or learning (see repetition_coordinator.h).
+//
+// Crash-proof: each repetition's reports go to DIR/coordinator.journal (durably) and its rows
+// to the CSVs before the next repetition starts. Killed and started again with the same
+// arguments (--session too, or none), it resumes the run from the first repetition not fully
+// recorded (run_journal.h); the journal is deleted once the run has ended and its results are
+// written.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -15,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "coordinator/repetition_coordinator.h"
+#include "coordinator/run_journal.h"
 #include "coordinator/run_record.h"
 #include "core/process_config.h"
 #include "core/scenario.h"
@@ -53,6 +60,9 @@ int Main(int argc, char** argv) {
       config = CoordinatorConfigOf(scenario, StudyTitle(scenario.name, common.overrides));
     }
     std::filesystem::create_directories(out_dir);
+    const std::filesystem::path out(out_dir);
+    const std::string errors_csv = (out / "errors.csv").string();
+    const std::string history_csv = (out / "history.csv").string();
 
     ProcessBus process_bus(common.lcm_url);
     Bus& bus = process_bus.bus();
@@ -60,7 +70,7 @@ int Main(int argc, char** argv) {
     RepetitionCoordinator::Options options;
     options.peer_timeout = common.peer_timeout();
     RepetitionCoordinator::Run run;
-    run.session = common.session != 0 ? common.session : NewSessionId();
+    run.session = common.session;  // 0: the journal's, or a new one
     run.num_axes = config.num_axes;
     run.steps = config.steps();
     run.repetitions = config.repetitions;
@@ -68,28 +78,45 @@ int Main(int argc, char** argv) {
     run.sample_time = config.sample_time;
     run.mode = config.protocol.mode;
     run.limits = config.limits;
+    RunJournal journal((out / RunJournal::kFileName).string(), run);
+    run = journal.run();
+    RunRecord record;
+    record.sample_time = config.sample_time;
+    record.num_axes = config.num_axes;
+    record.repetitions = journal.TakeRecorded();
+    // The CSVs begin as the journal says: a cut-off row of a killed coordinator goes, and so do
+    // another run's files.
+    if (record.repetitions.empty()) {
+      std::filesystem::remove(errors_csv);
+      std::filesystem::remove(history_csv);
+    } else {
+      WriteErrorsCsv(record, errors_csv);
+      WriteHistoryCsv(record, history_csv);
+    }
 
     EndpointDriver<RepetitionCoordinator> driver(bus);
     WireCoordinator(driver, run.num_axes);
     std::cerr << "coordinator: " << config.name << ", session " << run.session << ", "
               << run.num_axes << " axes, p = " << run.steps << ", T = " << run.sample_time
               << " s, " << ToString(run.mode) << ", LCM " << bus.url() << '\n';
+    if (journal.size() > 0) {
+      std::cerr << "coordinator: resuming from " << journal.path() << ": " << journal.size()
+                << " of " << run.repetitions << " repetitions recorded" << std::endl;
+    }
     RepetitionCoordinator coordinator(
         run, outbox, options,
-        [&config](const std::vector<AxisRepetitionReport>& reports) {
+        [&](const std::vector<AxisRepetitionReport>& reports) {
+          journal.Append(reports);  // durable before the next repetition can start
+          AppendRepetitionCsvs(reports, config.sample_time, errors_csv, history_csv);
           std::cout << ProgressLine(reports, config.repetitions) << std::endl;
         },
-        bus.Now());
+        bus.Now(), std::move(record.repetitions));
     driver.Attach(&coordinator);
     const bool interrupted = driver.Run();
     const int exit_code = ReportEndOfRun("coordinator", bus, coordinator.Summary(), interrupted,
                                          coordinator.failure());
 
-    RunRecord record;
-    record.sample_time = config.sample_time;
-    record.num_axes = config.num_axes;
     record.repetitions = coordinator.repetitions();
-    const std::filesystem::path out(out_dir);
     const plant_status_t& plant = coordinator.plant_status();
     PlantRunStats stats;
     stats.mode = ToString(config.protocol.mode);
@@ -106,21 +133,25 @@ int Main(int argc, char** argv) {
     if (!record.repetitions.empty()) {
       WritePlantStatsCsv(stats, (out / "plant_stats.csv").string());
     }
+    // The CSVs hold every recorded repetition already (appended as they came).
+    if (!record.repetitions.empty()) SyncFiles({errors_csv, history_csv});
+    // A run that ended on its own terms (all repetitions, the tolerance, a limit) needs no
+    // resuming; one interrupted or failed keeps its journal, to be resumed.
+    if (coordinator.phase() == RepetitionCoordinator::Phase::kFinished) journal.Remove();
     if (exit_code != 0) {
       // Interrupted or failed: keep what was done, said to be partial, and no plots.
       if (record.repetitions.empty()) return exit_code;
-      WriteErrorsCsv(record, (out / "errors.csv").string());
-      WriteHistoryCsv(record, (out / "history.csv").string());
       std::cerr << "coordinator: partial results: " << record.repetitions.size() << " of "
-                << config.repetitions << " repetitions in " << (out / "errors.csv").string()
-                << ", " << (out / "history.csv").string() << std::endl;
+                << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
+                << (coordinator.phase() != RepetitionCoordinator::Phase::kFinished
+                        ? "; started again with the same arguments while the plant and the "
+                          "agents still run, the coordinator resumes it from " + journal.path()
+                        : std::string())
+                << std::endl;
       return exit_code;
     }
-    WriteErrorsCsv(record, (out / "errors.csv").string());
-    WriteHistoryCsv(record, (out / "history.csv").string());
-    std::cout << "results: " << (out / "errors.csv").string() << ", "
-              << (out / "history.csv").string() << ", " << (out / "plant_stats.csv").string()
-              << std::endl;
+    std::cout << "results: " << errors_csv << ", " << history_csv << ", "
+              << (out / "plant_stats.csv").string() << std::endl;
     if (config.protocol.clocked()) {
       std::cout << "plant clock: " << stats.steps_timed << " steps timed, lateness p50 "
                 << FormatNumber(stats.lateness_p50 * 1e6, 4) << " us, p99 "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "core/tracking_error.h"
@@ -13,18 +14,43 @@
 
 namespace dlc {
 
+RepetitionCoordinator::RepetitionCoordinator(Run run, Outbox& outbox, Options options,
+                                             OnRepetition on_repetition, TimePoint now)
+    : RepetitionCoordinator(run, outbox, std::move(options), std::move(on_repetition), now, {}) {}
+
 RepetitionCoordinator::RepetitionCoordinator(
-    Run run, Outbox& outbox, Options options,
-    std::function<void(const std::vector<AxisRepetitionReport>&)> on_repetition, TimePoint now)
+    Run run, Outbox& outbox, Options options, OnRepetition on_repetition, TimePoint now,
+    std::vector<std::vector<AxisRepetitionReport>> recorded)
     : run_(run),
       outbox_(outbox),
       options_(std::move(options)),
       on_repetition_(std::move(on_repetition)),
       pending_(run.num_axes),
       reported_(run.num_axes, false),
-      done_misses_(run.num_axes, 0) {
+      done_misses_(run.num_axes, 0),
+      done_(std::move(recorded)) {
+  if (static_cast<int>(done_.size()) > std::max(run_.repetitions, 0)) {
+    throw std::invalid_argument("RepetitionCoordinator: " + std::to_string(done_.size()) +
+                                " repetitions recorded of a run of " +
+                                std::to_string(run_.repetitions));
+  }
+  for (std::size_t j = 0; j < done_.size(); ++j) {
+    bool fits = static_cast<int>(done_[j].size()) == run_.num_axes;
+    for (int i = 0; fits && i < run_.num_axes; ++i) {
+      fits = done_[j][i].rep == static_cast<int>(j) + 1 && done_[j][i].axis == i;
+    }
+    if (!fits) {
+      throw std::invalid_argument("RepetitionCoordinator: recorded repetition " +
+                                  std::to_string(j + 1) + " is not one report per axis of it");
+    }
+  }
   plant_heard_ = now;
-  Enter(run_.repetitions >= 1 ? Phase::kStarting : Phase::kStopping, now);
+  if (done_.empty()) {
+    Enter(run_.repetitions >= 1 ? Phase::kStarting : Phase::kStopping, now);
+  } else {
+    rep_ = static_cast<int>(done_.size());
+    Advance(now);
+  }
 }
 
 void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoint now) {
@@ -88,12 +114,17 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
 
   done_.push_back(pending_);
   if (on_repetition_) on_repetition_(done_.back());
+  Advance(now);
+}
+
+void RepetitionCoordinator::Advance(TimePoint now) {
+  const std::vector<AxisRepetitionReport>& last = done_.back();
   const bool converged =
       run_.tolerance > 0.0 &&
-      std::all_of(pending_.begin(), pending_.end(), [this](const AxisRepetitionReport& r) {
+      std::all_of(last.begin(), last.end(), [this](const AxisRepetitionReport& r) {
         return r.max_abs_error < run_.tolerance;
       });
-  const std::string beyond = LimitExceeded(done_.back(), run_.limits);
+  const std::string beyond = LimitExceeded(last, run_.limits);
   if (!beyond.empty()) {
     // Stopped like a finished run, so that every process exits; failed once STOP is out.
     stopped_by_ = "coordinator: stopped at " + beyond;

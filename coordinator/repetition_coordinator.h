@@ -64,10 +64,25 @@ class RepetitionCoordinator {
 
   enum class Phase { kStarting, kRunning, kEnding, kStopping, kFinished };
 
+  /// Called with each repetition's reports once every axis's is in, before anything of the
+  /// next repetition is published: what it persists (RunJournal) is on disk before the plant
+  /// can start the next one.
+  using OnRepetition = std::function<void(const std::vector<AxisRepetitionReport>&)>;
+
   /// Publishes START(1) at once.
-  RepetitionCoordinator(Run run, Outbox& outbox, Options options,
-                        std::function<void(const std::vector<AxisRepetitionReport>&)> on_repetition,
+  RepetitionCoordinator(Run run, Outbox& outbox, Options options, OnRepetition on_repetition,
                         TimePoint now);
+  /// Resumes a run whose first `recorded.size()` repetitions are recorded (a coordinator
+  /// restarted from its RunJournal): publishes START(recorded.size() + 1) at once, or enters
+  /// STOPPING when the last recorded repetition ended the run (the repetitions are done, every
+  /// axis is below the tolerance or beyond a limit), exactly as the first coordinator would
+  /// have. The plant answers a START of the repetition it is at, and the agents answer END(j)
+  /// with the report they saved, so nothing of the repetition being run is lost.
+  /// on_repetition is not called for the recorded ones. Throws std::invalid_argument unless
+  /// recorded[j] holds run.num_axes reports of repetition j + 1, axes in order, and there are at
+  /// most run.repetitions.
+  RepetitionCoordinator(Run run, Outbox& outbox, Options options, OnRepetition on_repetition,
+                        TimePoint now, std::vector<std::vector<AxisRepetitionReport>> recorded);
 
   void OnPlantStatus(const plant_status_t& message, TimePoint now);
   /// An AXIS<axis>_REPORT message (the channel's axis).
@@ -91,6 +106,9 @@ class RepetitionCoordinator {
   /// finite or the reported errors are not those of the samples (to 1e-10, relative).
   /// Precondition: desired and output have run_.steps + 1 >= 2 samples.
   static std::optional<AxisRepetitionReport> Checked(AxisRepetitionReport report);
+  // After repetition rep_ is recorded (done_.back()): STOPPING when it ends the run, else
+  // STARTING(rep_ + 1).
+  void Advance(TimePoint now);
   void Publish(int8_t phase);
   void Enter(Phase phase, TimePoint now);
   void Fail(const std::string& why);
@@ -98,7 +116,7 @@ class RepetitionCoordinator {
   Run run_;
   Outbox& outbox_;
   Options options_;
-  std::function<void(const std::vector<AxisRepetitionReport>&)> on_repetition_;
+  OnRepetition on_repetition_;
 
   Phase phase_ = Phase::kStarting;
   int rep_ = 1;

@@ -1,5 +1,6 @@
 #include "coordinator/run_record.h"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -196,16 +197,82 @@ void RunGnuplot(const std::string& script, const std::string& log) {
   }
 }
 
+namespace {
+
+constexpr const char* kErrorsHeader = "rep,axis,max_abs_error,rms_error,misses\n";
+constexpr const char* kHistoryHeader = "rep,axis,k,t,y_desired,y,error,u,held\n";
+
+// errors.csv's rows of one repetition.
+void AppendErrorsRows(const std::vector<AxisRepetitionReport>& reports, TextBuffer& out) {
+  for (const AxisRepetitionReport& report : reports) {
+    out << report.rep << ',' << report.axis << ',' << report.max_abs_error << ','
+        << report.rms_error << ',' << report.misses() << '\n';
+  }
+}
+
+// Checks the sample counts of every report before a row is written (std::invalid_argument).
+void CheckHistories(const std::vector<AxisRepetitionReport>& reports) {
+  for (const AxisRepetitionReport& report : reports) {
+    const int p = static_cast<int>(report.input.size());
+    if (report.desired.size() != p + 1 || report.output.size() != p + 1) {
+      throw std::invalid_argument("WriteHistoryCsv: rep " + std::to_string(report.rep) +
+                                  " axis " + std::to_string(report.axis) +
+                                  ": desired/output need p + 1 samples for p inputs");
+    }
+    if (!report.held.empty() && static_cast<int>(report.held.size()) != p) {
+      throw std::invalid_argument("WriteHistoryCsv: rep " + std::to_string(report.rep) +
+                                  " axis " + std::to_string(report.axis) +
+                                  ": held needs p entries (or none)");
+    }
+  }
+}
+
+std::size_t HistoryRows(const std::vector<AxisRepetitionReport>& reports) {
+  std::size_t rows = 0;
+  for (const AxisRepetitionReport& report : reports) rows += report.input.size() + 1;
+  return rows;
+}
+
+// history.csv's rows of one repetition. Precondition: CheckHistories(reports).
+void AppendHistoryRows(const std::vector<AxisRepetitionReport>& reports, double sample_time,
+                       TextBuffer& out) {
+  for (const AxisRepetitionReport& report : reports) {
+    const int p = static_cast<int>(report.input.size());
+    for (int k = 0; k <= p; ++k) {
+      out << report.rep << ',' << report.axis << ',' << k << ',' << k * sample_time << ','
+          << report.desired(k) << ',' << report.output(k) << ','
+          << report.desired(k) - report.output(k) << ',';
+      if (k < p) {
+        out << report.input(k) << ',' << (report.held.empty() ? 0 : int{report.held[k]});
+      } else {
+        out << ',';
+      }
+      out << '\n';
+    }
+  }
+}
+
+// Appends `text` to `path`, first `header` when the file does not exist or is empty.
+void AppendText(const std::string& path, const char* header, const std::string& text) {
+  std::error_code error;
+  const bool fresh = !fs::exists(path, error) || fs::file_size(path, error) == 0;
+  std::ofstream out(path, std::ios::app | std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot open for appending");
+  if (fresh) out << header;
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace
+
 std::string ErrorsCsv(const RunRecord& record) {
   size_t rows = 0;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) rows += reports.size();
   TextBuffer out(64 + rows * 56);  // about the widest row: two 24-character doubles
-  out << "rep,axis,max_abs_error,rms_error,misses\n";
+  out << kErrorsHeader;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
-    for (const AxisRepetitionReport& report : reports) {
-      out << report.rep << ',' << report.axis << ',' << report.max_abs_error << ','
-          << report.rms_error << ',' << report.misses() << '\n';
-    }
+    AppendErrorsRows(reports, out);
   }
   return out.Release();
 }
@@ -213,38 +280,36 @@ std::string ErrorsCsv(const RunRecord& record) {
 std::string HistoryCsv(const RunRecord& record) {
   size_t rows = 0;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
-    for (const AxisRepetitionReport& report : reports) rows += report.input.size() + 1;
+    CheckHistories(reports);
+    rows += HistoryRows(reports);
   }
   // Reserved once: at p = 10,000 the text is over 100 MB, and regrowing it would copy it all.
   TextBuffer out(64 + rows * 100);
-  out << "rep,axis,k,t,y_desired,y,error,u,held\n";
+  out << kHistoryHeader;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
-    for (const AxisRepetitionReport& report : reports) {
-      const int p = static_cast<int>(report.input.size());
-      if (report.desired.size() != p + 1 || report.output.size() != p + 1) {
-        throw std::invalid_argument("WriteHistoryCsv: rep " + std::to_string(report.rep) +
-                                    " axis " + std::to_string(report.axis) +
-                                    ": desired/output need p + 1 samples for p inputs");
-      }
-      if (!report.held.empty() && static_cast<int>(report.held.size()) != p) {
-        throw std::invalid_argument("WriteHistoryCsv: rep " + std::to_string(report.rep) +
-                                    " axis " + std::to_string(report.axis) +
-                                    ": held needs p entries (or none)");
-      }
-      for (int k = 0; k <= p; ++k) {
-        out << report.rep << ',' << report.axis << ',' << k << ',' << k * record.sample_time
-            << ',' << report.desired(k) << ',' << report.output(k) << ','
-            << report.desired(k) - report.output(k) << ',';
-        if (k < p) {
-          out << report.input(k) << ',' << (report.held.empty() ? 0 : int{report.held[k]});
-        } else {
-          out << ',';
-        }
-        out << '\n';
-      }
-    }
+    AppendHistoryRows(reports, record.sample_time, out);
   }
   return out.Release();
+}
+
+void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports, double sample_time,
+                          const std::string& errors_path, const std::string& history_path) {
+  CheckHistories(reports);
+  TextBuffer errors(reports.size() * 56);
+  AppendErrorsRows(reports, errors);
+  TextBuffer history(HistoryRows(reports) * 100);
+  AppendHistoryRows(reports, sample_time, history);
+  AppendText(errors_path, kErrorsHeader, errors.str());
+  AppendText(history_path, kHistoryHeader, history.str());
+}
+
+void SyncFiles(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    const bool synced = fd >= 0 && ::fsync(fd) == 0;
+    if (fd >= 0) ::close(fd);
+    if (!synced) throw std::runtime_error(path + ": cannot sync to disk");
+  }
 }
 
 void WriteErrorsCsv(const RunRecord& record, const std::string& path) {

@@ -34,6 +34,19 @@ void WriteHistoryCsv(const RunRecord& record, const std::string& path);
 std::string ErrorsCsv(const RunRecord& record);
 std::string HistoryCsv(const RunRecord& record);
 
+/// Appends one repetition's rows (its reports, by axis) to errors.csv and history.csv, each
+/// begun with its header when it does not exist or is empty: the coordinator's CSVs grow as the
+/// run goes, so a killed coordinator leaves every repetition it recorded (its last rows
+/// perhaps cut off by the kill). Not synced and not checksummed: its RunJournal is the durable
+/// record, from which a restarted coordinator writes both files again. After the rows of
+/// repetitions 1..n the files are the texts of WriteErrorsCsv and WriteHistoryCsv of those n.
+/// Throws as WriteHistoryCsv does, writing nothing, when a report's sample counts disagree.
+void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports, double sample_time,
+                          const std::string& errors_path, const std::string& history_path);
+/// Makes files written by AppendRepetitionCsvs() durable (fsync), e.g. before the journal they
+/// could be rebuilt from is deleted. Throws std::runtime_error naming a file that cannot be.
+void SyncFiles(const std::vector<std::string>& paths);
+
 /// What the plant said of the whole run on its last PLANT_STATUS, with the run's protocol.
 struct PlantRunStats {
   std::string mode;          ///< protocol.mode

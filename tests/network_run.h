@@ -2,8 +2,9 @@
 
 // The whole protocol in one test process: plant, agent and coordinator endpoints, each on its
 // own InMemoryBus and wired as the processes wire them (protocol/wiring.h), over an
-// InMemoryNetwork that loses, duplicates, delays and reorders messages from a seed, with agents
-// killed (their bus destroyed) and restarted from their AgentStore. Shared by the protocol
+// InMemoryNetwork that loses, duplicates, delays and reorders messages from a seed, with an
+// agent, the plant or the coordinator killed (its bus destroyed) and restarted (an agent from
+// its AgentStore, the coordinator from its RunJournal). Shared by the protocol
 // tests of every mode.
 
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "axis_agent/agent_store.h"
 #include "cli/study.h"
 #include "coordinator/repetition_coordinator.h"
+#include "coordinator/run_journal.h"
 #include "coordinator/run_record.h"
 #include "plant_server/plant_endpoint.h"
 #include "plant_server/plant_registry.h"
@@ -59,6 +61,61 @@ struct AgentProcess {
   AgentEndpoint endpoint;
 };
 
+/// The plant_server process on the in-memory network, wired as plant_server's main wires it.
+/// Destroying it is a SIGKILL: it keeps nothing, and a new one starts as the restarted process
+/// does, from IDLE.
+struct PlantProcess {
+  PlantProcess(InMemoryNetwork& net, const Scenario& scenario)
+      : bus(net, "plant_server"),
+        outbox(bus, scenario.num_axes()),
+        driver(bus),
+        endpoint(MakePlant(scenario), outbox, Options(scenario), bus.Now()) {
+    WirePlant(driver, scenario.num_axes());
+    driver.Attach(&endpoint);
+  }
+  static PlantEndpoint::Options Options(const Scenario& scenario) {
+    PlantEndpoint::Options options;
+    options.mode = scenario.protocol.mode;
+    options.time_scale = scenario.protocol.time_scale;
+    return options;
+  }
+  InMemoryBus bus;
+  BusPlantOutbox outbox;
+  EndpointDriver<PlantEndpoint> driver;
+  PlantEndpoint endpoint;
+};
+
+/// The coordinator process on the in-memory network, wired as coordinator's main wires it and,
+/// like it, recording each repetition in its RunJournal at `journal_path` before the next one
+/// starts. Destroying it is a SIGKILL; a new one resumes from the journal.
+struct CoordinatorProcess {
+  CoordinatorProcess(InMemoryNetwork& net, const Scenario& scenario,
+                     const std::string& journal_path)
+      : bus(net, "coordinator"),
+        outbox(bus),
+        driver(bus),
+        journal(journal_path, RunOf(scenario)),
+        endpoint(journal.run(), outbox, RepetitionCoordinator::Options{},
+                 [this](const std::vector<AxisRepetitionReport>& reports) {
+                   journal.Append(reports);
+                 },
+                 bus.Now(), journal.TakeRecorded()) {
+    WireCoordinator(driver, scenario.num_axes());
+    driver.Attach(&endpoint);
+  }
+  static RepetitionCoordinator::Run RunOf(const Scenario& scenario) {
+    return RepetitionCoordinator::Run{kNetworkSession,     scenario.num_axes(),
+                                      scenario.steps(),    scenario.repetitions,
+                                      scenario.tolerance,  scenario.sample_time,
+                                      scenario.protocol.mode, scenario.limits};
+  }
+  InMemoryBus bus;
+  BusCoordinatorOutbox outbox;
+  EndpointDriver<RepetitionCoordinator> driver;
+  RunJournal journal;
+  RepetitionCoordinator endpoint;
+};
+
 /// One-way latency of every message, uniform in [min, max].
 struct Latency {
   std::chrono::microseconds min{10}, max{3000};
@@ -71,14 +128,20 @@ struct PlantCounts {
   uint64_t steps_timed = 0;
 };
 
+/// The process RunOverNetwork kills.
+enum class Victim { kLastAgent, kPlant, kCoordinator };
+
 /// Runs the endpoints, each on its own InMemoryBus, over an InMemoryNetwork that loses,
 /// duplicates and reorders (latency 10 µs to 3 ms unless `latency` says otherwise) from `seed`,
-/// in the scenario's protocol.mode. With kill_probability > 0, after each delivery agent
-/// `victim` is, with that probability, destroyed (SIGKILL) and 30 ms later replaced by a new
-/// process resuming from the same AgentStore folder; returns how often in `kills`.
+/// in the scenario's protocol.mode. With kill_probability > 0, after each delivery `victim` (the
+/// last agent, the plant or the coordinator) is, with that probability, destroyed (SIGKILL) and
+/// 30 ms later replaced by a new process with the same arguments: an agent resumes from the
+/// same AgentStore folder, the coordinator from its RunJournal, the plant from nothing; returns
+/// how often in `kills`. The plant's counts are the last plant process's.
 inline RunRecord RunOverNetwork(const Scenario& scenario, double drop, double duplicate, unsigned seed,
                          double kill_probability = 0.0, int* kills = nullptr,
-                         Latency latency = {}, PlantCounts* plant_counts = nullptr) {
+                         Latency latency = {}, PlantCounts* plant_counts = nullptr,
+                         Victim victim = Victim::kLastAgent) {
   InMemoryNetwork::Options link;
   link.drop = drop;
   link.duplicate = duplicate;
@@ -88,67 +151,71 @@ inline RunRecord RunOverNetwork(const Scenario& scenario, double drop, double du
   InMemoryNetwork net(link);
   std::mt19937 killer(seed + 1000);
   const int m = scenario.num_axes();
-  const int victim = m - 1;
+  const int victim_axis = m - 1;
   const FreshDir dir("lockstep_protocol_" + std::to_string(seed));
+  const std::string journal_path = (dir / RunJournal::kFileName).string();
   std::vector<std::unique_ptr<AgentStore>> stores;
   for (int i = 0; i < m; ++i) stores.push_back(std::make_unique<AgentStore>(dir.string(), i));
 
-  InMemoryBus plant_bus(net, "plant_server");
-  BusPlantOutbox plant_outbox(plant_bus, m);
-  EndpointDriver<PlantEndpoint> plant_driver(plant_bus);
-  WirePlant(plant_driver, m);
-  PlantEndpoint::Options plant_options;
-  plant_options.mode = scenario.protocol.mode;
-  plant_options.time_scale = scenario.protocol.time_scale;
-  PlantEndpoint plant(MakePlant(scenario), plant_outbox, plant_options, net.now());
-  plant_driver.Attach(&plant);
-
+  auto plant = std::make_unique<PlantProcess>(net, scenario);
   std::vector<std::unique_ptr<AgentProcess>> agents;
   for (int i = 0; i < m; ++i) {
     agents.push_back(std::make_unique<AgentProcess>(net, scenario, i, stores[i].get()));
   }
-
-  InMemoryBus coordinator_bus(net, "coordinator");
-  BusCoordinatorOutbox coordinator_outbox(coordinator_bus);
-  EndpointDriver<RepetitionCoordinator> coordinator_driver(coordinator_bus);
-  WireCoordinator(coordinator_driver, m);
-  RepetitionCoordinator::Run run{kNetworkSession, m, scenario.steps(), scenario.repetitions,
-                                 scenario.tolerance, scenario.sample_time,
-                                 scenario.protocol.mode, scenario.limits};
-  RepetitionCoordinator coordinator(run, coordinator_outbox, RepetitionCoordinator::Options{}, {},
-                                    net.now());
-  coordinator_driver.Attach(&coordinator);
+  auto coordinator = std::make_unique<CoordinatorProcess>(net, scenario, journal_path);
 
   if (kill_probability > 0) {
     net.SetAfterEachDelivery([&] {
-      if (!agents[victim] || std::uniform_real_distribution<double>(0, 1)(killer) >= kill_probability) {
+      const bool up = victim == Victim::kLastAgent ? agents[victim_axis] != nullptr
+                      : victim == Victim::kPlant   ? plant != nullptr
+                                                   : coordinator != nullptr;
+      if (!up || std::uniform_real_distribution<double>(0, 1)(killer) >= kill_probability) {
         return;
       }
-      agents[victim].reset();  // killed now; up again 30 ms later with only what it saved
+      // Killed now; up again 30 ms later with only what it saved.
+      switch (victim) {
+        case Victim::kLastAgent: agents[victim_axis].reset(); break;
+        case Victim::kPlant: plant.reset(); break;
+        case Victim::kCoordinator: coordinator.reset(); break;
+      }
       if (kills != nullptr) ++*kills;
       net.ScheduleAt(net.now() + std::chrono::milliseconds(30), [&] {
-        agents[victim] = std::make_unique<AgentProcess>(net, scenario, victim, stores[victim].get());
+        switch (victim) {
+          case Victim::kLastAgent:
+            agents[victim_axis] =
+                std::make_unique<AgentProcess>(net, scenario, victim_axis, stores[victim_axis].get());
+            break;
+          case Victim::kPlant: plant = std::make_unique<PlantProcess>(net, scenario); break;
+          case Victim::kCoordinator:
+            coordinator = std::make_unique<CoordinatorProcess>(net, scenario, journal_path);
+            break;
+        }
       });
     });
   }
-  net.RunUntil([&] { return coordinator.finished() || !plant.failure().empty(); }, 10000000);
-  EXPECT_TRUE(plant.failure().empty()) << plant.failure();
-  EXPECT_TRUE(coordinator.finished());
-  EXPECT_TRUE(coordinator.failure().empty()) << coordinator.failure();
-  if (drop > 0) {
-    EXPECT_GT(plant.retransmissions(), 0);
+  const auto plant_failed = [&] { return plant && !plant->endpoint.failure().empty(); };
+  net.RunUntil([&] { return (coordinator && coordinator->endpoint.finished()) || plant_failed(); },
+               10000000);
+  net.SetAfterEachDelivery({});
+  if (plant) EXPECT_TRUE(plant->endpoint.failure().empty()) << plant->endpoint.failure();
+  EXPECT_TRUE(coordinator && coordinator->endpoint.finished());
+  if (!coordinator) return RunRecord{};
+  EXPECT_TRUE(coordinator->endpoint.failure().empty()) << coordinator->endpoint.failure();
+  if (plant && drop > 0 && victim != Victim::kPlant) {
+    EXPECT_GT(plant->endpoint.retransmissions(), 0);
     EXPECT_GT(net.dropped(), 0);
   }
-  if (duplicate > 0) {
-    EXPECT_GT(plant.ignored().duplicate + plant.ignored().stale, 0);
+  if (plant && duplicate > 0 && victim != Victim::kPlant) {
+    EXPECT_GT(plant->endpoint.ignored().duplicate + plant->endpoint.ignored().stale, 0);
   }
-  if (plant_counts != nullptr) {
-    *plant_counts = {plant.misses(), plant.retransmissions(), plant.timing().count()};
+  if (plant_counts != nullptr && plant) {
+    *plant_counts = {plant->endpoint.misses(), plant->endpoint.retransmissions(),
+                     plant->endpoint.timing().count()};
   }
   RunRecord record;
   record.sample_time = scenario.sample_time;
   record.num_axes = m;
-  record.repetitions = coordinator.repetitions();
+  record.repetitions = coordinator->endpoint.repetitions();
   return record;
 }
 

@@ -71,6 +71,38 @@ TEST(BatchProtocolTest, AnAgentKilledAnywhereOnTheClockGivesTheSameResult) {
   EXPECT_GT(kills, 10) << "too few restarts to mean anything";
 }
 
+// A killed plant keeps nothing; the coordinator's repeated START makes a new one collect the
+// tables and play the repetition again. An agent that learned from the history the dead plant
+// sent (killed while it waited for the other acknowledgements) sends its table again from the
+// input its saved report says was applied, and acknowledges the same history again.
+TEST(BatchProtocolTest, ThePlantKilledAnywhereOnTheClockGivesTheSameResult) {
+  const Scenario scenario =
+      test::Example1Study(8, {"protocol.mode=batch", "protocol.time_scale=0.1"});
+  const RunRecord truth = RunInProcessStudy(scenario);
+  int kills = 0;
+  for (unsigned seed : {41u, 42u, 43u}) {
+    SCOPED_TRACE(seed);
+    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.03, &kills, {}, nullptr,
+                                    test::Victim::kPlant),
+                     truth);
+  }
+  EXPECT_GT(kills, 10) << "too few restarts to mean anything";
+}
+
+TEST(BatchProtocolTest, TheCoordinatorKilledAnywhereGivesTheSameResult) {
+  const Scenario scenario =
+      test::Example1Study(8, {"protocol.mode=batch", "protocol.time_scale=0.1"});
+  const RunRecord truth = RunInProcessStudy(scenario);
+  int kills = 0;
+  for (unsigned seed : {51u, 52u, 53u}) {
+    SCOPED_TRACE(seed);
+    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.01, &kills, {}, nullptr,
+                                    test::Victim::kCoordinator),
+                     truth);
+  }
+  EXPECT_GT(kills, 10) << "too few restarts to mean anything";
+}
+
 TEST(BatchProtocolTest, TheNonlinearRobotUnderLossEqualsTheStudy) {
   const Scenario scenario = Example2(4, {"protocol.mode=batch", "protocol.time_scale=0"});
   ExpectSameRecord(RunOverNetwork(scenario, 0.2, 0.2, 7, 0.02), RunInProcessStudy(scenario));
@@ -149,6 +181,25 @@ TEST(RealtimeProtocolTest, AnAgentKilledMidRepetitionIsHeldAndTheRunGoesOn) {
   EXPECT_GT(kills, 0);
   EXPECT_GT(plant.misses, 0) << "a dead agent's inputs are held";
   ExpectLearnedFromTheAppliedInput(scenario, got);
+}
+
+// What realtime guarantees across a killed plant or coordinator: the run completes, every
+// recorded repetition is one the plant really applied (held inputs counted, each agent learning
+// from what was applied), and with round trips well inside the period (no miss) the results
+// are the study's, as without the kill.
+TEST(RealtimeProtocolTest, ThePlantOrTheCoordinatorKilledMidRunGivesTheStudyWhenNothingMisses) {
+  const Scenario scenario = test::Example1Study(6, {"protocol.mode=realtime"});
+  const RunRecord truth = RunInProcessStudy(scenario);
+  for (test::Victim victim : {test::Victim::kPlant, test::Victim::kCoordinator}) {
+    SCOPED_TRACE(victim == test::Victim::kPlant ? "plant" : "coordinator");
+    int kills = 0;
+    const RunRecord got =
+        RunOverNetwork(scenario, 0.0, 0.0, 61, 0.005, &kills, {}, nullptr, victim);
+    EXPECT_GT(kills, 3) << "too few restarts to mean anything";
+    EXPECT_EQ(TotalMisses(got), 0);
+    ExpectSameRecord(got, truth);
+    ExpectLearnedFromTheAppliedInput(scenario, got);
+  }
 }
 
 }  // namespace

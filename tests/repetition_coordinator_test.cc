@@ -323,3 +323,42 @@ TEST(LockStepProtocolTest, TheNonlinearRobotOverALossyNetworkEqualsTheInProcessS
 
 }  // namespace
 }  // namespace dlc
+
+namespace dlc {
+namespace {
+
+// The plant keeps nothing: a new plant_server starts from IDLE, hears the coordinator's
+// repeated START and runs the repetition again from step 0; deterministic, with the agents'
+// inputs unchanged, it gives the same samples (an agent answers a repeated output again).
+TEST(LockStepProtocolTest, ThePlantKilledAndRestartedAnywhereGivesTheSameResult) {
+  const Scenario scenario = Example1(8);
+  const RunRecord truth = RunInProcessStudy(scenario);
+  int kills = 0;
+  for (unsigned seed : {21u, 22u, 23u}) {
+    SCOPED_TRACE(seed);
+    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.003, &kills, {}, nullptr,
+                                    test::Victim::kPlant),
+                     truth);
+  }
+  EXPECT_GT(kills, 20) << "too few restarts to mean anything";
+  std::cout << "plant restarts: " << kills << std::endl;
+}
+
+// The coordinator resumes from its journal (and the agents answer a repeated END with the
+// report they saved), at every point of a repetition, STOPPING included.
+TEST(LockStepProtocolTest, TheCoordinatorKilledAndRestartedAnywhereGivesTheSameResult) {
+  const Scenario scenario = Example1(8);
+  const RunRecord truth = RunInProcessStudy(scenario);
+  int kills = 0;
+  for (unsigned seed : {31u, 32u, 33u}) {
+    SCOPED_TRACE(seed);
+    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.003, &kills, {}, nullptr,
+                                    test::Victim::kCoordinator),
+                     truth);
+  }
+  EXPECT_GT(kills, 20) << "too few restarts to mean anything";
+  std::cout << "coordinator restarts: " << kills << std::endl;
+}
+
+}  // namespace
+}  // namespace dlc
