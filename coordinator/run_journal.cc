@@ -115,10 +115,7 @@ class BlockReader {
 };
 
 RunJournal::Run ReadRun(const std::string& body, const std::string& path) {
-  if (body.compare(0, std::strlen(kFormat) + 1, std::string(kFormat) + "\n") != 0) {
-    throw Refused(path, "not a coordinator journal of this dlc (its first line is not '" +
-                            std::string(kFormat) + "')");
-  }
+  // Precondition: the body begins with the format line (checked on the whole file first).
   BlockReader in(body.substr(std::strlen(kFormat)), "run block", path);
   RunJournal::Run run;
   in.Expect("session");
@@ -253,6 +250,11 @@ RunJournal::RunJournal(std::string path, Run run) : path_(std::move(path)), run_
     if (run_.session == 0) run_.session = NewSessionId();
     WriteFileAtomically(path_, RunBlock(run_));
     return;
+  }
+  if (text->empty()) throw Refused(path_, "damaged coordinator journal (empty)");
+  if (text->compare(0, std::strlen(kFormat) + 1, std::string(kFormat) + "\n") != 0) {
+    throw Refused(path_, "not a coordinator journal of this dlc (its first line is not '" +
+                             std::string(kFormat) + "')");
   }
   // Blocks end with a line "end"; what follows the last one is a block cut off by a kill.
   std::size_t start = 0;

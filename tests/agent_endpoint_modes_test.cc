@@ -78,7 +78,7 @@ class AgentModesTest : public ::testing::Test {
   const test::FreshDir dir_{test::CurrentTestName()};
 };
 
-TEST_F(AgentModesTest, BatchSendsItsTableAtEveryStartUntilTheHistoryIsIn) {
+TEST_F(AgentModesTest, BatchSendsItsTableAtEveryStartAndAfterLearningTheOneApplied) {
   RecordingOutbox outbox;
   auto agent = NewAgent(ProtocolMode::kBatch, outbox);
   agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
@@ -93,8 +93,39 @@ TEST_F(AgentModesTest, BatchSendsItsTableAtEveryStartUntilTheHistoryIsIn) {
   agent->OnHistory(history, t0_);
   ASSERT_EQ(outbox.inputs.size(), 1u);
   EXPECT_EQ(outbox.inputs[0].step, p_) << "acknowledged";
+  ASSERT_NE(agent->learner().Input(0), table[0]) << "it learned: its next table differs";
+  // A plant restarted before every agent had its history plays rep 1 again: the same table.
   agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
-  EXPECT_EQ(outbox.tables.size(), 2u) << "no table once the history is in";
+  ASSERT_EQ(outbox.tables.size(), 3u);
+  EXPECT_EQ(outbox.tables[2].rep, 1);
+  EXPECT_EQ(outbox.tables[2].input, table);
+  agent->OnHistory(history, t0_);
+  EXPECT_EQ(agent->ignored().duplicate, 1) << "the replayed history is the one learned from";
+  EXPECT_EQ(outbox.inputs.size(), 2u) << "and acknowledged again";
+}
+
+TEST_F(AgentModesTest, RealtimeAnswersARepetitionPlayedAgainWithTheInputAppliedTheFirstTime) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(ProtocolMode::kRealtime, outbox);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  const std::vector<double> applied = AppliedOf(*agent);  // u(1) held at u(0)
+  agent->OnHistory(History(1, applied), t0_);
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  // A restarted plant plays rep 1 again: each output gets the input applied in rep 1, not the
+  // learned input of rep 2.
+  for (int k = 0; k < p_; ++k) {
+    axis_output_t y{};
+    y.session = kSession;
+    y.rep = 1;
+    y.step = k;
+    y.position = 0.1 * k;
+    agent->OnOutput(y, t0_);
+    ASSERT_EQ(outbox.inputs.size(), static_cast<size_t>(k) + 2);
+    EXPECT_EQ(outbox.inputs.back().rep, 1);
+    EXPECT_EQ(outbox.inputs.back().u, applied[k]) << k;
+    EXPECT_NE(outbox.inputs.back().u, agent->learner().Input(k)) << k;
+  }
+  EXPECT_EQ(agent->learner().memory().completed_repetitions, 1) << "nothing learned again";
 }
 
 TEST_F(AgentModesTest, RealtimeAnswersEachOutputAndLearnsFromTheAppliedHistory) {

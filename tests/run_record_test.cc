@@ -1,6 +1,7 @@
 // The run record's files: CSVs that round-trip every double, PNG plots, progress lines.
 
 #include "coordinator/run_record.h"
+#include "core/durable_file.h"
 
 
 #include <cfloat>
@@ -119,6 +120,30 @@ TEST(RunRecordTest, HistoryCsvRejectsInconsistentReports) {
   const FreshDir dir("bad_history");
   const fs::path path = dir / "history.csv";
   EXPECT_THROW(WriteHistoryCsv(record, path.string()), std::invalid_argument);
+}
+
+// The coordinator's CSVs grow a repetition at a time: after each, they are the very texts the
+// whole record's would be (the same rows, the header once), held inputs and all.
+TEST(RunRecordTest, CsvsAppendedARepetitionAtATimeAreTheWholeRecordsCsvs) {
+  const RunRecord record = MakeRecord(4, 2, 6);
+  const FreshDir dir("appended_csvs");
+  const std::string errors = (dir / "errors.csv").string();
+  const std::string history = (dir / "history.csv").string();
+  RunRecord so_far = record;
+  for (size_t j = 0; j < record.repetitions.size(); ++j) {
+    AppendRepetitionCsvs(record.repetitions[j], record.sample_time, errors, history);
+    so_far.repetitions.assign(record.repetitions.begin(), record.repetitions.begin() + j + 1);
+    EXPECT_EQ(ReadFileIfExists(errors).value(), ErrorsCsv(so_far)) << "after rep " << j + 1;
+    EXPECT_EQ(ReadFileIfExists(history).value(), HistoryCsv(so_far)) << "after rep " << j + 1;
+  }
+  SyncFiles({errors, history});
+  EXPECT_THROW(SyncFiles({(dir / "missing.csv").string()}), std::runtime_error);
+  // A report of wrong sample counts appends nothing to either file.
+  std::vector<AxisRepetitionReport> bad = record.repetitions[0];
+  bad[1].output.conservativeResize(3);
+  EXPECT_THROW(AppendRepetitionCsvs(bad, record.sample_time, errors, history),
+               std::invalid_argument);
+  EXPECT_EQ(ReadFileIfExists(errors).value(), ErrorsCsv(record));
 }
 
 // A CSV is replaced whole or not at all: a failed write keeps the previous run's file.
