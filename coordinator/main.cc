@@ -43,7 +43,10 @@ int Main(int argc, char** argv) {
   ProcessOptions common;
   common.AddTo(app);
   std::string out_dir;
-  app.add_option("--out", out_dir, "folder for errors.csv, history.csv and plots")->required();
+  app.add_option("--out", out_dir,
+                 "folder for errors.csv, history.csv, plots and coordinator.journal (a run "
+                 "killed and started again with the same arguments resumes from it)")
+      ->required();
   bool no_plots = false;
   app.add_flag("--no-plots", no_plots, kNoPlotsHelp);
   if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;

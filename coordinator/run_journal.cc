@@ -18,14 +18,20 @@ namespace {
 
 constexpr const char* kFormat = "dlc-coordinator-journal 1";
 
-// The one way on from a journal that is not this run's or is damaged, said at the end of every
-// such error.
-constexpr const char* kFix =
-    "to resume that run, start the coordinator with its arguments; to run afresh, delete the "
-    "file (and the agents' --memory folders) or give another --out";
+// The ways on, said at the end of every refusal: from another run's journal, and from a
+// damaged one (which cannot be resumed).
+constexpr const char* kRunAfresh =
+    "to run afresh, delete the file (and the agents' --memory folders) or give another --out";
+
+RunJournalError Foreign(const std::string& path, const std::string& problem) {
+  return RunJournalError(path + ": " + problem +
+                         "; to resume that run, start the coordinator with its arguments; " +
+                         kRunAfresh);
+}
 
 RunJournalError Refused(const std::string& path, const std::string& problem) {
-  return RunJournalError(path + ": " + problem + "; " + kFix);
+  return RunJournalError(path + ": " + problem + "; the run cannot be resumed from it: " +
+                         kRunAfresh);
 }
 
 void AppendNumber(std::string& text, double value) {
@@ -273,12 +279,12 @@ RunJournal::RunJournal(std::string path, Run run) : path_(std::move(path)), run_
       if (block == 0) {
         const Run there = ReadRun(verdict.body, path_);
         if (run_.session != 0 && there.session != run_.session) {
-          throw Refused(path_, "a journal of session " + std::to_string(there.session) +
+          throw Foreign(path_, "a journal of session " + std::to_string(there.session) +
                                    ", not of this run's --session " +
                                    std::to_string(run_.session));
         }
         if (const std::string difference = Difference(there, run_); !difference.empty()) {
-          throw Refused(path_, "a journal of another run (" + difference + ")");
+          throw Foreign(path_, "a journal of another run (" + difference + ")");
         }
         run_.session = there.session;
       } else {

@@ -197,7 +197,9 @@ inline RunRecord RunOverNetwork(const Scenario& scenario, double drop, double du
   net.RunUntil([&] { return (coordinator && coordinator->endpoint.finished()) || plant_failed(); },
                10000000);
   net.SetAfterEachDelivery({});
-  if (plant) EXPECT_TRUE(plant->endpoint.failure().empty()) << plant->endpoint.failure();
+  if (plant) {
+    EXPECT_TRUE(plant->endpoint.failure().empty()) << plant->endpoint.failure();
+  }
   EXPECT_TRUE(coordinator && coordinator->endpoint.finished());
   if (!coordinator) return RunRecord{};
   EXPECT_TRUE(coordinator->endpoint.failure().empty()) << coordinator->endpoint.failure();

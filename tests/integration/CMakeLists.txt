@@ -89,6 +89,19 @@ dlc_add_integration_test(NAME agent_restart_resumes COMMAND agent_restart_resume
 dlc_add_integration_test(NAME batch_survives_loss_and_agent_kills
                          COMMAND agent_restart_resumes.sh batch 0.05
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# The plant server or the coordinator SIGKILLed twice mid-run and started again with the same
+# arguments: simulate's errors.csv and history.csv (lock-step; batch on the clock).
+dlc_add_integration_test(NAME plant_restart_resumes COMMAND process_restart_resumes.sh plant
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME plant_restart_resumes_batch
+                         COMMAND process_restart_resumes.sh plant batch
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME coordinator_restart_resumes
+                         COMMAND process_restart_resumes.sh coordinator
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME coordinator_restart_resumes_batch
+                         COMMAND process_restart_resumes.sh coordinator batch
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME lossy_lockstep_matches_simulate
                          COMMAND lossy_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
