@@ -8,6 +8,7 @@
 
 #include "cli/analyze_command.h"
 #include "cli/command_line.h"
+#include "cli/keys_command.h"
 #include "cli/launch_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
@@ -36,7 +37,7 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch)"};
+  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch, keys)"};
   dlc::ConfigureCommandLine(app, "dlc");
   app.require_subcommand(1);
 
@@ -66,6 +67,18 @@ int main(int argc, char** argv) {
                      "give plant_server SCHED_FIFO at this priority 1..99 and locked memory "
                      "(realtime, clocked batch; root or CAP_SYS_NICE); 0: normal")
       ->check(CLI::Range(0, 99));
+  std::string launch_keys;
+  launch->add_option("--keys", launch_keys,
+                     "a key set's folder (dlc keys): every process signs what it sends and "
+                     "accepts only what its writer signed");
+  std::string keys_out;
+  int keys_axes = 0;
+  CLI::App* keys = app.add_subcommand(
+      "keys", "make a key set: one secret key file per process (coordinator, plant, each axis)");
+  keys->add_option("--out", keys_out, "folder for the key files (created mode 0700)")->required();
+  keys->add_option("--axes", keys_axes, "number of axes of the run")
+      ->required()
+      ->check(CLI::Range(1, 1000));
 
   if (const std::optional<int> exit_code = dlc::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
@@ -82,7 +95,10 @@ int main(int argc, char** argv) {
       dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
     } else if (*launch) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
-                             lcm_url, lcm_log, !launch_no_plots, realtime_priority});
+                             lcm_url, lcm_log, !launch_no_plots, realtime_priority,
+                             launch_keys});
+    } else if (*keys) {
+      dlc::RunKeys(keys_out, keys_axes);
     }
     return dlc::kExitOk;
   });

@@ -19,6 +19,7 @@
 #include "coordinator/run_journal_name.h"
 #include "core/process_config.h"
 #include "transport/private_netns.h"
+#include "protocol/key_set.h"
 #include "protocol/session.h"
 
 namespace dlc {
@@ -76,6 +77,16 @@ int RunLaunch(const LaunchOptions& options) {
                  "namespace" << std::endl;
   }
 
+  // Every role's key, checked before anything starts: a wrong set fails here in one line, not
+  // as processes that cannot hear each other.
+  if (!options.keys_dir.empty()) {
+    std::vector<Role> roles = {Role::Coordinator(), Role::Plant()};
+    for (int i = 0; i < resolved.num_axes(); ++i) roles.push_back(Role::Axis(i));
+    for (const Role& role : roles) {
+      LoadAuthPolicy(KeyPath(options.keys_dir, role), role, resolved.num_axes());
+    }
+  }
+
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
   for (const char* program : {"plant_server", "axis_agent", "coordinator"}) {
     if (!fs::exists(bin / program)) {
@@ -101,12 +112,16 @@ int RunLaunch(const LaunchOptions& options) {
   // The run's session, given to every process up front: nothing of another session, not even a
   // message heard before the coordinator's first START, can open the run.
   const std::string session = std::to_string(NewSessionId());
-  auto common = [&](const std::string& program, const std::string& config) {
+  auto common = [&](const std::string& program, const std::string& config, const Role& role) {
     std::vector<std::string> argv = {(bin / program).string(), "--config", config, "--session",
                                      session};
     if (!lcm_url.empty()) {
       argv.push_back("--lcm-url");
       argv.push_back(lcm_url);
+    }
+    if (!options.keys_dir.empty()) {
+      argv.push_back("--keys");
+      argv.push_back(KeyPath(options.keys_dir, role));
     }
     return argv;
   };
@@ -124,7 +139,7 @@ int RunLaunch(const LaunchOptions& options) {
   std::vector<ChildProcess> children;
   children.reserve(resolved.num_axes() + 2);
   children.push_back({"plant_server", (logs / "plant_server.log").string()});
-  std::vector<std::string> plant_argv = common("plant_server", split.plant);
+  std::vector<std::string> plant_argv = common("plant_server", split.plant, Role::Plant());
   if (options.realtime_priority > 0) {
     plant_argv.insert(plant_argv.end(),
                       {"--realtime-priority", std::to_string(options.realtime_priority)});
@@ -133,12 +148,13 @@ int RunLaunch(const LaunchOptions& options) {
   for (int i = 0; i < resolved.num_axes(); ++i) {
     const std::string name = "axis_agent" + std::to_string(i);
     children.push_back({name, (logs / (name + ".log")).string()});
-    std::vector<std::string> argv = common("axis_agent", split.axes[i]);
+    std::vector<std::string> argv = common("axis_agent", split.axes[i], Role::Axis(i));
     argv.insert(argv.end(), {"--memory", memory.string()});
     Spawn(children.back(), argv, false);
   }
   children.push_back({"coordinator", (logs / "coordinator.log").string()});
-  std::vector<std::string> coordinator_argv = common("coordinator", split.coordinator);
+  std::vector<std::string> coordinator_argv =
+      common("coordinator", split.coordinator, Role::Coordinator());
   coordinator_argv.insert(coordinator_argv.end(), {"--out", out.string()});
   if (!options.plots) coordinator_argv.push_back("--no-plots");
   Spawn(children.back(), coordinator_argv, true);

@@ -18,10 +18,12 @@ struct LaunchOptions {
   bool plots = true;
   /// > 0: plant_server --realtime-priority (SCHED_FIFO, locked memory) for a clocked plant.
   int realtime_priority = 0;
+  /// When not empty, a key set's folder (`dlc keys`): each process gets --keys DIR/<role>.key.
+  std::string keys_dir;
 };
 
 /// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL] [--lcm-log FILE] [--no-plots]
-/// [--realtime-priority N]`:
+/// [--realtime-priority N] [--keys DIR]`:
 /// starts
 /// plant_server, one axis_agent per axis and the coordinator as separate processes on this host
 /// (inside a private network namespace when the host has no multicast route), waits for them and
