@@ -1,6 +1,8 @@
-// `dlc`: simulate, analyze, split and launch decentralized learning-control studies.
+// `dlc`: simulate, analyze, split and launch decentralized learning-control studies, and
+// generate scenarios.
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -9,9 +11,11 @@
 #include "cli/analyze_command.h"
 #include "cli/command_line.h"
 #include "cli/launch_command.h"
+#include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
 #include "coordinator/run_record.h"
+#include "core/scenario_error.h"
 
 namespace {
 
@@ -36,7 +40,8 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch)"};
+  CLI::App app{
+      "dlc: decentralized iterative learning control (simulate, analyze, split, launch, scenario)"};
   dlc::ConfigureCommandLine(app, "dlc");
   app.require_subcommand(1);
 
@@ -66,6 +71,21 @@ int main(int argc, char** argv) {
                      "give plant_server SCHED_FIFO at this priority 1..99 and locked memory "
                      "(realtime, clocked batch; root or CAP_SYS_NICE); 0: normal")
       ->check(CLI::Range(0, 99));
+  CLI::App* scenario = app.add_subcommand("scenario", "generate a scenario file");
+  scenario->require_subcommand(1);
+  dlc::ChainScenarioOptions chain_options;
+  std::string chain_order = dlc::ToString(chain_options.order), chain_out;
+  CLI::App* chain = scenario->add_subcommand(
+      "chain", "N coupled subsystems in a chain, axis i+1 driving axis i; learning converges");
+  chain->add_option("--axes", chain_options.axes, "number of subsystems (axes), N >= 1")
+      ->required();
+  chain->add_option("--coupling", chain_options.coupling,
+                    "steady-state gain of each link, in (-1, 1)");
+  chain->add_option("--order", chain_order, "subsystem order: first, second or mixed");
+  chain->add_option("--repetitions", chain_options.repetitions, "repetitions, >= 1");
+  chain->add_option("--eigenvalue", chain_options.eigenvalue,
+                    "lambda of the alternating rule, in (-1, 1)");
+  chain->add_option("--out", chain_out, "scenario file to write (default: print it)");
 
   if (const std::optional<int> exit_code = dlc::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
@@ -80,6 +100,13 @@ int main(int argc, char** argv) {
       dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir);
     } else if (*split) {
       dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
+    } else if (*chain) {
+      try {
+        chain_options.order = dlc::ParseChainOrder(chain_order);
+      } catch (const std::invalid_argument& bad_order) {
+        throw dlc::ScenarioError(bad_order.what());
+      }
+      dlc::RunScenarioChain(chain_options, chain_out);
     } else if (*launch) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
                              lcm_url, lcm_log, !launch_no_plots, realtime_priority});
