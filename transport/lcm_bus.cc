@@ -1,5 +1,10 @@
 #include "transport/lcm_bus.h"
 
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -27,6 +32,12 @@ std::string EffectiveUrl(const std::string& url) {
 
 }  // namespace
 
+void LcmBus::AcknowledgeTcpAtOnce() {
+  if (!stream_socket_) return;
+  const int on = 1;  // the kernel clears it again by itself: set before every read
+  ::setsockopt(lcm_fd_->native_handle(), IPPROTO_TCP, TCP_QUICKACK, &on, sizeof on);
+}
+
 LcmBus::LcmBus(const std::string& url) : url_(EffectiveUrl(url)), signals_(io_, SIGINT, SIGTERM) {
   lcm_ = std::make_unique<lcm::LCM>(url_);
   if (!lcm_->good()) {
@@ -39,6 +50,18 @@ LcmBus::LcmBus(const std::string& url) : url_(EffectiveUrl(url)), signals_(io_, 
   }
   const int fd = lcm_->getFileno();
   if (fd < 0) throw std::runtime_error("LCM at '" + url_ + "' gives no file descriptor to wait on");
+  lcm_fd_flags_ = ::fcntl(fd, F_GETFL);
+  // tcpq: LCM sends each field of a message with its own send(), and so does LCM's relay
+  // (java lcm.lcm.TCPService); Nagle's algorithm against delayed ACKs then holds every message
+  // for tens of milliseconds (180 ms per lock-step sample). No Nagle here, and ACKs at once
+  // (AcknowledgeTcpAtOnce), so that the relay's next small segment is not held either.
+  int type = 0;
+  socklen_t type_size = sizeof type;
+  if (::getsockopt(fd, SOL_SOCKET, SO_TYPE, &type, &type_size) == 0 && type == SOCK_STREAM) {
+    const int on = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
+    stream_socket_ = true;
+  }
   lcm_fd_ = std::make_unique<boost::asio::posix::stream_descriptor>(io_, fd);
   WaitForLcm();
   WaitForSignal();
@@ -98,11 +121,19 @@ void LcmBus::WaitForLcm() {
                         if (error) return;  // cancelled: the bus is going away
                         HandleReadyMessages();
                       });
+  // Asio's wait turns O_NONBLOCK on, but LCM reads its descriptor as it made it: tcpq reads a
+  // whole message with blocking recv() and fails on EAGAIN mid-message. Asio only waits for
+  // readiness here, it never reads, so LCM gets its flags back.
+  if (lcm_fd_flags_ >= 0 && ::fcntl(lcm_fd_->native_handle(), F_GETFL) != lcm_fd_flags_) {
+    ::fcntl(lcm_fd_->native_handle(), F_SETFL, lcm_fd_flags_);
+  }
 }
 
 void LcmBus::HandleReadyMessages() {
   int handled = 0;
-  while (handled < kMaxMessagesPerTurn && lcm_->handleTimeout(0) > 0) {
+  while (handled < kMaxMessagesPerTurn) {
+    AcknowledgeTcpAtOnce();
+    if (lcm_->handleTimeout(0) <= 0) break;
     ++handled;
     if (handler_error_) {
       // Keep the loop consistent for a later Run(), then let the error leave Run().
@@ -111,6 +142,12 @@ void LcmBus::HandleReadyMessages() {
       handler_error_ = nullptr;
       std::rethrow_exception(error);
     }
+  }
+  if (lcm_->getFileno() != lcm_fd_->native_handle()) {
+    // tcpq closes its socket when the server goes away (and connects anew on a later publish):
+    // the descriptor waited on is gone, so no message would ever arrive again.
+    throw std::runtime_error("LCM at '" + url_ + "' lost its connection (the tcpq server "
+                             "stopped?); restart the server, then the run");
   }
   if (handled == kMaxMessagesPerTurn) {
     // Maybe more are queued; come back after whatever else is ready.

@@ -63,6 +63,7 @@ class LcmBus final : public Bus {
   bool DoPublish(const std::string& channel, const void* data, std::size_t size) override;
   void DoSubscribe(const std::string& channel, RawHandler handler) override;
   void WaitForLcm();
+  void AcknowledgeTcpAtOnce();
   void HandleReadyMessages();
   void WaitForSignal();
 
@@ -74,6 +75,8 @@ class LcmBus final : public Bus {
   TimerId next_timer_ = 1;
   std::unique_ptr<lcm::LCM> lcm_;
   std::unique_ptr<boost::asio::posix::stream_descriptor> lcm_fd_;
+  int lcm_fd_flags_ = -1;  // the descriptor's file status flags as LCM made them
+  bool stream_socket_ = false;  // tcpq: LCM's descriptor is a TCP connection
   boost::asio::signal_set signals_;
   std::exception_ptr handler_error_;  // thrown by a handler inside LCM's dispatch
   bool stopped_by_signal_ = false;

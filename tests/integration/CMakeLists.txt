@@ -138,3 +138,14 @@ dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_e
 dlc_add_integration_test(NAME interrupted_run_keeps_partial_results
                          COMMAND interrupted_run_keeps_partial_results.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+
+# Many axes: a 16-axis chain from `dlc scenario chain` over udpm and an 8-axis one over mpudpm,
+# N agents each, equal to dlc simulate.
+dlc_add_integration_test(NAME many_axes_lockstep_matches_simulate
+                         COMMAND many_axes_lockstep_matches_simulate.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# tcpq:// through LCM's Java relay, equal to dlc simulate; a stopped relay is named (SKIP
+# without java).
+dlc_add_integration_test(NAME tcpq_lockstep_matches_simulate
+                         COMMAND tcpq_lockstep_matches_simulate.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
