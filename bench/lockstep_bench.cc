@@ -1,17 +1,33 @@
-// The lock-step loop over real processes (dlc launch: plant_server, two axis_agents and the
-// coordinator over udpm on loopback) side by side with a bare LCM ping-pong between two
-// processes, in the same run; prints samples per second, round trips per second and the ratio.
-// One lock-step sample costs at least one round trip (the plant's outputs out, both agents'
-// inputs back), so the ratio is at most about 1.
+// The lock-step loop over real processes (dlc launch: plant_server, the axis_agents and the
+// coordinator on loopback) side by side with a bare LCM ping-pong between two processes, in the
+// same run.
 //
-// The lock-step rate is timed between the coordinator's first and last progress lines, so
-// process start-up and the first repetition are not counted. Scenario: Example 1 with
-// T = 0.001 s (p = 1000 samples per repetition). Enters a private network namespace itself.
+// 1. Example 1 (two axes, p = 1000) over udpm against the udpm ping-pong: samples per second,
+//    round trips per second and their ratio. One lock-step sample costs at least one round trip
+//    (the plant's outputs out, the agents' inputs back), so the ratio is at most about 1.
+// 2. Many axes, per LCM provider: a chain of N = 2, 4, 8, 16, 32 subsystems (`dlc scenario
+//    chain`, p = 100) over udpm (every process hears every datagram), mpudpm (one multicast port
+//    per channel: a process hears only the channels it subscribed to) and tcpq (LCM's Java relay,
+//    which forwards each message to its subscribers only; skipped without java), with each
+//    provider's ping-pong. Prints a table of samples per second, wall and CPU time per sample,
+//    and the exponent b of CPU (and wall) time per sample ≈ a N^b (least squares on log-log).
+//    CPU per sample counts every process of the run (and the tcpq relay), from two runs that
+//    differ only in their number of repetitions, so start-up cancels out.
+//
+// Lock-step rates are timed between the coordinator's first and last progress lines, so process
+// start-up and the first repetition are not counted. Enters a private network namespace itself.
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_support.h"
+#include "cli/chain_scenario.h"
 
 namespace dlc {
 namespace {
@@ -43,6 +59,133 @@ void BM_LcmPingPongUdpm(benchmark::State& state) {
 }
 BENCHMARK(BM_LcmPingPongUdpm)->Arg(5000)->Iterations(2)->UseManualTime()->Unit(benchmark::kMillisecond);
 
+// --- many axes, per provider -------------------------------------------------------------------
+
+enum Provider { kUdpm, kMpudpm, kTcpq, kProviders };
+const char* const kProviderNames[kProviders] = {"udpm", "mpudpm", "tcpq"};
+constexpr int kChainSteps = 100;  // p
+
+// The tcpq relay, started on first use (inside the private namespace) and kept for the run.
+bench::TcpqRelay& Relay() {
+  static const std::unique_ptr<bench::TcpqRelay> relay = std::make_unique<bench::TcpqRelay>(7700);
+  return *relay;
+}
+
+// The provider's URL; empty when it cannot run here (tcpq without java).
+std::string UrlOf(Provider provider) {
+  switch (provider) {
+    case kUdpm: return "udpm://239.255.76.67:7667?ttl=0";
+    case kMpudpm: return "mpudpm://239.255.76.67:7667?ttl=0";
+    case kTcpq: return Relay().available() ? Relay().url() : "";
+    case kProviders: break;
+  }
+  return "";
+}
+
+double RelayCpuSeconds(Provider provider) {
+  return provider == kTcpq ? Relay().CpuSeconds() : 0.0;
+}
+
+struct ChainFigures {
+  double samples_per_second = 0, wall_us_per_sample = 0, cpu_us_per_sample = 0;
+};
+std::map<int, ChainFigures> g_chain[kProviders];  // by N
+double g_ping_pong_us[kProviders] = {0, 0, 0};
+
+void BM_LcmPingPong(benchmark::State& state) {
+  const Provider provider = static_cast<Provider>(state.range(1));  // range(0): round trips
+  const std::string url = UrlOf(provider);
+  if (url.empty()) {
+    state.SkipWithError("tcpq needs java and /usr/share/java/lcm.jar (liblcm-java)");
+    return;
+  }
+  state.SetLabel(kProviderNames[provider]);
+  g_ping_pong_us[provider] = 1e6 / bench::RunPingPong(state, url).round_trips_per_second();
+}
+BENCHMARK(BM_LcmPingPong)
+    ->ArgNames({"round_trips", "provider"})
+    ->ArgsProduct({{5000}, {kUdpm, kMpudpm, kTcpq}})
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The generated chain of N axes, written once per N.
+std::string ChainScenarioFile(int axes) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("dlc_lockstep_chain_" + std::to_string(axes) + ".yaml");
+  ChainScenarioOptions options;
+  options.axes = axes;
+  std::ofstream(path) << ChainScenarioText(options);
+  return path.string();
+}
+
+void BM_LockStepChain(benchmark::State& state) {
+  const Provider provider = static_cast<Provider>(state.range(0));
+  const int axes = static_cast<int>(state.range(1));
+  const std::string url = UrlOf(provider);
+  if (url.empty()) {
+    state.SkipWithError("tcpq needs java and /usr/share/java/lcm.jar (liblcm-java)");
+    return;
+  }
+  state.SetLabel(kProviderNames[provider]);
+  const std::string scenario = ChainScenarioFile(axes);
+  const std::string extra = " --lcm-url '" + url + "'";
+  // About the same work at every N: fewer repetitions with more axes; 2 for the short run.
+  const int long_repetitions = 64 / axes + 2, short_repetitions = 2;
+  ChainFigures figures;
+  for (auto _ : state) {
+    const double relay_before = RelayCpuSeconds(provider);
+    const bench::LaunchTiming short_run =
+        bench::TimeLaunchOf(scenario, short_repetitions, kChainSteps, extra);
+    const double relay_between = RelayCpuSeconds(provider);
+    const bench::LaunchTiming long_run =
+        bench::TimeLaunchOf(scenario, long_repetitions, kChainSteps, extra);
+    const double relay_after = RelayCpuSeconds(provider);
+    state.SetIterationTime(long_run.seconds);
+    const double extra_cpu = (long_run.cpu_seconds + relay_after - relay_between) -
+                             (short_run.cpu_seconds + relay_between - relay_before);
+    figures.samples_per_second = long_run.samples / long_run.seconds;
+    figures.wall_us_per_sample = 1e6 * long_run.seconds / long_run.samples;
+    figures.cpu_us_per_sample =
+        1e6 * extra_cpu / ((long_run.samples - short_run.samples));
+  }
+  g_chain[provider][axes] = figures;
+  state.counters["samples_per_s"] = figures.samples_per_second;
+  state.counters["wall_us_per_sample"] = figures.wall_us_per_sample;
+  state.counters["cpu_us_per_sample"] = figures.cpu_us_per_sample;
+}
+BENCHMARK(BM_LockStepChain)
+    ->ArgNames({"provider", "axes"})
+    ->ArgsProduct({{kUdpm, kMpudpm, kTcpq}, {2, 4, 8, 16, 32}})
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+void PrintChainTable() {
+  bool any = false;
+  for (const auto& by_axes : g_chain) any = any || !by_axes.empty();
+  if (!any) return;
+  std::printf("\nlock-step chain, p = %d: samples/s | wall us/sample | CPU us/sample (all processes)\n",
+              kChainSteps);
+  for (int provider = 0; provider < kProviders; ++provider) {
+    if (g_chain[provider].empty()) continue;
+    std::printf("%-7s ping-pong %.1f us/round trip\n", kProviderNames[provider],
+                g_ping_pong_us[provider]);
+    std::vector<double> n, wall, cpu;
+    for (const auto& [axes, f] : g_chain[provider]) {
+      std::printf("  N = %2d: %8.0f samples/s %9.1f us %9.1f us CPU\n", axes,
+                  f.samples_per_second, f.wall_us_per_sample, f.cpu_us_per_sample);
+      n.push_back(axes);
+      wall.push_back(f.wall_us_per_sample);
+      cpu.push_back(f.cpu_us_per_sample);
+    }
+    if (n.size() >= 2) {
+      std::printf("  growth (least squares on log-log): CPU per sample ~ N^%.2f, wall per sample ~ N^%.2f\n",
+                  bench::LogLogSlope(n, cpu), bench::LogLogSlope(n, wall));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dlc
 
@@ -53,5 +196,6 @@ int main(int argc, char** argv) {
                 dlc::g_samples_per_second, dlc::g_round_trips_per_second,
                 dlc::g_samples_per_second / dlc::g_round_trips_per_second);
   }
+  if (exit_code == 0) dlc::PrintChainTable();
   return exit_code;
 }

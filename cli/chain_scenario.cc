@@ -17,9 +17,9 @@ struct FirstOrder {
 constexpr FirstOrder kFirstOrder[] = {
     {0.85, 0.15}, {0.875, 0.125}, {0.9, 0.1}, {0.925, 0.075}, {0.95, 0.05}};
 // A double pole r (0.5, 0.4, 0.6): A = [[2r, -r^2], [1, 0]], B = [1, 0]', C = [(1 - r)^2, 0].
-// Fast on purpose: with r = 0.8 the learning's transient grows to 25 times the first
-// repetition's error before it decays (the lifted E is far from normal), and a chain of many
-// such axes takes a hundred repetitions to settle.
+// Fast on purpose: with r = 0.8 the learning's error grows several times above the first
+// repetition's before it decays (the lifted E is far from normal), and a chain of many such
+// axes takes a hundred repetitions to settle.
 struct SecondOrder {
   double two_r, minus_r_squared, c;
 };

@@ -62,7 +62,10 @@ int main(int argc, char** argv) {
   CLI::App* launch = app.add_subcommand(
       "launch", "run plant_server, one axis_agent per axis and the coordinator over LCM");
   AddCommonArguments(launch, &launch_args);
-  launch->add_option("--lcm-url", lcm_url, "LCM provider URL (default: LCM's own)");
+  launch->add_option("--lcm-url", lcm_url,
+                     "LCM provider URL: udpm://GROUP:PORT?ttl=0, mpudpm://GROUP:PORT?ttl=0 (one "
+                     "port per channel: faster with many axes), tcpq://HOST:PORT (LCM's relay "
+                     "java lcm.lcm.TCPService must run there); default: LCM's own (udpm)");
   launch->add_option("--lcm-log", lcm_log,
                      "also record every channel with lcm-logger to this LCM log file");
   launch->add_flag("--no-plots", launch_no_plots, dlc::kNoPlotsHelp);
