@@ -52,8 +52,8 @@ LcmBus::LcmBus(const std::string& url) : url_(EffectiveUrl(url)), signals_(io_, 
   if (fd < 0) throw std::runtime_error("LCM at '" + url_ + "' gives no file descriptor to wait on");
   lcm_fd_flags_ = ::fcntl(fd, F_GETFL);
   // tcpq: LCM sends each field of a message with its own send(), and so does LCM's relay
-  // (java lcm.lcm.TCPService); Nagle's algorithm against delayed ACKs then holds every message
-  // for tens of milliseconds (180 ms per lock-step sample). No Nagle here, and ACKs at once
+  // (java lcm.lcm.TCPService); Nagle's algorithm then holds the rest of every message
+  // until the peer's delayed ACK (up to 40 ms on Linux). No Nagle here, and ACKs at once
   // (AcknowledgeTcpAtOnce), so that the relay's next small segment is not held either.
   int type = 0;
   socklen_t type_size = sizeof type;
