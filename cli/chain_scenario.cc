@@ -1,7 +1,9 @@
 #include "cli/chain_scenario.h"
 
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/text_format.h"
