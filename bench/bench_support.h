@@ -171,6 +171,8 @@ class TcpqRelay {
       if (Accepts()) return;
       ::usleep(100000);
     }
+    ::kill(pid_, SIGTERM);  // no destructor runs after a constructor throws
+    ::waitpid(pid_, nullptr, 0);
     throw std::runtime_error("the tcpq relay (java lcm.lcm.TCPService) does not accept on port " +
                              std::to_string(port));
   }

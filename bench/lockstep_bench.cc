@@ -146,8 +146,7 @@ void BM_LockStepChain(benchmark::State& state) {
                              (short_run.cpu_seconds + relay_between - relay_before);
     figures.samples_per_second = long_run.samples / long_run.seconds;
     figures.wall_us_per_sample = 1e6 * long_run.seconds / long_run.samples;
-    figures.cpu_us_per_sample =
-        1e6 * extra_cpu / ((long_run.samples - short_run.samples));
+    figures.cpu_us_per_sample = 1e6 * extra_cpu / (long_run.samples - short_run.samples);
   }
   g_chain[provider][axes] = figures;
   state.counters["samples_per_s"] = figures.samples_per_second;
