@@ -1,6 +1,8 @@
-// `dlc`: simulate, analyze, split and launch decentralized learning-control studies.
+// `dlc`: simulate, analyze, split and launch decentralized learning-control studies, make their
+// key sets, and generate scenarios.
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -10,9 +12,11 @@
 #include "cli/command_line.h"
 #include "cli/keys_command.h"
 #include "cli/launch_command.h"
+#include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
 #include "coordinator/run_record.h"
+#include "core/scenario_error.h"
 
 namespace {
 
@@ -37,7 +41,8 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch, keys)"};
+  CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch, "
+               "keys, scenario)"};
   dlc::ConfigureCommandLine(app, "dlc");
   app.require_subcommand(1);
 
@@ -58,7 +63,10 @@ int main(int argc, char** argv) {
   CLI::App* launch = app.add_subcommand(
       "launch", "run plant_server, one axis_agent per axis and the coordinator over LCM");
   AddCommonArguments(launch, &launch_args);
-  launch->add_option("--lcm-url", lcm_url, "LCM provider URL (default: LCM's own)");
+  launch->add_option("--lcm-url", lcm_url,
+                     "LCM provider URL: udpm://GROUP:PORT?ttl=0, mpudpm://GROUP:PORT?ttl=0 (one "
+                     "port per channel: faster with many axes), tcpq://HOST:PORT (LCM's relay "
+                     "java lcm.lcm.TCPService must run there); default: LCM's own (udpm)");
   launch->add_option("--lcm-log", lcm_log,
                      "also record every channel with lcm-logger to this LCM log file");
   launch->add_flag("--no-plots", launch_no_plots, dlc::kNoPlotsHelp);
@@ -79,6 +87,21 @@ int main(int argc, char** argv) {
   keys->add_option("--axes", keys_axes, "number of axes of the run")
       ->required()
       ->check(CLI::Range(1, 1000));
+  CLI::App* scenario = app.add_subcommand("scenario", "generate a scenario file");
+  scenario->require_subcommand(1);
+  dlc::ChainScenarioOptions chain_options;
+  std::string chain_order = dlc::ToString(chain_options.order), chain_out;
+  CLI::App* chain = scenario->add_subcommand(
+      "chain", "N coupled subsystems in a chain, axis i+1 driving axis i; learning converges");
+  chain->add_option("--axes", chain_options.axes, "number of subsystems (axes), N >= 1")
+      ->required();
+  chain->add_option("--coupling", chain_options.coupling,
+                    "steady-state gain of each link, in (-1, 1)");
+  chain->add_option("--order", chain_order, "subsystem order: first, second or mixed");
+  chain->add_option("--repetitions", chain_options.repetitions, "repetitions, >= 1");
+  chain->add_option("--eigenvalue", chain_options.eigenvalue,
+                    "lambda of the alternating rule, in (-1, 1)");
+  chain->add_option("--out", chain_out, "scenario file to write (default: print it)");
 
   if (const std::optional<int> exit_code = dlc::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
@@ -93,6 +116,13 @@ int main(int argc, char** argv) {
       dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir);
     } else if (*split) {
       dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
+    } else if (*chain) {
+      try {
+        chain_options.order = dlc::ParseChainOrder(chain_order);
+      } catch (const std::invalid_argument& bad_order) {
+        throw dlc::ScenarioError(bad_order.what());
+      }
+      dlc::RunScenarioChain(chain_options, chain_out);
     } else if (*launch) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
                              lcm_url, lcm_log, !launch_no_plots, realtime_priority,

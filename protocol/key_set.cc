@@ -97,6 +97,10 @@ std::vector<KeyFile> MakeKeySet(int num_axes) {
 
 std::string KeyFileName(const Role& role) { return role.name() + ".key"; }
 
+std::string KeyPath(const std::string& dir, const Role& role) {
+  return dir + "/" + KeyFileName(role);
+}
+
 void WriteKeyFile(const std::string& path, const KeyFile& file) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0) {

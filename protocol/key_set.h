@@ -32,6 +32,8 @@ std::vector<KeyFile> MakeKeySet(int num_axes);
 
 /// The file name of `role`'s key in a key set's folder: "<role>.key".
 std::string KeyFileName(const Role& role);
+/// `dir`/KeyFileName(role).
+std::string KeyPath(const std::string& dir, const Role& role);
 
 /// Writes `file` to `path`, readable by its owner only (mode 0600), never over an existing
 /// file. Throws std::runtime_error naming the path and the fix.
