@@ -211,6 +211,53 @@ Eigen::VectorXd LearningLaw::Correction(const Eigen::VectorXd& error) const {
   return dense_.triangularView<Eigen::Lower>() * error;
 }
 
+Eigen::VectorXd LearningLaw::TransposedCorrection(const Eigen::VectorXd& x) const {
+  if (x.size() != steps()) {
+    throw std::invalid_argument("learning law: vector has " + std::to_string(x.size()) +
+                                " entries, expected p = " + std::to_string(steps()));
+  }
+  switch (form_) {
+    case Form::kDiagonal:
+      return coefficients_.cwiseProduct(x);
+    case Form::kAlternating: {
+      // (Lᵀx)(l) = φ Σ_{k>=l} (−1)^(k−l) x(k) = φ x(l) − (Lᵀx)(l+1), from the end.
+      Eigen::VectorXd product(x.size());
+      double next = 0.0;
+      for (Eigen::Index l = x.size() - 1; l >= 0; --l) {
+        next = gain_ * x(l) - next;
+        product(l) = next;
+      }
+      return product;
+    }
+    case Form::kToeplitz: {
+      // (Lᵀx)(l) = Σ_{m=0..p−1−l} c(m) x(l+m): column l of L, without storing L.
+      const Eigen::Index p = x.size();
+      Eigen::VectorXd product(p);
+      for (Eigen::Index l = 0; l < p; ++l) {
+        product(l) = coefficients_.head(p - l).dot(x.tail(p - l));
+      }
+      return product;
+    }
+    case Form::kDense:
+      break;
+  }
+  return dense_.triangularView<Eigen::Lower>().transpose() * x;
+}
+
+Eigen::VectorXd LearningLaw::diagonal() const {
+  switch (form_) {
+    case Form::kDiagonal:
+      return coefficients_;
+    case Form::kAlternating:
+      return Eigen::VectorXd::Constant(steps_, gain_);
+    case Form::kToeplitz:
+      return Eigen::VectorXd::Constant(steps_, coefficients_(0));
+    case Form::kDense:
+      break;
+  }
+  return dense_.diagonal();
+}
+
 Eigen::MatrixXd LearningLaw::matrix() const {
   switch (form_) {
     case Form::kDiagonal:

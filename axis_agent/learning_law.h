@@ -34,6 +34,11 @@ class LearningLaw {
   /// recursion), O(p²) time and no p×p storage for a Toeplitz column, the dense triangular
   /// product for FromMatrix. Precondition: error.size() == steps().
   Eigen::VectorXd Correction(const Eigen::VectorXd& error) const;
+  /// Lᵀ x, at the cost of Correction() (the alternating law by its backward recursion): what the
+  /// matrix-free lifted analysis needs for Eᵀ. Precondition: x.size() == steps().
+  Eigen::VectorXd TransposedCorrection(const Eigen::VectorXd& x) const;
+  /// L(k, k), k = 0 .. p-1, in O(p).
+  Eigen::VectorXd diagonal() const;
   /// The lifted p×p matrix L, built on each call except for FromMatrix: O(p²) time and memory
   /// (80 GB at p = 10^5). Only the lifted analysis, itself O(p³), needs it; learning does not.
   Eigen::MatrixXd matrix() const;

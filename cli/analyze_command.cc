@@ -15,7 +15,9 @@
 #include "cli/study.h"
 #include "coordinator/run_record.h"
 #include "core/lifted_analysis.h"
+#include "core/matrix_free_lifted.h"
 #include "core/plant_types.h"
+#include "core/tracking_error.h"
 #include "plant_server/plant.h"
 
 namespace dlc {
@@ -134,6 +136,64 @@ std::string PlotStepEigenvalues(const Eigen::MatrixXcd& eigenvalues, const fs::p
 
 }  // namespace
 
+LiftedMethod ChooseLiftedMethod(AnalyzeMethod choice, int steps, int num_axes) {
+  switch (choice) {
+    case AnalyzeMethod::kDense:
+      return LiftedMethod::kDense;
+    case AnalyzeMethod::kMatrixFree:
+      return LiftedMethod::kMatrixFree;
+    case AnalyzeMethod::kAuto:
+      break;
+  }
+  const long lifted_size = static_cast<long>(steps) * num_axes;
+  return lifted_size <= kDenseLiftedSizeMax ? LiftedMethod::kDense : LiftedMethod::kMatrixFree;
+}
+
+const char* ToString(AnalyzeMethod method) {
+  switch (method) {
+    case AnalyzeMethod::kDense:
+      return "dense";
+    case AnalyzeMethod::kMatrixFree:
+      return "matrix-free";
+    case AnalyzeMethod::kAuto:
+      break;
+  }
+  return "auto";
+}
+
+const char* ToString(LiftedMethod method) {
+  return method == LiftedMethod::kDense ? "dense" : "matrix-free";
+}
+
+Eigen::VectorXd FirstRepetitionError(const Scenario& scenario) {
+  Scenario first = scenario;
+  first.repetitions = 1;
+  first.learning.refuse_unstable = false;  // the analysis reports a divergence
+  const RunRecord record = RunInProcessStudy(std::move(first));
+  const std::vector<AxisRepetitionReport>& reports = record.repetitions.at(0);
+  const int m = static_cast<int>(reports.size());
+  const int p = scenario.steps();
+  Eigen::VectorXd lifted(static_cast<Eigen::Index>(p) * m);
+  for (int i = 0; i < m; ++i) {
+    lifted(Eigen::seqN(i, p, m)) = TrackingError(reports[i].desired, reports[i].output);
+  }
+  return lifted;
+}
+
+std::vector<double> PredictedTransient(const Scenario& scenario, const Plant& plant,
+                                       const LiftedAnalysis& analysis, LiftedMethod method) {
+  const Eigen::VectorXd first = FirstRepetitionError(scenario);
+  if (method == LiftedMethod::kDense) {
+    const Eigen::MatrixXd& E = analysis.E;
+    return PredictedErrorNorms([&E](const Eigen::VectorXd& e) -> Eigen::VectorXd { return E * e; },
+                               first, scenario.repetitions);
+  }
+  const LiftedErrorOperator E(plant.Linearize(scenario.learning.output),
+                              LearningOperators(scenario));
+  return PredictedErrorNorms([&E](const Eigen::VectorXd& e) { return E.Times(e); }, first,
+                             scenario.repetitions);
+}
+
 std::vector<double> DefaultSweepSampleTimes() { return {0.1, 0.05, 0.04, 0.025, 0.02, 0.01}; }
 
 double MaxCrossAxisCouplingRatio(const SampledLinearModel& model) {
@@ -156,13 +216,15 @@ double MaxCrossAxisCouplingRatio(const SampledLinearModel& model) {
 }
 
 std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
-                                                 const std::vector<double>& sample_times) {
+                                                 const std::vector<double>& sample_times,
+                                                 AnalyzeMethod method) {
   std::vector<SampleTimeSweepRow> rows;
   for (double sample_time : sample_times) {
     Scenario sampled = scenario;
     sampled.sample_time = sample_time;
     const auto [at_t, plant] = PrepareStudy(std::move(sampled), RefuseUnstable::kNever);
-    const LiftedAnalysis analysis = AnalyzeScenario(at_t, *plant);
+    const LiftedAnalysis analysis = AnalyzeScenario(
+        at_t, *plant, ChooseLiftedMethod(method, at_t.steps(), at_t.num_axes()));
     SampleTimeSweepRow row;
     row.sample_time = sample_time;
     row.steps = at_t.steps();
@@ -176,11 +238,14 @@ std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
 }
 
 void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>& overrides,
-                const std::string& out_dir) {
+                const std::string& out_dir, AnalyzeMethod method_choice) {
   const Scenario loaded = LoadScenario(scenario_path, overrides);
   // The analysis reports a divergence rather than refusing it.
   const auto [scenario, plant] = PrepareStudy(loaded, RefuseUnstable::kNever);
-  const LiftedAnalysis analysis = AnalyzeScenario(scenario, *plant);
+  const LiftedMethod method =
+      ChooseLiftedMethod(method_choice, scenario.steps(), scenario.num_axes());
+  const LiftedAnalysis analysis = AnalyzeScenario(scenario, *plant, method);
+  const std::vector<double> transient = PredictedTransient(scenario, *plant, analysis, method);
   const SampledLinearModel model = plant->Linearize(scenario.learning.output);
   const std::string title = StudyTitle(scenario.name, overrides);
   fs::create_directories(out_dir);
@@ -189,7 +254,8 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
   std::cout << "scenario " << scenario.name << " (" << scenario_path << "): "
             << scenario.num_axes() << " axes, T = " << scenario.sample_time
             << " s, p = " << scenario.steps() << ", rule " << ToString(scenario.learning.rule)
-            << ", output " << ToString(scenario.learning.output) << "\n";
+            << ", output " << ToString(scenario.learning.output) << ", " << ToString(method)
+            << " lifted analysis\n";
 
   json out;
   out["scenario"] = scenario.name;
@@ -197,15 +263,16 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
   out["overrides"] = overrides;
   out["sample_time"] = scenario.sample_time;
   out["steps"] = scenario.steps();
+  out["repetitions"] = scenario.repetitions;
   out["num_axes"] = scenario.num_axes();
   out["rule"] = ToString(scenario.learning.rule);
   out["output"] = ToString(scenario.learning.output);
+  out["method"] = ToString(method);
   json influences = json::array(), gains = json::array(), axes = json::array();
   for (int i = 0; i < scenario.num_axes(); ++i) {
     const AxisAnalysis& axis = analysis.axes[i];
     const double influence = scenario.axes[i].input_influence.value_or(0.0);
-    // L_i(0,0) is φ for every named rule (φ_0 for alternating_eigenvalue).
-    const double gain = axis.L(0, 0);
+    const double gain = axis.gain;
     influences.push_back(influence);
     gains.push_back(gain);
     axes.push_back({{"axis", i},
@@ -213,6 +280,7 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
                     {"gain", gain},
                     {"spectral_radius", axis.spectral_radius},
                     {"max_singular_value", axis.max_singular_value},
+                    {"max_singular_value_bound", axis.max_singular_value_bound},
                     {"decoupled_condition", ToStd(axis.condition)},
                     {"decoupled_condition_max", axis.condition.maxCoeff()}});
     std::cout << "axis " << i << ": C_iB_i = " << Fixed("%.6g", influence)
@@ -226,6 +294,8 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
   out["axes"] = axes;
   out["spectral_radius"] = analysis.spectral_radius;
   out["max_singular_value"] = analysis.max_singular_value;
+  out["max_singular_value_bound"] = analysis.max_singular_value_bound;
+  out["predicted_error_norm"] = transient;
   out["decoupled_condition_max"] = analysis.decoupled_condition_max;
   out["coupled_condition_max"] = analysis.coupled_condition_max;
   out["coupled_condition"] = ToStd(analysis.coupled_condition);
@@ -238,6 +308,13 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
             << Fixed("%.6g", analysis.decoupled_condition_max)
             << "\n          coupled condition (21) max   "
             << Fixed("%.6g", analysis.coupled_condition_max) << "\n";
+  if (!transient.empty()) {
+    const auto peak = std::max_element(transient.begin(), transient.end());
+    std::cout << "predicted |e|_2 (e^{j+1} = E e^j from the simulated e^1): rep 1 "
+              << Fixed("%.6g", transient.front()) << ", peak " << Fixed("%.6g", *peak)
+              << " at rep " << (peak - transient.begin()) + 1 << ", rep " << transient.size()
+              << " " << Fixed("%.6g", transient.back()) << "\n";
+  }
 
   std::vector<std::string> written;
   if (PlantTypeOf(scenario.plant).sampled_continuous) {
@@ -261,7 +338,8 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
     std::cout << "sample-time sweep (Result 2):\n"
               << "       T     p  spectral radius  max singular value  max coupling ratio\n";
     json sweep = json::array();
-    for (const SampleTimeSweepRow& row : SweepSampleTimes(loaded, DefaultSweepSampleTimes())) {
+    for (const SampleTimeSweepRow& row :
+         SweepSampleTimes(loaded, DefaultSweepSampleTimes(), method_choice)) {
       char line[128];
       std::snprintf(line, sizeof(line), "  %6.3f  %4d  %15.6g  %18.6g  %18.6g\n",
                     row.sample_time, row.steps, row.spectral_radius, row.max_singular_value,

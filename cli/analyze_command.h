@@ -3,8 +3,13 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
+#include "cli/study.h"
+#include "core/lifted_analysis.h"
 #include "core/sampled_linear_model.h"
 #include "core/scenario.h"
+#include "plant_server/plant.h"
 
 namespace dlc {
 
@@ -18,6 +23,38 @@ struct SampleTimeSweepRow {
   double max_coupling_ratio = 0.0;  ///< see MaxCrossAxisCouplingRatio
 };
 
+/// Which lifted analysis `dlc analyze` runs (its --method).
+enum class AnalyzeMethod {
+  kAuto,        ///< dense up to kDenseLiftedSizeMax, matrix-free beyond
+  kDense,       ///< LiftedMethod::kDense whatever p (the cross-check; cubic in p)
+  kMatrixFree,  ///< LiftedMethod::kMatrixFree whatever p
+};
+
+/// The largest lifted size p·m that kAuto analyzes densely: there the dense analysis takes under
+/// about 0.1 s (p = 200 at two axes) and is exact to rounding, with no iteration tolerance;
+/// beyond it its O((pm)³) time and O((pm)²) memory grow quickly (46 s, 983 MB at p·m = 4000).
+inline constexpr int kDenseLiftedSizeMax = 400;
+
+/// The method `choice` gives a study of `steps` steps and `num_axes` axes.
+LiftedMethod ChooseLiftedMethod(AnalyzeMethod choice, int steps, int num_axes);
+
+/// The --method names: "auto", "dense", "matrix-free".
+const char* ToString(AnalyzeMethod method);
+/// "dense", "matrix-free": how analysis.json names the method used.
+const char* ToString(LiftedMethod method);
+
+/// The first repetition's tracking error e¹ of the study, lifted (entry k·m + i: axis i's
+/// e(k+1)): repetition 1 run in process on the scenario's plant (nonlinear if it is).
+/// Precondition: input influences resolved.
+Eigen::VectorXd FirstRepetitionError(const Scenario& scenario);
+
+/// The predicted ‖e^j‖₂ of repetitions j = 1 .. scenario.repetitions: e¹ from
+/// FirstRepetitionError(), then e^{j+1} = E e^j with `analysis`'s dense E (kDense) or its
+/// products (kMatrixFree, no p×p matrix). Precondition: `analysis` was computed by `method`
+/// for this scenario and plant.
+std::vector<double> PredictedTransient(const Scenario& scenario, const Plant& plant,
+                                       const LiftedAnalysis& analysis, LiftedMethod method);
+
 /// The sample times of the default sweep (paper Result 2, Figs. 6-13).
 std::vector<double> DefaultSweepSampleTimes();
 
@@ -29,13 +66,16 @@ double MaxCrossAxisCouplingRatio(const SampledLinearModel& model);
 
 /// Re-analyzes `scenario` at each sample time (steps = round(duration / T)), resolving the
 /// axes' C_iB_i anew at each T unless the scenario gives them.
+/// Each T's analysis by ChooseLiftedMethod(method, its p, m).
 std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
-                                                 const std::vector<double>& sample_times);
+                                                 const std::vector<double>& sample_times,
+                                                 AnalyzeMethod method = AnalyzeMethod::kAuto);
 
-/// `dlc analyze SCENARIO [--set ...] --out DIR`: prints the lifted analysis and writes
-/// DIR/analysis.json; for sampled continuous plants also plots B(k) and the eigenvalues of A(k)
-/// and runs the sample-time sweep. Throws ScenarioError for a bad scenario.
+/// `dlc analyze SCENARIO [--set ...] --out DIR [--method M]`: prints the lifted analysis and
+/// the predicted transient and writes DIR/analysis.json; for sampled continuous plants also
+/// plots B(k) and the eigenvalues of A(k) and runs the sample-time sweep. Throws ScenarioError
+/// for a bad scenario.
 void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>& overrides,
-                const std::string& out_dir);
+                const std::string& out_dir, AnalyzeMethod method = AnalyzeMethod::kAuto);
 
 }  // namespace dlc

@@ -1,5 +1,6 @@
 // `dlc`: simulate, analyze, split and launch decentralized learning-control studies.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,17 @@ int main(int argc, char** argv) {
   CLI::App* analyze = app.add_subcommand(
       "analyze", "lifted-system analysis (spectral radius, conditions); writes analysis.json");
   AddCommonArguments(analyze, &analyze_args);
+  dlc::AnalyzeMethod analyze_method = dlc::AnalyzeMethod::kAuto;
+  const std::map<std::string, dlc::AnalyzeMethod> analyze_methods = {
+      {"auto", dlc::AnalyzeMethod::kAuto},
+      {"dense", dlc::AnalyzeMethod::kDense},
+      {"matrix-free", dlc::AnalyzeMethod::kMatrixFree}};
+  analyze->add_option("--method", analyze_method,
+                      "lifted analysis: dense (the p x p matrices, cubic in p), matrix-free "
+                      "(their products, linear in p), or auto: dense up to p*m = " +
+                          std::to_string(dlc::kDenseLiftedSizeMax) + ", matrix-free beyond")
+      ->transform(CLI::CheckedTransformer(analyze_methods, CLI::ignore_case))
+      ->default_str("auto");
   CLI::App* split = app.add_subcommand(
       "split", "write each process's own file (plant.yaml, axis<i>.yaml, coordinator.yaml) "
                "for a run on separate machines");
@@ -77,7 +89,8 @@ int main(int argc, char** argv) {
       dlc::RunSimulate(simulate_args.scenario, simulate_args.overrides, simulate_args.out_dir,
                        !simulate_no_plots);
     } else if (*analyze) {
-      dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir);
+      dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir,
+                      analyze_method);
     } else if (*split) {
       dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
     } else if (*launch) {

@@ -1,11 +1,13 @@
 #include "cli/study.h"
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 
 #include "axis_agent/axis_learner.h"
 #include "axis_agent/learning_law.h"
+#include "core/matrix_free_lifted.h"
 
 namespace dlc {
 
@@ -28,13 +30,32 @@ void ResolveInputInfluences(Scenario& scenario, const Plant& plant) {
   }
 }
 
-LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant) {
+std::vector<AxisLearningOperator> LearningOperators(const Scenario& scenario) {
+  std::vector<AxisLearningOperator> operators;
+  operators.reserve(scenario.num_axes());
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    const auto law = std::make_shared<const LearningLaw>(MakeLearningLaw(scenario, i));
+    AxisLearningOperator op;
+    op.diagonal = law->diagonal();
+    op.times = [law](const Eigen::VectorXd& x) { return law->Correction(x); };
+    op.transpose_times = [law](const Eigen::VectorXd& x) { return law->TransposedCorrection(x); };
+    operators.push_back(std::move(op));
+  }
+  return operators;
+}
+
+LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant,
+                               LiftedMethod method) {
+  const SampledLinearModel model = plant.Linearize(scenario.learning.output);
+  if (method == LiftedMethod::kMatrixFree) {
+    return AnalyzeLiftedMatrixFree(model, LearningOperators(scenario));
+  }
   std::vector<Eigen::MatrixXd> learning;
   learning.reserve(scenario.num_axes());
   for (int i = 0; i < scenario.num_axes(); ++i) {
     learning.push_back(MakeLearningLaw(scenario, i).matrix());
   }
-  return AnalyzeLifted(plant.Linearize(scenario.learning.output), learning);
+  return AnalyzeLifted(model, learning);
 }
 
 PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
@@ -48,7 +69,11 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
   ResolveInputInfluences(scenario, *plant);
 
   if (refuse == RefuseUnstable::kAsScenarioSays && scenario.learning.refuse_unstable) {
-    const double radius = AnalyzeScenario(scenario, *plant).spectral_radius;
+    // Only the spectral radius is needed: E's diagonal blocks give it in O(p), no SVD.
+    std::vector<Eigen::VectorXd> diagonals;
+    for (int i = 0; i < m; ++i) diagonals.push_back(MakeLearningLaw(scenario, i).diagonal());
+    const double radius =
+        CoupledCondition(plant->Linearize(scenario.learning.output), diagonals).maxCoeff();
     if (!(radius < 1.0)) {
       char radius_text[32];
       std::snprintf(radius_text, sizeof(radius_text), "%.6g", radius);

@@ -2,9 +2,11 @@
 
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "coordinator/run_record.h"
 #include "core/lifted_analysis.h"
+#include "core/lifted_operator.h"
 #include "core/scenario.h"
 #include "plant_server/plant.h"
 
@@ -14,9 +16,21 @@ namespace dlc {
 /// entry of C·B(0) of the plant's sampled (linearized) model (paper-spec §2).
 void ResolveInputInfluences(Scenario& scenario, const Plant& plant);
 
+/// How the lifted analysis is computed; both give the same figures (tests compare them).
+enum class LiftedMethod {
+  kDense,       ///< the lifted matrices (AnalyzeLifted): O((pm)³) time, O((pm)²) memory
+  kMatrixFree,  ///< their products (AnalyzeLiftedMatrixFree): O(p) memory, σ_max to 1e-10
+};
+
+/// Every axis's learning law as the operator the matrix-free analysis uses: the law's own O(p)
+/// products (LearningLaw::Correction, TransposedCorrection), no p×p matrix.
+/// Precondition: input influences resolved.
+std::vector<AxisLearningOperator> LearningOperators(const Scenario& scenario);
+
 /// The lifted analysis of a scenario: its plant's sampled model and its axes' learning laws.
 /// Precondition: input influences resolved.
-LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant);
+LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant,
+                               LiftedMethod method = LiftedMethod::kDense);
 
 /// A scenario made ready to run or analyze: its plant, and every axis's input influence C_iB_i
 /// that the scenario leaves open resolved from that plant.
@@ -34,7 +48,8 @@ enum class RefuseUnstable {
 /// Makes the scenario's plant, checks that it has one axis per scenario axis, resolves the open
 /// input influences (ResolveInputInfluences()) and, as `refuse` says, refuses diverging
 /// learning. Throws ScenarioError naming the scenario, the key and the fix when the axis count
-/// differs or learning diverges (spectral radius of the lifted E >= 1) and is refused.
+/// differs or learning diverges (spectral radius of the lifted E >= 1, from E's diagonal blocks
+/// in O(p)) and is refused.
 PreparedStudy PrepareStudy(Scenario scenario,
                            RefuseUnstable refuse = RefuseUnstable::kAsScenarioSays);
 

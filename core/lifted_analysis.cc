@@ -1,9 +1,12 @@
 #include "core/lifted_analysis.h"
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <stdexcept>
 #include <string>
+
+#include "core/lifted_operator.h"
 
 namespace dlc {
 namespace {
@@ -12,28 +15,6 @@ using Eigen::Index;
 
 std::string Size(Index rows, Index cols) {
   return std::to_string(rows) + "x" + std::to_string(cols);
-}
-
-void ValidateModel(const SampledLinearModel& model) {
-  const Index n = model.num_states(), m = model.num_axes();
-  if (model.steps() == 0) throw std::invalid_argument("sampled model: no steps (A is empty)");
-  if (model.B.size() != model.A.size()) {
-    throw std::invalid_argument("sampled model: " + std::to_string(model.A.size()) +
-                                " A matrices but " + std::to_string(model.B.size()) + " B");
-  }
-  if (n == 0 || m == 0) throw std::invalid_argument("sampled model: C is empty");
-  for (int k = 0; k < model.steps(); ++k) {
-    if (model.A[k].rows() != n || model.A[k].cols() != n) {
-      throw std::invalid_argument("sampled model: A(" + std::to_string(k) + ") is " +
-                                  Size(model.A[k].rows(), model.A[k].cols()) + ", expected " +
-                                  Size(n, n));
-    }
-    if (model.B[k].rows() != n || model.B[k].cols() != m) {
-      throw std::invalid_argument("sampled model: B(" + std::to_string(k) + ") is " +
-                                  Size(model.B[k].rows(), model.B[k].cols()) + ", expected " +
-                                  Size(n, m));
-    }
-  }
 }
 
 // The entries of a lifted matrix that belong to axis `axis`: rows and columns axis, axis+m, ...
@@ -73,7 +54,7 @@ double MaxSingularValue(const Eigen::MatrixXd& matrix) {
 }  // namespace
 
 Eigen::MatrixXd LiftedPlant(const SampledLinearModel& model) {
-  ValidateModel(model);
+  ValidateSampledModel(model);
   const int p = model.steps();
   const Index m = model.num_axes();
   Eigen::MatrixXd lifted = Eigen::MatrixXd::Zero(p * m, p * m);
@@ -124,7 +105,7 @@ Eigen::MatrixXd LiftedLearning(const std::vector<Eigen::MatrixXd>& axis_learning
 
 LiftedAnalysis AnalyzeLifted(const SampledLinearModel& model,
                              const std::vector<Eigen::MatrixXd>& axis_learning) {
-  ValidateModel(model);
+  ValidateSampledModel(model);
   const int p = model.steps();
   const int m = model.num_axes();
   if (static_cast<int>(axis_learning.size()) != m) {
@@ -146,36 +127,73 @@ LiftedAnalysis AnalyzeLifted(const SampledLinearModel& model,
   result.spectral_radius = BlockTriangularSpectralRadius(result.E, m);
   result.max_singular_value = MaxSingularValue(result.E);
 
+  std::vector<Eigen::VectorXd> diagonals;
   for (int i = 0; i < m; ++i) {
     AxisAnalysis axis;
     axis.P = DecoupledLiftedPlant(result.P, m, i);
     axis.L = axis_learning[i];
     axis.E = Eigen::MatrixXd::Identity(p, p) - axis.P * axis.L;
+    axis.gain = axis.L(0, 0);
     axis.spectral_radius = BlockTriangularSpectralRadius(axis.E, 1);
     axis.max_singular_value = MaxSingularValue(axis.E);
-    // (17): the diagonal of P_i is (C B(k))_ii.
-    axis.condition =
-        (Eigen::VectorXd::Ones(p) - axis.P.diagonal().cwiseProduct(axis.L.diagonal())).cwiseAbs();
+    diagonals.push_back(axis.L.diagonal());
+    axis.condition = DecoupledCondition(model, i, diagonals.back());
     result.decoupled_condition_max =
         std::max(result.decoupled_condition_max, axis.condition.maxCoeff());
     result.axes.push_back(std::move(axis));
   }
-
-  // (21): I − C B(k) Λ(k), Λ(k) = diag_i L_i(k, k).
-  result.coupled_condition.resize(p);
-  for (int k = 0; k < p; ++k) {
-    Eigen::VectorXd gains(m);
-    for (int i = 0; i < m; ++i) gains(i) = axis_learning[i](k, k);
-    const Eigen::MatrixXd step_matrix =
-        Eigen::MatrixXd::Identity(m, m) - model.C * model.B[k] * gains.asDiagonal();
-    result.coupled_condition(k) = SpectralRadiusOf(step_matrix);
-  }
+  result.coupled_condition = CoupledCondition(model, diagonals);
   result.coupled_condition_max = result.coupled_condition.maxCoeff();
   return result;
 }
 
+Eigen::VectorXd DecoupledCondition(const SampledLinearModel& model, int axis,
+                                   const Eigen::VectorXd& learning_diagonal) {
+  ValidateSampledModel(model);
+  const int p = model.steps();
+  if (axis < 0 || axis >= model.num_axes() || learning_diagonal.size() != p) {
+    throw std::invalid_argument("decoupled condition: axis " + std::to_string(axis) + " of " +
+                                std::to_string(model.num_axes()) + " with a diagonal of " +
+                                std::to_string(learning_diagonal.size()) + " entries, p = " +
+                                std::to_string(p));
+  }
+  Eigen::VectorXd condition(p);
+  for (int k = 0; k < p; ++k) {
+    // (C B(k))_ii, the diagonal of the decoupled P_i.
+    const double influence = model.C.row(axis).dot(model.B[k].col(axis));
+    condition(k) = std::abs(1.0 - influence * learning_diagonal(k));
+  }
+  return condition;
+}
+
+Eigen::VectorXd CoupledCondition(const SampledLinearModel& model,
+                                 const std::vector<Eigen::VectorXd>& learning_diagonals) {
+  ValidateSampledModel(model);
+  const int p = model.steps(), m = model.num_axes();
+  if (static_cast<int>(learning_diagonals.size()) != m) {
+    throw std::invalid_argument("coupled condition: " + std::to_string(learning_diagonals.size()) +
+                                " diagonals for " + std::to_string(m) + " axes");
+  }
+  for (int i = 0; i < m; ++i) {
+    if (learning_diagonals[i].size() != p) {
+      throw std::invalid_argument("coupled condition: L_" + std::to_string(i) + "'s diagonal has " +
+                                  std::to_string(learning_diagonals[i].size()) +
+                                  " entries, expected p = " + std::to_string(p));
+    }
+  }
+  Eigen::VectorXd condition(p);
+  Eigen::VectorXd gains(m);
+  for (int k = 0; k < p; ++k) {
+    for (int i = 0; i < m; ++i) gains(i) = learning_diagonals[i](k);
+    const Eigen::MatrixXd step_matrix =
+        Eigen::MatrixXd::Identity(m, m) - model.C * model.B[k] * gains.asDiagonal();
+    condition(k) = SpectralRadiusOf(step_matrix);
+  }
+  return condition;
+}
+
 Eigen::MatrixXd CouplingRatios(const SampledLinearModel& model) {
-  ValidateModel(model);
+  ValidateSampledModel(model);
   const int p = model.steps();
   const Index n = model.num_states(), m = model.num_axes();
   Eigen::MatrixXd ratios(p, n * m);
@@ -193,7 +211,7 @@ Eigen::MatrixXd CouplingRatios(const SampledLinearModel& model) {
 }
 
 Eigen::MatrixXcd StepEigenvalues(const SampledLinearModel& model) {
-  ValidateModel(model);
+  ValidateSampledModel(model);
   const int p = model.steps();
   const Index n = model.num_states();
   Eigen::MatrixXcd eigenvalues(p, n);

@@ -303,5 +303,24 @@ TEST(MakeLearningLaw, MatrixRule) {
   EXPECT_EQ(MakeLearningLaw(scenario, 1).matrix(), AlternatingMatrixByHand(1.5, 50));
 }
 
+
+TEST(LearningLaw, TransposedCorrectionAndDiagonalOfEveryForm) {
+  // Lᵀ x and diag L against the matrix each law builds (the lifted analysis's Eᵀ needs them).
+  const int p = 37;
+  Eigen::MatrixXd lower = AlternatingMatrixByHand(0.7, p);
+  lower.diagonal() = RandomVector(p, 4);
+  const std::vector<LearningLaw> laws = {
+      LearningLaw::Integral(2.5, p), LearningLaw::Alternating(-1.25, p),
+      LearningLaw::AlternatingEigenvalue(0.66, 0.099, p), LearningLaw::FromColumn(RandomVector(p, 5)),
+      LearningLaw::FromMatrix(lower)};
+  const Eigen::VectorXd x = RandomVector(p, 6);
+  for (const LearningLaw& law : laws) {
+    const Eigen::MatrixXd L = law.matrix();
+    EXPECT_LT((law.TransposedCorrection(x) - L.transpose() * x).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_EQ(law.diagonal(), Eigen::VectorXd(L.diagonal()));
+  }
+  EXPECT_THROW(laws[1].TransposedCorrection(Eigen::VectorXd::Ones(p + 1)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dlc

@@ -1,0 +1,40 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/lifted_analysis.h"
+#include "core/lifted_operator.h"
+#include "core/sampled_linear_model.h"
+
+namespace dlc {
+
+/// How closely AnalyzeLiftedMatrixFree() pins σ_max.
+struct MatrixFreeOptions {
+  /// Relative error bound on each σ_max: Lanczos on EᵀE runs until its Ritz residual r satisfies
+  /// r <= this · θ, which bounds |σ − √θ| / √θ by it (an eigenvalue of EᵀE lies within r of θ).
+  double relative_tolerance = 1e-10;
+  /// Lanczos basis (memory p·m × this doubles) and restarts, see LanczosOptions.
+  int basis_size = 400;
+  int max_restarts = 20;
+};
+
+/// The analysis of AnalyzeLifted() without any p×p matrix, in O(p) memory and O(p) time per
+/// product (LiftedErrorOperator): σ_max(E) and each decoupled σ_max(E_i) by Lanczos on EᵀE; the
+/// spectral radius, exactly as the dense path's, from E's diagonal blocks I − C B(k) Λ(k)
+/// (condition (21); (17) for each axis). P, L and E of the result (and of its axes) stay empty;
+/// max_singular_value_bound holds the bound reached. Throws std::invalid_argument like
+/// LiftedErrorOperator, and std::runtime_error naming the bound reached when Lanczos does not
+/// reach the tolerance within its restarts.
+LiftedAnalysis AnalyzeLiftedMatrixFree(const SampledLinearModel& model,
+                                       const std::vector<AxisLearningOperator>& axis_learning,
+                                       const MatrixFreeOptions& options = {});
+
+/// The predicted transient ‖E^j e¹‖₂ for j = 0 .. repetitions-1 (element j: repetition j + 1),
+/// each step one product `error_times` (E e: LiftedErrorOperator::Times, or a dense E).
+/// Precondition: repetitions >= 0.
+std::vector<double> PredictedErrorNorms(const LinearMap& error_times,
+                                        const Eigen::VectorXd& first_error, int repetitions);
+
+}  // namespace dlc
