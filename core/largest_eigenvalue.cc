@@ -11,64 +11,9 @@ namespace {
 
 using Eigen::Index;
 
-// The best Ritz pair of one Lanczos run: θ, its residual and its vector (in the full space).
-struct RitzPair {
-  double value = 0.0;
-  double residual = 0.0;
-  Eigen::VectorXd vector;
-  bool exact = false;  // the Krylov space became invariant: θ is an eigenvalue
-};
-
-// Whether to solve the small tridiagonal problem after `columns` basis vectors: each time early
-// on, then every few steps, since each solve costs O(columns³).
-bool CheckAfter(Index columns) { return columns <= 32 || columns % 8 == 0; }
-
-// One Lanczos run of at most `basis_size` steps from the unit vector `start`.
-RitzPair LanczosRun(const LinearMap& times, const Eigen::VectorXd& start, Index basis_size,
-                    double tolerance, int* products) {
-  const Index size = start.size();
-  Eigen::MatrixXd basis(size, basis_size);
-  Eigen::VectorXd alpha(basis_size), beta(basis_size);
-  basis.col(0) = start;
-  RitzPair best;
-  for (Index j = 0; j < basis_size; ++j) {
-    Eigen::VectorXd w = times(basis.col(j));
-    ++*products;
-    if (w.size() != size) {
-      throw std::logic_error("Lanczos: operator returned " + std::to_string(w.size()) +
-                             " entries for " + std::to_string(size));
-    }
-    alpha(j) = basis.col(j).dot(w);
-    // Full reorthogonalization, twice ("twice is enough"): the three-term recurrence alone loses
-    // orthogonality as soon as a Ritz value converges, and ghost copies of it would follow.
-    const auto previous = basis.leftCols(j + 1);
-    for (int pass = 0; pass < 2; ++pass) w.noalias() -= previous * (previous.transpose() * w);
-    beta(j) = w.norm();
-
-    const Index columns = j + 1;
-    const bool last = columns == basis_size;
-    // The space is invariant (to rounding) when w vanishes against the operator's scale.
-    const double scale = std::max(alpha.head(columns).cwiseAbs().maxCoeff(),
-                                  columns > 1 ? beta.head(columns - 1).maxCoeff() : 0.0);
-    const bool invariant = beta(j) <= 1e-14 * scale || columns == size;
-    if (invariant || last || CheckAfter(columns)) {
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tridiagonal;
-      tridiagonal.computeFromTridiagonal(alpha.head(columns), beta.head(columns - 1),
-                                         Eigen::ComputeEigenvectors);
-      // Eigenvalues ascending: the last is the largest Ritz value.
-      const Eigen::VectorXd top = tridiagonal.eigenvectors().col(columns - 1);
-      best.value = tridiagonal.eigenvalues()(columns - 1);
-      best.residual = invariant ? 0.0 : beta(j) * std::abs(top(columns - 1));
-      best.exact = invariant;
-      if (invariant || last || best.residual <= tolerance * std::abs(best.value)) {
-        best.vector = basis.leftCols(columns) * top;
-        return best;
-      }
-    }
-    basis.col(j + 1) = w / beta(j);
-  }
-  return best;  // not reached: the last step returns
-}
+// Whether to solve the small projected problem after `columns` basis vectors: each time early
+// on (small problems converge there), then every 16 steps, since each solve costs O(columns³).
+bool CheckAfter(Index columns) { return columns <= 16 || columns % 16 == 0; }
 
 }  // namespace
 
@@ -86,20 +31,73 @@ EigenvalueEstimate LargestEigenvalue(const LinearMap& times, Index size,
   }
   std::mt19937 engine(options.seed);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  Eigen::VectorXd start(size);
-  for (Index i = 0; i < size; ++i) start(i) = uniform(engine);
-  start.normalize();
+  const Index capacity = std::min<Index>(size, options.basis_size);
+  // basis: orthonormal V; projected: H = Vᵀ A V. The invariant A V = V H + w e_lastᵀ holds
+  // throughout, also after a restart (then H's first `kept` rows and columns are the kept Ritz
+  // values on the diagonal and their coupling to the next vector).
+  Eigen::MatrixXd basis(size, capacity);
+  Eigen::MatrixXd projected = Eigen::MatrixXd::Zero(capacity, capacity);
+  for (Index i = 0; i < size; ++i) basis(i, 0) = uniform(engine);
+  basis.col(0).normalize();
+  Index columns = 0;  // of basis that are set and whose H column is known
+  Index next = 1;     // basis.col(next - 1) is the vector to expand next
+  int restarts = 0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz;
+  while (true) {
+    const Index j = next - 1;
+    Eigen::VectorXd w = times(basis.col(j));
+    ++estimate.products;
+    if (w.size() != size) {
+      throw std::logic_error("Lanczos: operator returned " + std::to_string(w.size()) +
+                             " entries for " + std::to_string(size));
+    }
+    // Full orthogonalization: plain three-term Lanczos loses orthogonality as soon as a Ritz
+    // value converges, and ghost copies of it would follow. A second pass where the first
+    // cancelled much of w (the DGKS test, "twice is enough").
+    const auto previous = basis.leftCols(next);
+    const double before = w.norm();
+    Eigen::VectorXd coefficients = previous.transpose() * w;
+    w.noalias() -= previous * coefficients;
+    if (w.norm() < 0.7071 * before) {
+      const Eigen::VectorXd correction = previous.transpose() * w;
+      w.noalias() -= previous * correction;
+      coefficients += correction;
+    }
+    projected.col(j).head(next) = coefficients;
+    projected.row(j).head(next) = coefficients.transpose();
+    columns = next;
+    const double beta = w.norm();
 
-  const Index basis_size = std::min<Index>(size, options.basis_size);
-  for (int run = 0; run <= options.max_restarts; ++run) {
-    const RitzPair ritz = LanczosRun(times, start, basis_size, options.relative_tolerance,
-                                     &estimate.products);
-    estimate.value = ritz.value;
-    estimate.residual = ritz.residual;
+    const bool full = columns == capacity;
+    const double scale = projected.topLeftCorner(columns, columns).cwiseAbs().maxCoeff();
+    const bool invariant = beta <= 1e-14 * scale || columns == size;
+    if (!(invariant || full || CheckAfter(columns))) {
+      basis.col(next++) = w / beta;
+      continue;
+    }
+    ritz.compute(projected.topLeftCorner(columns, columns));
+    // Eigenvalues ascending: the last is the largest Ritz value; its residual is β |s_last|.
+    estimate.value = ritz.eigenvalues()(columns - 1);
+    estimate.residual = invariant ? 0.0 : beta * std::abs(ritz.eigenvectors()(columns - 1, columns - 1));
     estimate.converged =
-        ritz.exact || ritz.residual <= options.relative_tolerance * std::abs(ritz.value);
+        invariant || estimate.residual <= options.relative_tolerance * std::abs(estimate.value);
     if (estimate.converged) break;
-    start = ritz.vector.normalized();
+    if (!full) {
+      basis.col(next++) = w / beta;
+      continue;
+    }
+    if (restarts++ == options.max_restarts) break;
+    // Thick restart: keep the top half of the Ritz vectors (A y_i = θ_i y_i + b_i v), continue
+    // from the residual direction v = w / β with the couplings b_i = β s_last,i.
+    const Index kept = std::max<Index>(1, capacity / 2);
+    const Eigen::MatrixXd top = ritz.eigenvectors().rightCols(kept);
+    basis.leftCols(kept) = basis * top;  // Eigen evaluates the product into a temporary first
+    projected.setZero();
+    projected.topLeftCorner(kept, kept).diagonal() = ritz.eigenvalues().tail(kept);
+    projected.row(kept).head(kept) = beta * top.row(columns - 1);
+    projected.col(kept).head(kept) = beta * top.row(columns - 1).transpose();
+    basis.col(kept) = w / beta;
+    next = kept + 1;
   }
   return estimate;
 }

@@ -12,11 +12,10 @@ namespace dlc {
 struct LanczosOptions {
   /// Stop once the Ritz residual is at most this times the Ritz value.
   double relative_tolerance = 1e-12;
-  /// The largest Krylov basis (memory: size × this doubles) before a restart from the best
-  /// Ritz vector so far.
-  int basis_size = 400;
+  /// The largest Krylov basis (memory: size × this doubles) before a thick restart.
+  int basis_size = 64;
   /// Restarts before giving up (the estimate then says converged = false).
-  int max_restarts = 20;
+  int max_restarts = 200;
   std::uint32_t seed = 1;  ///< of the random start vector: a run repeats bit for bit
 };
 
@@ -29,8 +28,8 @@ struct EigenvalueEstimate {
 };
 
 /// The largest eigenvalue of the symmetric size×size operator `times` by Lanczos with full
-/// reorthogonalization (the tridiagonal eigenproblem by Eigen), restarted from the best Ritz
-/// vector when the basis is full. The eigenvalue found is the largest unless the start vector
+/// reorthogonalization (the small projected eigenproblem by Eigen's SelfAdjointEigenSolver),
+/// thick-restarted when the basis is full: the top half of the Ritz vectors is kept. The eigenvalue found is the largest unless the start vector
 /// is orthogonal to its eigenvector (probability zero for the random start). Precondition:
 /// `times` is symmetric; size >= 0 (0 gives value 0).
 EigenvalueEstimate LargestEigenvalue(const LinearMap& times, Eigen::Index size,

@@ -72,10 +72,13 @@ Eigen::VectorXd LiftedPlantTimes(const SampledLinearModel& model, const Eigen::V
   ValidateSampledModel(model);
   RequireLiftedSize(model, u, "lifted plant product");
   const int p = model.steps(), m = model.num_axes();
-  Eigen::VectorXd state = Eigen::VectorXd::Zero(model.num_states());
+  // Two state buffers swapped each step: no allocation inside the loop.
+  Eigen::VectorXd state = Eigen::VectorXd::Zero(model.num_states()), next(model.num_states());
   Eigen::VectorXd y(u.size());
   for (int k = 0; k < p; ++k) {
-    state = model.A[k] * state + model.B[k] * u.segment(k * m, m);
+    next.noalias() = model.A[k] * state;
+    next.noalias() += model.B[k] * u.segment(k * m, m);
+    state.swap(next);
     y.segment(k * m, m).noalias() = model.C * state;
   }
   return y;
@@ -87,10 +90,13 @@ Eigen::VectorXd LiftedPlantTransposeTimes(const SampledLinearModel& model,
   RequireLiftedSize(model, y, "lifted plant transpose product");
   const int p = model.steps(), m = model.num_axes();
   // costate(l) = Σ_{k>=l} Φ(k+1, l+1)ᵀ Cᵀ y(k), so that (Pᵀ y)(l) = B(l)ᵀ costate(l).
-  Eigen::VectorXd costate = Eigen::VectorXd::Zero(model.num_states());
+  Eigen::VectorXd costate = Eigen::VectorXd::Zero(model.num_states()), next(model.num_states());
   Eigen::VectorXd product(y.size());
   for (int l = p - 1; l >= 0; --l) {
-    if (l < p - 1) costate = model.A[l + 1].transpose() * costate;
+    if (l < p - 1) {
+      next.noalias() = model.A[l + 1].transpose() * costate;
+      costate.swap(next);
+    }
     costate.noalias() += model.C.transpose() * y.segment(l * m, m);
     product.segment(l * m, m).noalias() = model.B[l].transpose() * costate;
   }

@@ -35,7 +35,8 @@ SingularValue MaxSingularValue(const LiftedErrorOperator& error, const MatrixFre
                              FormatNumber(result.relative_bound) + " relative after " +
                              std::to_string(gram.products) + " products (tolerance " +
                              FormatNumber(options.relative_tolerance) +
-                             "); use the dense analysis (dlc analyze --method dense)");
+                             "): its largest singular values lie too close together; analyze "
+                             "fewer steps, or use --method dense while p·m is a few thousand");
   }
   return result;
 }

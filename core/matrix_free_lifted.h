@@ -16,8 +16,8 @@ struct MatrixFreeOptions {
   /// r <= this · θ, which bounds |σ − √θ| / √θ by it (an eigenvalue of EᵀE lies within r of θ).
   double relative_tolerance = 1e-10;
   /// Lanczos basis (memory p·m × this doubles) and restarts, see LanczosOptions.
-  int basis_size = 400;
-  int max_restarts = 20;
+  int basis_size = 64;
+  int max_restarts = 200;
 };
 
 /// The analysis of AnalyzeLifted() without any p×p matrix, in O(p) memory and O(p) time per
