@@ -10,6 +10,7 @@
 #include "axis_agent/learning_law.h"
 #include "cli/study.h"
 #include "core/lifted_analysis.h"
+#include "core/matrix_free_lifted.h"
 
 namespace dlc {
 namespace {
@@ -105,6 +106,23 @@ void BM_AnalyzeLifted(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyzeLifted)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeLifted)->Arg(1000)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The same analysis matrix-free (AnalyzeLiftedMatrixFree): products by the recursions, σ_max
+// by Lanczos to 1e-10; O(p) memory. Dense and matrix-free agree (matrix_free_lifted_test).
+void BM_AnalyzeLiftedMatrixFree(benchmark::State& state) {
+  const int p = static_cast<int>(state.range(0));
+  const SampledLinearModel model = Example1Model(p);
+  const std::vector<AxisLearningOperator> learning = {
+      LearningOperatorOf(LearningLaw::Alternating(0.34 / 0.099, p)),
+      LearningOperatorOf(LearningLaw::Alternating(0.34 / 0.077, p))};
+  for (auto _ : state) {
+    const LiftedAnalysis analysis = AnalyzeLiftedMatrixFree(model, learning);
+    benchmark::DoNotOptimize(analysis.max_singular_value);
+  }
+  state.counters["lifted_size"] = 2 * p;
+}
+BENCHMARK(BM_AnalyzeLiftedMatrixFree)->Arg(50)->Arg(200)->Arg(1000)->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dlc

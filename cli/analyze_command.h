@@ -30,9 +30,11 @@ enum class AnalyzeMethod {
   kMatrixFree,  ///< LiftedMethod::kMatrixFree whatever p
 };
 
-/// The largest lifted size p·m that kAuto analyzes densely: there the dense analysis takes under
-/// about 0.1 s (p = 200 at two axes) and is exact to rounding, with no iteration tolerance;
-/// beyond it its O((pm)³) time and O((pm)²) memory grow quickly (46 s, 983 MB at p·m = 4000).
+/// The largest lifted size p·m that kAuto analyzes densely: there the dense analysis takes
+/// about 0.1 s (study_bench's BM_AnalyzeLifted/200, two axes) and its σ_max is a full SVD,
+/// exact to rounding, with no iteration tolerance to state (the matrix-free path is faster even
+/// there). Beyond it the dense O((pm)³) time and O((pm)²) memory grow quickly (3 min and
+/// 931 MB at p = 2000 under load, scripts/bench_analyze_scale).
 inline constexpr int kDenseLiftedSizeMax = 400;
 
 /// The method `choice` gives a study of `steps` steps and `num_axes` axes.

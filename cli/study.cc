@@ -30,16 +30,23 @@ void ResolveInputInfluences(Scenario& scenario, const Plant& plant) {
   }
 }
 
+AxisLearningOperator LearningOperatorOf(LearningLaw law) {
+  // Shared by the two products, not copied (a rule-matrix law holds p×p doubles).
+  const auto shared = std::make_shared<const LearningLaw>(std::move(law));
+  AxisLearningOperator op;
+  op.diagonal = shared->diagonal();
+  op.times = [shared](const Eigen::VectorXd& x) { return shared->Correction(x); };
+  op.transpose_times = [shared](const Eigen::VectorXd& x) {
+    return shared->TransposedCorrection(x);
+  };
+  return op;
+}
+
 std::vector<AxisLearningOperator> LearningOperators(const Scenario& scenario) {
   std::vector<AxisLearningOperator> operators;
   operators.reserve(scenario.num_axes());
   for (int i = 0; i < scenario.num_axes(); ++i) {
-    const auto law = std::make_shared<const LearningLaw>(MakeLearningLaw(scenario, i));
-    AxisLearningOperator op;
-    op.diagonal = law->diagonal();
-    op.times = [law](const Eigen::VectorXd& x) { return law->Correction(x); };
-    op.transpose_times = [law](const Eigen::VectorXd& x) { return law->TransposedCorrection(x); };
-    operators.push_back(std::move(op));
+    operators.push_back(LearningOperatorOf(MakeLearningLaw(scenario, i)));
   }
   return operators;
 }

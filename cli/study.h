@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "axis_agent/learning_law.h"
 #include "coordinator/run_record.h"
 #include "core/lifted_analysis.h"
 #include "core/lifted_operator.h"
@@ -22,9 +23,11 @@ enum class LiftedMethod {
   kMatrixFree,  ///< their products (AnalyzeLiftedMatrixFree): O(p) memory, σ_max to 1e-10
 };
 
-/// Every axis's learning law as the operator the matrix-free analysis uses: the law's own O(p)
-/// products (LearningLaw::Correction, TransposedCorrection), no p×p matrix.
-/// Precondition: input influences resolved.
+/// A learning law as the operator the matrix-free analysis uses: the law's own O(p) products
+/// (LearningLaw::Correction, TransposedCorrection) and diagonal, no p×p matrix.
+AxisLearningOperator LearningOperatorOf(LearningLaw law);
+
+/// LearningOperatorOf every axis's law. Precondition: input influences resolved.
 std::vector<AxisLearningOperator> LearningOperators(const Scenario& scenario);
 
 /// The lifted analysis of a scenario: its plant's sampled model and its axes' learning laws.
