@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   CLI::App* analyze = app.add_subcommand(
       "analyze", "lifted-system analysis (spectral radius, conditions); writes analysis.json");
   AddCommonArguments(analyze, &analyze_args);
-  dlc::AnalyzeMethod analyze_method = dlc::AnalyzeMethod::kAuto;
+  std::string analyze_method = "auto";
   const std::map<std::string, dlc::AnalyzeMethod> analyze_methods = {
       {"auto", dlc::AnalyzeMethod::kAuto},
       {"dense", dlc::AnalyzeMethod::kDense},
@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
                       "lifted analysis: dense (the p x p matrices, cubic in p), matrix-free "
                       "(their products, linear in p), or auto: dense up to p*m = " +
                           std::to_string(dlc::kDenseLiftedSizeMax) + ", matrix-free beyond")
-      ->transform(CLI::CheckedTransformer(analyze_methods, CLI::ignore_case))
-      ->default_str("auto");
+      ->check(CLI::IsMember({"auto", "dense", "matrix-free"}))
+      ->capture_default_str();
   CLI::App* split = app.add_subcommand(
       "split", "write each process's own file (plant.yaml, axis<i>.yaml, coordinator.yaml) "
                "for a run on separate machines");
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
                        !simulate_no_plots);
     } else if (*analyze) {
       dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir,
-                      analyze_method);
+                      analyze_methods.at(analyze_method));
     } else if (*split) {
       dlc::RunSplit(split_args.scenario, split_args.overrides, split_args.out_dir);
     } else if (*launch) {

@@ -222,6 +222,18 @@ TEST(DlcCliTest, AnalyzeExample1WritesTheLiftedFigures) {
   EXPECT_FALSE(analysis.contains("sample_time_sweep"));  // not a sampled continuous plant
 }
 
+TEST(DlcCliTest, AnalyzeMethodIsChosenOrRefused) {
+  const FreshDir dir("analyze_method");
+  ExpectOneLineError(RunDlc({"analyze", kExample1, "--out", (dir / "out").string(), "--method",
+                             "fast"}, dir),
+                     2, "--method: fast not in {auto,dense,matrix-free}");
+  const Outcome run = RunDlc(
+      {"analyze", kExample1, "--method", "matrix-free", "--out", (dir / "out").string()}, dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  std::ifstream in(dir / "out" / "analysis.json");
+  EXPECT_EQ(nlohmann::json::parse(in).at("method"), "matrix-free");
+}
+
 TEST(DlcCliTest, AnalyzeRobotSweepsSampleTimesAndPlots) {
   const FreshDir dir("analyze2");
   const fs::path out = dir / "out";
