@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(DLC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DLC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(DLC_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; instruments every target)" OFF)
 include(GNUInstallDirs)  # install destinations (cmake/dlc_install.cmake, lcmtypes/)
 
 # --- third-party (Debian packages; scripts/test installs them) ---------------
@@ -27,6 +28,9 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(DLC_FUZZ)
+  include(cmake/dlc_fuzz.cmake)  # before the rooms: their code is what the fuzzers explore
+endif()
 
 # dlc_add_library(NAME SOURCES file... [DEPS target...]): a static library of this project whose
 # headers are included as "room/file.h" from the source tree (and from include/ once installed).
@@ -72,6 +76,9 @@ if(DLC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(DLC_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(DLC_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
