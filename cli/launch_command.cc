@@ -82,8 +82,16 @@ int RunLaunch(const LaunchOptions& options) {
   if (!options.keys_dir.empty()) {
     std::vector<Role> roles = {Role::Coordinator(), Role::Plant()};
     for (int i = 0; i < resolved.num_axes(); ++i) roles.push_back(Role::Axis(i));
+    const std::int64_t key_set =
+        LoadAuthPolicy(KeyPath(options.keys_dir, roles.front()), roles.front(),
+                       resolved.num_axes()).key_set;
     for (const Role& role : roles) {
-      LoadAuthPolicy(KeyPath(options.keys_dir, role), role, resolved.num_axes());
+      const std::string path = KeyPath(options.keys_dir, role);
+      if (LoadAuthPolicy(path, role, resolved.num_axes()).key_set != key_set) {
+        throw std::runtime_error("dlc launch: " + path + " is of another key set than " +
+                                 KeyPath(options.keys_dir, roles.front()) +
+                                 ": give every process a file of one `dlc keys` run");
+      }
     }
   }
 

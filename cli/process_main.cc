@@ -73,6 +73,14 @@ int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& su
   }
   if (!failure.empty()) {
     std::cerr << failure << '\n';
+    // A peer given another key set (or none) looks dead from here: say what was refused.
+    const AuthRejections* rejected = bus.auth_rejections();
+    if (rejected != nullptr && rejected->total() > 0) {
+      std::cerr << who << ": " << rejected->total()
+                << " messages were refused for their authentication, most on "
+                << rejected->WorstChannel() << " (" << rejected->ToString()
+                << "): does its writer run with its key file of this key set (--keys)?\n";
+    }
     return kExitFailed;
   }
   return 0;

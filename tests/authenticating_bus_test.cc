@@ -238,6 +238,8 @@ TEST(AuthenticatingBusTest, RefusesUnsignedTamperedReplayedAndForeignMessages) {
   EXPECT_EQ(r.foreign_key_set, 1);
   EXPECT_EQ(r.total(), 4);  // AXIS0_HISTORY has no subscriber here
   EXPECT_EQ(r.ToString(), "1 unsigned, 1 foreign key set, 1 bad tag, 1 replayed");
+  EXPECT_EQ(r.by_channel.at("AXIS0_OUTPUT"), 4);
+  EXPECT_EQ(r.WorstChannel(), "AXIS0_OUTPUT");
 }
 
 TEST(AuthenticatingBusTest, AnAxisKeyCannotWriteAnotherAxisOrTheRepetition) {

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "protocol/key_set.h"
 #include "tests/test_support.h"
 
 namespace {
@@ -489,3 +490,44 @@ TEST(DlcCliTest, ScenarioChainOutOfRangeIsOneErrorLineNamingTheOption) {
 }
 
 }  // namespace
+
+namespace dlc {
+namespace {
+
+TEST(DlcCliTest, KeysMakesOneSecretFilePerRoleAndNeverOverwrites) {
+  const FreshDir dir("keys");
+  const std::string keys = (dir.path() / "set").string();
+  const Outcome run = RunDlc({"keys", "--out", keys, "--axes", "2"}, dir);
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.out.size(), 5u);  // one line per file, then the summary
+  for (const char* role : {"coordinator", "plant", "axis0", "axis1"}) {
+    const fs::path file = fs::path(keys) / (std::string(role) + ".key");
+    ASSERT_TRUE(fs::exists(file)) << file;
+    EXPECT_EQ(fs::status(file).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+    EXPECT_EQ(ReadKeyFile(file.string()).role, Role::Parse(role));
+  }
+  EXPECT_EQ(fs::status(keys).permissions() & fs::perms::all, fs::perms::owner_all);
+  const Outcome again = RunDlc({"keys", "--out", keys, "--axes", "2"}, dir);
+  EXPECT_EQ(again.exit_code, 1);
+  ASSERT_EQ(again.err.size(), 1u);
+  EXPECT_NE(again.err.front().find("never overwritten"), std::string::npos) << again.err.front();
+}
+
+TEST(DlcCliTest, LaunchRefusesAKeySetThatIsNotOneBeforeStartingAnything) {
+  const FreshDir dir("launch_keys");
+  const std::string a = (dir.path() / "a").string(), b = (dir.path() / "b").string();
+  ASSERT_EQ(RunDlc({"keys", "--out", a, "--axes", "2"}, dir).exit_code, 0);
+  ASSERT_EQ(RunDlc({"keys", "--out", b, "--axes", "2"}, dir).exit_code, 0);
+  fs::remove(fs::path(a) / "axis1.key");
+  fs::copy_file(fs::path(b) / "axis1.key", fs::path(a) / "axis1.key");
+  const Outcome run = RunDlc({"launch", kExample1, "--keys", a, "--out",
+                              (dir.path() / "out").string()}, dir);
+  EXPECT_EQ(run.exit_code, 1);
+  ASSERT_FALSE(run.err.empty());
+  EXPECT_NE(run.err.back().find("axis1.key is of another key set"), std::string::npos)
+      << run.err.back();
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "logs")) << "started processes anyway";
+}
+
+}  // namespace
+}  // namespace dlc

@@ -54,33 +54,20 @@ void AuthenticatingBus::DoSubscribe(const std::string& channel, RawHandler handl
 
 bool AuthenticatingBus::Accept(const std::string& channel, const ChannelAuthority& authority,
                                const std::uint8_t* data, std::size_t size) {
-  if (size < 8 + AuthTrailer::kSize) {
-    ++rejections_.malformed;
+  const auto refuse = [&](long& reason) {
+    ++reason;
+    ++rejections_.by_channel[channel];
     return false;
-  }
+  };
+  if (size < 8 + AuthTrailer::kSize) return refuse(rejections_.malformed);
   const AuthTrailer trailer = AuthTrailer::Read(data, size);
-  if (trailer.key_set == 0) {
-    ++rejections_.unsigned_messages;
-    return false;
-  }
-  if (trailer.key_set != policy_.key_set) {
-    ++rejections_.foreign_key_set;
-    return false;
-  }
-  if (trailer.signer != authority.writer) {
-    ++rejections_.wrong_writer;
-    return false;
-  }
-  if (!HasValidTag(channel, authority.key, data, size)) {
-    ++rejections_.bad_tag;
-    return false;
-  }
+  if (trailer.key_set == 0) return refuse(rejections_.unsigned_messages);
+  if (trailer.key_set != policy_.key_set) return refuse(rejections_.foreign_key_set);
+  if (trailer.signer != authority.writer) return refuse(rejections_.wrong_writer);
+  if (!HasValidTag(channel, authority.key, data, size)) return refuse(rejections_.bad_tag);
   // Only an authentic message moves the window: a forged huge counter cannot block the channel.
   std::int64_t& last = last_accepted_[channel];
-  if (trailer.counter <= last) {
-    ++rejections_.replayed;
-    return false;
-  }
+  if (trailer.counter <= last) return refuse(rejections_.replayed);
   last = trailer.counter;
   ++accepted_;
   return true;

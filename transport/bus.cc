@@ -20,6 +20,18 @@ std::string AuthRejections::ToString() const {
   return text.empty() ? "none" : text;
 }
 
+std::string AuthRejections::WorstChannel() const {
+  std::string worst;
+  long most = 0;
+  for (const auto& [channel, count] : by_channel) {
+    if (count > most) {
+      most = count;
+      worst = channel;
+    }
+  }
+  return worst;
+}
+
 void Bus::CheckChannelName(const std::string& channel) {
   bool ok = !channel.empty();
   for (char c : channel) {

@@ -37,11 +37,14 @@ struct AuthRejections {
   long wrong_writer = 0;       ///< signed by a role that may not write the channel
   long bad_tag = 0;            ///< tampered with, or signed with another key
   long replayed = 0;           ///< counter not newer than the channel's last accepted one
+  std::map<std::string, long> by_channel;  ///< all reasons, by the channel they arrived on
   long total() const {
     return malformed + unsigned_messages + foreign_key_set + wrong_writer + bad_tag + replayed;
   }
   /// "none", or e.g. "3 unsigned, 1 bad tag" (the non-zero reasons).
   std::string ToString() const;
+  /// The channel most were refused on ("" when none was).
+  std::string WorstChannel() const;
 };
 
 /// A message bus as the protocol's endpoints see it: publish and subscribe by exact channel

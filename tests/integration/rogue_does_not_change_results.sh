@@ -1,7 +1,8 @@
 #!/bin/sh
 # A rogue process floods every channel during a lock-step run (Example 1, a = 5): a foreign
 # session's START/END/STOP, other axes' outputs, inputs and reports, the real session's
-# out-of-range repetitions and steps, undecodable bytes. The run's errors.csv still equals
+# out-of-range repetitions and steps, undecodable bytes, and well-formed messages with forged
+# array counts (2^28, INT32_MAX, 10^8) or 4 KiB appended on every channel. The run's errors.csv still equals
 # `dlc simulate`'s to 1e-12, and the endpoints show they saw and ignored the rogue.
 set -eu
 . "$(dirname "$0")/common.sh"
@@ -27,6 +28,13 @@ for log in plant_server axis_agent0 axis_agent1 coordinator; do
   echo "$log: $(grep -o 'ignored [0-9]* (.*)' "$out/launch/logs/$log.log" | tail -n 1)"
   if [ -z "$foreign" ] || [ "$foreign" -eq 0 ]; then
     echo "$log ignored no foreign-session message: the rogue did not reach it" >&2
+    exit 1
+  fi
+  # ... and refused its forged array counts and padded messages before decoding them.
+  undecodable=$(sed -n 's/.*undecodable \([0-9]*\).*/\1/p' "$out/launch/logs/$log.log" | tail -n 1)
+  echo "$log: undecodable $undecodable"
+  if [ -z "$undecodable" ] || [ "$undecodable" -eq 0 ]; then
+    echo "$log refused no oversized message: the rogue's forged counts did not reach it" >&2
     exit 1
   fi
 done

@@ -11,6 +11,10 @@
 #include <iostream>
 #include <set>
 #include <string>
+#include <vector>
+
+#include "dlc/axis_history_t.hpp"
+#include "dlc/axis_table_t.hpp"
 
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
@@ -32,6 +36,7 @@ struct Rogue {
   double real_sample_time = 0;  // the run's T, copied like its session: only the rep is wrong
   std::set<int> answering_axes = {};  // axes whose agent sent an input of the real session
   long sent = 0;
+  long oversized = 0;
   int64_t foreign = 0x5eed0000deadbeefLL;
 
   void Burst() {
@@ -81,6 +86,7 @@ struct Rogue {
         const char garbage[] = "not an lcm message";
         node.PublishRaw(dlc::AxisInputChannel(i), garbage, sizeof garbage);
         ++sent;
+        SendOversized(i, session);
       }
       dlc::plant_status_t status{};
       status.session = session;
@@ -89,6 +95,67 @@ struct Rogue {
       Send(dlc::PlantStatusChannel(), status);
     }
   }
+  // Well-formed messages of the run whose array counts are forged (2^28 doubles: LCM 1.3.1's
+  // own check overflows an int and reads past the buffer; INT32_MAX; 10^8: an allocation of
+  // gigabytes), and fixed-size ones with bytes appended, on every channel that carries them.
+  // Every process must refuse each before decoding, and count it as undecodable.
+  void SendOversized(int axis, int64_t session) {
+    dlc::axis_report_t report{};
+    report.session = session;
+    report.rep = real_rep;
+    report.axis = axis;
+    SendWithCount(dlc::AxisReportChannel(axis), report, 8 + 8 + 8 + 4 + 4 + 8 + 8, 1 << 28);
+    dlc::axis_table_t table{};
+    table.session = session;
+    table.rep = real_rep;
+    SendWithCount(dlc::AxisTableChannel(axis), table, 8 + 8 + 8 + 4, 0x7fffffff);
+    dlc::axis_history_t history{};
+    history.session = session;
+    history.rep = real_rep;
+    SendWithCount(dlc::AxisHistoryChannel(axis), history, 8 + 8 + 8 + 4, 100000000);
+    dlc::plant_status_t status{};
+    status.session = session;
+    status.rep = real_rep;
+    SendWithCount(dlc::PlantStatusChannel(), status, 8 + 8 + 8 + 4 + 4 + 1 + 8 + 8 + 8, 1 << 28);
+    dlc::axis_input_t input{};
+    input.session = session;
+    input.rep = real_rep;
+    SendPadded(dlc::AxisInputChannel(axis), input);
+    dlc::axis_output_t output{};
+    output.session = session;
+    output.rep = real_rep;
+    SendPadded(dlc::AxisOutputChannel(axis), output);
+    dlc::repetition_t repetition{};
+    repetition.session = session;
+    repetition.rep = real_rep;
+    repetition.phase = dlc::repetition_t::STOP;
+    SendPadded(dlc::RepetitionChannel(), repetition);
+  }
+  template <class Msg>
+  static std::vector<uint8_t> Bytes(const Msg& m) {
+    std::vector<uint8_t> bytes(static_cast<size_t>(m.getEncodedSize()));
+    m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    return bytes;
+  }
+  // `m` (encoded with empty arrays) with the int32 count at `offset` replaced by `count`.
+  template <class Msg>
+  void SendWithCount(const std::string& channel, const Msg& m, size_t offset, int32_t count) {
+    std::vector<uint8_t> bytes = Bytes(m);
+    for (int b = 0; b < 4; ++b) bytes[offset + b] = static_cast<uint8_t>(uint32_t(count) >> (24 - 8 * b));
+    node.PublishRaw(channel, bytes.data(), bytes.size());
+    ++sent;
+    ++oversized;
+  }
+  // A fixed-size message with 4 KiB appended.
+  template <class Msg>
+  void SendPadded(const std::string& channel, const Msg& m) {
+    std::vector<uint8_t> bytes = Bytes(m);
+    bytes.resize(bytes.size() + 4096, 0x7f);
+    node.PublishRaw(channel, bytes.data(), bytes.size());
+    ++sent;
+    ++oversized;
+  }
+
   template <class Msg>
   void Send(const std::string& channel, const Msg& m) {
     node.Publish(channel, m);
@@ -135,7 +202,8 @@ int main(int argc, char** argv) {
   boost::asio::steady_timer timer(node.io());
   Arm(timer, rogue);
   node.Run();
-  std::cerr << "rogue_publisher: sent " << rogue.sent << " messages, real session "
+  std::cerr << "rogue_publisher: sent " << rogue.sent << " messages (" << rogue.oversized
+            << " with forged array counts or padded), real session "
             << rogue.real_session << '\n';
   return rogue.real_session != 0 ? 0 : 1;  // it must have seen the run it disturbed
 }
