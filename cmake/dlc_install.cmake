@@ -79,12 +79,12 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 # (GLIBC_2.34 and GLIBCXX_3.4.29 are the newest symbol versions they use: objdump -T.)
 set(dlc_deb_depends "libc6 (>= 2.34)" "libstdc++6 (>= 11)" "libgcc-s1 (>= 3.0)" "liblcm1 (>= 1.3.1)"
-                    "libyaml-cpp0.7 (>= 0.7.0)" "gnuplot-nox | gnuplot")
+                    "libyaml-cpp0.7 (>= 0.7.0)" "libsodium23 (>= 1.0.18)" "gnuplot-nox | gnuplot")
 if(TARGET nfqueue_delay)
   list(APPEND dlc_deb_depends "libnetfilter-queue1 (>= 1.0)")
 endif()
 list(JOIN dlc_deb_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "liblcm-bin")  # lcm-logger, for dlc launch --lcm-log
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "liblcm-dev, libglib2.0-dev, libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, libcli11-dev, pkg-config, liblcm-java")
+    "liblcm-dev, libglib2.0-dev, libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, libcli11-dev, libsodium-dev, pkg-config, liblcm-java")
 include(CPack)

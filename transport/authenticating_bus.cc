@@ -14,7 +14,7 @@ std::int64_t WallClockNanos() {
 }  // namespace
 
 AuthenticatingBus::AuthenticatingBus(Bus& inner, AuthPolicy policy)
-    : inner_(inner), policy_(std::move(policy)), counter_(WallClockNanos()) {
+    : WrappingBus(inner), policy_(std::move(policy)), counter_(WallClockNanos()) {
   if (policy_.key_set == 0) throw std::invalid_argument("an AuthPolicy needs a non-zero key set");
 }
 
@@ -37,7 +37,7 @@ bool AuthenticatingBus::DoPublish(const std::string& channel, const void* data,
   trailer.WriteFields(scratch_.data(), size);
   WriteTag(channel, it->second.key, scratch_.data(), size);
   ++signed_;
-  return inner_.PublishRaw(channel, scratch_.data(), size);
+  return inner().PublishRaw(channel, scratch_.data(), size);
 }
 
 void AuthenticatingBus::DoSubscribe(const std::string& channel, RawHandler handler) {
@@ -46,7 +46,7 @@ void AuthenticatingBus::DoSubscribe(const std::string& channel, RawHandler handl
     throw std::invalid_argument("no key in this process's key set checks " + channel);
   }
   const ChannelAuthority* authority = &it->second;  // std::map: stable
-  inner_.SubscribeRaw(channel, [this, channel, authority, handler = std::move(handler)](
+  inner().SubscribeRaw(channel, [this, channel, authority, handler = std::move(handler)](
                                    const std::uint8_t* data, std::size_t size) {
     if (Accept(channel, *authority, data, size)) handler(data, size);
   });

@@ -7,6 +7,7 @@
 
 #include "transport/bus.h"
 #include "transport/message_auth.h"
+#include "transport/wrapping_bus.h"
 
 namespace dlc {
 
@@ -35,21 +36,12 @@ struct AuthPolicy {
 /// more than the time it was down). A reordered message is refused like a replay: the
 /// protocol treats it as lost and asks again.
 ///
-/// Precondition: `inner` outlives this bus, and this bus outlives every Run() of `inner`.
-class AuthenticatingBus final : public Bus {
+/// Precondition: as WrappingBus's.
+class AuthenticatingBus final : public WrappingBus {
  public:
   /// Throws std::invalid_argument for a zero key set.
   AuthenticatingBus(Bus& inner, AuthPolicy policy);
 
-  TimePoint Now() const override { return inner_.Now(); }
-  TimerId ScheduleAt(TimePoint when, std::function<void()> callback) override {
-    return inner_.ScheduleAt(when, std::move(callback));
-  }
-  void Cancel(TimerId id) override { inner_.Cancel(id); }
-  bool Run() override { return inner_.Run(); }
-  void Stop() override { inner_.Stop(); }
-  std::string url() const override { return inner_.url(); }
-  InjectedFaults injected_faults() const override { return inner_.injected_faults(); }
   const AuthRejections* auth_rejections() const override { return &rejections_; }
 
   const AuthPolicy& policy() const { return policy_; }
@@ -65,7 +57,6 @@ class AuthenticatingBus final : public Bus {
   bool Accept(const std::string& channel, const ChannelAuthority& authority,
               const std::uint8_t* data, std::size_t size);
 
-  Bus& inner_;
   AuthPolicy policy_;
   std::int64_t counter_;
   std::map<std::string, std::int64_t> last_accepted_;  // by channel

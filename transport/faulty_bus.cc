@@ -6,14 +6,14 @@
 namespace dlc {
 
 FaultyBus::FaultyBus(Bus& inner, const FaultPlan& plan)
-    : inner_(inner), plan_(plan), rng_(plan.seed) {}
+    : WrappingBus(inner), plan_(plan), rng_(plan.seed) {}
 
 FaultyBus::~FaultyBus() {
-  for (TimerId id : pending_) inner_.Cancel(id);
+  for (TimerId id : pending_) inner().Cancel(id);
 }
 
 void FaultyBus::DoSubscribe(const std::string& channel, RawHandler handler) {
-  inner_.SubscribeRaw(channel, [this, handler = std::move(handler)](const std::uint8_t* data,
+  inner().SubscribeRaw(channel, [this, handler = std::move(handler)](const std::uint8_t* data,
                                                                     std::size_t size) {
     Receive(handler, data, size);
   });
@@ -49,7 +49,7 @@ void FaultyBus::DeliverLater(const RawHandler& handler, const std::uint8_t* data
       1 + static_cast<long long>((1.0 - Draw()) * (max_us - 1.0)));
   auto bytes = std::make_shared<std::vector<std::uint8_t>>(data, data + size);
   auto id = std::make_shared<TimerId>(0);
-  *id = inner_.ScheduleAt(inner_.Now() + delay, [this, handler, bytes, id] {
+  *id = inner().ScheduleAt(inner().Now() + delay, [this, handler, bytes, id] {
     pending_.erase(*id);
     handler(bytes->data(), bytes->size());  // a handler's exception leaves Run()
   });

@@ -6,6 +6,7 @@
 
 #include "transport/bus.h"
 #include "transport/fault_plan.h"
+#include "transport/wrapping_bus.h"
 
 namespace dlc {
 
@@ -15,28 +16,19 @@ namespace dlc {
 /// timers. Decisions come from a generator seeded with the plan's seed, so a plan replays the
 /// same decisions for the same sequence of messages.
 ///
-/// Precondition: `inner` outlives this bus, and this bus outlives every Run() of `inner`
-/// (its subscriptions on `inner` point here).
-class FaultyBus final : public Bus {
+/// Precondition: as WrappingBus's.
+class FaultyBus final : public WrappingBus {
  public:
   FaultyBus(Bus& inner, const FaultPlan& plan);
   ~FaultyBus() override;
 
-  TimePoint Now() const override { return inner_.Now(); }
-  TimerId ScheduleAt(TimePoint when, std::function<void()> callback) override {
-    return inner_.ScheduleAt(when, std::move(callback));
-  }
-  void Cancel(TimerId id) override { inner_.Cancel(id); }
-  bool Run() override { return inner_.Run(); }
-  void Stop() override { inner_.Stop(); }
-  std::string url() const override { return inner_.url(); }
   InjectedFaults injected_faults() const override { return injected_; }
 
   const FaultPlan& plan() const { return plan_; }
 
  private:
   bool DoPublish(const std::string& channel, const void* data, std::size_t size) override {
-    return inner_.PublishRaw(channel, data, size);
+    return inner().PublishRaw(channel, data, size);
   }
   void DoSubscribe(const std::string& channel, RawHandler handler) override;
   // Delivers now, later, twice or never, as the plan draws.
@@ -44,7 +36,6 @@ class FaultyBus final : public Bus {
   void DeliverLater(const RawHandler& handler, const std::uint8_t* data, std::size_t size);
   double Draw() { return std::uniform_real_distribution<double>(0.0, 1.0)(rng_); }
 
-  Bus& inner_;
   FaultPlan plan_;
   std::mt19937_64 rng_;
   std::set<TimerId> pending_;  // delayed copies not delivered yet
