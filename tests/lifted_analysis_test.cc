@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/random_models.h"
+
 namespace dlc {
 namespace {
 
@@ -57,24 +59,6 @@ Eigen::VectorXd Simulate(const SampledLinearModel& model, const Eigen::VectorXd&
 double MaxSingularValueByGram(const Eigen::MatrixXd& E) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(E.transpose() * E);
   return std::sqrt(solver.eigenvalues().maxCoeff());
-}
-
-SampledLinearModel RandomTimeVaryingModel(int p, int n, int m, unsigned seed) {
-  std::mt19937 engine(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  const auto random = [&](int rows, int cols) {
-    Eigen::MatrixXd M(rows, cols);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c) M(r, c) = uniform(engine);
-    return M;
-  };
-  SampledLinearModel model;
-  for (int k = 0; k < p; ++k) {
-    model.A.push_back(random(n, n));
-    model.B.push_back(random(n, m));
-  }
-  model.C = random(m, n);
-  return model;
 }
 
 class Example1Coupling : public ::testing::TestWithParam<double> {};
@@ -175,7 +159,7 @@ TEST(LiftedAnalysis, SingularValueAboveOneWhileSpectralRadiusBelowOne) {
 }
 
 TEST(LiftedAnalysis, TimeVaryingPlantMatchesSimulation) {
-  const SampledLinearModel model = RandomTimeVaryingModel(6, 3, 2, 42);
+  const SampledLinearModel model = test::RandomTimeVaryingModel(6, 3, 2, 42);
   const Eigen::MatrixXd P = LiftedPlant(model);
   for (int column = 0; column < P.cols(); ++column) {
     const Eigen::VectorXd response = Simulate(model, Eigen::VectorXd::Unit(P.cols(), column));
@@ -190,7 +174,7 @@ TEST(LiftedAnalysis, TimeVaryingPlantMatchesSimulation) {
 TEST(LiftedAnalysis, SpectralRadiusAgreesWithGeneralEigensolverWhenWellConditioned) {
   // Few steps and random time-varying blocks: distinct eigenvalues, so a general eigensolver on
   // the whole E is accurate and serves as the reference.
-  const SampledLinearModel model = RandomTimeVaryingModel(4, 3, 2, 7);
+  const SampledLinearModel model = test::RandomTimeVaryingModel(4, 3, 2, 7);
   std::mt19937 engine(3);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   std::vector<Eigen::MatrixXd> learning(2, Eigen::MatrixXd::Zero(4, 4));

@@ -16,6 +16,7 @@
 #include "core/largest_eigenvalue.h"
 #include "core/lifted_analysis.h"
 #include "core/lifted_operator.h"
+#include "tests/random_models.h"
 
 namespace dlc {
 namespace {
@@ -42,24 +43,6 @@ Case ScenarioCase(const std::string& file, const std::vector<std::string>& overr
   }
   c.learning = LearningOperators(study.scenario);
   return c;
-}
-
-SampledLinearModel RandomTimeVaryingModel(int p, int n, int m, unsigned seed) {
-  std::mt19937 engine(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  const auto random = [&](int rows, int cols) {
-    Eigen::MatrixXd M(rows, cols);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c) M(r, c) = uniform(engine);
-    return M;
-  };
-  SampledLinearModel model;
-  for (int k = 0; k < p; ++k) {
-    model.A.push_back(0.6 * random(n, n));
-    model.B.push_back(random(n, m));
-  }
-  model.C = random(m, n);
-  return model;
 }
 
 Eigen::VectorXd RandomVector(Eigen::Index size, unsigned seed) {
@@ -101,7 +84,7 @@ TEST(LiftedOperator, PlantProductsAreTheDenseLiftedPlant) {
 
 TEST(LiftedOperator, TimeVaryingProductsColumnByColumn) {
   // Every column and row of a random LTV P: the products see each A(k), B(k) in its place.
-  const SampledLinearModel model = RandomTimeVaryingModel(7, 3, 2, 5);
+  const SampledLinearModel model = test::RandomTimeVaryingModel(7, 3, 2, 5, 0.6);
   const Eigen::MatrixXd P = LiftedPlant(model);
   for (int j = 0; j < P.cols(); ++j) {
     const Eigen::VectorXd unit = Eigen::VectorXd::Unit(P.cols(), j);
@@ -226,7 +209,7 @@ TEST(MatrixFreeLifted, AgreesWithTheDenseAnalysis) {
 
 TEST(MatrixFreeLifted, AgreesOnRandomTimeVaryingPlantsAndDenseLearning) {
   // Any causal L_i (rule matrix), through DenseLearningOperator.
-  const SampledLinearModel model = RandomTimeVaryingModel(40, 3, 2, 17);
+  const SampledLinearModel model = test::RandomTimeVaryingModel(40, 3, 2, 17, 0.6);
   std::mt19937 engine(9);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   std::vector<Eigen::MatrixXd> dense(2, Eigen::MatrixXd::Zero(40, 40));

@@ -75,6 +75,20 @@ expect_same_errors() {
   "$here/compare_errors.sh" "$1/simulate/errors.csv" "$1/launch/errors.csv"
 }
 
+# For a run started by hand with the coordinator's log in $out/logs/coordinator.log and its pid
+# in $coordinator: progress prints how many repetitions it has logged; wait_for_rep N waits
+# until N are (at most 60 s), failing at once if the coordinator died.
+progress() { grep -c '^rep' "$out/logs/coordinator.log" || true; }
+wait_for_rep() {
+  i=0
+  while [ "$(progress)" -lt "$1" ]; do
+    i=$((i + 1))
+    [ $i -lt 1200 ] || { echo "no progress past $(progress) repetitions" >&2; exit 1; }
+    kill -0 $coordinator 2>/dev/null || { cat "$out/logs/coordinator.log"; exit 1; }
+    sleep 0.05
+  done
+}
+
 plant_retransmissions() {
   log=$1/launch/logs/plant_server.log
   grep -h 'retransmissions' "$log" >&2

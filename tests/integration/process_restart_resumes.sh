@@ -48,17 +48,6 @@ agent1=$!
 start_coordinator "$@"
 trap 'kill $plant $agent0 $agent1 $coordinator 2>/dev/null || true' EXIT
 
-progress() { grep -c '^rep' "$out/logs/coordinator.log" || true; }
-wait_for_rep() {  # wait_for_rep N: until N repetitions are done (at most 60 s)
-  i=0
-  while [ "$(progress)" -lt "$1" ]; do
-    i=$((i + 1))
-    [ $i -lt 1200 ] || { echo "no progress past $(progress) repetitions" >&2; exit 1; }
-    kill -0 $coordinator 2>/dev/null || { cat "$out/logs/coordinator.log"; exit 1; }
-    sleep 0.05
-  done
-}
-
 kills=0
 for at in 5 17; do
   wait_for_rep $at
