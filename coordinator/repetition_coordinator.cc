@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/input_digest.h"
 #include "core/tracking_error.h"
 #include "protocol/protocol_mode_wire.h"
 #include "protocol/report_message.h"
@@ -28,6 +29,8 @@ RepetitionCoordinator::RepetitionCoordinator(
       pending_(run.num_axes),
       reported_(run.num_axes, false),
       done_misses_(run.num_axes, 0),
+      done_digests_(run.num_axes, 0),
+      unlike_plant_(run.num_axes, 0),
       done_(std::move(recorded)) {
   if (static_cast<int>(done_.size()) > std::max(run_.repetitions, 0)) {
     throw std::invalid_argument("RepetitionCoordinator: " + std::to_string(done_.size()) +
@@ -68,8 +71,10 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
   const bool running = message.state == plant_status_t::RUNNING;
   const bool done = message.state == plant_status_t::DONE;
   if (done) {
-    if (message.num_axes == run_.num_axes && message.misses.size() == done_misses_.size()) {
+    if (message.num_axes == run_.num_axes && message.misses.size() == done_misses_.size() &&
+        message.applied_digest.size() == done_digests_.size()) {
       done_misses_ = message.misses;
+      done_digests_ = message.applied_digest;
     } else {
       ++ignored_.out_of_range;
       return;
@@ -106,6 +111,12 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
   std::optional<AxisRepetitionReport> checked = Checked(FromMessage(message));
   if (!checked || checked->misses() != done_misses_[axis]) {
     ++ignored_.rejected;
+    return;
+  }
+  // The inputs the agent says it used must be those the plant applied (its DONE's record).
+  if (static_cast<int64_t>(InputDigest::Of(checked->input)) != done_digests_[axis]) {
+    ++ignored_.rejected;
+    ++unlike_plant_[axis];
     return;
   }
   reported_[axis] = true;
@@ -176,7 +187,11 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
         if (!reported_[i] && now - phase_since_ >= options_.peer_timeout) {
           Fail("no report on " + AxisReportChannel(i) + " for rep " +
                std::to_string(rep_) + " within " + FormatSeconds(options_.peer_timeout) +
-               ": is axis_agent --axis " + std::to_string(i) + " running?");
+               (unlike_plant_[i] > 0
+                    ? ": refused " + std::to_string(unlike_plant_[i]) +
+                          " whose inputs are not those the plant applied (its DONE's record): "
+                          "a forged report, or an agent and a plant that disagree"
+                    : ": is axis_agent --axis " + std::to_string(i) + " running?"));
           return;
         }
       }

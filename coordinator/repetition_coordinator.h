@@ -127,6 +127,8 @@ class RepetitionCoordinator {
   std::vector<AxisRepetitionReport> pending_;  // this repetition's reports, by axis
   std::vector<bool> reported_;
   std::vector<int32_t> done_misses_;  // the plant's misses by axis, from its DONE(rep_)
+  std::vector<int64_t> done_digests_;  // the plant's record of each axis's inputs, likewise
+  std::vector<long> unlike_plant_;     // reports refused for inputs unlike that record, by axis
   std::vector<std::vector<AxisRepetitionReport>> done_;
   plant_status_t plant_status_{};
   std::string failure_;

@@ -33,6 +33,7 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       tables_(num_axes_),
       has_table_(num_axes_, false),
       misses_this_rep_(num_axes_, 0),
+      applied_digests_(num_axes_),
       restarts_by_axis_(num_axes_, 0) {
   if (options_.session != 0) coordinator_.Pin(options_.session);
   if (!(options_.time_scale >= 0.0) ||
@@ -199,7 +200,7 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
   if (!std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; })) return;
 
   if (k < plant_->steps()) {
-    plant_->Step(inputs_);
+    StepPlant();
     PublishStep(now);
   } else {
     state_ = plant_status_t::DONE;
@@ -333,6 +334,7 @@ void PlantEndpoint::StartRepetition(int rep, TimePoint now) {
   plant_->Reset();
   std::fill(axis_heard_.begin(), axis_heard_.end(), now);
   std::fill(misses_this_rep_.begin(), misses_this_rep_.end(), 0);
+  for (InputDigest& digest : applied_digests_) digest.Reset();
   switch (options_.mode) {
     case ProtocolMode::kLockstep:
       stage_ = Stage::kLockstep;
@@ -404,7 +406,7 @@ void PlantEndpoint::PlayStep() {
     applied_[i](k) = u;
     inputs_(i) = u;
   }
-  plant_->Step(inputs_);
+  StepPlant();
   RecordMeasurement();
   std::fill(answered_.begin(), answered_.end(), false);
 }
@@ -450,6 +452,11 @@ void PlantEndpoint::SendHistory(int axis) {
   outbox_.SendHistory(axis, history);
 }
 
+void PlantEndpoint::StepPlant() {
+  for (int i = 0; i < num_axes_; ++i) applied_digests_[i].Add(inputs_(i));
+  plant_->Step(inputs_);
+}
+
 std::int64_t PlantEndpoint::NewNonce() {
   std::int64_t nonce = 0;
   while (nonce == 0) nonce = static_cast<std::int64_t>(nonces_());
@@ -493,6 +500,12 @@ void PlantEndpoint::SendStatus() {
   status.restarts = restarts_;
   status.num_axes = num_axes_;
   status.misses.assign(misses_this_rep_.begin(), misses_this_rep_.end());
+  status.applied_digest.assign(num_axes_, 0);
+  if (state_ == plant_status_t::DONE) {
+    for (int i = 0; i < num_axes_; ++i) {
+      status.applied_digest[i] = static_cast<std::int64_t>(applied_digests_[i].value());
+    }
+  }
   status.total_misses = total_misses_;
   status.steps_timed = lateness_.count();
   status.lateness_p50 = lateness_.Quantile(0.5);

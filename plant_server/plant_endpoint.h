@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/input_digest.h"
 #include "core/lateness_stats.h"
 #include "core/protocol_mode.h"
 #include "protocol/coordinator_watch.h"
@@ -160,6 +161,8 @@ class PlantEndpoint {
   std::string WaitDescription(int axis) const;
   Duration period() const;
   void SendStatus();
+  // Applies inputs_ for one step, keeping the record of what each axis got.
+  void StepPlant();
   // A fresh non-zero nonce for an output or a history.
   std::int64_t NewNonce();
   // Whether `message` answers the output (or, for a history's ack, the history) this plant
@@ -193,6 +196,7 @@ class PlantEndpoint {
   std::vector<Eigen::VectorXd> tables_;                  // batch: each axis's table
   std::vector<bool> has_table_;
   std::vector<int> misses_this_rep_;
+  std::vector<InputDigest> applied_digests_;  // rep's inputs as applied, by axis
   int64_t total_misses_ = 0;
   LatenessStats lateness_;
 

@@ -39,7 +39,8 @@ void ExpectThrowsContaining(F f, const std::string& part) {
   }
 }
 
-std::vector<std::uint8_t> Encode(const auto& message) {
+template <class Msg>
+std::vector<std::uint8_t> Encode(const Msg& message) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(message.getEncodedSize()));
   EXPECT_EQ(message.encode(bytes.data(), 0, static_cast<int>(bytes.size())),
             static_cast<int>(bytes.size()));

@@ -17,6 +17,7 @@
 #include "axis_agent/agent_endpoint.h"
 #include "axis_agent/agent_store.h"
 #include "cli/study.h"
+#include "core/input_digest.h"
 #include "core/tracking_error.h"
 #include "plant_server/plant_endpoint.h"
 #include "protocol/outboxes.h"
@@ -44,7 +45,13 @@ struct RecordingOutbox : RepetitionCoordinator::Outbox {
   void SendRepetition(const repetition_t& m) override { sent.push_back(m); }
 };
 
-/// The plant's status for a run of `num_axes` axes, none of whose inputs was missed.
+/// The inputs Report() says axis `axis` got in repetition `rep` of p = `steps`.
+Eigen::VectorXd ReportedInput(int rep, int axis, int steps) {
+  return Eigen::VectorXd::Constant(steps, axis + rep);
+}
+
+/// The plant's status for a run of `num_axes` axes and p = 5, none of whose inputs was missed;
+/// a DONE carries the plant's record of the inputs Report() says.
 plant_status_t Status(int rep, int8_t state, int64_t session = kSession, int num_axes = 2) {
   plant_status_t m{};
   m.session = session;
@@ -52,6 +59,12 @@ plant_status_t Status(int rep, int8_t state, int64_t session = kSession, int num
   m.state = state;
   m.num_axes = num_axes;
   m.misses.assign(num_axes, 0);
+  m.applied_digest.assign(num_axes, 0);
+  if (state == plant_status_t::DONE) {
+    for (int i = 0; i < num_axes; ++i) {
+      m.applied_digest[i] = static_cast<int64_t>(InputDigest::Of(ReportedInput(rep, i, 5)));
+    }
+  }
   return m;
 }
 
@@ -68,7 +81,7 @@ axis_report_t Report(int rep, int axis, double max_abs_error, int steps,
   const ErrorNorms norms = ErrorNormsOf(TrackingError(r.desired, r.output));
   r.max_abs_error = norms.max_abs;
   r.rms_error = norms.rms;
-  r.input = Eigen::VectorXd::Constant(steps, axis + rep);
+  r.input = ReportedInput(rep, axis, steps);
   return ToMessage(r, session);
 }
 
@@ -195,6 +208,21 @@ TEST_F(CoordinatorTest, RecordsAReportsMissesOnlyWhenThePlantCountedThem) {
   EXPECT_EQ(progress_[0][0].misses(), 0);
   EXPECT_EQ(progress_[0][1].misses(), 2);
   EXPECT_EQ(progress_[0][1].held, (std::vector<std::int8_t>{0, 1, 0, 1, 0}));
+}
+
+TEST_F(CoordinatorTest, RefusesAReportWhoseInputsAreNotThoseThePlantApplied) {
+  auto c = Make(1);
+  c->OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+  c->OnReport(0, Report(1, 0, 0.5, 5), t0_);
+  axis_report_t unlike = Report(1, 1, 0.25, 5);
+  unlike.input[3] = std::nextafter(unlike.input[3], 1e9);  // one bit off the plant's record
+  c->OnReport(1, unlike, t0_);
+  EXPECT_EQ(c->ignored().rejected, 1);
+  EXPECT_TRUE(progress_.empty()) << "written as a result";
+  // Never recorded: the coordinator waits for a report it can check, then says why it failed.
+  c->OnTimer(t0_ + seconds(11));
+  EXPECT_NE(c->failure().find("AXIS1_REPORT"), std::string::npos) << c->failure();
+  EXPECT_NE(c->failure().find("not those the plant applied"), std::string::npos) << c->failure();
 }
 
 TEST_F(CoordinatorTest, AnnouncesTheRunsModeInEveryRepetitionMessage) {

@@ -31,13 +31,14 @@ struct WireBounds<axis_input_t> : wire::FixedSize<axis_input_t> {};
 constexpr std::uint64_t kTrailer = AuthTrailer::kSize;
 
 /// plant_status_t: utime, session, rep, step, state, ignored, retransmissions, restarts;
-/// num_axes, misses[num_axes] (int32); total_misses, steps_timed, 3 doubles, overruns; auth.
+/// num_axes, misses[num_axes] (int32) and applied_digest[num_axes] (int64); total_misses,
+/// steps_timed, 3 doubles, overruns; auth.
 template <>
 struct WireBounds<plant_status_t> {
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<plant_status_t>(data, size) && w.Fixed(8 + 8 + 4 + 4 + 1 + 8 + 8 + 8) &&
-           w.Counted(4) && w.Fixed(8 + 8 + 3 * 8 + 8 + kTrailer) && w.AtEnd();
+           w.Counted(4 + 8) && w.Fixed(8 + 8 + 3 * 8 + 8 + kTrailer) && w.AtEnd();
   }
 };
 

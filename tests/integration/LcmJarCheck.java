@@ -82,6 +82,7 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
     boolean same = (actual instanceof double[]) ? Arrays.equals((double[]) actual, (double[]) value)
                  : (actual instanceof byte[]) ? Arrays.equals((byte[]) actual, (byte[]) value)
                  : (actual instanceof int[]) ? Arrays.equals((int[]) actual, (int[]) value)
+                 : (actual instanceof long[]) ? Arrays.equals((long[]) actual, (long[]) value)
                  : actual.equals(value);
     if (same) return null;
     return field + " = " + shown(actual) + ", expected " + shown(value);
@@ -91,6 +92,7 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
     if (value instanceof double[]) return Arrays.toString((double[]) value);
     if (value instanceof byte[]) return Arrays.toString((byte[]) value);
     if (value instanceof int[]) return Arrays.toString((int[]) value);
+    if (value instanceof long[]) return Arrays.toString((long[]) value);
     return String.valueOf(value);
   }
 
@@ -107,6 +109,7 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
       fields = new Object[][] {{"session", 4242L}, {"step", 7}, {"state", (byte) 1},
                                {"ignored_messages", 3L}, {"retransmissions", 5L},
                                {"num_axes", 2}, {"misses", new int[] {4, 0}},
+                               {"applied_digest", new long[] {11L, -12L}},
                                {"total_misses", 9L}, {"lateness_p99", 2.5e-5}, {"overruns", 1L}};
     } else if (channel.endsWith("_TABLE")) {
       fields = new Object[][] {{"session", 4242L}, {"num_inputs", 2},
@@ -119,10 +122,10 @@ public class LcmJarCheck implements lcm.lcm.LCMSubscriber {
                                {"held", new byte[] {0, 1}}};
     } else if (channel.endsWith("_OUTPUT")) {
       fields = new Object[][] {{"session", 4242L}, {"step", 10 + axis}, {"position", 0.5 + axis},
-                               {"velocity", -0.25}};
+                               {"velocity", -0.25}, {"nonce", 30L + axis}};
     } else if (channel.endsWith("_INPUT")) {
       fields = new Object[][] {{"session", 4242L}, {"step", 20 + axis}, {"u", 1.5 + axis},
-                               {"restart", (byte) 0}};
+                               {"restart", (byte) 0}, {"answers", 30L + axis}};
     } else {
       fields = new Object[][] {{"session", 4242L}, {"axis", axis}, {"max_abs_error", 0.25},
                                {"rms_error", 0.125}, {"num_samples", 3},

@@ -38,8 +38,9 @@ namespace {
 // max_abs_error 0.25, rms_error 0.125, desired {0, 0.5, 1}, output {0, 0.25, 0.75},
 // input {i, -i}, held {0, 1}; axis_table_t: input {0.5 + i, -0.5}; axis_history_t: position
 // {0, 0.25 + i, 0.75}, velocity {0, 1, 2}, input {i, i}, held {0, 1}. repetition_t also has
-// sample_time 0.01 and mode REALTIME; plant_status_t num_axes 2, misses {4, 0}, total_misses 9,
-// lateness_p99 2.5e-5, overruns 1.
+// sample_time 0.01 and mode REALTIME; plant_status_t num_axes 2, misses {4, 0}, applied_digest
+// {11, -12}, total_misses 9, lateness_p99 2.5e-5, overruns 1; axis_output_t nonce 30 + i and
+// axis_input_t answers 30 + i.
 constexpr std::int64_t kSession = 4242;
 
 struct Options {
@@ -102,6 +103,7 @@ void PublishRound(LcmBus& node, int round, int axes) {
   status.retransmissions = 5;
   status.num_axes = 2;
   status.misses = {4, 0};
+  status.applied_digest = {11, -12};
   status.total_misses = 9;
   status.lateness_p99 = 2.5e-5;
   status.overruns = 1;
@@ -113,6 +115,7 @@ void PublishRound(LcmBus& node, int round, int axes) {
     output.session = kSession;
     output.rep = round;
     output.step = 10 + i;
+    output.nonce = 30 + i;
     output.position = 0.5 + i;
     output.velocity = -0.25;
     node.Publish(AxisOutputChannel(i), output);
@@ -122,6 +125,7 @@ void PublishRound(LcmBus& node, int round, int axes) {
     input.session = kSession;
     input.rep = round;
     input.step = 20 + i;
+    input.answers = 30 + i;
     input.u = 1.5 + i;
     input.restart = 0;
     node.Publish(AxisInputChannel(i), input);
