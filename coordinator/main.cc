@@ -72,6 +72,9 @@ int Main(int argc, char** argv) {
     BusCoordinatorOutbox outbox(bus);
     RepetitionCoordinator::Options options;
     options.peer_timeout = common.peer_timeout();
+    // Every repetition is on disk (journal, CSVs) once recorded: memory keeps only what the
+    // plots draw, so a long run's stays flat.
+    options.whole_repetitions = config.plot_repetitions;
     RepetitionCoordinator::Run run;
     run.session = common.session;  // 0: the journal's, or a new one
     run.num_axes = config.num_axes;

@@ -125,7 +125,23 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
 
   done_.push_back(pending_);
   if (on_repetition_) on_repetition_(done_.back());
+  if (done_.size() >= 2) KeepWholeOnlyWhatIsPlotted(done_[done_.size() - 2]);
   Advance(now);
+}
+
+void RepetitionCoordinator::KeepWholeOnlyWhatIsPlotted(
+    std::vector<AxisRepetitionReport>& reports) const {
+  if (!options_.whole_repetitions || reports.empty()) return;
+  const int rep = reports.front().rep;
+  const std::vector<int>& whole = *options_.whole_repetitions;
+  if (rep == 1 || std::find(whole.begin(), whole.end(), rep) != whole.end()) return;
+  for (AxisRepetitionReport& r : reports) {
+    r.desired.resize(0);
+    r.output.resize(0);
+    r.input.resize(0);
+    r.held.clear();
+    r.held.shrink_to_fit();
+  }
 }
 
 void RepetitionCoordinator::Advance(TimePoint now) {

@@ -47,6 +47,11 @@ class RepetitionCoordinator {
     Duration heartbeat = std::chrono::milliseconds(50);
     Duration peer_timeout = std::chrono::seconds(10);
     int stop_repeats = 5;
+    /// When set, repetitions() keeps whole (samples, inputs, held flags) only repetition 1,
+    /// these and the latest; of the others only rep, axis, max|e| and rms, what the final
+    /// plots need. Once each repetition is persisted (OnRepetition), its samples need not stay
+    /// in memory: a long run's memory then stays flat. Unset: every repetition whole.
+    std::optional<std::vector<int>> whole_repetitions;
   };
 
   struct Run {
@@ -95,6 +100,7 @@ class RepetitionCoordinator {
   bool finished() const { return phase_ == Phase::kFinished || !failure_.empty(); }
   const std::string& failure() const { return failure_; }
   /// Every completed repetition's reports, [rep-1][axis].
+  /// Every recorded repetition's reports (see Options::whole_repetitions).
   const std::vector<std::vector<AxisRepetitionReport>>& repetitions() const { return done_; }
   const IgnoredMessages& ignored() const { return ignored_; }
   /// The plant's last status (its own counters), for the summary at exit.
@@ -109,6 +115,8 @@ class RepetitionCoordinator {
   // After repetition rep_ is recorded (done_.back()): STOPPING when it ends the run, else
   // STARTING(rep_ + 1).
   void Advance(TimePoint now);
+  // Options::whole_repetitions: drops a no longer latest repetition's samples unless plotted.
+  void KeepWholeOnlyWhatIsPlotted(std::vector<AxisRepetitionReport>& reports) const;
   void Publish(int8_t phase);
   void Enter(Phase phase, TimePoint now);
   void Fail(const std::string& why);

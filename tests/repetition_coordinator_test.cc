@@ -225,6 +225,35 @@ TEST_F(CoordinatorTest, RefusesAReportWhoseInputsAreNotThoseThePlantApplied) {
   EXPECT_NE(c->failure().find("not those the plant applied"), std::string::npos) << c->failure();
 }
 
+TEST_F(CoordinatorTest, KeepsWholeOnlyTheFirstThePlottedAndTheLatestRepetitions) {
+  RepetitionCoordinator::Run run{kSession, 2, 5, 6, 0.0};
+  RepetitionCoordinator::Options options;
+  options.whole_repetitions = std::vector<int>{3};
+  std::vector<std::vector<AxisRepetitionReport>> seen;  // as persisted, before any slimming
+  RepetitionCoordinator c(
+      run, outbox_, options,
+      [&](const std::vector<AxisRepetitionReport>& r) { seen.push_back(r); }, t0_);
+  for (int rep = 1; rep <= 6; ++rep) {
+    c.OnPlantStatus(Status(rep, plant_status_t::DONE), t0_);
+    c.OnReport(0, Report(rep, 0, 0.5 / rep, 5), t0_);
+    c.OnReport(1, Report(rep, 1, 0.25 / rep, 5), t0_);
+  }
+  ASSERT_EQ(c.repetitions().size(), 6u);
+  for (int rep = 1; rep <= 6; ++rep) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const AxisRepetitionReport& kept = c.repetitions()[rep - 1][axis];
+      const AxisRepetitionReport& whole = seen[rep - 1][axis];
+      EXPECT_EQ(whole.output.size(), 6) << "the callback got it whole";
+      EXPECT_EQ(kept.max_abs_error, whole.max_abs_error);
+      EXPECT_EQ(kept.rms_error, whole.rms_error);
+      EXPECT_EQ(kept.rep, rep);
+      const bool plotted = rep == 1 || rep == 3 || rep == 6;
+      EXPECT_EQ(kept.output.size(), plotted ? 6 : 0) << "rep " << rep;
+      if (plotted) EXPECT_EQ(kept.output, whole.output);
+    }
+  }
+}
+
 TEST_F(CoordinatorTest, AnnouncesTheRunsModeInEveryRepetitionMessage) {
   RepetitionCoordinator::Run run{kSession, 2, 5, 1, 0.0, 0.02, ProtocolMode::kRealtime};
   RepetitionCoordinator c(run, outbox_, RepetitionCoordinator::Options{}, {}, t0_);
