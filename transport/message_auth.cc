@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "transport/wire_bounds.h"
+
 namespace dlc {
 namespace {
 
@@ -19,12 +21,6 @@ void PutBigEndian(std::uint8_t* out, std::uint64_t value, int bytes) {
     out[i] = static_cast<std::uint8_t>(value & 0xff);
     value >>= 8;
   }
-}
-
-std::uint64_t GetBigEndian(const std::uint8_t* in, int bytes) {
-  std::uint64_t value = 0;
-  for (int i = 0; i < bytes; ++i) value = (value << 8) | in[i];
-  return value;
 }
 
 // HMAC-SHA256 over the channel's name, a 0 byte (names have none), then the signed bytes.
@@ -55,11 +51,12 @@ static_assert(crypto_sign_SECRETKEYBYTES == sizeof(SigningSecret), "Ed25519 secr
 static_assert(crypto_sign_PUBLICKEYBYTES == sizeof(SigningPublic), "Ed25519 public size");
 
 AuthTrailer AuthTrailer::Read(const std::uint8_t* data, std::size_t size) {
-  const std::uint8_t* t = data + size - kSize;
+  // LCM's big-endian fields, read as the wire bounds read them.
+  const std::size_t at = size - kSize;
   AuthTrailer trailer;
-  trailer.key_set = static_cast<std::int64_t>(GetBigEndian(t, 8));
-  trailer.signer = static_cast<std::int32_t>(GetBigEndian(t + 8, 4));
-  trailer.counter = static_cast<std::int64_t>(GetBigEndian(t + 12, 8));
+  trailer.key_set = wire::ReadInt64(data, at);
+  trailer.signer = wire::ReadInt32(data, at + 8);
+  trailer.counter = wire::ReadInt64(data, at + 12);
   return trailer;
 }
 
