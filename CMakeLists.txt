@@ -61,6 +61,7 @@ endfunction()
 # to the protocol; the programs join an endpoint to a bus.
 add_subdirectory(lcmtypes)      # message definitions (generated C++, Java jar)
 add_subdirectory(core)          # trajectories, scenarios, lifted analysis, shared values
+add_subdirectory(plot)          # figures drawn in-process (SVG), rasterized on request (PNG)
 add_subdirectory(transport)     # the bus interface, in-memory and LCM buses, netns
 add_subdirectory(protocol)      # channels, session watch, report wire form, outboxes, wiring
 add_subdirectory(plant_server)  # plant models; the plant endpoint and plant_server

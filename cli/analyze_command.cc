@@ -19,6 +19,8 @@
 #include "core/plant_types.h"
 #include "core/tracking_error.h"
 #include "plant_server/plant.h"
+#include "plot/figure.h"
+#include "plot/figure_file.h"
 
 namespace dlc {
 namespace {
@@ -53,85 +55,49 @@ std::string Fixed(const char* format, double value) {
 
 // B(k) entries against k (paper Figs. 6-7).
 std::string PlotInputMatrix(const SampledLinearModel& model, const fs::path& dir,
-                            const std::string& title) {
-  const fs::path data = dir / "input_matrix.dat";
-  const fs::path script = dir / "input_matrix.gp";
-  const fs::path png = dir / "input_matrix.png";
+                            const std::string& title, PlotFormat format) {
   const int n = model.num_states(), m = model.num_axes();
-  std::ofstream out(data);
-  out << "# k";
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < m; ++i) out << " B[" << j << "," << i << "]";
-  out << "\n";
-  for (int k = 0; k < model.steps(); ++k) {
-    out << k;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < m; ++i) out << ' ' << Fixed("%.17g", model.B[k](j, i));
-    out << "\n";
-  }
-  out.close();
-  if (!out) throw std::runtime_error(data.string() + ": write failed");
-
-  std::ofstream gp(script);
-  gp << "set terminal pngcairo size 900,600 font 'Sans,10'\n"
-     << "set output " << GnuplotQuoted(png.string()) << "\n"
-     << "set title " << GnuplotQuoted(title + ": entries of B(k)") << " noenhanced\n"
-     << "set xlabel 'time step k'\nset ylabel 'B(k)[state, input]' noenhanced\nset grid\n"
-     << "set key outside right noenhanced\nplot ";
+  PlotPanel panel;
+  panel.x_label = "time step k";
+  panel.y_label = "B(k)[state, input]";
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < m; ++i) {
-      const int column = 2 + j * m + i;
-      if (column > 2) gp << ", \\\n     ";
-      gp << GnuplotQuoted(data.string()) << " using 1:" << column
-         << " with linespoints pt 7 ps 0.6 title 'B[" << j << "," << i << "]'";
+      PlotSeries series{"B[" + std::to_string(j) + "," + std::to_string(i) + "]", {}, {}};
+      for (int k = 0; k < model.steps(); ++k) {
+        series.x.push_back(k);
+        series.y.push_back(model.B[k](j, i));
+      }
+      panel.series.push_back(std::move(series));
     }
   }
-  gp << "\n";
-  gp.close();
-  if (!gp) throw std::runtime_error(script.string() + ": write failed");
-  RunGnuplot(script.string(), (dir / "input_matrix.log").string());
-  return png.string();
+  Figure figure;
+  figure.title = title + ": entries of B(k)";
+  figure.panels.push_back(std::move(panel));
+  return WriteFigure(figure, (dir / "input_matrix").string(), format);
 }
 
 // Eigenvalues of A(k) against k (paper Figs. 8-9): real parts above, imaginary parts below.
 std::string PlotStepEigenvalues(const Eigen::MatrixXcd& eigenvalues, const fs::path& dir,
-                                const std::string& title) {
-  const fs::path data = dir / "step_eigenvalues.dat";
-  const fs::path script = dir / "step_eigenvalues.gp";
-  const fs::path png = dir / "step_eigenvalues.png";
+                                const std::string& title, PlotFormat format) {
   const int n = static_cast<int>(eigenvalues.cols());
-  std::ofstream out(data);
-  out << "# k re_0..re_" << n - 1 << " im_0..im_" << n - 1 << "\n";
-  for (int k = 0; k < eigenvalues.rows(); ++k) {
-    const auto sorted = SortedEigenvalues(eigenvalues, k);
-    out << k;
-    for (const auto& value : sorted) out << ' ' << Fixed("%.17g", value.real());
-    for (const auto& value : sorted) out << ' ' << Fixed("%.17g", value.imag());
-    out << "\n";
-  }
-  out.close();
-  if (!out) throw std::runtime_error(data.string() + ": write failed");
-
-  std::ofstream gp(script);
-  gp << "set terminal pngcairo size 900,700 font 'Sans,10'\n"
-     << "set output " << GnuplotQuoted(png.string()) << "\n"
-     << "set multiplot layout 2,1 title " << GnuplotQuoted(title + ": eigenvalues of A(k)")
-     << " noenhanced\nset grid\nset key outside right\n";
+  Figure figure;
+  figure.title = title + ": eigenvalues of A(k)";
+  figure.height = 700;
   for (int part = 0; part < 2; ++part) {
-    gp << (part == 0 ? "set ylabel 'Re'\nunset xlabel\n" : "set ylabel 'Im'\nset xlabel 'time step k'\n")
-       << "plot ";
-    for (int c = 0; c < n; ++c) {
-      if (c > 0) gp << ", \\\n     ";
-      gp << GnuplotQuoted(data.string()) << " using 1:" << 2 + part * n + c
-         << " with linespoints pt 7 ps 0.6 title 'λ" << c << "'";
+    PlotPanel panel;
+    panel.y_label = part == 0 ? "Re" : "Im";
+    if (part == 1) panel.x_label = "time step k";
+    for (int c = 0; c < n; ++c) panel.series.push_back({"λ" + std::to_string(c), {}, {}});
+    for (int k = 0; k < eigenvalues.rows(); ++k) {
+      const auto sorted = SortedEigenvalues(eigenvalues, k);
+      for (int c = 0; c < n; ++c) {
+        panel.series[c].x.push_back(k);
+        panel.series[c].y.push_back(part == 0 ? sorted[c].real() : sorted[c].imag());
+      }
     }
-    gp << "\n";
+    figure.panels.push_back(std::move(panel));
   }
-  gp << "unset multiplot\n";
-  gp.close();
-  if (!gp) throw std::runtime_error(script.string() + ": write failed");
-  RunGnuplot(script.string(), (dir / "step_eigenvalues.log").string());
-  return png.string();
+  return WriteFigure(figure, (dir / "step_eigenvalues").string(), format);
 }
 
 }  // namespace
@@ -352,8 +318,8 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
                        {"max_coupling_ratio", row.max_coupling_ratio}});
     }
     out["sample_time_sweep"] = sweep;
-    written.push_back(PlotInputMatrix(model, dir, title));
-    written.push_back(PlotStepEigenvalues(eigenvalues, dir, title));
+    written.push_back(PlotInputMatrix(model, dir, title, loaded.plot_format));
+    written.push_back(PlotStepEigenvalues(eigenvalues, dir, title, loaded.plot_format));
   }
 
   const std::string json_path = (dir / "analysis.json").string();
@@ -362,7 +328,7 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
   json_file.close();
   if (!json_file) throw std::runtime_error(json_path + ": cannot write");
   std::cout << "wrote " << json_path << "\n";
-  for (const std::string& png : written) std::cout << "wrote " << png << "\n";
+  for (const std::string& plot : written) std::cout << "wrote " << plot << "\n";
   std::cout << std::flush;
 }
 

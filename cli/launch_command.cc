@@ -215,7 +215,7 @@ int RunLaunch(const LaunchOptions& options) {
   const bool recorded = StopRecorder(recorder);
   if (result == 0) {
     std::cout << "dlc launch: results in " << out.string() << " (errors.csv, history.csv, plant_stats.csv"
-              << (options.plots ? ", *.png); " : "); ")
+              << (options.plots ? ", the plots); " : "); ")
               << "logs in " << logs.string() << std::endl;
     if (!lcm_log.empty() && recorded) {
       std::cout << "dlc launch: LCM log of every channel in " << lcm_log.string()

@@ -14,7 +14,7 @@ struct LaunchOptions {
   /// When not empty, the real `lcm-logger` records every channel of the run to this file: it
   /// starts (and is subscribed) before any dlc process and stops (SIGINT) after the last one.
   std::string lcm_log;
-  /// False (--no-plots): the coordinator writes only the CSVs and runs no gnuplot.
+  /// False (--no-plots): the coordinator writes only the CSVs.
   bool plots = true;
   /// > 0: plant_server --realtime-priority (SCHED_FIFO, locked memory) for a clocked plant.
   int realtime_priority = 0;

@@ -37,9 +37,10 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                              " repetitions done are in errors.csv and history.csv)");
   }
   if (!plots) return;
-  for (const std::string& png : WritePlots(record, scenario.plot_repetitions, out_dir,
-                                           StudyTitle(scenario.name, overrides))) {
-    std::cout << "wrote " << png << "\n";
+  for (const std::string& plot : WritePlots(record, scenario.plot_repetitions, out_dir,
+                                            StudyTitle(scenario.name, overrides),
+                                            scenario.plot_format)) {
+    std::cout << "wrote " << plot << "\n";
   }
   std::cout << std::flush;
 }

@@ -54,8 +54,9 @@ install(FILES ${PROJECT_BINARY_DIR}/dlcConfig.cmake ${PROJECT_BINARY_DIR}/dlcCon
 
 # --- CPack: one Debian package, dlc --------------------------------------------------------------
 # Depends: the packages of the shared libraries the programs link (readelf -d build/bin/* and
-# dpkg -S; tests/package/deb_unpacks_and_runs.sh checks every one is named) and gnuplot, which
-# `dlc simulate` runs for its plots. The headers, static libraries and CMake package are in the
+# dpkg -S; tests/package/deb_unpacks_and_runs.sh checks every one is named). The plots are drawn
+# in-process (SVG); librsvg2-bin's rsvg-convert, recommended, rasterizes them for
+# plots.format: png. The headers, static libraries and CMake package are in the
 # same package; building against them needs the -dev packages in Suggests.
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME dlc)
@@ -79,12 +80,13 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 # (GLIBC_2.34 and GLIBCXX_3.4.29 are the newest symbol versions they use: objdump -T.)
 set(dlc_deb_depends "libc6 (>= 2.34)" "libstdc++6 (>= 11)" "libgcc-s1 (>= 3.0)" "liblcm1 (>= 1.3.1)"
-                    "libyaml-cpp0.7 (>= 0.7.0)" "libsodium23 (>= 1.0.18)" "gnuplot-nox | gnuplot")
+                    "libyaml-cpp0.7 (>= 0.7.0)" "libsodium23 (>= 1.0.18)")
 if(TARGET nfqueue_delay)
   list(APPEND dlc_deb_depends "libnetfilter-queue1 (>= 1.0)")
 endif()
 list(JOIN dlc_deb_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "liblcm-bin")  # lcm-logger, for dlc launch --lcm-log
+# lcm-logger, for dlc launch --lcm-log; rsvg-convert, for plots.format: png.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "liblcm-bin, librsvg2-bin")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "liblcm-dev, libglib2.0-dev, libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, libcli11-dev, libsodium-dev, pkg-config, liblcm-java")
 include(CPack)

@@ -3,7 +3,7 @@
 //
 // Says when each repetition starts and ends, collects the agents' reports, prints one progress
 // line per repetition and writes DIR/errors.csv, DIR/history.csv and the plots, like
-// `dlc simulate` (with --no-plots only the CSVs, and gnuplot is not needed). Knows nothing of
+// `dlc simulate` (with --no-plots only the CSVs). Knows nothing of
 // dynamics or learning (see repetition_coordinator.h).
 //
 // Crash-proof: each repetition's reports go to DIR/coordinator.journal (durably) and its rows
@@ -168,7 +168,7 @@ int Main(int argc, char** argv) {
     if (no_plots) return 0;
     // The same title as dlc simulate's plots.
     for (const std::string& plot :
-         WritePlots(record, config.plot_repetitions, out_dir, config.title)) {
+         WritePlots(record, config.plot_repetitions, out_dir, config.title, config.plot_format)) {
       std::cout << "plot: " << plot << '\n';
     }
     return 0;

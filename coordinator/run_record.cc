@@ -1,60 +1,24 @@
 #include "coordinator/run_record.h"
 
 #include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/durable_file.h"
 #include "core/text_buffer.h"
+#include "plot/figure.h"
+#include "plot/figure_file.h"
 
 namespace dlc {
 namespace {
 
 namespace fs = std::filesystem;
-
-void WriteText(const std::string& text, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed");
-}
-
-// A shell word: single quotes, a quote written as '\''.
-std::string ShellQuoted(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "'";
-}
-
-const char* kGnuplotMissing = "gnuplot not found: apt-get install gnuplot-nox";
-
-bool GnuplotOnPath() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return false;
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) dir = ".";
-    if (::access((fs::path(dir) / "gnuplot").c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
 
 // The repetitions that exist in the record, in the order asked, without duplicates; when none
 // are asked for (or none exist), the first and the last.
@@ -73,129 +37,52 @@ std::vector<int> ChosenRepetitions(const RunRecord& record, const std::vector<in
   return chosen;
 }
 
-// Error e(k) = y*(k) − y(k), k = 0..p, of one axis in one repetition.
-Eigen::VectorXd ErrorHistory(const AxisRepetitionReport& report) {
-  return report.desired - report.output;
+// error_history_axis<axis>: e(k) = y*(k) - y(k) of each chosen repetition against t.
+Figure ErrorHistoryFigure(const RunRecord& record, const std::vector<int>& chosen, int axis,
+                          const std::string& title) {
+  PlotPanel panel;
+  panel.x_label = "t [s]";
+  panel.y_label = "error y* - y";
+  for (int rep : chosen) {
+    const AxisRepetitionReport& report = record.repetitions[rep - 1][axis];
+    const Eigen::VectorXd error = report.desired - report.output;
+    PlotSeries series{"rep " + std::to_string(rep), {}, {}};
+    series.x.resize(error.size());
+    for (Eigen::Index k = 0; k < error.size(); ++k) series.x[k] = k * record.sample_time;
+    series.y.assign(error.data(), error.data() + error.size());
+    panel.series.push_back(std::move(series));
+  }
+  Figure figure;
+  figure.title = title + " - axis " + std::to_string(axis) + ": error e(k)";
+  figure.panels.push_back(std::move(panel));
+  return figure;
 }
 
-// Once at the top of the one script: `reset` between plots keeps the terminal and the output.
-const char* kTerminal = "set terminal pngcairo size 900,600 enhanced font 'Sans,10'\n";
-
-// Writes the data of error_history_axis<axis>.png, appends its plot to `script` and returns
-// the PNG's path.
-std::string AddErrorHistoryPlot(const RunRecord& record, const std::vector<int>& chosen, int axis,
-                                const fs::path& dir, const std::string& title,
-                                std::ostringstream& script) {
-  const std::string stem = "error_history_axis" + std::to_string(axis);
-  const fs::path data = dir / (stem + ".dat");
-  const fs::path png = dir / (stem + ".png");
-
-  // Columns: t, then e(k) of each chosen repetition.
-  const int p = static_cast<int>(record.repetitions.front()[axis].desired.size()) - 1;
-  TextBuffer out;
-  out << "# t";
-  for (int rep : chosen) out << " rep" << rep;
-  out << '\n';
-  std::vector<Eigen::VectorXd> errors;
-  for (int rep : chosen) errors.push_back(ErrorHistory(record.repetitions[rep - 1][axis]));
-  for (int k = 0; k <= p; ++k) {
-    out << k * record.sample_time;
-    for (const Eigen::VectorXd& e : errors) out << ' ' << e(k);
-    out << '\n';
-  }
-  WriteText(out.str(), data.string());
-
-  script << "reset\nset output " << GnuplotQuoted(png.string()) << "\n"
-         << "set title "
-         << GnuplotQuoted(title + " - axis " + std::to_string(axis) + ": error e(k)")
-         << " noenhanced\n"
-         << "set xlabel 't [s]'\nset ylabel 'error y* - y'\nset grid\nset key outside right\n"
-         << "plot ";
-  for (size_t c = 0; c < chosen.size(); ++c) {
-    if (c > 0) script << ", \\\n     ";
-    script << GnuplotQuoted(data.string()) << " using 1:" << c + 2
-           << " with linespoints pt 7 ps 0.5 title 'rep " << chosen[c] << "'";
-  }
-  script << "\n";
-  return png.string();
-}
-
-// Writes the data of error_per_repetition.png, appends its plot to `script` and returns the
-// PNG's path.
-std::string AddErrorPerRepetitionPlot(const RunRecord& record, const fs::path& dir,
-                                      const std::string& title, std::ostringstream& script) {
-  const std::string stem = "error_per_repetition";
-  const fs::path data = dir / (stem + ".dat");
-  const fs::path png = dir / (stem + ".png");
-
-  // Columns: rep, then max_abs_error of each axis.
-  TextBuffer out;
-  out << "# rep";
-  for (int axis = 0; axis < record.num_axes; ++axis) out << " axis" << axis;
-  out << '\n';
-  for (size_t r = 0; r < record.repetitions.size(); ++r) {
-    out << r + 1;
-    for (const AxisRepetitionReport& report : record.repetitions[r]) {
-      out << ' ' << report.max_abs_error;
-    }
-    out << '\n';
-  }
-  WriteText(out.str(), data.string());
-
-  script << "reset\nset output " << GnuplotQuoted(png.string()) << "\n"
-         << "set title " << GnuplotQuoted(title + ": max |e| per repetition") << " noenhanced\n"
-         << "set xlabel 'repetition'\nset ylabel 'max_k |e(k)|' noenhanced\n"
-         << "set logscale y\nset format y '10^{%L}'\nset grid\nset key top right\n"
-         << "set xrange [0.5:" << record.repetitions.size() + 0.5 << "]\n"
-         << "plot ";
+// error_per_repetition: max |e| of each axis against the repetition, on a log scale (exact
+// zeros, which have no logarithm, are left out).
+Figure ErrorPerRepetitionFigure(const RunRecord& record, const std::string& title) {
+  PlotPanel panel;
+  panel.x_label = "repetition";
+  panel.y_label = "max_k |e(k)|";
+  panel.y_scale = PlotScale::kLog;
+  panel.x_min = 0.5;
+  panel.x_max = record.repetitions.size() + 0.5;
   for (int axis = 0; axis < record.num_axes; ++axis) {
-    if (axis > 0) script << ", \\\n     ";
-    // Exact zeros have no logarithm: leave them out rather than fail.
-    script << GnuplotQuoted(data.string()) << " using 1:($" << axis + 2 << " > 0 ? $"
-           << axis + 2 << " : 1/0) with linespoints pt 7 ps 0.6 title 'axis " << axis << "'";
+    PlotSeries series{"axis " + std::to_string(axis), {}, {}};
+    for (size_t r = 0; r < record.repetitions.size(); ++r) {
+      series.x.push_back(static_cast<double>(r + 1));
+      series.y.push_back(record.repetitions[r][axis].max_abs_error);
+    }
+    panel.series.push_back(std::move(series));
   }
-  script << "\n";
-  return png.string();
-}
-
-// The last line of gnuplot's messages that says something: gnuplot stops at the first error,
-// which it prints last, after any warnings, as "<script>" line <n>: <what>.
-std::string LastMessage(const std::string& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t^") != std::string::npos) last = line;
-  }
-  return last;
+  Figure figure;
+  figure.title = title + ": max |e| per repetition";
+  figure.legend = LegendPlace::kInsideTopRight;
+  figure.panels.push_back(std::move(panel));
+  return figure;
 }
 
 }  // namespace
-
-std::string GnuplotQuoted(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) {
-    quoted += c;
-    if (c == '\'') quoted += '\'';
-  }
-  return quoted + "'";
-}
-
-void RunGnuplot(const std::string& script, const std::string& log) {
-  if (!GnuplotOnPath()) {
-    throw std::runtime_error(kGnuplotMissing);
-  }
-  const std::string command =
-      "gnuplot " + ShellQuoted(script) + " > " + ShellQuoted(log) + " 2>&1";
-  const int status = std::system(command.c_str());
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("gnuplot failed on " + script + " (see " + log +
-                             "): " + LastMessage(log));
-  }
-  std::error_code ignored;
-  if (fs::is_regular_file(log, ignored) && fs::file_size(log, ignored) == 0) {
-    fs::remove(log, ignored);  // nothing to read: don't leave an empty file behind
-  }
-}
 
 namespace {
 
@@ -332,31 +219,21 @@ void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path) {
 }
 
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
-                                    const std::string& dir, const std::string& title) {
+                                    const std::string& dir, const std::string& title,
+                                    PlotFormat format) {
   if (record.repetitions.empty()) {
     throw std::invalid_argument("WritePlots: the record has no repetitions to plot");
   }
-  if (!GnuplotOnPath()) throw std::runtime_error(kGnuplotMissing);
   fs::create_directories(dir);
   const std::vector<int> chosen = ChosenRepetitions(record, repetitions);
-  // One script, one gnuplot process for every plot: starting gnuplot (its libraries, cairo's
-  // fonts) costs about twice what drawing one plot does (README, Benchmarks), so a process per
-  // plot paid that start m + 1 times.
-  std::ostringstream script;
-  script << kTerminal;
   std::vector<std::string> written;
   for (int axis = 0; axis < record.num_axes; ++axis) {
-    written.push_back(AddErrorHistoryPlot(record, chosen, axis, dir, title, script));
+    written.push_back(WriteFigure(ErrorHistoryFigure(record, chosen, axis, title),
+                                  (fs::path(dir) / ("error_history_axis" + std::to_string(axis))).string(),
+                                  format));
   }
-  written.push_back(AddErrorPerRepetitionPlot(record, dir, title, script));
-  script << "unset output\n";  // closes, and so completes, the last PNG
-  const fs::path script_path = fs::path(dir) / "plots.gp";
-  WriteText(script.str(), script_path.string());
-  try {
-    RunGnuplot(script_path.string(), (fs::path(dir) / "plots.log").string());
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(std::string(e.what()) + "; --no-plots leaves the plots out");
-  }
+  written.push_back(WriteFigure(ErrorPerRepetitionFigure(record, title),
+                                (fs::path(dir) / "error_per_repetition").string(), format));
   return written;
 }
 

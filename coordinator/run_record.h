@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/axis_report.h"
+#include "core/plot_format.h"
 
 namespace dlc {
 
@@ -63,24 +64,19 @@ struct PlantRunStats {
 /// row; written atomically.
 void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path);
 
-/// PNG plots in `dir`, all drawn by one gnuplot process: error_history_axis<i>.png (the chosen
-/// repetitions' e(k) against t) and error_per_repetition.png (max_abs_error per repetition, log
-/// scale); their data in <stem>.dat, the one script in plots.gp (gnuplot's messages, if any, in
-/// plots.log). Returns the PNGs written. Throws std::runtime_error when gnuplot is missing
-/// (RunGnuplot()'s message) or fails (naming plots.gp, plots.log and gnuplot's error).
+/// The run's plots in `dir`, drawn in-process (plot/): error_history_axis<i> (the chosen
+/// repetitions' e(k) against t; repetitions not in the record are skipped, none left means the
+/// first and the last) and error_per_repetition (max_abs_error per repetition, log scale), as
+/// .svg, or .png (rasterized by rsvg-convert). Returns the files written. Throws
+/// std::invalid_argument for a record without repetitions, std::runtime_error (WriteFigure()'s
+/// message) when a file cannot be written or rendered.
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,
-                                    const std::string& dir, const std::string& title);
+                                    const std::string& dir, const std::string& title,
+                                    PlotFormat format = PlotFormat::kSvg);
 
 /// --help of --no-plots, alike in every program that writes a run's results (dlc simulate, dlc
 /// launch, coordinator): they then write the CSVs and never call WritePlots().
-inline constexpr char kNoPlotsHelp[] = "write only the CSVs: no plots, no gnuplot run (nor needed)";
-
-/// Runs `gnuplot script_path`, its messages going to `log_path`. Throws std::runtime_error
-/// ("gnuplot not found: apt-get install gnuplot-nox") when gnuplot is missing, or naming the
-/// script and the log when it fails.
-void RunGnuplot(const std::string& script_path, const std::string& log_path);
-/// `text` as a gnuplot string literal (single-quoted).
-std::string GnuplotQuoted(const std::string& text);
+inline constexpr char kNoPlotsHelp[] = "write only the CSVs: no plots";
 
 /// One progress line, e.g. "rep   3/51  axis0 max|e| 1.234e-02  axis1 max|e| 5.678e-03".
 std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports, int total_repetitions);

@@ -141,6 +141,7 @@ CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::strin
   config.duration = scenario.duration;
   config.tolerance = scenario.tolerance;
   config.plot_repetitions = scenario.plot_repetitions;
+  config.plot_format = scenario.plot_format;
   config.protocol = scenario.protocol;
   config.limits = scenario.limits;
   return config;
@@ -180,6 +181,7 @@ CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
   config.num_axes = top.Int("axes", 0);
   if (config.num_axes < 1) reporter.Fail("axes", "required: the number of axes (>= 1)");
   config.plot_repetitions = ReadPlots(top, config.repetitions);
+  config.plot_format = ReadPlotFormat(top);
   config.protocol = ReadProtocol(top);
   config.limits = ReadLimits(top);
   return config;
@@ -244,6 +246,7 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   YAML::Node plot_list(YAML::NodeType::Sequence);
   for (int rep : resolved.plot_repetitions) plot_list.push_back(rep);
   coordinator["plots"]["repetitions"] = plot_list;
+  coordinator["plots"]["format"] = ToString(resolved.plot_format);
   coordinator["protocol"] = ProtocolNode(resolved.protocol);
   if (resolved.limits.any()) {
     coordinator["limits"]["max_error"] = Exact(resolved.limits.max_error);

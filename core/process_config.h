@@ -39,6 +39,7 @@ struct CoordinatorConfig {
   double duration = 1.0;
   double tolerance = 0.0;
   std::vector<int> plot_repetitions;
+  PlotFormat plot_format = PlotFormat::kSvg;
   ProtocolSpec protocol;  ///< the mode is announced to every process
   RunLimits limits;       ///< the coordinator stops the run beyond them
 

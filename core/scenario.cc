@@ -76,6 +76,7 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
   if (const auto check = LearningRuleOf(scenario.learning.rule).check) check(scenario, reporter);
 
   scenario.plot_repetitions = ReadPlots(top, scenario.repetitions);
+  scenario.plot_format = ReadPlotFormat(top);
   return scenario;
 }
 

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "core/output_kind.h"
+#include "core/plot_format.h"
 #include "core/protocol_mode.h"
 #include "core/run_limits.h"
 #include "core/scenario_error.h"
@@ -88,6 +89,7 @@ struct Scenario {
   std::vector<AxisSpec> axes;
   LearningSpec learning;
   std::vector<int> plot_repetitions;  ///< repetitions drawn in the error-history plots
+  PlotFormat plot_format = PlotFormat::kSvg;  ///< the plots' files (plots.format)
   ProtocolSpec protocol;  ///< how the processes of a distributed run exchange a repetition
   RunLimits limits;       ///< where a run stops because learning runs away
 

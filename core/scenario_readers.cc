@@ -174,6 +174,13 @@ std::vector<int> ReadPlots(const MapView& top, int repetitions) {
   return ReadPlotRepetitions(&plots, repetitions, top.reporter());
 }
 
+PlotFormat ReadPlotFormat(const MapView& top) {
+  const std::optional<YAML::Node> node = top.Get("plots");
+  if (!node) return PlotFormat::kSvg;
+  const MapView plots(*node, "plots", top.reporter());
+  return ParsePlotFormat(plots.Choice("format", PlotFormatNames(), ToString(PlotFormat::kSvg)));
+}
+
 void ReadSampling(const MapView& top, double& sample_time, double& duration) {
   sample_time = top.Double("sample_time", sample_time);
   if (!(sample_time > 0.0)) {

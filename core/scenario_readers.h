@@ -24,8 +24,10 @@ LearningSpec ReadLearning(const MapView& learning);
 /// skipped, sorted, unique.
 std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
                                      const Reporter& reporter);
-/// The plots map of `top` (only `repetitions`), or the default list when it is absent.
+/// The plots map of `top` (`repetitions`, `format`), or the default list when it is absent.
 std::vector<int> ReadPlots(const MapView& top, int repetitions);
+/// plots.format of `top`: svg (the default) or png.
+PlotFormat ReadPlotFormat(const MapView& top);
 /// The protocol map of `top` (mode, time_scale), or the defaults (lockstep) when absent. Refuses
 /// time_scale < 0, and realtime with time_scale 0 (a clock needs a period).
 ProtocolSpec ReadProtocol(const MapView& top);

@@ -31,7 +31,7 @@ const std::vector<std::string> kAxisKeys = [] {
 }();
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
                                                 "refuse_unstable"};
-const std::vector<std::string> kPlotsKeys = {"repetitions"};
+const std::vector<std::string> kPlotsKeys = {"repetitions", "format"};
 const std::vector<std::string> kProtocolKeys = {"mode", "time_scale"};
 const std::vector<std::string> kLimitsKeys = {"max_error", "max_input"};
 

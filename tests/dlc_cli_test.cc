@@ -4,6 +4,8 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using dlc::test::FreshDir;
-using dlc::test::IsPng;
+using dlc::test::IsSvg;
 using dlc::test::Lines;
 
 const std::string kBin = std::string(DLC_BINARY_DIR) + "/bin/";
@@ -91,9 +93,9 @@ TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
   EXPECT_EQ(history.back().substr(0, 10), "51,1,50,1,");
   EXPECT_EQ(history.back().substr(history.back().size() - 2), ",,");  // no u, no held at k = p
 
-  for (const char* png : {"error_history_axis0.png", "error_history_axis1.png",
-                          "error_per_repetition.png"}) {
-    EXPECT_TRUE(IsPng(out / png)) << png;
+  for (const char* svg : {"error_history_axis0.svg", "error_history_axis1.svg",
+                          "error_per_repetition.svg"}) {
+    EXPECT_TRUE(IsSvg(out / svg)) << svg;
   }
   // It says where the results are.
   bool named_errors_csv = false;
@@ -103,15 +105,30 @@ TEST(DlcCliTest, SimulateWritesErrorsHistoryAndPlots) {
   EXPECT_TRUE(named_errors_csv);
 }
 
-// --no-plots: the CSVs, no plot and no gnuplot, which need not even be installed.
-TEST(DlcCliTest, SimulateWithNoPlotsWritesTheCsvsWithoutGnuplot) {
-  const FreshDir dir("no_plots");
+// The plots are drawn in-process: with nothing on PATH, simulate still writes all of them.
+TEST(DlcCliTest, SimulatePlotsWithoutAnyPlottingProgram) {
+  const FreshDir dir("plots_in_process");
   const fs::path out = dir / "out";
-  const fs::path empty_bin = dir / "bin";  // PATH holds no gnuplot
+  const fs::path empty_bin = dir / "bin";
   fs::create_directories(empty_bin);
   const Outcome run = RunProgram("PATH='" + empty_bin.string() + "' " + kDlc,
-                                 {"simulate", kExample1, "--no-plots", "--out", out.string()},
-                                 dir);
+                                 {"simulate", kExample2, "--out", out.string()}, dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  for (const char* svg : {"error_history_axis0.svg", "error_history_axis1.svg",
+                          "error_per_repetition.svg"}) {
+    EXPECT_TRUE(IsSvg(out / svg)) << svg;
+    EXPECT_NE(std::find(run.out.begin(), run.out.end(), "wrote " + (out / svg).string()),
+              run.out.end())
+        << svg << " is not among what simulate says it wrote";
+  }
+}
+
+// --no-plots: the CSVs and nothing else.
+TEST(DlcCliTest, SimulateWithNoPlotsWritesOnlyTheCsvs) {
+  const FreshDir dir("no_plots");
+  const fs::path out = dir / "out";
+  const Outcome run =
+      RunProgram(kDlc, {"simulate", kExample1, "--no-plots", "--out", out.string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
   EXPECT_TRUE(run.err.empty()) << run.err.front();
   EXPECT_EQ(Lines(out / "errors.csv").size(), 1u + 51 * 2);
@@ -188,7 +205,7 @@ TEST(DlcCliTest, ALearningRunningAwayStopsAtItsLimitWithExit1KeepingTheRepetitio
   const std::vector<std::string> errors = Lines(out / "errors.csv");
   EXPECT_GT(errors.size(), 3u);
   EXPECT_LT(errors.size(), 1u + 51 * 2) << "it ran on past the limit";
-  EXPECT_FALSE(fs::exists(out / "error_per_repetition.png")) << "a stopped run is not plotted";
+  EXPECT_FALSE(fs::exists(out / "error_per_repetition.svg")) << "a stopped run is not plotted";
 }
 
 TEST(DlcCliTest, MissingOutIsAUsageError) {
@@ -259,8 +276,8 @@ TEST(DlcCliTest, AnalyzeRobotSweepsSampleTimesAndPlots) {
               static_cast<int>(std::lround(1.0 / row.at("sample_time").get<double>())));
     EXPECT_LT(row.at("spectral_radius").get<double>(), 1.0);
   }
-  EXPECT_TRUE(IsPng(out / "input_matrix.png"));
-  EXPECT_TRUE(IsPng(out / "step_eigenvalues.png"));
+  EXPECT_TRUE(IsSvg(out / "input_matrix.svg"));
+  EXPECT_TRUE(IsSvg(out / "step_eigenvalues.svg"));
 }
 
 // --- The behaviour every program shares, one table row per program ---------------------------

@@ -81,6 +81,7 @@ TEST_P(SplitTest, EachProcessReadsBackExactlyItsPartOfTheScenario) {
   EXPECT_EQ(coordinator.steps(), truth.steps());
   EXPECT_EQ(coordinator.tolerance, truth.tolerance);
   EXPECT_EQ(coordinator.plot_repetitions, truth.plot_repetitions);
+  EXPECT_EQ(coordinator.plot_format, truth.plot_format);
   EXPECT_EQ(coordinator.protocol.mode, truth.protocol.mode);
   EXPECT_EQ(coordinator.protocol.time_scale, truth.protocol.time_scale);
   EXPECT_EQ(coordinator.limits.max_error, truth.limits.max_error);
@@ -109,7 +110,8 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_pair("example2.yaml",
                                      std::vector<std::string>{"sample_time=0.05",
                                                               "protocol.mode=realtime",
-                                                              "protocol.time_scale=0.5"}),
+                                                              "protocol.time_scale=0.5",
+                                                              "plots.format=png"}),
                       std::make_pair("three_axis_chain.yaml",
                                      std::vector<std::string>{"protocol.mode=batch",
                                                               "protocol.time_scale=0"})));

@@ -24,6 +24,7 @@ using test::Bits;
 using test::Fields;
 using test::FreshDir;
 using test::IsPng;
+using test::IsSvg;
 using test::Lines;
 
 double Parse(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
@@ -170,30 +171,123 @@ TEST(RunRecordTest, CsvToAnUnwritablePathThrowsNamingIt) {
   }
 }
 
-TEST(RunRecordTest, PlotsArePngFilesPerAxisAndPerRepetition) {
+// The text of a file.
+std::string Text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// How often `needle` occurs in `text`.
+size_t Count(const std::string& text, const std::string& needle) {
+  size_t count = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
+TEST(RunRecordTest, PlotsAreSvgFilesPerAxisAndPerRepetition) {
   const RunRecord record = MakeRecord(12, 2, 8);
   const FreshDir dir("plots");
   // Repetitions out of range (0, 99) and duplicates are left out, not an error.
   const std::vector<std::string> written =
-      WritePlots(record, {1, 2, 5, 5, 12, 0, 99}, dir.string(), "it's a test");
-  const std::vector<std::string> expected = {(dir / "error_history_axis0.png").string(),
-                                             (dir / "error_history_axis1.png").string(),
-                                             (dir / "error_per_repetition.png").string()};
+      WritePlots(record, {1, 2, 5, 5, 12, 0, 99}, dir.string(), "it's <a> test");
+  const std::vector<std::string> expected = {(dir / "error_history_axis0.svg").string(),
+                                             (dir / "error_history_axis1.svg").string(),
+                                             (dir / "error_per_repetition.svg").string()};
   EXPECT_EQ(written, expected);
-  for (const std::string& png : expected) {
+  for (const std::string& svg : expected) EXPECT_TRUE(IsSvg(svg)) << svg;
+  // One line per chosen repetition (1, 2, 5, 12), named in the legend in that order.
+  const std::string history = Text(dir / "error_history_axis1.svg");
+  EXPECT_EQ(Count(history, "<polyline "), 4u);
+  size_t at = 0;
+  for (const char* name : {">rep 1<", ">rep 2<", ">rep 5<", ">rep 12<"}) {
+    at = history.find(name, at);
+    EXPECT_NE(at, std::string::npos) << name << " missing or out of order";
+  }
+  EXPECT_NE(history.find("it&apos;s &lt;a&gt; test - axis 1: error e(k)"), std::string::npos)
+      << "the title, escaped";
+  // One line per axis over the 12 repetitions, each point marked.
+  const std::string per_repetition = Text(dir / "error_per_repetition.svg");
+  EXPECT_EQ(Count(per_repetition, "<polyline "), 2u);
+  EXPECT_EQ(Count(per_repetition, "<circle "), 2u * 12 + 2);  // + the legend's two markers
+}
+
+TEST(RunRecordTest, PlotsNeedNoProgram) {
+  const RunRecord record = MakeRecord(3, 3, 8);
+  const FreshDir dir("no_program");
+  const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", dir.c_str(), 1);  // a directory without any program
+  const std::vector<std::string> written = WritePlots(record, {}, dir.string(), "in-process");
+  ::setenv("PATH", saved_path.c_str(), 1);
+  ASSERT_EQ(written.size(), 4u);
+  for (const std::string& svg : written) EXPECT_TRUE(IsSvg(svg)) << svg;
+}
+
+// Puts `dir` first on PATH for the life of the object.
+class PathPrefix {
+ public:
+  explicit PathPrefix(const fs::path& dir) : saved_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+    ::setenv("PATH", (dir.string() + ":" + saved_).c_str(), 1);
+  }
+  ~PathPrefix() { ::setenv("PATH", saved_.c_str(), 1); }
+
+ private:
+  std::string saved_;
+};
+
+bool OnPath(const std::string& program) {
+  return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+TEST(RunRecordTest, PngPlotsAreTheSvgRasterizedByRsvgConvert) {
+  if (!OnPath("rsvg-convert")) GTEST_SKIP() << "rsvg-convert not installed (librsvg2-bin)";
+  const RunRecord record = MakeRecord(4, 2, 8);
+  const FreshDir dir("png");
+  const std::vector<std::string> written =
+      WritePlots(record, {1, 4}, dir.string(), "png", PlotFormat::kPng);
+  ASSERT_EQ(written.size(), 3u);
+  for (const std::string& png : written) {
     EXPECT_TRUE(IsPng(png)) << png;
     EXPECT_GT(fs::file_size(png), 1000u) << png;
   }
-  // The error-history data holds t and one column per chosen repetition: 1, 2, 5, 12.
-  const std::vector<std::string> data = Lines(dir / "error_history_axis1.dat");
-  ASSERT_EQ(data.size(), 1u + 9);
-  EXPECT_EQ(data[0], "# t rep1 rep2 rep5 rep12");
-  std::stringstream last(data.back());
-  double t, e1, e2, e5, e12;
-  last >> t >> e1 >> e2 >> e5 >> e12;
-  const AxisRepetitionReport& rep5 = record.repetitions[4][1];
-  EXPECT_EQ(t, 8 * record.sample_time);
-  EXPECT_EQ(e5, rep5.desired(8) - rep5.output(8));
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().extension(), ".png") << "left behind: " << entry.path();
+  }
+}
+
+TEST(RunRecordTest, PngPlotsWithoutTheRendererSayHowToInstallIt) {
+  const RunRecord record = MakeRecord(2, 1, 4);
+  const FreshDir dir("no_renderer");
+  const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", dir.c_str(), 1);  // a directory without rsvg-convert
+  try {
+    WritePlots(record, {1}, dir.string(), "t", PlotFormat::kPng);
+    ADD_FAILURE() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "rsvg-convert not found: apt-get install librsvg2-bin (or plots.format: svg)");
+  }
+  ::setenv("PATH", saved_path.c_str(), 1);
+}
+
+TEST(RunRecordTest, AFailingRendererIsOneLineNamingTheFileAndWhatItSaid) {
+  const RunRecord record = MakeRecord(2, 1, 4);
+  const FreshDir dir("renderer_fails");
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  std::ofstream(bin / "rsvg-convert") << "#!/bin/sh\necho 'cannot render: broken' >&2\nexit 1\n";
+  fs::permissions(bin / "rsvg-convert", fs::perms::owner_all);
+  PathPrefix prefix(bin);
+  const fs::path out = dir / "out";
+  try {
+    WritePlots(record, {1}, out.string(), "t", PlotFormat::kPng);
+    ADD_FAILURE() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "rsvg-convert failed on " +
+                                         (out / "error_history_axis0.svg").string() +
+                                         ": cannot render: broken");
+  }
 }
 
 // Values a lossy or hand-rolled formatter gets wrong: no exact decimal, the extremes of the
@@ -240,105 +334,6 @@ TEST(RunRecordTest, CsvNumbersParseBackBitForBit) {
   }
   // Shortest, not 17 digits: 0.1 is written "0.1".
   EXPECT_EQ(Fields(history[1])[4], "0.1");
-}
-
-// A directory holding a `gnuplot` that logs each start to `count` and then runs `body`.
-void WriteFakeGnuplot(const fs::path& dir, const std::string& body) {
-  const fs::path fake = dir / "gnuplot";
-  std::ofstream(fake) << "#!/bin/sh\necho started >> '" << (dir / "count").string() << "'\n"
-                      << body << "\n";
-  fs::permissions(fake, fs::perms::owner_all);
-}
-
-// Puts `dir` first on PATH for the life of the object.
-class PathPrefix {
- public:
-  explicit PathPrefix(const fs::path& dir) : saved_(std::getenv("PATH") ? std::getenv("PATH") : "") {
-    ::setenv("PATH", (dir.string() + ":" + saved_).c_str(), 1);
-  }
-  ~PathPrefix() { ::setenv("PATH", saved_.c_str(), 1); }
-  const std::string& saved() const { return saved_; }
-
- private:
-  std::string saved_;
-};
-
-TEST(RunRecordTest, OneGnuplotProcessDrawsEveryPlot) {
-  const RunRecord record = MakeRecord(6, 3, 8);
-  const FreshDir dir("one_gnuplot");
-  const fs::path bin = dir / "bin";
-  fs::create_directories(bin);
-  const fs::path out = dir / "out";
-  PathPrefix prefix(bin);
-  WriteFakeGnuplot(bin, "PATH='" + prefix.saved() + "' exec gnuplot \"$@\"");
-  const std::vector<std::string> written = WritePlots(record, {}, out.string(), "one process");
-
-  const std::vector<std::string> expected = {(out / "error_history_axis0.png").string(),
-                                             (out / "error_history_axis1.png").string(),
-                                             (out / "error_history_axis2.png").string(),
-                                             (out / "error_per_repetition.png").string()};
-  EXPECT_EQ(written, expected);
-  for (const std::string& png : expected) {
-    EXPECT_TRUE(IsPng(png)) << png;
-    EXPECT_GT(fs::file_size(png), 1000u) << png;
-  }
-  EXPECT_EQ(Lines(bin / "count").size(), 1u) << "gnuplot started more than once";
-  // One script, one `set output` per PNG, in the order returned.
-  std::vector<std::string> scripts, outputs;
-  for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
-    if (entry.path().extension() == ".gp") scripts.push_back(entry.path().filename());
-  }
-  EXPECT_EQ(scripts, std::vector<std::string>{"plots.gp"});
-  for (const std::string& line : Lines(out / "plots.gp")) {
-    if (line.rfind("set output '", 0) == 0) outputs.push_back(line.substr(12, line.size() - 13));
-  }
-  EXPECT_EQ(outputs, expected);
-  EXPECT_FALSE(fs::exists(out / "plots.log")) << "gnuplot said nothing: no log is left";
-}
-
-TEST(RunRecordTest, FailingGnuplotIsOneLineNamingTheScriptAndTheWayOut) {
-  const RunRecord record = MakeRecord(2, 1, 4);
-  const FreshDir dir("gnuplot_fails");
-  const fs::path bin = dir / "bin";
-  fs::create_directories(bin);
-  PathPrefix prefix(bin);
-  WriteFakeGnuplot(bin, "echo 'warning: something' >&2\necho '\"plots.gp\" line 9: bad' >&2\n"
-                        "echo >&2\nexit 1");
-  const fs::path out = dir / "out";
-  try {
-    WritePlots(record, {1}, out.string(), "t");
-    ADD_FAILURE() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "gnuplot failed on " + (out / "plots.gp").string() + " (see " +
-                  (out / "plots.log").string() +
-                  "): \"plots.gp\" line 9: bad; --no-plots leaves the plots out");
-  }
-}
-
-TEST(RunRecordTest, PlotsWithoutGnuplotSayHowToInstallIt) {
-  const RunRecord record = MakeRecord(2, 1, 4);
-  const FreshDir dir("no_gnuplot");
-  const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
-  ::setenv("PATH", dir.c_str(), 1);  // a directory without gnuplot
-  try {
-    WritePlots(record, {1}, dir.string(), "t");
-    ADD_FAILURE() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "gnuplot not found: apt-get install gnuplot-nox");
-  }
-  ::setenv("PATH", saved_path.c_str(), 1);
-}
-
-TEST(RunRecordTest, FailingGnuplotScriptThrows) {
-  const FreshDir dir("bad_script");
-  const fs::path script = dir / "bad.gp";
-  std::ofstream(script) << "this is not gnuplot\n";
-  EXPECT_THROW(RunGnuplot(script.string(), (dir / "bad.log").string()), std::runtime_error);
-}
-
-TEST(RunRecordTest, GnuplotQuotedDoublesQuotes) {
-  EXPECT_EQ(GnuplotQuoted("it's"), "'it''s'");
 }
 
 TEST(RunRecordTest, ProgressLineNamesRepetitionAndEachAxisError) {

@@ -293,6 +293,13 @@ TEST(ScenarioValidationTest, WrongTypesAndRangesNameTheKeyAndTheFix) {
   }
 }
 
+TEST(ScenarioValidationTest, PlotsAreSvgUnlessPngIsAsked) {
+  EXPECT_EQ(LoadScenario(kExample1).plot_format, PlotFormat::kSvg);
+  EXPECT_EQ(LoadScenario(kExample1, {"plots.format=png"}).plot_format, PlotFormat::kPng);
+  ExpectError(ErrorOf(kExample1, {"plots.format=jpeg"}), kExample1, "plots.format",
+              {"svg, png"});
+}
+
 TEST(ScenarioValidationTest, TheProtocolSectionDefaultsToLockStepAndIsChecked) {
   const Scenario plain = LoadScenario(kExample1);
   EXPECT_EQ(plain.protocol.mode, ProtocolMode::kLockstep);

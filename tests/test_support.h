@@ -91,5 +91,16 @@ inline bool IsPng(const std::filesystem::path& path) {
   return in && std::string(signature, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }
 
+/// True when the file looks like a whole SVG document: the XML declaration, an <svg> root, and
+/// its end (a truncated file fails).
+inline bool IsSvg(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string end = "</svg>\n";
+  return text.rfind("<?xml ", 0) == 0 && text.find("<svg xmlns=\"http://www.w3.org/2000/svg\"") !=
+         std::string::npos && text.size() > end.size() &&
+         text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
 }  // namespace test
 }  // namespace dlc

@@ -34,7 +34,7 @@ rows=$(($(wc -l < "$out/launch/errors.csv") - 1))
 done_reps=$((rows / 2))
 [ $((done_reps * 2)) -eq $rows ] && [ $done_reps -ge 5 ] && [ $done_reps -lt 400 ] ||
   { echo "errors.csv has $rows rows: not 5..399 complete repetitions of 2 axes" >&2; exit 1; }
-[ ! -e "$out/launch/error_per_repetition.png" ] || { echo "plots of a partial run" >&2; exit 1; }
+[ ! -e "$out/launch/error_per_repetition.svg" ] || { echo "plots of a partial run" >&2; exit 1; }
 
 simulate "$out" "$scenario" --set plant.coupling=5 --set sample_time=0.002 \
   --set repetitions=$done_reps --no-plots

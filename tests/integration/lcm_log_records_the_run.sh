@@ -21,7 +21,7 @@ repetitions=3
 "$DLC_BIN/dlc" launch "$DLC_SOURCE_DIR/scenarios/example1.yaml" --set plant.coupling=5 \
   --set repetitions=$repetitions --lcm-log "$out/run.lcm" --out "$out/launch" --no-plots \
   > "$out/launch.log" 2>&1 || { cat "$out/launch.log"; exit 1; }
-for drawn in "$out/launch"/*.png "$out/launch/plots.gp"; do
+for drawn in "$out/launch"/*.svg "$out/launch"/*.png; do
   [ ! -e "$drawn" ] || { echo "dlc launch --no-plots left $drawn" >&2; exit 1; }
 done
 grep -q "LCM log of every channel in $out/run.lcm" "$out/launch.log" ||

@@ -2,7 +2,7 @@
 # The real processes (dlc launch: plant_server, two axis_agents, coordinator over udpm in this
 # private network namespace) give the same errors.csv as the in-process `dlc simulate`, to 1e-12:
 # Example 1 with a = 5 (51 repetitions), Example 2, the nonlinear robot (4 repetitions), and the
-# three-axis chain (three agents; 10 repetitions).
+# three-axis chain (three agents; 10 repetitions); and the coordinator's plots are simulate's.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -14,6 +14,12 @@ check() {
   simulate "$out/$name" "$@"
   launch "$out/$name" "$DLC_BIN/dlc" launch "$@"
   expect_same_errors "$out/$name"
+  # The coordinator draws its plots as simulate does, from the same numbers: the same files.
+  for plot in "$out/$name/simulate"/*.svg; do
+    cmp "$plot" "$out/$name/launch/${plot##*/}" ||
+      { echo "$name: the coordinator's ${plot##*/} differs from simulate's" >&2; exit 1; }
+  done
+  [ -e "$out/$name/launch/error_per_repetition.svg" ] || { echo "$name: no plots" >&2; exit 1; }
   echo "$name: lock-step errors.csv equals dlc simulate's ($(($(wc -l < "$out/$name/launch/errors.csv") - 1)) rows)"
 }
 

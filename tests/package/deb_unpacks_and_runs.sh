@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Makes the Debian package with `cpack -G DEB` (into a fresh folder, from the build dir), checks
 # its control fields (every shared library the programs need is from a package named in
-# Depends, found with readelf/ldd and dpkg -S; gnuplot for the plots), unpacks it with
+# Depends, found with readelf/ldd and dpkg -S; no plotting program), unpacks it with
 # dpkg-deb -x and runs the unpacked usr/bin/dlc simulate on the unpacked Example 1.
 # Exit 77 (ctest SKIP) only when dpkg-deb is absent.
 # Usage: deb_unpacks_and_runs.sh SOURCE_DIR BINARY_DIR VERSION CPACK
@@ -34,7 +34,10 @@ depends=$(field Depends)
 echo "Depends: $depends"
 # The package names of Depends, alternatives included, without versions.
 names=" $(tr ',|' '\n\n' <<< "$depends" | sed 's/(.*)//; s/ //g' | grep . | tr '\n' ' ')"
-grep -q ' gnuplot' <<< "$names" || fail "Depends names no gnuplot (dlc simulate draws with it)"
+# The plots are drawn in-process: no plotting program is a dependency.
+grep -q ' gnuplot' <<< "$names" && fail "Depends names gnuplot, which dlc no longer runs"
+grep -q 'librsvg2-bin' <<< "$(field Recommends)" ||
+  fail "Recommends names no librsvg2-bin (rsvg-convert, for plots.format: png)"
 
 echo "== unpack"
 root="$work/root"

@@ -1,0 +1,93 @@
+#include "plot/axis_ticks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace dlc {
+namespace {
+
+// The "nice" step nearest above `raw`: 1, 2 or 5 × 10^k.
+double NiceStep(double raw) {
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double residual = raw / magnitude;
+  const double nice = residual <= 1.0 ? 1.0 : residual <= 2.0 ? 2.0 : residual <= 5.0 ? 5.0 : 10.0;
+  return nice * magnitude;
+}
+
+// "1e-05" -> "1e-5", "2.5e+06" -> "2.5e6": the exponent without its '+' and leading zeros.
+std::string TrimExponent(std::string text) {
+  const size_t e = text.find('e');
+  if (e == std::string::npos) return text;
+  std::string mantissa = text.substr(0, e);
+  std::string exponent = text.substr(e + 1);
+  const bool negative = !exponent.empty() && exponent[0] == '-';
+  if (!exponent.empty() && (exponent[0] == '-' || exponent[0] == '+')) exponent.erase(0, 1);
+  while (exponent.size() > 1 && exponent[0] == '0') exponent.erase(0, 1);
+  return mantissa + "e" + (negative ? "-" : "") + exponent;
+}
+
+}  // namespace
+
+AxisTicks LinearTicks(double lo, double hi, int target, bool widen) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi || target < 2) {
+    throw std::invalid_argument("LinearTicks: needs finite lo <= hi and target >= 2");
+  }
+  if (lo == hi) {
+    const double half = lo == 0.0 ? 1.0 : std::abs(lo) * 0.1;
+    lo -= half;
+    hi += half;
+  }
+  const double step = NiceStep((hi - lo) / target);
+  AxisTicks ticks;
+  ticks.step = step;
+  const double first = widen ? std::floor(lo / step) : std::ceil(lo / step - 1e-9);
+  const double last = widen ? std::ceil(hi / step) : std::floor(hi / step + 1e-9);
+  ticks.min = widen ? first * step : lo;
+  ticks.max = widen ? last * step : hi;
+  for (double i = first; i <= last; i += 1.0) {
+    const double value = i * step;  // a multiple of the step, so zero is exactly 0
+    ticks.values.push_back(std::min(std::max(value, ticks.min), ticks.max));
+  }
+  return ticks;
+}
+
+AxisTicks LogTicks(double lo, double hi, int max_ticks) {
+  if (!(lo > 0.0) || !std::isfinite(hi) || lo > hi || max_ticks < 2) {
+    throw std::invalid_argument("LogTicks: needs finite 0 < lo <= hi and max_ticks >= 2");
+  }
+  int first = static_cast<int>(std::floor(std::log10(lo)));
+  int last = static_cast<int>(std::ceil(std::log10(hi)));
+  if (first == last) ++last;
+  const int decades = last - first;
+  const int stride = (decades + max_ticks - 1) / (max_ticks - 1);  // ceil(decades / (max - 1))
+  // Whole strides from a multiple of the stride, so that the ticks stay 10^0, 10^-3, ... .
+  first = static_cast<int>(std::floor(static_cast<double>(first) / stride)) * stride;
+  last = static_cast<int>(std::ceil(static_cast<double>(last) / stride)) * stride;
+  AxisTicks ticks;
+  ticks.step = stride;
+  ticks.min = std::pow(10.0, first);
+  ticks.max = std::pow(10.0, last);
+  for (int d = first; d <= last; d += stride) ticks.values.push_back(std::pow(10.0, d));
+  return ticks;
+}
+
+std::string LinearTickLabel(double value, double step) {
+  if (std::abs(value) < step * 1e-6) return "0";  // not "-0" or "1e-17" from rounding
+  char buffer[40];
+  // Plain decimals when they are few ("10", not "1e1"; "0.05"), else the shortest %g.
+  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  if (decimals <= 4 && std::abs(value) < 1e6) {
+    std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
+    return buffer;
+  }
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
+    if (std::abs(std::strtod(buffer, nullptr) - value) <= step * 1e-3) break;
+  }
+  return TrimExponent(buffer);
+}
+
+}  // namespace dlc

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dlc {
+
+/// What a plot shows, apart from how it is drawn: a title over one or more panels stacked top to
+/// bottom, each with its axes' labels and its lines. The renderers (SvgFigure()) decide the
+/// layout, the ticks and the colours; the caller only says what the data are.
+
+/// One line: y against x, point by point. Points whose x or y is not finite (and, on a log
+/// axis, whose y is not positive) are left out and break the line there, so a gap in the data
+/// shows as a gap.
+struct PlotSeries {
+  std::string name;  ///< in the legend
+  std::vector<double> x;
+  std::vector<double> y;  ///< same size as x
+};
+
+enum class PlotScale { kLinear, kLog };
+
+/// One set of axes.
+struct PlotPanel {
+  std::string x_label;
+  std::string y_label;
+  PlotScale y_scale = PlotScale::kLinear;
+  /// The x range drawn; by default the data's, widened to whole ticks.
+  std::optional<double> x_min, x_max;
+  std::vector<PlotSeries> series;
+};
+
+/// Where the legend goes: beside the panels (for many or long names) or inside, top right.
+enum class LegendPlace { kOutsideRight, kInsideTopRight };
+
+struct Figure {
+  std::string title;
+  int width = 900;   ///< pixels (SVG user units)
+  int height = 600;  ///< pixels, all panels together
+  LegendPlace legend = LegendPlace::kOutsideRight;
+  std::vector<PlotPanel> panels;
+};
+
+}  // namespace dlc

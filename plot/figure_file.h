@@ -1,0 +1,17 @@
+#pragma once
+
+#include <string>
+
+#include "core/plot_format.h"
+#include "plot/figure.h"
+
+namespace dlc {
+
+/// Writes `figure` to `stem` + ".svg" or ".png" and returns that path. SVG is drawn here
+/// (WriteSvgFigure()); PNG is that SVG rasterized by `rsvg-convert` (then removed). Throws
+/// std::runtime_error naming the file, or, for PNG, "rsvg-convert not found: apt-get install
+/// librsvg2-bin (or plots.format: svg)" when the renderer is missing and rsvg-convert's own
+/// message when it fails.
+std::string WriteFigure(const Figure& figure, const std::string& stem, PlotFormat format);
+
+}  // namespace dlc
