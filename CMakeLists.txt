@@ -71,7 +71,7 @@ add_subdirectory(cli)           # the in-process study and the dlc command
 add_subdirectory(tools)
 
 include(cmake/dlc_model_check.cmake)
-dlc_check_models_free_of_transport(dlc_core dlc_learning dlc_plant_models dlc_run_record dlc_study)
+dlc_check_models_free_of_transport(dlc_core dlc_plot dlc_learning dlc_plant_models dlc_run_record dlc_study)
 include(cmake/dlc_install.cmake)  # install(), dlcConfig.cmake, CPack (DEB)
 
 if(DLC_BUILD_TESTS)

@@ -25,7 +25,7 @@ install(TARGETS ${dlc_libraries} dlc_lcmtypes
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT dlcTargets NAMESPACE dlc:: DESTINATION ${DLC_INSTALL_CMAKEDIR})
 
-foreach(room core transport protocol plant_server axis_agent coordinator cli)
+foreach(room core plot transport protocol plant_server axis_agent coordinator cli)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${room}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${room}
           FILES_MATCHING PATTERN "*.h")
 endforeach()
