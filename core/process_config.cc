@@ -105,7 +105,10 @@ YAML::Node ProtocolNode(const ProtocolSpec& protocol) {
 
 std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides) {
   std::string title = name;
-  for (const std::string& assignment : overrides) title += " " + assignment;
+  for (const std::string& assignment : overrides) {
+    // How the results are drawn is not part of the study.
+    if (assignment.rfind("plots.", 0) != 0) title += " " + assignment;
+  }
   return title;
 }
 

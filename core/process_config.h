@@ -47,7 +47,8 @@ struct CoordinatorConfig {
 };
 
 /// A plot title naming the study and its --set overrides, e.g. "example1 plant.coupling=5":
-/// the same for simulate's, analyze's and the coordinator's plots.
+/// the same for simulate's, analyze's and the coordinator's plots. Overrides of plots.* (how
+/// the results are drawn, not what was studied) are left out.
 std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides);
 
 /// The part of `scenario` that axis `axis`'s agent knows. Throws ScenarioError for an axis the

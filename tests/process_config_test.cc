@@ -119,9 +119,12 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(SplitTest, TheCoordinatorsTitleNamesTheOverridesLikeSimulatesPlots) {
   const FreshDir dir("split_title");
   const Split split = SplitOf(DLC_SOURCE_DIR "/scenarios/example1.yaml",
-                              {"plant.coupling=5", "repetitions=7"}, dir);
+                              {"plant.coupling=5", "plots.format=png", "repetitions=7",
+                               "plots.repetitions=[1,7]"},
+                              dir);
   const CoordinatorConfig coordinator = LoadCoordinatorConfig(split.files.coordinator);
-  EXPECT_EQ(coordinator.title, "example1 plant.coupling=5 repetitions=7");
+  EXPECT_EQ(coordinator.title, "example1 plant.coupling=5 repetitions=7")
+      << "how the plots are drawn is not part of the study's title";
   EXPECT_EQ(coordinator.repetitions, 7);
 }
 
