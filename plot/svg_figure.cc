@@ -65,6 +65,13 @@ bool Drawable(double x, double y, PlotScale y_scale) {
   return std::isfinite(x) && std::isfinite(y) && (y_scale == PlotScale::kLinear || y > 0.0);
 }
 
+// Whether the series is drawn with a marker at each point (and so shown with one in the legend).
+bool Marked(const PlotSeries& series, PlotScale y_scale) {
+  size_t drawable = 0;
+  for (size_t i = 0; i < series.x.size(); ++i) drawable += Drawable(series.x[i], series.y[i], y_scale);
+  return drawable <= static_cast<size_t>(kSvgMarkersUpTo);
+}
+
 // One axis of a panel: its ticks and how a value maps to pixels.
 class PanelAxis {
  public:
@@ -239,7 +246,6 @@ void DrawAxes(TextBuffer& out, const Box& box, const PanelAxis& x, const PanelAx
 void DrawSeries(TextBuffer& out, const Box& box, const PanelAxis& x, const PanelAxis& y,
                 const PlotSeries& series, PlotScale y_scale, const char* colour) {
   std::vector<double> px, py;
-  size_t drawable = 0;
   auto flush = [&] {
     if (px.size() >= 2) {
       std::vector<size_t> kept;
@@ -267,12 +273,11 @@ void DrawSeries(TextBuffer& out, const Box& box, const PanelAxis& x, const Panel
       flush();
       continue;
     }
-    ++drawable;
     px.push_back(box.left + x.Fraction(series.x[i]) * box.width());
     py.push_back(box.bottom - y.Fraction(series.y[i]) * box.height());
   }
   flush();
-  if (drawable > static_cast<size_t>(kSvgMarkersUpTo)) return;
+  if (!Marked(series, y_scale)) return;
   for (size_t i = 0; i < series.x.size(); ++i) {
     if (!Drawable(series.x[i], series.y[i], y_scale)) continue;
     Marker(out, box.left + x.Fraction(series.x[i]) * box.width(),
@@ -286,7 +291,7 @@ void DrawLegend(TextBuffer& out, const PlotPanel& panel, double left, double top
     const double row = top + kLegendRow * (s + 0.5);
     std::string style = std::string("stroke=\"") + colour + "\" stroke-width=\"1.5\"";
     Line(out, left, row, left + kLegendSample, row, style.c_str());
-    Marker(out, left + kLegendSample / 2, row, colour);
+    if (Marked(panel.series[s], panel.y_scale)) Marker(out, left + kLegendSample / 2, row, colour);
     Text(out, left + kLegendSample + 6.0, row + 4.0, panel.series[s].name, "start");
   }
 }

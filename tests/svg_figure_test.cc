@@ -297,7 +297,7 @@ TEST(SvgFigureTest, LongSeriesAreThinnedAndLoseNoExtreme) {
   const auto lines = Polylines(svg);
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_LT(lines[0].size(), 4u * 900);
-  EXPECT_EQ(Count(svg, "<circle "), 1u) << "no markers on a long series (the legend's only)";
+  EXPECT_EQ(Count(svg, "<circle "), 0u) << "no markers on a long series, nor in its legend";
   const auto frames = Frames(svg);
   const double top = frames[0][1], height = frames[0][3];
   const auto highest = std::min_element(lines[0].begin(), lines[0].end(),
