@@ -61,6 +61,13 @@ std::string Escaped(std::string_view text) {
 // A coordinate to 0.01 px: finer than any screen, and short.
 void Coordinate(TextBuffer& out, double value) { out << std::round(value * 100.0) / 100.0 + 0.0; }
 
+// ` name="coordinate"`.
+void Attribute(TextBuffer& out, const char* name, double value) {
+  out << ' ' << name << "=\"";
+  Coordinate(out, value);
+  out << '"';
+}
+
 bool Drawable(double x, double y, PlotScale y_scale) {
   return std::isfinite(x) && std::isfinite(y) && (y_scale == PlotScale::kLinear || y > 0.0);
 }
@@ -145,35 +152,43 @@ PanelAxis YAxis(const PlotPanel& panel, const Extent& extent) {
           PlotScale::kLinear};
 }
 
+// ` x=".." y=".." width=".." height=".."`.
+void BoxAttributes(TextBuffer& out, const Box& box) {
+  Attribute(out, "x", box.left);
+  Attribute(out, "y", box.top);
+  Attribute(out, "width", box.width());
+  Attribute(out, "height", box.height());
+}
+
+// `<text x=.. y=.. text-anchor=..`, left open for more attributes.
+void OpenText(TextBuffer& out, double x, double y, const char* anchor) {
+  out << "<text";
+  Attribute(out, "x", x);
+  Attribute(out, "y", y);
+  out << " text-anchor=\"" << anchor << '"';
+}
+
 void Text(TextBuffer& out, double x, double y, const std::string& text, const char* anchor,
-          double size = kFontSize, const char* extra = "") {
-  out << "<text x=\"";
-  Coordinate(out, x);
-  out << "\" y=\"";
-  Coordinate(out, y);
-  out << "\" text-anchor=\"" << anchor << '"';
+          double size = kFontSize) {
+  OpenText(out, x, y, anchor);
   if (size != kFontSize) out << " font-size=\"" << size << '"';
-  out << extra << '>' << Escaped(text) << "</text>\n";
+  out << '>' << Escaped(text) << "</text>\n";
 }
 
 void Line(TextBuffer& out, double x1, double y1, double x2, double y2, const char* style) {
-  out << "<line x1=\"";
-  Coordinate(out, x1);
-  out << "\" y1=\"";
-  Coordinate(out, y1);
-  out << "\" x2=\"";
-  Coordinate(out, x2);
-  out << "\" y2=\"";
-  Coordinate(out, y2);
-  out << "\" " << style << "/>\n";
+  out << "<line";
+  Attribute(out, "x1", x1);
+  Attribute(out, "y1", y1);
+  Attribute(out, "x2", x2);
+  Attribute(out, "y2", y2);
+  out << ' ' << style << "/>\n";
 }
 
 void Marker(TextBuffer& out, double x, double y, const char* colour) {
-  out << "<circle cx=\"";
-  Coordinate(out, x);
-  out << "\" cy=\"";
-  Coordinate(out, y);
-  out << "\" r=\"2.5\" fill=\"" << colour << "\"/>\n";
+  out << "<circle";
+  Attribute(out, "cx", x);
+  Attribute(out, "cy", y);
+  out << " r=\"2.5\" fill=\"" << colour << "\"/>\n";
 }
 
 // A tick label at (x, y); a log label as 10 with its exponent raised.
@@ -182,12 +197,9 @@ void TickText(TextBuffer& out, double x, double y, const TickLabel& label, const
     Text(out, x, y, label.text, anchor);
     return;
   }
-  out << "<text x=\"";
-  Coordinate(out, x);
-  out << "\" y=\"";
-  Coordinate(out, y);
-  out << "\" text-anchor=\"" << anchor << "\">" << label.text << "<tspan dy=\"-5\" font-size=\"9\">"
-      << label.exponent << "</tspan></text>\n";
+  OpenText(out, x, y, anchor);
+  out << '>' << label.text << "<tspan dy=\"-5\" font-size=\"9\">" << label.exponent
+      << "</tspan></text>\n";
 }
 
 void DrawAxes(TextBuffer& out, const Box& box, const PanelAxis& x, const PanelAxis& y,
@@ -215,26 +227,17 @@ void DrawAxes(TextBuffer& out, const Box& box, const PanelAxis& x, const PanelAx
       }
     }
   }
-  out << "<rect x=\"";
-  Coordinate(out, box.left);
-  out << "\" y=\"";
-  Coordinate(out, box.top);
-  out << "\" width=\"";
-  Coordinate(out, box.width());
-  out << "\" height=\"";
-  Coordinate(out, box.height());
-  out << "\" fill=\"none\" stroke=\"black\"/>\n";
+  out << "<rect";
+  BoxAttributes(out, box);
+  out << " fill=\"none\" stroke=\"black\"/>\n";
   if (!panel.x_label.empty()) {
     Text(out, box.left + box.width() / 2, box.bottom + 34.0, panel.x_label, "middle");
   }
   if (!panel.y_label.empty()) {
     const double label_x = box.left - left_margin + 16.0;
     const double label_y = box.top + box.height() / 2;
-    out << "<text x=\"";
-    Coordinate(out, label_x);
-    out << "\" y=\"";
-    Coordinate(out, label_y);
-    out << "\" text-anchor=\"middle\" transform=\"rotate(-90 ";
+    OpenText(out, label_x, label_y, "middle");
+    out << " transform=\"rotate(-90 ";
     Coordinate(out, label_x);
     out << ' ';
     Coordinate(out, label_y);
@@ -360,15 +363,9 @@ std::string SvgFigure(const Figure& figure) {
     const PlotPanel& panel = figure.panels[i];
     const Box box{left_margin, panel_top, right, panel_top + panel_height};
     DrawAxes(out, box, x_axes[i], y_axes[i], panel, left_margin);
-    out << "<clipPath id=\"panel" << i << "\"><rect x=\"";
-    Coordinate(out, box.left);
-    out << "\" y=\"";
-    Coordinate(out, box.top);
-    out << "\" width=\"";
-    Coordinate(out, box.width());
-    out << "\" height=\"";
-    Coordinate(out, box.height());
-    out << "\"/></clipPath>\n<g clip-path=\"url(#panel" << i << ")\">\n";
+    out << "<clipPath id=\"panel" << i << "\"><rect";
+    BoxAttributes(out, box);
+    out << "/></clipPath>\n<g clip-path=\"url(#panel" << i << ")\">\n";
     for (size_t s = 0; s < panel.series.size(); ++s) {
       DrawSeries(out, box, x_axes[i], y_axes[i], panel.series[s], panel.y_scale,
                  kPalette[s % std::size(kPalette)]);

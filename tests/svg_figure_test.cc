@@ -31,13 +31,23 @@ bool IsNiceStep(double step) {
   return false;
 }
 
-TEST(AxisTicksTest, LinearTicksCoverTheDataInNiceSteps) {
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> exponent(-12.0, 12.0), unit(-1.0, 1.0);
-  for (int trial = 0; trial < 2000; ++trial) {
+// A random data range [lo, hi] of magnitude 10^±max_exponent, either sign, either end first.
+struct RandomRanges {
+  RandomRanges(unsigned seed, double max_exponent)
+      : random(seed), exponent(-max_exponent, max_exponent), unit(-1.0, 1.0) {}
+  std::pair<double, double> Next() {
     const double scale = std::pow(10.0, exponent(random));
-    double lo = unit(random) * scale, hi = unit(random) * scale;
-    if (lo > hi) std::swap(lo, hi);
+    const double a = unit(random) * scale, b = unit(random) * scale;
+    return {std::min(a, b), std::max(a, b)};
+  }
+  std::mt19937 random;
+  std::uniform_real_distribution<double> exponent, unit;
+};
+
+TEST(AxisTicksTest, LinearTicksCoverTheDataInNiceSteps) {
+  RandomRanges ranges(7, 12.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const auto [lo, hi] = ranges.Next();
     const AxisTicks ticks = LinearTicks(lo, hi, 6);
     ASSERT_LE(ticks.min, lo) << lo << " " << hi;
     ASSERT_GE(ticks.max, hi) << lo << " " << hi;
@@ -114,12 +124,9 @@ TEST(AxisTicksTest, LabelsAreShortAndReadBackAsTheTick) {
   EXPECT_EQ(LinearTickLabel(1e-17, 0.2), "0");  // a rounding residue is zero, not "1e-17"
   EXPECT_EQ(LinearTickLabel(2e-5, 1e-5), "2e-5");
   EXPECT_EQ(LinearTickLabel(2.5e6, 5e5), "2.5e6");
-  std::mt19937 random(11);
-  std::uniform_real_distribution<double> exponent(-15.0, 15.0), unit(-1.0, 1.0);
+  RandomRanges ranges(11, 15.0);
   for (int trial = 0; trial < 500; ++trial) {
-    const double scale = std::pow(10.0, exponent(random));
-    double lo = unit(random) * scale, hi = unit(random) * scale;
-    if (lo > hi) std::swap(lo, hi);
+    const auto [lo, hi] = ranges.Next();
     const AxisTicks ticks = LinearTicks(lo, hi, 6);
     std::vector<std::string> labels;
     for (double value : ticks.values) {
