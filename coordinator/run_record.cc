@@ -86,8 +86,6 @@ Figure ErrorPerRepetitionFigure(const RunRecord& record, const std::string& titl
 
 namespace {
 
-constexpr const char* kErrorsHeader = "rep,axis,max_abs_error,rms_error,misses\n";
-constexpr const char* kHistoryHeader = "rep,axis,k,t,y_desired,y,error,u,held\n";
 
 // errors.csv's rows of one repetition.
 void AppendErrorsRows(const std::vector<AxisRepetitionReport>& reports, TextBuffer& out) {
@@ -157,7 +155,7 @@ std::string ErrorsCsv(const RunRecord& record) {
   size_t rows = 0;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) rows += reports.size();
   TextBuffer out(64 + rows * 56);  // about the widest row: two 24-character doubles
-  out << kErrorsHeader;
+  out << kErrorsCsvHeader;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     AppendErrorsRows(reports, out);
   }
@@ -172,7 +170,7 @@ std::string HistoryCsv(const RunRecord& record) {
   }
   // Reserved once: at p = 10,000 the text is over 100 MB, and regrowing it would copy it all.
   TextBuffer out(64 + rows * 100);
-  out << kHistoryHeader;
+  out << kHistoryCsvHeader;
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
     AppendHistoryRows(reports, record.sample_time, out);
   }
@@ -186,8 +184,8 @@ void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports, doub
   AppendErrorsRows(reports, errors);
   TextBuffer history(HistoryRows(reports) * 100);
   AppendHistoryRows(reports, sample_time, history);
-  AppendText(errors_path, kErrorsHeader, errors.str());
-  AppendText(history_path, kHistoryHeader, history.str());
+  AppendText(errors_path, kErrorsCsvHeader, errors.str());
+  AppendText(history_path, kHistoryCsvHeader, history.str());
 }
 
 void SyncFiles(const std::vector<std::string>& paths) {

@@ -24,6 +24,10 @@ struct RunRecord {
 // Every double in them is the shortest text that strtod reads back as exactly that double
 // (TextBuffer), so a CSV written by one process equals, bit for bit, what another computed.
 
+/// The CSVs' header lines (with their newline): the one spelling, for writers and readers.
+inline constexpr char kErrorsCsvHeader[] = "rep,axis,max_abs_error,rms_error,misses\n";
+inline constexpr char kHistoryCsvHeader[] = "rep,axis,k,t,y_desired,y,error,u,held\n";
+
 /// DIR/errors.csv: `rep,axis,max_abs_error,rms_error,misses` (rep from 1, axis from 0), full
 /// precision; misses = the held inputs (protocol.mode realtime; else 0).
 void WriteErrorsCsv(const RunRecord& record, const std::string& path);
