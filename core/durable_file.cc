@@ -31,20 +31,6 @@ uint64_t DoubleBits(double value) {
   return bits;
 }
 
-// Writes all of `bytes` to `fd`, retrying short and interrupted writes.
-bool WriteAll(int fd, const std::string& bytes) {
-  size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    written += static_cast<size_t>(n);
-  }
-  return true;
-}
-
 std::string DirectoryOf(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
@@ -63,7 +49,29 @@ std::string ChecksumHex(std::string_view body) {
 
 }  // namespace
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
+const SyncCalls& SystemSyncCalls() {
+  static const SyncCalls system{[](int fd) { return ::fsync(fd); },
+                                [](int fd) { return ::fdatasync(fd); },
+                                [](int fd) { return ::fsync(fd); }};
+  return system;
+}
+
+bool WriteAllAt(int fd, std::string_view bytes, long offset) {
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::pwrite(fd, bytes.data() + written, bytes.size() - written,
+                               static_cast<off_t>(offset + static_cast<long>(written)));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    written += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content,
+                         const SyncCalls& syncs) {
   // mkstemp, not a fixed name: two writers of one file never share (and clobber) a temporary.
   std::vector<char> temp_path(path.begin(), path.end());
   const std::string suffix = ".tmp.XXXXXX";
@@ -79,8 +87,8 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
     return Error(path, step + ": " + reason);
   };
   if (::fchmod(fd, 0644) != 0) throw fail("cannot set permissions");
-  if (!WriteAll(fd, content)) throw fail("cannot write");
-  if (::fsync(fd) != 0) throw fail("cannot fsync");
+  if (!WriteAllAt(fd, content, 0)) throw fail("cannot write");
+  if (syncs.file(fd) != 0) throw fail("cannot fsync");
   if (::close(fd) != 0) {
     const std::string reason = ErrnoText();
     ::unlink(temp.c_str());
@@ -94,7 +102,7 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   // Without this, a crash right after the rename may bring back the old file.
   const int dir = ::open(DirectoryOf(path).c_str(), O_RDONLY | O_DIRECTORY);
   if (dir >= 0) {
-    ::fsync(dir);
+    syncs.folder(dir);
     ::close(dir);
   }
 }

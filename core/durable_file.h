@@ -1,9 +1,8 @@
 #pragma once
 
 #include <array>
-#include <string_view>
-
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -30,11 +29,26 @@ class DurableFileError : public std::runtime_error {
   std::string problem_;
 };
 
+/// The calls that make written bytes last, each as its system call: given a file descriptor,
+/// 0 on success or -1 with errno. SystemSyncCalls() are the system's; a test passes counting
+/// ones to see how many a write costs.
+struct SyncCalls {
+  std::function<int(int fd)> file;    ///< a whole file, data and metadata: fsync(2)
+  std::function<int(int fd)> data;    ///< a file's bytes and size (not its times): fdatasync(2)
+  std::function<int(int fd)> folder;  ///< a folder's entries (a rename, a new file): fsync(2)
+};
+const SyncCalls& SystemSyncCalls();
+
 /// Writes `content` to `path` atomically: a unique temporary file beside the target, every byte
-/// written and fsynced, renamed over the target, then the folder fsynced so that the rename
-/// lasts. The file gets mode 0644. On failure the old file (if any) is left as it was, no
-/// temporary remains, and DurableFileError is thrown.
-void WriteFileAtomically(const std::string& path, const std::string& content);
+/// written and fsynced (syncs.file), renamed over the target, then the folder fsynced
+/// (syncs.folder) so that the rename lasts. The file gets mode 0644. On failure the old file (if
+/// any) is left as it was, no temporary remains, and DurableFileError is thrown.
+void WriteFileAtomically(const std::string& path, const std::string& content,
+                         const SyncCalls& syncs = SystemSyncCalls());
+
+/// Writes all of `bytes` to the open file `fd` from offset `offset` (pwrite), retrying short and
+/// interrupted writes. False with errno set when it cannot.
+bool WriteAllAt(int fd, std::string_view bytes, long offset);
 
 /// The contents of the regular file `path`, or nullopt when it does not exist. Throws
 /// DurableFileError when it exists but is not a regular file or cannot be read.
