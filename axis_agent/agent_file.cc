@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/durable_file.h"
+#include "core/slotted_file.h"
 
 namespace dlc {
 namespace {
@@ -41,8 +42,32 @@ void AgentFileWriter::WriteTo(const std::string& path) const {
   WriteFileAtomically(path, text);
 }
 
-AgentFileReader::AgentFileReader(const std::string& text, ErrorFactory error)
-    : in_(text), error_(std::move(error)) {}
+void AgentFileWriter::WriteTo(SlottedFile& file) const { file.Write(body_.str()); }
+
+std::string AgentFileReader::HeaderProblem(const std::string& first_line,
+                                           const std::string& format, int version,
+                                           const std::string& kind) {
+  const std::string expected = format + " " + std::to_string(version);
+  if (first_line == expected) return "";
+  if (first_line.rfind(format + " ", 0) == 0) {
+    return "unsupported format '" + first_line + "' (this build reads '" + expected + "')";
+  }
+  return "not an " + kind + " file (first line is not '" + expected + "')";
+}
+
+AgentFileReader::AgentFileReader(std::string lines, const std::string& format, int version,
+                                 const std::string& kind, ErrorFactory error)
+    : in_(std::move(lines)), error_(std::move(error)) {
+  const std::string problem = HeaderProblem(Next("the header"), format, version, kind);
+  if (!problem.empty()) throw error_(problem);
+}
+
+AgentFileReader AgentFileReader::FromCheckedLines(std::string lines, const std::string& format,
+                                                  int version, const std::string& kind,
+                                                  ErrorFactory error) {
+  if (lines.empty()) throw error("empty record");
+  return AgentFileReader(std::move(lines), format, version, kind, std::move(error));
+}
 
 std::optional<AgentFileReader> AgentFileReader::Open(const std::string& path,
                                                      const std::string& format, int version,
@@ -56,20 +81,13 @@ std::optional<AgentFileReader> AgentFileReader::Open(const std::string& path,
   }
   if (!text) return std::nullopt;
   if (text->empty()) throw error("empty file (truncated?)");
-
-  AgentFileReader reader(*text, std::move(error));
-  const std::string header = reader.Next("the header");
-  const std::string expected = format + " " + std::to_string(version);
-  if (header != expected) {
-    if (header.rfind(format + " ", 0) == 0) {
-      throw reader.error_("unsupported format '" + header + "' (this build reads '" + expected +
-                          "')");
-    }
-    throw reader.error_("not an " + kind + " file (first line is not '" + expected + "')");
-  }
-  const ChecksumVerdict verdict = VerifyChecksum(*text);
-  if (!verdict.problem.empty()) throw reader.error_(verdict.problem);
-  return reader;
+  // The header first: an older format (without a checksum) is named as such.
+  const std::string problem =
+      HeaderProblem(text->substr(0, text->find('\n')), format, version, kind);
+  if (!problem.empty()) throw error(problem);
+  ChecksumVerdict verdict = VerifyChecksum(*text);
+  if (!verdict.problem.empty()) throw error(verdict.problem);
+  return AgentFileReader(std::move(verdict.body), format, version, kind, std::move(error));
 }
 
 std::string AgentFileReader::Next(const std::string& expecting) {
@@ -125,8 +143,10 @@ Eigen::VectorXd AgentFileReader::Values(const std::string& name, long size) {
 }
 
 void AgentFileReader::ExpectEnd() {
-  if (Next("checksum").rfind("checksum ", 0) != 0) {
-    throw Fail("unexpected data before the checksum line");
+  std::string line;
+  if (std::getline(in_, line)) {
+    ++line_;
+    throw Fail("unexpected data after the last item");
   }
 }
 

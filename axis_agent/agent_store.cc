@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "axis_agent/agent_file.h"
-#include "core/durable_file.h"
 
 namespace dlc {
 
@@ -43,9 +42,28 @@ AgentFileReader::ErrorFactory DamagedFile(const std::string& path) {
   return [path](const std::string& problem) { return Damaged(path, problem); };
 }
 
+// The newest record of `file` as an AgentFileReader: nullopt when there is none. Every problem
+// names the slot files and the fix.
+std::optional<AgentFileReader> OpenRecord(SlottedFile& file, const char* format, int version,
+                                          const char* kind) {
+  std::optional<SlottedFile::Record> record;
+  try {
+    record = file.Load();
+  } catch (const DurableFileError& e) {
+    throw Damaged(e.path(), e.problem());
+  }
+  if (!record) return std::nullopt;
+  return AgentFileReader::FromCheckedLines(std::move(record->body), format, version, kind,
+                                           DamagedFile(record->path));
+}
+
 }  // namespace
 
-AgentStore::AgentStore(std::string dir, int axis) : dir_(std::move(dir)), axis_(axis) {
+AgentStore::AgentStore(std::string dir, int axis, const SyncCalls& syncs)
+    : dir_(std::move(dir)),
+      axis_(axis),
+      learned_(Path(".learned"), syncs),
+      outputs_(Path(".outputs"), syncs) {
   std::error_code error;
   std::filesystem::create_directories(dir_, error);
   if (error || !std::filesystem::is_directory(dir_)) {
@@ -58,21 +76,23 @@ std::string AgentStore::Path(const std::string& suffix) const {
   return (std::filesystem::path(dir_) / ("axis" + std::to_string(axis_) + suffix)).string();
 }
 
-std::string AgentStore::learned_path() const { return Path(".learned"); }
+void AgentStore::RefuseOlderFiles(const std::vector<std::string>& suffixes) const {
+  for (const std::string& suffix : suffixes) {
+    if (std::filesystem::exists(Path(suffix))) {
+      throw std::runtime_error(Path(suffix) + ": written by an older dlc (this one keeps " +
+                               learned_.slot_paths()[0] + " and .b, " +
+                               outputs_.slot_paths()[0] +
+                               " and .b); delete the --memory folder to start afresh");
+    }
+  }
+}
 
 std::optional<AgentStore::Learned> AgentStore::LoadLearned() const {
-  const std::string path = learned_path();
   std::optional<AgentFileReader> file =
-      AgentFileReader::Open(path, kLearnedFormat, kLearnedVersion, "axis learned state",
-                            DamagedFile(path));
+      OpenRecord(learned_, kLearnedFormat, kLearnedVersion, "axis learned state");
   if (!file) {
-    // A folder an older dlc wrote (memory and report apart) must not be taken for a fresh one.
-    for (const char* suffix : {".memory", ".report"}) {
-      if (std::filesystem::exists(Path(suffix))) {
-        throw std::runtime_error(Path(suffix) + ": written by an older dlc (this one keeps " +
-                                 path + "); delete the --memory folder to start afresh");
-      }
-    }
+    // Memory and report apart (.memory, .report), then in one file written whole (.learned).
+    RefuseOlderFiles({".memory", ".report", ".learned"});
     return std::nullopt;
   }
   Learned learned;
@@ -88,7 +108,7 @@ std::optional<AgentStore::Learned> AgentStore::LoadLearned() const {
   report.held = HeldFlags(file->Vector("held"), *file);
   file->ExpectEnd();
   if (report.rep != learned.memory.completed_repetitions) {
-    throw Damaged(path, "its report is of repetition " + std::to_string(report.rep) +
+    throw Damaged(learned_.path(), "its report is of repetition " + std::to_string(report.rep) +
                             ", its memory has learned " +
                             std::to_string(learned.memory.completed_repetitions));
   }
@@ -112,14 +132,16 @@ void AgentStore::SaveLearned(const Learned& learned) const {
   file.Vector("output", report.output);
   file.Vector("reported_input", report.input);
   file.Vector("held", HeldVector(report.held));
-  file.WriteTo(learned_path());
+  file.WriteTo(learned_);
 }
 
 std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
-  const std::string path = Path(".outputs");
-  std::optional<AgentFileReader> file = AgentFileReader::Open(
-      path, kOutputsFormat, kOutputsVersion, "axis outputs", DamagedFile(path));
-  if (!file) return std::nullopt;
+  std::optional<AgentFileReader> file =
+      OpenRecord(outputs_, kOutputsFormat, kOutputsVersion, "axis outputs");
+  if (!file) {
+    RefuseOlderFiles({".outputs"});  // written whole
+    return std::nullopt;
+  }
   Outputs outputs;
   outputs.rep = static_cast<int>(file->Integer("rep"));
   outputs.y = file->Vector("y");
@@ -131,7 +153,7 @@ void AgentStore::SaveOutputs(const Outputs& outputs) const {
   AgentFileWriter file(kOutputsFormat, kOutputsVersion);
   file.Integer("rep", outputs.rep);
   file.Vector("y", outputs.y);
-  file.WriteTo(Path(".outputs"));
+  file.WriteTo(outputs_);
 }
 
 }  // namespace dlc

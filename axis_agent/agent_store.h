@@ -9,23 +9,28 @@
 
 #include "axis_agent/axis_learner.h"
 #include "axis_agent/axis_memory.h"
+#include "core/durable_file.h"
+#include "core/slotted_file.h"
 
 namespace dlc {
 
 /// An agent's durable state in its --memory folder, so that a restarted agent (same folder)
-/// resumes exactly where it was. Two files, each written atomically (WriteFileAtomically: one
-/// fsync of the file, one of the folder) and checksummed (AgentFileWriter's layout):
-///   axis<i>.learned  the AxisMemory after the last repetition learned from, and that
-///                    repetition's report, in one file: one durable write per repetition holds
-///                    both, so neither can be on disk without the other, and a repeated END is
-///                    answered with the same report after a restart;
-///   axis<i>.outputs  y(0..p) of the repetition being finished, written before the agent
-///                    acknowledges the last sample (so the plant's DONE means "every agent can
-///                    learn from this repetition, even after a restart"); lock-step only (a
-///                    realtime or batch agent learns when the history comes).
-/// Every double is stored losslessly (FormatHexFloat). A damaged file (corrupt, truncated, of
-/// another format) is refused on load with std::runtime_error naming the file and the fix:
-/// delete the --memory folder. So is a folder of an older dlc (axis<i>.memory and .report).
+/// resumes exactly where it was. Two records, each a SlottedFile (two slot files written in
+/// turn in place: one fdatasync a write once both slots exist, and a crash mid-write leaves the
+/// record before) holding AgentFileWriter's checksummed lines:
+///   axis<i>.learned.a/.b  the AxisMemory after the last repetition learned from, and that
+///                         repetition's report, in one record: one durable write per repetition
+///                         holds both, so neither can be on disk without the other, and a
+///                         repeated END is answered with the same report after a restart;
+///   axis<i>.outputs.a/.b  y(0..p) of the repetition being finished, written before the agent
+///                         acknowledges the last sample (so the plant's DONE means "every agent
+///                         can learn from this repetition, even after a restart"); lock-step
+///                         only (a realtime or batch agent learns when the history comes).
+/// Every double is stored losslessly (FormatHexFloat). A record with no complete slot (corrupt,
+/// truncated, of another format) is refused on load with std::runtime_error naming the files
+/// and the fix: delete the --memory folder. So is a folder of an older dlc (axis<i>.learned or
+/// .outputs written whole, or axis<i>.memory and .report).
+/// One AgentStore per folder and axis at a time (each record has one writer: SlottedFile).
 class AgentStore {
  public:
   struct Outputs {
@@ -34,7 +39,8 @@ class AgentStore {
   };
 
   /// Creates `dir` if needed. Throws std::runtime_error naming the folder when it can't.
-  AgentStore(std::string dir, int axis);
+  /// `syncs`: how writes are made durable (a test or a benchmark counts them).
+  AgentStore(std::string dir, int axis, const SyncCalls& syncs = SystemSyncCalls());
 
   /// What the agent has learned: its memory after repetition j and j's report.
   struct Learned {
@@ -42,7 +48,8 @@ class AgentStore {
     AxisRepetitionReport report;
   };
 
-  /// Nothing when the agent has learned nothing yet (no file).
+  /// Nothing when the agent has learned nothing yet (no file). Load and Save are const: they
+  /// change the files, not what the store is (its records remember which slot is newest).
   std::optional<Learned> LoadLearned() const;
   /// Precondition: learned.report.rep == learned.memory.completed_repetitions (checked:
   /// std::invalid_argument).
@@ -51,12 +58,16 @@ class AgentStore {
   void SaveOutputs(const Outputs& outputs) const;
 
   const std::string& dir() const { return dir_; }
-  std::string learned_path() const;
 
  private:
   std::string Path(const std::string& suffix) const;
+  // A folder an older dlc wrote must not be taken for a fresh one: throws naming the file.
+  void RefuseOlderFiles(const std::vector<std::string>& suffixes) const;
+
   std::string dir_;
   int axis_;
+  mutable SlottedFile learned_;
+  mutable SlottedFile outputs_;
 };
 
 }  // namespace dlc

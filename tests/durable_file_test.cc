@@ -186,7 +186,8 @@ TEST_F(WriteFileAtomicallyTest, ReadFileIfExists) {
   EXPECT_THROW(ReadFileIfExists(dir_.string()), DurableFileError);  // a folder is not a file
 }
 
-// Each of an agent's two files, saved by AgentStore, then damaged on disk.
+// Each of an agent's two records, saved once by AgentStore (so in its slot .a alone), then
+// damaged on disk.
 class AgentFilesTest : public ::testing::Test {
  protected:
   struct AgentFile {
@@ -213,8 +214,8 @@ class AgentFilesTest : public ::testing::Test {
   }
 
   std::vector<AgentFile> Files() const {
-    return {{".learned", [this] { store_.LoadLearned(); }},
-            {".outputs", [this] { store_.LoadOutputs(); }}};
+    return {{".learned.a", [this] { store_.LoadLearned(); }},
+            {".outputs.a", [this] { store_.LoadOutputs(); }}};
   }
 
   std::string Path(const std::string& suffix) const {
@@ -332,11 +333,85 @@ TEST_F(AgentFilesTest, EveryTruncationIsDetected) {
 }
 
 TEST_F(AgentFilesTest, AnOlderFormatIsRefused) {
-  Write(Path(".outputs"), "dlc-axis-outputs 1\nrep 1\ny 1 0x1p+0\nend\n");
+  Write(Path(".outputs.a"),
+        WithChecksum("dlc-slot 1\nsequence 1\ndlc-axis-outputs 1\nrep 1\ny 1\n0x1p+0\n"));
   const std::string message = LoadError(Files()[1]);
-  EXPECT_THAT(message, HasSubstr(Path(".outputs")));
-  EXPECT_THAT(message, HasSubstr("unsupported format"));
+  EXPECT_THAT(message, HasSubstr(Path(".outputs.a")));
+  EXPECT_THAT(message, HasSubstr("unsupported format 'dlc-axis-outputs 1'"));
   EXPECT_THAT(message, HasSubstr("delete the --memory folder"));
+}
+
+// The dlc before slots wrote each record whole, atomically: refused, not taken for a fresh
+// folder (and not migrated: a run is not resumed across dlc versions).
+TEST_F(AgentFilesTest, RecordsWrittenWholeByTheDlcBeforeSlotsAreRefused) {
+  for (const char* suffix : {".learned", ".outputs"}) {
+    const test::FreshDir dir(std::string("older_") + (suffix + 1));
+    const AgentStore store(dir.string(), kAxis);
+    const std::string path = (dir / ("axis1" + std::string(suffix))).string();
+    Write(path, WithChecksum(std::string("dlc-axis-") + (suffix + 1) + " 1\n"));
+    std::string message;
+    try {
+      if (std::string(suffix) == ".learned") {
+        store.LoadLearned();
+      } else {
+        store.LoadOutputs();
+      }
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+    EXPECT_THAT(message, HasSubstr(path + ": written by an older dlc")) << suffix;
+    EXPECT_THAT(message, HasSubstr(path + ".a")) << suffix;  // what this one keeps
+    EXPECT_THAT(message, HasSubstr("delete the --memory folder")) << suffix;
+  }
+}
+
+// A crash while the agent wrote what it learned from repetition 5: it resumes from 4, whose
+// END the coordinator repeats (repetition 5 was never acknowledged).
+TEST_F(AgentFilesTest, ATornNewestRecordResumesFromTheOneBefore) {
+  SaveAll();  // repetition 4: slot .a
+  AgentStore::Learned five = *store_.LoadLearned();
+  five.memory.completed_repetitions = 5;
+  five.report.rep = 5;
+  five.memory.input *= 2.0;
+  store_.SaveLearned(five);  // slot .b
+  EXPECT_EQ(store_.LoadLearned()->memory, five.memory);
+  const std::string text = Read(Path(".learned.b"));
+  Write(Path(".learned.b"), text.substr(0, text.size() - 10));
+  const std::optional<AgentStore::Learned> resumed =
+      AgentStore(dir_.string(), kAxis).LoadLearned();
+  ASSERT_TRUE(resumed.has_value());
+  EXPECT_EQ(resumed->memory.completed_repetitions, 4);
+  EXPECT_EQ(resumed->report.rep, 4);
+  EXPECT_EQ(resumed->memory.input, Eigen::VectorXd::LinSpaced(6, -1.0, 1.0));
+}
+
+// What a lock-step repetition costs once the slots exist: outputs and learned state, one
+// fdatasync each, nothing else synced.
+TEST_F(AgentFilesTest, ALockStepRepetitionSyncsTwiceOnceTheSlotsExist) {
+  int file = 0, data = 0, folder = 0;
+  const SyncCalls& system = SystemSyncCalls();
+  const SyncCalls counting{[&](int fd) { ++file; return system.file(fd); },
+                           [&](int fd) { ++data; return system.data(fd); },
+                           [&](int fd) { ++folder; return system.folder(fd); }};
+  const test::FreshDir dir("counted_store");
+  const AgentStore store(dir.string(), kAxis, counting);
+  AgentStore::Learned learned;
+  learned.memory.input = Eigen::VectorXd::Zero(3);
+  for (int rep = 1; rep <= 6; ++rep) {
+    const int before = file + data + folder, data_before = data;
+    store.SaveOutputs({rep, Eigen::VectorXd::Constant(4, rep)});
+    learned.memory.completed_repetitions = rep;
+    learned.report.rep = rep;
+    store.SaveLearned(learned);
+    if (rep <= 2) {
+      EXPECT_EQ(file + data + folder - before, 4) << rep;  // two slots created
+    } else {
+      EXPECT_EQ(data - data_before, 2) << rep;
+      EXPECT_EQ(file + data + folder - before, 2) << rep;
+    }
+  }
+  EXPECT_EQ(store.LoadOutputs()->rep, 6);
+  EXPECT_EQ(store.LoadLearned()->report.rep, 6);
 }
 
 TEST_F(AgentFilesTest, MissingFilesAreNothingToResume) {
