@@ -1,8 +1,14 @@
 // What an agent's durable state costs per repetition (AgentStore), at p = 50 and 1000, on the
 // temporary directory's file system and on /dev/shm (tmpfs, where fsync is free), so that the
-// share of fsync and of formatting can be read apart. Each file is written atomically: text,
-// checksum, fsync, rename, fsync of the folder (core/durable_file.h). With the agent's allocator
-// settings (KeepFreedMemory); `agent_store_bench --trimming-allocator` runs with glibc's.
+// share of the syncs and of formatting can be read apart. Each record is a SlottedFile: text,
+// checksum, written in place into the older of two slots, one fdatasync (core/slotted_file.h).
+// The counter syncs_per_repetition counts every fsync and fdatasync (SyncCalls), the two slots'
+// creation included (four syncs a record, once).
+// BM_DurableWrite compares the mechanisms alone on the very bytes of the learned record:
+// in place into a slot against the whole file written atomically (WriteFileAtomically: temporary,
+// fsync, rename, folder fsync), as every record was before slots.
+// With the agent's allocator settings (KeepFreedMemory); `agent_store_bench
+// --trimming-allocator` runs with glibc's.
 #include <filesystem>
 #include <string>
 
@@ -10,6 +16,8 @@
 
 #include "axis_agent/agent_store.h"
 #include "cli/process_main.h"
+#include "core/durable_file.h"
+#include "core/slotted_file.h"
 
 namespace dlc {
 namespace {
@@ -18,6 +26,28 @@ namespace fs = std::filesystem;
 
 fs::path Folder(bool tmpfs) {
   return (tmpfs ? fs::path("/dev/shm") : fs::temp_directory_path()) / "dlc_agent_store_bench";
+}
+
+// The system's syncs, counted.
+SyncCalls Counting(long& count) {
+  const SyncCalls& system = SystemSyncCalls();
+  return {[&count, &system](int fd) { ++count; return system.file(fd); },
+          [&count, &system](int fd) { ++count; return system.data(fd); },
+          [&count, &system](int fd) { ++count; return system.folder(fd); }};
+}
+
+// What an agent learned from repetition 1 at this p.
+AgentStore::Learned LearnedAt(int p) {
+  AxisRepetitionReport report;
+  report.rep = 1;
+  report.desired = Eigen::VectorXd::Random(p + 1);
+  report.output = Eigen::VectorXd::Random(p + 1);
+  report.input = Eigen::VectorXd::Random(p);
+  AxisMemory memory;
+  memory.completed_repetitions = 1;  // = report.rep
+  memory.input = Eigen::VectorXd::Random(p);
+  memory.last_error = Eigen::VectorXd::Random(p);
+  return {memory, report};
 }
 
 // One repetition's writes: a lock-step agent saves its outputs before the last acknowledgement,
@@ -31,21 +61,56 @@ void AgentWrites(benchmark::State& state, bool lockstep) {
     state.SkipWithError("no /dev/shm");
     return;
   }
-  const AgentStore store(dir.string(), 0);
+  fs::remove_all(dir);
+  long syncs = 0;
+  const AgentStore store(dir.string(), 0, Counting(syncs));
   const AgentStore::Outputs outputs{1, Eigen::VectorXd::Random(p + 1)};
-  AxisRepetitionReport report;
-  report.rep = 1;
-  report.desired = Eigen::VectorXd::Random(p + 1);
-  report.output = Eigen::VectorXd::Random(p + 1);
-  report.input = Eigen::VectorXd::Random(p);
-  AxisMemory memory;
-  memory.completed_repetitions = 1;  // = report.rep
-  memory.input = Eigen::VectorXd::Random(p);
-  memory.last_error = Eigen::VectorXd::Random(p);
+  const AgentStore::Learned learned = LearnedAt(p);
   for (auto _ : state) {
     if (lockstep) store.SaveOutputs(outputs);
-    store.SaveLearned({memory, report});
+    store.SaveLearned(learned);
   }
+  state.counters["syncs_per_repetition"] =
+      benchmark::Counter(static_cast<double>(syncs), benchmark::Counter::kAvgIterations);
+  fs::remove_all(dir);
+  state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());
+}
+
+// The learned record's bytes at p written durably, over and over: in place into a slot
+// (slotted) or as a whole file, atomically (the way before slots).
+void DurableWrite(benchmark::State& state, bool slotted) {
+  const int p = static_cast<int>(state.range(0));
+  const bool tmpfs = state.range(1) != 0;
+  const fs::path dir = Folder(tmpfs);
+  if (tmpfs && !fs::is_directory("/dev/shm")) {
+    state.SkipWithError("no /dev/shm");
+    return;
+  }
+  fs::remove_all(dir);
+  std::string body;
+  {
+    AgentStore store(dir.string(), 0);
+    store.SaveLearned(LearnedAt(p));
+    body = SlottedFile((dir / "axis0.learned").string()).Load()->body;
+  }
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  long syncs = 0;
+  const SyncCalls counting = Counting(syncs);
+  SlottedFile file((dir / "record").string(), counting);
+  const std::string path = (dir / "record").string();
+  for (auto _ : state) {
+    if (slotted) {
+      file.Write(body);
+    } else {
+      // As AgentFileWriter::WriteTo(path) did: the lines, their checksum, the file.
+      WriteFileAtomically(path, WithChecksum(body), counting);
+    }
+  }
+  state.counters["syncs_per_write"] =
+      benchmark::Counter(static_cast<double>(syncs), benchmark::Counter::kAvgIterations);
+  state.counters["bytes"] = static_cast<double>(fs::file_size(
+      slotted ? file.slot_paths()[0] : path));
   fs::remove_all(dir);
   state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());
 }
@@ -58,6 +123,13 @@ BENCHMARK(BM_LockStepAgentWritesPerRepetition)
 BENCHMARK(BM_HistoryAgentWritesPerRepetition)
     ->Args({50, 0})->Args({50, 1})->Args({1000, 0})->Args({1000, 1})
     ->Unit(benchmark::kMillisecond);
+
+void BM_DurableWriteInPlaceSlot(benchmark::State& state) { DurableWrite(state, true); }
+void BM_DurableWriteWholeFileAtomically(benchmark::State& state) { DurableWrite(state, false); }
+BENCHMARK(BM_DurableWriteInPlaceSlot)
+    ->Args({1000, 0})->Args({1000, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DurableWriteWholeFileAtomically)
+    ->Args({1000, 0})->Args({1000, 1})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dlc

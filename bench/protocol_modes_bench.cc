@@ -77,8 +77,9 @@ BENCHMARK(BM_BatchProcesses)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
 // The same with the agents' memory (and the results) in /dev/shm: a tmpfs, where fsync costs
-// nothing. The difference to BM_BatchProcesses is what the agents' durable writes (3 files,
-// 6 fsyncs, per repetition) cost on this machine's disk.
+// nothing. The difference to BM_BatchProcesses is what the durable writes per repetition (each
+// agent's learned record, one fdatasync; the coordinator's journal, one fdatasync) cost on this
+// machine's disk.
 void BM_BatchProcessesMemoryOnTmpfs(benchmark::State& state) {
   if (!std::filesystem::is_directory("/dev/shm")) {
     state.SkipWithError("no /dev/shm");
