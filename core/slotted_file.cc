@@ -87,11 +87,15 @@ SlottedFile::Scan SlottedFile::ReadSlots() const {
   return scan;
 }
 
-std::optional<SlottedFile::Record> SlottedFile::Load() {
-  Scan scan = ReadSlots();
+void SlottedFile::Remember(const Scan& scan) {
   newest_ = scan.newest;
   sequence_ = scan.newest >= 0 ? scan.slots[scan.newest].sequence : 0;
   known_ = true;
+}
+
+std::optional<SlottedFile::Record> SlottedFile::Load() {
+  Scan scan = ReadSlots();
+  Remember(scan);
   if (scan.tie) {
     throw DurableFileError(path_, "both slots (" + slot_paths_[0] + ", " + slot_paths_[1] +
                                       ") hold sequence " + std::to_string(sequence_) +
@@ -116,12 +120,7 @@ void SlottedFile::Write(std::string_view body) {
     throw std::invalid_argument("SlottedFile::Write(" + path_ +
                                 "): the record must end with a newline");
   }
-  if (!known_) {
-    const Scan scan = ReadSlots();
-    newest_ = scan.newest;
-    sequence_ = scan.newest >= 0 ? scan.slots[scan.newest].sequence : 0;
-    known_ = true;
-  }
+  if (!known_) Remember(ReadSlots());
   // Never the slot of the newest complete record: it is what a crash now must leave.
   const int target = newest_ == 0 ? 1 : 0;
   const std::uint64_t sequence = sequence_ + 1;

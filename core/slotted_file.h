@@ -66,6 +66,7 @@ class SlottedFile {
   // Reads both slots: the newest complete one (its index and sequence) or the problems.
   struct Scan;
   Scan ReadSlots() const;
+  void Remember(const Scan& scan);
   void WriteSlot(const std::string& slot, const std::string& text) const;
 
   std::string path_;
