@@ -13,7 +13,7 @@ endif()
 # options, how a run's end on a bus is reported).
 dlc_add_library(dlc_process_main SOURCES process_main.cc DEPS dlc_command_line dlc_bus dlc_protocol)
 dlc_add_library(dlc_study
-  SOURCES analyze_command.cc chain_scenario.cc scenario_command.cc simulate_command.cc
+  SOURCES analyze_command.cc chain_scenario.cc plot_command.cc scenario_command.cc simulate_command.cc
           split_command.cc study.cc
   DEPS dlc_plant_models dlc_learning dlc_run_record dlc_core)
 dlc_add_library(dlc_launch

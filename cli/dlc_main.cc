@@ -1,5 +1,5 @@
-// `dlc`: simulate, analyze, split and launch decentralized learning-control studies, make their
-// key sets, and generate scenarios.
+// `dlc`: simulate, analyze, split and launch decentralized learning-control studies, plot their
+// results again, make their key sets, and generate scenarios.
 
 #include <map>
 #include <optional>
@@ -13,6 +13,7 @@
 #include "cli/command_line.h"
 #include "cli/keys_command.h"
 #include "cli/launch_command.h"
+#include "cli/plot_command.h"
 #include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
@@ -43,7 +44,7 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 
 int main(int argc, char** argv) {
   CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch, "
-               "keys, scenario)"};
+               "plot, keys, scenario)"};
   dlc::ConfigureCommandLine(app, "dlc");
   app.require_subcommand(1);
 
@@ -91,6 +92,25 @@ int main(int argc, char** argv) {
   launch->add_option("--keys", launch_keys,
                      "a key set's folder (dlc keys): every process signs what it sends and "
                      "accepts only what its writer signed");
+  dlc::PlotOptions plot_options;
+  std::string plot_format = dlc::ToString(plot_options.format);
+  CLI::App* plot = app.add_subcommand(
+      "plot", "draw a finished run's plots again from its errors.csv and history.csv");
+  plot->add_option("run", plot_options.run_dir,
+                   "the run's folder (the --out of dlc simulate or dlc launch)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  plot->add_option("--repetitions", plot_options.repetitions,
+                   "repetitions of the error-history plots: numbers from 1 or last, e.g. "
+                   "1,2,last (default 1,2,3,5,10,last)")
+      ->delimiter(',')
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  plot->add_option("--format", plot_format, "svg (drawn here) or png (by rsvg-convert)")
+      ->check(CLI::IsMember(dlc::PlotFormatNames()))
+      ->capture_default_str();
+  plot->add_option("--title", plot_options.title, "the plots' title (default: the folder's name)");
+  plot->add_option("--out", plot_options.out_dir, "folder for the plots (default: the run's)");
   std::string keys_out;
   int keys_axes = 0;
   CLI::App* keys = app.add_subcommand(
@@ -140,6 +160,9 @@ int main(int argc, char** argv) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
                              lcm_url, lcm_log, !launch_no_plots, realtime_priority,
                              launch_keys});
+    } else if (*plot) {
+      plot_options.format = dlc::ParsePlotFormat(plot_format);
+      dlc::RunPlot(plot_options);
     } else if (*keys) {
       dlc::RunKeys(keys_out, keys_axes);
     }

@@ -123,6 +123,47 @@ TEST(DlcCliTest, SimulatePlotsWithoutAnyPlottingProgram) {
   }
 }
 
+// dlc plot draws a run's plots again from its CSVs: after --no-plots, the very files simulate
+// draws; with other repetitions, those.
+TEST(DlcCliTest, PlotRedrawsARunsPlotsFromItsCsvs) {
+  const FreshDir dir("plot_again");
+  const fs::path drawn = dir / "drawn", plain = dir / "example2";
+  ASSERT_EQ(RunProgram(kDlc, {"simulate", kExample2, "--out", drawn.string()}, dir).exit_code, 0);
+  ASSERT_EQ(
+      RunProgram(kDlc, {"simulate", kExample2, "--no-plots", "--out", plain.string()}, dir)
+          .exit_code,
+      0);
+  const Outcome plot = RunProgram(kDlc, {"plot", plain.string()}, dir);
+  ASSERT_EQ(plot.exit_code, 0) << (plot.err.empty() ? "" : plot.err.front());
+  for (const char* svg : {"error_history_axis0.svg", "error_history_axis1.svg",
+                          "error_per_repetition.svg"}) {
+    EXPECT_EQ(Lines(plain / svg), Lines(drawn / svg)) << svg;
+  }
+  const Outcome chosen = RunProgram(
+      kDlc, {"plot", plain.string(), "--repetitions", "4,last", "--out", (dir / "two").string()},
+      dir);
+  ASSERT_EQ(chosen.exit_code, 0) << (chosen.err.empty() ? "" : chosen.err.front());
+  const std::vector<std::string> svg = Lines(dir / "two" / "error_history_axis0.svg");
+  auto has = [&svg](const std::string& text) {
+    return std::any_of(svg.begin(), svg.end(),
+                       [&](const std::string& line) { return line.find(text) != std::string::npos; });
+  };
+  EXPECT_TRUE(has(">rep 4<") && has(">rep 51<")) << "the repetitions asked for";
+  EXPECT_FALSE(has(">rep 1<")) << "and no other";
+}
+
+TEST(DlcCliTest, PlotOfAFolderThatIsNoRunSaysWhatItNeeds) {
+  const FreshDir dir("plot_no_run");
+  const Outcome run = RunProgram(kDlc, {"plot", dir.string()}, dir);
+  EXPECT_EQ(run.exit_code, 1);
+  ASSERT_EQ(run.err.size(), 1u);
+  EXPECT_EQ(run.err[0], "dlc: error: " + (dir / "errors.csv").string() +
+                            ": not found; give the --out folder of a dlc simulate or dlc launch "
+                            "run (it holds errors.csv and history.csv)");
+  const Outcome bad = RunProgram(kDlc, {"plot", dir.string(), "--repetitions", "first"}, dir);
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
 // --no-plots: the CSVs and nothing else.
 TEST(DlcCliTest, SimulateWithNoPlotsWritesOnlyTheCsvs) {
   const FreshDir dir("no_plots");
@@ -436,8 +477,8 @@ TEST(DlcCliTest, UnknownSubcommandListsTheSubcommands) {
   EXPECT_EQ(run.exit_code, 2);
   ASSERT_EQ(run.err.size(), 1u);
   EXPECT_EQ(run.err.front(),
-            "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, keys "
-            "or scenario (see dlc --help)");
+            "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, plot, "
+            "keys or scenario (see dlc --help)");
 }
 
 // Reads errors.csv's max_abs_error of `rep` per axis.

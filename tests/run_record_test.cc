@@ -1,12 +1,14 @@
 // The run record's files: CSVs that round-trip every double, PNG plots, progress lines.
 
 #include "coordinator/run_record.h"
+#include "coordinator/run_record_reader.h"
 #include "core/durable_file.h"
 
 
 #include <cfloat>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -334,6 +336,135 @@ TEST(RunRecordTest, CsvNumbersParseBackBitForBit) {
   }
   // Shortest, not 17 digits: 0.1 is written "0.1".
   EXPECT_EQ(Fields(history[1])[4], "0.1");
+}
+
+// --- Reading a run's folder back (dlc plot) --------------------------------------------------
+
+void WriteRun(const RunRecord& record, const fs::path& dir) {
+  WriteErrorsCsv(record, (dir / "errors.csv").string());
+  WriteHistoryCsv(record, (dir / "history.csv").string());
+}
+
+void ExpectSameVector(const Eigen::VectorXd& got, const Eigen::VectorXd& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (Eigen::Index k = 0; k < want.size(); ++k) EXPECT_EQ(Bits(got(k)), Bits(want(k))) << k;
+}
+
+TEST(RunRecordReaderTest, ReadsBackEveryNumberWrittenBitForBit) {
+  const RunRecord record = MakeRecord(5, 2, 9);
+  const FreshDir dir("read_back");
+  WriteRun(record, dir);
+  EXPECT_EQ(CountRepetitions(dir.string()), 5);
+  const RunRecord read = ReadRunRecord(dir.string(), {2, 5, 9});  // 9: beyond the run
+  EXPECT_EQ(Bits(read.sample_time), Bits(record.sample_time));
+  EXPECT_EQ(read.num_axes, 2);
+  ASSERT_EQ(read.repetitions.size(), 5u);
+  for (int rep = 1; rep <= 5; ++rep) {
+    for (int axis = 0; axis < 2; ++axis) {
+      SCOPED_TRACE("rep " + std::to_string(rep) + " axis " + std::to_string(axis));
+      const AxisRepetitionReport& got = read.repetitions[rep - 1][axis];
+      const AxisRepetitionReport& want = record.repetitions[rep - 1][axis];
+      EXPECT_EQ(got.rep, rep);
+      EXPECT_EQ(got.axis, axis);
+      EXPECT_EQ(Bits(got.max_abs_error), Bits(want.max_abs_error));
+      EXPECT_EQ(Bits(got.rms_error), Bits(want.rms_error));
+      if (rep == 2 || rep == 5) {
+        ExpectSameVector(got.desired, want.desired);
+        ExpectSameVector(got.output, want.output);
+        ExpectSameVector(got.input, want.input);
+        EXPECT_EQ(got.held, want.held);
+      } else {
+        EXPECT_EQ(got.desired.size(), 0) << "only the repetitions asked for are read whole";
+      }
+    }
+  }
+}
+
+TEST(RunRecordReaderTest, PlotsFromTheReadRecordAreTheRecordsOwn) {
+  const RunRecord record = MakeRecord(6, 2, 12);
+  const FreshDir dir("replot");
+  WriteRun(record, dir);
+  const std::vector<int> chosen = {1, 3, 6};
+  const std::vector<std::string> original =
+      WritePlots(record, chosen, (dir / "original").string(), "same");
+  const std::vector<std::string> again =
+      WritePlots(ReadRunRecord(dir.string(), chosen), chosen, (dir / "again").string(), "same");
+  ASSERT_EQ(original.size(), again.size());
+  for (size_t i = 0; i < original.size(); ++i) {
+    EXPECT_EQ(Text(original[i]), Text(again[i])) << again[i];
+  }
+}
+
+// Each damage a folder can have, and the words its one-line error must hold.
+TEST(RunRecordReaderTest, ADamagedFolderIsRefusedNamingTheFileAndTheLine) {
+  const RunRecord record = MakeRecord(3, 2, 4);
+  struct Case {
+    const char* name;
+    const char* file;  // the file damaged
+    std::function<std::string(std::string)> damage;
+    std::vector<std::string> fragments;
+  };
+  const auto drop_line = [](int n) {
+    return [n](std::string text) {
+      size_t at = 0;
+      for (int i = 1; i < n; ++i) at = text.find('\n', at) + 1;
+      return text.erase(at, text.find('\n', at) + 1 - at);
+    };
+  };
+  // Field `field` (0-based) of line `n` (1-based) set to `value`.
+  const auto set_field = [](int n, int field, std::string value) {
+    return [n, field, value](std::string text) {
+      size_t at = 0;
+      for (int i = 1; i < n; ++i) at = text.find('\n', at) + 1;
+      for (int i = 0; i < field; ++i) at = text.find(',', at) + 1;
+      return text.replace(at, text.find_first_of(",\n", at) - at, value);
+    };
+  };
+  const auto replace = [](std::string from, std::string to) {
+    return [from, to](std::string text) { return text.replace(text.find(from), from.size(), to); };
+  };
+  const std::vector<Case> cases = {
+      {"missing history", "history.csv", nullptr, {"history.csv: not found", "--out folder"}},
+      {"foreign header", "errors.csv", replace("rep,axis", "run,axis"),
+       {"errors.csv line 1", "the header is not dlc's"}},
+      {"an axis row lost", "errors.csv", drop_line(5),
+       {"errors.csv line 5", "repetition 2 has 1 axes, the first has 2"}},
+      {"axes swapped", "errors.csv", replace("\n1,0,", "\n1,1,"),
+       {"errors.csv line 2", "axis 1 where axis 0 was due"}},
+      {"a sample lost", "history.csv", drop_line(4), {"history.csv line 4", "k 3 where", "k 2"}},
+      {"cut short", "history.csv",
+       [](std::string text) { return text.substr(0, text.rfind("3,1,0,")); },
+       {"history.csv", "ends after 5 whole histories; errors.csv has 6"}},
+      {"an error that is not y* - y", "history.csv", set_field(4, 6, "0.5"),
+       {"history.csv line 4", "error is not y_desired - y"}},
+      {"held on the last sample", "history.csv", set_field(6, 8, "0"),
+       {"history.csv line 6", "held without an input"}},
+      {"held inputs errors.csv does not count", "history.csv", set_field(3, 8, "1"),
+       {"history.csv line 6", "holds 1 inputs, errors.csv says 0 missed"}},
+      {"a number that is not", "errors.csv", replace("\n2,1,", "\n2,1,x"),
+       {"errors.csv line 5", "max_abs_error"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const FreshDir dir("damaged");
+    WriteRun(record, dir);
+    const fs::path damaged = dir / c.file;
+    if (c.damage) {
+      const std::string text = c.damage(Text(damaged));
+      std::ofstream(damaged, std::ios::trunc) << text;
+    } else {
+      fs::remove(damaged);
+    }
+    try {
+      ReadRunRecord(dir.string(), {1, 2, 3});
+      ADD_FAILURE() << "accepted";
+    } catch (const std::runtime_error& e) {
+      for (const std::string& fragment : c.fragments) {
+        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+            << "'" << fragment << "' not in: " << e.what();
+      }
+    }
+  }
 }
 
 TEST(RunRecordTest, ProgressLineNamesRepetitionAndEachAxisError) {

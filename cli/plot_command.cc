@@ -1,0 +1,59 @@
+#include "cli/plot_command.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "coordinator/run_record.h"
+#include "coordinator/run_record_reader.h"
+#include "core/scenario_error.h"
+
+namespace dlc {
+
+std::vector<int> ParsePlotRepetitions(const std::vector<std::string>& spec) {
+  if (spec.empty()) return {1, 2, 3, 5, 10, kLastRepetition};  // as plots.repetitions' default
+  std::vector<int> chosen;
+  for (const std::string& item : spec) {
+    if (item == "last") {
+      chosen.push_back(kLastRepetition);
+      continue;
+    }
+    char* end = nullptr;
+    const long rep = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || rep < 1 || rep > 1000000000) {
+      throw ScenarioError("--repetitions: '" + item +
+                          "' is not a repetition; give numbers from 1 or last, e.g. 1,2,last");
+    }
+    chosen.push_back(static_cast<int>(rep));
+  }
+  return chosen;
+}
+
+std::vector<int> ResolvePlotRepetitions(std::vector<int> chosen, int total) {
+  for (int& rep : chosen) {
+    if (rep == kLastRepetition) rep = total;
+  }
+  chosen.erase(std::remove_if(chosen.begin(), chosen.end(), [&](int rep) { return rep > total; }),
+               chosen.end());
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  return chosen;
+}
+
+void RunPlot(const PlotOptions& options) {
+  const std::vector<int> asked = ParsePlotRepetitions(options.repetitions);  // first: no file read
+  const std::vector<int> chosen = ResolvePlotRepetitions(asked, CountRepetitions(options.run_dir));
+  const RunRecord record = ReadRunRecord(options.run_dir, chosen);
+  const std::string title =
+      options.title.empty()
+          ? std::filesystem::weakly_canonical(options.run_dir).filename().string()
+          : options.title;
+  const std::string out = options.out_dir.empty() ? options.run_dir : options.out_dir;
+  for (const std::string& plot : WritePlots(record, chosen, out, title, options.format)) {
+    std::cout << "wrote " << plot << "\n";
+  }
+  std::cout << std::flush;
+}
+
+}  // namespace dlc
