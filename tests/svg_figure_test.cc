@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -189,19 +190,18 @@ struct Point {
   double x, y;
 };
 
-// Every polyline's points, in document order.
+// Every polyline's points, in document order. (Parsed by hand: std::regex recurses per
+// character and overflows the stack on a long points attribute.)
 std::vector<std::vector<Point>> Polylines(const std::string& svg) {
   std::vector<std::vector<Point>> lines;
-  const std::regex polyline("<polyline [^>]*points=\"([^\"]*)\"");
-  const std::regex pair("(-?[0-9.]+),(-?[0-9.]+)");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), polyline);
-       it != std::sregex_iterator(); ++it) {
-    const std::string points = (*it)[1];
+  for (size_t at = svg.find("<polyline "); at != std::string::npos;
+       at = svg.find("<polyline ", at + 1)) {
+    const size_t begin = svg.find("points=\"", at) + 8, end = svg.find('"', begin);
+    std::stringstream points(svg.substr(begin, end - begin));
     std::vector<Point> line;
-    for (auto p = std::sregex_iterator(points.begin(), points.end(), pair);
-         p != std::sregex_iterator(); ++p) {
-      line.push_back({std::stod((*p)[1]), std::stod((*p)[2])});
-    }
+    Point point;
+    char comma;
+    while (points >> point.x >> comma >> point.y) line.push_back(point);
     lines.push_back(line);
   }
   return lines;
