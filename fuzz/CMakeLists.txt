@@ -2,7 +2,7 @@
 # scripts/fuzz_and_sanitize builds and runs them with ASan and UBSan. Each endpoint harness
 # plays a script of raw datagrams (datagram_script.h) through the real receive path; the seed
 # corpus of those is written by dlc_fuzz_seeds from today's generated encoders, and
-# corpus/<name>/ keeps only the scenario seeds and crash regressions.
+# corpus/<name>/ keeps only the scenario and run-folder seeds and crash regressions.
 # Not dlc_add_library: nothing here is installed.
 add_library(dlc_fuzz_support STATIC datagram_script.cc fuzz_run.cc rogue_sender.cc)
 target_include_directories(dlc_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})
@@ -10,7 +10,7 @@ target_link_libraries(dlc_fuzz_support PUBLIC dlc_study dlc_plant_endpoint dlc_a
                                               dlc_coordinator)
 target_compile_definitions(dlc_fuzz_support PRIVATE DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-foreach(name plant_endpoint agent_endpoint repetition_coordinator scenario)
+foreach(name plant_endpoint agent_endpoint repetition_coordinator scenario run_folder)
   add_executable(${name}_fuzzer ${name}_fuzzer.cc)
   target_link_libraries(${name}_fuzzer PRIVATE dlc_fuzz_support)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)

@@ -1,6 +1,7 @@
 #include "plot/axis_ticks.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,18 +36,32 @@ AxisTicks LinearTicks(double lo, double hi, int target, bool widen) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi || target < 2) {
     throw std::invalid_argument("LinearTicks: needs finite lo <= hi and target >= 2");
   }
-  if (lo == hi) {
-    const double half = lo == 0.0 ? 1.0 : std::abs(lo) * 0.1;
-    lo -= half;
-    hi += half;
+  // A range below what doubles resolve at its magnitude is one value: ticks counted from
+  // lo / step would then be too large for `i += 1` to step through.
+  if (hi - lo <= 1e-9 * std::max(std::abs(lo), std::abs(hi))) {
+    const double mid = lo / 2 + hi / 2;
+    const double half = mid == 0.0 ? 1.0 : std::max(std::abs(mid) * 0.1, DBL_MIN);
+    lo = mid - half;
+    hi = mid + half;
   }
-  const double step = NiceStep((hi - lo) / target);
+  // (hi - lo) / target overflows for ranges near ±DBL_MAX; this form does not.
+  const double step = NiceStep(hi / target - lo / target);
   AxisTicks ticks;
   ticks.step = step;
-  const double first = widen ? std::floor(lo / step) : std::ceil(lo / step - 1e-9);
-  const double last = widen ? std::ceil(hi / step) : std::floor(hi / step + 1e-9);
+  double first = widen ? std::floor(lo / step) : std::ceil(lo / step - 1e-9);
+  double last = widen ? std::ceil(hi / step) : std::floor(hi / step + 1e-9);
   ticks.min = widen ? first * step : lo;
   ticks.max = widen ? last * step : hi;
+  if (!std::isfinite(ticks.min) || !std::isfinite(ticks.max)) {  // widened beyond DBL_MAX
+    ticks.min = lo;
+    ticks.max = hi;
+    first = std::ceil(lo / step);
+    last = std::floor(hi / step);
+  }
+  if (!(step > 0.0) || !std::isfinite(step) || !(last - first <= 4.0 * target)) {
+    // A range the doubles cannot divide into steps (denormals): its two ends are its ticks.
+    return {lo, hi, {lo, hi}, hi - lo};
+  }
   for (double i = first; i <= last; i += 1.0) {
     const double value = i * step;  // a multiple of the step, so zero is exactly 0
     ticks.values.push_back(std::min(std::max(value, ticks.min), ticks.max));
@@ -66,6 +81,10 @@ AxisTicks LogTicks(double lo, double hi, int max_ticks) {
   // Whole strides from a multiple of the stride, so that the ticks stay 10^0, 10^-3, ... .
   first = static_cast<int>(std::floor(static_cast<double>(first) / stride)) * stride;
   last = static_cast<int>(std::ceil(static_cast<double>(last) / stride)) * stride;
+  // Within what a double holds (10^-323 .. 10^308): the range's ends must have logarithms.
+  while (std::pow(10.0, first) == 0.0) first += stride;
+  while (std::isinf(std::pow(10.0, last))) last -= stride;
+  if (first >= last) last = first + stride;
   AxisTicks ticks;
   ticks.step = stride;
   ticks.min = std::pow(10.0, first);

@@ -16,13 +16,15 @@ struct AxisTicks {
 
 /// Ticks for data in [lo, hi] on a linear axis: about `target` values (at least 2) spaced by
 /// 1, 2 or 5 × 10^k. With `widen`, the range grows to the whole steps around the data (gnuplot's
-/// autoscale); without, it is [lo, hi] itself, ticks only inside. A single value (lo == hi)
-/// gets a range around it. Preconditions (std::invalid_argument): lo and hi finite, lo <= hi,
+/// autoscale); without, it is [lo, hi] itself, ticks only inside. A single value (lo == hi, or
+/// a range narrower than 1e-9 of its magnitude) gets a range of ±10 % around it; near ±DBL_MAX
+/// the range is not widened beyond what a double holds. Preconditions (std::invalid_argument): lo and hi finite, lo <= hi,
 /// target >= 2.
 AxisTicks LinearTicks(double lo, double hi, int target, bool widen = true);
 
 /// Ticks at powers of ten for positive data in [lo, hi]: the range is the whole decades around
-/// the data, and the values every decade, or every n-th so that there are at most `max_ticks`.
+/// the data, and the values every decade, or every n-th so that there are at most `max_ticks`;
+/// never beyond 10^-323 .. 10^308, where powers of ten are still doubles.
 /// Preconditions (std::invalid_argument): 0 < lo <= hi, both finite, max_ticks >= 2.
 AxisTicks LogTicks(double lo, double hi, int max_ticks);
 

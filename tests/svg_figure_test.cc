@@ -1,6 +1,7 @@
 #include "plot/svg_figure.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -108,6 +109,25 @@ TEST(AxisTicksTest, LogTicksAreWholeDecadesCoveringTheData) {
     EXPECT_NEAR(decade, std::round(decade), 1e-9);
     EXPECT_EQ(static_cast<long>(std::lround(decade)) % static_cast<long>(wide.step), 0);
   }
+}
+
+TEST(AxisTicksTest, RangesAtTheEdgesOfDoublesGiveFiniteTicks) {
+  // Adjacent doubles at 1e17: counting ticks by `i += 1` from lo / step would never end.
+  const AxisTicks narrow = LinearTicks(1e17, 1e17 + 16, 6);
+  EXPECT_LE(narrow.values.size(), 13u);
+  EXPECT_LT(narrow.min, 1e17);
+  EXPECT_GT(narrow.max, 1e17 + 16);
+  for (const auto& [lo, hi] : {std::pair{-DBL_MAX, DBL_MAX}, std::pair{0.0, DBL_MAX},
+                               std::pair{-DBL_MAX, -DBL_MAX / 3}, std::pair{5e-324, 1e-323}}) {
+    const AxisTicks ticks = LinearTicks(lo, hi, 6);
+    EXPECT_TRUE(std::isfinite(ticks.min) && std::isfinite(ticks.max)) << lo << " " << hi;
+    EXPECT_LT(ticks.min, ticks.max) << lo << " " << hi;
+    EXPECT_LE(ticks.values.size(), 13u) << lo << " " << hi;
+  }
+  const AxisTicks all = LogTicks(5e-324, DBL_MAX, 10);
+  EXPECT_GT(all.min, 0.0);
+  EXPECT_TRUE(std::isfinite(all.max));
+  EXPECT_LE(all.values.size(), 10u);
 }
 
 TEST(AxisTicksTest, BadRangesAreRefused) {
