@@ -105,6 +105,8 @@ std::vector<std::vector<AxisRepetitionReport>> ReadErrorsCsv(const fs::path& pat
       }
       repetitions.emplace_back();
       misses.emplace_back();
+    } else if (repetitions.empty()) {
+      rows.Fail("rep " + std::to_string(rep) + " first: repetitions count from 1");
     } else if (rep != static_cast<long>(repetitions.size())) {
       rows.Fail("rep " + std::to_string(rep) + " after rep " +
                 std::to_string(repetitions.size()) + ": repetitions count 1, 2, 3, ...");
