@@ -10,6 +10,7 @@
 // With the agent's allocator settings (KeepFreedMemory); `agent_store_bench
 // --trimming-allocator` runs with glibc's.
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -26,6 +27,20 @@ namespace fs = std::filesystem;
 
 fs::path Folder(bool tmpfs) {
   return (tmpfs ? fs::path("/dev/shm") : fs::temp_directory_path()) / "dlc_agent_store_bench";
+}
+
+// The benchmark's folder for its second argument (0: the temporary folder, else /dev/shm),
+// emptied and labelled; nothing (the benchmark skipped) when there is no /dev/shm.
+std::optional<fs::path> FreshFolder(benchmark::State& state) {
+  const bool tmpfs = state.range(1) != 0;
+  if (tmpfs && !fs::is_directory("/dev/shm")) {
+    state.SkipWithError("no /dev/shm");
+    return std::nullopt;
+  }
+  const fs::path dir = Folder(tmpfs);
+  fs::remove_all(dir);
+  state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());
+  return dir;
 }
 
 // The system's syncs, counted.
@@ -55,13 +70,9 @@ AgentStore::Learned LearnedAt(int p) {
 // when the history comes and saves only what it learned.
 void AgentWrites(benchmark::State& state, bool lockstep) {
   const int p = static_cast<int>(state.range(0));
-  const bool tmpfs = state.range(1) != 0;
-  const fs::path dir = Folder(tmpfs);
-  if (tmpfs && !fs::is_directory("/dev/shm")) {
-    state.SkipWithError("no /dev/shm");
-    return;
-  }
-  fs::remove_all(dir);
+  const std::optional<fs::path> folder = FreshFolder(state);
+  if (!folder) return;
+  const fs::path& dir = *folder;
   long syncs = 0;
   const AgentStore store(dir.string(), 0, Counting(syncs));
   const AgentStore::Outputs outputs{1, Eigen::VectorXd::Random(p + 1)};
@@ -73,20 +84,15 @@ void AgentWrites(benchmark::State& state, bool lockstep) {
   state.counters["syncs_per_repetition"] =
       benchmark::Counter(static_cast<double>(syncs), benchmark::Counter::kAvgIterations);
   fs::remove_all(dir);
-  state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());
 }
 
 // The learned record's bytes at p written durably, over and over: in place into a slot
 // (slotted) or as a whole file, atomically (the way before slots).
 void DurableWrite(benchmark::State& state, bool slotted) {
   const int p = static_cast<int>(state.range(0));
-  const bool tmpfs = state.range(1) != 0;
-  const fs::path dir = Folder(tmpfs);
-  if (tmpfs && !fs::is_directory("/dev/shm")) {
-    state.SkipWithError("no /dev/shm");
-    return;
-  }
-  fs::remove_all(dir);
+  const std::optional<fs::path> folder = FreshFolder(state);
+  if (!folder) return;
+  const fs::path& dir = *folder;
   std::string body;
   {
     AgentStore store(dir.string(), 0);
@@ -112,7 +118,6 @@ void DurableWrite(benchmark::State& state, bool slotted) {
   state.counters["bytes"] = static_cast<double>(fs::file_size(
       slotted ? file.slot_paths()[0] : path));
   fs::remove_all(dir);
-  state.SetLabel(tmpfs ? "/dev/shm" : fs::temp_directory_path().string());
 }
 
 void BM_LockStepAgentWritesPerRepetition(benchmark::State& state) { AgentWrites(state, true); }
