@@ -54,8 +54,7 @@ std::string Fixed(const char* format, double value) {
 }
 
 // B(k) entries against k (paper Figs. 6-7).
-std::string PlotInputMatrix(const SampledLinearModel& model, const fs::path& dir,
-                            const std::string& title, PlotFormat format) {
+Figure InputMatrixFigure(const SampledLinearModel& model, const std::string& title) {
   const int n = model.num_states(), m = model.num_axes();
   PlotPanel panel;
   panel.x_label = "time step k";
@@ -73,12 +72,11 @@ std::string PlotInputMatrix(const SampledLinearModel& model, const fs::path& dir
   Figure figure;
   figure.title = title + ": entries of B(k)";
   figure.panels.push_back(std::move(panel));
-  return WriteFigure(figure, (dir / "input_matrix").string(), format);
+  return figure;
 }
 
 // Eigenvalues of A(k) against k (paper Figs. 8-9): real parts above, imaginary parts below.
-std::string PlotStepEigenvalues(const Eigen::MatrixXcd& eigenvalues, const fs::path& dir,
-                                const std::string& title, PlotFormat format) {
+Figure StepEigenvaluesFigure(const Eigen::MatrixXcd& eigenvalues, const std::string& title) {
   const int n = static_cast<int>(eigenvalues.cols());
   Figure figure;
   figure.title = title + ": eigenvalues of A(k)";
@@ -97,7 +95,7 @@ std::string PlotStepEigenvalues(const Eigen::MatrixXcd& eigenvalues, const fs::p
     }
     figure.panels.push_back(std::move(panel));
   }
-  return WriteFigure(figure, (dir / "step_eigenvalues").string(), format);
+  return figure;
 }
 
 }  // namespace
@@ -318,8 +316,12 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
                        {"max_coupling_ratio", row.max_coupling_ratio}});
     }
     out["sample_time_sweep"] = sweep;
-    written.push_back(PlotInputMatrix(model, dir, title, loaded.plot_format));
-    written.push_back(PlotStepEigenvalues(eigenvalues, dir, title, loaded.plot_format));
+    for (const std::string& plot :
+         WriteFigures({InputMatrixFigure(model, title), StepEigenvaluesFigure(eigenvalues, title)},
+                      {(dir / "input_matrix").string(), (dir / "step_eigenvalues").string()},
+                      loaded.plot_format)) {
+      written.push_back(plot);
+    }
   }
 
   const std::string json_path = (dir / "analysis.json").string();

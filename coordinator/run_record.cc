@@ -224,15 +224,15 @@ std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<i
   }
   fs::create_directories(dir);
   const std::vector<int> chosen = ChosenRepetitions(record, repetitions);
-  std::vector<std::string> written;
+  std::vector<Figure> figures;
+  std::vector<std::string> stems;
   for (int axis = 0; axis < record.num_axes; ++axis) {
-    written.push_back(WriteFigure(ErrorHistoryFigure(record, chosen, axis, title),
-                                  (fs::path(dir) / ("error_history_axis" + std::to_string(axis))).string(),
-                                  format));
+    figures.push_back(ErrorHistoryFigure(record, chosen, axis, title));
+    stems.push_back((fs::path(dir) / ("error_history_axis" + std::to_string(axis))).string());
   }
-  written.push_back(WriteFigure(ErrorPerRepetitionFigure(record, title),
-                                (fs::path(dir) / "error_per_repetition").string(), format));
-  return written;
+  figures.push_back(ErrorPerRepetitionFigure(record, title));
+  stems.push_back((fs::path(dir) / "error_per_repetition").string());
+  return WriteFigures(figures, stems, format);
 }
 
 std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/plot_format.h"
 #include "plot/figure.h"
@@ -13,5 +14,12 @@ namespace dlc {
 /// librsvg2-bin (or plots.format: svg)" when the renderer is missing and rsvg-convert's own
 /// message when it fails.
 std::string WriteFigure(const Figure& figure, const std::string& stem, PlotFormat format);
+
+/// WriteFigure() of each figure (figures[i] to stems[i]), returning the paths in that order;
+/// for PNG the renderers run side by side, one per core. On failure every renderer started is
+/// waited for, and the first figure's error (in figure order) is thrown.
+/// Precondition (std::invalid_argument): one stem per figure.
+std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
+                                      const std::vector<std::string>& stems, PlotFormat format);
 
 }  // namespace dlc
