@@ -354,6 +354,7 @@ std::string SvgFigure(const Figure& figure) {
       << "\" height=\"" << figure.height << "\" viewBox=\"0 0 " << figure.width << ' '
       << figure.height << "\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" "
       << "font-size=\"" << kFontSize << "\">\n"
+      << "<title>" << Escaped(figure.title) << "</title>\n"  // a viewer's tab, a screen reader
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!figure.title.empty()) {
     Text(out, (left_margin + right) / 2, 24.0, figure.title, "middle", kTitleSize);

@@ -359,7 +359,11 @@ TEST(SvgFigureTest, EveryTextIsEscapedAndTheDocumentIsWellFormed) {
   EXPECT_EQ(std::system(("xmllint --noout '" + path + "'").c_str()), 0) << path;
   std::ifstream in(path);
   const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(svg.find("it&apos;s &lt;b&gt;bold&lt;/b&gt; &amp; ? control"), std::string::npos);
+  EXPECT_NE(svg.find("<title>it&apos;s &lt;b&gt;bold&lt;/b&gt; &amp; ? control</title>"),
+            std::string::npos)
+      << "the document's title";
+  EXPECT_EQ(Count(svg, "it&apos;s &lt;b&gt;bold&lt;/b&gt; &amp; ? control"), 2u)
+      << "and the drawn one";
   EXPECT_NE(svg.find("a&lt;b &amp; &quot;c&quot;"), std::string::npos);
   EXPECT_NE(svg.find("λ0"), std::string::npos) << "UTF-8 passes through";
 }
