@@ -404,18 +404,22 @@ TEST(RunRecordReaderTest, ADamagedFolderIsRefusedNamingTheFileAndTheLine) {
     std::function<std::string(std::string)> damage;
     std::vector<std::string> fragments;
   };
-  const auto drop_line = [](int n) {
-    return [n](std::string text) {
-      size_t at = 0;
-      for (int i = 1; i < n; ++i) at = text.find('\n', at) + 1;
+  // Where line `n` (1-based) of `text` starts.
+  const auto line_start = [](const std::string& text, int n) {
+    size_t at = 0;
+    for (int i = 1; i < n; ++i) at = text.find('\n', at) + 1;
+    return at;
+  };
+  const auto drop_line = [line_start](int n) {
+    return [line_start, n](std::string text) {
+      const size_t at = line_start(text, n);
       return text.erase(at, text.find('\n', at) + 1 - at);
     };
   };
   // Field `field` (0-based) of line `n` (1-based) set to `value`.
-  const auto set_field = [](int n, int field, std::string value) {
-    return [n, field, value](std::string text) {
-      size_t at = 0;
-      for (int i = 1; i < n; ++i) at = text.find('\n', at) + 1;
+  const auto set_field = [line_start](int n, int field, std::string value) {
+    return [line_start, n, field, value](std::string text) {
+      size_t at = line_start(text, n);
       for (int i = 0; i < field; ++i) at = text.find(',', at) + 1;
       return text.replace(at, text.find_first_of(",\n", at) - at, value);
     };
