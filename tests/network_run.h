@@ -8,6 +8,7 @@
 // tests of every mode.
 
 #include <chrono>
+#include <initializer_list>
 #include <memory>
 #include <random>
 #include <string>
@@ -234,6 +235,24 @@ inline void ExpectSameRecord(const RunRecord& got, const RunRecord& want) {
       EXPECT_EQ(a.input, b.input);
     }
   }
+}
+
+/// Runs `scenario` once per seed over a network that drops and duplicates 5 % of datagrams,
+/// killing and restarting `victim` after each delivery with probability `kill_probability`, and
+/// expects every run's record to equal the in-process study's, bit for bit. Returns the kills of
+/// all the runs, for the caller to check there were enough to mean anything.
+inline int ExpectSameRecordUnderKills(const Scenario& scenario,
+                                      std::initializer_list<unsigned> seeds,
+                                      double kill_probability, Victim victim) {
+  const RunRecord truth = RunInProcessStudy(scenario);
+  int kills = 0;
+  for (unsigned seed : seeds) {
+    SCOPED_TRACE(seed);
+    ExpectSameRecord(
+        RunOverNetwork(scenario, 0.05, 0.05, seed, kill_probability, &kills, {}, nullptr, victim),
+        truth);
+  }
+  return kills;
 }
 
 /// Example 1 with a = 5, `repetitions` repetitions and the input influences resolved, after

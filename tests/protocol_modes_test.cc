@@ -78,28 +78,16 @@ TEST(BatchProtocolTest, AnAgentKilledAnywhereOnTheClockGivesTheSameResult) {
 TEST(BatchProtocolTest, ThePlantKilledAnywhereOnTheClockGivesTheSameResult) {
   const Scenario scenario =
       test::Example1Study(8, {"protocol.mode=batch", "protocol.time_scale=0.1"});
-  const RunRecord truth = RunInProcessStudy(scenario);
-  int kills = 0;
-  for (unsigned seed : {41u, 42u, 43u}) {
-    SCOPED_TRACE(seed);
-    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.03, &kills, {}, nullptr,
-                                    test::Victim::kPlant),
-                     truth);
-  }
+  const int kills =
+      test::ExpectSameRecordUnderKills(scenario, {41u, 42u, 43u}, 0.03, test::Victim::kPlant);
   EXPECT_GT(kills, 10) << "too few restarts to mean anything";
 }
 
 TEST(BatchProtocolTest, TheCoordinatorKilledAnywhereGivesTheSameResult) {
   const Scenario scenario =
       test::Example1Study(8, {"protocol.mode=batch", "protocol.time_scale=0.1"});
-  const RunRecord truth = RunInProcessStudy(scenario);
-  int kills = 0;
-  for (unsigned seed : {51u, 52u, 53u}) {
-    SCOPED_TRACE(seed);
-    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.01, &kills, {}, nullptr,
-                                    test::Victim::kCoordinator),
-                     truth);
-  }
+  const int kills = test::ExpectSameRecordUnderKills(scenario, {51u, 52u, 53u}, 0.01,
+                                                     test::Victim::kCoordinator);
   EXPECT_GT(kills, 10) << "too few restarts to mean anything";
 }
 

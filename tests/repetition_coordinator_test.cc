@@ -354,13 +354,8 @@ namespace dlc {
 namespace {
 
 TEST(LockStepProtocolTest, AnAgentKilledAndRestartedAnywhereGivesTheSameResult) {
-  const Scenario scenario = Example1(8);
-  const RunRecord truth = RunInProcessStudy(scenario);
-  int kills = 0;
-  for (unsigned seed : {11u, 12u, 13u, 14u}) {
-    SCOPED_TRACE(seed);
-    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.01, &kills), truth);
-  }
+  const int kills = test::ExpectSameRecordUnderKills(Example1(8), {11u, 12u, 13u, 14u}, 0.01,
+                                                     test::Victim::kLastAgent);
   EXPECT_GT(kills, 20) << "too few restarts to mean anything";
   std::cout << "agent restarts: " << kills << std::endl;
 }
@@ -388,15 +383,8 @@ namespace {
 // repeated START and runs the repetition again from step 0; deterministic, with the agents'
 // inputs unchanged, it gives the same samples (an agent answers a repeated output again).
 TEST(LockStepProtocolTest, ThePlantKilledAndRestartedAnywhereGivesTheSameResult) {
-  const Scenario scenario = Example1(8);
-  const RunRecord truth = RunInProcessStudy(scenario);
-  int kills = 0;
-  for (unsigned seed : {21u, 22u, 23u}) {
-    SCOPED_TRACE(seed);
-    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.003, &kills, {}, nullptr,
-                                    test::Victim::kPlant),
-                     truth);
-  }
+  const int kills =
+      test::ExpectSameRecordUnderKills(Example1(8), {21u, 22u, 23u}, 0.003, test::Victim::kPlant);
   EXPECT_GT(kills, 20) << "too few restarts to mean anything";
   std::cout << "plant restarts: " << kills << std::endl;
 }
@@ -404,15 +392,8 @@ TEST(LockStepProtocolTest, ThePlantKilledAndRestartedAnywhereGivesTheSameResult)
 // The coordinator resumes from its journal (and the agents answer a repeated END with the
 // report they saved), at every point of a repetition, STOPPING included.
 TEST(LockStepProtocolTest, TheCoordinatorKilledAndRestartedAnywhereGivesTheSameResult) {
-  const Scenario scenario = Example1(8);
-  const RunRecord truth = RunInProcessStudy(scenario);
-  int kills = 0;
-  for (unsigned seed : {31u, 32u, 33u}) {
-    SCOPED_TRACE(seed);
-    ExpectSameRecord(RunOverNetwork(scenario, 0.05, 0.05, seed, 0.003, &kills, {}, nullptr,
-                                    test::Victim::kCoordinator),
-                     truth);
-  }
+  const int kills = test::ExpectSameRecordUnderKills(Example1(8), {31u, 32u, 33u}, 0.003,
+                                                     test::Victim::kCoordinator);
   EXPECT_GT(kills, 20) << "too few restarts to mean anything";
   std::cout << "coordinator restarts: " << kills << std::endl;
 }
