@@ -109,8 +109,4 @@ std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
   return written;
 }
 
-std::string WriteFigure(const Figure& figure, const std::string& stem, PlotFormat format) {
-  return WriteFigures({figure}, {stem}, format).front();
-}
-
 }  // namespace dlc

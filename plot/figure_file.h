@@ -8,16 +8,12 @@
 
 namespace dlc {
 
-/// Writes `figure` to `stem` + ".svg" or ".png" and returns that path. SVG is drawn here
-/// (WriteSvgFigure()); PNG is that SVG rasterized by `rsvg-convert` (then removed). Throws
-/// std::runtime_error naming the file, or, for PNG, "rsvg-convert not found: apt-get install
-/// librsvg2-bin (or plots.format: svg)" when the renderer is missing and rsvg-convert's own
-/// message when it fails.
-std::string WriteFigure(const Figure& figure, const std::string& stem, PlotFormat format);
-
-/// WriteFigure() of each figure (figures[i] to stems[i]), returning the paths in that order;
-/// for PNG the renderers run side by side, one per core. On failure every renderer started is
-/// waited for, and the first figure's error (in figure order) is thrown.
+/// Writes figures[i] to stems[i] + ".svg" or ".png" and returns those paths, in order. SVG is
+/// drawn here (WriteSvgFigure()); PNG is that SVG rasterized by `rsvg-convert` (then removed),
+/// the renderers running side by side, one per core. Throws std::runtime_error naming the file,
+/// or, for PNG, "rsvg-convert not found: apt-get install librsvg2-bin (or plots.format: svg)"
+/// when the renderer is missing, and rsvg-convert's own message when it fails; every renderer
+/// started is waited for first, and the error is the first figure's (in figure order).
 /// Precondition (std::invalid_argument): one stem per figure.
 std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
                                       const std::vector<std::string>& stems, PlotFormat format);

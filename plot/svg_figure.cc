@@ -72,12 +72,6 @@ bool Drawable(double x, double y, PlotScale y_scale) {
   return std::isfinite(x) && std::isfinite(y) && (y_scale == PlotScale::kLinear || y > 0.0);
 }
 
-// Whether the series is drawn with a marker at each point (and so shown with one in the legend).
-bool Marked(const PlotSeries& series, PlotScale y_scale) {
-  size_t drawable = 0;
-  for (size_t i = 0; i < series.x.size(); ++i) drawable += Drawable(series.x[i], series.y[i], y_scale);
-  return drawable <= static_cast<size_t>(kSvgMarkersUpTo);
-}
 
 // One axis of a panel: its ticks and how a value maps to pixels.
 class PanelAxis {
@@ -245,10 +239,14 @@ void DrawAxes(TextBuffer& out, const Box& box, const PanelAxis& x, const PanelAx
   }
 }
 
-// One series: its drawable runs as polylines (thinned to the pixel columns), and markers.
-void DrawSeries(TextBuffer& out, const Box& box, const PanelAxis& x, const PanelAxis& y,
+// One series: its drawable runs as polylines (thinned to the pixel columns), and a marker at
+// each point when it has at most kSvgMarkersUpTo. Returns whether it drew markers (its legend
+// entry shows one then).
+bool DrawSeries(TextBuffer& out, const Box& box, const PanelAxis& x, const PanelAxis& y,
                 const PlotSeries& series, PlotScale y_scale, const char* colour) {
-  std::vector<double> px, py;
+  std::vector<double> px, py;          // the current run, in pixels
+  std::vector<double> marks_x, marks_y;  // every drawable point while they are few enough
+  bool marked = true;
   auto flush = [&] {
     if (px.size() >= 2) {
       std::vector<size_t> kept;
@@ -278,23 +276,30 @@ void DrawSeries(TextBuffer& out, const Box& box, const PanelAxis& x, const Panel
     }
     px.push_back(box.left + x.Fraction(series.x[i]) * box.width());
     py.push_back(box.bottom - y.Fraction(series.y[i]) * box.height());
+    if (marked && marks_x.size() == static_cast<size_t>(kSvgMarkersUpTo)) {
+      marked = false;  // too many: a line only
+      marks_x.clear();
+      marks_y.clear();
+    }
+    if (marked) {
+      marks_x.push_back(px.back());
+      marks_y.push_back(py.back());
+    }
   }
   flush();
-  if (!Marked(series, y_scale)) return;
-  for (size_t i = 0; i < series.x.size(); ++i) {
-    if (!Drawable(series.x[i], series.y[i], y_scale)) continue;
-    Marker(out, box.left + x.Fraction(series.x[i]) * box.width(),
-           box.bottom - y.Fraction(series.y[i]) * box.height(), colour);
-  }
+  for (size_t i = 0; i < marks_x.size(); ++i) Marker(out, marks_x[i], marks_y[i], colour);
+  return marked;
 }
 
-void DrawLegend(TextBuffer& out, const PlotPanel& panel, double left, double top) {
+// `marked[s]`: series s was drawn with markers.
+void DrawLegend(TextBuffer& out, const PlotPanel& panel, const std::vector<bool>& marked,
+                double left, double top) {
   for (size_t s = 0; s < panel.series.size(); ++s) {
     const char* colour = kPalette[s % std::size(kPalette)];
     const double row = top + kLegendRow * (s + 0.5);
     std::string style = std::string("stroke=\"") + colour + "\" stroke-width=\"1.5\"";
     Line(out, left, row, left + kLegendSample, row, style.c_str());
-    if (Marked(panel.series[s], panel.y_scale)) Marker(out, left + kLegendSample / 2, row, colour);
+    if (marked[s]) Marker(out, left + kLegendSample / 2, row, colour);
     Text(out, left + kLegendSample + 6.0, row + 4.0, panel.series[s].name, "start");
   }
 }
@@ -367,13 +372,14 @@ std::string SvgFigure(const Figure& figure) {
     out << "<clipPath id=\"panel" << i << "\"><rect";
     BoxAttributes(out, box);
     out << "/></clipPath>\n<g clip-path=\"url(#panel" << i << ")\">\n";
+    std::vector<bool> marked;
     for (size_t s = 0; s < panel.series.size(); ++s) {
-      DrawSeries(out, box, x_axes[i], y_axes[i], panel.series[s], panel.y_scale,
-                 kPalette[s % std::size(kPalette)]);
+      marked.push_back(DrawSeries(out, box, x_axes[i], y_axes[i], panel.series[s],
+                                  panel.y_scale, kPalette[s % std::size(kPalette)]));
     }
     out << "</g>\n";
     const double legend_left = outside ? right + 12.0 : right - legend_width;
-    DrawLegend(out, panel, legend_left, box.top + 6.0);
+    DrawLegend(out, panel, marked, legend_left, box.top + 6.0);
     panel_top = box.bottom + (panel.x_label.empty() ? 24.0 : 44.0) + kPanelGap;
   }
   out << "</svg>\n";
