@@ -181,8 +181,8 @@ RunRecord ReadRunRecord(const std::string& dir, const std::vector<int>& whole) {
     }
     const bool last = rows.field(7).empty();  // k = p: no input follows
     const bool keep = std::find(whole.begin(), whole.end(), rep) != whole.end();
-    if (keep || record.sample_time == 0.0) {
-      if (k == 1) record.sample_time = rows.Number(3, "t");
+    if (group == 0 && k == 1) record.sample_time = rows.Number(3, "t");
+    if (keep) {
       const double desired = rows.Number(4, "y_desired"), output = rows.Number(5, "y");
       if (rows.Number(6, "error") != desired - output) {
         rows.Fail("error is not y_desired - y");
