@@ -1,6 +1,5 @@
 #include "cli/plot_command.h"
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -8,11 +7,11 @@
 #include "coordinator/run_record.h"
 #include "coordinator/run_record_reader.h"
 #include "core/scenario_error.h"
+#include "core/scenario_readers.h"
 
 namespace dlc {
 
 std::vector<int> ParsePlotRepetitions(const std::vector<std::string>& spec) {
-  if (spec.empty()) return {1, 2, 3, 5, 10, kLastRepetition};  // as plots.repetitions' default
   std::vector<int> chosen;
   for (const std::string& item : spec) {
     if (item == "last") {
@@ -31,14 +30,11 @@ std::vector<int> ParsePlotRepetitions(const std::vector<std::string>& spec) {
 }
 
 std::vector<int> ResolvePlotRepetitions(std::vector<int> chosen, int total) {
+  if (chosen.empty()) return DefaultPlotRepetitions(total);
   for (int& rep : chosen) {
     if (rep == kLastRepetition) rep = total;
   }
-  chosen.erase(std::remove_if(chosen.begin(), chosen.end(), [&](int rep) { return rep > total; }),
-               chosen.end());
-  std::sort(chosen.begin(), chosen.end());
-  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
-  return chosen;
+  return PlotRepetitionsWithin(std::move(chosen), total);
 }
 
 void RunPlot(const PlotOptions& options) {

@@ -27,12 +27,11 @@ struct PlotOptions {
 /// a folder that is not a run's.
 void RunPlot(const PlotOptions& options);
 
-/// `spec`'s items as numbers, "last" as kLastRepetition; the default list (1, 2, 3, 5, 10, last)
-/// when `spec` is empty. Throws ScenarioError naming a bad item.
+/// `spec`'s items as numbers, "last" as kLastRepetition. Throws ScenarioError naming a bad item.
 std::vector<int> ParsePlotRepetitions(const std::vector<std::string>& spec);
 inline constexpr int kLastRepetition = 0;
 /// Those of a run of `total` repetitions: kLastRepetition is `total`, numbers beyond it dropped,
-/// sorted and unique.
+/// sorted and unique (PlotRepetitionsWithin()); none asked: DefaultPlotRepetitions(total).
 std::vector<int> ResolvePlotRepetitions(std::vector<int> parsed, int total);
 
 }  // namespace dlc

@@ -120,43 +120,47 @@ RunLimits ReadLimits(const MapView& top) {
   return limits;
 }
 
-/// Repetition numbers, or `last` for the final one; default [1, 2, 3, 5, 10, last]. Numbers
-/// beyond the run's repetitions are skipped, so `--set repetitions=5` works with any list.
-std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
-                                     const Reporter& reporter) {
-  std::vector<int> chosen;
-  std::optional<YAML::Node> list = plots ? plots->Get("repetitions") : std::nullopt;
-  if (!list) {
-    chosen = {1, 2, 3, 5, 10, repetitions};
-  } else {
-    const std::string key = "plots.repetitions";
-    if (!list->IsSequence()) {
-      reporter.Fail(key,
-                    "expected a list of repetition numbers, e.g. [1, 2, 3, 5, 10, last]; "
-                    "got " +
-                        Describe(*list));
-    }
-    for (size_t i = 0; i < list->size(); ++i) {
-      const YAML::Node item = (*list)[i];
-      const std::string item_key = key + "." + std::to_string(i);
-      if (item.IsScalar() && item.Scalar() == "last") {
-        chosen.push_back(repetitions);
-        continue;
-      }
-      const int rep = plots->AsInt(item, item_key);
-      if (rep < 1) {
-        reporter.Fail(item_key, "repetitions count from 1 (got " + std::to_string(rep) +
-                                    "); use e.g. [1, 2, 3, 5, 10, last]");
-      }
-      chosen.push_back(rep);
-    }
-  }
+std::vector<int> DefaultPlotRepetitions(int repetitions) {
+  return PlotRepetitionsWithin({1, 2, 3, 5, 10, repetitions}, repetitions);
+}
+
+std::vector<int> PlotRepetitionsWithin(std::vector<int> chosen, int repetitions) {
   chosen.erase(
       std::remove_if(chosen.begin(), chosen.end(), [&](int rep) { return rep > repetitions; }),
       chosen.end());
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
   return chosen;
+}
+
+/// Repetition numbers, or `last` for the final one; default [1, 2, 3, 5, 10, last]. Numbers
+/// beyond the run's repetitions are skipped, so `--set repetitions=5` works with any list.
+std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
+                                     const Reporter& reporter) {
+  std::optional<YAML::Node> list = plots ? plots->Get("repetitions") : std::nullopt;
+  if (!list) return DefaultPlotRepetitions(repetitions);
+  const std::string key = "plots.repetitions";
+  if (!list->IsSequence()) {
+    reporter.Fail(key,
+                  "expected a list of repetition numbers, e.g. [1, 2, 3, 5, 10, last]; got " +
+                      Describe(*list));
+  }
+  std::vector<int> chosen;
+  for (size_t i = 0; i < list->size(); ++i) {
+    const YAML::Node item = (*list)[i];
+    const std::string item_key = key + "." + std::to_string(i);
+    if (item.IsScalar() && item.Scalar() == "last") {
+      chosen.push_back(repetitions);
+      continue;
+    }
+    const int rep = plots->AsInt(item, item_key);
+    if (rep < 1) {
+      reporter.Fail(item_key, "repetitions count from 1 (got " + std::to_string(rep) +
+                                  "); use e.g. [1, 2, 3, 5, 10, last]");
+    }
+    chosen.push_back(rep);
+  }
+  return PlotRepetitionsWithin(std::move(chosen), repetitions);
 }
 
 std::string Stem(const std::string& path) {

@@ -20,6 +20,10 @@ namespace dlc {
 AxisSpec ReadAxis(const MapView& axis, const std::string& source_path);
 /// The learning map (rule, eigenvalue, initial_input, output, refuse_unstable).
 LearningSpec ReadLearning(const MapView& learning);
+/// plots.repetitions' default for a run of `repetitions`: 1, 2, 3, 5, 10 and the last.
+std::vector<int> DefaultPlotRepetitions(int repetitions);
+/// `chosen` without the numbers beyond `repetitions`, sorted, each once.
+std::vector<int> PlotRepetitionsWithin(std::vector<int> chosen, int repetitions);
 /// plots.repetitions (`plots` may be null: the default list), numbers beyond `repetitions`
 /// skipped, sorted, unique.
 std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,
