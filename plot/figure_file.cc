@@ -78,9 +78,12 @@ std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
   if (figures.size() != stems.size()) {
     throw std::invalid_argument("WriteFigures: one stem per figure");
   }
+  // A PNG's drawing goes to a file of its own, so that an SVG already there (a run's, when
+  // `dlc plot --format png` draws into its folder) is left as it was.
+  const char* svg_suffix = format == PlotFormat::kSvg ? ".svg" : ".png.svg";
   std::vector<std::string> written;
   for (size_t i = 0; i < figures.size(); ++i) {
-    written.push_back(stems[i] + ".svg");
+    written.push_back(stems[i] + svg_suffix);
     WriteSvgFigure(figures[i], written.back());
   }
   if (format == PlotFormat::kSvg) return written;

@@ -258,6 +258,23 @@ TEST(RunRecordTest, PngPlotsAreTheSvgRasterizedByRsvgConvert) {
   }
 }
 
+// PNGs drawn into a run's folder (dlc plot --format png) leave its SVGs as they were.
+TEST(RunRecordTest, PngPlotsLeaveTheSvgsBesideThem) {
+  if (!OnPath("rsvg-convert")) GTEST_SKIP() << "rsvg-convert not installed (librsvg2-bin)";
+  const RunRecord record = MakeRecord(4, 1, 8);
+  const FreshDir dir("png_beside_svg");
+  const std::vector<std::string> svgs = WritePlots(record, {1, 4}, dir.string(), "the run's");
+  std::vector<std::string> before;
+  for (const std::string& svg : svgs) before.push_back(Text(svg));
+  const std::vector<std::string> pngs =
+      WritePlots(record, {2}, dir.string(), "another title", PlotFormat::kPng);
+  for (size_t i = 0; i < svgs.size(); ++i) {
+    EXPECT_EQ(Text(svgs[i]), before[i]) << svgs[i] << " was changed";
+    EXPECT_TRUE(IsPng(pngs[i])) << pngs[i];
+  }
+  EXPECT_FALSE(fs::exists(dir / "error_history_axis0.png.svg")) << "the PNG's drawing is removed";
+}
+
 TEST(RunRecordTest, PngPlotsWithoutTheRendererSayHowToInstallIt) {
   const RunRecord record = MakeRecord(2, 1, 4);
   const FreshDir dir("no_renderer");
@@ -287,7 +304,7 @@ TEST(RunRecordTest, AFailingRendererIsOneLineNamingTheFileAndWhatItSaid) {
     ADD_FAILURE() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "rsvg-convert failed on " +
-                                         (out / "error_history_axis0.svg").string() +
+                                         (out / "error_history_axis0.png.svg").string() +
                                          ": cannot render: broken");
   }
 }
