@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "protocol/protocol_mode_wire.h"
+#include "protocol/refusal.h"
 #include "protocol/report_message.h"
 #include "core/text_format.h"
 #include "protocol/channels.h"
@@ -65,13 +66,13 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
     case repetition_t::START:
       if (message.steps != steps_ || message.sample_time != options_.sample_time ||
           message.mode != WireMode(options_.protocol.mode)) {
-        Fail("the coordinator runs " + std::to_string(message.steps) +
+        Refuse("the coordinator runs " + std::to_string(message.steps) +
              " samples per repetition of T = " + FormatShortest(message.sample_time) + " s in " +
              WireModeName(message.mode) + " mode, this agent's configuration " +
              std::to_string(steps_) + " of T = " + FormatShortest(options_.sample_time) +
              " s in " + ToString(options_.protocol.mode) +
              " mode: give every process the files of one dlc split (or the same scenario and "
-             "--set options)");
+             "--set options)", message.rep);
         return;
       }
       if (message.rep != coordinator_start_rep_) {
@@ -117,6 +118,9 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       break;
     case repetition_t::STOP:
       stopped_ = true;
+      break;
+    case repetition_t::ABORT:
+      Fail(DescribeAbort(message.rep));
       break;
     default:
       ++ignored_.out_of_range;
@@ -298,13 +302,14 @@ void AgentEndpoint::CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now) {
   if (now - *unfit_since_ < kUnfitMemoryGrace) return;
   const int learned = learner_.memory().completed_repetitions;
   const std::string where = store_ != nullptr ? store_->dir() : std::string("(no --memory)");
-  Fail("the run is at repetition " + std::to_string(coordinator_rep) + " but this agent's " +
-       "memory " + where + " has learned " + std::to_string(learned) + " repetition" +
-       (learned == 1 ? "" : "s") + ": " +
-       (coordinator_rep < next ? "it is another run's memory; give a fresh --memory folder "
-                                 "(or delete " + where + ")"
-                               : "it lost what it learned (restarted without its --memory "
-                                 "folder?); restart the run"));
+  Refuse("the run is at repetition " + std::to_string(coordinator_rep) + " but this agent's " +
+             "memory " + where + " has learned " + std::to_string(learned) + " repetition" +
+             (learned == 1 ? "" : "s") + ": " +
+             (coordinator_rep < next ? "it is another run's memory; give a fresh --memory "
+                                       "folder (or delete " + where + ")"
+                                     : "it lost what it learned (restarted without its --memory "
+                                       "folder?); restart the run"),
+         coordinator_rep);
 }
 
 bool AgentEndpoint::has_outputs_before(int k) const {
@@ -358,6 +363,18 @@ void AgentEndpoint::SendTable(int rep, const Eigen::VectorXd& u) {
 
 void AgentEndpoint::Fail(const std::string& why) {
   failure_ = "axis_agent " + std::to_string(learner_.axis()) + ": " + why;
+}
+
+void AgentEndpoint::Refuse(const std::string& why, int rep) {
+  Fail(why);
+  const int64_t session = coordinator_.session();
+  const axis_input_t input = RefusalInput(session, rep);
+  const axis_report_t report =
+      RefusalReport(session, learner_.axis(), learner_.memory().completed_repetitions);
+  for (int copy = 0; copy < kRefusalCopies; ++copy) {
+    outbox_.SendInput(input);
+    outbox_.SendReport(report);
+  }
 }
 
 std::string AgentEndpoint::Summary() const {

@@ -41,6 +41,10 @@ namespace dlc {
 ///        memory (atomically), publish AXIS<i>_REPORT(n); n becomes n+1.
 ///   END(n-1) (a repeated END, also after a restart): publish the saved report again.
 ///   STOP: stopped().
+///   ABORT: failure() (another process refused the run).
+/// A START this agent cannot run (another p, T or mode; a repetition its memory cannot be at,
+/// see CheckMemoryFitsTheRun) ends it with failure(), and it refuses the run to the plant and
+/// the coordinator (protocol/refusal.h), which then end at once naming it.
 /// Everything else (another session, j < n stale, j > n out of range, k outside 0..p) is
 /// ignored and counted.
 ///
@@ -128,6 +132,9 @@ class AgentEndpoint {
   // How long the plant may be silent while rep n runs: batch adds the playing.
   Duration plant_timeout() const;
   void Fail(const std::string& why);
+  // Fail, and tell the plant and the coordinator (protocol/refusal.h): this agent cannot take
+  // part in the run it hears (at repetition `rep`). Precondition: the session is bound.
+  void Refuse(const std::string& why, int rep);
 
   AxisLearner learner_;
   OutputKind output_;

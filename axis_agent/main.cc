@@ -21,6 +21,7 @@
 #include "core/learning_rules.h"
 #include "core/process_config.h"
 #include "core/scenario.h"
+#include "core/trajectory_note.h"
 #include "protocol/outboxes.h"
 #include "protocol/wiring.h"
 #include "transport/endpoint_driver.h"
@@ -61,10 +62,16 @@ int Main(int argc, char** argv) {
       }
     } else {
       const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
-      if (axis < 0 || axis >= scenario.num_axes()) {
-        return ReportError("axis_agent", "--axis " + std::to_string(axis) +
-                                             ": the scenario has axes 0.." +
-                                             std::to_string(scenario.num_axes() - 1),
+      const std::string axes =
+          "the scenario has axes 0.." + std::to_string(scenario.num_axes() - 1);
+      if (axis < 0) {
+        return ReportError("axis_agent", "--axis is required with --scenario: which axis this "
+                                         "agent runs (" + axes + "); a --config file of dlc "
+                                         "split names its own (see axis_agent --help)",
+                           kExitBadUsage);
+      }
+      if (axis >= scenario.num_axes()) {
+        return ReportError("axis_agent", "--axis " + std::to_string(axis) + ": " + axes,
                            kExitBadUsage);
       }
       config = AxisConfigOf(scenario, axis);
@@ -79,6 +86,9 @@ int Main(int argc, char** argv) {
                                        ".input_influence=VALUE)",
                          kExitBadUsage);
     }
+    const std::string note = SparseTableNote(config.spec.trajectory, prefix + ".trajectory_csv",
+                                             config.sample_time, config.steps());
+    if (!note.empty()) std::cerr << who << ": note: " << note << '\n';
     AxisLearner learner = MakeAxisLearner(config);
     std::optional<AgentStore> store;
     if (!memory_dir.empty()) store.emplace(memory_dir, axis);

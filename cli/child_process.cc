@@ -25,17 +25,18 @@ void Spawn(ChildProcess& child, const std::vector<std::string>& argv, bool pipe_
            bool ahead) {
   int pipe_fds[2] = {-1, -1};
   if (pipe_stdout && ::pipe(pipe_fds) != 0) {
-    throw std::runtime_error(std::string("dlc launch: pipe: ") + std::strerror(errno));
+    throw std::runtime_error("cannot start " + argv.front() + ": pipe: " + std::strerror(errno));
   }
   const int log_fd =
       ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
   if (log_fd < 0) {
-    throw std::runtime_error("dlc launch: cannot write " + child.log + ": " +
-                             std::strerror(errno));
+    throw std::runtime_error("cannot write " + child.log + ": " + std::strerror(errno));
   }
   std::fflush(nullptr);
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("dlc launch: fork: ") + std::strerror(errno));
+  if (pid < 0) {
+    throw std::runtime_error("cannot start " + argv.front() + ": fork: " + std::strerror(errno));
+  }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive dlc launch
     if (ahead) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <vector>
 
 #include "core/scenario_error.h"
@@ -33,18 +34,40 @@ std::string Alternatives(const std::vector<std::string>& names) {
   return text;
 }
 
+/// The deepest subcommand the command line named (`app` itself when it named none): the one
+/// whose usage went wrong, and whose --help to point at.
+CLI::App* Selected(CLI::App& app) {
+  CLI::App* selected = &app;
+  while (!selected->get_subcommands().empty()) selected = selected->get_subcommands().front();
+  return selected;
+}
+
+/// "dlc", "dlc scenario", "dlc scenario chain".
+std::string CommandPath(const CLI::App* app) {
+  std::string path = app->get_name();
+  for (const CLI::App* parent = app->get_parent(); parent != nullptr;
+       parent = parent->get_parent()) {
+    path = parent->get_name() + " " + path;
+  }
+  return path;
+}
+
 /// The message for a failed parse: an unrecognised argument before CLI11's own complaint, since
 /// CLI11 reports a missing required option first although a misspelt one is usually the cause.
+/// A subcommand's own subcommands are listed like the program's (`dlc scenario ring`).
 std::string UsageMessage(CLI::App& app, const CLI::ParseError& error) {
+  CLI::App* selected = Selected(app);
   std::vector<std::string> subcommands;
-  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+  for (const CLI::App* sub : selected->get_subcommands([](CLI::App*) { return true; })) {
     subcommands.push_back(sub->get_name());
   }
-  const bool no_subcommand_given = !subcommands.empty() && app.get_subcommands().empty();
-  const std::vector<std::string> top_level_extras = app.remaining(false);
-  if (no_subcommand_given && !top_level_extras.empty() &&
-      !LooksLikeOption(top_level_extras.front())) {
-    return "unknown subcommand '" + top_level_extras.front() + "'; use " +
+  const bool nested = selected != &app;
+  // Selected() has no subcommand given: if it has any, one was needed.
+  const bool no_subcommand_given = !subcommands.empty();
+  const std::vector<std::string> own_extras = selected->remaining(false);
+  if (no_subcommand_given && !own_extras.empty() && !LooksLikeOption(own_extras.front())) {
+    return "unknown subcommand '" + own_extras.front() + "'" +
+           (nested ? " of " + CommandPath(selected) : std::string()) + "; use " +
            Alternatives(subcommands);
   }
   const std::vector<std::string> extras = app.remaining(true);
@@ -52,9 +75,60 @@ std::string UsageMessage(CLI::App& app, const CLI::ParseError& error) {
     if (LooksLikeOption(extra)) return "unknown option '" + extra.substr(0, extra.find('=')) + "'";
   }
   if (!extras.empty()) return "unexpected argument '" + extras.front() + "'";
-  if (no_subcommand_given) return "a subcommand is required; use " + Alternatives(subcommands);
+  if (no_subcommand_given) {
+    return (nested ? CommandPath(selected) + " needs a subcommand"
+                   : std::string("a subcommand is required")) +
+           "; use " + Alternatives(subcommands);
+  }
   return OneLine(error.what());
 }
+
+/// --help lines that read as text: "--axes INT (in [1 - 1000]) REQUIRED",
+/// "--peer-timeout FLOAT=10 (> 0)", "--set TEXT ...", not CLI11's "INT:INT in [1 - 1000]=0
+/// REQUIRED" and "TEXT=[]": a validator's description follows the type in parentheses (or
+/// names it, for text), and no default is shown for a required option or an empty list.
+class ReadableFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_opts(const CLI::Option* option) const override {
+    if (!option->get_option_text().empty()) return " " + option->get_option_text();
+    std::string out;
+    if (option->get_type_size() != 0) {
+      // get_type_name() is "TYPE[:VALIDATOR]...".
+      const std::string full = option->get_type_name();
+      std::string type = full.substr(0, full.find(':'));
+      std::vector<std::string> constraints;
+      for (std::size_t at = full.find(':'); at != std::string::npos;) {
+        const std::size_t next = full.find(':', at + 1);
+        std::string constraint =
+            full.substr(at + 1, next == std::string::npos ? next : next - at - 1);
+        if (constraint.rfind(type + " ", 0) == 0) constraint.erase(0, type.size() + 1);
+        if (!constraint.empty()) constraints.push_back(constraint);
+        at = next;
+      }
+      if (type == "TEXT" && constraints.size() == 1) {
+        type = constraints.front();  // FILE, DIR, {svg,png}: a name says more than TEXT
+        constraints.clear();
+      }
+      if (!type.empty()) out += " " + type;
+      const std::string shown = option->get_default_str();
+      if (!option->get_required() && !shown.empty() && shown != "[]") out += "=" + shown;
+      for (const std::string& constraint : constraints) out += " (" + constraint + ")";
+      if (option->get_expected_max() == CLI::detail::expected_max_vector_size) {
+        out += " ...";
+      } else if (option->get_expected_min() > 1) {
+        out += " x " + std::to_string(option->get_expected());
+      }
+      if (option->get_required()) out += " REQUIRED";
+    }
+    for (const CLI::Option* needed : option->get_needs()) {
+      out += " (needs " + needed->get_name() + ")";
+    }
+    std::vector<std::string> excluded;
+    for (const CLI::Option* other : option->get_excludes()) excluded.push_back(other->get_name());
+    if (!excluded.empty()) out += " (not with " + Alternatives(excluded) + ")";
+    return out;
+  }
+};
 
 CLI::Validator NumberValidator(const std::string& description, const std::string& name,
                                const std::string& bound, bool (*accept)(double)) {
@@ -81,6 +155,7 @@ void ConfigureCommandLine(CLI::App& app, const std::string& program) {
   app.set_version_flag("--version", program + " " + ProjectVersion(),
                        "print \"" + program + " VERSION\" and exit");
   app.option_defaults()->always_capture_default();
+  app.formatter(std::make_shared<ReadableFormatter>());  // subcommands added later inherit it
 }
 
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv) {
@@ -89,19 +164,34 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* 
   } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const std::string program = app.get_name();
-    return ReportError(program, UsageMessage(app, e) + " (see " + program + " --help)",
+    return ReportError(app.get_name(),
+                       UsageMessage(app, e) + " (see " + CommandPath(Selected(app)) + " --help)",
                        kExitBadUsage);
   }
   return std::nullopt;
 }
 
 CLI::Validator PositiveNumber() {
-  return NumberValidator("POSITIVE", "positive", "> 0", [](double x) { return x > 0; });
+  return NumberValidator("> 0", "positive", "> 0", [](double x) { return x > 0; });
+}
+
+CLI::Validator IntegerRange(int min, int max) {
+  const std::string range = std::to_string(min) + ".." + std::to_string(max);
+  return CLI::Validator(
+      [min, max, range](std::string& input) -> std::string {
+        const char* begin = input.c_str();
+        char* end = nullptr;
+        const long value = std::strtol(begin, &end, 10);
+        if (end == begin || *end != '\0' || value < min || value > max) {
+          return "must be an integer in " + range + " (got " + input + ")";
+        }
+        return std::string();
+      },
+      "in " + range, "integer range");
 }
 
 CLI::Validator NonNegativeNumber() {
-  return NumberValidator("NONNEGATIVE", "non-negative", ">= 0", [](double x) { return x >= 0; });
+  return NumberValidator(">= 0", "non-negative", ">= 0", [](double x) { return x >= 0; });
 }
 
 std::string OneLine(std::string message) {

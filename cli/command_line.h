@@ -28,14 +28,18 @@ void ConfigureCommandLine(CLI::App& app, const std::string& program);
 /// Parses the command line. Returns nothing when the program should go on; otherwise the exit
 /// code main() returns: kExitOk after --help or --version (printed on stdout), kExitBadUsage
 /// after a usage error, reported as one line "<program>: error: <message> (see <program>
-/// --help)". An argument that is not recognised is named first, even when a required option is
-/// missing too; a first positional of a program with subcommands that is none of them is an
-/// unknown subcommand.
+/// --help)", or "(see <program> <subcommand> --help)" for a subcommand's. An argument that is
+/// not recognised is named first, even when a required option is missing too; a first
+/// positional of a program (or subcommand) with subcommands that is none of them is an unknown
+/// subcommand.
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv);
 
 /// Validators whose message is short, e.g. "--peer-timeout: must be > 0 (got -1)".
 CLI::Validator PositiveNumber();
 CLI::Validator NonNegativeNumber();
+/// An integer in [min, max], e.g. "--axes: must be an integer in 1..1000 (got 0)" (not CLI11's
+/// "Value 0 not in range 1 to 1000"); --help shows "(in 1..1000)".
+CLI::Validator IntegerRange(int min, int max);
 
 /// `message` with line breaks turned into spaces.
 std::string OneLine(std::string message);

@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   launch->add_option("--realtime-priority", realtime_priority,
                      "give plant_server SCHED_FIFO at this priority 1..99 and locked memory "
                      "(realtime, clocked batch; root or CAP_SYS_NICE); 0: normal")
-      ->check(CLI::Range(0, 99));
+      ->check(dlc::IntegerRange(0, 99));
   std::string launch_keys;
   launch->add_option("--keys", launch_keys,
                      "a key set's folder (dlc keys): every process signs what it sends and "
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   keys->add_option("--out", keys_out, "folder for the key files (created mode 0700)")->required();
   keys->add_option("--axes", keys_axes, "number of axes of the run")
       ->required()
-      ->check(CLI::Range(1, 1000));
+      ->check(dlc::IntegerRange(1, 1000));
   CLI::App* scenario = app.add_subcommand("scenario", "generate a scenario file");
   scenario->require_subcommand(1);
   dlc::ChainScenarioOptions chain_options;

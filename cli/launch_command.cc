@@ -18,6 +18,7 @@
 #include "cli/study.h"
 #include "coordinator/run_journal_name.h"
 #include "core/process_config.h"
+#include "core/trajectory_note.h"
 #include "transport/private_netns.h"
 #include "protocol/key_set.h"
 #include "protocol/session.h"
@@ -63,13 +64,16 @@ int RunLaunch(const LaunchOptions& options) {
   // their own axis and C_i B_i (which only the plant knows), the coordinator p, T and counts.
   const Scenario resolved =
       PrepareStudy(LoadScenario(options.scenario_path, options.overrides)).scenario;
+  for (const std::string& note : SparseTableNotes(resolved)) {
+    std::cerr << "dlc launch: note: " << note << '\n';
+  }
 
   // Multicast needs a multicast route; without one, keep the run inside a private namespace.
   if (IsMulticastUrl(lcm_url) && !InsidePrivateNetworkNamespace() && !HasMulticastRoute()) {
     const std::string why = EnterPrivateNetworkNamespace();
     if (!why.empty()) {
       throw std::runtime_error(
-          "dlc launch: this host has no multicast route for LCM (ip route show 224.0.0.0/4 is "
+          "this host has no multicast route for LCM (ip route show 224.0.0.0/4 is "
           "empty) and " + why + "; fix: run as root, or add one: sudo ip route add 224.0.0.0/4 "
           "dev lo");
     }
@@ -88,7 +92,7 @@ int RunLaunch(const LaunchOptions& options) {
     for (const Role& role : roles) {
       const std::string path = KeyPath(options.keys_dir, role);
       if (LoadAuthPolicy(path, role, resolved.num_axes()).key_set != key_set) {
-        throw std::runtime_error("dlc launch: " + path + " is of another key set than " +
+        throw std::runtime_error(path + " is of another key set than " +
                                  KeyPath(options.keys_dir, roles.front()) +
                                  ": give every process a file of one `dlc keys` run");
       }
@@ -98,7 +102,7 @@ int RunLaunch(const LaunchOptions& options) {
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
   for (const char* program : {"plant_server", "axis_agent", "coordinator"}) {
     if (!fs::exists(bin / program)) {
-      throw std::runtime_error("dlc launch: " + (bin / program).string() +
+      throw std::runtime_error((bin / program).string() +
                                " not found; build it: cmake --build <build dir> --target " +
                                program);
     }

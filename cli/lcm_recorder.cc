@@ -61,13 +61,13 @@ void StartRecorder(ChildProcess& recorder, const std::string& lcm_url,
                    const fs::path& log_file) {
   const std::string logger = FindOnPath("lcm-logger");
   if (logger.empty()) {
-    throw std::runtime_error("dlc launch: --lcm-log needs lcm-logger, which is not on PATH; "
+    throw std::runtime_error("--lcm-log needs lcm-logger, which is not on PATH; "
                              "install it: apt-get install liblcm-bin");
   }
   std::error_code error;
   fs::create_directories(log_file.parent_path(), error);
   if (error) {
-    throw std::runtime_error("dlc launch: --lcm-log " + log_file.string() + ": cannot create " +
+    throw std::runtime_error("--lcm-log " + log_file.string() + ": cannot create " +
                              log_file.parent_path().string() + " (" + error.message() +
                              "); choose a writable path");
   }
@@ -90,7 +90,7 @@ void StartRecorder(ChildProcess& recorder, const std::string& lcm_url,
     int status = 0;
     if (::waitpid(recorder.pid, &status, WNOHANG) == recorder.pid) {
       recorder.running = false;
-      throw std::runtime_error("dlc launch: lcm-logger " + DescribeExitStatus(status) +
+      throw std::runtime_error("lcm-logger " + DescribeExitStatus(status) +
                                " before it was ready; see " + recorder.log + ":\n" +
                                Tail(recorder.log, 5));
     }
@@ -98,7 +98,7 @@ void StartRecorder(ChildProcess& recorder, const std::string& lcm_url,
       ::kill(recorder.pid, SIGKILL);
       ::waitpid(recorder.pid, &status, 0);
       recorder.running = false;
-      throw std::runtime_error("dlc launch: lcm-logger did not subscribe to UDP port " +
+      throw std::runtime_error("lcm-logger did not subscribe to UDP port " +
                                std::to_string(port) + " within 10 s; see " + recorder.log);
     }
     ::usleep(10000);

@@ -6,12 +6,16 @@
 
 #include "cli/study.h"
 #include "core/process_config.h"
+#include "core/trajectory_note.h"
 
 namespace dlc {
 
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
                  const std::string& out_dir, bool plots) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
+  for (const std::string& note : SparseTableNotes(scenario)) {
+    std::cerr << "dlc simulate: note: " << note << '\n';
+  }
   std::filesystem::create_directories(out_dir);
   if (scenario.protocol.mode != ProtocolMode::kLockstep) {
     // One process has no network and no clock: every mode gives the lock-step result here.

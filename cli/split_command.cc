@@ -4,6 +4,7 @@
 
 #include "cli/study.h"
 #include "core/process_config.h"
+#include "core/trajectory_note.h"
 
 namespace dlc {
 
@@ -12,6 +13,9 @@ void RunSplit(const std::string& scenario_path, const std::vector<std::string>& 
   // The agents' C_i B_i come from the plant's sampled model: resolved here, once.
   const Scenario resolved =
       PrepareStudy(LoadScenario(scenario_path, overrides), RefuseUnstable::kNever).scenario;
+  for (const std::string& note : SparseTableNotes(resolved)) {
+    std::cerr << "dlc split: note: " << note << '\n';
+  }
   const SplitFiles files = WriteSplit(scenario_path, overrides, resolved, out_dir);
   std::cout << "wrote " << files.plant << "  (plant_server --config " << files.plant << ")\n";
   for (std::size_t i = 0; i < files.axes.size(); ++i) {

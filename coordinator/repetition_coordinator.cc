@@ -9,6 +9,7 @@
 #include "core/input_digest.h"
 #include "core/tracking_error.h"
 #include "protocol/protocol_mode_wire.h"
+#include "protocol/refusal.h"
 #include "protocol/report_message.h"
 #include "core/text_format.h"
 #include "protocol/channels.h"
@@ -62,6 +63,14 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
     ++ignored_.foreign_session;
     return;
   }
+  if (message.state == plant_status_t::REFUSED) {
+    Refuse("plant_server refused the run at repetition " + std::to_string(message.rep) +
+           " and quit: its file is of another split (its p, T or protocol.mode differ from this "
+           "coordinator's p = " + std::to_string(run_.steps) + ", T = " +
+           FormatShortest(run_.sample_time) + " s, " + ToString(run_.mode) +
+           "): give every process the files of one dlc split");
+    return;
+  }
   if (message.rep != rep_) {
     ++(message.rep < rep_ ? ignored_.stale : ignored_.out_of_range);
     return;
@@ -88,6 +97,14 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
   if (finished()) return;
   if (message.session != run_.session) {
     ++ignored_.foreign_session;
+    return;
+  }
+  if (IsRefusal(message)) {
+    if (axis >= 0 && axis < run_.num_axes && message.axis == axis) {
+      Refuse(DescribeAgentRefusal(axis, message.rep, rep_));
+    } else {
+      ++ignored_.out_of_range;
+    }
     return;
   }
   if (phase_ != Phase::kEnding || message.rep != rep_) {
@@ -265,6 +282,11 @@ void RepetitionCoordinator::Publish(int8_t phase) {
 }
 
 void RepetitionCoordinator::Fail(const std::string& why) { failure_ = "coordinator: " + why; }
+
+void RepetitionCoordinator::Refuse(const std::string& why) {
+  Fail(why);
+  for (int copy = 0; copy < kRefusalCopies; ++copy) Publish(repetition_t::ABORT);
+}
 
 std::string RepetitionCoordinator::Summary() const {
   return "coordinator: session " + std::to_string(run_.session) + ", repetitions " +

@@ -35,7 +35,10 @@ namespace dlc {
 /// its max|e| and rms the ones its own y* and y give (ErrorNormsOf, the learner's function);
 /// one that is not is counted as rejected and the axis stays unreported. So is one whose held
 /// inputs are not as many as the misses the plant counted for that axis (PLANT_STATUS DONE). No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
-/// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel.
+/// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel. A refusal
+/// of our session (PLANT_STATUS REFUSED, or an AXIS<i>_REPORT without samples:
+/// protocol/refusal.h), in any phase, ends it at once with failure() naming the process and
+/// why, after publishing ABORT so that every other process ends too.
 class RepetitionCoordinator {
  public:
   using TimePoint = ProtocolClock::time_point;
@@ -120,6 +123,9 @@ class RepetitionCoordinator {
   void Publish(int8_t phase);
   void Enter(Phase phase, TimePoint now);
   void Fail(const std::string& why);
+  // A peer refused the run (protocol/refusal.h): Fail, and ABORT to every process, which then
+  // ends at once instead of after its timeout.
+  void Refuse(const std::string& why);
 
   Run run_;
   Outbox& outbox_;

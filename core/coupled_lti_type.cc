@@ -51,7 +51,8 @@ void ReadCoupledLti(const MapView& plant, CoupledLtiSpec& lti) {
   lti.coupling = plant.Double("coupling", 0.0);
   const std::string dims = std::to_string(state_dimension) + "x" + std::to_string(state_dimension);
   if (std::optional<YAML::Node> node = plant.Get("coupling_matrix")) {
-    lti.coupling_matrix = plant.Matrix(*node, plant.key("coupling_matrix"), MapView::Flat::kReject);
+    lti.coupling_matrix = plant.Matrix(*node, plant.key("coupling_matrix"), MapView::Flat::kReject,
+                                       state_dimension, "the total state dimension");
     if (lti.coupling_matrix.rows() != state_dimension ||
         lti.coupling_matrix.cols() != state_dimension) {
       plant.reporter().Fail(plant.key("coupling_matrix"),

@@ -150,6 +150,19 @@ CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::strin
   return config;
 }
 
+Scenario LoadPlantConfig(const std::string& path) {
+  {
+    const YAML::Node root = LoadYamlMap(path, "configuration", "(the plant.yaml of dlc split)");
+    const Reporter reporter(path);
+    const MapView top(root, "", reporter);
+    if (top.Has("role")) {
+      reporter.Fail("role", "this is " + top.String("role", "") + "'s file; plant_server "
+                            "--config takes plant.yaml (the whole scenario, no role)");
+    }
+  }
+  return LoadScenario(path);
+}
+
 AxisConfig LoadAxisConfig(const std::string& path) {
   const ConfigFile file(path, kAxisRole, "axis_agent", "axis<i>.yaml", kAxisConfigKeys);
   const Reporter& reporter = file.reporter;

@@ -61,6 +61,10 @@ CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::strin
 /// fix, a file that holds a plant section (an agent knows nothing of the plant), another
 /// process's file, unknown keys and everything LoadScenario would refuse in an axis.
 AxisConfig LoadAxisConfig(const std::string& path);
+/// Reads a plant.yaml: the whole scenario (LoadScenario), which dlc split writes without a
+/// role line. Another process's file (role: axis_agent, coordinator) is refused in one line
+/// naming whose it is and the file plant_server takes, as the other loaders do.
+Scenario LoadPlantConfig(const std::string& path);
 /// Reads a coordinator.yaml (role: coordinator), likewise.
 CoordinatorConfig LoadCoordinatorConfig(const std::string& path);
 

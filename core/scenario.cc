@@ -33,6 +33,12 @@ void ReadPlant(const MapView& plant, PlantSpec& spec) {
 
 Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Reporter& reporter) {
   const MapView top(root, "", reporter);
+  // A per-process file of dlc split (role: ...) is not a scenario: name whose it is.
+  if (top.Has("role")) {
+    const std::string role = top.String("role", "");
+    reporter.Fail("role", "this is " + role + "'s file of a dlc split, not a scenario; give it "
+                          "to " + role + " --config (--scenario takes a whole scenario)");
+  }
   top.RequireKnownKeys(kTopKeys);
   Scenario scenario;
   scenario.source = path;

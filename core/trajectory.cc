@@ -171,6 +171,22 @@ double Trajectory::TableValue(const Eigen::VectorXd& column, double t) const {
   return (1.0 - w) * column(i) + w * column(i + 1);
 }
 
+int Trajectory::InterpolatedSamples(double sample_time, int steps) const {
+  if (kind_ != Kind::kTable) return 0;
+  const int n = static_cast<int>(table_t_.size());
+  const double* begin = table_t_.data();
+  const double tolerance = 1e-9 * sample_time;
+  int between = 0;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * sample_time;
+    if (t <= table_t_(0) + tolerance || t >= table_t_(n - 1) - tolerance) continue;
+    const int i = static_cast<int>(std::upper_bound(begin, begin + n, t) - begin);
+    // t lies in (t_{i-1}, t_i]: on a row only if one of the two is within the tolerance.
+    if (t - table_t_(i - 1) > tolerance && table_t_(i) - t > tolerance) ++between;
+  }
+  return between;
+}
+
 double Trajectory::Position(double t) const {
   if (kind_ == Kind::kTable) return TableValue(table_position_, t);
   double y = offset_;

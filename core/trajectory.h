@@ -40,6 +40,13 @@ class Trajectory {
   double Velocity(double t) const;
   double Acceleration(double t) const;
 
+  /// Rows of a CSV table (0 for a shape).
+  int table_rows() const { return static_cast<int>(table_t_.size()); }
+  /// Of the samples t = k·T, k = 0 .. steps, those inside a table's time span that fall
+  /// between its rows (no row within 1e-9 T), whose values are interpolated linearly; 0 for a
+  /// shape.
+  int InterpolatedSamples(double sample_time, int steps) const;
+
   /// Position (or velocity) at t = k·T for k = 0 .. steps.
   Eigen::VectorXd SamplePositions(double sample_time, int steps) const;
   Eigen::VectorXd SampleVelocities(double sample_time, int steps) const;

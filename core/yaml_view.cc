@@ -138,7 +138,8 @@ int MapView::AsInt(const YAML::Node& node, const std::string& key) const {
   return value;
 }
 
-Eigen::MatrixXd MapView::Matrix(const YAML::Node& node, const std::string& key, Flat flat) const {
+Eigen::MatrixXd MapView::Matrix(const YAML::Node& node, const std::string& key, Flat flat,
+                                int columns, const std::string& columns_are) const {
   if (node.IsScalar()) return Eigen::MatrixXd::Constant(1, 1, AsDouble(node, key));
   if (!node.IsSequence() || node.size() == 0) {
     reporter_.Fail(
@@ -153,13 +154,22 @@ Eigen::MatrixXd MapView::Matrix(const YAML::Node& node, const std::string& key, 
     return vector.transpose();
   }
   const int rows = static_cast<int>(node.size());
-  const int cols = static_cast<int>(node[0].size());
+  const int cols = columns >= 0 ? columns : static_cast<int>(node[0].size());
+  const std::string expected =
+      std::to_string(cols) + (columns >= 0 ? (columns_are.empty() ? "" : " (" + columns_are + ")")
+                                           : std::string(", like row 0"));
   Eigen::MatrixXd matrix(rows, cols);
   for (int i = 0; i < rows; ++i) {
     const std::string row_key = key + "." + std::to_string(i);
-    if (!node[i].IsSequence() || static_cast<int>(node[i].size()) != cols) {
-      reporter_.Fail(row_key, "every row needs " + std::to_string(cols) +
-                                  " numbers, like row 0 (got " + Describe(node[i]) + ")");
+    if (!node[i].IsSequence()) {
+      reporter_.Fail(row_key, "expected a row of " + expected + " numbers, got " +
+                                  Describe(node[i]));
+    }
+    const int count = static_cast<int>(node[i].size());
+    if (count != cols) {
+      reporter_.Fail(row_key, "row " + std::to_string(i) + " has " + std::to_string(count) +
+                                  (count == 1 ? " number" : " numbers") + ", expected " +
+                                  expected);
     }
     for (int j = 0; j < cols; ++j) {
       matrix(i, j) = AsDouble(node[i][j], row_key + "." + std::to_string(j));

@@ -71,8 +71,12 @@ class MapView {
 
   /// A matrix: a list of equal-length rows, or a scalar for 1×1. A flat list of numbers is a
   /// vector, shaped by `flat` (a column for B, a row for C; an error where neither makes sense).
+  /// `columns` >= 0: how many numbers every row must hold (`columns_are` says why, e.g. "the
+  /// total state dimension"); otherwise as many as row 0. A row of another count is refused
+  /// naming its count and the expected one.
   enum class Flat { kReject, kColumn, kRow };
-  Eigen::MatrixXd Matrix(const YAML::Node& node, const std::string& key, Flat flat) const;
+  Eigen::MatrixXd Matrix(const YAML::Node& node, const std::string& key, Flat flat,
+                         int columns = -1, const std::string& columns_are = "") const;
   Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key) const;
 
  private:

@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/process_config.h"
 #include "core/scenario.h"
 #include "core/text_format.h"
 #include "plant_server/plant.h"
@@ -40,7 +41,7 @@ int Main(int argc, char** argv) {
   app.add_option("--realtime-priority", realtime_priority,
                  "SCHED_FIFO priority 1..99 and memory locked, for protocol.mode realtime or a "
                  "clocked batch (needs root or CAP_SYS_NICE; says what it got); 0: normal")
-      ->check(CLI::Range(0, 99));
+      ->check(IntegerRange(0, 99));
   if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
   if (const std::string missing = common.MissingInput("plant_server"); !missing.empty()) {
     return ReportError("plant_server", missing, kExitBadUsage);
@@ -55,7 +56,7 @@ int Main(int argc, char** argv) {
     // every joint servo's reference.
     const Scenario scenario =
         common.config_path.empty() ? LoadScenario(common.scenario_path, common.overrides)
-                                   : LoadScenario(common.config_path);
+                                   : LoadPlantConfig(common.config_path);
     std::unique_ptr<Plant> plant = MakePlant(scenario);
     const int num_axes = plant->num_axes();
 

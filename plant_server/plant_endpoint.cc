@@ -10,6 +10,7 @@
 #include "core/text_format.h"
 #include "protocol/protocol_mode_wire.h"
 #include "protocol/channels.h"
+#include "protocol/refusal.h"
 
 namespace dlc {
 
@@ -52,7 +53,16 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
                     message.sample_time == plant_->sample_time() &&
                     message.mode == WireMode(options_.mode);
   if (opens && !coordinator_.bound() && !coordinator_.pinned() && (!fits || message.rep < 1)) {
-    if (!fits) unfit_start_ = SamplingMismatch(message);
+    if (!fits) {
+      unfit_start_ = SamplingMismatch(message);
+      // Repeated for longer than a stray or delayed copy could explain, and nothing else heard:
+      // the coordinator of this plant's run has another split's file. Refuse it now.
+      if (!unfit_since_) unfit_since_ = now;
+      if (now - *unfit_since_ >= kUnfitStartGrace) {
+        Refuse(unfit_start_, message.session, message.rep);
+        return;
+      }
+    }
     ++ignored_.out_of_range;
     return;
   }
@@ -63,7 +73,7 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   switch (message.phase) {
     case repetition_t::START:
       if (!fits) {
-        Fail(SamplingMismatch(message));
+        Refuse(SamplingMismatch(message), message.session, message.rep);
       } else if (state_ == plant_status_t::IDLE ||
                  (state_ == plant_status_t::DONE && message.rep == rep_ + 1)) {
         restarts_this_rep_ = 0;
@@ -82,6 +92,9 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       break;  // for the agents
     case repetition_t::STOP:
       stopped_ = true;
+      break;
+    case repetition_t::ABORT:
+      Fail(DescribeAbort(message.rep));
       break;
     default:
       ++ignored_.out_of_range;
@@ -103,6 +116,12 @@ bool PlantEndpoint::IsForUs(int axis, int64_t session) {
 
 void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now) {
   if (!IsForUs(axis, message.session)) return;
+  if (message.restart == axis_input_t::REFUSE) {
+    Fail("axis_agent " + std::to_string(axis) + " refused the run on " + AxisInputChannel(axis) +
+         " and quit: its --memory folder is another run's or lost, or its file is of another "
+         "split (its own error says which); fix that agent and start the run again");
+    return;
+  }
   if (state_ != plant_status_t::RUNNING || message.rep < rep_) {
     // After DONE(j) every input of j is a late duplicate of an ack already counted.
     if (message.rep <= rep_) {
@@ -488,7 +507,18 @@ void PlantEndpoint::PublishStep(TimePoint now) {
   retransmit_at_ = now + options_.retransmit_interval;
 }
 
-void PlantEndpoint::SendStatus() {
+void PlantEndpoint::SendStatus() { outbox_.SendStatus(Status()); }
+
+void PlantEndpoint::Refuse(const std::string& why, int64_t session, int rep) {
+  Fail(why);
+  plant_status_t status = Status();
+  status.session = session;
+  status.rep = rep;
+  status.state = plant_status_t::REFUSED;
+  for (int copy = 0; copy < kRefusalCopies; ++copy) outbox_.SendStatus(status);
+}
+
+plant_status_t PlantEndpoint::Status() const {
   plant_status_t status;
   status.utime = 0;
   status.session = coordinator_.session();
@@ -512,7 +542,7 @@ void PlantEndpoint::SendStatus() {
   status.lateness_p99 = lateness_.Quantile(0.99);
   status.lateness_max = lateness_.max();
   status.overruns = lateness_.overruns();
-  outbox_.SendStatus(status);
+  return status;
 }
 
 void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " + why; }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -70,6 +71,12 @@ namespace dlc {
 /// are counted; so is an input whose u is not finite (it does not count as hearing the axis).
 /// A peer silent for `peer_timeout` (no DLC_REPETITION at all, or no AXIS<i>_INPUT
 /// while the plant waits for it) ends the endpoint with failure() naming the channel.
+///
+/// Refusals (protocol/refusal.h): a START of our session that this plant cannot run (another
+/// p, T or mode), or, before any session, such STARTs alone for kUnfitStartGrace, end it with
+/// failure() and PLANT_STATUS REFUSED to that START's coordinator; an agent's refusal
+/// (AXIS<i>_INPUT restart = REFUSE) or the coordinator's ABORT of our session end it with
+/// failure() naming who refused.
 class PlantEndpoint {
  public:
   using TimePoint = ProtocolClock::time_point;
@@ -161,6 +168,13 @@ class PlantEndpoint {
   std::string WaitDescription(int axis) const;
   Duration period() const;
   void SendStatus();
+  plant_status_t Status() const;
+  // Fail, and tell the coordinator of `session` (PLANT_STATUS REFUSED of `rep`,
+  // protocol/refusal.h): this plant cannot run the run it hears.
+  void Refuse(const std::string& why, int64_t session, int rep);
+  // How long STARTs that this plant cannot run (another p, T or mode) may go on, before any it
+  // can, until it refuses them: longer than any delayed copy, far shorter than a peer timeout.
+  static constexpr Duration kUnfitStartGrace = std::chrono::milliseconds(500);
   // Applies inputs_ for one step, keeping the record of what each axis got.
   void StepPlant();
   // A fresh non-zero nonce for an output or a history.
@@ -203,6 +217,7 @@ class PlantEndpoint {
   bool stopped_ = false;
   std::string failure_;
   std::string unfit_start_;  // the last START of another p or T heard before the session
+  std::optional<TimePoint> unfit_since_;  // when the first such START was heard
   IgnoredMessages ignored_;
   int64_t retransmissions_ = 0;
   int64_t restarts_ = 0;

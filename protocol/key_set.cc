@@ -98,7 +98,7 @@ std::vector<KeyFile> MakeKeySet(int num_axes) {
 std::string KeyFileName(const Role& role) { return role.name() + ".key"; }
 
 std::string KeyPath(const std::string& dir, const Role& role) {
-  return dir + "/" + KeyFileName(role);
+  return dir + (!dir.empty() && dir.back() == '/' ? "" : "/") + KeyFileName(role);
 }
 
 void WriteKeyFile(const std::string& path, const KeyFile& file) {
@@ -131,6 +131,10 @@ KeyFile ReadKeyFile(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0) {
     throw std::runtime_error("key file " + path + ": " + std::strerror(errno) +
                              " (dlc keys --out DIR --axes N makes a key set)");
+  }
+  if (S_ISDIR(st.st_mode)) {
+    throw std::runtime_error("key file " + path + " is a folder: give one file of the key set, "
+                             "e.g. " + KeyPath(path, Role::Plant()));
   }
   if ((st.st_mode & 077) != 0) {
     char mode[8];
@@ -252,6 +256,13 @@ AuthPolicy PolicyFor(const KeyFile& file) {
 }
 
 AuthPolicy LoadAuthPolicy(const std::string& path, const Role& expected, int num_axes) {
+  // A key set's folder (what dlc launch --keys takes) instead of this process's file of it.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw std::runtime_error("--keys " + path + " is a folder (a key set, what dlc launch --keys "
+                             "takes); this process takes its own file of it: --keys " +
+                             KeyPath(path, expected));
+  }
   const KeyFile file = ReadKeyFile(path);
   if (file.role != expected) {
     throw std::runtime_error("key file " + path + " is the key of " + file.role.name() +

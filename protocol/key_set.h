@@ -47,7 +47,8 @@ KeyFile ReadKeyFile(const std::string& path);
 AuthPolicy PolicyFor(const KeyFile& file);
 
 /// `--keys PATH` of a process of role `expected`: reads the file and returns its policy.
-/// Throws std::runtime_error when the file is another role's (naming the file to give) or,
+/// Throws std::runtime_error when `path` is a key set's folder or the file of another role (both
+/// naming the file to give) or,
 /// for num_axes > 0, made for another number of axes.
 AuthPolicy LoadAuthPolicy(const std::string& path, const Role& expected, int num_axes);
 

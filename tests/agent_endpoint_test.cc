@@ -10,6 +10,7 @@
 
 #include "axis_agent/axis_learner.h"
 #include "core/scenario.h"
+#include "protocol/refusal.h"
 #include "tests/recording_outboxes.h"
 #include "tests/repetition_message.h"
 #include "tests/test_support.h"
@@ -24,6 +25,8 @@ using RecordingOutbox = test::RecordingAgentOutbox;
 
 constexpr int64_t kSession = 0x0ddba11cafef00dLL;
 constexpr int kAxis = 1;
+// lcm-gen's constants have no out-of-line definition: copy them before gtest binds references.
+constexpr int8_t kRefuse = axis_input_t::REFUSE;
 
 Scenario Example1() {
   return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml",
@@ -400,6 +403,71 @@ TEST_F(AgentEndpointTest, AMemoryOfAnotherRunIsRefusedWithinASecondNamingIt) {
                                   "run's memory; give a fresh --memory folder"),
             std::string::npos)
       << agent->failure();
+}
+
+TEST_F(AgentEndpointTest, ARefusedRunIsToldToThePlantAndTheCoordinator) {
+  // issue 16: the second run of the separate-machines recipe with the same --memory folders
+  // used to leave the plant and the coordinator blaming each other after their timeouts.
+  AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    LearnRepetitions(*agent, 2);
+  }
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, &store);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_ + milliseconds(550));
+  ASSERT_FALSE(agent->failure().empty());
+  // The plant hears a refusal on AXIS<i>_INPUT, the coordinator one on AXIS<i>_REPORT, each
+  // kRefusalCopies times, of the run's session; the report says how much the memory learned.
+  ASSERT_EQ(outbox.inputs.size(), static_cast<std::size_t>(kRefusalCopies));
+  ASSERT_EQ(outbox.reports.size(), static_cast<std::size_t>(kRefusalCopies));
+  for (const axis_input_t& input : outbox.inputs) {
+    EXPECT_EQ(input.restart, kRefuse);
+    EXPECT_EQ(input.session, kSession);
+    EXPECT_EQ(input.answers, 0);
+  }
+  for (const axis_report_t& report : outbox.reports) {
+    EXPECT_TRUE(IsRefusal(report));
+    EXPECT_EQ(report.session, kSession);
+    EXPECT_EQ(report.axis, kAxis);
+    EXPECT_EQ(report.rep, 2) << "repetitions learned";
+  }
+  EXPECT_NE(DescribeAgentRefusal(kAxis, 2, 1).find("another run's memory"), std::string::npos);
+}
+
+TEST_F(AgentEndpointTest, AStartOfAnotherSplitIsRefusedToThePeersAtOnce) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  repetition_t other = Repetition(1, repetition_t::START);
+  other.mode = repetition_t::REALTIME;
+  agent->OnRepetition(other, t0_);
+  EXPECT_NE(agent->failure().find("in realtime mode, this agent's configuration"),
+            std::string::npos)
+      << agent->failure();
+  ASSERT_FALSE(outbox.reports.empty());
+  EXPECT_TRUE(IsRefusal(outbox.reports.front()));
+  EXPECT_EQ(outbox.reports.front().rep, 0);
+  // Learned 0 at repetition 1 fits the run: the coordinator blames the split, not the memory.
+  EXPECT_NE(DescribeAgentRefusal(kAxis, 0, 1).find("its file is of another split"),
+            std::string::npos);
+  ASSERT_FALSE(outbox.inputs.empty());
+  EXPECT_EQ(outbox.inputs.front().restart, kRefuse);
+}
+
+TEST_F(AgentEndpointTest, TheCoordinatorsAbortEndsTheAgentAtOnce) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  agent->OnRepetition(Repetition(1, repetition_t::ABORT, kSession + 1), t0_);
+  EXPECT_TRUE(agent->failure().empty()) << "another session's abort is not ours";
+  agent->OnRepetition(Repetition(1, repetition_t::ABORT), t0_ + milliseconds(1));
+  EXPECT_NE(agent->failure().find("axis_agent 1: the coordinator ended the run at repetition 1: "
+                                  "another process refused it"),
+            std::string::npos)
+      << agent->failure();
+  EXPECT_TRUE(outbox.reports.empty()) << "an abort is not refused back";
 }
 
 TEST_F(AgentEndpointTest, ADelayedStartOfAnEarlierRepetitionIsNoReasonToFail) {

@@ -10,6 +10,7 @@
 
 #include "core/scenario.h"
 #include "plant_server/plant.h"
+#include "protocol/refusal.h"
 #include "tests/recording_outboxes.h"
 #include "tests/repetition_message.h"
 
@@ -26,6 +27,7 @@ constexpr int64_t kSession = 0x1234567890abcdefLL;
 constexpr int8_t kRunning = plant_status_t::RUNNING;
 constexpr int8_t kDone = plant_status_t::DONE;
 constexpr int8_t kIdle = plant_status_t::IDLE;
+constexpr int8_t kRefused = plant_status_t::REFUSED;
 
 Scenario Example1() {
   return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml", {"plant.coupling=5"});
@@ -349,6 +351,63 @@ TEST_F(PlantEndpointTest, AStartOfAnotherSampleTimeIsRefusedInOurSessionAndIgnor
       << strict.failure();
   EXPECT_NE(strict.failure().find("dlc split"), std::string::npos);
   EXPECT_EQ(strict.state(), kIdle);
+}
+
+TEST_F(PlantEndpointTest, StartsOfAnotherSplitAloneAreRefusedWithinASecond) {
+  // issue 16: the plant explained the mismatch only after its 10 s timeout. A START of another
+  // mode heard once may be a stray copy; heard for kUnfitStartGrace with nothing else, it is
+  // the run's coordinator with another split's file.
+  repetition_t other = Repetition(1, repetition_t::START);
+  other.mode = repetition_t::REALTIME;
+  endpoint_.OnRepetition(other, t0_);
+  EXPECT_TRUE(endpoint_.failure().empty());
+  endpoint_.OnRepetition(other, t0_ + milliseconds(250));
+  EXPECT_TRUE(endpoint_.failure().empty());
+  EXPECT_TRUE(outbox_.statuses.empty());
+  endpoint_.OnRepetition(other, t0_ + milliseconds(500));
+  EXPECT_EQ(endpoint_.failure(),
+            "plant_server: the coordinator runs p = 50 samples of T = 0.02 s in realtime mode, "
+            "this plant p = 50 of T = 0.02 s in lockstep mode: give every process the files of "
+            "one dlc split (or the same scenario and --set options)");
+  // ... and says so to that START's coordinator, which ends the run at once.
+  ASSERT_EQ(outbox_.statuses.size(), static_cast<std::size_t>(kRefusalCopies));
+  EXPECT_EQ(outbox_.statuses.back().state, kRefused);
+  EXPECT_EQ(outbox_.statuses.back().session, kSession);
+  EXPECT_EQ(outbox_.statuses.back().rep, 1);
+}
+
+TEST_F(PlantEndpointTest, AStartOfAnotherSplitInOurSessionIsRefusedToTheCoordinator) {
+  PlantEndpoint::Options pinned = Options();
+  pinned.session = kSession;
+  PlantEndpoint strict(MakePlant(scenario_), outbox_, pinned, t0_);
+  repetition_t other = Repetition(1, repetition_t::START);
+  other.steps = p_ * 2;
+  strict.OnRepetition(other, t0_);
+  EXPECT_NE(strict.failure().find("the coordinator runs p = 100"), std::string::npos);
+  ASSERT_FALSE(outbox_.statuses.empty());
+  EXPECT_EQ(outbox_.statuses.back().state, kRefused);
+}
+
+TEST_F(PlantEndpointTest, AnAgentsRefusalEndsThePlantAtOnceNamingTheAgent) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  ASSERT_EQ(endpoint_.state(), kRunning);
+  axis_input_t refusal = RefusalInput(kSession + 1, 1);
+  endpoint_.OnInput(1, refusal, t0_ + milliseconds(500));
+  EXPECT_TRUE(endpoint_.failure().empty()) << "another session's refusal is not ours";
+  refusal.session = kSession;
+  endpoint_.OnInput(1, refusal, t0_ + milliseconds(550));  // answers no output: still heard
+  EXPECT_NE(endpoint_.failure().find("plant_server: axis_agent 1 refused the run on AXIS1_INPUT "
+                                     "and quit"),
+            std::string::npos)
+      << endpoint_.failure();
+}
+
+TEST_F(PlantEndpointTest, TheCoordinatorsAbortEndsThePlantAtOnce) {
+  endpoint_.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  endpoint_.OnRepetition(Repetition(1, repetition_t::ABORT), t0_ + milliseconds(60));
+  EXPECT_EQ(endpoint_.failure(),
+            "plant_server: " + DescribeAbort(1));
+  EXPECT_FALSE(endpoint_.stopped());
 }
 
 }  // namespace

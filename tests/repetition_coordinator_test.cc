@@ -21,6 +21,7 @@
 #include "core/tracking_error.h"
 #include "plant_server/plant_endpoint.h"
 #include "protocol/outboxes.h"
+#include "protocol/refusal.h"
 #include "protocol/report_message.h"
 #include "protocol/wiring.h"
 #include "tests/network_run.h"
@@ -39,6 +40,7 @@ constexpr int64_t kSession = 4242424242LL;
 constexpr int8_t kStart = repetition_t::START;
 constexpr int8_t kEnd = repetition_t::END;
 constexpr int8_t kStop = repetition_t::STOP;
+constexpr int8_t kAbort = repetition_t::ABORT;
 
 struct RecordingOutbox : RepetitionCoordinator::Outbox {
   std::vector<repetition_t> sent;
@@ -304,6 +306,43 @@ TEST_F(CoordinatorTest, SilentPeersEndItWithAnErrorNamingTheChannel) {
   d->OnReport(0, Report(1, 0, 0.2, 5), t0_);
   for (int i = 1; i <= 200 && !d->finished(); ++i) d->OnTimer(t0_ + milliseconds(50 * i));
   EXPECT_NE(d->failure().find("AXIS1_REPORT"), std::string::npos) << d->failure();
+}
+
+// issue 16: a refused run used to end here only after the peer timeout, blaming the plant.
+TEST_F(CoordinatorTest, AnAgentsRefusalEndsTheRunAtOnceNamingItAndAbortsEveryProcess) {
+  auto c = Make(3);
+  c->OnPlantStatus(Status(1, plant_status_t::RUNNING), t0_);
+  c->OnReport(1, RefusalReport(kSession + 1, 1, 51), t0_);
+  EXPECT_FALSE(c->finished()) << "another session's refusal is not ours";
+  c->OnReport(0, RefusalReport(kSession, 1, 51), t0_);
+  EXPECT_FALSE(c->finished()) << "axis 1's refusal on axis 0's channel is malformed";
+  c->OnReport(1, RefusalReport(kSession, 1, 51), t0_ + milliseconds(600));
+  EXPECT_EQ(c->failure(),
+            "coordinator: axis_agent 1 refused the run at repetition 1 and quit: its --memory "
+            "folder has learned 51 repetitions: it is another run's memory; give that agent a "
+            "fresh --memory folder (or delete it) and start the run again");
+  ASSERT_GE(outbox_.sent.size(), static_cast<std::size_t>(kRefusalCopies));
+  for (std::size_t i = outbox_.sent.size() - kRefusalCopies; i < outbox_.sent.size(); ++i) {
+    EXPECT_EQ(outbox_.sent[i].phase, kAbort);
+    EXPECT_EQ(outbox_.sent[i].session, kSession);
+    EXPECT_EQ(outbox_.sent[i].rep, 1);
+  }
+  // Why, from how much the agent learned while repetition 3 runs: 2 or 3 fit the run.
+  EXPECT_NE(DescribeAgentRefusal(0, 0, 3).find("it lost what it learned"), std::string::npos);
+  EXPECT_NE(DescribeAgentRefusal(0, 2, 3).find("another split"), std::string::npos);
+  EXPECT_NE(DescribeAgentRefusal(0, 3, 3).find("another split"), std::string::npos);
+  EXPECT_NE(DescribeAgentRefusal(0, 4, 3).find("another run's memory"), std::string::npos);
+}
+
+TEST_F(CoordinatorTest, ThePlantsRefusalEndsTheRunAtOnceNamingIt) {
+  auto c = Make(3);
+  c->OnPlantStatus(Status(1, plant_status_t::REFUSED), t0_ + milliseconds(500));
+  EXPECT_NE(c->failure().find("coordinator: plant_server refused the run at repetition 1 and "
+                              "quit: its file is of another split (its p, T or protocol.mode "
+                              "differ from this coordinator's p = 5, T = 0 s, lockstep)"),
+            std::string::npos)
+      << c->failure();
+  EXPECT_EQ(outbox_.sent.back().phase, kAbort);
 }
 
 TEST(ReportMessageTest, FromMessageInvertsToMessage) {

@@ -174,7 +174,7 @@ int Main(int argc, char** argv) {
   double delay_ms = 0, jitter_ms = 0;
   std::uint64_t seed = 1;
   app.add_option("--queue", queue, "NFQUEUE queue number (iptables --queue-num)")
-      ->check(CLI::Range(0, 65535));
+      ->check(dlc::IntegerRange(0, 65535));
   app.add_option("--delay-ms", delay_ms, "fixed delay of every packet [ms]")
       ->required()
       ->default_str("")  // required: no default to show

@@ -150,6 +150,11 @@ dlc_add_integration_test(NAME lcm_log_records_the_run COMMAND lcm_log_records_th
 dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_enforced.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 
+# A process that refuses the run (another run's --memory, another split) ends every other one
+# at once, each naming the one that refused, not after its peer timeout.
+dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_every_process.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+
 # Ctrl-C keeps the repetitions done, equal to dlc simulate's, and says they are partial.
 dlc_add_integration_test(NAME interrupted_run_keeps_partial_results
                          COMMAND interrupted_run_keeps_partial_results.sh
