@@ -371,16 +371,18 @@ class ProgramCliTest : public ::testing::TestWithParam<ProgramCli> {
     }
     return RunProgram(binary(), args, dir_);
   }
-  // A usage error: exit 2, exactly one line on stderr, "<program>: error: ... (see <program>
-  // --help)" containing `needle`, nothing on stdout.
-  void ExpectUsageError(const Outcome& run, const std::string& needle) const {
+  // A usage error: exit 2, exactly one line on stderr, "<program>: error: ... (see <command>
+  // --help)" containing `needle`, nothing on stdout; <command> is the program, or the program
+  // and the subcommand the usage error is of ("dlc simulate").
+  void ExpectUsageError(const Outcome& run, const std::string& needle,
+                        const std::string& command = "") const {
     const std::string& program = GetParam().program;
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_TRUE(run.out.empty()) << run.out.front();
     ASSERT_EQ(run.err.size(), 1u) << "stderr has " << run.err.size() << " lines";
     const std::string& line = run.err.front();
     EXPECT_EQ(line.rfind(program + ": error: ", 0), 0u) << line;
-    const std::string see = " (see " + program + " --help)";
+    const std::string see = " (see " + (command.empty() ? program : command) + " --help)";
     EXPECT_TRUE(line.size() > see.size() && line.compare(line.size() - see.size(), see.size(),
                                                          see) == 0)
         << line;
@@ -409,7 +411,10 @@ TEST_P(ProgramCliTest, NoArgumentsIsOneUsageErrorLine) {
 
 TEST_P(ProgramCliTest, UnknownOptionIsNamedBeforeTheMissingRequiredOne) {
   const Outcome run = RunIt(GetParam().unknown_option);
-  ExpectUsageError(run, "unknown option '--bogus'");
+  // dlc's case is of a subcommand, whose own --help the line points to (issue 16).
+  ExpectUsageError(run, "unknown option '--bogus'",
+                   GetParam().program == "dlc" ? "dlc " + GetParam().unknown_option.front()
+                                               : std::string());
   if (!run.err.empty()) {
     EXPECT_EQ(run.err.front().find("required"), std::string::npos) << run.err.front();
   }
@@ -569,6 +574,168 @@ TEST(DlcCliTest, KeysMakesOneSecretFilePerRoleAndNeverOverwrites) {
   EXPECT_EQ(again.exit_code, 1);
   ASSERT_EQ(again.err.size(), 1u);
   EXPECT_NE(again.err.front().find("never overwritten"), std::string::npos) << again.err.front();
+}
+
+// --- issue 16: each diagnosis names the real cause (the line before each fix in a comment) ----
+
+// Was: "plant_server: error: key file DIR is incomplete (it needs dlc-keys, ...): make a new
+// key set with dlc keys", exit 1.
+TEST(DlcCliTest, AKeySetFolderGivenToAProcessNamesItsFileOfIt) {
+  const FreshDir dir("keys_folder");
+  const std::string keys = (dir.path() / "set").string();
+  ASSERT_EQ(RunDlc({"keys", "--out", keys, "--axes", "2"}, dir).exit_code, 0);
+  const Outcome plant =
+      RunProgram(kBin + "plant_server", {"--scenario", kExample1, "--keys", keys}, dir);
+  EXPECT_EQ(plant.exit_code, 1);
+  ASSERT_EQ(plant.err.size(), 1u);
+  EXPECT_EQ(plant.err.front(), "plant_server: error: --keys " + keys + " is a folder (a key set, "
+                               "what dlc launch --keys takes); this process takes its own file "
+                               "of it: --keys " + keys + "/plant.key");
+  const Outcome agent = RunProgram(
+      kBin + "axis_agent", {"--scenario", kExample1, "--axis", "1", "--set",
+                            "axes.1.input_influence=0.1", "--keys", keys + "/"}, dir);
+  EXPECT_EQ(agent.exit_code, 1);
+  ASSERT_EQ(agent.err.size(), 1u);
+  EXPECT_NE(agent.err.front().find("this process takes its own file of it: --keys " + keys +
+                                   "/axis1.key"),
+            std::string::npos)
+      << agent.err.front();
+  const Outcome coordinator = RunProgram(
+      kBin + "coordinator",
+      {"--scenario", kExample1, "--out", (dir.path() / "out").string(), "--keys", keys}, dir);
+  EXPECT_EQ(coordinator.exit_code, 1);
+  ASSERT_FALSE(coordinator.err.empty());
+  EXPECT_NE(coordinator.err.back().find("--keys " + keys + "/coordinator.key"),
+            std::string::npos)
+      << coordinator.err.back();
+}
+
+// Was: "axis_agent: error: --axis -1: the scenario has axes 0..1", exit 2.
+TEST(DlcCliTest, AnAgentWithoutAxisSaysAxisIsRequired) {
+  const FreshDir dir("agent_without_axis");
+  const Outcome run = RunProgram(kBin + "axis_agent", {"--scenario", kExample1}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  ASSERT_EQ(run.err.size(), 1u);
+  EXPECT_EQ(run.err.front(), "axis_agent: error: --axis is required with --scenario: which axis "
+                             "this agent runs (the scenario has axes 0..1); a --config file of "
+                             "dlc split names its own (see axis_agent --help)");
+}
+
+// Was: "dlc: error: unknown option '--axes' (see dlc --help)" and "dlc: error: A subcommand is
+// required (see dlc --help)", both exit 2.
+TEST(DlcCliTest, ANestedSubcommandIsListedLikeTheProgramsOwn) {
+  const FreshDir dir("scenario_subcommands");
+  const Outcome ring = RunDlc({"scenario", "ring", "--axes", "4"}, dir);
+  EXPECT_EQ(ring.exit_code, 2);
+  ASSERT_EQ(ring.err.size(), 1u);
+  EXPECT_EQ(ring.err.front(), "dlc: error: unknown subcommand 'ring' of dlc scenario; use chain "
+                              "(see dlc scenario --help)");
+  const Outcome none = RunDlc({"scenario"}, dir);
+  EXPECT_EQ(none.exit_code, 2);
+  ASSERT_EQ(none.err.size(), 1u);
+  EXPECT_EQ(none.err.front(),
+            "dlc: error: dlc scenario needs a subcommand; use chain (see dlc scenario --help)");
+}
+
+// Was: "dlc: error: dlc keys: DIR/coordinator.key exists; ..." (exit 1) and "dlc: error:
+// --axes: Value 0 not in range 1 to 1000 (see dlc --help)" (exit 2).
+TEST(DlcCliTest, ASubcommandsErrorsSayItOnceAndPointToItsHelp) {
+  const FreshDir dir("subcommand_errors");
+  const std::string keys = (dir.path() / "set").string();
+  ASSERT_EQ(RunDlc({"keys", "--out", keys, "--axes", "2"}, dir).exit_code, 0);
+  const Outcome again = RunDlc({"keys", "--out", keys, "--axes", "2"}, dir);
+  EXPECT_EQ(again.exit_code, 1);
+  ASSERT_EQ(again.err.size(), 1u);
+  EXPECT_EQ(again.err.front(), "dlc: error: " + keys + "/coordinator.key exists; a key set is "
+                               "never overwritten: remove the old set or choose another --out");
+  const Outcome zero = RunDlc({"keys", "--out", keys, "--axes", "0"}, dir);
+  EXPECT_EQ(zero.exit_code, 2);
+  ASSERT_EQ(zero.err.size(), 1u);
+  EXPECT_EQ(zero.err.front(), "dlc: error: --axes: must be an integer in 1..1000 (got 0) (see "
+                              "dlc keys --help)");
+}
+
+// Was: "--axes INT:INT in [1 - 1000]=0 REQUIRED", "--repetitions TEXT=[]",
+// "--peer-timeout FLOAT:POSITIVE=10", "--config TEXT Excludes: --scenario --set".
+TEST(DlcCliTest, HelpReadsAsText) {
+  const FreshDir dir("help_text");
+  const auto line_of = [&](const std::vector<std::string>& args, const std::string& option) {
+    const Outcome help = RunProgram(args.front(), {args.begin() + 1, args.end()}, dir);
+    EXPECT_EQ(help.exit_code, 0);
+    for (const std::string& line : help.out) {
+      if (line.rfind("  " + option + " ", 0) == 0) return line;
+    }
+    return std::string("no line for ") + option;
+  };
+  const auto starts = [](const std::string& line, const std::string& head) {
+    EXPECT_EQ(line.rfind(head, 0), 0u) << line;
+  };
+  starts(line_of({kDlc, "keys", "--help"}, "--axes"), "  --axes INT (in 1..1000) REQUIRED");
+  starts(line_of({kDlc, "scenario", "chain", "--help"}, "--axes"), "  --axes INT REQUIRED");
+  starts(line_of({kDlc, "plot", "--help"}, "--repetitions"), "  --repetitions TEXT");
+  starts(line_of({kDlc, "plot", "--help"}, "--format"), "  --format {svg,png}=svg");
+  starts(line_of({kBin + "plant_server", "--help"}, "--peer-timeout"),
+         "  --peer-timeout FLOAT=10 (> 0)");
+  starts(line_of({kBin + "plant_server", "--help"}, "--config"),
+         "  --config TEXT (not with --scenario or --set)");
+}
+
+// Was: "plant.coupling_matrix.1: every row needs 2 numbers, like row 0 (got a list)", and with a
+// short row 0 "every row needs 1 numbers, like row 0"; exit 2 both.
+TEST(DlcCliTest, AShortMatrixRowSaysItsCountAndTheExpectedOne) {
+  const FreshDir dir("short_row");
+  const Outcome short_row = RunDlc({"simulate", kExample1, "--set",
+                                    "plant.coupling_matrix=[[0, 1], [1]]", "--out",
+                                    (dir.path() / "out").string()}, dir);
+  EXPECT_EQ(short_row.exit_code, 2);
+  ASSERT_EQ(short_row.err.size(), 1u);
+  EXPECT_EQ(short_row.err.front(), "dlc: error: " + kExample1 + ": plant.coupling_matrix.1: "
+                                   "row 1 has 1 number, expected 2 (the total state dimension)");
+  const Outcome short_first = RunDlc({"simulate", kExample1, "--set",
+                                      "plant.coupling_matrix=[[0], [1, 0]]", "--out",
+                                      (dir.path() / "out").string()}, dir);
+  EXPECT_EQ(short_first.exit_code, 2);
+  ASSERT_EQ(short_first.err.size(), 1u);
+  EXPECT_NE(
+      short_first.err.front().find("plant.coupling_matrix.0: row 0 has 1 number, expected 2"),
+      std::string::npos)
+      << short_first.err.front();
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "errors.csv"));
+}
+
+// Was: nothing; the 3 rows were interpolated linearly in silence (exit 0). Now one note, and
+// the same results.
+TEST(DlcCliTest, ASparseTrajectoryTableIsSaidToBeInterpolated) {
+  const FreshDir dir("sparse_table");
+  std::ofstream(dir.path() / "tri.csv") << "t,position\n0,0\n0.5,0.5\n1,0\n";
+  std::ifstream in(kExample1);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scenario = text.str();
+  const std::string s1 = "- {trajectory: s1}";
+  ASSERT_NE(scenario.find(s1), std::string::npos);
+  scenario.replace(scenario.find(s1), s1.size(), "- {trajectory_csv: tri.csv}");
+  const fs::path path = dir.path() / "tri.yaml";
+  std::ofstream(path) << scenario;
+  const Outcome run = RunDlc({"simulate", path.string(), "--no-plots", "--out",
+                              (dir.path() / "out").string()}, dir);
+  EXPECT_EQ(run.exit_code, 0);
+  ASSERT_EQ(run.err.size(), 1u);
+  EXPECT_EQ(run.err.front(), "dlc simulate: note: axes.0.trajectory_csv: 48 of the 51 samples "
+                             "y*(kT) fall between the table's 3 rows and are interpolated "
+                             "linearly (velocity and acceleration likewise); give a row at "
+                             "every t = kT to set each sample");
+  // A table with a row at every sample gets no note.
+  std::ofstream every(dir.path() / "every.csv");
+  every << "t,position\n";
+  for (int k = 0; k <= 50; ++k) every << k * 0.02 << "," << 0.01 * k << "\n";
+  every.close();
+  scenario.replace(scenario.find("tri.csv"), 7, "every.csv");
+  std::ofstream(path) << scenario;
+  const Outcome quiet = RunDlc({"simulate", path.string(), "--no-plots", "--out",
+                                (dir.path() / "quiet").string()}, dir);
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err.front();
 }
 
 TEST(DlcCliTest, LaunchRefusesAKeySetThatIsNotOneBeforeStartingAnything) {

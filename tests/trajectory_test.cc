@@ -242,6 +242,23 @@ TEST_F(TrajectoryCsvTest, RoundTripReproducesTheRowsAndInterpolatesBetween) {
   EXPECT_EQ(table.Acceleration(-0.5), 0.0);
 }
 
+TEST_F(TrajectoryCsvTest, CountsTheSamplesThatFallBetweenRows) {
+  // A row every 0.01 s: sampled at T = 0.01 none falls between rows, at T = 0.005 every odd k
+  // inside the span (k = 1, 3, ..., 199: 100 of them), at T = 0.02 none again.
+  const Trajectory table = Trajectory::FromCsv(WriteS2Table("s2.csv", 0.01, true));
+  EXPECT_EQ(table.table_rows(), 101);
+  EXPECT_EQ(table.InterpolatedSamples(0.01, 100), 0);
+  EXPECT_EQ(table.InterpolatedSamples(0.005, 200), 100);
+  EXPECT_EQ(table.InterpolatedSamples(0.02, 50), 0);
+  // Samples beyond the table hold still: nothing is interpolated there.
+  EXPECT_EQ(table.InterpolatedSamples(0.01, 300), 0);
+  // Three rows for p = 50 (issue 16): all but t = 0, 0.5 and 1.
+  const Trajectory three =
+      Trajectory::FromCsv(Write("three.csv", "t,position\n0,0\n0.5,1\n1,0\n"));
+  EXPECT_EQ(three.InterpolatedSamples(0.02, 50), 48);
+  EXPECT_EQ(Trajectory::Shape("s1").InterpolatedSamples(0.02, 50), 0);
+}
+
 TEST_F(TrajectoryCsvTest, MissingDerivativeColumnsAreEstimatedByFiniteDifferences) {
   const Trajectory s2 = Trajectory::Shape("s2");
   const Trajectory table = Trajectory::FromCsv(WriteS2Table("s2_position.csv", 0.001, false));
