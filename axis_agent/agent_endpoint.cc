@@ -330,7 +330,7 @@ void AgentEndpoint::Learn() {
 void AgentEndpoint::SendReport() { outbox_.SendReport(ToMessage(*last_report_, coordinator_.session())); }
 
 void AgentEndpoint::SendInput(int rep, int step, double u, bool restart, std::int64_t answers) {
-  axis_input_t input;
+  axis_input_t input{};
   input.utime = 0;
   input.session = coordinator_.session();
   input.rep = rep;
@@ -347,7 +347,7 @@ bool AgentEndpoint::Replays(int rep) const {
 }
 
 void AgentEndpoint::SendTable(int rep, const Eigen::VectorXd& u) {
-  axis_table_t table;
+  axis_table_t table{};
   table.utime = 0;
   table.session = coordinator_.session();
   table.rep = rep;

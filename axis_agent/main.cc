@@ -94,6 +94,7 @@ int Main(int argc, char** argv) {
 
     EndpointDriver<AgentEndpoint> driver(bus);
     WireAgent(driver, axis);
+    NameSecondCoordinator(bus, who);
     AgentEndpoint endpoint(std::move(learner), config.learning.output, outbox,
                            store ? &*store : nullptr, options, bus.Now());
     driver.Attach(&endpoint);

@@ -4,8 +4,13 @@
 
 #include <chrono>
 #include <iostream>
+#include <memory>
 
+#include "dlc/repetition_t.hpp"
+#include "protocol/channels.h"
+#include "protocol/coordinator_census.h"
 #include "protocol/key_set.h"
+#include "transport/lcm_wire_bounds.h"
 
 namespace dlc {
 
@@ -55,6 +60,21 @@ BusClock::duration ProcessOptions::peer_timeout() const {
       std::chrono::duration<double>(peer_timeout_seconds));
 }
 
+void NameSecondCoordinator(Bus& bus, const std::string& who) {
+  auto census = std::make_shared<CoordinatorCensus>(RepetitionChannel());
+  // Raw: the endpoint's own subscription counts (and decodes) what arrives; this one only
+  // looks, so that no count doubles.
+  bus.SubscribeRaw(RepetitionChannel(), [census, who](const std::uint8_t* data, std::size_t size) {
+    repetition_t message{};
+    if (!WireBounds<repetition_t>::Check(data, size) ||
+        message.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size)) {
+      return;
+    }
+    const std::string notice = census->Hear(message.session, message.auth.instance);
+    if (!notice.empty()) std::cerr << who << ": " << notice << '\n';
+  });
+}
+
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure) {
   std::cerr << summary << ", undecodable " << bus.decode_failures();
@@ -79,7 +99,7 @@ int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& su
       std::cerr << who << ": " << rejected->total()
                 << " messages were refused for their authentication, most on "
                 << rejected->WorstChannel() << " (" << rejected->ToString()
-                << "): does its writer run with its key file of this key set (--keys)?\n";
+                << "): " << RejectionHint(*rejected) << '\n';
     }
     return kExitFailed;
   }

@@ -56,6 +56,11 @@ struct ProcessOptions {
 /// cost (bench/agent_store_bench). Call once, early in main().
 void KeepFreedMemory();
 
+/// Listens on the repetition channel beside the endpoint and says on stderr, once,
+/// "<who>: two coordinators are writing DLC_REPETITION: ..." when a second coordinator writes
+/// there (protocol/coordinator_census.h). Precondition: `bus` outlives its loop's last run.
+void NameSecondCoordinator(Bus& bus, const std::string& who);
+
 /// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
 /// undecodable messages, the messages its keys refused (by reason) and any receive faults
 /// injected by $DLC_LCM_FAULTS; then

@@ -102,6 +102,7 @@ int Main(int argc, char** argv) {
 
     EndpointDriver<RepetitionCoordinator> driver(bus);
     WireCoordinator(driver, run.num_axes);
+    NameSecondCoordinator(bus, "coordinator");
     std::cerr << "coordinator: " << config.name << ", session " << run.session << ", "
               << run.num_axes << " axes, p = " << run.steps << ", T = " << run.sample_time
               << " s, " << ToString(run.mode) << ", LCM " << bus.url() << '\n';

@@ -253,7 +253,7 @@ void RepetitionCoordinator::Enter(Phase phase, TimePoint now) {
 }
 
 void RepetitionCoordinator::Publish(int8_t phase) {
-  repetition_t message;
+  repetition_t message{};
   message.utime = 0;
   message.session = run_.session;
   message.rep = rep_;

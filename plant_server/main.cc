@@ -72,6 +72,7 @@ int Main(int argc, char** argv) {
 
     EndpointDriver<PlantEndpoint> driver(bus);
     WirePlant(driver, num_axes);
+    NameSecondCoordinator(bus, "plant_server");
     PlantEndpoint endpoint(std::move(plant), outbox, options, bus.Now());
     driver.Attach(&endpoint);
     std::cerr << "plant_server: " << scenario.name << ", " << num_axes << " axes, p = "

@@ -437,7 +437,7 @@ void PlantEndpoint::EnterDelivering(TimePoint now) {
 }
 
 void PlantEndpoint::SendHistory(int axis) {
-  axis_history_t history;
+  axis_history_t history{};
   history.utime = 0;
   history.session = coordinator_.session();
   history.rep = rep_;
@@ -489,7 +489,7 @@ void PlantEndpoint::PublishStep(TimePoint now) {
 }
 
 void PlantEndpoint::SendStatus() {
-  plant_status_t status;
+  plant_status_t status{};
   status.utime = 0;
   status.session = coordinator_.session();
   status.rep = rep_;

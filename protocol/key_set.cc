@@ -45,19 +45,13 @@ bool ParseHex(const std::string& text, std::array<std::uint8_t, N>& bytes) {
   return true;
 }
 
-std::string KeySetHex(std::int64_t id) {
-  std::array<std::uint8_t, 8> bytes;
-  for (int i = 0; i < 8; ++i) bytes[i] = static_cast<std::uint8_t>(static_cast<std::uint64_t>(id) >> (56 - 8 * i));
-  return Hex(bytes);
-}
-
 std::string Format(const KeyFile& file) {
   std::ostringstream out;
   out << "# dlc key file (dlc keys): role " << file.role.name() << " of key set "
-      << KeySetHex(file.key_set) << ". Secret: keep it mode 0600, give it only to the "
+      << FormatKeySetId(file.key_set) << ". Secret: keep it mode 0600, give it only to the "
       << file.role.name() << "'s process (--keys).\n"
       << kHeader << '\n'
-      << "key-set " << KeySetHex(file.key_set) << '\n'
+      << "key-set " << FormatKeySetId(file.key_set) << '\n'
       << "role " << file.role.name() << '\n'
       << "axes " << file.num_axes << '\n';
   for (const auto& [peer, key] : file.links) out << "link " << peer.name() << ' ' << Hex(key) << '\n';

@@ -16,7 +16,7 @@ Eigen::VectorXd ToEigenVector(const std::vector<double>& v) {
 }  // namespace
 
 axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session) {
-  axis_report_t message;
+  axis_report_t message{};
   message.utime = 0;
   message.session = session;
   message.rep = report.rep;

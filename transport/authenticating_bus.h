@@ -1,6 +1,8 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,28 +28,46 @@ struct AuthPolicy {
 };
 
 /// A bus that signs everything it publishes and hands its subscribers only messages that are
-/// signed in this key set, by the channel's writer, untampered and newer than the last one
-/// accepted on that channel. The rest is counted by reason (AuthRejections) and dropped before
-/// anything decodes it. The clock, timers and the loop are the wrapped bus's.
+/// signed in this key set, by the channel's writer, untampered, fresh and newer than the last
+/// one accepted from their writer. The rest is counted by reason (AuthRejections) and dropped
+/// before anything decodes it. The timers and the loop are the wrapped bus's; the signed
+/// timestamps are wall time (`clock`).
 ///
-/// Replay: each message's counter must exceed the last accepted on its channel. A sender's
-/// counter starts at its start's wall time in nanoseconds and grows by one per message, so a
-/// restarted sender is ahead of everything it sent before (unless its clock stepped back by
-/// more than the time it was down). A reordered message is refused like a replay: the
-/// protocol treats it as lost and asks again.
+/// Freshness: every message carries its writer's wall clock at sending (auth_t.counter), and
+/// is accepted only within kClockWindow of this host's clock. So a recording of an older run
+/// played back is refused (`outside the clock window`), however long ago this receiver
+/// started and whatever session it follows; so is a writer whose clock is off by more than the
+/// window (the failure line says by how much: RejectionHint).
+///
+/// Replay within the window: a writer process draws a random instance id at start, and each
+/// message's timestamp must exceed the last accepted from that instance on its channel. A
+/// restarted writer is a new instance; two processes writing one channel with one key (two
+/// coordinators) are two instances, each accepted in its own order, so that the protocol (the
+/// session) tells them apart instead of one blocking the other. A reordered message is
+/// refused like a replay: the protocol treats it as lost and asks again.
 ///
 /// Precondition: as WrappingBus's.
 class AuthenticatingBus final : public WrappingBus {
  public:
-  /// Throws std::invalid_argument for a zero key set.
-  AuthenticatingBus(Bus& inner, AuthPolicy policy);
+  /// Wall time in nanoseconds since the epoch.
+  using WallClock = std::function<std::int64_t()>;
+  /// How far a message's timestamp may be from this host's clock, either way: the clocks of
+  /// one deployment's hosts must agree to within it (NTP does to milliseconds), and a
+  /// recording played back is refused once it is this old.
+  static constexpr std::chrono::seconds kClockWindow{10};
+
+  /// Throws std::invalid_argument for a zero key set. `clock` stamps and checks (tests set it).
+  AuthenticatingBus(Bus& inner, AuthPolicy policy, WallClock clock = SystemWallClockNanos);
 
   const AuthRejections* auth_rejections() const override { return &rejections_; }
 
   const AuthPolicy& policy() const { return policy_; }
+  std::int64_t instance() const { return instance_; }
   /// Messages published and accepted so far.
   long signed_count() const { return signed_; }
   long accepted_count() const { return accepted_; }
+
+  static std::int64_t SystemWallClockNanos();
 
  private:
   /// Throws std::logic_error when this process may not write `channel`.
@@ -58,12 +78,22 @@ class AuthenticatingBus final : public WrappingBus {
               const std::uint8_t* data, std::size_t size);
 
   AuthPolicy policy_;
-  std::int64_t counter_;
-  std::map<std::string, std::int64_t> last_accepted_;  // by channel
+  WallClock clock_;
+  std::int64_t instance_;
+  std::int64_t counter_ = 0;  // the last timestamp sent
+  // By channel: the handlers (one authentication per message, however many subscribe), and
+  // each writer instance's last accepted timestamp, kept while it is inside the window.
+  std::map<std::string, std::vector<RawHandler>> handlers_;
+  std::map<std::string, std::map<std::int64_t, std::int64_t>> last_accepted_;
   std::vector<std::uint8_t> scratch_;
   AuthRejections rejections_;
   long signed_ = 0;
   long accepted_ = 0;
 };
+
+/// The end of the line that reports `rejections` when a run failed: what they most likely
+/// mean and the fix, naming the clock's skew, the other key set, or the missing --keys.
+/// Precondition: rejections.total() > 0.
+std::string RejectionHint(const AuthRejections& rejections);
 
 }  // namespace dlc

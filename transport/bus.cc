@@ -17,6 +17,7 @@ std::string AuthRejections::ToString() const {
   add(wrong_writer, "wrong writer");
   add(bad_tag, "bad tag");
   add(replayed, "replayed");
+  add(outside_window, "outside the clock window");
   return text.empty() ? "none" : text;
 }
 

@@ -36,10 +36,25 @@ struct AuthRejections {
   long foreign_key_set = 0;    ///< signed in another deployment's key set
   long wrong_writer = 0;       ///< signed by a role that may not write the channel
   long bad_tag = 0;            ///< tampered with, or signed with another key
-  long replayed = 0;           ///< counter not newer than the channel's last accepted one
+  long replayed = 0;           ///< counter not newer than its writer's last accepted one
+  /// Signed too far from this host's clock: a recording of an older run, or a writer whose
+  /// clock is set wrong.
+  long outside_window = 0;
   std::map<std::string, long> by_channel;  ///< all reasons, by the channel they arrived on
+
+  // What the failure line names (transport/authenticating_bus.h, RejectionHint).
+  std::int64_t key_set = 0;        ///< this process's
+  std::int64_t other_key_set = 0;  ///< the last foreign key set heard
+  std::string other_key_set_channel;
+  std::int64_t window_ns = 0;      ///< the accepted distance from this host's clock
+  /// Of the messages outside the window: the one farthest from this host's clock, as its
+  /// writer's clock minus ours [ns] (negative: signed in the past), and its channel.
+  std::int64_t worst_skew_ns = 0;
+  std::string worst_skew_channel;
+
   long total() const {
-    return malformed + unsigned_messages + foreign_key_set + wrong_writer + bad_tag + replayed;
+    return malformed + unsigned_messages + foreign_key_set + wrong_writer + bad_tag + replayed +
+           outside_window;
   }
   /// "none", or e.g. "3 unsigned, 1 bad tag" (the non-zero reasons).
   std::string ToString() const;

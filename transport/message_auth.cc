@@ -56,7 +56,8 @@ AuthTrailer AuthTrailer::Read(const std::uint8_t* data, std::size_t size) {
   AuthTrailer trailer;
   trailer.key_set = wire::ReadInt64(data, at);
   trailer.signer = wire::ReadInt32(data, at + 8);
-  trailer.counter = wire::ReadInt64(data, at + 12);
+  trailer.instance = wire::ReadInt64(data, at + 12);
+  trailer.counter = wire::ReadInt64(data, at + 20);
   return trailer;
 }
 
@@ -64,7 +65,8 @@ void AuthTrailer::WriteFields(std::uint8_t* data, std::size_t size) const {
   std::uint8_t* t = data + size - kSize;
   PutBigEndian(t, static_cast<std::uint64_t>(key_set), 8);
   PutBigEndian(t + 8, static_cast<std::uint32_t>(signer), 4);
-  PutBigEndian(t + 12, static_cast<std::uint64_t>(counter), 8);
+  PutBigEndian(t + 12, static_cast<std::uint64_t>(instance), 8);
+  PutBigEndian(t + 20, static_cast<std::uint64_t>(counter), 8);
 }
 
 void WriteTag(const std::string& channel, const ChannelKey& key, std::uint8_t* data,
@@ -109,11 +111,27 @@ void NewSigningPair(SigningSecret& secret, SigningPublic& public_key) {
   crypto_sign_keypair(public_key.data(), secret.data());
 }
 
-std::int64_t NewKeySetId() {
+namespace {
+
+std::int64_t NonZeroRandomId() {
   InitSodium();
   std::int64_t id = 0;
   while (id == 0) randombytes_buf(&id, sizeof id);
   return id;
 }
+
+}  // namespace
+
+std::string FormatKeySetId(std::int64_t id) {
+  static const char digits[] = "0123456789abcdef";
+  std::string text(16, '0');
+  auto bits = static_cast<std::uint64_t>(id);
+  for (int i = 15; i >= 0; --i, bits >>= 4) text[static_cast<std::size_t>(i)] = digits[bits & 15];
+  return text;
+}
+
+std::int64_t NewKeySetId() { return NonZeroRandomId(); }
+
+std::int64_t NewInstanceId() { return NonZeroRandomId(); }
 
 }  // namespace dlc

@@ -19,16 +19,17 @@ using SigningPublic = std::array<std::uint8_t, 32>;
 
 /// The fields of auth_t as they sit in the last kSize bytes of an encoded message.
 struct AuthTrailer {
-  static constexpr std::size_t kSize = 8 + 4 + 8 + 64;  ///< key_set, signer, counter, tag
+  static constexpr std::size_t kSize = 8 + 4 + 8 + 8 + 64;  ///< key_set, signer, instance, counter, tag
   static constexpr std::size_t kTagSize = 64;
 
   std::int64_t key_set = 0;  ///< 0: not signed
   std::int32_t signer = 0;
-  std::int64_t counter = 0;
+  std::int64_t instance = 0;  ///< the writer process's random id
+  std::int64_t counter = 0;   ///< the writer's wall clock at sending [ns since the epoch]
 
   /// Reads the trailer of a message of `size` bytes. Precondition: size >= kSize.
   static AuthTrailer Read(const std::uint8_t* data, std::size_t size);
-  /// Writes key_set, signer and counter into the trailer; the tag bytes are left alone.
+  /// Writes key_set, signer, instance and counter into the trailer; the tag bytes are left alone.
   /// Precondition: size >= kSize.
   void WriteFields(std::uint8_t* data, std::size_t size) const;
 };
@@ -61,5 +62,9 @@ LinkKey NewLinkKey();
 void NewSigningPair(SigningSecret& secret, SigningPublic& public_key);
 /// A random non-zero 64-bit id (key sets).
 std::int64_t NewKeySetId();
+/// A key set's id as its files and messages name it: 16 hex digits.
+std::string FormatKeySetId(std::int64_t id);
+/// A random non-zero 64-bit id of one writer process (AuthTrailer::instance).
+std::int64_t NewInstanceId();
 
 }  // namespace dlc

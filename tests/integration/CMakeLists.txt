@@ -80,6 +80,10 @@ dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches
 dlc_add_integration_program(NAME forger SOURCES forger.cc)
 dlc_add_integration_test(NAME forgeries_are_refused_with_keys COMMAND forgeries_are_refused.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator forger)
+dlc_add_integration_test(NAME old_log_does_not_hijack_a_run COMMAND old_log_does_not_hijack_a_run.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME second_coordinator_is_named COMMAND second_coordinator_is_named.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_program(NAME rogue_publisher SOURCES rogue_publisher.cc)
 # Its empty reports let GCC 12 fold the encoded size to a constant and then warn about the
 # (never taken) array loops of lcm_coretypes.h: a known false positive of -Warray-bounds.

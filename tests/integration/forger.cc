@@ -12,6 +12,7 @@
 // writer (a bad tag: its key is not theirs) and as itself (a wrong writer). --spare-axis I
 // leaves axis I's own channels alone: the holder of axis I's key may write those, so writing
 // them is not a forgery. Prints what it sent at exit; exits 1 if it never saw a run.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -45,7 +46,8 @@ struct Forger {
   std::map<std::string, dlc::ChannelRoute> routes;
   dlc::repetition_t run{};  // the last genuine repetition_t heard
   std::map<std::string, std::vector<std::uint8_t>> captured;
-  std::int64_t counter = std::int64_t{1} << 62;
+  std::int64_t instance = dlc::NewInstanceId();
+  std::int64_t counter = 0;  // as a genuine writer stamps: its wall clock, strictly increasing
   long sent = 0, replayed = 0;
   std::map<std::string, long> sent_on;
 
@@ -64,8 +66,9 @@ struct Forger {
     if (keys) {
       // The best it can do: any key it holds, claiming the writer or owning up.
       const bool claim = sent % 2 == 0;
+      counter = std::max(counter + 1, dlc::AuthenticatingBus::SystemWallClockNanos());
       dlc::AuthTrailer trailer{keys->key_set, claim ? route.writer.signer() : keys->role.signer(),
-                               ++counter};
+                               instance, counter};
       trailer.WriteFields(bytes.data(), bytes.size());
       dlc::ChannelKey key;
       key.link = keys->links.begin()->second;

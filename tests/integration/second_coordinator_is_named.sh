@@ -1,0 +1,71 @@
+#!/bin/sh
+# A second coordinator with the same key set and another --out, started while a keyed run
+# (by hand, no --session) is under way: every process names it ("two coordinators are writing
+# DLC_REPETITION: session X and session Y"), the first run completes with errors.csv equal to
+# `dlc simulate`'s, and the second coordinator gives up (its session has no plant) naming it
+# too. Before, every receiver counted the first coordinator's messages as `replayed` and the
+# run died with no line naming the cause.
+set -eu
+. "$(dirname "$0")/common.sh"
+require_programs dlc plant_server axis_agent coordinator
+fresh_out
+mkdir -p "$out/logs"
+scenario=$DLC_SOURCE_DIR/scenarios/example1.yaml
+set -- --set plant.coupling=5 --set sample_time=0.004 --set repetitions=40 \
+  --set axes.0.input_influence=0.099 --set axes.1.input_influence=0.077
+simulate "$out" "$scenario" "$@"
+"$DLC_BIN/dlc" keys --out "$out/keys" --axes 2 > "$out/keys.log"
+keys=$out/keys
+
+"$DLC_BIN/plant_server" --scenario "$scenario" "$@" --keys "$keys/plant.key" \
+  > "$out/logs/plant.log" 2>&1 &
+plant=$!
+"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 0 --keys "$keys/axis0.key" \
+  > "$out/logs/agent0.log" 2>&1 &
+agent0=$!
+"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 1 --keys "$keys/axis1.key" \
+  > "$out/logs/agent1.log" 2>&1 &
+agent1=$!
+"$DLC_BIN/coordinator" --scenario "$scenario" "$@" --keys "$keys/coordinator.key" \
+  --out "$out/first" --no-plots > "$out/logs/coordinator.log" 2>&1 &
+coordinator=$!
+trap 'kill $plant $agent0 $agent1 $coordinator ${second:-} 2>/dev/null || true' EXIT
+wait_for_rep 3
+
+# The operator's mistake: the same command with another --out.
+status2=0
+timeout 30 "$DLC_BIN/coordinator" --scenario "$scenario" "$@" --keys "$keys/coordinator.key" \
+  --out "$out/second" --no-plots --peer-timeout 2 > "$out/logs/second.log" 2>&1 &
+second=$!
+status=0
+for pid in $coordinator $plant $agent0 $agent1; do
+  wait "$pid" || status=$?
+done
+wait $second || status2=$?
+trap - EXIT
+[ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; echo "the first run was stopped" >&2; exit 1; }
+[ $status2 -ne 0 ] && [ $status2 -ne 124 ] ||
+  { cat "$out/logs/second.log"; echo "the second coordinator exited $status2" >&2; exit 1; }
+"$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/first/errors.csv"
+
+first_session=$(sed -n 's/^coordinator: .*, session \([0-9]*\),.*/\1/p' "$out/logs/coordinator.log" | head -n 1)
+second_session=$(sed -n 's/^coordinator: .*, session \([0-9]*\),.*/\1/p' "$out/logs/second.log" | head -n 1)
+[ -n "$first_session" ] && [ -n "$second_session" ] ||
+  { echo "the coordinators did not say their sessions" >&2; exit 1; }
+for log in plant agent0 agent1 coordinator second; do
+  line=$(grep 'two coordinators are writing DLC_REPETITION' "$out/logs/$log.log" | head -n 1)
+  echo "$log: $line"
+  [ -n "$line" ] || { cat "$out/logs/$log.log"; echo "$log did not name the second coordinator" >&2; exit 1; }
+  for session in "$first_session" "$second_session"; do
+    echo "$line" | grep -q "session $session" ||
+      { echo "$log's line does not name session $session" >&2; exit 1; }
+  done
+done
+# Each keyed receiver accepted both coordinators' messages in their own order: none is a replay.
+for log in plant agent0 agent1; do
+  if grep unauthenticated "$out/logs/$log.log" | grep -q replayed; then
+    echo "$log counted replayed messages" >&2
+    exit 1
+  fi
+done
+echo "second coordinator: named by every process, the first run unchanged"
