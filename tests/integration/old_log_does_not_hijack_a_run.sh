@@ -3,8 +3,8 @@
 # transport/authenticating_bus.h). Run A (keyed, Example 1, a = 5) is recorded with the real
 # lcm-logger. Run B, with the same key set, is started by hand WITHOUT --session (the plant and
 # the agents adopt the first session they hear); A's DLC_REPETITION is played with the real
-# lcm-logplayer before B's coordinator comes up (so a START of A is the first thing they hear)
-# and again while B runs. B's errors.csv equals `dlc simulate`'s, and the plant and both agents
+# lcm-logplayer, over and over, from before B's coordinator comes up (so a START of A is the
+# first thing they hear) until B has ended. B's errors.csv equals `dlc simulate`'s, and the plant and both agents
 # count A's messages as `outside the clock window`.
 set -eu
 . "$(dirname "$0")/common.sh"
@@ -22,7 +22,10 @@ simulate "$out" "$scenario" "$@"
 "$DLC_BIN/dlc" keys --out "$out/keys" --axes 2 > "$out/keys.log"
 
 pids=""
-stop_all() { for pid in $pids; do kill "$pid" 2>/dev/null || true; done; }
+stop_all() {
+  touch "$out/stop_replay"
+  for pid in $pids; do kill "$pid" 2>/dev/null || true; done
+}
 trap stop_all EXIT
 
 # Run A, recorded.
@@ -41,7 +44,13 @@ wait $logger 2>/dev/null || true
 # The replay must be older than the clock window (10 s) to be refused: wait until it is.
 while [ $(($(date +%s) - a_started)) -lt 12 ]; do sleep 0.2; done
 
-replay() { lcm-logplayer -e '^DLC_REPETITION$' "$out/A.lcm" >> "$out/logs/logplayer.log" 2>&1; }
+# lcm-logplayer plays A's DLC_REPETITION again and again (at A's pace) until told to stop.
+replay_until_stopped() {
+  while [ ! -e "$out/stop_replay" ]; do
+    lcm-logplayer -e '^DLC_REPETITION$' "$out/A.lcm" >> "$out/logs/logplayer.log" 2>&1
+    echo "replayed A.lcm" >> "$out/logs/passes.log"
+  done
+}
 # Run B by hand, no --session.
 "$DLC_BIN/plant_server" --scenario "$scenario" "$@" --keys "$out/keys/plant.key" \
   > "$out/logs/plant.log" 2>&1 &
@@ -54,7 +63,8 @@ agent0=$!
 agent1=$!
 pids="$plant $agent0 $agent1"
 sleep 0.5
-replay &  # before B's coordinator: A's START is the first a receiver hears
+# Before B's coordinator (A's START is the first a receiver hears), and on during B.
+replay_until_stopped &
 replayer=$!
 pids="$pids $replayer"
 sleep 1.5
@@ -62,21 +72,17 @@ sleep 1.5
   --out "$out/B" --no-plots > "$out/logs/coordinator.log" 2>&1 &
 coordinator=$!
 pids="$pids $coordinator"
-wait $replayer || true
-replay &  # and during B
-replayer=$!
-pids="$pids $replayer"
 status=0
 for pid in $coordinator $plant $agent0 $agent1; do
   wait "$pid" || status=$?
 done
-kill $replayer 2>/dev/null || true
-wait $replayer 2>/dev/null || true
+touch "$out/stop_replay"
+wait $replayer  # at most one more pass
 trap - EXIT
 [ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; echo "run B failed" >&2; exit 1; }
 
 "$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/B/errors.csv"
-played=$(grep -c . "$out/logs/logplayer.log" || true)
+played=$(grep -c . "$out/logs/passes.log" || true)
 for log in plant agent0 agent1; do
   line=$(grep -o 'unauthenticated [0-9]* (.*)' "$out/logs/$log.log" | tail -n 1)
   echo "$log: $line"
@@ -86,4 +92,4 @@ for log in plant agent0 agent1; do
     exit 1
   fi
 done
-echo "an old log played before and during run B: refused, results unchanged ($played lines of lcm-logplayer output)"
+echo "an old log played before and during run B: refused, results unchanged ($played passes of lcm-logplayer)"
