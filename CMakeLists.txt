@@ -59,6 +59,9 @@ endfunction()
 # The rooms (docs/architecture.md): models (core, the plant and learning models, run records)
 # know nothing of transport; transport and protocol know no model; the endpoints join a model
 # to the protocol; the programs join an endpoint to a bus.
+# `cmake --install` first builds what it installs and is not built yet (any --target build
+# before it): the first install rule, so nothing is installed unless everything is built.
+install(CODE "include(\"${CMAKE_BINARY_DIR}/dlc_build_before_install.cmake\")")
 add_subdirectory(lcmtypes)      # message definitions (generated C++, Java jar)
 add_subdirectory(core)          # trajectories, scenarios, lifted analysis, shared values
 add_subdirectory(plot)          # figures drawn in-process (SVG), rasterized on request (PNG)

@@ -18,6 +18,7 @@
 #include "axis_agent/agent_endpoint.h"
 #include "axis_agent/agent_store.h"
 #include "axis_agent/axis_learner.h"
+#include "core/folder_lock.h"
 #include "core/learning_rules.h"
 #include "core/process_config.h"
 #include "core/scenario.h"
@@ -80,8 +81,14 @@ int Main(int argc, char** argv) {
                          kExitBadUsage);
     }
     AxisLearner learner = MakeAxisLearner(config);
+    // One agent per folder and axis (two would overwrite each other's memory), and a folder
+    // that cannot be written found before the plant runs repetition 1.
+    std::optional<FolderLock> memory_lock;
     std::optional<AgentStore> store;
-    if (!memory_dir.empty()) store.emplace(memory_dir, axis);
+    if (!memory_dir.empty()) {
+      memory_lock.emplace(memory_dir, "axis" + std::to_string(axis) + ".lock", "--memory");
+      store.emplace(memory_dir, axis);
+    }
 
     ProcessBus process_bus(common.lcm_url, who, common.KeysFor(Role::Axis(axis), 0));
     Bus& bus = process_bus.bus();

@@ -18,5 +18,5 @@ dlc_add_library(dlc_study
   DEPS dlc_plant_models dlc_learning dlc_run_record dlc_core)
 dlc_add_library(dlc_launch
   SOURCES child_process.cc keys_command.cc launch_command.cc lcm_recorder.cc lcm_url.cc
-  DEPS dlc_study dlc_netns dlc_protocol)
+  DEPS dlc_study dlc_netns dlc_protocol dlc_coordinator)
 dlc_add_program(dlc SOURCES dlc_main.cc DEPS dlc_study dlc_launch)

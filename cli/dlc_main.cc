@@ -88,6 +88,13 @@ int main(int argc, char** argv) {
                      "give plant_server SCHED_FIFO at this priority 1..99 and locked memory "
                      "(realtime, clocked batch; root or CAP_SYS_NICE); 0: normal")
       ->check(CLI::Range(0, 99));
+  bool launch_resume = false, launch_force = false;
+  launch->add_flag("--resume", launch_resume,
+                   "continue the interrupted run in --out (stopped by Ctrl-C, a kill, a failure) "
+                   "from its coordinator journal, with the same arguments");
+  launch->add_flag("--force", launch_force,
+                   "clear an --out that holds an earlier run's results and run afresh")
+      ->excludes("--resume");
   std::string launch_keys;
   launch->add_option("--keys", launch_keys,
                      "a key set's folder (dlc keys): every process signs what it sends and "
@@ -159,7 +166,7 @@ int main(int argc, char** argv) {
     } else if (*launch) {
       return dlc::RunLaunch({launch_args.scenario, launch_args.overrides, launch_args.out_dir,
                              lcm_url, lcm_log, !launch_no_plots, realtime_priority,
-                             launch_keys});
+                             launch_keys, launch_resume, launch_force});
     } else if (*plot) {
       plot_options.format = dlc::ParsePlotFormat(plot_format);
       dlc::RunPlot(plot_options);

@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -16,7 +17,9 @@
 #include "cli/lcm_recorder.h"
 #include "cli/lcm_url.h"
 #include "cli/study.h"
-#include "coordinator/run_journal_name.h"
+#include "coordinator/run_folder.h"
+#include "coordinator/run_journal.h"
+#include "core/folder_lock.h"
 #include "core/process_config.h"
 #include "transport/private_netns.h"
 #include "protocol/key_set.h"
@@ -44,7 +47,7 @@ bool Forward(ChildProcess& coordinator, std::ofstream& log) {
 }
 
 /// After a run that did not finish: the coordinator keeps the repetitions done (errors.csv,
-/// history.csv, no plots) when it is stopped; say so, or that there are none.
+/// history.csv, no plots) when it is stopped; say so, or that there are none, and how to go on.
 void SayWhereThePartialResultsAre(const fs::path& out, const std::string& coordinator_log) {
   if (fs::exists(out / "errors.csv")) {
     std::cerr << "dlc launch: partial results (the repetitions done) in "
@@ -53,6 +56,56 @@ void SayWhereThePartialResultsAre(const fs::path& out, const std::string& coordi
   } else {
     std::cerr << "dlc launch: no repetition completed, no results\n";
   }
+  if (fs::exists(out / kRunJournalFileName)) {
+    std::cerr << "dlc launch: to continue the run where it stopped: dlc launch --resume with the "
+                 "same arguments (--out " << out.string() << ")\n";
+  }
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+/// Makes the claimed folder `out` ready for a fresh run, saying what it did. An empty folder
+/// is. One holding only a dlc run's files (results, plots, memory/, logs/, config/) is cleared
+/// in full, but one holding results (or an interrupted run's journal) only with `force`: else it
+/// is refused, naming --resume or --force. Anything else in it is refused: nothing is deleted
+/// that dlc did not write.
+void ClearForFreshRun(const fs::path& out, bool force) {
+  std::vector<std::string> ours;
+  std::vector<std::string> foreign;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    if (name == FolderLock::kOutputLockName) continue;  // held: it stays
+    const bool of_a_run = entry.is_directory()
+                              ? name == "memory" || name == "logs" || name == "config"
+                              : entry.is_regular_file() && IsRunResultName(name);
+    (of_a_run ? ours : foreign).push_back(name);
+  }
+  std::sort(ours.begin(), ours.end());
+  std::sort(foreign.begin(), foreign.end());
+  const std::string where = "dlc launch: --out " + out.string();
+  if (!foreign.empty()) {
+    throw std::runtime_error(where + " holds " + JoinNames(foreign) +
+                             ", not of a dlc run: give an empty or new folder (nothing was "
+                             "deleted)");
+  }
+  if (ours.empty()) return;
+  if (!force && fs::exists(out / kRunJournalFileName)) {
+    throw std::runtime_error(where + " holds an interrupted run (" + kRunJournalFileName +
+                             "): continue it with dlc launch --resume and the same arguments, "
+                             "or add --force to delete it and run afresh");
+  }
+  if (!force && HoldsRunResults(out.string())) {
+    throw std::runtime_error(where + " holds the results of an earlier run (" + JoinNames(ours) +
+                             "): give another --out, or add --force to delete them and run "
+                             "afresh");
+  }
+  for (const std::string& name : ours) fs::remove_all(out / name);
+  std::cout << "dlc launch: " << (force ? "--force: " : "") << "cleared " << out.string()
+            << " of an earlier run (deleted " << JoinNames(ours) << ")" << std::endl;
 }
 
 }  // namespace
@@ -104,22 +157,40 @@ int RunLaunch(const LaunchOptions& options) {
     }
   }
   const fs::path out = fs::absolute(options.out_dir);
+  // Claimed before anything in it is read or deleted (a second launch, a coordinator or dlc
+  // simulate on it is refused), and handed down to this run's coordinator.
+  FolderLock out_lock(out.string(), FolderLock::kOutputLockName, "--out");
   const fs::path memory = out / "memory";
   const fs::path logs = out / "logs";
-  fs::remove_all(memory);  // a fresh run learns from scratch
-  // ... and an earlier run's results are not mistaken for this one's (partial ones included).
-  // So is the coordinator's journal: a fresh run is not resumed.
-  for (const char* result : {"errors.csv", "history.csv", kRunJournalFileName}) {
-    fs::remove(out / result);
+  // The run's session, given to every process up front: nothing of another session, not even a
+  // message heard before the coordinator's first START, can open the run. Resumed, it is the
+  // interrupted run's (its journal's), and the agents' memory and the journal are kept.
+  std::string session;
+  if (options.resume) {
+    const fs::path journal = out / kRunJournalFileName;
+    if (!fs::exists(journal) && fs::exists(out / kRunCompletedFileName)) {
+      std::cout << "dlc launch: " << out.string() << " holds a completed run ("
+                << kRunCompletedFileName << "): nothing to resume; its results are left as they "
+                << "are" << std::endl;
+      return 0;
+    }
+    if (!fs::exists(journal)) {
+      throw std::runtime_error("dlc launch --resume: " + out.string() +
+                               " holds no interrupted run (no " + kRunJournalFileName +
+                               "): run without --resume to start one");
+    }
+    session = std::to_string(RunJournal::RecordedRun(journal.string()).session);
+    std::cout << "dlc launch: resuming the run in " << out.string() << " (session " << session
+              << ")" << std::endl;
+  } else {
+    ClearForFreshRun(out, options.force);  // a fresh run learns from scratch
+    session = std::to_string(NewSessionId());
   }
   fs::create_directories(memory);
   fs::create_directories(logs);
   const SplitFiles split =
       WriteSplit(options.scenario_path, options.overrides, resolved, (out / "config").string());
 
-  // The run's session, given to every process up front: nothing of another session, not even a
-  // message heard before the coordinator's first START, can open the run.
-  const std::string session = std::to_string(NewSessionId());
   auto common = [&](const std::string& program, const std::string& config, const Role& role) {
     std::vector<std::string> argv = {(bin / program).string(), "--config", config, "--session",
                                      session};
@@ -165,7 +236,9 @@ int RunLaunch(const LaunchOptions& options) {
       common("coordinator", split.coordinator, Role::Coordinator());
   coordinator_argv.insert(coordinator_argv.end(), {"--out", out.string()});
   if (!options.plots) coordinator_argv.push_back("--no-plots");
+  out_lock.HandDown(true);  // to the coordinator only, which writes the results
   Spawn(children.back(), coordinator_argv, true);
+  out_lock.HandDown(false);
   const size_t coordinator_index = children.size() - 1;
 
   std::ofstream coordinator_log(children[coordinator_index].log, std::ios::app);

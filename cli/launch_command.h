@@ -20,14 +20,22 @@ struct LaunchOptions {
   int realtime_priority = 0;
   /// When not empty, a key set's folder (`dlc keys`): each process gets --keys DIR/<role>.key.
   std::string keys_dir;
+  /// --resume: continue the interrupted run in out_dir (its journal's session, the agents'
+  /// memory kept) instead of starting afresh.
+  bool resume = false;
+  /// --force: an out_dir holding an earlier run's results (or an interrupted one) is cleared in
+  /// full and the run starts afresh; without it such a folder is refused.
+  bool force = false;
 };
 
 /// `dlc launch SCENARIO [--set ...] --out DIR [--lcm-url URL] [--lcm-log FILE] [--no-plots]
-/// [--realtime-priority N] [--keys DIR]`:
+/// [--realtime-priority N] [--keys DIR] [--resume | --force]`:
 /// starts
 /// plant_server, one axis_agent per axis and the coordinator as separate processes on this host
 /// (inside a private network namespace when the host has no multicast route), waits for them and
-/// leaves the coordinator's results in DIR. Returns the process exit code.
+/// leaves the coordinator's results in DIR. DIR is claimed (FolderLock) for the whole run. A
+/// DIR holding an earlier run is refused, or cleared in full with --force, saying which;
+/// --resume continues an interrupted one. Returns the process exit code.
 int RunLaunch(const LaunchOptions& options);
 
 }  // namespace dlc

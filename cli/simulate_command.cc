@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cli/study.h"
+#include "core/folder_lock.h"
 #include "core/process_config.h"
 
 namespace dlc {
@@ -12,7 +13,8 @@ namespace dlc {
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
                  const std::string& out_dir, bool plots) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
-  std::filesystem::create_directories(out_dir);
+  // One writer per folder, and a folder that cannot be written found before the study runs.
+  const FolderLock out_lock(out_dir, FolderLock::kOutputLockName, "--out");
   if (scenario.protocol.mode != ProtocolMode::kLockstep) {
     // One process has no network and no clock: every mode gives the lock-step result here.
     std::cerr << "dlc simulate: protocol.mode " << ToString(scenario.protocol.mode)

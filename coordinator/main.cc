@@ -9,8 +9,13 @@
 // Crash-proof: each repetition's reports go to DIR/coordinator.journal (durably) and its rows
 // to the CSVs before the next repetition starts. Killed and started again with the same
 // arguments (--session too, or none), it resumes the run from the first repetition not fully
-// recorded (run_journal.h); the journal is deleted once the run has ended and its results are
-// written.
+// recorded (run_journal.h). Once the run has ended and its results are written, the journal
+// gives way to DIR/coordinator.completed: started again then, the coordinator says the run is
+// complete and leaves its results alone (exit 0); --force deletes them and runs again.
+//
+// One process per folder: DIR is claimed (core/folder_lock.h) before anything is read or
+// written there, so a second coordinator on it is refused at start, naming the first's PID,
+// and a read-only folder or a full disk is found before repetition 1.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -21,8 +26,10 @@
 #include <CLI/CLI.hpp>
 
 #include "coordinator/repetition_coordinator.h"
+#include "coordinator/run_folder.h"
 #include "coordinator/run_journal.h"
 #include "coordinator/run_record.h"
+#include "core/folder_lock.h"
 #include "core/process_config.h"
 #include "core/scenario.h"
 #include "core/text_format.h"
@@ -35,6 +42,22 @@
 
 namespace dlc {
 namespace {
+
+// How an interrupted run goes on: by hand, the coordinator started again resumes it; under
+// dlc launch (which handed its --out down), dlc launch --resume starts every process again.
+std::string ResumeHint(const FolderLock& out_lock, const std::string& journal) {
+  if (out_lock.inherited()) {
+    return "; dlc launch --resume with the same arguments continues it from " + journal;
+  }
+  return "; started again with the same arguments while the plant and the agents still run, "
+         "the coordinator resumes it from " + journal;
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
 
 int Main(int argc, char** argv) {
   KeepFreedMemory();
@@ -49,6 +72,10 @@ int Main(int argc, char** argv) {
       ->required();
   bool no_plots = false;
   app.add_flag("--no-plots", no_plots, kNoPlotsHelp);
+  bool force = false;
+  app.add_flag("--force", force,
+               "delete the results, journal and plots of an earlier run in --out and run afresh "
+               "(without it, a completed run's results are kept and a foreign one's refused)");
   if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
   if (const std::string missing = common.MissingInput("coordinator"); !missing.empty()) {
     return ReportError("coordinator", missing, kExitBadUsage);
@@ -62,7 +89,8 @@ int Main(int argc, char** argv) {
       const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
       config = CoordinatorConfigOf(scenario, StudyTitle(scenario.name, common.overrides));
     }
-    std::filesystem::create_directories(out_dir);
+    // Claimed first: nothing of the folder is read or deleted while another process writes it.
+    const FolderLock out_lock(out_dir, FolderLock::kOutputLockName, "--out");
     const std::filesystem::path out(out_dir);
     const std::string errors_csv = (out / "errors.csv").string();
     const std::string history_csv = (out / "history.csv").string();
@@ -84,14 +112,43 @@ int Main(int argc, char** argv) {
     run.sample_time = config.sample_time;
     run.mode = config.protocol.mode;
     run.limits = config.limits;
-    RunJournal journal((out / RunJournal::kFileName).string(), run);
+    const std::string journal_path = (out / RunJournal::kFileName).string();
+    if (force) {
+      const std::vector<std::string> deleted = DeleteRunResults(out_dir);
+      std::cerr << "coordinator: --force: "
+                << (deleted.empty() ? "no earlier results in " + out_dir
+                                    : "deleted " + JoinNames(deleted) + " in " + out_dir)
+                << std::endl;
+    }
+    if (const std::optional<RunJournal::Completed> completed =
+            RunJournal::FindCompleted(journal_path, run)) {
+      std::cerr << "coordinator: " << out_dir << " holds this run, completed ("
+                << completed->repetitions << " of " << run.repetitions << " repetitions"
+                << (completed->exit_code != 0 ? ", stopped early with exit " +
+                                                    std::to_string(completed->exit_code)
+                                              : std::string())
+                << ", " << completed->path << "): its results are left as they are; to run it "
+                << "again, add --force (deletes them)" << std::endl;
+      return completed->exit_code;
+    }
+    if (!std::filesystem::exists(journal_path)) {
+      // Results without a journal are no run of this coordinator's to resume: never deleted
+      // unasked.
+      for (const std::string& csv : {errors_csv, history_csv}) {
+        if (std::filesystem::exists(csv)) {
+          throw std::runtime_error(
+              csv + ": results of another run (no " + std::string(RunJournal::kFileName) +
+              " beside them); give another --out, or add --force to delete them and run here");
+        }
+      }
+    }
+    RunJournal journal(journal_path, run);
     run = journal.run();
     RunRecord record;
     record.sample_time = config.sample_time;
     record.num_axes = config.num_axes;
     record.repetitions = journal.TakeRecorded();
-    // The CSVs begin as the journal says: a cut-off row of a killed coordinator goes, and so do
-    // another run's files.
+    // The CSVs begin as the journal says: a cut-off row of a killed coordinator goes.
     if (record.repetitions.empty()) {
       std::filesystem::remove(errors_csv);
       std::filesystem::remove(history_csv);
@@ -118,7 +175,20 @@ int Main(int argc, char** argv) {
         },
         bus.Now(), std::move(record.repetitions));
     driver.Attach(&coordinator);
-    const bool interrupted = driver.Run();
+    bool interrupted = false;
+    try {
+      interrupted = driver.Run();
+    } catch (const std::exception& e) {
+      // A write that failed mid-run (a full disk, a folder made read-only): say so with its
+      // errno, and where the repetitions done are. The journal is ahead of the CSVs or level.
+      ReportError("coordinator", e.what(), kExitFailed);
+      std::cerr << "coordinator: partial results: "
+                << journal.size() << " of " << config.repetitions << " repetitions recorded in "
+                << journal.path() << " (" << errors_csv << " and " << history_csv
+                << " hold them up to the failed write); once the folder can be written again"
+                << ResumeHint(out_lock, journal.path()) << std::endl;
+      return kExitFailed;
+    }
     const int exit_code = ReportEndOfRun("coordinator", bus, coordinator.Summary(), interrupted,
                                          coordinator.failure());
 
@@ -143,15 +213,14 @@ int Main(int argc, char** argv) {
     if (!record.repetitions.empty()) SyncFiles({errors_csv, history_csv});
     // A run that ended on its own terms (all repetitions, the tolerance, a limit) needs no
     // resuming; one interrupted or failed keeps its journal, to be resumed.
-    if (coordinator.phase() == RepetitionCoordinator::Phase::kFinished) journal.Remove();
+    if (coordinator.phase() == RepetitionCoordinator::Phase::kFinished) journal.Complete(exit_code);
     if (exit_code != 0) {
       // Interrupted or failed: keep what was done, said to be partial, and no plots.
       if (record.repetitions.empty()) return exit_code;
       std::cerr << "coordinator: partial results: " << record.repetitions.size() << " of "
                 << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
                 << (coordinator.phase() != RepetitionCoordinator::Phase::kFinished
-                        ? "; started again with the same arguments while the plant and the "
-                          "agents still run, the coordinator resumes it from " + journal.path()
+                        ? ResumeHint(out_lock, journal.path())
                         : std::string())
                 << std::endl;
       return exit_code;

@@ -6,6 +6,8 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -248,6 +250,65 @@ void AppendDurably(const std::string& path, const std::string& bytes, long trunc
   if (::close(fd) != 0) throw SystemError(path, "close failed");
 }
 
+// Refuses a file that does not begin with this format's line.
+void CheckFormat(const std::string& text, const std::string& path) {
+  if (text.empty()) throw Refused(path, "damaged coordinator journal (empty)");
+  if (text.compare(0, std::strlen(kFormat) + 1, std::string(kFormat) + "\n") != 0) {
+    throw Refused(path, "not a coordinator journal of this dlc (its first line is not '" +
+                            std::string(kFormat) + "')");
+  }
+}
+
+// Calls on_block(i, body) for each complete block of `text` (one ending with a line "end") in
+// order, once its checksum is checked (a wrong one is refused naming name(i)). Returns the
+// length of the complete blocks: what follows them is a block cut off by a kill.
+template <typename Name, typename OnBlock>
+std::size_t ForEachBlock(const std::string& text, const std::string& path, const Name& name,
+                         const OnBlock& on_block) {
+  std::size_t start = 0;
+  std::size_t good = 0;
+  int block = 0;
+  for (std::size_t line = 0; line < text.size();) {
+    const std::size_t newline = text.find('\n', line);
+    if (newline == std::string::npos) break;
+    if (text.compare(line, newline - line, "end") == 0) {
+      const ChecksumVerdict verdict = VerifyChecksum(text.substr(start, newline + 1 - start));
+      if (!verdict.problem.empty()) {
+        throw Refused(path,
+                      "damaged coordinator journal (" + name(block) + ": " + verdict.problem + ")");
+      }
+      on_block(block, verdict.body);
+      ++block;
+      start = good = newline + 1;
+    }
+    line = newline + 1;
+  }
+  return good;
+}
+
+// "" when `there` (a recorded run) is the run `here` (sessions aside when here has none); else
+// what differs, e.g. "of session 5, not of this run's --session 6".
+std::string Mismatch(const RunJournal::Run& there, const RunJournal::Run& here) {
+  if (here.session != 0 && there.session != here.session) {
+    return "of session " + std::to_string(there.session) + ", not of this run's --session " +
+           std::to_string(here.session);
+  }
+  if (const std::string difference = Difference(there, here); !difference.empty()) {
+    return "of another run (" + difference + ")";
+  }
+  return "";
+}
+
+// The completed record's second block: "completed <repetitions> exit <code>".
+std::string CompletionBlock(int repetitions, int exit_code) {
+  return WithChecksum("completed " + std::to_string(repetitions) + " exit " +
+                      std::to_string(exit_code) + "\n");
+}
+
+std::string CompletedPath(const std::string& journal_path) {
+  return (std::filesystem::path(journal_path).parent_path() / kRunCompletedFileName).string();
+}
+
 }  // namespace
 
 RunJournal::RunJournal(std::string path, Run run) : path_(std::move(path)), run_(run) {
@@ -257,53 +318,46 @@ RunJournal::RunJournal(std::string path, Run run) : path_(std::move(path)), run_
     WriteFileAtomically(path_, RunBlock(run_));
     return;
   }
-  if (text->empty()) throw Refused(path_, "damaged coordinator journal (empty)");
-  if (text->compare(0, std::strlen(kFormat) + 1, std::string(kFormat) + "\n") != 0) {
-    throw Refused(path_, "not a coordinator journal of this dlc (its first line is not '" +
-                             std::string(kFormat) + "')");
-  }
-  // Blocks end with a line "end"; what follows the last one is a block cut off by a kill.
-  std::size_t start = 0;
-  std::size_t good = 0;  // the length of the complete blocks
-  int block = 0;
-  for (std::size_t line = 0; line < text->size();) {
-    const std::size_t newline = text->find('\n', line);
-    if (newline == std::string::npos) break;
-    if (text->compare(line, newline - line, "end") == 0) {
-      const ChecksumVerdict verdict = VerifyChecksum(text->substr(start, newline + 1 - start));
-      const std::string which =
-          block == 0 ? "run block" : "the block of repetition " + std::to_string(block);
-      if (!verdict.problem.empty()) {
-        throw Refused(path_, "damaged coordinator journal (" + which + ": " + verdict.problem + ")");
+  CheckFormat(*text, path_);
+  const auto name = [](int block) {
+    return block == 0 ? std::string("run block")
+                      : "the block of repetition " + std::to_string(block);
+  };
+  int blocks = 0;
+  const std::size_t good = ForEachBlock(*text, path_, name, [&](int block, const std::string& body) {
+    if (block == 0) {
+      const Run there = ReadRun(body, path_);
+      if (const std::string mismatch = Mismatch(there, run_); !mismatch.empty()) {
+        throw Foreign(path_, "a journal " + mismatch);
       }
-      if (block == 0) {
-        const Run there = ReadRun(verdict.body, path_);
-        if (run_.session != 0 && there.session != run_.session) {
-          throw Foreign(path_, "a journal of session " + std::to_string(there.session) +
-                                   ", not of this run's --session " +
-                                   std::to_string(run_.session));
-        }
-        if (const std::string difference = Difference(there, run_); !difference.empty()) {
-          throw Foreign(path_, "a journal of another run (" + difference + ")");
-        }
-        run_.session = there.session;
-      } else {
-        recorded_.push_back(ReadRepetition(verdict.body, block, run_, path_));
-        if (block > run_.repetitions) {
-          throw Refused(path_, "damaged coordinator journal (more repetitions than the run's " +
-                                   std::to_string(run_.repetitions) + ")");
-        }
+      run_.session = there.session;
+    } else {
+      recorded_.push_back(ReadRepetition(body, block, run_, path_));
+      if (block > run_.repetitions) {
+        throw Refused(path_, "damaged coordinator journal (more repetitions than the run's " +
+                                 std::to_string(run_.repetitions) + ")");
       }
-      ++block;
-      start = good = newline + 1;
     }
-    line = newline + 1;
-  }
-  if (block == 0) {
+    blocks = block + 1;
+  });
+  if (blocks == 0) {
     throw Refused(path_, "damaged coordinator journal (no complete run block)");
   }
   size_ = static_cast<int>(recorded_.size());
   if (good < text->size()) AppendDurably(path_, "", static_cast<long>(good));
+}
+
+RunJournal::Run RunJournal::RecordedRun(const std::string& path) {
+  const std::optional<std::string> text = ReadFileIfExists(path);
+  if (!text) throw RunJournalError(path + ": no such coordinator journal");
+  CheckFormat(*text, path);
+  std::optional<Run> run;
+  ForEachBlock(*text, path, [](int) { return std::string("run block"); },
+               [&](int block, const std::string& body) {
+                 if (block == 0) run = ReadRun(body, path);
+               });
+  if (!run) throw Refused(path, "damaged coordinator journal (no complete run block)");
+  return *run;
 }
 
 void RunJournal::Append(const std::vector<AxisRepetitionReport>& reports) {
@@ -340,6 +394,51 @@ void RunJournal::Append(const std::vector<AxisRepetitionReport>& reports) {
   AppendChecksum(body);
   AppendDurably(path_, body);
   ++size_;
+}
+
+void RunJournal::Complete(int exit_code) {
+  // The record first: killed between the two, the folder holds both and reads as completed.
+  WriteFileAtomically(CompletedPath(path_), RunBlock(run_) + CompletionBlock(size_, exit_code));
+  Remove();
+}
+
+std::optional<RunJournal::Completed> RunJournal::FindCompleted(const std::string& journal_path,
+                                                               const Run& run) {
+  const std::string path = CompletedPath(journal_path);
+  const std::optional<std::string> text = ReadFileIfExists(path);
+  if (!text) return std::nullopt;
+  const auto refused = [&](const std::string& problem) {
+    return RunJournalError(path + ": " + problem +
+                           "; its results are in this folder: give another --out, or --force "
+                           "to delete them and run again");
+  };
+  CheckFormat(*text, path);
+  Completed completed;
+  completed.path = path;
+  int blocks = 0;
+  const std::size_t good = ForEachBlock(
+      *text, path, [](int block) { return std::string(block == 0 ? "run block" : "completion block"); },
+      [&](int block, const std::string& body) {
+        if (block == 0) {
+          completed.run = ReadRun(body, path);
+          if (const std::string mismatch = Mismatch(completed.run, run); !mismatch.empty()) {
+            throw refused("the record of a completed run " + mismatch);
+          }
+        } else if (block == 1) {
+          BlockReader in(body, "completion block", path);
+          in.Expect("completed");
+          completed.repetitions = static_cast<int>(in.Integer());
+          in.Expect("exit");
+          completed.exit_code = static_cast<int>(in.Integer());
+          in.ExpectEnd();
+        }
+        blocks = block + 1;
+      });
+  if (blocks != 2 || good != text->size()) {
+    throw Refused(path, "damaged record of a completed run (not a run block and a completion "
+                        "block)");
+  }
+  return completed;
 }
 
 void RunJournal::Remove() {

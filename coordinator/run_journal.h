@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -60,10 +61,33 @@ class RunJournal {
   /// axis, all of repetition size() + 1 (std::invalid_argument otherwise, nothing written).
   void Append(const std::vector<AxisRepetitionReport>& reports);
 
-  /// Deletes the file: the run has ended on its own terms (all repetitions, the tolerance or a
-  /// limit) and its results are written, so a coordinator started again with the same
-  /// arguments runs afresh, as it always did.
+  /// The run has ended on its own terms (all repetitions, the tolerance or a limit) with
+  /// `exit_code` and its results are written: records so in <folder>/coordinator.completed
+  /// (the run's block and a block "completed <repetitions> exit <code>", written atomically),
+  /// then deletes the journal (Remove()). A coordinator started again on the folder finds the
+  /// record (FindCompleted()) and leaves the results alone instead of running again.
+  void Complete(int exit_code);
+
+  /// Deletes the journal file (nothing when it is gone already).
   void Remove();
+
+  /// What coordinator.completed says.
+  struct Completed {
+    Run run;              ///< with its session
+    int repetitions = 0;  ///< how many were recorded
+    int exit_code = 0;    ///< the coordinator's, when it completed
+    std::string path;     ///< the record's file
+  };
+  /// The completed run recorded beside the journal `journal_path` (Complete()), or nullopt when
+  /// there is none. Throws RunJournalError when it is of another run than `run` (sessions aside
+  /// when run.session is 0) or damaged, naming the file and the ways on (another --out, or
+  /// --force).
+  static std::optional<Completed> FindCompleted(const std::string& journal_path, const Run& run);
+
+  /// The run the journal at `path` records (its first block, with its session): for a launcher
+  /// that starts every process of an interrupted run again with its session. Throws
+  /// RunJournalError when the file is missing, not a journal or damaged.
+  static Run RecordedRun(const std::string& path);
 
  private:
   std::string path_;

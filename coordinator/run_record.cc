@@ -1,14 +1,18 @@
 #include "coordinator/run_record.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/durable_file.h"
 #include "core/text_buffer.h"
@@ -137,16 +141,37 @@ void AppendHistoryRows(const std::vector<AxisRepetitionReport>& reports, double 
   }
 }
 
-// Appends `text` to `path`, first `header` when the file does not exist or is empty.
+// Writes all of `bytes` to `fd` at its offset (an O_APPEND file's end), retrying short and
+// interrupted writes; false with errno set when it cannot.
+bool WriteAll(int fd, std::string_view bytes) {
+  while (!bytes.empty()) {
+    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n == 0) errno = EIO;
+    if (n <= 0) return false;
+    bytes.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+// Appends `text` to `path`, first `header` when the file does not exist or is empty. Every
+// failure names the file and errno (a full disk, a read-only folder).
 void AppendText(const std::string& path, const char* header, const std::string& text) {
-  std::error_code error;
-  const bool fresh = !fs::exists(path, error) || fs::file_size(path, error) == 0;
-  std::ofstream out(path, std::ios::app | std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open for appending");
-  if (fresh) out << header;
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed");
+  const auto fail = [&](const std::string& what) {
+    return std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+  };
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw fail("cannot open for appending");
+  struct stat status {};
+  const bool fresh = ::fstat(fd, &status) == 0 && status.st_size == 0;
+  bool ok = !fresh || WriteAll(fd, header);
+  ok = ok && WriteAll(fd, text);
+  if (!ok) {
+    const std::runtime_error error = fail("write failed");
+    ::close(fd);
+    throw error;
+  }
+  if (::close(fd) != 0) throw fail("write failed (close)");
 }
 
 }  // namespace

@@ -7,5 +7,5 @@ dlc_add_library(dlc_core
           lifted_analysis.cc lifted_operator.cc matrix_free_lifted.cc
           output_kind.cc plant_types.cc plot_format.cc polar_robot_type.cc protocol_mode.cc run_limits.cc scenario.cc scenario_overrides.cc
           scenario_schema.cc text_buffer.cc text_format.cc durable_file.cc process_config.cc
-          scenario_readers.cc slotted_file.cc tracking_error.cc trajectory.cc yaml_view.cc
+          scenario_readers.cc slotted_file.cc folder_lock.cc tracking_error.cc trajectory.cc yaml_view.cc
   DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

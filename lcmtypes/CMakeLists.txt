@@ -14,6 +14,7 @@ add_custom_command(
   DEPENDS ${DLC_LCM_FILES}
   COMMENT "lcm-gen --cpp: dlc message types")
 add_custom_target(dlc_lcmtypes_cpp DEPENDS ${DLC_LCM_HEADERS})
+set(DLC_LCM_HEADERS ${DLC_LCM_HEADERS} PARENT_SCOPE)  # built before install (dlc_install.cmake)
 add_library(dlc_lcmtypes INTERFACE)
 add_dependencies(dlc_lcmtypes dlc_lcmtypes_cpp)
 target_include_directories(dlc_lcmtypes SYSTEM INTERFACE

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -220,6 +221,51 @@ TEST_F(RunJournalTest, RemoveDeletesTheFile) {
   journal.Remove();
   EXPECT_FALSE(std::filesystem::exists(path_));
   journal.Remove();  // already gone: fine
+}
+
+TEST_F(RunJournalTest, ACompletedRunLeavesARecordThatItsRunFindsAndAnotherIsRefused) {
+  EXPECT_FALSE(RunJournal::FindCompleted(path_, TheRun()));
+  {
+    RunJournal journal(path_, TheRun());
+    for (int j = 1; j <= 3; ++j) journal.Append(Repetition(j));
+    journal.Complete(1);
+  }
+  EXPECT_FALSE(std::filesystem::exists(path_)) << "the journal gives way to the record";
+  const std::string record = (dir_ / kRunCompletedFileName).string();
+  const std::optional<RunJournal::Completed> completed = RunJournal::FindCompleted(path_, TheRun());
+  ASSERT_TRUE(completed);
+  EXPECT_EQ(completed->repetitions, 3);
+  EXPECT_EQ(completed->exit_code, 1);
+  EXPECT_EQ(completed->run.session, 77);
+  EXPECT_EQ(completed->path, record);
+  // Without --session it is still this run's (the record's session); another session or other
+  // arguments are refused naming --force.
+  EXPECT_EQ(RunJournal::FindCompleted(path_, TheRun(0))->run.session, 77);
+  RunJournal::Run other = TheRun();
+  other.repetitions = 9;
+  try {
+    RunJournal::FindCompleted(path_, other);
+    ADD_FAILURE() << "another run's record was taken";
+  } catch (const RunJournalError& e) {
+    EXPECT_NE(std::string(e.what()).find(record + ": the record of a completed run of another run "
+                                                  "(repetitions 5 there, 9 here)"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(RunJournal::FindCompleted(path_, TheRun(78)), RunJournalError);
+  // A damaged record is refused, not taken for "no completed run".
+  std::string text = ReadAll(record);
+  text[text.size() / 2] ^= 1;
+  std::ofstream(record, std::ios::binary | std::ios::trunc) << text;
+  EXPECT_THROW(RunJournal::FindCompleted(path_, TheRun()), RunJournalError);
+}
+
+TEST_F(RunJournalTest, RecordedRunReadsTheSessionForALauncherThatResumes) {
+  Record(2);
+  EXPECT_EQ(RunJournal::RecordedRun(path_).session, 77);
+  EXPECT_EQ(RunJournal::RecordedRun(path_).repetitions, 5);
+  EXPECT_THROW(RunJournal::RecordedRun((dir_ / "none").string()), RunJournalError);
 }
 
 // --- the coordinator resumed from what it recorded ------------------------------------------

@@ -154,6 +154,12 @@ dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_e
 dlc_add_integration_test(NAME interrupted_run_keeps_partial_results
                          COMMAND interrupted_run_keeps_partial_results.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME folders_are_claimed COMMAND folders_are_claimed.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME launch_resumes_after_sigint COMMAND launch_resumes.sh INT
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME launch_resumes_after_sigkill COMMAND launch_resumes.sh KILL
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 
 # Many axes: a 16-axis chain from `dlc scenario chain` over udpm and an 8-axis one over mpudpm,
 # N agents each, equal to dlc simulate.

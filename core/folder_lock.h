@@ -1,0 +1,67 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace dlc {
+
+/// A folder claimed by one process: an output folder (the coordinator's, `dlc simulate`'s or
+/// `dlc launch`'s --out) or an agent's --memory folder. Two processes writing one folder would
+/// lose or double results (every row written twice, one agent's memory overwritten by another's),
+/// so each writer claims its folder at start and a second one is refused at once, naming the
+/// holder's PID and the folder.
+///
+/// The claim is an advisory lock, flock(2) LOCK_EX on the lock file `<dir>/<name>`, which holds
+/// the holder's PID (for the refusal's text only: the lock, not the PID, decides). The kernel
+/// drops the lock when the holder's last descriptor of it closes, even when it is killed, so a
+/// lock is never left stale; the file itself stays (deleting it would let two processes lock two
+/// different files of one name). Advisory: only the processes that claim the folder are kept out.
+///
+/// Claiming also proves the folder writable before any work is done: the PID is written and a
+/// probe file of one block is created, fsynced and deleted, so that a read-only folder or a full
+/// disk is found at start (naming the folder and errno), not after the first repetition.
+///
+/// A lock can be handed down to a program the holder starts (HandDown()): `dlc launch` holds
+/// its --out and hands it down to its coordinator, whose own claim of that folder then takes the
+/// inherited descriptor over instead of being refused.
+class FolderLock {
+ public:
+  /// The lock file of an output folder (results: errors.csv, history.csv, plots).
+  static constexpr const char* kOutputLockName = "dlc.lock";
+
+  /// Creates `dir` if needed and claims it with the lock file `<dir>/<name>`. `option` is how
+  /// the user named the folder (e.g. "--out"), for the messages. Throws FolderLockError when
+  /// another process holds the lock (naming its PID, the folder and the fix) or when the folder
+  /// cannot be created, locked or written (naming the folder, the call and errno).
+  FolderLock(std::string dir, std::string name, std::string option);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  FolderLock(FolderLock&& other) noexcept;
+  FolderLock& operator=(FolderLock&& other) = delete;
+
+  /// true: the lock's descriptor stays open across exec, so a program started now shares the
+  /// lock (its FolderLock of the same file takes it over); false (the default): it does not.
+  /// Set it just around starting the one program that is to share it.
+  void HandDown(bool inherited);
+
+  const std::string& dir() const { return dir_; }
+  /// The lock file, <dir>/<name>.
+  const std::string& path() const { return path_; }
+  /// True when this lock was handed down by the process that started this one.
+  bool inherited() const { return inherited_; }
+
+ private:
+  std::string dir_;
+  std::string path_;
+  int fd_ = -1;
+  bool inherited_ = false;
+};
+
+/// A folder that could not be claimed: held by another process, or not writable.
+class FolderLockError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace dlc
