@@ -78,7 +78,6 @@ void ClearForFreshRun(const fs::path& out, bool force) {
   std::vector<std::string> foreign;
   for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
     const std::string name = entry.path().filename().string();
-    if (name == FolderLock::kOutputLockName) continue;  // held: it stays
     const bool of_a_run = entry.is_directory()
                               ? name == "memory" || name == "logs" || name == "config"
                               : entry.is_regular_file() && IsRunResultName(name);
@@ -159,7 +158,7 @@ int RunLaunch(const LaunchOptions& options) {
   const fs::path out = fs::absolute(options.out_dir);
   // Claimed before anything in it is read or deleted (a second launch, a coordinator or dlc
   // simulate on it is refused), and handed down to this run's coordinator.
-  FolderLock out_lock(out.string(), FolderLock::kOutputLockName, "--out");
+  FolderLock out_lock(out.string(), "--out");
   const fs::path memory = out / "memory";
   const fs::path logs = out / "logs";
   // The run's session, given to every process up front: nothing of another session, not even a

@@ -14,7 +14,7 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                  const std::string& out_dir, bool plots) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
   // One writer per folder, and a folder that cannot be written found before the study runs.
-  const FolderLock out_lock(out_dir, FolderLock::kOutputLockName, "--out");
+  const FolderLock out_lock(out_dir, "--out");
   if (scenario.protocol.mode != ProtocolMode::kLockstep) {
     // One process has no network and no clock: every mode gives the lock-step result here.
     std::cerr << "dlc simulate: protocol.mode " << ToString(scenario.protocol.mode)

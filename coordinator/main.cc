@@ -90,7 +90,7 @@ int Main(int argc, char** argv) {
       config = CoordinatorConfigOf(scenario, StudyTitle(scenario.name, common.overrides));
     }
     // Claimed first: nothing of the folder is read or deleted while another process writes it.
-    const FolderLock out_lock(out_dir, FolderLock::kOutputLockName, "--out");
+    const FolderLock out_lock(out_dir, "--out");
     const std::filesystem::path out(out_dir);
     const std::string errors_csv = (out / "errors.csv").string();
     const std::string history_csv = (out / "history.csv").string();

@@ -4,12 +4,16 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -39,23 +43,30 @@ FolderLockError Unwritable(const std::string& option, const std::string& dir,
                          "; " + FixFor(error));
 }
 
-// The holder's PID as its lock file says, or 0 when it does not say (yet: a holder writes it
-// just after locking, so an empty file is read again for a moment).
+// The PID of the process holding the flock on the file or folder `fd` refers to, as the
+// kernel lists it in /proc/locks ("1: FLOCK ADVISORY WRITE <pid> <maj>:<min>:<inode> 0 EOF",
+// major and minor in hex); 0 when it does not say (another file system's numbering).
 long HolderPid(int fd) {
-  for (int attempt = 0; attempt < 20; ++attempt) {
-    char text[32] = {};
-    const ssize_t n = ::pread(fd, text, sizeof text - 1, 0);
-    if (n > 0) {
-      char* end = nullptr;
-      const long pid = std::strtol(text, &end, 10);
-      if (end != text && pid > 0) return pid;
+  struct stat file {};
+  if (::fstat(fd, &file) != 0) return 0;
+  std::ifstream locks("/proc/locks");
+  for (std::string line; std::getline(locks, line);) {
+    std::istringstream in(line);
+    std::string id, type, advisory, access, device;
+    long pid = 0;
+    if (!(in >> id >> type >> advisory >> access >> pid >> device) || type != "FLOCK") continue;
+    unsigned major_number = 0, minor_number = 0;
+    unsigned long long inode = 0;
+    if (std::sscanf(device.c_str(), "%x:%x:%llu", &major_number, &minor_number, &inode) == 3 &&
+        major_number == major(file.st_dev) && minor_number == minor(file.st_dev) &&
+        inode == file.st_ino && pid > 0) {
+      return pid;
     }
-    ::usleep(10000);
   }
   return 0;
 }
 
-// A descriptor of the lock file `fd` refers to, handed down across exec by the process that
+// A descriptor of the file or folder `fd` refers to, handed down across exec by the process that
 // started this one (open, not close-on-exec), whose lock this process can take: -1 if none.
 int InheritedLock(int fd) {
   struct stat ours {};
@@ -108,8 +119,12 @@ bool ProbeWritable(const std::string& dir, std::string& what) {
 
 }  // namespace
 
+FolderLock::FolderLock(std::string dir, std::string option)
+    : FolderLock(std::move(dir), std::string(), std::move(option)) {}
+
 FolderLock::FolderLock(std::string dir, std::string name, std::string option)
-    : dir_(std::move(dir)), path_((std::filesystem::path(dir_) / name).string()) {
+    : dir_(std::move(dir)),
+      path_(name.empty() ? dir_ : (std::filesystem::path(dir_) / name).string()) {
   std::error_code error;
   std::filesystem::create_directories(dir_, error);
   if (error || !std::filesystem::is_directory(dir_)) {
@@ -117,8 +132,12 @@ FolderLock::FolderLock(std::string dir, std::string name, std::string option)
                           (error ? error.message() : std::string("not a folder")) +
                           "; give a folder this process can write");
   }
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw Unwritable(option, dir_, "create its lock file " + path_, errno);
+  const bool lock_file = !name.empty();
+  fd_ = lock_file ? ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)
+                  : ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) {
+    throw Unwritable(option, dir_, lock_file ? "create its lock file " + path_ : "open it", errno);
+  }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int lock_error = errno;
     const int inherited = lock_error == EWOULDBLOCK ? InheritedLock(fd_) : -1;
@@ -126,19 +145,18 @@ FolderLock::FolderLock(std::string dir, std::string name, std::string option)
       const long pid = lock_error == EWOULDBLOCK ? HolderPid(fd_) : 0;
       ::close(fd_);
       fd_ = -1;
-      if (lock_error != EWOULDBLOCK) {
-        throw Unwritable(option, dir_, "lock " + path_, lock_error);
-      }
+      if (lock_error != EWOULDBLOCK) throw Unwritable(option, dir_, "lock " + path_, lock_error);
       throw FolderLockError(
           option + " " + dir_ + " is in use by " +
           (pid > 0 ? "process " + std::to_string(pid) : std::string("another process")) +
-          " (it holds " + path_ + "): two processes writing one folder would mix their files; "
-          "wait for it to end, or give another " + option);
+          (lock_file ? " (it holds " + path_ + ")" : std::string(" (it holds the folder's lock)")) +
+          ": two processes writing one folder would mix their files; wait for it to end, or "
+          "give another " + option);
     }
     ::close(fd_);
     // A descriptor of our own (the inherited one is not ours to close), not handed further down.
     fd_ = ::fcntl(inherited, F_DUPFD_CLOEXEC, 0);
-    if (fd_ < 0) throw Unwritable(option, dir_, "take over the lock " + path_, errno);
+    if (fd_ < 0) throw Unwritable(option, dir_, "take over the lock of " + path_, errno);
     inherited_ = true;
   }
   const auto fail = [&](const std::string& what) {
@@ -147,8 +165,8 @@ FolderLock::FolderLock(std::string dir, std::string name, std::string option)
     fd_ = -1;
     return Unwritable(option, dir_, what, write_error);
   };
-  if (!inherited_) {
-    // The PID first, then the length: a reader never finds it empty once it was written.
+  if (lock_file && !inherited_) {
+    // For people (cat it); the kernel's list names the holder for the refusal.
     const std::string pid = std::to_string(::getpid()) + "\n";
     if (!WriteAllAt(fd_, pid, 0) || ::ftruncate(fd_, static_cast<off_t>(pid.size())) != 0) {
       throw fail("write its lock file " + path_);

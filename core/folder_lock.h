@@ -11,28 +11,31 @@ namespace dlc {
 /// so each writer claims its folder at start and a second one is refused at once, naming the
 /// holder's PID and the folder.
 ///
-/// The claim is an advisory lock, flock(2) LOCK_EX on the lock file `<dir>/<name>`, which holds
-/// the holder's PID (for the refusal's text only: the lock, not the PID, decides). The kernel
-/// drops the lock when the holder's last descriptor of it closes, even when it is killed, so a
-/// lock is never left stale; the file itself stays (deleting it would let two processes lock two
-/// different files of one name). Advisory: only the processes that claim the folder are kept out.
+/// The claim is an advisory lock, flock(2) LOCK_EX, on the folder itself (nothing is added to
+/// it: an output folder holds the run's files only) or, where processes share one folder and
+/// each claims its part (the agents of one `dlc launch` in its memory/), on a lock file in it
+/// that also holds the holder's PID for people to read. The kernel drops the lock when the
+/// holder's last descriptor of it closes, even when it is killed, so a lock is never left
+/// stale, and names the holder (/proc/locks) for the refusal. A lock file stays when released
+/// (deleting it would let two processes lock two different files of one name). Advisory: only
+/// the processes that claim the folder are kept out.
 ///
-/// Claiming also proves the folder writable before any work is done: the PID is written and a
-/// probe file of one block is created, fsynced and deleted, so that a read-only folder or a full
-/// disk is found at start (naming the folder and errno), not after the first repetition.
+/// Claiming also proves the folder writable before any work is done: a probe file of one block
+/// is created, fsynced and deleted, so that a read-only folder or a full disk is found at start
+/// (naming the folder and errno), not after the first repetition.
 ///
 /// A lock can be handed down to a program the holder starts (HandDown()): `dlc launch` holds
 /// its --out and hands it down to its coordinator, whose own claim of that folder then takes the
 /// inherited descriptor over instead of being refused.
 class FolderLock {
  public:
-  /// The lock file of an output folder (results: errors.csv, history.csv, plots).
-  static constexpr const char* kOutputLockName = "dlc.lock";
-
-  /// Creates `dir` if needed and claims it with the lock file `<dir>/<name>`. `option` is how
-  /// the user named the folder (e.g. "--out"), for the messages. Throws FolderLockError when
-  /// another process holds the lock (naming its PID, the folder and the fix) or when the folder
-  /// cannot be created, locked or written (naming the folder, the call and errno).
+  /// Creates `dir` if needed and claims the whole folder. `option` is how the user named it
+  /// (e.g. "--out"), for the messages. Throws FolderLockError when another process holds it
+  /// (naming its PID, the folder and the fix) or when the folder cannot be created, locked or
+  /// written (naming the folder, the call and errno).
+  FolderLock(std::string dir, std::string option);
+  /// The same with the lock file `<dir>/<name>` (created if needed, holding this PID): a claim
+  /// of one part of a folder others claim other parts of, e.g. "axis0.lock" in a --memory.
   FolderLock(std::string dir, std::string name, std::string option);
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
@@ -46,7 +49,7 @@ class FolderLock {
   void HandDown(bool inherited);
 
   const std::string& dir() const { return dir_; }
-  /// The lock file, <dir>/<name>.
+  /// What is locked: the folder, or its lock file <dir>/<name>.
   const std::string& path() const { return path_; }
   /// True when this lock was handed down by the process that started this one.
   bool inherited() const { return inherited_; }

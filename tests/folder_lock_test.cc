@@ -1,6 +1,7 @@
-// core/folder_lock.h: one process per folder, the holder named by its PID, no stale lock after
-// a kill, a lock handed down to a started program, and a folder that cannot be written found
-// at the claim (read-only, full), naming the folder and errno.
+// core/folder_lock.h: one process per folder (or per lock file in a shared one), the holder
+// named by its PID, no stale lock after a kill, a lock handed down to a started program, and a
+// folder that cannot be written found at the claim (read-only, full), naming the folder and
+// errno.
 
 #include "core/folder_lock.h"
 
@@ -28,7 +29,7 @@ namespace {
 using ::testing::HasSubstr;
 
 // What claiming `dir` throws ("" when it succeeds).
-std::string ClaimError(const std::string& dir, const std::string& name = "dlc.lock") {
+std::string ClaimError(const std::string& dir, const std::string& name = "") {
   try {
     FolderLock lock(dir, name, "--out");
     return "";
@@ -44,7 +45,7 @@ pid_t HoldInChild(const std::string& dir) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     try {
-      FolderLock lock(dir, "dlc.lock", "--out");
+      FolderLock lock(dir, "--out");
       (void)!::write(ready[1], "1", 1);
       for (;;) ::pause();
     } catch (...) {
@@ -64,48 +65,59 @@ void Kill(pid_t pid) {
   ::waitpid(pid, &status, 0);
 }
 
-TEST(FolderLockTest, TheHolderIsRecordedAndASecondClaimIsRefusedNamingItsPid) {
+TEST(FolderLockTest, ASecondClaimIsRefusedNamingTheHolderAndNothingIsAddedToTheFolder) {
   test::FreshDir dir("lock_second");
   const std::string folder = (dir / "out").string();
-  FolderLock lock(folder, "dlc.lock", "--out");
-  EXPECT_EQ(lock.path(), folder + "/dlc.lock");
-  EXPECT_EQ(test::Lines(lock.path()), std::vector<std::string>{std::to_string(::getpid())});
-  // Another open file of the same lock, as another process's would be: refused.
+  FolderLock lock(folder, "--out");
+  EXPECT_EQ(lock.path(), folder);
+  EXPECT_TRUE(std::filesystem::is_empty(folder)) << "the folder holds the run's files only";
+  // Another open file of the same folder, as another process's would be: refused.
   const std::string error = ClaimError(folder);
   EXPECT_THAT(error, HasSubstr("--out " + folder + " is in use by process " +
-                               std::to_string(::getpid())));
+                               std::to_string(::getpid()) + " (it holds the folder's lock)"));
   EXPECT_THAT(error, HasSubstr("give another --out"));
-  // Another lock name in the same folder is another claim (each agent's in a shared --memory).
-  EXPECT_EQ(ClaimError(folder, "axis1.lock"), "");
+}
+
+TEST(FolderLockTest, ALockFileClaimsOnePartOfASharedFolderAndHoldsThePid) {
+  test::FreshDir dir("lock_file");
+  FolderLock axis0(dir.string(), "axis0.lock", "--memory");
+  EXPECT_EQ(axis0.path(), (dir / "axis0.lock").string());
+  EXPECT_EQ(test::Lines(axis0.path()), std::vector<std::string>{std::to_string(::getpid())});
+  EXPECT_THAT(ClaimError(dir.string(), "axis0.lock"),
+              HasSubstr(" is in use by process " + std::to_string(::getpid()) + " (it holds " +
+                        axis0.path() + ")"));
+  EXPECT_EQ(ClaimError(dir.string(), "axis1.lock"), "") << "another axis is another claim";
 }
 
 TEST(FolderLockTest, AReleasedLockCanBeTakenAgainAndTheFileNamesTheNewHolder) {
   test::FreshDir dir("lock_release");
-  { FolderLock lock(dir.string(), "dlc.lock", "--out"); }
-  std::ofstream(dir / "dlc.lock") << "99999999\n";  // a holder long gone
-  FolderLock again(dir.string(), "dlc.lock", "--out");
-  EXPECT_EQ(test::Lines(dir / "dlc.lock"), std::vector<std::string>{std::to_string(::getpid())});
+  { FolderLock lock(dir.string(), "axis0.lock", "--memory"); }
+  std::ofstream(dir / "axis0.lock") << "99999999\n";  // a holder long gone
+  FolderLock again(dir.string(), "axis0.lock", "--memory");
+  EXPECT_EQ(test::Lines(dir / "axis0.lock"), std::vector<std::string>{std::to_string(::getpid())});
+  { FolderLock folder(dir.string(), "--out"); }
+  EXPECT_EQ(ClaimError(dir.string()), "");
 }
 
 TEST(FolderLockTest, AnotherProcessHoldingItIsNamedAndItsKillFreesTheFolder) {
   test::FreshDir dir("lock_process");
   const pid_t holder = HoldInChild(dir.string());
   EXPECT_THAT(ClaimError(dir.string()),
-              HasSubstr("is in use by process " + std::to_string(holder) + " (it holds " +
-                        (dir / "dlc.lock").string() + ")"));
+              HasSubstr("is in use by process " + std::to_string(holder) +
+                        " (it holds the folder's lock)"));
   Kill(holder);  // SIGKILL: no chance to clean up, and still no stale lock
   EXPECT_EQ(ClaimError(dir.string()), "");
 }
 
 TEST(FolderLockTest, AHandedDownLockIsTakenOverAndOnlyThen) {
   test::FreshDir dir("lock_hand_down");
-  FolderLock parent(dir.string(), "dlc.lock", "--out");
+  FolderLock parent(dir.string(), "--out");
   // A forked child sees every descriptor; only one handed down (not close-on-exec) is taken.
   const auto child_claims = [&] {
     const pid_t pid = ::fork();
     if (pid == 0) {
       try {
-        FolderLock child(dir.string(), "dlc.lock", "--out");
+        FolderLock child(dir.string(), "--out");
         ::_exit(child.inherited() ? 0 : 2);
       } catch (...) {
         ::_exit(1);
@@ -151,9 +163,14 @@ TEST(FolderLockTest, AReadOnlyFolderIsFoundAtTheClaimNamingErrno) {
   test::FreshDir dir("lock_read_only");
   const std::string folder = dir.string();
   const int result = InMountNamespace(folder, MS_RDONLY, "size=1m", [&] {
-    const std::string error = ClaimError(folder);
-    return error.find("--out " + folder + ": cannot create its lock file") != std::string::npos &&
-                   error.find(std::strerror(EROFS)) != std::string::npos
+    const std::string erofs = std::strerror(EROFS);
+    const std::string whole = ClaimError(folder);
+    const std::string part = ClaimError(folder, "axis0.lock");
+    return whole == "--out " + folder + ": cannot create a file in it: " + erofs +
+                        "; its file system is mounted read-only: give a folder on a writable "
+                        "one" &&
+                   part.rfind("--out " + folder + ": cannot create its lock file " + folder +
+                                  "/axis0.lock: " + erofs, 0) == 0
                ? 0
                : 1;
   });
@@ -173,7 +190,7 @@ TEST(FolderLockTest, AFullDiskIsFoundAtTheClaimNamingErrno) {
       }
     }
     const std::string error = ClaimError(folder);
-    return error.rfind("--out " + folder + ": cannot ", 0) == 0 &&
+    return error.rfind("--out " + folder + ": cannot write a file in it: ", 0) == 0 &&
                    error.find(std::strerror(ENOSPC)) != std::string::npos &&
                    error.find("free space") != std::string::npos
                ? 0

@@ -109,16 +109,16 @@ else
   erofs="Read-only file system"
   enospc="No space left on device"
   mkdir -p "$out/ro_out" "$out/ro_memory" "$out/full_out" "$out/full_sim"
-  expect_exit read_only_out 1 "--out $out/ro_out: cannot create its lock file $out/ro_out/dlc.lock: $erofs" \
+  expect_exit read_only_out 1 "--out $out/ro_out: cannot create a file in it: $erofs" \
     unshare -m sh -c "$in_tmpfs" sh ro,size=1m "$out/ro_out" - \
     "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --out "$out/ro_out"
   expect_exit read_only_memory 1 "--memory $out/ro_memory: cannot create its lock file $out/ro_memory/axis0.lock: $erofs" \
     unshare -m sh -c "$in_tmpfs" sh ro,size=1m "$out/ro_memory" - \
     "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" $session --axis 0 --memory "$out/ro_memory"
-  expect_exit full_out 1 "--out $out/full_out: cannot write its lock file $out/full_out/dlc.lock: $enospc" \
+  expect_exit full_out 1 "--out $out/full_out: cannot write a file in it: $enospc" \
     unshare -m sh -c "$in_tmpfs" sh size=64k "$out/full_out" fill \
     "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --out "$out/full_out"
-  expect_exit full_simulate 1 "--out $out/full_sim: cannot write its lock file $out/full_sim/dlc.lock: $enospc" \
+  expect_exit full_simulate 1 "--out $out/full_sim: cannot write a file in it: $enospc" \
     unshare -m sh -c "$in_tmpfs" sh size=64k "$out/full_sim" fill \
     "$DLC_BIN/dlc" simulate "$scenario" "$@" --out "$out/full_sim"
   for log in read_only_out read_only_memory full_out; do

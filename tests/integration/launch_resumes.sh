@@ -40,7 +40,7 @@ fi
 # Its processes end (SIGTERM when dlc launch dies): the folder is free once the coordinator's
 # lock is released (bounded: 20 s).
 i=0
-until flock -n "$run/dlc.lock" true; do
+until flock -n "$run" true; do
   i=$((i + 1))
   [ $i -lt 200 ] || { echo "the interrupted run's processes still hold $run after 20 s" >&2; exit 1; }
   sleep 0.1
@@ -85,6 +85,5 @@ mkdir -p "$out/mine"
 echo "notes" > "$out/mine/notes.txt"
 expect_exit foreign_folder 1 "holds notes.txt, not of a dlc run: give an empty or new folder" \
   "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/mine" --force
-[ "$(ls "$out/mine")" = "dlc.lock
-notes.txt" ] || { echo "a foreign folder was changed: $(ls "$out/mine")" >&2; exit 1; }
+[ "$(ls -A "$out/mine")" = notes.txt ] || { echo "a foreign folder was changed: $(ls "$out/mine")" >&2; exit 1; }
 echo "launch --resume after SIG$signal: equal to dlc simulate; reused folders refused or cleared in full"
