@@ -11,6 +11,19 @@ rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+echo "== cmake --install builds what it installs and is missing, before installing anything"
+# The first install rule includes dlc_build_before_install.cmake (before any file is installed);
+# that script builds the targets whose files are missing: here one, made missing in a copy.
+rules=$(grep -n 'include("[^"]*\(dlc_build_before_install\|cmake_install\)\.cmake")\|file(INSTALL' \
+  "$bin/cmake_install.cmake" | head -1)
+case $rules in *dlc_build_before_install*) ;; *) fail "the first install rule is not the build: $rules" ;; esac
+sed 's|"[^"]*libdlc_command_line\.a"|"'"$work"'/missing/libdlc_command_line.a"|' \
+  "$bin/dlc_build_before_install.cmake" > "$work/build_missing.cmake"
+"$cmake" -P "$work/build_missing.cmake" > "$work/build_missing.log" 2>&1 ||
+  { cat "$work/build_missing.log"; fail "building a missing target failed"; }
+grep -q "not built yet: dlc_command_line$" "$work/build_missing.log" ||
+  { cat "$work/build_missing.log"; fail "the missing library was not built"; }
+
 echo "== cmake --install $bin --prefix $prefix"
 "$cmake" --install "$bin" --prefix "$prefix" > "$work/install.log" ||
   { cat "$work/install.log"; fail "cmake --install failed"; }
