@@ -47,10 +47,10 @@ namespace {
 // dlc launch (which handed its --out down), dlc launch --resume starts every process again.
 std::string ResumeHint(const FolderLock& out_lock, const std::string& journal) {
   if (out_lock.inherited()) {
-    return "; dlc launch --resume with the same arguments continues it from " + journal;
+    return "run dlc launch --resume with the same arguments to continue it from " + journal;
   }
-  return "; started again with the same arguments while the plant and the agents still run, "
-         "the coordinator resumes it from " + journal;
+  return "start the coordinator again with the same arguments while the plant and the agents "
+         "still run to resume it from " + journal;
 }
 
 std::string JoinNames(const std::vector<std::string>& names) {
@@ -185,7 +185,7 @@ int Main(int argc, char** argv) {
       std::cerr << "coordinator: partial results: "
                 << journal.size() << " of " << config.repetitions << " repetitions recorded in "
                 << journal.path() << " (" << errors_csv << " and " << history_csv
-                << " hold them up to the failed write); once the folder can be written again"
+                << " hold them up to the failed write); once the folder can be written again, "
                 << ResumeHint(out_lock, journal.path()) << std::endl;
       return kExitFailed;
     }
@@ -220,7 +220,7 @@ int Main(int argc, char** argv) {
       std::cerr << "coordinator: partial results: " << record.repetitions.size() << " of "
                 << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
                 << (coordinator.phase() != RepetitionCoordinator::Phase::kFinished
-                        ? ResumeHint(out_lock, journal.path())
+                        ? "; " + ResumeHint(out_lock, journal.path())
                         : std::string())
                 << std::endl;
       return exit_code;

@@ -7,8 +7,9 @@
 #      arguments says the run is complete and exits 0 at once, every file byte for byte as it
 #      was; with other arguments it is refused (files unchanged); --force runs it again, equal;
 #   3. a read-only --out, a read-only --memory and a full --out are found at start (before any
-#      peer is needed), naming the folder and errno (as root: tmpfs mounts in a mount namespace;
-#      else that part is skipped and said so).
+#      peer is needed), naming the folder and errno; a disk that fills mid-run stops the
+#      coordinator with errno and a partial-results line (as root: tmpfs mounts in a mount
+#      namespace; else that part is skipped and said so).
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -108,7 +109,7 @@ if [ "$(id -u)" -ne 0 ] || ! unshare -m true 2>/dev/null; then
 else
   erofs="Read-only file system"
   enospc="No space left on device"
-  mkdir -p "$out/ro_out" "$out/ro_memory" "$out/full_out" "$out/full_sim"
+  mkdir -p "$out/ro_out" "$out/ro_memory" "$out/full_out" "$out/full_sim" "$out/small_out"
   expect_exit read_only_out 1 "--out $out/ro_out: cannot create a file in it: $erofs" \
     unshare -m sh -c "$in_tmpfs" sh ro,size=1m "$out/ro_out" - \
     "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --out "$out/ro_out"
@@ -121,6 +122,20 @@ else
   expect_exit full_simulate 1 "--out $out/full_sim: cannot write a file in it: $enospc" \
     unshare -m sh -c "$in_tmpfs" sh size=64k "$out/full_sim" fill \
     "$DLC_BIN/dlc" simulate "$scenario" "$@" --out "$out/full_sim"
+  # A disk that fills mid-run: the coordinator stops with the file and errno, and says where
+  # the repetitions done are (its --out a 128 KiB tmpfs: about two repetitions' journal and CSVs).
+  start_peers "$out/memory_full" "$@"
+  trap 'kill $plant $agent0 $agent1 2>/dev/null || true' EXIT
+  expect_exit fills_mid_run 1 "$enospc" \
+    unshare -m sh -c "$in_tmpfs" sh size=128k "$out/small_out" - \
+    "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --out "$out/small_out" --no-plots
+  kill $plant $agent0 $agent1 2>/dev/null || true
+  wait_peers
+  trap - EXIT
+  grep -E "coordinator: partial results: [1-7] of 8 repetitions recorded in $out/small_out/coordinator.journal" \
+    "$out/fills_mid_run.log" || { cat "$out/fills_mid_run.log" >&2; exit 1; }
+  grep -q '^rep  *1/8' "$out/fills_mid_run.log" ||
+    { echo "the disk filled before repetition 1: not mid-run" >&2; exit 1; }
   for log in read_only_out read_only_memory full_out; do
     ! grep -q "is plant_server running\|no START" "$out/$log.log" ||
       { echo "$log: found only after waiting for a peer" >&2; exit 1; }

@@ -34,7 +34,7 @@ if [ "$signal" = INT ]; then
   [ $status -eq 130 ] || { echo "dlc launch exit $status, expected 130" >&2; cat "$out/first.log" >&2; exit 1; }
   grep -F "dlc launch: to continue the run where it stopped: dlc launch --resume with the same arguments (--out $run)" \
     "$out/first.log" || { cat "$out/first.log" >&2; exit 1; }
-  grep -F "dlc launch --resume with the same arguments continues it from $run/coordinator.journal" \
+  grep -F "run dlc launch --resume with the same arguments to continue it from $run/coordinator.journal" \
     "$run/logs/coordinator.log" || { cat "$run/logs/coordinator.log" >&2; exit 1; }
 fi
 # Its processes end (SIGTERM when dlc launch dies): the folder is free once the coordinator's
