@@ -6,7 +6,7 @@
 #   include/dlc/*.hpp        the generated LCM types (lcmtypes/CMakeLists.txt)
 #   share/dlc/lcmtypes/      the .lcm definitions; share/java/dlc-lcmtypes.jar (with a JDK)
 #   share/dlc/scenarios/     the scenarios (and any trajectory CSVs next to them)
-#   share/doc/dlc/           paper-spec.md, README.md
+#   share/doc/dlc/           paper-spec.md, README.md, LICENSE, CITATION.cff
 # `cpack -G DEB` in the build directory makes dlc_<version>_<arch>.deb with prefix /usr.
 include(CMakePackageConfigHelpers)
 
@@ -33,6 +33,7 @@ endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dlc/scenarios
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")
 install(FILES ${PROJECT_SOURCE_DIR}/docs/paper-spec.md ${PROJECT_SOURCE_DIR}/README.md
+              ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # dlcConfig.cmake finds what the exported targets name (Eigen3::Eigen, yaml-cpp,

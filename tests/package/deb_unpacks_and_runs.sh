@@ -46,6 +46,7 @@ dpkg-deb -c "$deb" | awk '{print $NF}' | grep -v '^\./$' | grep -v '^\./usr/' &&
   fail "files outside /usr (listed above)"
 for path in usr/bin/dlc usr/bin/plant_server usr/bin/axis_agent usr/bin/coordinator \
             usr/share/dlc/scenarios/example1.yaml usr/share/doc/dlc/paper-spec.md \
+            usr/share/doc/dlc/LICENSE usr/share/doc/dlc/CITATION.cff \
             usr/include/cli/study.h usr/include/dlc/repetition_t.hpp \
             usr/share/dlc/lcmtypes/repetition_t.lcm; do
   [ -e "$root/$path" ] || fail "/$path not in the package"

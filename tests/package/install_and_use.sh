@@ -50,8 +50,10 @@ for scenario in "$src"/scenarios/*; do
   cmp -s "$scenario" "$prefix/share/dlc/scenarios/$(basename "$scenario")" ||
     fail "share/dlc/scenarios/$(basename "$scenario") missing or different"
 done
-cmp -s "$src/docs/paper-spec.md" "$prefix/share/doc/dlc/paper-spec.md" ||
-  fail "share/doc/dlc/paper-spec.md missing or different"
+for doc in docs/paper-spec.md LICENSE CITATION.cff; do
+  cmp -s "$src/$doc" "$prefix/share/doc/dlc/$(basename "$doc")" ||
+    fail "share/doc/dlc/$(basename "$doc") missing or different"
+done
 if grep -rqs -e "$bin" -e "$src" "$cmakedir"; then
   grep -rn -e "$bin" -e "$src" "$cmakedir" >&2
   fail "the installed CMake package names the build or source tree"
