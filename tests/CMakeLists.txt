@@ -25,3 +25,9 @@ set_tests_properties(models_have_no_lcm PROPERTIES LABELS build TIMEOUT 60)
 add_test(NAME compare_errors_self_test
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build/compare_errors_self_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(compare_errors_self_test PROPERTIES LABELS build TIMEOUT 60)
+add_test(NAME docs_links_resolve
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/build/docs_links_resolve.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs_links_resolve PROPERTIES LABELS build TIMEOUT 60)
+add_test(NAME docs_links_resolve_self_test
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build/docs_links_resolve_self_test.sh)
+set_tests_properties(docs_links_resolve_self_test PROPERTIES LABELS build TIMEOUT 60)
