@@ -30,7 +30,8 @@ namespace dlc {
 /// truncated, of another format) is refused on load with std::runtime_error naming the files
 /// and the fix: delete the --memory folder. So is a folder of an older dlc (axis<i>.learned or
 /// .outputs written whole, or axis<i>.memory and .report).
-/// One AgentStore per folder and axis at a time (each record has one writer: SlottedFile).
+/// One AgentStore per folder and axis at a time (each record has one writer: SlottedFile);
+/// axis_agent claims its part of the folder first (FolderLock on axis<i>.lock).
 class AgentStore {
  public:
   struct Outputs {

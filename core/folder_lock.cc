@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
@@ -146,9 +147,15 @@ FolderLock::FolderLock(std::string dir, std::string name, std::string option)
       ::close(fd_);
       fd_ = -1;
       if (lock_error != EWOULDBLOCK) throw Unwritable(option, dir_, "lock " + path_, lock_error);
+      // The kernel names the process that took the lock: one that handed it down and ended
+      // (dlc launch killed while its coordinator stops) no longer holds it itself.
+      const bool ended = pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+      const std::string holder =
+          pid <= 0 ? std::string("another process")
+          : ended  ? "a process started by process " + std::to_string(pid) + " (which has ended)"
+                   : "process " + std::to_string(pid);
       throw FolderLockError(
-          option + " " + dir_ + " is in use by " +
-          (pid > 0 ? "process " + std::to_string(pid) : std::string("another process")) +
+          option + " " + dir_ + " is in use by " + holder +
           (lock_file ? " (it holds " + path_ + ")" : std::string(" (it holds the folder's lock)")) +
           ": two processes writing one folder would mix their files; wait for it to end, or "
           "give another " + option);

@@ -109,6 +109,39 @@ TEST(FolderLockTest, AnotherProcessHoldingItIsNamedAndItsKillFreesTheFolder) {
   EXPECT_EQ(ClaimError(dir.string()), "");
 }
 
+TEST(FolderLockTest, AHolderThatEndedLeavingItsLockToAChildIsSaidToHaveEnded) {
+  test::FreshDir dir("lock_ended");
+  int pipe_fds[2];
+  ASSERT_EQ(::pipe(pipe_fds), 0);
+  const pid_t taker = ::fork();
+  if (taker == 0) {
+    // Takes the lock, starts a child that shares it (as dlc launch its coordinator), ends.
+    FolderLock lock(dir.string(), "--out");
+    const pid_t child = ::fork();
+    if (child == 0) {
+      for (;;) ::pause();
+    }
+    (void)!::write(pipe_fds[1], &child, sizeof child);
+    ::_exit(0);
+  }
+  pid_t child = 0;
+  ASSERT_EQ(::read(pipe_fds[0], &child, sizeof child), static_cast<ssize_t>(sizeof child));
+  ::close(pipe_fds[0]);
+  ::close(pipe_fds[1]);
+  int status = 0;
+  ::waitpid(taker, &status, 0);
+  EXPECT_THAT(ClaimError(dir.string()),
+              HasSubstr("is in use by a process started by process " + std::to_string(taker) +
+                        " (which has ended)"));
+  ::kill(child, SIGKILL);  // not ours to reap: free once init has
+  std::string error = "not tried";
+  for (int i = 0; i < 200 && !error.empty(); ++i) {
+    ::usleep(10000);
+    error = ClaimError(dir.string());
+  }
+  EXPECT_EQ(error, "");
+}
+
 TEST(FolderLockTest, AHandedDownLockIsTakenOverAndOnlyThen) {
   test::FreshDir dir("lock_hand_down");
   FolderLock parent(dir.string(), "--out");
