@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "coordinator/run_journal_name.h"
+#include "core/folder_lock.h"
 
 namespace dlc {
 
@@ -28,7 +29,8 @@ bool IsRunResultName(const std::string& name) {
   for (const char* record : kRecords) {
     if (name == record) return true;
   }
-  return name == "plant_stats.csv" || EndsWith(name, ".svg") || EndsWith(name, ".png");
+  return name == "plant_stats.csv" || EndsWith(name, ".svg") || EndsWith(name, ".png") ||
+         name.rfind(FolderLock::kProbePrefix, 0) == 0;
 }
 
 bool HoldsRunResults(const std::string& dir) {

@@ -10,8 +10,8 @@ namespace dlc {
 /// earlier run, stale plots of more axes included, and nothing else.
 
 /// True for a file name a run writes in its --out: errors.csv, history.csv, plant_stats.csv,
-/// the coordinator's journal and its completed record, and the plots (*.svg, *.png). Not the
-/// folder's lock file (FolderLock), which must stay while it is held.
+/// the coordinator's journal and its completed record, the plots (*.svg, *.png), and a probe
+/// file FolderLock left when killed while it probed.
 bool IsRunResultName(const std::string& name);
 
 /// True when `dir` holds a run's results: errors.csv, history.csv, a journal or a completed

@@ -99,7 +99,8 @@ int InheritedLock(int fd) {
 // on a read-only folder or a full disk, as the run's own writes would.
 bool ProbeWritable(const std::string& dir, std::string& what) {
   const std::string probe =
-      (std::filesystem::path(dir) / (".dlc-write-probe." + std::to_string(::getpid()))).string();
+      (std::filesystem::path(dir) / (FolderLock::kProbePrefix + std::to_string(::getpid())))
+          .string();
   what = "create a file in it";
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
   if (fd < 0) return false;

@@ -29,6 +29,10 @@ namespace dlc {
 /// inherited descriptor over instead of being refused.
 class FolderLock {
  public:
+  /// How the probe file's name begins (then the PID): one left by a process killed while it
+  /// probed is a file of dlc's.
+  static constexpr const char* kProbePrefix = ".dlc-write-probe.";
+
   /// Creates `dir` if needed and claims the whole folder. `option` is how the user named it
   /// (e.g. "--out"), for the messages. Throws FolderLockError when another process holds it
   /// (naming its PID, the folder and the fix) or when the folder cannot be created, locked or
