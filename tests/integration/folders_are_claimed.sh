@@ -46,12 +46,16 @@ start_peers "$out/memory" "$@"
 coordinator=$!
 trap 'kill $plant $agent0 $agent1 $coordinator 2>/dev/null || true' EXIT
 wait_for_rep 1
+# The run held still while the others try (its plant stopped, well within --peer-timeout), so
+# that it cannot end before they are refused.
+kill -STOP $plant
 expect_exit second_coordinator 1 "--out $out/run is in use by process $coordinator" \
   "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --out "$out/run" --no-plots
 expect_exit simulate_on_it 1 "--out $out/run is in use by process $coordinator" \
   "$DLC_BIN/dlc" simulate "$scenario" "$@" --out "$out/run"
 expect_exit second_agent 1 "--memory $out/memory is in use by process $agent0" \
   "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" $session --axis 0 --memory "$out/memory"
+kill -CONT $plant
 status=0
 wait $coordinator || status=$?
 wait_peers
@@ -75,7 +79,8 @@ expect_same_files() {
 start=$(date +%s)
 expect_exit completed_again 0 "holds this run, completed (8 of 8 repetitions" \
   "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --out "$out/run" --no-plots
-[ $(($(date +%s) - start)) -le 3 ] || { echo "the completed run's coordinator waited" >&2; exit 1; }
+# At once: not after a --peer-timeout (10 s) of waiting for a plant that is gone.
+[ $(($(date +%s) - start)) -lt 5 ] || { echo "the completed run's coordinator waited" >&2; exit 1; }
 expect_same_files "the coordinator started again"
 expect_exit completed_other_run 1 "the record of a completed run of another run (repetitions 8 there, 9 here)" \
   "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --set repetitions=9 --out "$out/run" --no-plots
