@@ -20,6 +20,7 @@
 #include "coordinator/run_folder.h"
 #include "coordinator/run_journal.h"
 #include "core/folder_lock.h"
+#include "core/yaml_view.h"  // Join
 #include "core/process_config.h"
 #include "transport/private_netns.h"
 #include "protocol/key_set.h"
@@ -62,12 +63,6 @@ void SayWhereThePartialResultsAre(const fs::path& out, const std::string& coordi
   }
 }
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
-
 /// Makes the claimed folder `out` ready for a fresh run, saying what it did. An empty folder
 /// is. One holding only a dlc run's files (results, plots, memory/, logs/, config/) is cleared
 /// in full, but one holding results (or an interrupted run's journal) only with `force`: else it
@@ -87,7 +82,7 @@ void ClearForFreshRun(const fs::path& out, bool force) {
   std::sort(foreign.begin(), foreign.end());
   const std::string where = "dlc launch: --out " + out.string();
   if (!foreign.empty()) {
-    throw std::runtime_error(where + " holds " + JoinNames(foreign) +
+    throw std::runtime_error(where + " holds " + Join(foreign) +
                              ", not of a dlc run: give an empty or new folder (nothing was "
                              "deleted)");
   }
@@ -98,13 +93,13 @@ void ClearForFreshRun(const fs::path& out, bool force) {
                              "or add --force to delete it and run afresh");
   }
   if (!force && HoldsRunResults(out.string())) {
-    throw std::runtime_error(where + " holds the results of an earlier run (" + JoinNames(ours) +
+    throw std::runtime_error(where + " holds the results of an earlier run (" + Join(ours) +
                              "): give another --out, or add --force to delete them and run "
                              "afresh");
   }
   for (const std::string& name : ours) fs::remove_all(out / name);
   std::cout << "dlc launch: " << (force ? "--force: " : "") << "cleared " << out.string()
-            << " of an earlier run (deleted " << JoinNames(ours) << ")" << std::endl;
+            << " of an earlier run (deleted " << Join(ours) << ")" << std::endl;
 }
 
 }  // namespace

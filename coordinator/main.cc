@@ -30,6 +30,7 @@
 #include "coordinator/run_journal.h"
 #include "coordinator/run_record.h"
 #include "core/folder_lock.h"
+#include "core/yaml_view.h"  // Join
 #include "core/process_config.h"
 #include "core/scenario.h"
 #include "core/text_format.h"
@@ -51,12 +52,6 @@ std::string ResumeHint(const FolderLock& out_lock, const std::string& journal) {
   }
   return "start the coordinator again with the same arguments while the plant and the agents "
          "still run to resume it from " + journal;
-}
-
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
 }
 
 int Main(int argc, char** argv) {
@@ -117,7 +112,7 @@ int Main(int argc, char** argv) {
       const std::vector<std::string> deleted = DeleteRunResults(out_dir);
       std::cerr << "coordinator: --force: "
                 << (deleted.empty() ? "no earlier results in " + out_dir
-                                    : "deleted " + JoinNames(deleted) + " in " + out_dir)
+                                    : "deleted " + Join(deleted) + " in " + out_dir)
                 << std::endl;
     }
     if (const std::optional<RunJournal::Completed> completed =
