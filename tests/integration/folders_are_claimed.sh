@@ -88,6 +88,13 @@ expect_same_files "a coordinator of another run"
 grep -F -- "--force" "$out/completed_other_run.log" > /dev/null ||
   { echo "the refusal does not name --force" >&2; exit 1; }
 
+# Results without a journal (dlc simulate's) are no run to resume or replace unasked.
+cp "$out/simulate/errors.csv" "$out/simulate_errors.csv"
+expect_exit results_without_journal 1 "$out/simulate/errors.csv: results of another run (no coordinator.journal beside them); give another --out, or add --force" \
+  "$DLC_BIN/coordinator" --scenario "$scenario" "$@" $session --out "$out/simulate" --no-plots
+cmp "$out/simulate_errors.csv" "$out/simulate/errors.csv"
+[ ! -e "$out/simulate/coordinator.journal" ] || { echo "a refused coordinator left a journal" >&2; exit 1; }
+
 start_peers "$out/memory_again" "$@"
 trap 'kill $plant $agent0 $agent1 2>/dev/null || true' EXIT
 status=0

@@ -81,6 +81,8 @@ grep -F "dlc launch: --force: cleared $run of an earlier run (deleted config, co
 rows=$(($(wc -l < "$run/errors.csv") - 1))
 [ $rows -eq 6 ] || { echo "after --force errors.csv has $rows rows, not 3 repetitions'" >&2; exit 1; }
 
+expect_exit resume_nothing 1 "holds no interrupted run (no coordinator.journal): run without --resume" \
+  "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/empty" --resume
 mkdir -p "$out/mine"
 echo "notes" > "$out/mine/notes.txt"
 expect_exit foreign_folder 1 "holds notes.txt, not of a dlc run: give an empty or new folder" \
