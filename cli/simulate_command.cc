@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cli/study.h"
+#include "core/folder_lock.h"
 #include "core/process_config.h"
 #include "core/trajectory_note.h"
 
@@ -16,7 +17,8 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   for (const std::string& note : SparseTableNotes(scenario)) {
     std::cerr << "dlc simulate: note: " << note << '\n';
   }
-  std::filesystem::create_directories(out_dir);
+  // One writer per folder, and a folder that cannot be written found before the study runs.
+  const FolderLock out_lock(out_dir, "--out");
   if (scenario.protocol.mode != ProtocolMode::kLockstep) {
     // One process has no network and no clock: every mode gives the lock-step result here.
     std::cerr << "dlc simulate: protocol.mode " << ToString(scenario.protocol.mode)

@@ -456,7 +456,7 @@ void PlantEndpoint::EnterDelivering(TimePoint now) {
 }
 
 void PlantEndpoint::SendHistory(int axis) {
-  axis_history_t history;
+  axis_history_t history{};
   history.utime = 0;
   history.session = coordinator_.session();
   history.rep = rep_;
@@ -519,7 +519,7 @@ void PlantEndpoint::Refuse(const std::string& why, int64_t session, int rep) {
 }
 
 plant_status_t PlantEndpoint::Status() const {
-  plant_status_t status;
+  plant_status_t status{};
   status.utime = 0;
   status.session = coordinator_.session();
   status.rep = rep_;

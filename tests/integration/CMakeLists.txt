@@ -80,6 +80,10 @@ dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches
 dlc_add_integration_program(NAME forger SOURCES forger.cc)
 dlc_add_integration_test(NAME forgeries_are_refused_with_keys COMMAND forgeries_are_refused.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator forger)
+dlc_add_integration_test(NAME old_log_does_not_hijack_a_run COMMAND old_log_does_not_hijack_a_run.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME second_coordinator_is_named COMMAND second_coordinator_is_named.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_program(NAME rogue_publisher SOURCES rogue_publisher.cc)
 # Its empty reports let GCC 12 fold the encoded size to a constant and then warn about the
 # (never taken) array loops of lcm_coretypes.h: a known false positive of -Warray-bounds.
@@ -158,6 +162,12 @@ dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_ev
 # Ctrl-C keeps the repetitions done, equal to dlc simulate's, and says they are partial.
 dlc_add_integration_test(NAME interrupted_run_keeps_partial_results
                          COMMAND interrupted_run_keeps_partial_results.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME folders_are_claimed COMMAND folders_are_claimed.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME launch_resumes_after_sigint COMMAND launch_resumes.sh INT
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME launch_resumes_after_sigkill COMMAND launch_resumes.sh KILL
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 
 # Many axes: a 16-axis chain from `dlc scenario chain` over udpm and an 8-axis one over mpudpm,
