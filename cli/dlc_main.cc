@@ -50,11 +50,14 @@ int main(int argc, char** argv) {
 
   CommonArguments simulate_args, analyze_args, split_args, launch_args;
   std::string lcm_url, lcm_log;
-  bool simulate_no_plots = false, launch_no_plots = false;
+  bool simulate_no_plots = false, simulate_force = false, launch_no_plots = false;
   CLI::App* simulate = app.add_subcommand(
       "simulate", "run the study in one process; writes errors.csv, history.csv and plots");
   AddCommonArguments(simulate, &simulate_args);
   simulate->add_flag("--no-plots", simulate_no_plots, dlc::kNoPlotsHelp);
+  simulate->add_flag("--force", simulate_force,
+                     "also delete a distributed run's results (its journal or completed record) "
+                     "found in --out");
   CLI::App* analyze = app.add_subcommand(
       "analyze", "lifted-system analysis (spectral radius, conditions); writes analysis.json");
   AddCommonArguments(analyze, &analyze_args);
@@ -150,7 +153,7 @@ int main(int argc, char** argv) {
   return dlc::RunReportingErrors("dlc", [&] {
     if (*simulate) {
       dlc::RunSimulate(simulate_args.scenario, simulate_args.overrides, simulate_args.out_dir,
-                       !simulate_no_plots);
+                       !simulate_no_plots, simulate_force);
     } else if (*analyze) {
       dlc::RunAnalyze(analyze_args.scenario, analyze_args.overrides, analyze_args.out_dir,
                       analyze_methods.at(analyze_method));

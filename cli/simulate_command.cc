@@ -5,16 +5,43 @@
 #include <stdexcept>
 
 #include "cli/study.h"
+#include "coordinator/run_folder.h"
+#include "coordinator/run_journal_name.h"
 #include "core/folder_lock.h"
 #include "core/process_config.h"
+#include "core/yaml_view.h"
 
 namespace dlc {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// A reused --out is cleared of the earlier run's files in full, saying so, so that no stale
+// plot (of more axes, of other repetitions) stays beside this run's. A coordinator's folder (its
+// journal or completed record) holds results no rerun here reproduces: deleted only on --force.
+void ClearEarlierRun(const std::string& out_dir, bool force) {
+  if (!HoldsRunResults(out_dir)) return;
+  for (const char* record : {kRunJournalFileName, kRunCompletedFileName}) {
+    if (!force && fs::exists(fs::path(out_dir) / record)) {
+      throw std::runtime_error("--out " + out_dir + " holds a distributed run's results (" +
+                               record + "): give another --out, or add --force to delete them "
+                               "(nothing was deleted)");
+    }
+  }
+  const std::vector<std::string> deleted = DeleteRunResults(out_dir);
+  std::cout << "dlc simulate: " << (force ? "--force: " : "") << "cleared " << out_dir
+            << " of an earlier run (deleted " << Join(deleted) << ")" << std::endl;
+}
+
+}  // namespace
+
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
-                 const std::string& out_dir, bool plots) {
+                 const std::string& out_dir, bool plots, bool force) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
   // One writer per folder, and a folder that cannot be written found before the study runs.
   const FolderLock out_lock(out_dir, "--out");
+  ClearEarlierRun(out_dir, force);
   if (scenario.protocol.mode != ProtocolMode::kLockstep) {
     // One process has no network and no clock: every mode gives the lock-step result here.
     std::cerr << "dlc simulate: protocol.mode " << ToString(scenario.protocol.mode)

@@ -123,6 +123,56 @@ TEST(DlcCliTest, SimulatePlotsWithoutAnyPlottingProgram) {
   }
 }
 
+// A reused --out: simulate clears the earlier run's files in full and says so (no plot of a
+// third axis stays beside a two-axis run); a coordinator's results are refused untouched
+// unless --force.
+TEST(DlcCliTest, SimulateClearsAReusedOutAndKeepsADistributedRun) {
+  const FreshDir dir("reused_out");
+  const fs::path out = dir / "out";
+  const std::string chain = std::string(DLC_SOURCE_DIR) + "/scenarios/three_axis_chain.yaml";
+  ASSERT_EQ(RunDlc({"simulate", chain, "--set", "repetitions=3", "--out", out.string()}, dir)
+                .exit_code,
+            0);
+  ASSERT_TRUE(fs::exists(out / "error_history_axis2.svg"));
+  std::ofstream(out / "notes.txt") << "mine\n";  // not dlc's: kept
+
+  const Outcome again = RunDlc({"simulate", kExample1, "--set", "repetitions=3", "--out",
+                                out.string()},
+                               dir);
+  ASSERT_EQ(again.exit_code, 0) << (again.err.empty() ? "" : again.err.front());
+  ASSERT_FALSE(again.out.empty());
+  EXPECT_EQ(again.out.front(),
+            "dlc simulate: cleared " + out.string() +
+                " of an earlier run (deleted error_history_axis0.svg, error_history_axis1.svg, "
+                "error_history_axis2.svg, error_per_repetition.svg, errors.csv, history.csv)");
+  EXPECT_FALSE(fs::exists(out / "error_history_axis2.svg"));
+  EXPECT_TRUE(fs::exists(out / "error_history_axis1.svg"));
+  EXPECT_EQ(Lines(out / "notes.txt"), std::vector<std::string>{"mine"});
+
+  // A coordinator's completed run: refused, every file as it was.
+  std::ofstream(out / "coordinator.completed") << "completed 3 exit 0\n";
+  const std::vector<std::string> errors_before = Lines(out / "errors.csv");
+  const Outcome refused = RunDlc({"simulate", chain, "--set", "repetitions=2", "--out",
+                                  out.string()},
+                                 dir);
+  EXPECT_EQ(refused.exit_code, 1);
+  ASSERT_EQ(refused.err.size(), 1u);
+  EXPECT_EQ(refused.err.front(),
+            "dlc: error: --out " + out.string() +
+                " holds a distributed run's results (coordinator.completed): give another --out, "
+                "or add --force to delete them (nothing was deleted)");
+  EXPECT_EQ(Lines(out / "errors.csv"), errors_before);
+  EXPECT_TRUE(fs::exists(out / "coordinator.completed"));
+
+  const Outcome forced = RunDlc({"simulate", chain, "--set", "repetitions=2", "--force",
+                                 "--out", out.string()},
+                                dir);
+  ASSERT_EQ(forced.exit_code, 0) << (forced.err.empty() ? "" : forced.err.front());
+  EXPECT_EQ(forced.out.front().rfind("dlc simulate: --force: cleared ", 0), 0u);
+  EXPECT_FALSE(fs::exists(out / "coordinator.completed"));
+  EXPECT_EQ(Lines(out / "errors.csv").size(), 1u + 2 * 3);  // header, 2 repetitions x 3 axes
+}
+
 // dlc plot draws a run's plots again from its CSVs: after --no-plots, the very files simulate
 // draws; with other repetitions, those.
 TEST(DlcCliTest, PlotRedrawsARunsPlotsFromItsCsvs) {
