@@ -378,7 +378,7 @@ TEST(FreshnessTest, AWriterWhoseClockIsOffByMoreThanTheWindowIsNamedWithTheSkew)
   EXPECT_EQ(r.outside_window, 1);
   const std::string hint = RejectionHint(r);
   EXPECT_THAT(hint, HasSubstr("outside ±10.0 s of this host's clock, up to 63.0 s in the past"));
-  EXPECT_THAT(hint, HasSubstr("a writer whose clock is 63.0 s behind this host's"));
+  EXPECT_THAT(hint, HasSubstr("clocks set apart: its writer's clock is 63.0 s behind this host's"));
   EXPECT_THAT(hint, HasSubstr("(on AXIS0_OUTPUT)"));
   EXPECT_THAT(hint, HasSubstr("NTP"));
   EXPECT_THAT(hint, Not(HasSubstr("key file")));
@@ -388,7 +388,7 @@ TEST(FreshnessTest, AWriterWhoseClockIsOffByMoreThanTheWindowIsNamedWithTheSkew)
   d.Flush();
   EXPECT_TRUE(d.at_agent0.empty());
   EXPECT_EQ(r.outside_window, 2);
-  EXPECT_THAT(RejectionHint(r), HasSubstr("125.0 s ahead of this host's"));
+  EXPECT_THAT(RejectionHint(r), HasSubstr("its writer's clock is 125.0 s ahead of this host's"));
 
   // Within the window the clocks may differ: accepted.
   InMemoryBus near_wire(d.net, "plant_near");

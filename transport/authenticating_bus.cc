@@ -125,8 +125,8 @@ std::string RejectionHint(const AuthRejections& r) {
     add(std::to_string(r.outside_window) + " were signed outside ±" + Seconds(r.window_ns) +
         " of this host's clock, up to " + Seconds(std::llabs(skew)) +
         (skew < 0 ? " in the past" : " in the future") + " (on " + r.worst_skew_channel +
-        "): a recording of an older run played back, or a writer whose clock is " +
-        Seconds(std::llabs(skew)) + (skew < 0 ? " behind" : " ahead of") +
+        "): a recording of an older run played back, or clocks set apart: its writer's clock "
+        "is " + Seconds(std::llabs(skew)) + (skew < 0 ? " behind" : " ahead of") +
         " this host's (set the hosts' clocks to agree within " + Seconds(r.window_ns) +
         ", e.g. NTP)");
   }

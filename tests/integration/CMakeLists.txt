@@ -84,6 +84,12 @@ dlc_add_integration_test(NAME old_log_does_not_hijack_a_run COMMAND old_log_does
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME second_coordinator_is_named COMMAND second_coordinator_is_named.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+# LD_PRELOAD shim: a process whose wall clock is set wrong (only the wall clock).
+add_library(wall_clock_offset SHARED wall_clock_offset.c)
+target_link_libraries(wall_clock_offset PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(wall_clock_offset PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+dlc_add_integration_test(NAME clock_skew_is_named COMMAND clock_skew_is_named.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator wall_clock_offset)
 dlc_add_integration_program(NAME rogue_publisher SOURCES rogue_publisher.cc)
 # Its empty reports let GCC 12 fold the encoded size to a constant and then warn about the
 # (never taken) array loops of lcm_coretypes.h: a known false positive of -Warray-bounds.
