@@ -31,9 +31,16 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
   }
   if (options_.session != 0) coordinator_.Pin(options_.session);
   if (store_ == nullptr) return;
-  if (std::optional<AgentStore::Learned> learned = store_->LoadLearned()) {
+  if (std::optional<AgentStore::Learned> learned = store_->LoadLearned(&damaged_slot_)) {
     learner_.Restore(learned->memory);
     last_report_ = std::move(learned->report);
+    if (!damaged_slot_.path.empty()) {
+      const int n = learned->memory.completed_repetitions;
+      resume_note_ = damaged_slot_.path + " is damaged (" + damaged_slot_.problem +
+                     "): resuming from the other memory slot, " + std::to_string(n) +
+                     " repetition" + (n == 1 ? "" : "s") + " learned (if the damaged slot held "
+                     "a newer one, that one is lost)";
+    }
   }
   const int next = learner_.next_repetition();
   if (std::optional<AgentStore::Outputs> saved = store_->LoadOutputs()) {
@@ -130,7 +137,7 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
     return;
   }
   const int next = learner_.next_repetition();
-  const bool replayed = options_.protocol.mode == ProtocolMode::kRealtime && Replays(message.rep);
+  const bool replayed = options_.protocol.mode != ProtocolMode::kBatch && Replays(message.rep);
   if (message.rep < next && !replayed) {
     ++ignored_.stale;
     return;
@@ -163,12 +170,20 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
     ++ignored_.out_of_range;  // a batch plant sends no per-sample outputs
     return;
   }
+  const double y = SelectOutput(JointMeasurement{message.position, message.velocity}, output_);
+  if (replayed) {
+    // The plant runs the repetition we learned last again: every process was restarted after
+    // we learned it but before the coordinator's journal held it. It gets what it got the first
+    // time (the saved report's input, then the ack), so that every agent can end it again.
+    ++(y == last_report_->output(k) ? ignored_.duplicate : ignored_.conflicting);
+    SendInput(message.rep, k, k < steps_ ? last_report_->input(k) : 0.0, false, message.nonce);
+    return;
+  }
   if (!has_outputs_before(k)) {
     ++restart_requests_;
     SendInput(message.rep, k, 0.0, /*restart=*/true, message.nonce);
     return;
   }
-  const double y = SelectOutput(JointMeasurement{message.position, message.velocity}, output_);
   if (recorded_[k]) {
     // A retransmission, or the plant running the repetition again for another agent: either
     // way the same value (the plant is deterministic). A different one is a forgery or a
@@ -303,8 +318,12 @@ void AgentEndpoint::CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now) {
        (learned == 1 ? "" : "s") + ": " +
        (coordinator_rep < next ? "it is another run's memory; give a fresh --memory folder "
                                  "(or delete " + where + ")"
-                               : "it lost what it learned (restarted without its --memory "
-                                 "folder?); restart the run"));
+        : !damaged_slot_.path.empty()
+            ? "it lost what it learned since: its newest memory slot " + damaged_slot_.path +
+                  " is damaged (" + damaged_slot_.problem + ") and the older slot was loaded; "
+                  "the run cannot go on without it: start it afresh (fresh --memory and --out)"
+            : "it lost what it learned (restarted without its --memory folder?); restart the "
+              "run"));
 }
 
 bool AgentEndpoint::has_outputs_before(int k) const {
@@ -343,7 +362,7 @@ void AgentEndpoint::SendInput(int rep, int step, double u, bool restart, std::in
 
 bool AgentEndpoint::Replays(int rep) const {
   return rep == learner_.next_repetition() - 1 && last_report_ && last_report_->rep == rep &&
-         last_report_->input.size() == steps_;
+         last_report_->input.size() == steps_ && last_report_->output.size() == steps_ + 1;
 }
 
 void AgentEndpoint::SendTable(int rep, const Eigen::VectorXd& u) {

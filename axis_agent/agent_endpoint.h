@@ -40,6 +40,11 @@ namespace dlc {
 ///   END(n) with y(0..p) recorded: FinishRepetition (learn once), save the report, then the
 ///        memory (atomically), publish AXIS<i>_REPORT(n); n becomes n+1.
 ///   END(n-1) (a repeated END, also after a restart): publish the saved report again.
+///   AXIS<i>_OUTPUT(n-1, k): the plant runs the repetition this agent learned last again
+///        (every process was killed after the agents learned it, before the coordinator's
+///        journal held it, so the coordinator resumes at it): answered with the saved report's
+///        u(k), at k = p with an ack, nothing recorded (the same y(k): duplicate; another:
+///        conflicting); END(n-1) then gets the saved report, so the run resumes unchanged.
 ///   STOP: stopped().
 /// Everything else (another session, j < n stale, j > n out of range, k outside 0..p) is
 /// ignored and counted.
@@ -103,6 +108,10 @@ class AgentEndpoint {
   const IgnoredMessages& ignored() const { return ignored_; }
   int64_t restart_requests() const { return restart_requests_; }
   std::string Summary() const;
+  /// One line for the log at start, empty when there is nothing to say: the store's newest
+  /// memory slot was damaged and the agent resumed from the older one (AgentStore::Learned::
+  /// passed_over). A memory that then does not fit the run fails naming that slot.
+  const std::string& resume_note() const { return resume_note_; }
 
  private:
   bool has_outputs_before(int k) const;
@@ -120,8 +129,9 @@ class AgentEndpoint {
   void SendInput(int rep, int step, double u, bool restart, std::int64_t answers);
   // u(0..p-1) of repetition `rep`.
   void SendTable(int rep, const Eigen::VectorXd& u);
-  // True when `rep` is the repetition this agent last learned from a played history (realtime,
-  // batch), which a restarted plant plays again: it answers from that report's applied input.
+  // True when `rep` is the repetition this agent learned last, which a restarted plant plays
+  // (realtime, batch) or a resumed coordinator runs (lock-step) again: it answers from that
+  // report's (applied) input.
   bool Replays(int rep) const;
   // The record of repetition `rep`'s y(0..p) (and applied input) is on disk: acknowledge it.
   void SaveOutputsThenAck(int rep, std::int64_t answers);
@@ -147,6 +157,8 @@ class AgentEndpoint {
   std::optional<TimePoint> unfit_since_;  // first START since then that the memory cannot fit
   TimePoint plant_heard_;          // last useful output, or when rep n was started
 
+  AgentStore::DamagedSlot damaged_slot_;  // passed over on load (path empty: none)
+  std::string resume_note_;
   bool stopped_ = false;
   std::string failure_;
   IgnoredMessages ignored_;

@@ -43,9 +43,10 @@ AgentFileReader::ErrorFactory DamagedFile(const std::string& path) {
 }
 
 // The newest record of `file` as an AgentFileReader: nullopt when there is none. Every problem
-// names the slot files and the fix.
+// names the slot files and the fix. `passed_over` (when given): the record's damaged other slot.
 std::optional<AgentFileReader> OpenRecord(SlottedFile& file, const char* format, int version,
-                                          const char* kind) {
+                                          const char* kind,
+                                          AgentStore::DamagedSlot* passed_over = nullptr) {
   std::optional<SlottedFile::Record> record;
   try {
     record = file.Load();
@@ -53,6 +54,9 @@ std::optional<AgentFileReader> OpenRecord(SlottedFile& file, const char* format,
     throw Damaged(e.path(), e.problem());
   }
   if (!record) return std::nullopt;
+  if (passed_over != nullptr) {
+    *passed_over = {record->passed_over, record->passed_over_problem};
+  }
   return AgentFileReader::FromCheckedLines(std::move(record->body), format, version, kind,
                                            DamagedFile(record->path));
 }
@@ -87,9 +91,9 @@ void AgentStore::RefuseOlderFiles(const std::vector<std::string>& suffixes) cons
   }
 }
 
-std::optional<AgentStore::Learned> AgentStore::LoadLearned() const {
-  std::optional<AgentFileReader> file =
-      OpenRecord(learned_, kLearnedFormat, kLearnedVersion, "axis learned state");
+std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_over) const {
+  std::optional<AgentFileReader> file = OpenRecord(learned_, kLearnedFormat, kLearnedVersion,
+                                                   "axis learned state", passed_over);
   if (!file) {
     // Memory and report apart (.memory, .report), then in one file written whole (.learned).
     RefuseOlderFiles({".memory", ".report", ".learned"});

@@ -42,6 +42,12 @@ class AgentStore {
   /// `syncs`: how writes are made durable (a test or a benchmark counts them).
   AgentStore(std::string dir, int axis, const SyncCalls& syncs = SystemSyncCalls());
 
+  /// A slot file passed over on load, and what is wrong with it; path empty: none.
+  struct DamagedSlot {
+    std::string path;
+    std::string problem;
+  };
+
   /// What the agent has learned: its memory after repetition j and j's report.
   struct Learned {
     AxisMemory memory;
@@ -50,7 +56,9 @@ class AgentStore {
 
   /// Nothing when the agent has learned nothing yet (no file). Load and Save are const: they
   /// change the files, not what the store is (its records remember which slot is newest).
-  std::optional<Learned> LoadLearned() const;
+  /// `passed_over` (when given) is set to the other slot when it is damaged (SlottedFile::
+  /// Record::passed_over): what was loaded is the older record if that slot held a newer one.
+  std::optional<Learned> LoadLearned(DamagedSlot* passed_over = nullptr) const;
   /// Precondition: learned.report.rep == learned.memory.completed_repetitions (checked:
   /// std::invalid_argument).
   void SaveLearned(const Learned& learned) const;

@@ -102,6 +102,9 @@ int Main(int argc, char** argv) {
               << ", next repetition " << endpoint.learner().next_repetition()
               << (memory_dir.empty() ? std::string(", no --memory") : ", memory " + memory_dir)
               << ", LCM " << bus.url() << '\n';
+    if (!endpoint.resume_note().empty()) {
+      std::cerr << who << ": " << endpoint.resume_note() << '\n';
+    }
     const bool interrupted = driver.Run();
     return ReportEndOfRun(who, bus, endpoint.Summary(), interrupted, endpoint.failure());
   });

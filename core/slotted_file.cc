@@ -112,7 +112,13 @@ std::optional<SlottedFile::Record> SlottedFile::Load() {
     throw DurableFileError(path_, "neither slot holds a complete record (" + problems + ")");
   }
   Slot& newest = scan.slots[scan.newest];
-  return Record{newest.sequence, std::move(newest.body), slot_paths_[scan.newest]};
+  const int other = 1 - scan.newest;
+  Record record{newest.sequence, std::move(newest.body), slot_paths_[scan.newest], {}, {}};
+  if (scan.slots[other].exists && !scan.slots[other].complete) {
+    record.passed_over = slot_paths_[other];
+    record.passed_over_problem = scan.slots[other].problem;
+  }
+  return record;
 }
 
 void SlottedFile::Write(std::string_view body) {

@@ -38,6 +38,10 @@ class SlottedFile {
     std::uint64_t sequence = 0;
     std::string body;  ///< the bytes given to Write()
     std::string path;  ///< the slot it was read from
+    /// The other slot when it exists but is damaged (torn by a crash or a full disk mid-write,
+    /// or corrupt), and what is wrong with it: it may have held a newer record. Empty otherwise.
+    std::string passed_over;
+    std::string passed_over_problem;
   };
 
   /// `path` names the record; its slots are `path` + ".a" and ".b". Nothing is read yet.
@@ -48,7 +52,8 @@ class SlottedFile {
   SlottedFile& operator=(SlottedFile&&) = default;
 
   /// The newest complete record; nullopt when neither slot exists. A damaged slot (torn,
-  /// truncated, corrupt, not a slot) is passed over when the other is complete. Throws
+  /// truncated, corrupt, not a slot) is passed over when the other is complete, and named in
+  /// Record::passed_over (the caller says so: it may have been the newer one). Throws
   /// DurableFileError (path(), naming each slot and its problem) when a slot exists but neither
   /// is complete, or when both are complete with the same sequence (no newest: two writers).
   std::optional<Record> Load();

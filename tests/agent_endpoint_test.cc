@@ -3,6 +3,7 @@
 #include "axis_agent/agent_endpoint.h"
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -160,10 +161,13 @@ TEST_F(AgentEndpointTest, ForeignSessionAndStaleRepetitionsAreIgnoredAndCounted)
 
   Feed(*agent, 1, 0, p_);
   agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  Feed(*agent, 2, 0, p_);
+  agent->OnRepetition(Repetition(2, repetition_t::END), t0_);
   const size_t inputs = outbox.inputs.size();
-  agent->OnOutput(Output(1, 4), t0_);   // rep 1 is learned: stale
-  agent->OnOutput(Output(3, 0), t0_);   // rep 3 cannot run before 2
-  axis_output_t beyond = Output(2, p_ + 1);
+  // Reps 1 and 2 are learned (rep 2, the last, would be a re-run: ALearnedRepetitionRunAgain...).
+  agent->OnOutput(Output(1, 4), t0_);   // stale
+  agent->OnOutput(Output(4, 0), t0_);   // rep 4 cannot run before 3
+  axis_output_t beyond = Output(3, p_ + 1);
   agent->OnOutput(beyond, t0_);
   EXPECT_EQ(outbox.inputs.size(), inputs);
   EXPECT_EQ(agent->ignored().stale, 1);
@@ -252,6 +256,95 @@ TEST_F(AgentEndpointTest, RestartedAfterLearningItAnswersARepeatedEndWithTheSame
   ASSERT_EQ(outbox.reports.size(), 1u);
   ExpectSame(outbox.reports[0], truth);
   EXPECT_EQ(agent->learner().memory().completed_repetitions, 1);
+}
+
+// Every process killed after the agents learned rep 2, before the coordinator's journal held
+// it: the resumed coordinator runs rep 2 again. The restarted agent answers with the input it
+// applied the first time (not its memory's, rep 3's), acks, and answers END(2) with its saved
+// report; it learns nothing twice, and rep 3 goes on as without the kill.
+TEST_F(AgentEndpointTest, ALearnedRepetitionRunAgainIsAnsweredWithWhatItApplied) {
+  const std::vector<AxisRepetitionReport> truth = Truth(3);
+  AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    LearnRepetitions(*agent, 2);
+  }
+  RecordingOutbox outbox;
+  AgentStore restarted_store(dir_.string(), kAxis);
+  auto agent = NewAgent(outbox, &restarted_store);
+  ASSERT_EQ(agent->learner().next_repetition(), 3);
+  agent->OnRepetition(Repetition(2, repetition_t::START), t0_);
+  Feed(*agent, 2, 0, p_);
+  ASSERT_EQ(outbox.inputs.size(), static_cast<size_t>(p_ + 1));
+  for (int k = 0; k < p_; ++k) {
+    EXPECT_EQ(outbox.inputs[k].rep, 2);
+    EXPECT_EQ(outbox.inputs[k].step, k);
+    EXPECT_EQ(outbox.inputs[k].u, truth[1].input(k)) << k;
+    EXPECT_NE(outbox.inputs[k].u, truth[2].input(k)) << "not the memory's next input";
+    EXPECT_EQ(outbox.inputs[k].restart, 0);
+    EXPECT_EQ(outbox.inputs[k].answers, Output(2, k).nonce);
+  }
+  EXPECT_EQ(outbox.inputs[p_].step, p_) << "the ack: the plant may report DONE(2)";
+  EXPECT_EQ(agent->ignored().duplicate, p_ + 1) << "the same samples as the first time";
+  EXPECT_EQ(agent->ignored().stale, 1) << "START(2) only: the agent is past it";
+  agent->OnRepetition(Repetition(2, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  ExpectSame(outbox.reports[0], truth[1]);
+  EXPECT_EQ(agent->learner().memory().completed_repetitions, 2);
+  EXPECT_TRUE(agent->failure().empty()) << agent->failure();
+
+  // Another sample than the first time is a conflict, and changes nothing.
+  axis_output_t other = Output(2, 3);
+  other.position += 1.0;
+  agent->OnOutput(other, t0_);
+  EXPECT_EQ(agent->ignored().conflicting, 1);
+  EXPECT_EQ(outbox.inputs.back().u, truth[1].input(3));
+
+  outbox.inputs.clear();
+  agent->OnRepetition(Repetition(3, repetition_t::START), t0_);
+  Feed(*agent, 3, 0, p_);
+  for (int k = 0; k < p_; ++k) EXPECT_EQ(outbox.inputs[k].u, truth[2].input(k)) << k;
+  agent->OnRepetition(Repetition(3, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 2u);
+  ExpectSame(outbox.reports[1], truth[2]);
+}
+
+// The newest memory slot damaged (a torn write, a bad disk): the agent resumes from the older
+// slot and says so in one line; when the run is beyond what that slot learned, its failure
+// names the damaged slot file instead of guessing at a missing --memory folder.
+TEST_F(AgentEndpointTest, ADamagedNewestMemorySlotIsNamedOnResumeAndWhenTheRunIsAhead) {
+  {
+    AgentStore store(dir_.string(), kAxis);
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    LearnRepetitions(*agent, 3);  // learned: 1 in slot a, 2 in b, 3 in a
+  }
+  const std::string slot = (dir_ / ("axis" + std::to_string(kAxis) + ".learned.a")).string();
+  std::filesystem::resize_file(slot, std::filesystem::file_size(slot) / 2);  // torn
+  AgentStore store(dir_.string(), kAxis);
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, &store);
+  EXPECT_EQ(agent->learner().next_repetition(), 3) << "rep 2's memory, from slot b";
+  EXPECT_EQ(agent->resume_note(),
+            slot + " is damaged (truncated: missing the final 'end' line): resuming from the "
+                   "other memory slot, 2 repetitions learned (if the damaged slot held a newer "
+                   "one, that one is lost)");
+  agent->OnRepetition(Repetition(4, repetition_t::START), t0_);
+  agent->OnRepetition(Repetition(4, repetition_t::START), t0_ + milliseconds(600));
+  EXPECT_EQ(agent->failure(),
+            "axis_agent 1: the run is at repetition 4 but this agent's memory " + dir_.string() +
+                " has learned 2 repetitions: it lost what it learned since: its newest memory "
+                "slot " + slot + " is damaged (truncated: missing the final 'end' line) and the "
+                "older slot was loaded; the run cannot go on without it: start it afresh (fresh "
+                "--memory and --out)");
+
+  // Intact slots: nothing to say.
+  RecordingOutbox fresh_outbox;
+  const test::FreshDir fresh_dir(test::CurrentTestName() + "_intact");
+  AgentStore intact(fresh_dir.string(), kAxis);
+  LearnRepetitions(*NewAgent(fresh_outbox, &intact), 2);
+  EXPECT_EQ(NewAgent(fresh_outbox, &intact)->resume_note(), "");
 }
 
 TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearError) {

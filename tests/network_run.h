@@ -7,7 +7,12 @@
 // its AgentStore, the coordinator from its RunJournal). Shared by the protocol
 // tests of every mode.
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <filesystem>
 #include <initializer_list>
 #include <memory>
 #include <random>
@@ -22,6 +27,7 @@
 #include "coordinator/repetition_coordinator.h"
 #include "coordinator/run_journal.h"
 #include "coordinator/run_record.h"
+#include "core/durable_file.h"
 #include "plant_server/plant_endpoint.h"
 #include "plant_server/plant_registry.h"
 #include "protocol/outboxes.h"
@@ -90,14 +96,20 @@ struct PlantProcess {
 /// like it, recording each repetition in its RunJournal at `journal_path` before the next one
 /// starts. Destroying it is a SIGKILL; a new one resumes from the journal.
 struct CoordinatorProcess {
+  /// While `*journal_disk_full` (when given) holds, appending to the journal throws
+  /// DurableFileError as RunJournal::Append does on a full disk, and nothing is appended; the
+  /// exception leaves the network's Run (the process dies of it, as coordinator's main does).
   CoordinatorProcess(InMemoryNetwork& net, const Scenario& scenario,
-                     const std::string& journal_path)
+                     const std::string& journal_path, const bool* journal_disk_full = nullptr)
       : bus(net, "coordinator"),
         outbox(bus),
         driver(bus),
         journal(journal_path, RunOf(scenario)),
         endpoint(journal.run(), outbox, RepetitionCoordinator::Options{},
-                 [this](const std::vector<AxisRepetitionReport>& reports) {
+                 [this, journal_disk_full](const std::vector<AxisRepetitionReport>& reports) {
+                   if (journal_disk_full != nullptr && *journal_disk_full) {
+                     throw DurableFileError(journal.path(), "write failed: No space left on device");
+                   }
                    journal.Append(reports);
                  },
                  bus.Now(), journal.TakeRecorded()) {
@@ -129,8 +141,112 @@ struct PlantCounts {
   uint64_t steps_timed = 0;
 };
 
-/// The process RunOverNetwork kills.
-enum class Victim { kLastAgent, kPlant, kCoordinator };
+/// The process RunOverNetwork kills; kEverything: all of them at once.
+enum class Victim { kLastAgent, kPlant, kCoordinator, kEverything };
+
+/// The processes of one run over an InMemoryNetwork, started as a run's are (the plant, the
+/// agents, then the coordinator), each of which can be killed (destroyed: a SIGKILL, only what
+/// it saved remains) and started again with the same arguments: an agent from its --memory
+/// folder (`dir`, read afresh by a new AgentStore), the coordinator from its journal in `dir`,
+/// the plant from nothing. A full disk can be simulated for the journal (journal_disk_full) and
+/// for each agent's memory (memory_disk_full[axis]: every sync fails with ENOSPC and the slot
+/// being written is left torn, as a write that ran out of space leaves it).
+/// Precondition: `net`, `scenario` and `dir` outlive it.
+class NetworkProcesses {
+ public:
+  NetworkProcesses(InMemoryNetwork& net, const Scenario& scenario, const std::string& dir)
+      : memory_disk_full(scenario.num_axes(), false),
+        agents(scenario.num_axes()),
+        net_(net),
+        scenario_(scenario),
+        dir_(dir),
+        journal_path_((std::filesystem::path(dir) / RunJournal::kFileName).string()),
+        stores_(scenario.num_axes()) {
+    Start(Victim::kEverything);
+  }
+  ~NetworkProcesses() { Kill(Victim::kEverything); }  // the agents before their stores
+  NetworkProcesses(const NetworkProcesses&) = delete;
+  NetworkProcesses& operator=(const NetworkProcesses&) = delete;
+
+  bool IsUp(Victim victim) const {
+    switch (victim) {
+      case Victim::kLastAgent: return agents.back() != nullptr;
+      case Victim::kPlant: return plant != nullptr;
+      case Victim::kCoordinator: return coordinator != nullptr;
+      case Victim::kEverything: break;
+    }
+    return plant && coordinator &&
+           std::all_of(agents.begin(), agents.end(), [](const auto& a) { return a != nullptr; });
+  }
+  void Kill(Victim victim) {
+    if (victim == Victim::kCoordinator || victim == Victim::kEverything) coordinator.reset();
+    if (victim == Victim::kLastAgent) agents.back().reset();
+    if (victim == Victim::kEverything) {
+      for (auto& agent : agents) agent.reset();
+    }
+    if (victim == Victim::kPlant || victim == Victim::kEverything) plant.reset();
+  }
+  /// Starts the victim's processes anew, as a run starts them. Precondition: they are down.
+  void Start(Victim victim) {
+    if (victim == Victim::kPlant || victim == Victim::kEverything) {
+      plant = std::make_unique<PlantProcess>(net_, scenario_);
+    }
+    if (victim == Victim::kLastAgent) StartAgent(scenario_.num_axes() - 1);
+    if (victim == Victim::kEverything) {
+      for (int i = 0; i < scenario_.num_axes(); ++i) StartAgent(i);
+    }
+    if (victim == Victim::kCoordinator || victim == Victim::kEverything) {
+      coordinator =
+          std::make_unique<CoordinatorProcess>(net_, scenario_, journal_path_, &journal_disk_full);
+    }
+  }
+  /// The coordinator has ended (or failed), or the plant has failed: the run is over.
+  bool Ended() const {
+    return (coordinator && coordinator->endpoint.finished()) ||
+           (plant && !plant->endpoint.failure().empty());
+  }
+
+  bool journal_disk_full = false;
+  std::vector<bool> memory_disk_full;  ///< by axis
+  std::unique_ptr<PlantProcess> plant;
+  std::vector<std::unique_ptr<AgentProcess>> agents;
+  std::unique_ptr<CoordinatorProcess> coordinator;
+
+ private:
+  void StartAgent(int axis) {
+    stores_[axis] = std::make_unique<AgentStore>(dir_, axis, MemorySyncs(axis));
+    agents[axis] = std::make_unique<AgentProcess>(net_, scenario_, axis, stores_[axis].get());
+  }
+  // Success, or ENOSPC while memory_disk_full[axis]; a slot overwritten in place (fdatasync)
+  // then holds nothing: a write that ran out of space leaves it torn.
+  SyncCalls MemorySyncs(int axis) {
+    // A SIGKILL (unlike a power cut) keeps what was written: no sync needed for a restart.
+    const auto call = [this, axis](bool tears) {
+      return [this, axis, tears](int fd) {
+        if (!memory_disk_full[axis]) return 0;
+        if (tears && ::ftruncate(fd, 0) != 0) return -1;
+        errno = ENOSPC;
+        return -1;
+      };
+    };
+    return SyncCalls{call(false), call(true), call(false)};
+  }
+
+  InMemoryNetwork& net_;
+  const Scenario& scenario_;
+  std::string dir_;
+  std::string journal_path_;
+  std::vector<std::unique_ptr<AgentStore>> stores_;
+};
+
+/// What `coordinator` recorded of the run of `scenario`.
+inline RunRecord RecordOf(const Scenario& scenario, const RepetitionCoordinator& coordinator) {
+  RunRecord record;
+  record.sample_time = scenario.sample_time;
+  record.num_axes = scenario.num_axes();
+  record.repetitions = coordinator.repetitions();
+  return record;
+}
 
 /// Runs the endpoints, each on its own InMemoryBus, over an InMemoryNetwork that loses,
 /// duplicates and reorders (latency 10 µs to 3 ms unless `latency` says otherwise) from `seed`,
@@ -151,53 +267,25 @@ inline RunRecord RunOverNetwork(const Scenario& scenario, double drop, double du
   link.seed = seed;
   InMemoryNetwork net(link);
   std::mt19937 killer(seed + 1000);
-  const int m = scenario.num_axes();
-  const int victim_axis = m - 1;
   const FreshDir dir("lockstep_protocol_" + std::to_string(seed));
-  const std::string journal_path = (dir / RunJournal::kFileName).string();
-  std::vector<std::unique_ptr<AgentStore>> stores;
-  for (int i = 0; i < m; ++i) stores.push_back(std::make_unique<AgentStore>(dir.string(), i));
-
-  auto plant = std::make_unique<PlantProcess>(net, scenario);
-  std::vector<std::unique_ptr<AgentProcess>> agents;
-  for (int i = 0; i < m; ++i) {
-    agents.push_back(std::make_unique<AgentProcess>(net, scenario, i, stores[i].get()));
-  }
-  auto coordinator = std::make_unique<CoordinatorProcess>(net, scenario, journal_path);
+  NetworkProcesses run(net, scenario, dir.string());
 
   if (kill_probability > 0) {
     net.SetAfterEachDelivery([&] {
-      const bool up = victim == Victim::kLastAgent ? agents[victim_axis] != nullptr
-                      : victim == Victim::kPlant   ? plant != nullptr
-                                                   : coordinator != nullptr;
-      if (!up || std::uniform_real_distribution<double>(0, 1)(killer) >= kill_probability) {
+      if (!run.IsUp(victim) ||
+          std::uniform_real_distribution<double>(0, 1)(killer) >= kill_probability) {
         return;
       }
       // Killed now; up again 30 ms later with only what it saved.
-      switch (victim) {
-        case Victim::kLastAgent: agents[victim_axis].reset(); break;
-        case Victim::kPlant: plant.reset(); break;
-        case Victim::kCoordinator: coordinator.reset(); break;
-      }
+      run.Kill(victim);
       if (kills != nullptr) ++*kills;
-      net.ScheduleAt(net.now() + std::chrono::milliseconds(30), [&] {
-        switch (victim) {
-          case Victim::kLastAgent:
-            agents[victim_axis] =
-                std::make_unique<AgentProcess>(net, scenario, victim_axis, stores[victim_axis].get());
-            break;
-          case Victim::kPlant: plant = std::make_unique<PlantProcess>(net, scenario); break;
-          case Victim::kCoordinator:
-            coordinator = std::make_unique<CoordinatorProcess>(net, scenario, journal_path);
-            break;
-        }
-      });
+      net.ScheduleAt(net.now() + std::chrono::milliseconds(30), [&] { run.Start(victim); });
     });
   }
-  const auto plant_failed = [&] { return plant && !plant->endpoint.failure().empty(); };
-  net.RunUntil([&] { return (coordinator && coordinator->endpoint.finished()) || plant_failed(); },
-               10000000);
+  net.RunUntil([&] { return run.Ended(); }, 10000000);
   net.SetAfterEachDelivery({});
+  const std::unique_ptr<PlantProcess>& plant = run.plant;
+  const std::unique_ptr<CoordinatorProcess>& coordinator = run.coordinator;
   if (plant) {
     EXPECT_TRUE(plant->endpoint.failure().empty()) << plant->endpoint.failure();
   }
@@ -215,11 +303,7 @@ inline RunRecord RunOverNetwork(const Scenario& scenario, double drop, double du
     *plant_counts = {plant->endpoint.misses(), plant->endpoint.retransmissions(),
                      plant->endpoint.timing().count()};
   }
-  RunRecord record;
-  record.sample_time = scenario.sample_time;
-  record.num_axes = m;
-  record.repetitions = coordinator->endpoint.repetitions();
-  return record;
+  return RecordOf(scenario, coordinator->endpoint);
 }
 
 inline void ExpectSameRecord(const RunRecord& got, const RunRecord& want) {

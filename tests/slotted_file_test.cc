@@ -143,6 +143,11 @@ TEST_F(SlottedFileTest, ATornNewestSlotGivesTheRecordBefore) {
     ASSERT_TRUE(loaded.has_value()) << what;
     EXPECT_EQ(loaded->body, Body(2)) << what;
     EXPECT_EQ(loaded->sequence, 2u) << what;
+    // A damaged slot is named, for the caller to say it resumed from the other record; one
+    // still intact (cut before the new record's first differing byte) is not damaged.
+    const bool intact = VerifyChecksum(text).problem.empty();
+    EXPECT_EQ(loaded->passed_over, intact ? "" : a()) << what;
+    EXPECT_EQ(loaded->passed_over_problem.empty(), intact) << what;
   }
   // The next write goes over the torn slot, never over b (the only complete record).
   SlottedFile restarted(path());
@@ -156,10 +161,16 @@ TEST_F(SlottedFileTest, ADamagedOlderSlotIsPassedOver) {
   SlottedFile file(path());
   file.Write(Body(1));
   file.Write(Body(2));
+  EXPECT_EQ(LoadAfresh()->passed_over, "") << "both slots intact: nothing passed over";
   Write(a(), "garbage\n");
   EXPECT_EQ(LoadAfresh()->body, Body(2));
+  EXPECT_EQ(LoadAfresh()->passed_over, a());
+  EXPECT_THAT(LoadAfresh()->passed_over_problem, HasSubstr("truncated"));
   Write(a(), WithChecksum("dlc-axis-learned 1\n"));  // complete, but not a slot
   EXPECT_EQ(LoadAfresh()->body, Body(2));
+  EXPECT_EQ(LoadAfresh()->passed_over_problem, "not a slot file (first line is not 'dlc-slot 1')");
+  std::filesystem::remove(a());
+  EXPECT_EQ(LoadAfresh()->passed_over, "") << "an absent slot is not a damaged one";
 }
 
 TEST_F(SlottedFileTest, NoCompleteSlotIsAnErrorNamingEachSlot) {

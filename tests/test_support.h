@@ -37,9 +37,10 @@ inline double FromBits(uint64_t bits) {
 
 class FreshDir {
  public:
-  explicit FreshDir(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() /
-              ("dlc_test_" + std::to_string(::getpid()) + "_" + name)) {
+  /// An empty folder `name` (made unique to this process) in `parent`, removed at the end.
+  explicit FreshDir(const std::string& name,
+                    const std::filesystem::path& parent = std::filesystem::temp_directory_path())
+      : path_(parent / ("dlc_test_" + std::to_string(::getpid()) + "_" + name)) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

@@ -105,6 +105,17 @@ dlc_add_integration_test(NAME coordinator_restart_resumes
 dlc_add_integration_test(NAME coordinator_restart_resumes_batch
                          COMMAND process_restart_resumes.sh coordinator batch
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# A journal or agent memory write refused mid-run (a full disk), then every process started
+# again: simulate's results; the journal case is the window "agents ahead of the journal".
+dlc_add_integration_test(NAME journal_write_failure_resumes
+                         COMMAND write_failure_resumes.sh journal
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME journal_write_failure_resumes_batch
+                         COMMAND write_failure_resumes.sh journal batch
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME memory_write_failure_resumes
+                         COMMAND write_failure_resumes.sh memory
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME lossy_lockstep_matches_simulate
                          COMMAND lossy_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
