@@ -214,6 +214,7 @@ class NetworkProcesses {
 
  private:
   void StartAgent(int axis) {
+    stores_[axis].reset();  // one store per folder and axis at a time
     stores_[axis] = std::make_unique<AgentStore>(dir_, axis, MemorySyncs(axis));
     agents[axis] = std::make_unique<AgentProcess>(net_, scenario_, axis, stores_[axis].get());
   }
