@@ -126,6 +126,10 @@ dlc_add_integration_test(NAME journal_write_failure_resumes_batch
 dlc_add_integration_test(NAME memory_write_failure_resumes
                          COMMAND write_failure_resumes.sh memory
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# A damaged newest memory slot: the restarted agent names it and the slot it resumed from.
+dlc_add_integration_test(NAME damaged_memory_slot_is_named
+                         COMMAND damaged_memory_slot_is_named.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME lossy_lockstep_matches_simulate
                          COMMAND lossy_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
