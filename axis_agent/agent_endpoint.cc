@@ -8,6 +8,7 @@
 
 #include "protocol/protocol_mode_wire.h"
 #include "protocol/report_message.h"
+#include "core/run_limits.h"
 #include "core/text_format.h"
 #include "protocol/channels.h"
 
@@ -72,6 +73,11 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
              " s in " + ToString(options_.protocol.mode) +
              " mode: give every process the files of one dlc split (or the same scenario and "
              "--set options)");
+        return;
+      }
+      if (!diverged_.empty() && message.rep == next) {
+        // The coordinator took our last report, but the input it would play is not a number.
+        Fail("stopped at " + diverged_);
         return;
       }
       if (message.rep != coordinator_start_rep_) {
@@ -323,6 +329,12 @@ void AgentEndpoint::Learn() {
   // Memory and report in one durable write: a memory that says "learned from j" always has
   // j's report beside it.
   if (store_ != nullptr) store_->SaveLearned({learner_.memory(), report});
+  // Learning that ran past what a double holds: said at once in the report (the coordinator
+  // stops the run on it) or, when only the next input overflowed, when the run goes on.
+  diverged_ = NonFiniteIn({report});
+  if (diverged_.empty()) {
+    diverged_ = NonFiniteNextInput(report.rep, report.axis, learner_.memory().input);
+  }
   last_report_ = std::move(report);
   std::fill(recorded_.begin(), recorded_.end(), false);
 }

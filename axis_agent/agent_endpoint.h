@@ -95,6 +95,11 @@ class AgentEndpoint {
   TimePoint next_deadline() const;
 
   bool stopped() const { return stopped_; }
+  /// Why this agent's learning diverged (NonFiniteIn, NonFiniteNextInput of its last
+  /// repetition), or empty. A report with a number that is not finite is still sent: the
+  /// coordinator stops the run on it; an input that is not finite ends the agent (failure())
+  /// at the START of the repetition that would play it.
+  const std::string& diverged() const { return diverged_; }
   const std::string& failure() const { return failure_; }
   bool finished() const { return stopped_ || !failure_.empty(); }
 
@@ -148,6 +153,7 @@ class AgentEndpoint {
   TimePoint plant_heard_;          // last useful output, or when rep n was started
 
   bool stopped_ = false;
+  std::string diverged_;
   std::string failure_;
   IgnoredMessages ignored_;
   int64_t restart_requests_ = 0;

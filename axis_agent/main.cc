@@ -103,6 +103,9 @@ int Main(int argc, char** argv) {
               << (memory_dir.empty() ? std::string(", no --memory") : ", memory " + memory_dir)
               << ", LCM " << bus.url() << '\n';
     const bool interrupted = driver.Run();
+    if (endpoint.failure().empty() && !endpoint.diverged().empty()) {
+      std::cerr << who << ": stopped at " << endpoint.diverged() << '\n';
+    }
     return ReportEndOfRun(who, bus, endpoint.Summary(), interrupted, endpoint.failure());
   });
 }

@@ -27,6 +27,10 @@ struct SecondOrder {
 };
 constexpr SecondOrder kSecondOrder[] = {{1.0, -0.25, 0.25}, {0.8, -0.16, 0.36}, {1.2, -0.36, 0.16}};
 
+// limits of the generated chain (see ChainScenario).
+constexpr double kMaxError = 1000.0;
+constexpr double kMaxInput = 1e6;
+
 // A number written as the shortest text that reads back as exactly that double.
 YAML::Node Number(double value) { return YAML::Node(FormatShortest(value)); }
 
@@ -145,6 +149,13 @@ YAML::Node ChainScenario(const ChainScenarioOptions& options) {
   scenario["plant"] = plant;
   scenario["axes"] = axes;
   scenario["learning"] = learning;
+  // Where a runaway run stops (exit 1) instead of overflowing: a thousand times the
+  // trajectories' amplitude (1), far above this chain's converging runs (max|e| below 10).
+  YAML::Node limits(YAML::NodeType::Map);
+  limits["max_error"] = Number(kMaxError);
+  limits["max_input"] = Number(kMaxInput);
+  limits.SetStyle(YAML::EmitterStyle::Flow);
+  scenario["limits"] = limits;
   YAML::Node plots(YAML::NodeType::Map);
   plots["repetitions"] = Row({1, 2, 5, 10});
   plots["repetitions"].push_back("last");

@@ -33,8 +33,9 @@ struct ChainScenarioOptions {
 /// A has its poles inside the unit circle and the coupling is strictly upstream (block upper
 /// triangular), so the plant is stable for any coupling; each C_iB_i is non-zero and the learning
 /// law is lower triangular, so the lifted E has spectral radius |λ| < 1: learning converges
-/// (paper Result 1) however many axes there are. Throws std::invalid_argument naming the option
-/// and the fix for options outside their ranges.
+/// (paper Result 1) however many axes there are. It carries limits (max_error 1000, max_input
+/// 1e6) where a run whose learning runs away (an edited gain) stops. Throws
+/// std::invalid_argument naming the option and the fix for options outside their ranges.
 YAML::Node ChainScenario(const ChainScenarioOptions& options);
 
 /// ChainScenario() as the text of a scenario file, headed by a comment with the command line

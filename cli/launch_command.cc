@@ -61,8 +61,12 @@ int RunLaunch(const LaunchOptions& options) {
   const std::string& lcm_url = options.lcm_url;
   // Every process gets only its own file of the split, as on separate machines: the agents
   // their own axis and C_i B_i (which only the plant knows), the coordinator p, T and counts.
-  const Scenario resolved =
-      PrepareStudy(LoadScenario(options.scenario_path, options.overrides)).scenario;
+  const PreparedStudy study = PrepareStudy(LoadScenario(options.scenario_path, options.overrides));
+  const Scenario& resolved = study.scenario;
+  // The guard, before any process starts; the coordinator gets it in its file.
+  const LearningForecast forecast = ForecastStudy(resolved, *study.plant);
+  std::cout << ForecastLine(forecast) << std::endl;
+  if (forecast.diverges()) std::cerr << "dlc launch: " << ForecastWarning(forecast) << std::endl;
 
   // Multicast needs a multicast route; without one, keep the run inside a private namespace.
   if (IsMulticastUrl(lcm_url) && !InsidePrivateNetworkNamespace() && !HasMulticastRoute()) {
@@ -115,7 +119,8 @@ int RunLaunch(const LaunchOptions& options) {
   fs::create_directories(memory);
   fs::create_directories(logs);
   const SplitFiles split =
-      WriteSplit(options.scenario_path, options.overrides, resolved, (out / "config").string());
+      WriteSplit(options.scenario_path, options.overrides, resolved, (out / "config").string(),
+                 forecast);
 
   // The run's session, given to every process up front: nothing of another session, not even a
   // message heard before the coordinator's first START, can open the run.

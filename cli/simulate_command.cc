@@ -5,7 +5,10 @@
 #include <stdexcept>
 
 #include "cli/study.h"
+#include "core/learning_forecast.h"
 #include "core/process_config.h"
+#include "core/run_limits.h"
+#include "core/scenario_readers.h"
 
 namespace dlc {
 
@@ -20,10 +23,23 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                  "late, so this is the run without a single miss\n";
   }
 
+  {
+    // The guard: what the lifted analysis predicts, before the first repetition.
+    const PreparedStudy study = PrepareStudy(scenario);
+    const LearningForecast forecast = ForecastStudy(study.scenario, *study.plant);
+    std::cout << ForecastLine(forecast) << std::endl;
+    if (forecast.diverges()) std::cerr << "dlc simulate: " << ForecastWarning(forecast) << std::endl;
+  }
+
   const RunRecord record =
       RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {
         std::cout << ProgressLine(reports, scenario.repetitions) << std::endl;
       });
+  if (!record.repetitions.empty()) {
+    const std::string early =
+        StoppedAtTolerance(record.repetitions.back(), scenario.repetitions, scenario.tolerance);
+    if (!early.empty()) std::cout << "dlc simulate: " << early << std::endl;
+  }
 
   const std::filesystem::path dir(out_dir);
   const std::string errors = (dir / "errors.csv").string();
@@ -37,7 +53,9 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                              " repetitions done are in errors.csv and history.csv)");
   }
   if (!plots) return;
-  for (const std::string& plot : WritePlots(record, scenario.plot_repetitions, out_dir,
+  const std::vector<int> plotted = PlotRepetitionsOfRun(
+      scenario.plot_repetitions, scenario.repetitions, static_cast<int>(record.repetitions.size()));
+  for (const std::string& plot : WritePlots(record, plotted, out_dir,
                                             StudyTitle(scenario.name, overrides),
                                             scenario.plot_format)) {
     std::cout << "wrote " << plot << "\n";

@@ -10,9 +10,11 @@ namespace dlc {
 void RunSplit(const std::string& scenario_path, const std::vector<std::string>& overrides,
               const std::string& out_dir) {
   // The agents' C_i B_i come from the plant's sampled model: resolved here, once.
-  const Scenario resolved =
-      PrepareStudy(LoadScenario(scenario_path, overrides), RefuseUnstable::kNever).scenario;
-  const SplitFiles files = WriteSplit(scenario_path, overrides, resolved, out_dir);
+  const PreparedStudy study =
+      PrepareStudy(LoadScenario(scenario_path, overrides), RefuseUnstable::kNever);
+  // The coordinator, which knows nothing of the plant, gets the guard's lines in its file.
+  const SplitFiles files = WriteSplit(scenario_path, overrides, study.scenario, out_dir,
+                                      ForecastStudy(study.scenario, *study.plant));
   std::cout << "wrote " << files.plant << "  (plant_server --config " << files.plant << ")\n";
   for (std::size_t i = 0; i < files.axes.size(); ++i) {
     std::cout << "wrote " << files.axes[i] << "  (axis_agent --config " << files.axes[i]

@@ -8,6 +8,7 @@
 #include "axis_agent/axis_learner.h"
 #include "axis_agent/learning_law.h"
 #include "core/matrix_free_lifted.h"
+#include "core/text_format.h"
 
 namespace dlc {
 
@@ -65,6 +66,58 @@ LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant,
   return AnalyzeLifted(model, learning);
 }
 
+namespace {
+
+std::string AxisKey(int axis, const std::string& field) {
+  return "axes." + std::to_string(axis) + "." + field;
+}
+
+// What learning axis `axis` alone needs: |1 - C_iB_i φ| < 1, the gain between 0 and 2/C_iB_i.
+LearningKey AxisLearningKey(const Scenario& scenario, int axis, double plant_influence) {
+  const AxisSpec& spec = scenario.axes[axis];
+  const std::string i = std::to_string(axis);
+  const std::string cb = "C_" + i + "B_" + i;
+  const std::string cb_is = cb + " = " + FormatNumber(plant_influence, 4) + " at the first step";
+  if (scenario.learning.rule == LearningRule::kMatrix) {
+    return {AxisKey(axis, spec.learning_matrix ? "learning_matrix" : "learning_column"),
+            "make |1 - " + cb + "(k) L_" + i + "(k,k)| < 1 at every step (" + cb_is + ")"};
+  }
+  if (spec.gain) {
+    return {AxisKey(axis, "gain"),
+            "choose " + AxisKey(axis, "gain") + " between 0 and 2/" + cb + " = " +
+                FormatNumber(2.0 / plant_influence, 4) + " (" + cb_is + "), or leave it out for (1 - "
+                "learning.eigenvalue)/" + cb};
+  }
+  if (spec.input_influence && *spec.input_influence != plant_influence) {
+    return {AxisKey(axis, "input_influence"),
+            "leave " + AxisKey(axis, "input_influence") + " out, or give the plant's (" + cb_is +
+                ", not " + FormatNumber(*spec.input_influence, 4) + ")"};
+  }
+  return {"learning.eigenvalue", "choose an eigenvalue with |λ| < 1 (the gain is (1 - λ)/" + cb +
+                                     ")"};
+}
+
+}  // namespace
+
+LearningKeys LearningKeysOf(const Scenario& scenario, const Plant& plant) {
+  const Eigen::VectorXd influence =
+      plant.FirstStepInfluence(scenario.learning.output).diagonal();
+  LearningKeys keys;
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    keys.axes.push_back(AxisLearningKey(scenario, i, influence(i)));
+  }
+  keys.coupling = scenario.plant.type == PlantSpec::Type::kCoupledLti
+                      ? LearningKey{"plant.coupling", "weaken plant.coupling, or lower the gains"}
+                      : LearningKey{"plant", "lower the gains (learning.eigenvalue nearer 1): "
+                                             "the plant's inputs act on each other's outputs"};
+  return keys;
+}
+
+LearningForecast ForecastStudy(const Scenario& scenario, const Plant& plant) {
+  return ForecastLearning(plant.Linearize(scenario.learning.output), LearningOperators(scenario),
+                          LearningKeysOf(scenario, plant));
+}
+
 PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
   std::unique_ptr<Plant> plant = MakePlant(scenario);
   const int m = scenario.num_axes();
@@ -79,14 +132,14 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
     // Only the spectral radius is needed: E's diagonal blocks give it in O(p), no SVD.
     std::vector<Eigen::VectorXd> diagonals;
     for (int i = 0; i < m; ++i) diagonals.push_back(MakeLearningLaw(scenario, i).diagonal());
-    const double radius =
-        CoupledCondition(plant->Linearize(scenario.learning.output), diagonals).maxCoeff();
-    if (!(radius < 1.0)) {
-      char radius_text[32];
-      std::snprintf(radius_text, sizeof(radius_text), "%.6g", radius);
-      throw ScenarioError(scenario.source + ": learning.eigenvalue: learning diverges (spectral "
-                          "radius " + radius_text + " >= 1); choose an eigenvalue with |λ| < 1 "
-                          "or set learning.refuse_unstable=false");
+    const LearningForecast forecast = ForecastDivergence(
+        plant->Linearize(scenario.learning.output), diagonals, LearningKeysOf(scenario, *plant));
+    if (forecast.diverges()) {
+      throw ScenarioError(scenario.source + ": " + forecast.divergence.key +
+                          ": learning diverges (spectral radius " +
+                          FormatNumber(forecast.spectral_radius) + " >= 1; " +
+                          forecast.divergence_why + "); " + forecast.divergence.fix +
+                          ", or set learning.refuse_unstable=false");
     }
   }
   return {std::move(scenario), std::move(plant)};
@@ -133,8 +186,15 @@ RunRecord RunInProcessStudy(
       reports.push_back(learner.FinishRepetition());
       within_tolerance = within_tolerance && reports.back().max_abs_error < scenario.tolerance;
     }
+    // A number past what a double holds ends the run before it is recorded: the repetitions
+    // kept are all finite, which the CSVs' readers (dlc plot) require.
+    record.stopped_by = NonFiniteIn(reports);
+    if (!record.stopped_by.empty()) break;
     if (on_repetition) on_repetition(reports);
     record.stopped_by = LimitExceeded(reports, scenario.limits);
+    for (int i = 0; i < m && record.stopped_by.empty(); ++i) {
+      record.stopped_by = NonFiniteNextInput(rep, i, learners[i].memory().input);
+    }
     record.repetitions.push_back(std::move(reports));
     if (within_tolerance || !record.stopped_by.empty()) break;
   }

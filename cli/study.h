@@ -6,6 +6,7 @@
 
 #include "axis_agent/learning_law.h"
 #include "coordinator/run_record.h"
+#include "core/learning_forecast.h"
 #include "core/lifted_analysis.h"
 #include "core/lifted_operator.h"
 #include "core/scenario.h"
@@ -35,6 +36,16 @@ std::vector<AxisLearningOperator> LearningOperators(const Scenario& scenario);
 LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant,
                                LiftedMethod method = LiftedMethod::kDense);
 
+/// The scenario keys a forecast blames (LearningKeys): per axis the key that sets its L_i (its
+/// learning_matrix or learning_column, its gain, an input_influence unlike the plant's C_iB_i,
+/// else learning.eigenvalue), and plant.coupling (coupled_lti) or plant for the coupling, each
+/// with its fix. Precondition: input influences resolved.
+LearningKeys LearningKeysOf(const Scenario& scenario, const Plant& plant);
+
+/// The guard printed before a run: ForecastLearning of the scenario's sampled model and its
+/// axes' learning laws, matrix-free (O(p) per product). Precondition: input influences resolved.
+LearningForecast ForecastStudy(const Scenario& scenario, const Plant& plant);
+
 /// A scenario made ready to run or analyze: its plant, and every axis's input influence C_iB_i
 /// that the scenario leaves open resolved from that plant.
 struct PreparedStudy {
@@ -52,14 +63,16 @@ enum class RefuseUnstable {
 /// input influences (ResolveInputInfluences()) and, as `refuse` says, refuses diverging
 /// learning. Throws ScenarioError naming the scenario, the key and the fix when the axis count
 /// differs or learning diverges (spectral radius of the lifted E >= 1, from E's diagonal blocks
-/// in O(p)) and is refused.
+/// in O(p)) and is refused; the latter names the key that causes it (ForecastDivergence).
 PreparedStudy PrepareStudy(Scenario scenario,
                            RefuseUnstable refuse = RefuseUnstable::kAsScenarioSays);
 
 /// Runs the whole study in one process: for each repetition, reset the plant, step it with
 /// every learner's input, feed each learner its own axis's output, finish the repetition.
 /// Calls `on_repetition` after each repetition (progress). Stops early at scenario.tolerance,
-/// and after the first repetition beyond scenario.limits (the record's stopped_by says why).
+/// after the first repetition beyond scenario.limits or whose learned input is not finite, and
+/// before recording one whose report holds a number that is not finite (NonFiniteIn); the
+/// record's stopped_by says why.
 /// Throws ScenarioError when learning.refuse_unstable is set and the analysis diverges.
 RunRecord RunInProcessStudy(
     Scenario scenario,

@@ -24,7 +24,9 @@
 #include "coordinator/run_journal.h"
 #include "coordinator/run_record.h"
 #include "core/process_config.h"
+#include "core/run_limits.h"
 #include "core/scenario.h"
+#include "core/scenario_readers.h"
 #include "core/text_format.h"
 #include "protocol/outboxes.h"
 #include "protocol/session.h"
@@ -105,6 +107,11 @@ int Main(int argc, char** argv) {
     std::cerr << "coordinator: " << config.name << ", session " << run.session << ", "
               << run.num_axes << " axes, p = " << run.steps << ", T = " << run.sample_time
               << " s, " << ToString(run.mode) << ", LCM " << bus.url() << '\n';
+    // The guard dlc split computed (the coordinator knows nothing of the plant).
+    if (!config.forecast.empty()) std::cerr << "coordinator: " << config.forecast << '\n';
+    if (!config.forecast_warning.empty()) {
+      std::cerr << "coordinator: " << config.forecast_warning << '\n';
+    }
     if (journal.size() > 0) {
       std::cerr << "coordinator: resuming from " << journal.path() << ": " << journal.size()
                 << " of " << run.repetitions << " repetitions recorded" << std::endl;
@@ -156,6 +163,11 @@ int Main(int argc, char** argv) {
                 << std::endl;
       return exit_code;
     }
+    const std::string early = record.repetitions.empty()
+                                  ? std::string()
+                                  : StoppedAtTolerance(record.repetitions.back(),
+                                                       config.repetitions, config.tolerance);
+    if (!early.empty()) std::cout << "coordinator: " << early << std::endl;
     std::cout << "results: " << errors_csv << ", " << history_csv << ", "
               << (out / "plant_stats.csv").string() << std::endl;
     if (config.protocol.clocked()) {
@@ -167,8 +179,11 @@ int Main(int argc, char** argv) {
     }
     if (no_plots) return 0;
     // The same title as dlc simulate's plots.
+    const std::vector<int> plotted =
+        PlotRepetitionsOfRun(config.plot_repetitions, config.repetitions,
+                             static_cast<int>(record.repetitions.size()));
     for (const std::string& plot :
-         WritePlots(record, config.plot_repetitions, out_dir, config.title, config.plot_format)) {
+         WritePlots(record, plotted, out_dir, config.title, config.plot_format)) {
       std::cout << "plot: " << plot << '\n';
     }
     return 0;

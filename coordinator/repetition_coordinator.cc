@@ -108,7 +108,16 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     ++ignored_.duplicate;
     return;
   }
-  std::optional<AxisRepetitionReport> checked = Checked(FromMessage(message));
+  AxisRepetitionReport report = FromMessage(message);
+  if (const std::string beyond = NonFiniteIn({report}); !beyond.empty()) {
+    // The agent's learning ran past what a double holds: no report of this axis will ever do
+    // better, so the run stops now (STOP as usual), the repetitions before it kept.
+    stopped_by_ = "coordinator: stopped at " + beyond + " (the report of axis_agent " +
+                  std::to_string(axis) + " on " + AxisReportChannel(axis) + " carries it)";
+    Enter(Phase::kStopping, now);
+    return;
+  }
+  std::optional<AxisRepetitionReport> checked = Checked(std::move(report));
   if (!checked || checked->misses() != done_misses_[axis]) {
     ++ignored_.rejected;
     return;

@@ -31,9 +31,11 @@ namespace dlc {
 ///                 (with failure() when a repetition went beyond Run::limits)
 ///
 /// Messages of another session, another repetition, duplicates and malformed reports are
-/// ignored and counted. A report is checked before it is recorded: every number finite, and
-/// its max|e| and rms the ones its own y* and y give (ErrorNormsOf, the learner's function);
-/// one that is not is counted as rejected and the axis stays unreported. So is one whose held
+/// ignored and counted. A report is checked before it is recorded: one holding a number that
+/// is not finite (NonFiniteIn: learning diverged) stops the run at once, STOPPING and then
+/// failure() naming the repetition and the axis; its max|e| and rms must be the ones its own y*
+/// and y give (ErrorNormsOf, the learner's function); one that is not is counted as rejected
+/// and the axis stays unreported. So is one whose held
 /// inputs are not as many as the misses the plant counted for that axis (PLANT_STATUS DONE). No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
 /// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel.
 class RepetitionCoordinator {

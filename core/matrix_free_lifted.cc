@@ -12,28 +12,14 @@
 namespace dlc {
 namespace {
 
-struct SingularValue {
-  double value = 0.0;
-  double relative_bound = 0.0;
-};
-
-// σ_max of E as √λ_max(EᵀE).
-SingularValue MaxSingularValue(const LiftedErrorOperator& error, const MatrixFreeOptions& options,
-                               const std::string& what) {
-  LanczosOptions lanczos;
-  lanczos.relative_tolerance = options.relative_tolerance;
-  lanczos.basis_size = options.basis_size;
-  lanczos.max_restarts = options.max_restarts;
-  const EigenvalueEstimate gram = LargestEigenvalue(
-      [&error](const Eigen::VectorXd& x) { return error.TransposeTimes(error.Times(x)); },
-      error.size(), lanczos);
-  SingularValue result;
-  result.value = std::sqrt(std::max(gram.value, 0.0));
-  result.relative_bound = gram.value > 0.0 ? gram.residual / gram.value : 0.0;
-  if (!gram.converged) {
+// σ_max of E, or std::runtime_error naming `what` when Lanczos does not reach the tolerance.
+SingularValueEstimate MaxSingularValue(const LiftedErrorOperator& error,
+                                       const MatrixFreeOptions& options, const std::string& what) {
+  const SingularValueEstimate result = EstimateMaxSingularValue(error, options);
+  if (!result.converged) {
     throw std::runtime_error("matrix-free analysis: σ_max of " + what + " reached only " +
                              FormatNumber(result.relative_bound) + " relative after " +
-                             std::to_string(gram.products) + " products (tolerance " +
+                             std::to_string(result.products) + " products (tolerance " +
                              FormatNumber(options.relative_tolerance) +
                              "): its largest singular values lie too close together; analyze "
                              "fewer steps, or use --method dense while p·m is a few thousand");
@@ -43,6 +29,23 @@ SingularValue MaxSingularValue(const LiftedErrorOperator& error, const MatrixFre
 
 }  // namespace
 
+SingularValueEstimate EstimateMaxSingularValue(const LiftedErrorOperator& error,
+                                               const MatrixFreeOptions& options) {
+  LanczosOptions lanczos;
+  lanczos.relative_tolerance = options.relative_tolerance;
+  lanczos.basis_size = options.basis_size;
+  lanczos.max_restarts = options.max_restarts;
+  const EigenvalueEstimate gram = LargestEigenvalue(
+      [&error](const Eigen::VectorXd& x) { return error.TransposeTimes(error.Times(x)); },
+      error.size(), lanczos);
+  SingularValueEstimate result;
+  result.value = std::sqrt(std::max(gram.value, 0.0));
+  result.relative_bound = gram.value > 0.0 ? gram.residual / gram.value : 0.0;
+  result.products = gram.products;
+  result.converged = gram.converged;
+  return result;
+}
+
 LiftedAnalysis AnalyzeLiftedMatrixFree(const SampledLinearModel& model,
                                        const std::vector<AxisLearningOperator>& axis_learning,
                                        const MatrixFreeOptions& options) {
@@ -50,7 +53,7 @@ LiftedAnalysis AnalyzeLiftedMatrixFree(const SampledLinearModel& model,
   const int m = model.num_axes();
 
   LiftedAnalysis result;
-  const SingularValue coupled_sigma = MaxSingularValue(coupled, options, "E");
+  const SingularValueEstimate coupled_sigma = MaxSingularValue(coupled, options, "E");
   result.max_singular_value = coupled_sigma.value;
   result.max_singular_value_bound = coupled_sigma.relative_bound;
 
@@ -63,7 +66,7 @@ LiftedAnalysis AnalyzeLiftedMatrixFree(const SampledLinearModel& model,
     // E_i is lower-triangular with diagonal 1 − (C B(k))_ii L_i(k,k): (17) is its spectrum.
     axis.spectral_radius = axis.condition.maxCoeff();
     const LiftedErrorOperator alone(DecoupledModel(model, i), {axis_learning[i]});
-    const SingularValue sigma = MaxSingularValue(alone, options, "E_" + std::to_string(i));
+    const SingularValueEstimate sigma = MaxSingularValue(alone, options, "E_" + std::to_string(i));
     axis.max_singular_value = sigma.value;
     axis.max_singular_value_bound = sigma.relative_bound;
     result.decoupled_condition_max = std::max(result.decoupled_condition_max, axis.spectral_radius);

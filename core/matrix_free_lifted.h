@@ -20,6 +20,19 @@ struct MatrixFreeOptions {
   int max_restarts = 200;
 };
 
+/// σ_max of E = `error` as √λ_max(EᵀE), by Lanczos (LargestEigenvalue) on EᵀE.
+struct SingularValueEstimate {
+  double value = 0.0;           ///< √θ of the largest Ritz value θ: never above σ_max
+  double relative_bound = 0.0;  ///< residual / θ: bounds |σ_max − value| / value once converged
+  int products = 0;             ///< products with EᵀE
+  bool converged = false;       ///< relative_bound <= options.relative_tolerance
+};
+
+/// σ_max(E) to options.relative_tolerance, or, when Lanczos does not get there within
+/// options.max_restarts, the estimate reached (converged false; value a lower bound).
+SingularValueEstimate EstimateMaxSingularValue(const LiftedErrorOperator& error,
+                                               const MatrixFreeOptions& options = {});
+
 /// The analysis of AnalyzeLifted() without any p×p matrix, in O(p) memory and O(p) time per
 /// product (LiftedErrorOperator): σ_max(E) and each decoupled σ_max(E_i) by Lanczos on EᵀE; the
 /// spectral radius, exactly as the dense path's, from E's diagonal blocks I − C B(k) Λ(k)

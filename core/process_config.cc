@@ -25,7 +25,7 @@ const std::vector<std::string> kAxisConfigKeys = {"role",        "name",     "ax
                                                   "axis_spec",   "protocol"};
 const std::vector<std::string> kCoordinatorConfigKeys = {
     "role", "name", "title", "repetitions", "sample_time", "duration", "tolerance", "axes",
-    "plots", "protocol", "limits"};
+    "plots", "protocol", "limits", "forecast"};
 
 int Steps(double duration, double sample_time) {
   return static_cast<int>(std::lround(duration / sample_time));
@@ -187,11 +187,18 @@ CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
   config.plot_format = ReadPlotFormat(top);
   config.protocol = ReadProtocol(top);
   config.limits = ReadLimits(top);
+  if (std::optional<YAML::Node> forecast = top.Get("forecast")) {
+    const MapView map(*forecast, "forecast", reporter);
+    map.RequireKnownKeys({"line", "warning"});
+    config.forecast = map.String("line", "");
+    config.forecast_warning = map.String("warning", "");
+  }
   return config;
 }
 
 SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::string>& overrides,
-                      const Scenario& resolved, const std::string& out_dir) {
+                      const Scenario& resolved, const std::string& out_dir,
+                      const std::optional<LearningForecast>& forecast) {
   const fs::path out(out_dir);
   std::error_code error;
   fs::create_directories(out, error);
@@ -254,6 +261,11 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   if (resolved.limits.any()) {
     coordinator["limits"]["max_error"] = Exact(resolved.limits.max_error);
     coordinator["limits"]["max_input"] = Exact(resolved.limits.max_input);
+  }
+  if (forecast) {
+    // Two lines of text: what the coordinator prints, not the dynamics it cannot know.
+    coordinator["forecast"]["line"] = ForecastLine(*forecast);
+    if (forecast->diverges()) coordinator["forecast"]["warning"] = ForecastWarning(*forecast);
   }
   files.coordinator = (out / "coordinator.yaml").string();
   WriteYaml(files.coordinator, "coordinator --config: repetitions, p and T, nothing of the "

@@ -1,8 +1,10 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/learning_forecast.h"
 #include "core/scenario.h"
 
 namespace dlc {
@@ -42,6 +44,10 @@ struct CoordinatorConfig {
   PlotFormat plot_format = PlotFormat::kSvg;
   ProtocolSpec protocol;  ///< the mode is announced to every process
   RunLimits limits;       ///< the coordinator stops the run beyond them
+  /// What the lifted analysis predicts (ForecastLine, ForecastWarning; dlc split computes it,
+  /// knowing the plant): printed at start. Empty when not known (--scenario, or not split).
+  std::string forecast;
+  std::string forecast_warning;
 
   int steps() const;
 };
@@ -74,8 +80,10 @@ struct SplitFiles {
 /// Writes plant.yaml (the scenario after `overrides`, with every axis's input_influence from
 /// `resolved`), axis<i>.yaml and coordinator.yaml into `out_dir` (created if needed); copies
 /// trajectory CSVs beside them. `resolved` is LoadScenario(scenario_path, overrides) with the
-/// input influences resolved (PrepareStudy). Throws ScenarioError / std::runtime_error.
+/// input influences resolved (PrepareStudy); `forecast`, when given, goes into coordinator.yaml
+/// (forecast.line, forecast.warning). Throws ScenarioError / std::runtime_error.
 SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::string>& overrides,
-                      const Scenario& resolved, const std::string& out_dir);
+                      const Scenario& resolved, const std::string& out_dir,
+                      const std::optional<LearningForecast>& forecast = std::nullopt);
 
 }  // namespace dlc

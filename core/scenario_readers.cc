@@ -133,6 +133,12 @@ std::vector<int> PlotRepetitionsWithin(std::vector<int> chosen, int repetitions)
   return chosen;
 }
 
+std::vector<int> PlotRepetitionsOfRun(std::vector<int> chosen, int planned, int run) {
+  if (run >= planned) return chosen;
+  std::replace(chosen.begin(), chosen.end(), planned, run);
+  return PlotRepetitionsWithin(std::move(chosen), run);
+}
+
 /// Repetition numbers, or `last` for the final one; default [1, 2, 3, 5, 10, last]. Numbers
 /// beyond the run's repetitions are skipped, so `--set repetitions=5` works with any list.
 std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,

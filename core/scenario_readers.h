@@ -24,6 +24,9 @@ LearningSpec ReadLearning(const MapView& learning);
 std::vector<int> DefaultPlotRepetitions(int repetitions);
 /// `chosen` without the numbers beyond `repetitions`, sorted, each once.
 std::vector<int> PlotRepetitionsWithin(std::vector<int> chosen, int repetitions);
+/// plots.repetitions of a run that ended after `run` of its `planned` repetitions (at the
+/// tolerance, a limit): `last`, read as `planned`, becomes `run`; sorted, each once.
+std::vector<int> PlotRepetitionsOfRun(std::vector<int> chosen, int planned, int run);
 /// plots.repetitions (`plots` may be null: the default list), numbers beyond `repetitions`
 /// skipped, sorted, unique.
 std::vector<int> ReadPlotRepetitions(const MapView* plots, int repetitions,

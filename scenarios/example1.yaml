@@ -21,5 +21,8 @@ learning:
   initial_input: desired # zero | desired
   output: position
   refuse_unstable: false
+limits:                  # a run beyond them stops (exit 1) instead of running on to inf
+  max_error: 1.0e+20     # far above any converging run's transient (the alternating rules at
+  max_input: 1.0e+20     # small T reach 1e16), far below what a double holds (1.8e308)
 plots:
   repetitions: [1, 2, 3, 5, 10, last]   # repetition numbers; `last` is the final one

@@ -26,5 +26,8 @@ learning:
   initial_input: zero    # repetition 1 is feedback only
   output: position       # position | velocity
   refuse_unstable: false
+limits:                  # a run beyond them stops (exit 1) instead of running on to inf
+  max_error: 1.0e+20     # far above any converging run's transient (T = 0.02 s: max|e| 5e6,
+  max_input: 1.0e+20     # |u| 2e11), far below what a double holds (1.8e308)
 plots:
   repetitions: [1, 2, 3, 5, 10, last]   # repetition numbers; `last` is the final one

@@ -29,5 +29,8 @@ learning:
   initial_input: desired
   output: position
   refuse_unstable: true
+limits:                  # a run beyond them stops (exit 1) instead of running on to inf
+  max_error: 1.0e+20     # far above any converging run's transient, far below what a double
+  max_input: 1.0e+20     # holds (1.8e308)
 plots:
   repetitions: [1, 2, 5, 10, 30, last]

@@ -426,5 +426,55 @@ TEST_F(AgentEndpointTest, AnAgentThatLostItsMemoryIsRefusedWhenTheRunIsAhead) {
       << agent->failure();
 }
 
+// Learning past what a double holds: an error whose rms overflows is still reported (the
+// coordinator stops the run on it) and the agent says why it stopped; an input that overflowed
+// ends the agent at the START that would play it, instead of sending it to the plant.
+TEST_F(AgentEndpointTest, ALearningThatOverflowsIsReportedAndEndsTheAgent) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  for (int k = 0; k <= p_; ++k) {
+    axis_output_t huge = Output(1, k);
+    huge.position = 1e200;  // finite, but e(k)² is not
+    agent->OnOutput(huge, PlantTime());
+  }
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u) << "reported all the same";
+  EXPECT_TRUE(std::isinf(outbox.reports[0].rms_error));
+  EXPECT_EQ(agent->diverged().rfind("repetition 1, axis 1: rms(e) inf is not finite: learning "
+                                    "runs away",
+                                    0),
+            0u)
+      << agent->diverged();
+  EXPECT_FALSE(agent->finished()) << "it waits for the coordinator's STOP";
+  agent->OnRepetition(Repetition(1, repetition_t::STOP), t0_);
+  EXPECT_TRUE(agent->stopped());
+  EXPECT_EQ(agent->failure(), "");
+
+  // A gain of 1e300 and |e| near 1e10: e and its rms are finite, u + L e is not.
+  scenario_.axes[kAxis].gain = 1e300;
+  RecordingOutbox second;
+  auto overflowing = NewAgent(second, nullptr);
+  overflowing->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  for (int k = 0; k <= p_; ++k) {
+    axis_output_t large = Output(1, k);
+    large.position = 1e10;
+    overflowing->OnOutput(large, PlantTime());
+  }
+  overflowing->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(second.reports.size(), 1u);
+  EXPECT_TRUE(std::isfinite(second.reports[0].rms_error));
+  EXPECT_FALSE(overflowing->finished());
+  const size_t inputs = second.inputs.size();
+  overflowing->OnRepetition(Repetition(2, repetition_t::START), t0_);
+  EXPECT_EQ(overflowing->failure(),
+            "axis_agent 1: stopped at repetition 1, axis 1: the input learned for repetition 2 "
+            "is not finite: learning runs away (dlc analyze says whether it converges); lower "
+            "learning.eigenvalue or the gain, and set limits.max_input to stop such a run "
+            "before it overflows");
+  overflowing->OnOutput(Output(2, 0), PlantTime());
+  EXPECT_EQ(second.inputs.size(), inputs) << "no input that is not a number goes out";
+}
+
 }  // namespace
 }  // namespace dlc

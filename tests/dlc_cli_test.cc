@@ -587,5 +587,98 @@ TEST(DlcCliTest, LaunchRefusesAKeySetThatIsNotOneBeforeStartingAnything) {
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "logs")) << "started processes anyway";
 }
 
+// --- The guard against runaway learning (issue 16): what dlc simulate prints, and its exit.
+
+// `dlc scenario chain --axes 4` written into `dir` (the issue's chain).
+std::string Chain4(const FreshDir& dir) {
+  const std::string scenario = (dir / "chain4.yaml").string();
+  const Outcome generate = RunDlc({"scenario", "chain", "--axes", "4", "--out", scenario}, dir);
+  EXPECT_EQ(generate.exit_code, 0) << (generate.err.empty() ? "" : generate.err.front());
+  return scenario;
+}
+
+// Was: 60 repetitions up to 4.6e38, exit 0, not a word. Now the forecast names axes.0.gain
+// (not learning.eigenvalue, which is 0.66), and the generated file's limits stop the run.
+TEST(DlcCliTest, SimulateOfADivergingGainWarnsNamingItAndStopsAtTheLimit) {
+  const FreshDir dir("runaway_gain");
+  const std::string scenario = Chain4(dir);
+  const fs::path out = dir / "out";
+  const Outcome run =
+      RunDlc({"simulate", scenario, "--set", "axes.0.gain=20", "--out", out.string()}, dir);
+  EXPECT_EQ(run.exit_code, 1);
+  ASSERT_FALSE(run.out.empty());
+  EXPECT_EQ(run.out.front().rfind("predicted by the lifted analysis: spectral radius 2 >= 1: "
+                                  "learning diverges (axes.0.gain); σ_max ",
+                                  0),
+            0u)
+      << run.out.front();
+  ASSERT_EQ(run.err.size(), 2u) << "the warning, then the stop";
+  EXPECT_EQ(run.err[0].rfind("dlc simulate: warning: learning will diverge: spectral radius 2 "
+                             ">= 1 because of axes.0.gain (axis 0's own loop",
+                             0),
+            0u)
+      << run.err[0];
+  EXPECT_EQ(run.err[1].rfind("dlc: error: stopped at repetition ", 0), 0u) << run.err[1];
+  EXPECT_NE(run.err[1].find(", axis 0: max|e| "), std::string::npos) << run.err[1];
+  EXPECT_NE(run.err[1].find(" is beyond limits.max_error 1000"), std::string::npos) << run.err[1];
+  EXPECT_GT(Lines(out / "errors.csv").size(), 1u) << "the repetitions done are kept";
+}
+
+// Was: inf, then nan, exit 0, and dlc plot refused the folder. Now: exit 1 at the first
+// repetition that is not finite, naming it and the axis, the ones before kept and plottable.
+TEST(DlcCliTest, SimulateStopsAtTheFirstNumberThatIsNotFiniteAndPlotReadsTheRest) {
+  const FreshDir dir("runaway_overflow");
+  const fs::path out = dir / "out";
+  const Outcome run = RunDlc({"simulate", kExample1, "--set", "axes.0.gain=1e6", "--set",
+                              "limits.max_error=0", "--set", "limits.max_input=0", "--set",
+                              "repetitions=100", "--out", out.string()},
+                             dir);
+  EXPECT_EQ(run.exit_code, 1);
+  ASSERT_FALSE(run.err.empty());
+  const std::string& stop = run.err.back();
+  EXPECT_EQ(stop.rfind("dlc: error: stopped at repetition ", 0), 0u) << stop;
+  EXPECT_NE(stop.find(", axis 0: rms(e) inf is not finite: learning runs away"),
+            std::string::npos)
+      << stop;
+  EXPECT_NE(stop.find("repetitions done are in errors.csv and history.csv"), std::string::npos)
+      << stop;
+  const int stopped_at = std::stoi(stop.substr(std::string("dlc: error: stopped at repetition ").size()));
+  EXPECT_EQ(Lines(out / "errors.csv").size(), 1u + 2 * (stopped_at - 1));
+  for (const std::string& line : Lines(out / "errors.csv")) {
+    EXPECT_EQ(line.find("inf"), std::string::npos) << line;
+    EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+  }
+  const Outcome plot = RunDlc({"plot", out.string()}, dir);
+  EXPECT_EQ(plot.exit_code, 0) << (plot.err.empty() ? "" : plot.err.front());
+  EXPECT_TRUE(IsSvg(out / "error_per_repetition.svg"));
+}
+
+// Was: an early stop at the tolerance printed nothing and the plots lacked `last`.
+TEST(DlcCliTest, AnEarlyStopAtTheToleranceSaysWhereAndPlotsTheLastRepetitionRun) {
+  const FreshDir dir("tolerance_stop");
+  const fs::path out = dir / "out";
+  const Outcome run =
+      RunDlc({"simulate", kExample1, "--set", "tolerance=1e-3", "--out", out.string()}, dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  EXPECT_TRUE(run.err.empty()) << run.err.front();
+  const std::vector<std::string> errors = Lines(out / "errors.csv");
+  const int last = static_cast<int>((errors.size() - 1) / 2);
+  ASSERT_GT(last, 10);
+  ASSERT_LT(last, 51);
+  std::string said;
+  for (const std::string& line : run.out) {
+    if (line.rfind("dlc simulate: stopped at", 0) == 0) said = line;
+  }
+  EXPECT_EQ(said.rfind("dlc simulate: stopped at repetition " + std::to_string(last) +
+                           " of 51: every axis's max|e| is below tolerance 0.001 (the largest ",
+                       0),
+            0u)
+      << said;
+  std::ifstream svg(out / "error_history_axis0.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(">rep " + std::to_string(last) + "<"), std::string::npos)
+      << "the last repetition run is drawn";
+}
+
 }  // namespace
 }  // namespace dlc

@@ -5,6 +5,7 @@
 #include "coordinator/repetition_coordinator.h"
 
 #include <deque>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -169,23 +170,58 @@ TEST_F(CoordinatorTest, RecordsOnlyReportsWhoseErrorsAreThoseOfTheirOwnSamples) 
   axis_report_t made_up_rms = genuine;
   made_up_rms.rms_error *= 0.5;
   c->OnReport(0, made_up_rms, t0_);
-  axis_report_t nan = genuine;
-  nan.output[2] = std::numeric_limits<double>::quiet_NaN();
-  c->OnReport(0, nan, t0_);
-  axis_report_t nan_errors = genuine;
-  nan_errors.max_abs_error = nan_errors.rms_error = std::numeric_limits<double>::quiet_NaN();
-  c->OnReport(0, nan_errors, t0_);
-  axis_report_t infinite_input = genuine;
-  infinite_input.input[0] = std::numeric_limits<double>::infinity();
-  c->OnReport(0, infinite_input, t0_);
-  EXPECT_EQ(c->ignored().rejected, 5);
+  EXPECT_EQ(c->ignored().rejected, 2);
   EXPECT_EQ(c->ignored().duplicate, 0) << "a refused report must leave the axis unreported";
   c->OnReport(0, genuine, t0_);
   c->OnReport(1, Report(1, 1, 0.25, 5), t0_);
   ASSERT_EQ(progress_.size(), 1u);
   EXPECT_EQ(progress_[0][0].max_abs_error, 0.5);
   EXPECT_EQ(progress_[0][0].rms_error, genuine.rms_error);
-  EXPECT_EQ(c->ignored().rejected, 5);
+  EXPECT_EQ(c->ignored().rejected, 2);
+}
+
+// Learning that ran past what a double holds (the issue: axes.0.gain=1e6 was counted as
+// `rejected 200`, then blamed on a dead agent): the first such report stops the run, the
+// repetitions before it kept, and the failure names the repetition, the axis and the fix.
+TEST_F(CoordinatorTest, AReportWithANumberThatIsNotFiniteStopsTheRunAtOnce) {
+  const auto nan_output = [](axis_report_t r) {
+    r.output[2] = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  };
+  const auto infinite_errors = [](axis_report_t r) {
+    r.max_abs_error = r.rms_error = std::numeric_limits<double>::infinity();
+    return r;
+  };
+  const auto infinite_input = [](axis_report_t r) {
+    r.input[0] = std::numeric_limits<double>::infinity();
+    return r;
+  };
+  for (const auto& [spoil, what] :
+       std::vector<std::pair<std::function<axis_report_t(axis_report_t)>, std::string>>{
+           {nan_output, "y(2) nan is not finite"},
+           {infinite_errors, "max|e| inf is not finite"},
+           {infinite_input, "u(0) inf is not finite"}}) {
+    outbox_.sent.clear();
+    progress_.clear();
+    auto c = Make(3);
+    c->OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+    c->OnReport(0, Report(1, 0, 0.5, 5), t0_);
+    c->OnReport(1, Report(1, 1, 0.5, 5), t0_);
+    c->OnPlantStatus(Status(2, plant_status_t::DONE), t0_);
+    c->OnReport(1, spoil(Report(2, 1, 0.5, 5)), t0_);
+    EXPECT_EQ(c->phase(), RepetitionCoordinator::Phase::kStopping) << what;
+    EXPECT_EQ(outbox_.sent.back().phase, kStop) << "at once, not after a timeout";
+    EXPECT_EQ(c->failure(), "") << "failed once the STOPs are out";
+    for (int i = 1; i <= 3; ++i) c->OnTimer(t0_ + milliseconds(50 * i));
+    ASSERT_TRUE(c->finished());
+    EXPECT_EQ(c->failure(), "coordinator: stopped at repetition 2, axis 1: " + what +
+                                ": learning runs away (dlc analyze says whether it converges); "
+                                "lower learning.eigenvalue or the gain, and set "
+                                "limits.max_error to stop such a run before it overflows (the "
+                                "report of axis_agent 1 on AXIS1_REPORT carries it)");
+    ASSERT_EQ(c->repetitions().size(), 1u) << "the repetitions before it, all finite";
+    EXPECT_EQ(progress_.size(), 1u);
+  }
 }
 
 TEST_F(CoordinatorTest, RecordsAReportsMissesOnlyWhenThePlantCountedThem) {

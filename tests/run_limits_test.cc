@@ -2,10 +2,14 @@
 // simulate` and the coordinator stop a diverging run there instead of running on to 1e18.
 #include "core/run_limits.h"
 
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "cli/study.h"
 #include "core/scenario.h"
+#include "core/scenario_readers.h"
 
 namespace dlc {
 namespace {
@@ -36,8 +40,10 @@ TEST(RunLimitsTest, NamesTheFirstAxisBeyondALimitAndZeroIsNoLimit) {
 
 TEST(RunLimitsTest, TheStudyStopsAfterTheFirstRepetitionBeyondAndKeepsTheOnesDone) {
   // λ = 1.5: the lifted spectral radius is 1.5, the error grows without bound.
+  // Without the shipped scenario's limits: `free` runs on.
   const std::vector<std::string> diverging = {"plant.coupling=5", "learning.eigenvalue=1.5",
-                                              "repetitions=51"};
+                                              "repetitions=51", "limits.max_error=0",
+                                              "limits.max_input=0"};
   const Scenario free = LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml", diverging);
   std::vector<std::string> limited = diverging;
   limited.push_back("limits.max_error=1000");
@@ -71,6 +77,70 @@ TEST(RunLimitsTest, ANegativeLimitIsRefusedNamingTheKey) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("limits.max_input"), std::string::npos) << e.what();
   }
+}
+
+TEST(RunLimitsTest, NonFiniteNamesTheRepetitionTheAxisAndWhat) {
+  std::vector<AxisRepetitionReport> reports = {Report(0, 2.0, 3.0), Report(1, 5.0, 7.0)};
+  for (AxisRepetitionReport& r : reports) {
+    r.desired = r.output = Eigen::VectorXd::Zero(4);
+  }
+  EXPECT_EQ(NonFiniteIn(reports), "");
+  reports[1].output(3) = -std::numeric_limits<double>::infinity();
+  EXPECT_EQ(NonFiniteIn(reports),
+            "repetition 4, axis 1: y(3) -inf is not finite: learning runs away (dlc analyze says "
+            "whether it converges); lower learning.eigenvalue or the gain, and set "
+            "limits.max_error to stop such a run before it overflows");
+  reports[0].rms_error = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(NonFiniteIn(reports).rfind("repetition 4, axis 0: rms(e) inf is not finite", 0), 0u);
+  EXPECT_EQ(NonFiniteNextInput(4, 1, Eigen::VectorXd::Ones(3)), "");
+  EXPECT_EQ(NonFiniteNextInput(4, 1, Eigen::VectorXd::Constant(3, NAN))
+                .rfind("repetition 4, axis 1: the input learned for repetition 5 is not finite", 0),
+            0u);
+}
+
+// The issue: axes.0.gain=1e6 ran to inf, then nan, and exited 0; dlc plot then refused the
+// folder. Now the study stops before the first repetition with a number that is not finite,
+// and every repetition it keeps is finite and the free run's.
+TEST(RunLimitsTest, TheStudyStopsBeforeARepetitionThatIsNotFinite) {
+  const Scenario runaway = LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml",
+                                        {"axes.0.gain=1e6", "limits.max_error=0",
+                                         "limits.max_input=0", "repetitions=200"});
+  const RunRecord record = RunInProcessStudy(runaway);
+  ASSERT_FALSE(record.stopped_by.empty());
+  const int done = static_cast<int>(record.repetitions.size());
+  ASSERT_GT(done, 1);
+  ASSERT_LT(done, 200);
+  EXPECT_EQ(record.stopped_by.rfind("repetition " + std::to_string(done + 1) + ", axis 0: ", 0),
+            0u)
+      << record.stopped_by;
+  EXPECT_NE(record.stopped_by.find("is not finite"), std::string::npos) << record.stopped_by;
+  for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
+    EXPECT_EQ(NonFiniteIn(reports), "") << "repetition " << reports.front().rep;
+  }
+  // The repetitions kept are the free run's: one repetition fewer gives the same ones.
+  Scenario shorter = runaway;
+  shorter.repetitions = done;
+  const RunRecord free = RunInProcessStudy(shorter);
+  ASSERT_EQ(free.repetitions.size(), record.repetitions.size());
+  EXPECT_EQ(free.repetitions.back()[0].max_abs_error, record.repetitions.back()[0].max_abs_error);
+}
+
+TEST(RunLimitsTest, AnEarlyStopAtTheToleranceSaysWhereAndWhy) {
+  std::vector<AxisRepetitionReport> last = {Report(0, 2e-4, 1.0), Report(1, 9e-4, 1.0)};
+  EXPECT_EQ(StoppedAtTolerance(last, 51, 1e-3),
+            "stopped at repetition 4 of 51: every axis's max|e| is below tolerance 0.001 (the "
+            "largest 0.0009, axis 1)");
+  EXPECT_EQ(StoppedAtTolerance(last, 4, 1e-3), "") << "the final repetition is no early stop";
+  EXPECT_EQ(StoppedAtTolerance(last, 51, 0.0), "") << "no tolerance";
+  EXPECT_EQ(StoppedAtTolerance(last, 51, 9e-4), "") << "axis 1 is not below it";
+}
+
+TEST(RunLimitsTest, TheLastPlottedRepetitionOfAnEarlyStopIsTheLastRun) {
+  // plots.repetitions [1, 2, 3, 5, 10, last] of 51, stopped after 28: last is 28.
+  EXPECT_EQ(PlotRepetitionsOfRun({1, 2, 3, 5, 10, 51}, 51, 28),
+            (std::vector<int>{1, 2, 3, 5, 10, 28}));
+  EXPECT_EQ(PlotRepetitionsOfRun({1, 2, 3, 5, 10, 51}, 51, 4), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(PlotRepetitionsOfRun({1, 51}, 51, 51), (std::vector<int>{1, 51}));
 }
 
 }  // namespace

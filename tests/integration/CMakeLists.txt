@@ -151,6 +151,11 @@ dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_e
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 
 # Ctrl-C keeps the repetitions done, equal to dlc simulate's, and says they are partial.
+# Runaway learning: a report that is not finite stops the distributed run at once, naming it.
+dlc_add_integration_test(NAME runaway_learning_stops_and_says_why
+                         COMMAND runaway_learning_stops_and_says_why.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+
 dlc_add_integration_test(NAME interrupted_run_keeps_partial_results
                          COMMAND interrupted_run_keeps_partial_results.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
