@@ -23,13 +23,13 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                  "late, so this is the run without a single miss\n";
   }
 
-  {
-    // The guard: what the lifted analysis predicts, before the first repetition.
+  // The guard: what the lifted analysis predicts, before the first repetition.
+  const LearningForecast forecast = [&] {
     const PreparedStudy study = PrepareStudy(scenario);
-    const LearningForecast forecast = ForecastStudy(study.scenario, *study.plant);
-    std::cout << ForecastLine(forecast) << std::endl;
-    if (forecast.diverges()) std::cerr << "dlc simulate: " << ForecastWarning(forecast) << std::endl;
-  }
+    return ForecastStudy(study.scenario, *study.plant);
+  }();
+  std::cout << ForecastLine(forecast) << std::endl;
+  if (forecast.diverges()) std::cerr << "dlc simulate: " << ForecastWarning(forecast) << std::endl;
 
   const RunRecord record =
       RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {
@@ -48,9 +48,11 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   WriteHistoryCsv(record, history);
   std::cout << "wrote " << errors << "\nwrote " << history << std::endl;
   if (!record.stopped_by.empty()) {
-    throw std::runtime_error("stopped at " + record.stopped_by + " (the " +
-                             std::to_string(record.repetitions.size()) +
-                             " repetitions done are in errors.csv and history.csv)");
+    throw std::runtime_error(
+        "stopped at " + record.stopped_by +
+        (forecast.diverges() ? " (the forecast named " + forecast.divergence.key + ")" : "") +
+        " (the " + std::to_string(record.repetitions.size()) +
+        " repetitions done are in errors.csv and history.csv)");
   }
   if (!plots) return;
   const std::vector<int> plotted = PlotRepetitionsOfRun(

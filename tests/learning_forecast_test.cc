@@ -5,6 +5,8 @@
 // the coupling.
 #include "core/learning_forecast.h"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "cli/chain_scenario.h"
 #include "cli/study.h"
 #include "core/lifted_analysis.h"
+#include "core/process_config.h"
 #include "core/scenario.h"
 
 namespace dlc {
@@ -36,18 +39,20 @@ Forecasts Both(const std::string& file, const std::vector<std::string>& override
   return Both(LoadScenario(kScenarios + file, overrides));
 }
 
-// The 4-axis chain of `dlc scenario chain --axes 4` (the issue's), written and loaded.
-Scenario Chain(const std::vector<std::string>& overrides) {
+// The 4-axis chain of `dlc scenario chain --axes 4` (the issue's), written: its path.
+std::string ChainFile() {
   ChainScenarioOptions options;
   options.axes = 4;
   const std::string path = ::testing::TempDir() + "/forecast_chain4.yaml";
-  {
-    std::FILE* file = std::fopen(path.c_str(), "w");
-    const std::string text = ChainScenarioText(options);
-    std::fwrite(text.data(), 1, text.size(), file);
-    std::fclose(file);
-  }
-  return LoadScenario(path, overrides);
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  const std::string text = ChainScenarioText(options);
+  std::fwrite(text.data(), 1, text.size(), file);
+  std::fclose(file);
+  return path;
+}
+
+Scenario Chain(const std::vector<std::string>& overrides) {
+  return LoadScenario(ChainFile(), overrides);
 }
 
 void ExpectAgreesWithDense(const Forecasts& f, const std::string& name) {
@@ -202,6 +207,24 @@ TEST(LearningForecastTest, RefuseUnstableNamesTheKeyThatCausesIt) {
     EXPECT_NE(message.find("or set learning.refuse_unstable=false"), std::string::npos) << message;
     EXPECT_EQ(message.find("learning.eigenvalue:"), std::string::npos) << message;
   }
+}
+
+// The coordinator knows nothing of the plant: dlc split gives it the forecast's two lines.
+TEST(LearningForecastTest, TheSplitGivesTheCoordinatorTheForecast) {
+  const std::string path = ChainFile();
+  const std::vector<std::string> overrides = {"axes.0.gain=20"};
+  const PreparedStudy study = PrepareStudy(LoadScenario(path, overrides), RefuseUnstable::kNever);
+  const LearningForecast forecast = ForecastStudy(study.scenario, *study.plant);
+  const std::string dir = ::testing::TempDir() + "/forecast_split";
+  const CoordinatorConfig given = LoadCoordinatorConfig(
+      WriteSplit(path, overrides, study.scenario, dir, forecast).coordinator);
+  EXPECT_EQ(given.forecast, ForecastLine(forecast));
+  EXPECT_EQ(given.forecast_warning, ForecastWarning(forecast));
+  EXPECT_NE(given.forecast_warning.find("axes.0.gain"), std::string::npos);
+  const CoordinatorConfig none =
+      LoadCoordinatorConfig(WriteSplit(path, overrides, study.scenario, dir).coordinator);
+  EXPECT_EQ(none.forecast, "");
+  EXPECT_EQ(none.forecast_warning, "");
 }
 
 }  // namespace
