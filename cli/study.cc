@@ -137,8 +137,8 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
     if (forecast.diverges()) {
       throw ScenarioError(scenario.source + ": " + forecast.divergence.key +
                           ": learning diverges (spectral radius " +
-                          FormatNumber(forecast.spectral_radius) + " >= 1; " +
-                          forecast.divergence_why + "); " + forecast.divergence.fix +
+                          FormatNumber(forecast.spectral_radius) + " >= 1): " +
+                          forecast.divergence_why + "; " + forecast.divergence.fix +
                           ", or set learning.refuse_unstable=false");
     }
   }

@@ -59,9 +59,9 @@ LearningForecast ForecastLearning(const SampledLinearModel& model,
                                   const std::vector<AxisLearningOperator>& learning,
                                   const LearningKeys& keys);
 
-/// One line of the figures and what they mean, e.g. "predicted by the lifted analysis:
-/// spectral radius 0.66 < 1: learning converges; σ_max 5.223 >= 1: ‖e‖ may grow before it
-/// decays (axis 0's own loop: learning.eigenvalue)".
+/// One line of the figures and what they mean, e.g. Example 1's "predicted by the lifted
+/// analysis: spectral radius 0.66 < 1: learning converges; σ_max 10.85 >= 1: |e| may grow
+/// before it decays (axis 0's own loop σ_max 5.223: learning.eigenvalue)".
 std::string ForecastLine(const LearningForecast& forecast);
 
 /// One line when learning will diverge (ρ >= 1), naming the key, the figure and the fix; empty

@@ -242,7 +242,16 @@ TEST(DlcCliTest, ALearningRunningAwayStopsAtItsLimitWithExit1KeepingTheRepetitio
       RunDlc({"simulate", kExample1, "--set", "learning.eigenvalue=1.5", "--set",
               "limits.max_error=1000", "--out", out.string()},
              dir);
-  ExpectOneLineError(run, 1, "is beyond limits.max_error 1000");
+  // The forecast's warning first (issue 16), then the one error line.
+  EXPECT_EQ(run.exit_code, 1);
+  ASSERT_EQ(run.err.size(), 2u) << "stderr has " << run.err.size() << " lines";
+  EXPECT_EQ(run.err[0].rfind("dlc simulate: warning: learning will diverge: spectral radius 1.5 "
+                             ">= 1 because of learning.eigenvalue",
+                             0),
+            0u)
+      << run.err[0];
+  EXPECT_EQ(run.err[1].rfind("dlc: error: ", 0), 0u) << run.err[1];
+  EXPECT_NE(run.err[1].find("is beyond limits.max_error 1000"), std::string::npos) << run.err[1];
   const std::vector<std::string> errors = Lines(out / "errors.csv");
   EXPECT_GT(errors.size(), 3u);
   EXPECT_LT(errors.size(), 1u + 51 * 2) << "it ran on past the limit";

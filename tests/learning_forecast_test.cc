@@ -200,7 +200,7 @@ TEST(LearningForecastTest, RefuseUnstableNamesTheKeyThatCausesIt) {
     FAIL() << "expected ScenarioError";
   } catch (const ScenarioError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find(": axes.0.gain: learning diverges (spectral radius 2 >= 1; axis 0's "
+    EXPECT_NE(message.find(": axes.0.gain: learning diverges (spectral radius 2 >= 1): axis 0's "
                            "own loop"),
               std::string::npos)
         << message;

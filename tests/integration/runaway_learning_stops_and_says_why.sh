@@ -24,8 +24,6 @@ timeout 60 "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/launch" > "$out/la
 [ $status -ne 77 ] || { cat "$out/launch.log"; exit 77; }
 elapsed=$(($(date +%s) - started))
 [ $status -eq 1 ] || { echo "dlc launch exit $status, expected 1" >&2; show; exit 1; }
-# Stopped on the report itself, not after the 10 s a missing report would take.
-[ $elapsed -lt 10 ] || { echo "took $elapsed s: waited for a timeout" >&2; show; exit 1; }
 grep -q "^dlc launch: warning: learning will diverge: spectral radius [0-9.e+]* >= 1 because of axes.0.gain (axis 0's own loop" \
   "$out/launch.log" || { echo "no warning naming axes.0.gain" >&2; show; exit 1; }
 line=$(grep "^coordinator: stopped at repetition [0-9]*, axis 0: rms(e) inf is not finite: learning runs away" \
@@ -34,6 +32,7 @@ case $line in
   *"(the report of axis_agent 0 on AXIS0_REPORT carries it)") ;;
   *) echo "the coordinator's line does not name the report: $line" >&2; exit 1 ;;
 esac
+# Stopped on the report itself: not after the peer timeout, blaming a running agent.
 ! grep -q "no report on AXIS0_REPORT" "$out/launch/logs/coordinator.log" ||
   { echo "blamed a running agent" >&2; show; exit 1; }
 rep=$(echo "$line" | sed 's/^coordinator: stopped at repetition \([0-9]*\),.*/\1/')
