@@ -84,6 +84,12 @@ dlc_add_integration_test(NAME old_log_does_not_hijack_a_run COMMAND old_log_does
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME second_coordinator_is_named COMMAND second_coordinator_is_named.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+# LD_PRELOAD shim: a process whose wall clock is set wrong (only the wall clock).
+add_library(wall_clock_offset SHARED wall_clock_offset.c)
+target_link_libraries(wall_clock_offset PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(wall_clock_offset PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+dlc_add_integration_test(NAME clock_skew_is_named COMMAND clock_skew_is_named.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator wall_clock_offset)
 dlc_add_integration_program(NAME rogue_publisher SOURCES rogue_publisher.cc)
 # Its empty reports let GCC 12 fold the encoded size to a constant and then warn about the
 # (never taken) array loops of lcm_coretypes.h: a known false positive of -Warray-bounds.
@@ -109,6 +115,21 @@ dlc_add_integration_test(NAME coordinator_restart_resumes
 dlc_add_integration_test(NAME coordinator_restart_resumes_batch
                          COMMAND process_restart_resumes.sh coordinator batch
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# A journal or agent memory write refused mid-run (a full disk), then every process started
+# again: simulate's results; the journal case is the window "agents ahead of the journal".
+dlc_add_integration_test(NAME journal_write_failure_resumes
+                         COMMAND write_failure_resumes.sh journal
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME journal_write_failure_resumes_batch
+                         COMMAND write_failure_resumes.sh journal batch
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME memory_write_failure_resumes
+                         COMMAND write_failure_resumes.sh memory
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# A damaged newest memory slot: the restarted agent names it and the slot it resumed from.
+dlc_add_integration_test(NAME damaged_memory_slot_is_named
+                         COMMAND damaged_memory_slot_is_named.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME lossy_lockstep_matches_simulate
                          COMMAND lossy_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
