@@ -56,7 +56,7 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
 void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
   const bool opens = message.phase == repetition_t::START || message.phase == repetition_t::END;
-  if (!coordinator_.Admit(message.session, opens, now)) {
+  if (!coordinator_.Admit(message.session, message.auth.instance, opens, now)) {
     ++ignored_.foreign_session;
     return;
   }

@@ -56,7 +56,7 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
     ++ignored_.out_of_range;
     return;
   }
-  if (!coordinator_.Admit(message.session, opens, now)) {
+  if (!coordinator_.Admit(message.session, message.auth.instance, opens, now)) {
     ++ignored_.foreign_session;
     return;
   }

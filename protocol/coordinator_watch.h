@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -39,18 +40,30 @@ class CoordinatorWatch {
   void Pin(int64_t session) { pinned_ = session; }
 
   /// The check every DLC_REPETITION message passes first: true, and Heard(now), for a message of
-  /// our session, or for the first message when `may_open` (it opens the session: Bind); false
-  /// (another session's, or one that may not open it) otherwise.
-  bool Admit(int64_t session, bool may_open, TimePoint now) {
+  /// our session from the coordinator we follow, or for the first message when `may_open` (it
+  /// opens the session: Bind); false (another session's, or one that may not open it)
+  /// otherwise. `writer` is the message's auth_t.instance (0 without keys). A message of our
+  /// session from another writer is a coordinator restarted (its new instance) once the one we
+  /// followed has been silent for kWriterSilence, and is followed from then on; before that it
+  /// is a second coordinator given the same key and --session, and is refused, so that it
+  /// cannot steer the run (CoordinatorCensus names it).
+  bool Admit(int64_t session, int64_t writer, bool may_open, TimePoint now) {
     if (!bound_) {
       if (!may_open || (pinned_ != 0 && session != pinned_)) return false;
       Bind(session);
     } else if (!IsOurs(session)) {
       return false;
+    } else if (writer != writer_ && now - writer_heard_ < kWriterSilence) {
+      return false;
     }
+    writer_ = writer;
+    writer_heard_ = now;
     Heard(now);
     return true;
   }
+  /// How long the coordinator we follow must be silent before another writer of our session is
+  /// taken for its restart: many of its heartbeats (50 ms), far less than any restart takes.
+  static constexpr Duration kWriterSilence = std::chrono::seconds(1);
 
   /// When Silence() may first become non-empty.
   TimePoint deadline() const { return heard_ + timeout_; }
@@ -64,6 +77,8 @@ class CoordinatorWatch {
   bool bound_ = false;
   int64_t session_ = 0;
   int64_t pinned_ = 0;  // 0: adopt the first session that may open the run
+  int64_t writer_ = 0;  // the instance of the coordinator we follow
+  TimePoint writer_heard_{};
 };
 
 }  // namespace dlc
