@@ -87,6 +87,8 @@ dlc_add_integration_test(NAME second_coordinator_is_named COMMAND second_coordin
 dlc_add_integration_test(NAME second_coordinator_of_one_session_is_named
                          COMMAND second_coordinator_is_named.sh same-session
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME foreign_key_set_is_named COMMAND foreign_key_set_is_named.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 # LD_PRELOAD shim: a process whose wall clock is set wrong (only the wall clock).
 add_library(wall_clock_offset SHARED wall_clock_offset.c)
 target_link_libraries(wall_clock_offset PRIVATE ${CMAKE_DL_LIBS})
