@@ -84,6 +84,11 @@ dlc_add_integration_test(NAME old_log_does_not_hijack_a_run COMMAND old_log_does
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME second_coordinator_is_named COMMAND second_coordinator_is_named.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME second_coordinator_of_one_session_is_named
+                         COMMAND second_coordinator_is_named.sh same-session
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME foreign_key_set_is_named COMMAND foreign_key_set_is_named.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 # LD_PRELOAD shim: a process whose wall clock is set wrong (only the wall clock).
 add_library(wall_clock_offset SHARED wall_clock_offset.c)
 target_link_libraries(wall_clock_offset PRIVATE ${CMAKE_DL_LIBS})
@@ -181,6 +186,11 @@ dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_ev
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 
 # Ctrl-C keeps the repetitions done, equal to dlc simulate's, and says they are partial.
+# Runaway learning: a report that is not finite stops the distributed run at once, naming it.
+dlc_add_integration_test(NAME runaway_learning_stops_and_says_why
+                         COMMAND runaway_learning_stops_and_says_why.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+
 dlc_add_integration_test(NAME interrupted_run_keeps_partial_results
                          COMMAND interrupted_run_keeps_partial_results.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
