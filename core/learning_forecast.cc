@@ -21,11 +21,14 @@ void RequireOneKeyPerAxis(const SampledLinearModel& model, const LearningKeys& k
   }
 }
 
-// A guard, not the analysis: three digits are all it prints, so Lanczos may stop early.
+// A guard, not the analysis: it prints four digits and must not delay a run, so Lanczos gets
+// at most 32 + 4 · 16 products (a lower bound of σ_max when unsettled, said so): at p = 10^5
+// an unsettled run of 20 restarts took a minute (dlc analyze pins σ_max to 1e-10).
 MatrixFreeOptions GuardOptions() {
   MatrixFreeOptions options;
   options.relative_tolerance = 1e-6;
-  options.max_restarts = 20;
+  options.basis_size = 32;
+  options.max_restarts = 4;
   return options;
 }
 
@@ -66,6 +69,11 @@ LearningForecast ForecastLearning(const SampledLinearModel& model,
   for (const AxisLearningOperator& op : learning) diagonals.push_back(op.diagonal);
   LearningForecast forecast = ForecastDivergence(model, diagonals, keys);
 
+  const long long size = static_cast<long long>(model.steps()) * model.num_axes();
+  if (size > kForecastSingularValueSize) {
+    forecast.skipped_size = size;
+    return forecast;
+  }
   const MatrixFreeOptions options = GuardOptions();
   const SingularValueEstimate sigma =
       EstimateMaxSingularValue(LiftedErrorOperator(model, learning), options);
@@ -93,6 +101,10 @@ std::string ForecastLine(const LearningForecast& forecast) {
                      (forecast.diverges() ? " >= 1: learning diverges (" +
                                                 forecast.divergence.key + ")"
                                           : " < 1: learning converges");
+  if (forecast.skipped_size > 0) {
+    return line + "; σ_max not computed at p·m = " + std::to_string(forecast.skipped_size) +
+           " (dlc analyze --method matrix-free computes it)";
+  }
   if (!forecast.has_max_singular_value) return line;
   const std::string sigma = (forecast.max_singular_value_settled ? "" : ">= ") +
                             FormatNumber(forecast.max_singular_value, 4);

@@ -31,7 +31,9 @@ struct LearningForecast {
   /// σ_max(E) (Lanczos); when not settled, the estimate reached, which is a lower bound.
   double max_singular_value = 0.0;
   bool max_singular_value_settled = true;
-  bool has_max_singular_value = false;  ///< false: only ρ was asked for
+  bool has_max_singular_value = false;  ///< false: only ρ was asked for, or p·m too large
+  /// p·m when σ_max was left out for it (above kForecastSingularValueSize), else 0.
+  long long skipped_size = 0;
   /// When ρ >= 1: the key that makes it so, and the figure that shows it.
   LearningKey divergence;
   std::string divergence_why;
@@ -51,9 +53,15 @@ LearningForecast ForecastDivergence(const SampledLinearModel& model,
                                     const std::vector<Eigen::VectorXd>& learning_diagonals,
                                     const LearningKeys& keys);
 
-/// ForecastDivergence and σ_max(E) matrix-free (EstimateMaxSingularValue, O(p) memory and time
-/// per product, to 1e-6 relative); when σ_max >= 1, its cause: the first axis whose decoupled
-/// σ_max(E_i) >= 1 (one more Lanczos run per axis, until one is found), else the coupling.
+/// The largest p·m for which ForecastLearning computes σ_max: Lanczos needs up to a hundred
+/// products per run, each O(p), and the guard must not delay a long run (at p = 10^5 it took
+/// seconds; `dlc analyze --method matrix-free` computes it at any p).
+inline constexpr long long kForecastSingularValueSize = 20000;
+
+/// ForecastDivergence and, up to kForecastSingularValueSize, σ_max(E) matrix-free
+/// (EstimateMaxSingularValue, O(p) memory and time per product, to 1e-6 relative, at most 96
+/// products); when σ_max >= 1, its cause: the first axis whose decoupled σ_max(E_i) >= 1 (one
+/// more Lanczos run per axis, until one is found), else the coupling.
 /// Preconditions as LiftedErrorOperator's, and one key per axis.
 LearningForecast ForecastLearning(const SampledLinearModel& model,
                                   const std::vector<AxisLearningOperator>& learning,

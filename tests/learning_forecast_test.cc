@@ -209,6 +209,26 @@ TEST(LearningForecastTest, RefuseUnstableNamesTheKeyThatCausesIt) {
   }
 }
 
+// The guard must not delay a long run: beyond kForecastSingularValueSize only ρ (O(p)), and
+// the line says what was left out.
+TEST(LearningForecastTest, ALongRunGetsTheRadiusAndNoSingularValue) {
+  const PreparedStudy study = PrepareStudy(
+      LoadScenario(kScenarios + "example1.yaml", {"sample_time=0.0001"}), RefuseUnstable::kNever);
+  const LearningForecast f = ForecastStudy(study.scenario, *study.plant);  // p·m = 20000
+  EXPECT_TRUE(f.has_max_singular_value);
+  const PreparedStudy longer = PrepareStudy(
+      LoadScenario(kScenarios + "example1.yaml", {"sample_time=0.00005", "axes.0.gain=30"}),
+      RefuseUnstable::kNever);
+  const LearningForecast g = ForecastStudy(longer.scenario, *longer.plant);
+  EXPECT_FALSE(g.has_max_singular_value);
+  EXPECT_EQ(g.skipped_size, 40000);
+  EXPECT_EQ(g.divergence.key, "axes.0.gain") << "ρ and its cause at any p";
+  EXPECT_NE(ForecastLine(g).find("; σ_max not computed at p·m = 40000 (dlc analyze --method "
+                                 "matrix-free computes it)"),
+            std::string::npos)
+      << ForecastLine(g);
+}
+
 // The coordinator knows nothing of the plant: dlc split gives it the forecast's two lines.
 TEST(LearningForecastTest, TheSplitGivesTheCoordinatorTheForecast) {
   const std::string path = ChainFile();
