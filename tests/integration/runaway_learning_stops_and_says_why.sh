@@ -7,7 +7,8 @@
 # no peer timeout): the coordinator names the repetition, the axis and the fix, the agent says
 # why it stopped, and the repetitions before are kept, equal to dlc simulate's (which stops at
 # the same repetition), and dlc plot draws them. With axes.0.gain=20 the generated file's
-# limits stop the run at limits.max_error.
+# limits stop the run at limits.max_error. An early stop at the tolerance says so and plots its
+# last repetition.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -61,3 +62,12 @@ timeout 60 "$DLC_BIN/dlc" launch "$scenario" --set axes.0.gain=20 --no-plots --o
 grep -q "^coordinator: stopped at repetition [0-9]*, axis 0: max|e| [0-9.e+]* is beyond limits.max_error 1000" \
   "$out/limit/logs/coordinator.log" || { cat "$out/limit.log" "$out/limit/logs/coordinator.log" >&2; exit 1; }
 echo "gain 20: $(grep '^coordinator: stopped at' "$out/limit/logs/coordinator.log" | cut -c1-80)"
+
+# An early stop at the tolerance (Example 1, rep 28 of 51) says so, and its plots draw rep 28.
+run_logged "$out/tolerance.log" "$DLC_BIN/dlc" launch "$DLC_SOURCE_DIR/scenarios/example1.yaml" \
+  --set tolerance=1e-3 --out "$out/tolerance"
+grep -q "^coordinator: stopped at repetition 28 of 51: every axis's max|e| is below tolerance 0.001" \
+  "$out/tolerance.log" || { echo "the early stop is not said" >&2; cat "$out/tolerance.log" >&2; exit 1; }
+grep -q ">rep 28<" "$out/tolerance/error_history_axis0.svg" ||
+  { echo "the plots do not draw the last repetition run (28)" >&2; exit 1; }
+echo "tolerance: $(grep '^coordinator: stopped at' "$out/tolerance.log" | cut -c1-80); rep 28 plotted"
