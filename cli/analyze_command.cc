@@ -14,6 +14,7 @@
 #include "core/process_config.h"
 #include "cli/study.h"
 #include "coordinator/run_record.h"
+#include "core/eigenvalue_tracks.h"
 #include "core/lifted_analysis.h"
 #include "core/matrix_free_lifted.h"
 #include "core/plant_types.h"
@@ -36,8 +37,8 @@ json MatrixJson(const Eigen::MatrixXd& matrix) {
   return rows;
 }
 
-// Eigenvalues of one A(k), ordered by real part then imaginary part, so that the same
-// eigenvalue keeps its column from step to step when they do not cross.
+// Eigenvalues of one A(k), ordered by real part then imaginary part: analysis.json's order
+// (the plot follows them by continuity instead, FollowEigenvalues()).
 std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXcd& per_step, int k) {
   std::vector<std::complex<double>> values(per_step.cols());
   for (int c = 0; c < per_step.cols(); ++c) values[c] = per_step(k, c);
@@ -75,8 +76,11 @@ Figure InputMatrixFigure(const SampledLinearModel& model, const std::string& tit
   return figure;
 }
 
-// Eigenvalues of A(k) against k (paper Figs. 8-9): real parts above, imaginary parts below.
-Figure StepEigenvaluesFigure(const Eigen::MatrixXcd& eigenvalues, const std::string& title) {
+// Eigenvalues of A(k) against k (paper Figs. 8-9): real parts above, imaginary parts below,
+// each line one eigenvalue followed by continuity (a sorted order would swap lines where a
+// complex pair's or two crossing eigenvalues' order changes).
+Figure StepEigenvaluesFigure(const Eigen::MatrixXcd& per_step, const std::string& title) {
+  const Eigen::MatrixXcd eigenvalues = FollowEigenvalues(per_step);
   const int n = static_cast<int>(eigenvalues.cols());
   Figure figure;
   figure.title = title + ": eigenvalues of A(k)";
@@ -87,10 +91,10 @@ Figure StepEigenvaluesFigure(const Eigen::MatrixXcd& eigenvalues, const std::str
     if (part == 1) panel.x_label = "time step k";
     for (int c = 0; c < n; ++c) panel.series.push_back({"λ" + std::to_string(c), {}, {}});
     for (int k = 0; k < eigenvalues.rows(); ++k) {
-      const auto sorted = SortedEigenvalues(eigenvalues, k);
       for (int c = 0; c < n; ++c) {
         panel.series[c].x.push_back(k);
-        panel.series[c].y.push_back(part == 0 ? sorted[c].real() : sorted[c].imag());
+        panel.series[c].y.push_back(part == 0 ? eigenvalues(k, c).real()
+                                              : eigenvalues(k, c).imag());
       }
     }
     figure.panels.push_back(std::move(panel));
@@ -204,6 +208,7 @@ std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
 void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>& overrides,
                 const std::string& out_dir, AnalyzeMethod method_choice) {
   const Scenario loaded = LoadScenario(scenario_path, overrides);
+  RequirePlotRenderer(loaded.plot_format);  // before the analysis, not after it
   // The analysis reports a divergence rather than refusing it.
   const auto [scenario, plant] = PrepareStudy(loaded, RefuseUnstable::kNever);
   const LiftedMethod method =

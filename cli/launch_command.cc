@@ -18,6 +18,7 @@
 #include "cli/study.h"
 #include "coordinator/run_journal_name.h"
 #include "core/process_config.h"
+#include "plot/figure_file.h"
 #include "transport/private_netns.h"
 #include "protocol/key_set.h"
 #include "protocol/session.h"
@@ -63,6 +64,7 @@ int RunLaunch(const LaunchOptions& options) {
   // their own axis and C_i B_i (which only the plant knows), the coordinator p, T and counts.
   const Scenario resolved =
       PrepareStudy(LoadScenario(options.scenario_path, options.overrides)).scenario;
+  if (options.plots) RequirePlotRenderer(resolved.plot_format);  // before any process starts
 
   // Multicast needs a multicast route; without one, keep the run inside a private namespace.
   if (IsMulticastUrl(lcm_url) && !InsidePrivateNetworkNamespace() && !HasMulticastRoute()) {

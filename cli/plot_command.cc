@@ -8,6 +8,7 @@
 #include "coordinator/run_record_reader.h"
 #include "core/scenario_error.h"
 #include "core/scenario_readers.h"
+#include "plot/figure_file.h"
 
 namespace dlc {
 
@@ -39,6 +40,7 @@ std::vector<int> ResolvePlotRepetitions(std::vector<int> chosen, int total) {
 
 void RunPlot(const PlotOptions& options) {
   const std::vector<int> asked = ParsePlotRepetitions(options.repetitions);  // first: no file read
+  RequirePlotRenderer(options.format);
   const std::vector<int> chosen = ResolvePlotRepetitions(asked, CountRepetitions(options.run_dir));
   const RunRecord record = ReadRunRecord(options.run_dir, chosen);
   const std::string title =

@@ -6,13 +6,18 @@
 
 #include "cli/study.h"
 #include "core/process_config.h"
+#include "plot/figure_file.h"
 
 namespace dlc {
 
 void RunSimulate(const std::string& scenario_path, const std::vector<std::string>& overrides,
                  const std::string& out_dir, bool plots) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
+  if (plots) RequirePlotRenderer(scenario.plot_format);  // now, not after the whole study
   std::filesystem::create_directories(out_dir);
+  // The axes' names and units, for `dlc plot` to label the plots as this run does.
+  WriteAxesCsv(scenario.axis_labels(), scenario.num_axes(),
+               (std::filesystem::path(out_dir) / kAxesCsvName).string());
   if (scenario.protocol.mode != ProtocolMode::kLockstep) {
     // One process has no network and no clock: every mode gives the lock-step result here.
     std::cerr << "dlc simulate: protocol.mode " << ToString(scenario.protocol.mode)
@@ -22,7 +27,8 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
 
   const RunRecord record =
       RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {
-        std::cout << ProgressLine(reports, scenario.repetitions) << std::endl;
+        std::cout << ProgressLine(reports, scenario.repetitions, scenario.axis_labels())
+                  << std::endl;
       });
 
   const std::filesystem::path dir(out_dir);

@@ -109,6 +109,7 @@ RunRecord RunInProcessStudy(
   RunRecord record;
   record.sample_time = scenario.sample_time;
   record.num_axes = m;
+  record.axis_labels = scenario.axis_labels();
 
   Eigen::VectorXd input(m);
   // Each learner sees only its own joint's measurement, as its agent process would.

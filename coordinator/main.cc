@@ -26,6 +26,7 @@
 #include "core/process_config.h"
 #include "core/scenario.h"
 #include "core/text_format.h"
+#include "plot/figure_file.h"
 #include "protocol/outboxes.h"
 #include "protocol/session.h"
 #include "protocol/wiring.h"
@@ -62,8 +63,11 @@ int Main(int argc, char** argv) {
       const Scenario scenario = LoadScenario(common.scenario_path, common.overrides);
       config = CoordinatorConfigOf(scenario, StudyTitle(scenario.name, common.overrides));
     }
+    if (!no_plots) RequirePlotRenderer(config.plot_format);  // now, not after the whole run
     std::filesystem::create_directories(out_dir);
     const std::filesystem::path out(out_dir);
+    // The axes' names and units, for `dlc plot` to label the plots as this run does.
+    WriteAxesCsv(config.axis_labels, config.num_axes, (out / kAxesCsvName).string());
     const std::string errors_csv = (out / "errors.csv").string();
     const std::string history_csv = (out / "history.csv").string();
 
@@ -89,6 +93,7 @@ int Main(int argc, char** argv) {
     RunRecord record;
     record.sample_time = config.sample_time;
     record.num_axes = config.num_axes;
+    record.axis_labels = config.axis_labels;
     record.repetitions = journal.TakeRecorded();
     // The CSVs begin as the journal says: a cut-off row of a killed coordinator goes, and so do
     // another run's files.
@@ -109,12 +114,17 @@ int Main(int argc, char** argv) {
       std::cerr << "coordinator: resuming from " << journal.path() << ": " << journal.size()
                 << " of " << run.repetitions << " repetitions recorded" << std::endl;
     }
+    MissWarning miss_warning;
     RepetitionCoordinator coordinator(
         run, outbox, options,
         [&](const std::vector<AxisRepetitionReport>& reports) {
           journal.Append(reports);  // durable before the next repetition can start
           AppendRepetitionCsvs(reports, config.sample_time, errors_csv, history_csv);
-          std::cout << ProgressLine(reports, config.repetitions) << std::endl;
+          std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
+          // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
+          if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
+            std::cout << "coordinator: " << warning << std::endl;
+          }
         },
         bus.Now(), std::move(record.repetitions));
     driver.Attach(&coordinator);

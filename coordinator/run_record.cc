@@ -37,12 +37,14 @@ std::vector<int> ChosenRepetitions(const RunRecord& record, const std::vector<in
   return chosen;
 }
 
-// error_history_axis<axis>: e(k) = y*(k) - y(k) of each chosen repetition against t.
+// error_history_axis<axis>: e(k) = y*(k) - y(k) of each chosen repetition against t, the y
+// axis naming the axis's output and unit ("error r* − r [m]").
 Figure ErrorHistoryFigure(const RunRecord& record, const std::vector<int>& chosen, int axis,
                           const std::string& title) {
+  const AxisLabel label = LabelOf(record.axis_labels, axis);
   PlotPanel panel;
   panel.x_label = "t [s]";
-  panel.y_label = "error y* - y";
+  panel.y_label = WithUnit("error " + label.name + "* − " + label.name, label.unit);
   for (int rep : chosen) {
     const AxisRepetitionReport& report = record.repetitions[rep - 1][axis];
     const Eigen::VectorXd error = report.desired - report.output;
@@ -59,26 +61,36 @@ Figure ErrorHistoryFigure(const RunRecord& record, const std::vector<int>& chose
 }
 
 // error_per_repetition: max |e| of each axis against the repetition, on a log scale (exact
-// zeros, which have no logarithm, are left out).
+// zeros, which have no logarithm, are left out). Errors of different units share no axis: one
+// panel per unit, in the order the units first appear.
 Figure ErrorPerRepetitionFigure(const RunRecord& record, const std::string& title) {
-  PlotPanel panel;
-  panel.x_label = "repetition";
-  panel.y_label = "max_k |e(k)|";
-  panel.y_scale = PlotScale::kLog;
-  panel.x_min = 0.5;
-  panel.x_max = record.repetitions.size() + 0.5;
+  std::vector<std::string> units;
   for (int axis = 0; axis < record.num_axes; ++axis) {
-    PlotSeries series{"axis " + std::to_string(axis), {}, {}};
-    for (size_t r = 0; r < record.repetitions.size(); ++r) {
-      series.x.push_back(static_cast<double>(r + 1));
-      series.y.push_back(record.repetitions[r][axis].max_abs_error);
-    }
-    panel.series.push_back(std::move(series));
+    const std::string unit = LabelOf(record.axis_labels, axis).unit;
+    if (std::find(units.begin(), units.end(), unit) == units.end()) units.push_back(unit);
   }
   Figure figure;
   figure.title = title + ": max |e| per repetition";
-  figure.legend = LegendPlace::kInsideTopRight;
-  figure.panels.push_back(std::move(panel));
+  figure.height = std::max(figure.height, 330 * static_cast<int>(units.size()));
+  for (const std::string& unit : units) {
+    PlotPanel panel;
+    panel.y_label = WithUnit("max_k |e(k)|", unit);
+    panel.y_scale = PlotScale::kLog;
+    panel.x_min = 0.5;
+    panel.x_max = record.repetitions.size() + 0.5;
+    for (int axis = 0; axis < record.num_axes; ++axis) {
+      const AxisLabel label = LabelOf(record.axis_labels, axis);
+      if (label.unit != unit) continue;
+      PlotSeries series{"axis " + std::to_string(axis) + " " + label.name, {}, {}};
+      for (size_t r = 0; r < record.repetitions.size(); ++r) {
+        series.x.push_back(static_cast<double>(r + 1));
+        series.y.push_back(record.repetitions[r][axis].max_abs_error);
+      }
+      panel.series.push_back(std::move(series));
+    }
+    figure.panels.push_back(std::move(panel));
+  }
+  figure.panels.back().x_label = "repetition";  // the panels share it
   return figure;
 }
 
@@ -205,6 +217,16 @@ void WriteHistoryCsv(const RunRecord& record, const std::string& path) {
   WriteFileAtomically(path, HistoryCsv(record));
 }
 
+void WriteAxesCsv(const std::vector<AxisLabel>& labels, int num_axes, const std::string& path) {
+  TextBuffer out;
+  out << kAxesCsvHeader;
+  for (int axis = 0; axis < num_axes; ++axis) {
+    const AxisLabel label = LabelOf(labels, axis);
+    out << axis << ',' << label.name << ',' << label.unit << '\n';
+  }
+  WriteFileAtomically(path, out.Release());
+}
+
 void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path) {
   TextBuffer out;
   out << "mode,time_scale,retransmissions,restarts,misses,overruns,steps_timed,lateness_p50_s,"
@@ -236,18 +258,35 @@ std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<i
 }
 
 std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports,
-                         int total_repetitions) {
+                         int total_repetitions, const std::vector<AxisLabel>& labels) {
   const int width = static_cast<int>(std::to_string(std::max(total_repetitions, 1)).size());
   const int rep = reports.empty() ? 0 : reports.front().rep;
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "rep %*d/%d", width, rep, total_repetitions);
   std::string line = buffer;
   for (const AxisRepetitionReport& report : reports) {
-    std::snprintf(buffer, sizeof(buffer), "  axis%d max|e| %.3e", report.axis,
-                  report.max_abs_error);
-    line += buffer;
+    const AxisLabel label = LabelOf(labels, report.axis);
+    std::snprintf(buffer, sizeof(buffer), " max|e| %.3e", report.max_abs_error);
+    line += "  axis" + std::to_string(report.axis) + " " + label.name + buffer;
+    if (!label.unit.empty()) line += " " + label.unit;
+    if (const long missed = report.misses(); missed > 0) {
+      line += ", " + std::to_string(missed) + " missed";
+    }
   }
   return line;
+}
+
+std::string MissWarning::Check(const std::vector<AxisRepetitionReport>& reports) {
+  if (warned_) return "";
+  long missed = 0;
+  for (const AxisRepetitionReport& report : reports) missed += report.misses();
+  if (missed == 0) return "";
+  warned_ = true;
+  return "warning: repetition " + std::to_string(reports.front().rep) + ": " +
+         std::to_string(missed) +
+         " inputs missed their deadline and the plant held the previous ones, so this run is "
+         "not the lock-step result; the progress lines count them (\", N missed\"): raise "
+         "sample_time or protocol.time_scale, or run protocol.mode=batch";
 }
 
 }  // namespace dlc

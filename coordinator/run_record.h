@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/axis_label.h"
 #include "core/axis_report.h"
 #include "core/plot_format.h"
 
@@ -15,6 +16,8 @@ struct RunRecord {
   std::vector<std::vector<AxisRepetitionReport>> repetitions;  ///< [rep-1][axis]
   /// Why the run stopped before its repetitions (a limit, LimitExceeded()); empty otherwise.
   std::string stopped_by;
+  /// Each axis's name and unit (axes.csv); empty: the generic y<i> without unit (LabelOf()).
+  std::vector<AxisLabel> axis_labels;
 };
 
 // Both CSVs are written atomically (WriteFileAtomically): a reader sees the whole file or none,
@@ -27,6 +30,8 @@ struct RunRecord {
 /// The CSVs' header lines (with their newline): the one spelling, for writers and readers.
 inline constexpr char kErrorsCsvHeader[] = "rep,axis,max_abs_error,rms_error,misses\n";
 inline constexpr char kHistoryCsvHeader[] = "rep,axis,k,t,y_desired,y,error,u,held\n";
+inline constexpr char kAxesCsvHeader[] = "axis,name,unit\n";
+inline constexpr char kAxesCsvName[] = "axes.csv";
 
 /// DIR/errors.csv: `rep,axis,max_abs_error,rms_error,misses` (rep from 1, axis from 0), full
 /// precision; misses = the held inputs (protocol.mode realtime; else 0).
@@ -35,6 +40,9 @@ void WriteErrorsCsv(const RunRecord& record, const std::string& path);
 /// k = p; held 1 where u(k) is the previous sample's input, held by the plant). Throws
 /// std::invalid_argument, writing nothing, when a report's sample counts disagree.
 void WriteHistoryCsv(const RunRecord& record, const std::string& path);
+/// DIR/axes.csv: `axis,name,unit`, one row per axis (LabelOf(labels, axis) for axis <
+/// num_axes), written atomically: what `dlc plot` needs to label a run's plots as the run did.
+void WriteAxesCsv(const std::vector<AxisLabel>& labels, int num_axes, const std::string& path);
 /// The texts those write.
 std::string ErrorsCsv(const RunRecord& record);
 std::string HistoryCsv(const RunRecord& record);
@@ -70,7 +78,8 @@ void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path);
 
 /// The run's plots in `dir`, drawn in-process (plot/): error_history_axis<i> (the chosen
 /// repetitions' e(k) against t; repetitions not in the record are skipped, none left means the
-/// first and the last) and error_per_repetition (max_abs_error per repetition, log scale), as
+/// first and the last) and error_per_repetition (max_abs_error per repetition, log scale, one
+/// panel per unit when the axes' units differ), every y axis naming the axis and its unit, as
 /// .svg, or .png (rasterized by rsvg-convert). Returns the files written. Throws
 /// std::invalid_argument for a record without repetitions, std::runtime_error (WriteFigures()'s
 /// message) when a file cannot be written or rendered.
@@ -82,7 +91,21 @@ std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<i
 /// launch, coordinator): they then write the CSVs and never call WritePlots().
 inline constexpr char kNoPlotsHelp[] = "write only the CSVs: no plots";
 
-/// One progress line, e.g. "rep   3/51  axis0 max|e| 1.234e-02  axis1 max|e| 5.678e-03".
-std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports, int total_repetitions);
+/// One progress line, each axis with its name and unit (LabelOf(labels, axis)) and, when some of
+/// its inputs missed their deadline this repetition, their count, e.g.
+/// "rep  3/51  axis0 r max|e| 1.234e-02 m  axis1 θ max|e| 5.678e-03 rad, 12 missed".
+std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports, int total_repetitions,
+                         const std::vector<AxisLabel>& labels = {});
+
+/// Says once per run that inputs missed their deadline: Check() returns, for the first
+/// repetition whose reports hold a miss, one line naming the count and what it means, and ""
+/// for every other call.
+class MissWarning {
+ public:
+  std::string Check(const std::vector<AxisRepetitionReport>& reports);
+
+ private:
+  bool warned_ = false;
+};
 
 }  // namespace dlc

@@ -151,6 +151,29 @@ Eigen::VectorXd ToVector(const std::vector<double>& values) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
+// axes.csv: one row per axis, axes 0..m-1 in order, each name and unit as a scenario allows.
+std::vector<AxisLabel> ReadAxesCsv(const fs::path& path, int num_axes) {
+  CsvRows rows(path, kAxesCsvHeader);
+  std::vector<AxisLabel> labels;
+  while (rows.Next()) {
+    rows.ExpectFields(3);
+    if (rows.Integer(0, "axis") != static_cast<long>(labels.size())) {
+      rows.Fail("axis " + std::string(rows.field(0)) + " where axis " +
+                std::to_string(labels.size()) + " was due");
+    }
+    AxisLabel label{std::string(rows.field(1)), std::string(rows.field(2))};
+    for (const auto& [text, is_unit] : {std::pair{&label.name, false}, {&label.unit, true}}) {
+      const std::string problem = AxisLabelProblem(*text, is_unit);
+      if (!problem.empty()) rows.Fail((is_unit ? "the unit " : "the name ") + problem);
+    }
+    labels.push_back(std::move(label));
+  }
+  if (static_cast<int>(labels.size()) != num_axes) {
+    rows.Fail(std::to_string(labels.size()) + " axes, errors.csv has " + std::to_string(num_axes));
+  }
+  return labels;
+}
+
 }  // namespace
 
 int CountRepetitions(const std::string& dir) {
@@ -228,6 +251,8 @@ RunRecord ReadRunRecord(const std::string& dir, const std::vector<int>& whole) {
     rows.Fail("the file ends after " + std::to_string(group) + " whole histories; errors.csv has " +
               std::to_string(total));
   }
+  const fs::path axes = fs::path(dir) / kAxesCsvName;
+  if (fs::exists(axes)) record.axis_labels = ReadAxesCsv(axes, record.num_axes);
   return record;
 }
 

@@ -83,6 +83,8 @@ const PlantTypeDescriptor& CoupledLtiType() {
       },
       /*has_velocity=*/false,
       /*sampled_continuous=*/false,
+      // Subsystem outputs y_i of no physical unit (the paper's Example 1).
+      [](const PlantSpec&, int axis, OutputKind) { return GenericAxisLabel(axis); },
   };
   return descriptor;
 }

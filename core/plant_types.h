@@ -34,6 +34,9 @@ struct PlantTypeDescriptor {
   /// True for a continuous-time plant sampled with a zero-order hold, whose B(k) and A(k) vary
   /// with k: `dlc analyze` draws them (paper Figs. 6-9).
   bool sampled_continuous;
+  /// The default name and unit of axis `axis` (0 <= axis < num_axes(spec)) when it learns
+  /// `output` (axes.<i>.name and .unit override them).
+  AxisLabel (*axis_label)(const PlantSpec& spec, int axis, OutputKind output);
 };
 
 /// Every plant type a scenario may name, in the order error messages list them.

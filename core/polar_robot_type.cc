@@ -55,6 +55,13 @@ const PlantTypeDescriptor& PolarRobotType() {
       [](const PlantSpec&) { return std::string("polar_robot has 2 joints (r, theta)"); },
       /*has_velocity=*/true,
       /*sampled_continuous=*/true,
+      // The paper's joints: the radial position r [m] and the angle θ [rad].
+      [](const PlantSpec&, int axis, OutputKind output) {
+        const bool radial = axis == 0;
+        return output == OutputKind::kVelocity
+                   ? AxisLabel{radial ? "dr/dt" : "dθ/dt", radial ? "m/s" : "rad/s"}
+                   : AxisLabel{radial ? "r" : "θ", radial ? "m" : "rad"};
+      },
   };
   return descriptor;
 }

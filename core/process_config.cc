@@ -25,7 +25,8 @@ const std::vector<std::string> kAxisConfigKeys = {"role",        "name",     "ax
                                                   "axis_spec",   "protocol"};
 const std::vector<std::string> kCoordinatorConfigKeys = {
     "role", "name", "title", "repetitions", "sample_time", "duration", "tolerance", "axes",
-    "plots", "protocol", "limits"};
+    "axis_labels", "plots", "protocol", "limits"};
+const std::vector<std::string> kAxisLabelKeys = {"name", "unit"};
 
 int Steps(double duration, double sample_time) {
   return static_cast<int>(std::lround(duration / sample_time));
@@ -101,6 +102,28 @@ YAML::Node ProtocolNode(const ProtocolSpec& protocol) {
   return node;
 }
 
+// coordinator.yaml's axis_labels: one {name, unit} per axis; absent, the generic labels.
+std::vector<AxisLabel> ReadAxisLabels(const MapView& top, int num_axes) {
+  std::vector<AxisLabel> labels;
+  const std::optional<YAML::Node> list = top.Get("axis_labels");
+  if (!list) return labels;  // LabelOf() gives every axis the generic label
+  const std::string example = "[{name: r, unit: m}, {name: θ, unit: rad}]";
+  int index = 0;
+  for (const YAML::Node& item : ListItems(*list, "axis_labels", top.reporter(), example)) {
+    const MapView map(item, "axis_labels." + std::to_string(index), top.reporter());
+    map.RequireKnownKeys(kAxisLabelKeys);
+    const AxisLabel generic = GenericAxisLabel(index++);
+    labels.push_back({ReadAxisLabelText(map, "name", /*is_unit=*/false, generic.name),
+                      ReadAxisLabelText(map, "unit", /*is_unit=*/true, generic.unit)});
+  }
+  if (static_cast<int>(labels.size()) != num_axes) {
+    top.reporter().Fail("axis_labels", "has " + std::to_string(labels.size()) +
+                                           " items but axes is " + std::to_string(num_axes) +
+                                           "; give one {name, unit} per axis");
+  }
+  return labels;
+}
+
 }  // namespace
 
 std::string StudyTitle(const std::string& name, const std::vector<std::string>& overrides) {
@@ -147,6 +170,7 @@ CoordinatorConfig CoordinatorConfigOf(const Scenario& scenario, const std::strin
   config.plot_format = scenario.plot_format;
   config.protocol = scenario.protocol;
   config.limits = scenario.limits;
+  config.axis_labels = scenario.axis_labels();
   return config;
 }
 
@@ -164,10 +188,11 @@ AxisConfig LoadAxisConfig(const std::string& path) {
   if (std::optional<YAML::Node> learning = top.Get("learning")) {
     config.learning = ReadLearning(MapView(*learning, "learning", reporter));
   }
+  // The agent prints nothing per axis: its label is only carried, as given or generic.
   config.spec = ReadAxis(
       MapView(top.Require("axis_spec", "axis_spec: {trajectory: s1, input_influence: 0.1}"),
               "axis_spec", reporter),
-      path);
+      path, GenericAxisLabel(config.axis));
   return config;
 }
 
@@ -183,6 +208,7 @@ CoordinatorConfig LoadCoordinatorConfig(const std::string& path) {
   ReadRunKeys(top, config.repetitions, config.sample_time, config.duration, config.tolerance);
   config.num_axes = top.Int("axes", 0);
   if (config.num_axes < 1) reporter.Fail("axes", "required: the number of axes (>= 1)");
+  config.axis_labels = ReadAxisLabels(top, config.num_axes);
   config.plot_repetitions = ReadPlots(top, config.repetitions);
   config.plot_format = ReadPlotFormat(top);
   config.protocol = ReadProtocol(top);
@@ -246,6 +272,14 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   coordinator["duration"] = Exact(resolved.duration);
   coordinator["tolerance"] = Exact(resolved.tolerance);
   coordinator["axes"] = resolved.num_axes();
+  YAML::Node labels(YAML::NodeType::Sequence);
+  for (const AxisLabel& label : resolved.axis_labels()) {
+    YAML::Node item(YAML::NodeType::Map);
+    item["name"] = label.name;
+    item["unit"] = label.unit;
+    labels.push_back(item);
+  }
+  coordinator["axis_labels"] = labels;
   YAML::Node plot_list(YAML::NodeType::Sequence);
   for (int rep : resolved.plot_repetitions) plot_list.push_back(rep);
   coordinator["plots"]["repetitions"] = plot_list;

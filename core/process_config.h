@@ -42,6 +42,8 @@ struct CoordinatorConfig {
   PlotFormat plot_format = PlotFormat::kSvg;
   ProtocolSpec protocol;  ///< the mode is announced to every process
   RunLimits limits;       ///< the coordinator stops the run beyond them
+  /// Each axis's name and unit, for the progress lines and the plots; empty: generic (LabelOf).
+  std::vector<AxisLabel> axis_labels;
 
   int steps() const;
 };

@@ -46,22 +46,28 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
   ReadPlant(MapView(top.Require("plant", "plant: {type: coupled_lti, ...}"), "plant", reporter),
             scenario.plant);
 
+  // Before the axes: an axis's default unit is that of the output it learns.
+  if (std::optional<YAML::Node> learning = top.Get("learning")) {
+    scenario.learning = ReadLearning(MapView(*learning, "learning", reporter));
+  }
+  const PlantTypeDescriptor& plant_type = PlantTypeOf(scenario.plant);
+  const int plant_axes = plant_type.num_axes(scenario.plant);
   const std::string axes_example = "[{trajectory: s1}, {trajectory: s2}]";
   int index = 0;
   for (const YAML::Node& item :
        ListItems(top.Require("axes", "axes: " + axes_example), "axes", reporter, axes_example)) {
+    // An axis beyond the plant's is refused below; until then it has the generic label.
+    const AxisLabel default_label =
+        index < plant_axes ? plant_type.axis_label(scenario.plant, index, scenario.learning.output)
+                           : GenericAxisLabel(index);
     scenario.axes.push_back(
-        ReadAxis(MapView(item, "axes." + std::to_string(index++), reporter), path));
+        ReadAxis(MapView(item, "axes." + std::to_string(index), reporter), path, default_label));
+    ++index;
   }
-  const PlantTypeDescriptor& plant_type = PlantTypeOf(scenario.plant);
-  if (scenario.num_axes() != plant_type.num_axes(scenario.plant)) {
+  if (scenario.num_axes() != plant_axes) {
     reporter.Fail("axes", "has " + std::to_string(scenario.num_axes()) + " items but the plant " +
                               plant_type.describe_axes(scenario.plant) +
                               "; give one axis per plant input");
-  }
-
-  if (std::optional<YAML::Node> learning = top.Get("learning")) {
-    scenario.learning = ReadLearning(MapView(*learning, "learning", reporter));
   }
   if (scenario.learning.output == OutputKind::kVelocity && !plant_type.has_velocity) {
     std::vector<std::string> with_velocity;
@@ -83,6 +89,12 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
 }  // namespace
 
 int Scenario::steps() const { return static_cast<int>(std::lround(duration / sample_time)); }
+
+std::vector<AxisLabel> Scenario::axis_labels() const {
+  std::vector<AxisLabel> labels;
+  for (const AxisSpec& axis : axes) labels.push_back(axis.label);
+  return labels;
+}
 
 YAML::Node LoadScenarioTree(const std::string& path, const std::vector<std::string>& overrides) {
   const Reporter reporter(path);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/axis_label.h"
 #include "core/output_kind.h"
 #include "core/plot_format.h"
 #include "core/protocol_mode.h"
@@ -59,6 +60,9 @@ struct PlantSpec {
 /// What one axis knows: its desired trajectory and its own learning parameters.
 struct AxisSpec {
   Trajectory trajectory;
+  /// axes.<i>.name and axes.<i>.unit, each defaulting to the plant type's label of the axis
+  /// for the learned output (e.g. r in m, or dr/dt in m/s for learning.output=velocity).
+  AxisLabel label;
   /// C_i B_i, the axis's own input-output influence at the first step. When absent, it is
   /// resolved from the plant's sampled model before the learners are built (see study.h).
   std::optional<double> input_influence;
@@ -95,6 +99,8 @@ struct Scenario {
 
   int steps() const;
   int num_axes() const { return static_cast<int>(axes.size()); }
+  /// Every axis's label, in axis order.
+  std::vector<AxisLabel> axis_labels() const;
 };
 
 /// Loads a YAML scenario and applies `key=value` overrides (dotted keys; list items by index,

@@ -23,10 +23,28 @@ std::string Directory(const std::string& path) {
 
 }  // namespace
 
-AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path) {
+std::string ReadAxisLabelText(const MapView& map, const std::string& key, bool is_unit,
+                              const std::string& fallback) {
+  if (!map.Has(key)) return fallback;
+  const std::string text = map.String(key, fallback);
+  const std::string problem = AxisLabelProblem(text, is_unit);
+  if (!problem.empty()) {
+    std::string shown = text;  // the error stays one line
+    for (char& c : shown) c = static_cast<unsigned char>(c) < 0x20 ? '?' : c;
+    map.reporter().Fail(map.key(key), problem + " (got '" + shown + "'); give e.g. " +
+                                          (is_unit ? "unit: m, or unit: \"\" for none"
+                                                   : "name: r"));
+  }
+  return text;
+}
+
+AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path,
+                  const AxisLabel& default_label) {
   axis.RequireKnownKeys(kAxisKeys);
   const Reporter& reporter = axis.reporter();
   AxisSpec spec;
+  spec.label.name = ReadAxisLabelText(axis, "name", /*is_unit=*/false, default_label.name);
+  spec.label.unit = ReadAxisLabelText(axis, "unit", /*is_unit=*/true, default_label.unit);
   const bool has_shape = axis.Has("trajectory"), has_csv = axis.Has("trajectory_csv");
   if (has_shape == has_csv) {
     reporter.Fail(axis.path(), has_shape ? "give trajectory or trajectory_csv, not both"

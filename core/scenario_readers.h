@@ -16,8 +16,13 @@ namespace dlc {
 // naming the key and the fix).
 
 /// One axis map (trajectory or trajectory_csv, offset, scale, input_influence, gain, learning
-/// matrix or column). A relative trajectory_csv is relative to `source_path`'s folder.
-AxisSpec ReadAxis(const MapView& axis, const std::string& source_path);
+/// matrix or column, name, unit). A relative trajectory_csv is relative to `source_path`'s
+/// folder; name and unit default to `default_label`'s.
+AxisSpec ReadAxis(const MapView& axis, const std::string& source_path,
+                  const AxisLabel& default_label);
+/// A name or unit key of `map` (AxisLabelProblem() refused, naming the key), or `fallback`.
+std::string ReadAxisLabelText(const MapView& map, const std::string& key, bool is_unit,
+                              const std::string& fallback);
 /// The learning map (rule, eigenvalue, initial_input, output, refuse_unstable).
 LearningSpec ReadLearning(const MapView& learning);
 /// plots.repetitions' default for a run of `repetitions`: 1, 2, 3, 5, 10 and the last.

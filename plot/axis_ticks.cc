@@ -78,18 +78,31 @@ AxisTicks LogTicks(double lo, double hi, int max_ticks) {
   if (first == last) ++last;
   const int decades = last - first;
   const int stride = (decades + max_ticks - 1) / (max_ticks - 1);  // ceil(decades / (max - 1))
-  // Whole strides from a multiple of the stride, so that the ticks stay 10^0, 10^-3, ... .
-  first = static_cast<int>(std::floor(static_cast<double>(first) / stride)) * stride;
-  last = static_cast<int>(std::ceil(static_cast<double>(last) / stride)) * stride;
-  // Within what a double holds (10^-323 .. 10^308): the range's ends must have logarithms.
-  while (std::pow(10.0, first) == 0.0) first += stride;
-  while (std::isinf(std::pow(10.0, last))) last -= stride;
-  if (first >= last) last = first + stride;
+  // The range: the data's whole decades (log10 may round: never short of the data), or, where
+  // a power of ten is no longer a double (below 10^-323, above 10^308), the smallest and the
+  // largest double, which still hold the data.
   AxisTicks ticks;
   ticks.step = stride;
   ticks.min = std::pow(10.0, first);
+  if (ticks.min > lo) ticks.min = std::pow(10.0, first - 1);
+  if (ticks.min == 0.0) ticks.min = DBL_TRUE_MIN;
   ticks.max = std::pow(10.0, last);
-  for (int d = first; d <= last; d += stride) ticks.values.push_back(std::pow(10.0, d));
+  if (ticks.max < hi) ticks.max = std::pow(10.0, last + 1);
+  if (std::isinf(ticks.max)) ticks.max = DBL_MAX;
+  // The ticks: the multiples of the stride, so that they stay 10^0, 10^-3, ...; the range
+  // widened to the next ones around it where those are still doubles.
+  const int low = static_cast<int>(std::floor(static_cast<double>(first) / stride)) * stride;
+  const int high = static_cast<int>(std::ceil(static_cast<double>(last) / stride)) * stride;
+  if (const double widened = std::pow(10.0, low); widened > 0.0) {
+    ticks.min = std::min(ticks.min, widened);
+  }
+  if (const double widened = std::pow(10.0, high); std::isfinite(widened)) {
+    ticks.max = std::max(ticks.max, widened);
+  }
+  for (int d = low; d <= high; d += stride) {
+    const double value = std::pow(10.0, d);
+    if (value >= ticks.min && value <= ticks.max) ticks.values.push_back(value);
+  }
   return ticks;
 }
 

@@ -23,8 +23,10 @@ struct AxisTicks {
 AxisTicks LinearTicks(double lo, double hi, int target, bool widen = true);
 
 /// Ticks at powers of ten for positive data in [lo, hi]: the range is the whole decades around
-/// the data, and the values every decade, or every n-th so that there are at most `max_ticks`;
-/// never beyond 10^-323 .. 10^308, where powers of ten are still doubles.
+/// the data (widened to whole strides where those are still doubles), and the values every
+/// decade, or every n-th so that there are at most `max_ticks`. The range always holds
+/// [lo, hi]: where the next power of ten is no double (above 10^308, below 10^-323) it ends at
+/// DBL_MAX or the smallest denormal instead, and then holds the ticks within it.
 /// Preconditions (std::invalid_argument): 0 < lo <= hi, both finite, max_ticks >= 2.
 AxisTicks LogTicks(double lo, double hi, int max_ticks);
 

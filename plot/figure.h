@@ -31,14 +31,11 @@ struct PlotPanel {
   std::vector<PlotSeries> series;
 };
 
-/// Where the legend goes: beside the panels (for many or long names) or inside, top right.
-enum class LegendPlace { kOutsideRight, kInsideTopRight };
-
 struct Figure {
   std::string title;
   int width = 900;   ///< pixels (SVG user units)
-  int height = 600;  ///< pixels, all panels together
-  LegendPlace legend = LegendPlace::kOutsideRight;
+  int height = 600;  ///< pixels, all panels together (the legends are beside them, never on
+                     ///< the data)
   std::vector<PlotPanel> panels;
 };
 

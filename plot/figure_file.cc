@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <deque>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -71,7 +73,33 @@ class Rasterizer {
   pid_t pid_ = -1;
 };
 
+// Whether `program` is an executable file in a folder of PATH, as execvp would find it.
+bool OnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::string_view folders = path ? path : "";
+  while (true) {
+    const size_t colon = folders.find(':');
+    const std::string folder(folders.substr(0, colon));
+    const std::string candidate = (folder.empty() ? std::string(".") : folder) + "/" + program;
+    if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return true;
+    if (colon == std::string_view::npos) return false;
+    folders.remove_prefix(colon + 1);
+  }
+}
+
+// Removes the files of `paths` (PNG drawings never left behind when rendering failed).
+void RemoveAll(const std::vector<std::string>& paths) {
+  std::error_code ignored;
+  for (const std::string& path : paths) fs::remove(path, ignored);
+}
+
 }  // namespace
+
+void RequirePlotRenderer(PlotFormat format) {
+  if (format == PlotFormat::kPng && !OnPath("rsvg-convert")) {
+    throw std::runtime_error(kRendererMissing);
+  }
+}
 
 std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
                                       const std::vector<std::string>& stems, PlotFormat format) {
@@ -80,13 +108,26 @@ std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
   }
   // A PNG's drawing goes to a file of its own, so that an SVG already there (a run's, when
   // `dlc plot --format png` draws into its folder) is left as it was.
-  const char* svg_suffix = format == PlotFormat::kSvg ? ".svg" : ".png.svg";
-  std::vector<std::string> written;
-  for (size_t i = 0; i < figures.size(); ++i) {
-    written.push_back(stems[i] + svg_suffix);
-    WriteSvgFigure(figures[i], written.back());
+  if (format == PlotFormat::kSvg) {
+    std::vector<std::string> written;
+    for (size_t i = 0; i < figures.size(); ++i) {
+      written.push_back(stems[i] + ".svg");
+      WriteSvgFigure(figures[i], written.back());
+    }
+    return written;
   }
-  if (format == PlotFormat::kSvg) return written;
+  RequirePlotRenderer(format);  // before any drawing is written
+  std::vector<std::string> drawings;  // the .png.svg files, each gone once it is a PNG
+  try {
+    for (size_t i = 0; i < figures.size(); ++i) {
+      drawings.push_back(stems[i] + ".png.svg");
+      WriteSvgFigure(figures[i], drawings.back());
+    }
+  } catch (...) {
+    RemoveAll(drawings);
+    throw;
+  }
+  std::vector<std::string> written = drawings;
   // One renderer per core at a time: each is a process start and a font set-up.
   const size_t at_once = std::max(1u, std::thread::hardware_concurrency());
   std::deque<Rasterizer> running;
@@ -101,13 +142,17 @@ std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
       running.emplace_back(written[i], stems[i] + ".png", stems[i] + ".render.log");
       written[i] = stems[i] + ".png";
     }
-  } catch (...) {  // a fork failed: leave no child behind
+  } catch (...) {  // a fork failed: leave no child behind, nor a drawing
     for (; !running.empty(); running.pop_front()) running.front().Finish();
+    RemoveAll(drawings);
     throw;
   }
   for (; !running.empty(); running.pop_front()) errors[finished++] = running.front().Finish();
   for (const std::string& error : errors) {  // the first figure's error, whatever finished first
-    if (!error.empty()) throw std::runtime_error(error);
+    if (!error.empty()) {
+      RemoveAll(drawings);
+      throw std::runtime_error(error);
+    }
   }
   return written;
 }

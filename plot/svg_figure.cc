@@ -294,6 +294,7 @@ bool DrawSeries(TextBuffer& out, const Box& box, const PanelAxis& x, const Panel
 // `marked[s]`: series s was drawn with markers.
 void DrawLegend(TextBuffer& out, const PlotPanel& panel, const std::vector<bool>& marked,
                 double left, double top) {
+  out << "<g class=\"legend\">\n";
   for (size_t s = 0; s < panel.series.size(); ++s) {
     const char* colour = kPalette[s % std::size(kPalette)];
     const double row = top + kLegendRow * (s + 0.5);
@@ -302,6 +303,7 @@ void DrawLegend(TextBuffer& out, const PlotPanel& panel, const std::vector<bool>
     if (marked[s]) Marker(out, left + kLegendSample / 2, row, colour);
     Text(out, left + kLegendSample + 6.0, row + 4.0, panel.series[s].name, "start");
   }
+  out << "</g>\n";
 }
 
 size_t WidestName(const PlotPanel& panel) {
@@ -343,9 +345,10 @@ std::string SvgFigure(const Figure& figure) {
 
   // Margins from the widest texts, the same for every panel so that their frames line up.
   const double left_margin = 30.0 + kCharWidth * widest_y_label;
+  // The legends beside the panels: inside a frame a legend hides the data wherever they run
+  // (a diverging run's errors climb into the top right corner).
   const double legend_width = kLegendSample + 16.0 + kCharWidth * widest_name;
-  const bool outside = figure.legend == LegendPlace::kOutsideRight;
-  const double right = figure.width - 15.0 - (outside ? legend_width : 0.0);
+  const double right = figure.width - 15.0 - legend_width;
   const double top = figure.title.empty() ? 15.0 : 40.0;
   constexpr double kPanelGap = 12.0;
   double reserved = 0.0;  // below each panel: tick labels, and its x label if any
@@ -378,8 +381,7 @@ std::string SvgFigure(const Figure& figure) {
                                   panel.y_scale, kPalette[s % std::size(kPalette)]));
     }
     out << "</g>\n";
-    const double legend_left = outside ? right + 12.0 : right - legend_width;
-    DrawLegend(out, panel, marked, legend_left, box.top + 6.0);
+    DrawLegend(out, panel, marked, right + 12.0, box.top + 6.0);
     panel_top = box.bottom + (panel.x_label.empty() ? 24.0 : 44.0) + kPanelGap;
   }
   out << "</svg>\n";

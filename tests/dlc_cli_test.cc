@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -123,6 +124,68 @@ TEST(DlcCliTest, SimulatePlotsWithoutAnyPlottingProgram) {
   }
 }
 
+// Example 2's axes are r in m and θ in rad: the progress lines and every plot say so, and the
+// two units get a panel each.
+TEST(DlcCliTest, SimulateNamesEachAxisAndItsUnit) {
+  const FreshDir dir("units");
+  const fs::path out = dir / "out";
+  const Outcome run =
+      RunDlc({"simulate", kExample2, "--set", "repetitions=2", "--out", out.string()}, dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  const std::regex progress(
+      "rep [ 0-9]+/2  axis0 r max\\|e\\| [-+.e0-9]+ m  axis1 θ max\\|e\\| [-+.e0-9]+ rad");
+  EXPECT_EQ(std::count_if(run.out.begin(), run.out.end(),
+                          [&](const std::string& line) { return std::regex_match(line, progress); }),
+            2)
+      << (run.out.empty() ? "" : run.out.front());
+  auto text = [](const fs::path& path) {
+    std::ifstream in(path);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_NE(text(out / "error_history_axis0.svg").find(">error r* − r [m]<"), std::string::npos);
+  EXPECT_NE(text(out / "error_history_axis1.svg").find(">error θ* − θ [rad]<"), std::string::npos);
+  const std::string per_repetition = text(out / "error_per_repetition.svg");
+  EXPECT_NE(per_repetition.find(">max_k |e(k)| [m]<"), std::string::npos);
+  EXPECT_NE(per_repetition.find(">max_k |e(k)| [rad]<"), std::string::npos);
+  EXPECT_EQ(Lines(out / "axes.csv"), (std::vector<std::string>{"axis,name,unit", "0,r,m", "1,θ,rad"}));
+}
+
+// plots.format png without rsvg-convert: refused before the study runs, naming the package,
+// and no drawing (*.png.svg) left behind.
+TEST(DlcCliTest, PngWithoutTheRendererFailsAtOnceNamingThePackage) {
+  const FreshDir dir("png_no_renderer");
+  const fs::path empty_bin = dir / "bin";
+  fs::create_directories(empty_bin);
+  const std::string without = "PATH='" + empty_bin.string() + "' " + kDlc;
+  const std::string expected =
+      "dlc: error: rsvg-convert not found: apt-get install librsvg2-bin (or plots.format: svg)";
+  const fs::path out = dir / "out";
+  const Outcome simulate = RunProgram(
+      without, {"simulate", kExample2, "--set", "plots.format=png", "--out", out.string()}, dir);
+  EXPECT_EQ(simulate.exit_code, 1);
+  EXPECT_EQ(simulate.err, std::vector<std::string>{expected});
+  EXPECT_TRUE(simulate.out.empty()) << "no repetition ran: " << simulate.out.front();
+  EXPECT_FALSE(fs::exists(out / "errors.csv"));
+  const Outcome analyze = RunProgram(
+      without, {"analyze", kExample2, "--set", "plots.format=png", "--out", out.string()}, dir);
+  EXPECT_EQ(analyze.exit_code, 1);
+  EXPECT_EQ(analyze.err, std::vector<std::string>{expected});
+  EXPECT_FALSE(fs::exists(out / "analysis.json"));
+  // dlc plot of a run: refused before reading it.
+  ASSERT_EQ(RunDlc({"simulate", kExample2, "--set", "repetitions=1", "--no-plots", "--out",
+                    out.string()},
+                   dir)
+                .exit_code,
+            0);
+  const Outcome plot = RunProgram(without, {"plot", out.string(), "--format", "png"}, dir);
+  EXPECT_EQ(plot.exit_code, 1);
+  EXPECT_EQ(plot.err, std::vector<std::string>{expected});
+  for (const fs::directory_entry& entry : fs::recursive_directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().string().find(".png"), std::string::npos)
+        << "left behind: " << entry.path();
+  }
+}
+
 // dlc plot draws a run's plots again from its CSVs: after --no-plots, the very files simulate
 // draws; with other repetitions, those.
 TEST(DlcCliTest, PlotRedrawsARunsPlotsFromItsCsvs) {
@@ -164,7 +227,7 @@ TEST(DlcCliTest, PlotOfAFolderThatIsNoRunSaysWhatItNeeds) {
   EXPECT_EQ(bad.exit_code, 2);
 }
 
-// --no-plots: the CSVs and nothing else.
+// --no-plots: the CSVs (axes.csv's labels too, for a later `dlc plot`) and nothing else.
 TEST(DlcCliTest, SimulateWithNoPlotsWritesOnlyTheCsvs) {
   const FreshDir dir("no_plots");
   const fs::path out = dir / "out";
@@ -177,7 +240,9 @@ TEST(DlcCliTest, SimulateWithNoPlotsWritesOnlyTheCsvs) {
   std::vector<std::string> others;
   for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
     const std::string name = entry.path().filename();
-    if (name != "errors.csv" && name != "history.csv") others.push_back(name);
+    if (name != "errors.csv" && name != "history.csv" && name != "axes.csv") {
+      others.push_back(name);
+    }
   }
   EXPECT_TRUE(others.empty()) << "also wrote " << others.front();
 }

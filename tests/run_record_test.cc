@@ -3,6 +3,7 @@
 #include "coordinator/run_record.h"
 #include "coordinator/run_record_reader.h"
 #include "core/durable_file.h"
+#include "plot/figure_file.h"
 
 
 #include <cfloat>
@@ -287,7 +288,10 @@ TEST(RunRecordTest, PngPlotsWithoutTheRendererSayHowToInstallIt) {
     EXPECT_EQ(std::string(e.what()),
               "rsvg-convert not found: apt-get install librsvg2-bin (or plots.format: svg)");
   }
+  EXPECT_THROW(RequirePlotRenderer(PlotFormat::kPng), std::runtime_error) << "checked up front";
+  RequirePlotRenderer(PlotFormat::kSvg);  // SVG needs no program
   ::setenv("PATH", saved_path.c_str(), 1);
+  EXPECT_TRUE(fs::is_empty(dir.path())) << "nothing drawn when nothing can be rendered";
 }
 
 TEST(RunRecordTest, AFailingRendererIsOneLineNamingTheFileAndWhatItSaid) {
@@ -306,6 +310,9 @@ TEST(RunRecordTest, AFailingRendererIsOneLineNamingTheFileAndWhatItSaid) {
     EXPECT_EQ(std::string(e.what()), "rsvg-convert failed on " +
                                          (out / "error_history_axis0.png.svg").string() +
                                          ": cannot render: broken");
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
+    ADD_FAILURE() << "left behind after the renderer failed: " << entry.path();
   }
 }
 
@@ -402,8 +409,11 @@ TEST(RunRecordReaderTest, PlotsFromTheReadRecordAreTheRecordsOwn) {
   const FreshDir dir("replot");
   WriteRun(record, dir);
   const std::vector<int> chosen = {1, 3, 6};
+  RunRecord labelled = record;
+  labelled.axis_labels = {{"r", "m"}, {"θ", "rad"}};
+  WriteAxesCsv(labelled.axis_labels, labelled.num_axes, (dir / kAxesCsvName).string());
   const std::vector<std::string> original =
-      WritePlots(record, chosen, (dir / "original").string(), "same");
+      WritePlots(labelled, chosen, (dir / "original").string(), "same");
   const std::vector<std::string> again =
       WritePlots(ReadRunRecord(dir.string(), chosen), chosen, (dir / "again").string(), "same");
   ASSERT_EQ(original.size(), again.size());
@@ -499,9 +509,75 @@ TEST(RunRecordTest, ProgressLineNamesRepetitionAndEachAxisError) {
   reports[1].axis = 1;
   reports[0].max_abs_error = 1.234e-2;
   reports[1].max_abs_error = 5.678e-3;
-  EXPECT_EQ(ProgressLine(reports, 51), "rep  3/51  axis0 max|e| 1.234e-02  axis1 max|e| 5.678e-03");
+  EXPECT_EQ(ProgressLine(reports, 51),
+            "rep  3/51  axis0 y0 max|e| 1.234e-02  axis1 y1 max|e| 5.678e-03")
+      << "no labels: the generic y<i>, no unit";
+  EXPECT_EQ(ProgressLine(reports, 51, {{"r", "m"}, {"θ", "rad"}}),
+            "rep  3/51  axis0 r max|e| 1.234e-02 m  axis1 θ max|e| 5.678e-03 rad");
+  // Inputs that missed their deadline (held by the plant) are counted per axis.
+  reports[1].held = {0, 1, 1, 0, 1};
+  EXPECT_EQ(ProgressLine(reports, 51, {{"r", "m"}, {"θ", "rad"}}),
+            "rep  3/51  axis0 r max|e| 1.234e-02 m  axis1 θ max|e| 5.678e-03 rad, 3 missed");
   reports[0].rep = reports[1].rep = 51;
   EXPECT_EQ(ProgressLine(reports, 51).substr(0, 10), "rep 51/51 ");
+}
+
+TEST(RunRecordTest, MissesAreWarnedOfOncePerRun) {
+  std::vector<AxisRepetitionReport> reports(2);
+  reports[1].axis = 1;
+  MissWarning warning;
+  reports[0].rep = reports[1].rep = 1;
+  EXPECT_EQ(warning.Check(reports), "") << "no miss, no warning";
+  reports[0].rep = reports[1].rep = 2;
+  reports[0].held = {1, 0};
+  reports[1].held = {1, 1};
+  const std::string line = warning.Check(reports);
+  EXPECT_EQ(line.rfind("warning: repetition 2: 3 inputs missed their deadline", 0), 0u) << line;
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  EXPECT_NE(line.find("protocol.mode=batch"), std::string::npos) << "names a fix: " << line;
+  reports[0].rep = reports[1].rep = 3;
+  EXPECT_EQ(warning.Check(reports), "") << "once";
+}
+
+// Each plot names its axis's output and unit; errors of different units share no axis.
+TEST(RunRecordTest, PlotsShowEachAxisNameAndUnitAndOnePanelPerUnit) {
+  RunRecord record = MakeRecord(4, 3, 6);
+  record.axis_labels = {{"r", "m"}, {"θ", "rad"}, {"z", "m"}};
+  const FreshDir dir("units");
+  WritePlots(record, {1, 4}, dir.string(), "units");
+  EXPECT_NE(Text(dir / "error_history_axis0.svg").find(">error r* − r [m]</text>"),
+            std::string::npos);
+  EXPECT_NE(Text(dir / "error_history_axis1.svg").find(">error θ* − θ [rad]</text>"),
+            std::string::npos);
+  const std::string per_repetition = Text(dir / "error_per_repetition.svg");
+  EXPECT_EQ(Count(per_repetition, "fill=\"none\" stroke=\"black\""), 2u) << "two frames";
+  const size_t metres = per_repetition.find(">max_k |e(k)| [m]</text>");
+  const size_t radians = per_repetition.find(">max_k |e(k)| [rad]</text>");
+  ASSERT_NE(metres, std::string::npos);
+  ASSERT_NE(radians, std::string::npos);
+  EXPECT_LT(metres, radians) << "the units in the order of the axes";
+  // The m panel holds axes 0 and 2, the rad panel axis 1.
+  const std::string m_panel = per_repetition.substr(0, radians);
+  const std::string rad_panel = per_repetition.substr(radians);
+  EXPECT_EQ(Count(m_panel, "<polyline "), 2u);
+  EXPECT_NE(m_panel.find(">axis 0 r<"), std::string::npos);
+  EXPECT_NE(m_panel.find(">axis 2 z<"), std::string::npos);
+  EXPECT_EQ(Count(rad_panel, "<polyline "), 1u);
+  EXPECT_NE(rad_panel.find(">axis 1 θ<"), std::string::npos);
+  EXPECT_EQ(Count(per_repetition, ">repetition</text>"), 1u) << "one x label, below";
+
+  // One unit (or none): one panel, the unit on its axis or none at all.
+  record.axis_labels = {{"a", "V"}, {"b", "V"}, {"c", "V"}};
+  WritePlots(record, {1}, dir.string(), "units");
+  EXPECT_EQ(Count(Text(dir / "error_per_repetition.svg"), "fill=\"none\" stroke=\"black\""), 1u);
+  EXPECT_NE(Text(dir / "error_per_repetition.svg").find(">max_k |e(k)| [V]</text>"),
+            std::string::npos);
+  record.axis_labels.clear();
+  WritePlots(record, {1}, dir.string(), "units");
+  EXPECT_NE(Text(dir / "error_per_repetition.svg").find(">max_k |e(k)|</text>"),
+            std::string::npos);
+  EXPECT_NE(Text(dir / "error_history_axis2.svg").find(">error y2* − y2</text>"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -130,6 +130,41 @@ TEST(AxisTicksTest, RangesAtTheEdgesOfDoublesGiveFiniteTicks) {
   EXPECT_LE(all.values.size(), 10u);
 }
 
+// The range drawn holds every datum, up to the largest doubles: a diverging run's 1.6e307 is
+// inside the axis, not above a range that stops at 1e296.
+TEST(AxisTicksTest, ALogRangeAlwaysHoldsTheData) {
+  std::vector<std::pair<double, double>> ranges = {
+      {1e-3, 1.6e307}, {1.0, 1.7e308},   {1e-12, DBL_MAX}, {DBL_MAX, DBL_MAX}, {5e-324, 1e-300},
+      {5e-324, 5e-324}, {1e-320, 1e-310}, {2e-25, 3e4},     {0.3, 0.3},        {9.99e307, 1e308}};
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> exponent(-323.0, 308.25);
+  for (int i = 0; i < 2000; ++i) {
+    const double a = std::pow(10.0, exponent(random)), b = std::pow(10.0, exponent(random));
+    if (a > 0.0 && std::isfinite(a) && b > 0.0 && std::isfinite(b)) {
+      ranges.push_back({std::min(a, b), std::max(a, b)});
+    }
+  }
+  for (const auto& [lo, hi] : ranges) {
+    for (int max_ticks : {2, 5, 10}) {
+      const AxisTicks ticks = LogTicks(lo, hi, max_ticks);
+      SCOPED_TRACE(testing::Message() << lo << " .. " << hi << ", " << max_ticks << " ticks");
+      EXPECT_GT(ticks.min, 0.0);
+      EXPECT_TRUE(std::isfinite(ticks.max));
+      EXPECT_LT(ticks.min, ticks.max);
+      EXPECT_LE(ticks.min, lo);
+      EXPECT_GE(ticks.max, hi);
+      EXPECT_TRUE(std::isfinite(std::log10(ticks.max) - std::log10(ticks.min)));
+      ASSERT_FALSE(ticks.values.empty());
+      EXPECT_LE(ticks.values.size(), static_cast<size_t>(max_ticks) + 1);
+      for (size_t v = 0; v < ticks.values.size(); ++v) {
+        EXPECT_GE(ticks.values[v], ticks.min);
+        EXPECT_LE(ticks.values[v], ticks.max);
+        if (v > 0) EXPECT_GT(ticks.values[v], ticks.values[v - 1]);
+      }
+    }
+  }
+}
+
 TEST(AxisTicksTest, BadRangesAreRefused) {
   EXPECT_THROW(LinearTicks(1.0, 0.0, 6), std::invalid_argument);
   EXPECT_THROW(LinearTicks(0.0, INFINITY, 6), std::invalid_argument);
@@ -300,6 +335,63 @@ TEST(SvgFigureTest, ALogAxisPlacesDecadesEvenly) {
   }
   EXPECT_NE(svg.find(">10<tspan dy=\"-5\" font-size=\"9\">-3</tspan>"), std::string::npos)
       << "decade labels as 10 with a raised exponent";
+}
+
+// The x coordinates of everything in the figure's legends (x, x1, x2, cx attributes).
+std::vector<double> LegendXs(const std::string& svg) {
+  std::vector<double> xs;
+  const std::regex x_attribute(" (?:x|x1|x2|cx)=\"([-0-9.]+)\"");
+  for (size_t at = svg.find("<g class=\"legend\">"); at != std::string::npos;
+       at = svg.find("<g class=\"legend\">", at + 1)) {
+    const std::string group = svg.substr(at, svg.find("</g>", at) - at);
+    for (auto it = std::sregex_iterator(group.begin(), group.end(), x_attribute);
+         it != std::sregex_iterator(); ++it) {
+      xs.push_back(std::stod((*it)[1]));
+    }
+  }
+  return xs;
+}
+
+// A diverging run on a log axis, up to 1.6e307: every point is inside the frame (the axis
+// covers the data), and the legend is beside the frame, never on a line.
+TEST(SvgFigureTest, ADivergingRunIsDrawnWholeWithTheLegendBesideIt) {
+  Figure figure;
+  figure.title = "diverging";
+  for (int p = 0; p < 2; ++p) {
+    PlotPanel panel;
+    panel.y_scale = PlotScale::kLog;
+    panel.x_min = 0.5;
+    panel.x_max = 60.5;
+    for (int axis = 0; axis < 2; ++axis) {
+      PlotSeries series{"axis " + std::to_string(axis) + " a long name", {}, {}};
+      for (int rep = 1; rep <= 60; ++rep) {
+        series.x.push_back(rep);
+        series.y.push_back(std::pow(10.0, -2.0 + rep * (310.0 / 60.0)) / (axis + 1) / 6.25);
+      }
+      panel.series.push_back(series);
+    }
+    figure.panels.push_back(panel);
+  }
+  ASSERT_NEAR(figure.panels[0].series[0].y.back(), 1.6e307, 1e299);
+  const std::string svg = SvgFigure(figure);
+  const auto frames = Frames(svg);
+  ASSERT_EQ(frames.size(), 2u);
+  const auto lines = Polylines(svg);
+  ASSERT_EQ(lines.size(), 4u);
+  for (size_t l = 0; l < lines.size(); ++l) {
+    const auto& frame = frames[l / 2];
+    ASSERT_EQ(lines[l].size(), 60u);
+    for (const Point& point : lines[l]) {
+      EXPECT_GE(point.y, frame[1] - 0.01) << "above the frame: the axis stops below the data";
+      EXPECT_LE(point.y, frame[1] + frame[3] + 0.01);
+    }
+  }
+  const std::vector<double> legend = LegendXs(svg);
+  ASSERT_EQ(legend.size(), 2u * 2 * 4) << "per entry: a line (x1, x2), a marker, a name";
+  for (const auto& frame : frames) {
+    const double frame_right = frame[0] + frame[2];
+    for (double x : legend) EXPECT_GT(x, frame_right) << "a legend inside the data's frame";
+  }
 }
 
 TEST(SvgFigureTest, GapsInTheDataBreakTheLine) {

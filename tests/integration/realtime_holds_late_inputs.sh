@@ -32,7 +32,10 @@ misses_of() {  # misses_of DIR: the misses column's sum
 emulated_hosts_study realtime_no_latency "$scenario" "$@"
 misses=$(misses_of "$out/realtime_no_latency/distributed")
 [ "$misses" -eq 0 ] || { echo "realtime without latency missed $misses inputs" >&2; exit 1; }
-echo "realtime_no_latency: 0 misses; $(grep 'plant clock' "$out/realtime_no_latency/logs/coordinator.log")"
+log=$out/realtime_no_latency/logs/coordinator.log
+! grep -q "missed their deadline\|missed$" "$log" ||
+  { echo "realtime without misses warned of misses:" >&2; grep "missed" "$log" >&2; exit 1; }
+echo "realtime_no_latency: 0 misses; $(grep 'plant clock' "$log")"
 
 # 2. 25 ms one-way into the plant and into each agent.
 for host in plant agent0 agent1; do
@@ -69,4 +72,13 @@ if "$here/compare_errors.sh" "$out/realtime_25ms/simulate/errors.csv" "$result/e
   echo "with $misses misses the errors still equal simulate's: were inputs really held?" >&2
   exit 1
 fi
-echo "realtime_25ms: $misses inputs missed and held; $(grep 'plant clock' "$out/realtime_25ms/logs/coordinator.log")"
+# The coordinator says so as the run goes: once a warning, and the progress lines count them.
+log=$out/realtime_25ms/logs/coordinator.log
+warnings=$(grep -c "^coordinator: warning: repetition [0-9]*: [0-9]* inputs missed their deadline" "$log" || true)
+[ "$warnings" -eq 1 ] || { echo "$warnings warnings of missed inputs, not 1:" >&2; cat "$log" >&2; exit 1; }
+shown=$(awk '/^rep / { n = split($0, parts, ", "); for (i = 2; i <= n; ++i) { split(parts[i], w, " "); s += w[1] } }
+             END { print s + 0 }' "$log")
+[ "$shown" -eq "$misses" ] ||
+  { echo "the progress lines count $shown missed inputs, errors.csv $misses" >&2; grep "^rep " "$log" >&2; exit 1; }
+echo "realtime_25ms: $(grep "warning: repetition" "$log")"
+echo "realtime_25ms: $misses inputs missed and held; $(grep 'plant clock' "$log")"
