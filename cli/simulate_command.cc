@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cli/study.h"
+#include "core/folder_lock.h"
 #include "core/process_config.h"
 #include "plot/figure_file.h"
 
@@ -14,7 +15,8 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                  const std::string& out_dir, bool plots) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
   if (plots) RequirePlotRenderer(scenario.plot_format);  // now, not after the whole study
-  std::filesystem::create_directories(out_dir);
+  // One writer per folder, and a folder that cannot be written found before the study runs.
+  const FolderLock out_lock(out_dir, "--out");
   // The axes' names and units, for `dlc plot` to label the plots as this run does.
   WriteAxesCsv(scenario.axis_labels(), scenario.num_axes(),
                (std::filesystem::path(out_dir) / kAxesCsvName).string());
