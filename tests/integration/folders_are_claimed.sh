@@ -103,7 +103,7 @@ status=0
 wait_peers
 trap - EXIT
 [ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
-grep -F "coordinator: --force: deleted coordinator.completed, errors.csv, history.csv, plant_stats.csv in $out/run" \
+grep -F "coordinator: --force: deleted axes.csv, coordinator.completed, errors.csv, history.csv, plant_stats.csv in $out/run" \
   "$out/logs/forced.log" || { cat "$out/logs/forced.log" >&2; exit 1; }
 grep -q '^rep  *8/8' "$out/logs/forced.log" || { echo "--force did not run it again" >&2; exit 1; }
 "$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/run/errors.csv"

@@ -75,7 +75,7 @@ expect_same_files "a fresh launch refused"
 echo "stale" > "$run/error_history_axis2.svg"  # as a 3-axis run would have left it
 run_logged "$out/forced.log" "$DLC_BIN/dlc" launch "$scenario" --set plant.coupling=5 \
   --set sample_time=0.004 --set repetitions=3 --no-plots --out "$run" --force
-grep -F "dlc launch: --force: cleared $run of an earlier run (deleted config, coordinator.completed, error_history_axis2.svg, errors.csv, history.csv, logs, memory, plant_stats.csv)" \
+grep -F "dlc launch: --force: cleared $run of an earlier run (deleted axes.csv, config, coordinator.completed, error_history_axis2.svg, errors.csv, history.csv, logs, memory, plant_stats.csv)" \
   "$out/forced.log" || { cat "$out/forced.log" >&2; exit 1; }
 [ ! -e "$run/error_history_axis2.svg" ] || { echo "--force left a stale plot" >&2; exit 1; }
 rows=$(($(wc -l < "$run/errors.csv") - 1))
