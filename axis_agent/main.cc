@@ -114,6 +114,9 @@ int Main(int argc, char** argv) {
       std::cerr << who << ": " << endpoint.resume_note() << '\n';
     }
     const bool interrupted = driver.Run();
+    if (endpoint.failure().empty() && !endpoint.diverged().empty()) {
+      std::cerr << who << ": stopped at " << endpoint.diverged() << '\n';
+    }
     return ReportEndOfRun(who, bus, endpoint.Summary(), interrupted, endpoint.failure());
   });
 }

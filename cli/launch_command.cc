@@ -109,9 +109,13 @@ int RunLaunch(const LaunchOptions& options) {
   const std::string& lcm_url = options.lcm_url;
   // Every process gets only its own file of the split, as on separate machines: the agents
   // their own axis and C_i B_i (which only the plant knows), the coordinator p, T and counts.
-  const Scenario resolved =
-      PrepareStudy(LoadScenario(options.scenario_path, options.overrides)).scenario;
+  const PreparedStudy study = PrepareStudy(LoadScenario(options.scenario_path, options.overrides));
+  const Scenario& resolved = study.scenario;
   if (options.plots) RequirePlotRenderer(resolved.plot_format);  // before any process starts
+  // The guard, before any process starts; the coordinator gets it in its file.
+  const LearningForecast forecast = ForecastStudy(resolved, *study.plant);
+  std::cout << ForecastLine(forecast) << std::endl;
+  if (forecast.diverges()) std::cerr << "dlc launch: " << ForecastWarning(forecast) << std::endl;
 
   // Multicast needs a multicast route; without one, keep the run inside a private namespace.
   if (IsMulticastUrl(lcm_url) && !InsidePrivateNetworkNamespace() && !HasMulticastRoute()) {
@@ -185,7 +189,8 @@ int RunLaunch(const LaunchOptions& options) {
   fs::create_directories(memory);
   fs::create_directories(logs);
   const SplitFiles split =
-      WriteSplit(options.scenario_path, options.overrides, resolved, (out / "config").string());
+      WriteSplit(options.scenario_path, options.overrides, resolved, (out / "config").string(),
+                 forecast);
 
   auto common = [&](const std::string& program, const std::string& config, const Role& role) {
     std::vector<std::string> argv = {(bin / program).string(), "--config", config, "--session",

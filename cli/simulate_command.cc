@@ -8,7 +8,10 @@
 #include "coordinator/run_folder.h"
 #include "coordinator/run_journal_name.h"
 #include "core/folder_lock.h"
+#include "core/learning_forecast.h"
 #include "core/process_config.h"
+#include "core/run_limits.h"
+#include "core/scenario_readers.h"
 #include "core/yaml_view.h"
 #include "plot/figure_file.h"
 
@@ -41,6 +44,12 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                  const std::string& out_dir, bool plots, bool force) {
   const Scenario scenario = LoadScenario(scenario_path, overrides);
   if (plots) RequirePlotRenderer(scenario.plot_format);  // now, not after the whole study
+  // The guard: what the lifted analysis predicts (learning.refuse_unstable refuses here, before
+  // the folder is touched), printed before the first repetition.
+  const LearningForecast forecast = [&] {
+    const PreparedStudy study = PrepareStudy(scenario);
+    return ForecastStudy(study.scenario, *study.plant);
+  }();
   // One writer per folder, and a folder that cannot be written found before the study runs.
   const FolderLock out_lock(out_dir, "--out");
   ClearEarlierRun(out_dir, force);
@@ -54,11 +63,19 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
                  "late, so this is the run without a single miss\n";
   }
 
+  std::cout << ForecastLine(forecast) << std::endl;
+  if (forecast.diverges()) std::cerr << "dlc simulate: " << ForecastWarning(forecast) << std::endl;
+
   const RunRecord record =
       RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {
         std::cout << ProgressLine(reports, scenario.repetitions, scenario.axis_labels())
                   << std::endl;
       });
+  if (!record.repetitions.empty()) {
+    const std::string early =
+        StoppedAtTolerance(record.repetitions.back(), scenario.repetitions, scenario.tolerance);
+    if (!early.empty()) std::cout << "dlc simulate: " << early << std::endl;
+  }
 
   const std::filesystem::path dir(out_dir);
   const std::string errors = (dir / "errors.csv").string();
@@ -67,12 +84,16 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   WriteHistoryCsv(record, history);
   std::cout << "wrote " << errors << "\nwrote " << history << std::endl;
   if (!record.stopped_by.empty()) {
-    throw std::runtime_error("stopped at " + record.stopped_by + " (the " +
-                             std::to_string(record.repetitions.size()) +
-                             " repetitions done are in errors.csv and history.csv)");
+    throw std::runtime_error(
+        "stopped at " + record.stopped_by +
+        (forecast.diverges() ? " (the forecast named " + forecast.divergence.key + ")" : "") +
+        " (the " + std::to_string(record.repetitions.size()) +
+        " repetitions done are in errors.csv and history.csv)");
   }
   if (!plots) return;
-  for (const std::string& plot : WritePlots(record, scenario.plot_repetitions, out_dir,
+  const std::vector<int> plotted = PlotRepetitionsOfRun(
+      scenario.plot_repetitions, scenario.repetitions, static_cast<int>(record.repetitions.size()));
+  for (const std::string& plot : WritePlots(record, plotted, out_dir,
                                             StudyTitle(scenario.name, overrides),
                                             scenario.plot_format)) {
     std::cout << "wrote " << plot << "\n";
