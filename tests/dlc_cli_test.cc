@@ -171,6 +171,19 @@ TEST(DlcCliTest, PngWithoutTheRendererFailsAtOnceNamingThePackage) {
   EXPECT_EQ(analyze.exit_code, 1);
   EXPECT_EQ(analyze.err, std::vector<std::string>{expected});
   EXPECT_FALSE(fs::exists(out / "analysis.json"));
+  // dlc launch and the coordinator: before any process starts, before the folder is made.
+  const Outcome launch = RunProgram(
+      without, {"launch", kExample2, "--set", "plots.format=png", "--out", out.string()}, dir);
+  EXPECT_EQ(launch.exit_code, 1);
+  EXPECT_EQ(launch.err, std::vector<std::string>{expected});
+  const Outcome coordinator = RunProgram(
+      "PATH='" + empty_bin.string() + "' " + kBin + "coordinator",
+      {"--scenario", kExample2, "--set", "plots.format=png", "--out", out.string()}, dir);
+  EXPECT_EQ(coordinator.exit_code, 1);
+  EXPECT_EQ(coordinator.err,
+            std::vector<std::string>{"coordinator: error: rsvg-convert not found: apt-get install "
+                                     "librsvg2-bin (or plots.format: svg)"});
+  EXPECT_FALSE(fs::exists(out)) << "nothing written";
   // dlc plot of a run: refused before reading it.
   ASSERT_EQ(RunDlc({"simulate", kExample2, "--set", "repetitions=1", "--no-plots", "--out",
                     out.string()},
