@@ -23,6 +23,7 @@
 #include "core/yaml_view.h"  // Join
 #include "core/process_config.h"
 #include "core/trajectory_note.h"
+#include "plot/figure_file.h"
 #include "transport/private_netns.h"
 #include "protocol/key_set.h"
 #include "protocol/session.h"
@@ -114,6 +115,7 @@ int RunLaunch(const LaunchOptions& options) {
   for (const std::string& note : SparseTableNotes(resolved)) {
     std::cerr << "dlc launch: note: " << note << '\n';
   }
+  if (options.plots) RequirePlotRenderer(resolved.plot_format);  // before any process starts
   // The guard, before any process starts; the coordinator gets it in its file.
   const LearningForecast forecast = ForecastStudy(resolved, *study.plant);
   std::cout << ForecastLine(forecast) << std::endl;

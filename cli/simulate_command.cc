@@ -14,6 +14,7 @@
 #include "core/scenario_readers.h"
 #include "core/trajectory_note.h"
 #include "core/yaml_view.h"
+#include "plot/figure_file.h"
 
 namespace dlc {
 
@@ -46,6 +47,7 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   for (const std::string& note : SparseTableNotes(scenario)) {
     std::cerr << "dlc simulate: note: " << note << '\n';
   }
+  if (plots) RequirePlotRenderer(scenario.plot_format);  // now, not after the whole study
   // The guard: what the lifted analysis predicts (learning.refuse_unstable refuses here, before
   // the folder is touched), printed before the first repetition.
   const LearningForecast forecast = [&] {
@@ -55,6 +57,9 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   // One writer per folder, and a folder that cannot be written found before the study runs.
   const FolderLock out_lock(out_dir, "--out");
   ClearEarlierRun(out_dir, force);
+  // The axes' names and units, for `dlc plot` to label the plots as this run does.
+  WriteAxesCsv(scenario.axis_labels(), scenario.num_axes(),
+               (std::filesystem::path(out_dir) / kAxesCsvName).string());
   if (scenario.protocol.mode != ProtocolMode::kLockstep) {
     // One process has no network and no clock: every mode gives the lock-step result here.
     std::cerr << "dlc simulate: protocol.mode " << ToString(scenario.protocol.mode)
@@ -67,7 +72,8 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
 
   const RunRecord record =
       RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {
-        std::cout << ProgressLine(reports, scenario.repetitions) << std::endl;
+        std::cout << ProgressLine(reports, scenario.repetitions, scenario.axis_labels())
+                  << std::endl;
       });
   if (!record.repetitions.empty()) {
     const std::string early =

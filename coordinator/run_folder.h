@@ -10,6 +10,7 @@ namespace dlc {
 /// earlier run, stale plots of more axes included, and nothing else.
 
 /// True for a file name a run writes in its --out: errors.csv, history.csv, plant_stats.csv,
+/// axes.csv,
 /// the coordinator's journal and its completed record, the plots (*.svg, *.png), and a probe
 /// file FolderLock left when killed while it probed.
 bool IsRunResultName(const std::string& name);

@@ -44,6 +44,8 @@ struct CoordinatorConfig {
   PlotFormat plot_format = PlotFormat::kSvg;
   ProtocolSpec protocol;  ///< the mode is announced to every process
   RunLimits limits;       ///< the coordinator stops the run beyond them
+  /// Each axis's name and unit, for the progress lines and the plots; empty: generic (LabelOf).
+  std::vector<AxisLabel> axis_labels;
   /// What the lifted analysis predicts (ForecastLine, ForecastWarning; dlc split computes it,
   /// knowing the plant): printed at start. Empty when not known (--scenario, or not split).
   std::string forecast;

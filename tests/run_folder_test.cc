@@ -44,6 +44,7 @@ TEST(RunFolderTest, AJournalAloneIsAnEarlierRun) {
   std::ofstream(dir / "coordinator.journal") << "x";
   EXPECT_TRUE(HoldsRunResults(dir.string()));
   EXPECT_TRUE(IsRunResultName("coordinator.journal"));
+  EXPECT_TRUE(IsRunResultName("axes.csv")) << "the axes' labels go with the run";
   EXPECT_FALSE(IsRunResultName("scenario.yaml"));
 }
 
