@@ -154,10 +154,17 @@ Eigen::MatrixXd MapView::Matrix(const YAML::Node& node, const std::string& key, 
     return vector.transpose();
   }
   const int rows = static_cast<int>(node.size());
-  const int cols = columns >= 0 ? columns : static_cast<int>(node[0].size());
+  // Rows of one length make a matrix whose shape the caller checks as a whole ("must be 3x3");
+  // ragged ones are refused here, at the first row of another count than `columns` (or row 0's).
+  bool ragged = false;
+  for (int i = 0; i < rows; ++i) {
+    ragged = ragged || !node[i].IsSequence() || node[i].size() != node[0].size();
+  }
+  const bool given = ragged && columns >= 0;
+  const int cols = given ? columns : static_cast<int>(node[0].size());
   const std::string expected =
-      std::to_string(cols) + (columns >= 0 ? (columns_are.empty() ? "" : " (" + columns_are + ")")
-                                           : std::string(", like row 0"));
+      std::to_string(cols) + (given ? (columns_are.empty() ? "" : " (" + columns_are + ")")
+                                    : std::string(", like row 0"));
   Eigen::MatrixXd matrix(rows, cols);
   for (int i = 0; i < rows; ++i) {
     const std::string row_key = key + "." + std::to_string(i);

@@ -71,9 +71,9 @@ class MapView {
 
   /// A matrix: a list of equal-length rows, or a scalar for 1×1. A flat list of numbers is a
   /// vector, shaped by `flat` (a column for B, a row for C; an error where neither makes sense).
-  /// `columns` >= 0: how many numbers every row must hold (`columns_are` says why, e.g. "the
-  /// total state dimension"); otherwise as many as row 0. A row of another count is refused
-  /// naming its count and the expected one.
+  /// Ragged rows are refused at the first row of another count, naming its count and the
+  /// expected one: `columns` when >= 0 (`columns_are` says why, e.g. "the total state
+  /// dimension"), else row 0's. Rows of one length are a matrix, whose shape the caller checks.
   enum class Flat { kReject, kColumn, kRow };
   Eigen::MatrixXd Matrix(const YAML::Node& node, const std::string& key, Flat flat,
                          int columns = -1, const std::string& columns_are = "") const;
