@@ -40,8 +40,11 @@ TEST(LearningRulesTest, OnlyTheMatrixRuleDoesWithoutInputInfluence) {
   EXPECT_NE(LearningRuleOf(LearningRule::kMatrix).check, nullptr);  // sizes against p
 }
 
-TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryKeysAndTheRulesKeys) {
-  std::vector<std::string> expected = {"trajectory", "offset", "scale", "trajectory_csv"};
+TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryLabelAndRulesKeys) {
+  // The trajectory's keys, the axis's label (name and unit on plots and progress lines), then
+  // each rule's own.
+  std::vector<std::string> expected = {"trajectory", "offset", "scale", "trajectory_csv",
+                                       "name", "unit"};
   for (const LearningRuleDescriptor& rule : LearningRules()) {
     for (const std::string& key : rule.axis_keys) {
       if (std::find(expected.begin(), expected.end(), key) == expected.end()) {
@@ -53,8 +56,8 @@ TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryKeysAndTheRulesKey
   EXPECT_EQ(*MapKeys("axes.#"), expected);
   // The order "known keys here" lists them in, as before the rules owned them.
   EXPECT_EQ(expected, (std::vector<std::string>{"trajectory", "offset", "scale", "trajectory_csv",
-                                                "input_influence", "gain", "learning_matrix",
-                                                "learning_column"}));
+                                                "name", "unit", "input_influence", "gain",
+                                                "learning_matrix", "learning_column"}));
 }
 
 TEST(LearningRulesTest, EveryRuleHasALawAndEveryLawARule) {

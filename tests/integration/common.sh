@@ -78,7 +78,12 @@ expect_same_errors() {
 # For a run started by hand with the coordinator's log in $out/logs/coordinator.log and its pid
 # in $coordinator: progress prints how many repetitions it has logged; wait_for_rep N waits
 # until N are (at most 60 s), failing at once if the coordinator died.
-progress() { grep -c '^rep' "$out/logs/coordinator.log" || true; }
+# 0 until the coordinator's log exists (the shell opens it when the process starts, which can
+# be after the first call here): an empty count made `[ -lt ]` fail and the wait end at once.
+progress() {
+  logged=$(grep -c '^rep' "$out/logs/coordinator.log" 2>/dev/null) || true
+  echo "${logged:-0}"
+}
 wait_for_rep() {
   i=0
   while [ "$(progress)" -lt "$1" ]; do

@@ -80,8 +80,15 @@ struct Rogue {
         report.rep = rep;
         report.axis = i;
         report.max_abs_error = 0;
-        report.num_samples = 0;
-        report.num_inputs = 0;
+        // In the real session a report without samples is an agent's refusal, which (like
+        // STOP) every process honours: only --keys keeps a forger from sending one. The rogue's
+        // carries samples, so only its repetition is wrong.
+        report.num_samples = is_foreign ? 0 : 2;
+        report.desired.assign(report.num_samples, 0.0);
+        report.output.assign(report.num_samples, 1e6);
+        report.num_inputs = is_foreign ? 0 : 1;
+        report.input.assign(report.num_inputs, 1e9);
+        report.held.assign(report.num_inputs, 0);
         Send(dlc::AxisReportChannel(i), report);
         const char garbage[] = "not an lcm message";
         node.PublishRaw(dlc::AxisInputChannel(i), garbage, sizeof garbage);
