@@ -94,6 +94,27 @@ wait_for_rep() {
   done
 }
 
+# start_keyed_run KEYS RUN ARGS...: plant_server, axis_agent 0 and 1 and the coordinator of
+# $scenario started by hand (ARGS to each), each with its own file of the key set KEYS
+# ($plant_keys, when set, the plant's instead), the coordinator's --out $out/RUN, logs in
+# $out/logs; sets $plant $agent0 $agent1 $coordinator.
+start_keyed_run() {
+  key_dir=$1 run_dir=$out/$2
+  shift 2
+  "$DLC_BIN/plant_server" --scenario "$scenario" "$@" --keys "${plant_keys:-$key_dir}/plant.key" \
+    > "$out/logs/plant.log" 2>&1 &
+  plant=$!
+  "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 0 --keys "$key_dir/axis0.key" \
+    > "$out/logs/agent0.log" 2>&1 &
+  agent0=$!
+  "$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 1 --keys "$key_dir/axis1.key" \
+    > "$out/logs/agent1.log" 2>&1 &
+  agent1=$!
+  "$DLC_BIN/coordinator" --scenario "$scenario" "$@" --keys "$key_dir/coordinator.key" \
+    --out "$run_dir" --no-plots > "$out/logs/coordinator.log" 2>&1 &
+  coordinator=$!
+}
+
 plant_retransmissions() {
   log=$1/launch/logs/plant_server.log
   grep -h 'retransmissions' "$log" >&2

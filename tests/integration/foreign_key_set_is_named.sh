@@ -19,18 +19,8 @@ ours=$(key_set "$out/old_keys/plant.key")
 [ -n "$theirs" ] && [ -n "$ours" ] && [ "$theirs" != "$ours" ] ||
   { echo "cannot read the key sets' ids" >&2; exit 1; }
 
-"$DLC_BIN/plant_server" --scenario "$scenario" "$@" --keys "$out/old_keys/plant.key" \
-  > "$out/logs/plant.log" 2>&1 &
-plant=$!
-"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 0 --keys "$out/run_keys/axis0.key" \
-  > "$out/logs/agent0.log" 2>&1 &
-agent0=$!
-"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 1 --keys "$out/run_keys/axis1.key" \
-  > "$out/logs/agent1.log" 2>&1 &
-agent1=$!
-"$DLC_BIN/coordinator" --scenario "$scenario" "$@" --keys "$out/run_keys/coordinator.key" \
-  --out "$out/run" --no-plots > "$out/logs/coordinator.log" 2>&1 &
-coordinator=$!
+plant_keys=$out/old_keys
+start_keyed_run "$out/run_keys" run "$@"
 trap 'kill $plant $agent0 $agent1 $coordinator 2>/dev/null || true' EXIT
 status=0
 wait $plant || status=$?

@@ -28,18 +28,7 @@ simulate "$out" "$scenario" "$@"
 "$DLC_BIN/dlc" keys --out "$out/keys" --axes 2 > "$out/keys.log"
 keys=$out/keys
 
-"$DLC_BIN/plant_server" --scenario "$scenario" "$@" --keys "$keys/plant.key" \
-  > "$out/logs/plant.log" 2>&1 &
-plant=$!
-"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 0 --keys "$keys/axis0.key" \
-  > "$out/logs/agent0.log" 2>&1 &
-agent0=$!
-"$DLC_BIN/axis_agent" --scenario "$scenario" "$@" --axis 1 --keys "$keys/axis1.key" \
-  > "$out/logs/agent1.log" 2>&1 &
-agent1=$!
-"$DLC_BIN/coordinator" --scenario "$scenario" "$@" --keys "$keys/coordinator.key" \
-  --out "$out/first" --no-plots > "$out/logs/coordinator.log" 2>&1 &
-coordinator=$!
+start_keyed_run "$keys" first "$@"
 trap 'kill $plant $agent0 $agent1 $coordinator ${second:-} 2>/dev/null || true' EXIT
 wait_for_rep 3
 
