@@ -6,7 +6,7 @@
 #   include/dlc/*.hpp        the generated LCM types (lcmtypes/CMakeLists.txt)
 #   share/dlc/lcmtypes/      the .lcm definitions; share/java/dlc-lcmtypes.jar (with a JDK)
 #   share/dlc/scenarios/     the scenarios (and any trajectory CSVs next to them)
-#   share/doc/dlc/           paper-spec.md, README.md, LICENSE, CITATION.cff
+#   share/doc/dlc/           paper-spec.md, README.md, LICENSE, CITATION.cff; docs/*.md
 # `cpack -G DEB` in the build directory makes dlc_<version>_<arch>.deb with prefix /usr.
 include(CMakePackageConfigHelpers)
 
@@ -71,6 +71,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_D
 install(FILES ${PROJECT_SOURCE_DIR}/docs/paper-spec.md ${PROJECT_SOURCE_DIR}/README.md
               ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The README's pages, where its links find them (share/doc/dlc/docs/).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs
+        FILES_MATCHING PATTERN "*.md")
 
 # dlcConfig.cmake finds what the exported targets name (Eigen3::Eigen, yaml-cpp,
 # nlohmann_json::nlohmann_json, Threads::Threads, Boost::headers, CLI11::CLI11 when dlc was

@@ -31,3 +31,6 @@ set_tests_properties(docs_links_resolve PROPERTIES LABELS build TIMEOUT 60)
 add_test(NAME docs_links_resolve_self_test
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build/docs_links_resolve_self_test.sh)
 set_tests_properties(docs_links_resolve_self_test PROPERTIES LABELS build TIMEOUT 60)
+add_test(NAME readme_is_a_landing_page
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build/readme_is_a_landing_page.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(readme_is_a_landing_page PROPERTIES LABELS build TIMEOUT 60)

@@ -67,6 +67,10 @@ for doc in docs/paper-spec.md LICENSE CITATION.cff; do
   cmp -s "$src/$doc" "$prefix/share/doc/dlc/$(basename "$doc")" ||
     fail "share/doc/dlc/$(basename "$doc") missing or different"
 done
+for page in "$src"/docs/*.md; do
+  cmp -s "$page" "$prefix/share/doc/dlc/docs/$(basename "$page")" ||
+    fail "share/doc/dlc/docs/$(basename "$page") missing or different"
+done
 if grep -rqs -e "$bin" -e "$src" "$cmakedir"; then
   grep -rn -e "$bin" -e "$src" "$cmakedir" >&2
   fail "the installed CMake package names the build or source tree"
