@@ -50,10 +50,8 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   if (plots) RequirePlotRenderer(scenario.plot_format);  // now, not after the whole study
   // The guard: what the lifted analysis predicts (learning.refuse_unstable refuses here, before
   // the folder is touched), printed before the first repetition.
-  const LearningForecast forecast = [&] {
-    const PreparedStudy study = PrepareStudy(scenario);
-    return ForecastStudy(study.scenario, *study.plant);
-  }();
+  PreparedStudy study = PrepareStudy(scenario);
+  const LearningForecast forecast = ForecastStudy(study.scenario, *study.plant);
   // One writer per folder, and a folder that cannot be written found before the study runs.
   const FolderLock out_lock(out_dir, "--out");
   ClearEarlierRun(out_dir, force);
@@ -71,7 +69,7 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   if (forecast.diverges()) std::cerr << "dlc simulate: " << ForecastWarning(forecast) << std::endl;
 
   const RunRecord record =
-      RunInProcessStudy(scenario, [&](const std::vector<AxisRepetitionReport>& reports) {
+      RunPreparedStudy(std::move(study), [&](const std::vector<AxisRepetitionReport>& reports) {
         std::cout << ProgressLine(reports, scenario.repetitions, scenario.axis_labels())
                   << std::endl;
       });

@@ -148,7 +148,12 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
 RunRecord RunInProcessStudy(
     Scenario given,
     const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition) {
-  const PreparedStudy study = PrepareStudy(std::move(given));
+  return RunPreparedStudy(PrepareStudy(std::move(given)), on_repetition);
+}
+
+RunRecord RunPreparedStudy(
+    PreparedStudy study,
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition) {
   const Scenario& scenario = study.scenario;
   Plant& plant = *study.plant;
   const int m = scenario.num_axes();

@@ -78,4 +78,10 @@ RunRecord RunInProcessStudy(
     Scenario scenario,
     const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition = {});
 
+/// RunInProcessStudy() of a study already prepared (PrepareStudy()), e.g. one whose plant a
+/// caller has already used for the forecast: the plant is made and linearized once.
+RunRecord RunPreparedStudy(
+    PreparedStudy study,
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition = {});
+
 }  // namespace dlc
