@@ -115,6 +115,18 @@ start_keyed_run() {
   coordinator=$!
 }
 
+# wait_for_launch LOG PATTERN: waits (at most 60 s) until `dlc launch` ($launch), writing LOG,
+# has printed a line matching PATTERN (e.g. '^rep  *5/40'); fails showing LOG if it ends first.
+wait_for_launch() {
+  i=0
+  until grep -q "$2" "$1" 2>/dev/null; do
+    i=$((i + 1))
+    [ $i -lt 600 ] || { echo "no progress within 60 s" >&2; cat "$1" >&2; kill $launch; exit 1; }
+    kill -0 $launch 2>/dev/null || { echo "dlc launch ended early" >&2; cat "$1" >&2; exit 1; }
+    sleep 0.1
+  done
+}
+
 plant_retransmissions() {
   log=$1/launch/logs/plant_server.log
   grep -h 'retransmissions' "$log" >&2

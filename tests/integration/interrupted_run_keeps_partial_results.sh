@@ -14,13 +14,7 @@ mkdir -p "$out/launch"
 "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/launch" > "$out/launch.log" 2>&1 &
 launch=$!
 # Interrupt once a few repetitions are done (bounded: 60 s).
-i=0
-until grep -q '^rep  *5/400' "$out/launch.log" 2>/dev/null; do
-  i=$((i + 1))
-  [ $i -lt 600 ] || { echo "no progress within 60 s" >&2; cat "$out/launch.log" >&2; kill $launch; exit 1; }
-  kill -0 $launch 2>/dev/null || { echo "dlc launch ended early" >&2; cat "$out/launch.log" >&2; exit 1; }
-  sleep 0.1
-done
+wait_for_launch "$out/launch.log" '^rep  *5/400'
 kill -INT $launch
 status=0
 wait $launch || status=$?

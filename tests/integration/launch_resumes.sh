@@ -20,13 +20,7 @@ run=$out/launch
 
 "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$run" > "$out/first.log" 2>&1 &
 launch=$!
-i=0
-until grep -q '^rep  *5/40' "$out/first.log" 2>/dev/null; do
-  i=$((i + 1))
-  [ $i -lt 600 ] || { echo "no progress within 60 s" >&2; cat "$out/first.log" >&2; kill $launch; exit 1; }
-  kill -0 $launch 2>/dev/null || { echo "dlc launch ended early" >&2; cat "$out/first.log" >&2; exit 1; }
-  sleep 0.1
-done
+wait_for_launch "$out/first.log" '^rep  *5/40'
 kill -$signal $launch
 status=0
 wait $launch || status=$?
