@@ -14,8 +14,9 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 echo "== cmake --install builds what it installs and is missing, before installing anything"
 # The first install rule includes dlc_build_before_install.cmake (before any file is installed);
 # that script builds the targets whose files are missing: here one, made missing in a copy.
-rules=$(grep -n 'include("[^"]*\(dlc_build_before_install\|cmake_install\)\.cmake")\|file(INSTALL' \
-  "$bin/cmake_install.cmake" | head -1)
+# grep -m 1, not `| head -1`: under pipefail, grep killed by SIGPIPE would end the script silently.
+rules=$(grep -m 1 -n 'include("[^"]*\(dlc_build_before_install\|cmake_install\)\.cmake")\|file(INSTALL' \
+  "$bin/cmake_install.cmake")
 case $rules in *dlc_build_before_install*) ;; *) fail "the first install rule is not the build: $rules" ;; esac
 sed 's|"[^"]*libdlc_command_line\.a"|"'"$work"'/missing/libdlc_command_line.a"|' \
   "$bin/dlc_build_before_install.cmake" > "$work/build_missing.cmake"
@@ -35,7 +36,7 @@ done
 if [ -x "$bin/bin/nfqueue_delay" ]; then
   [ -x "$prefix/bin/nfqueue_delay" ] || fail "bin/nfqueue_delay was built but not installed"
 fi
-cmakedir=$(dirname "$(find "$prefix" -path '*/cmake/dlc/dlcConfig.cmake' | head -1)")
+cmakedir=$(dirname "$(find "$prefix" -path '*/cmake/dlc/dlcConfig.cmake' -print -quit)")
 [ -f "$cmakedir/dlcConfig.cmake" ] || fail "no lib/cmake/dlc/dlcConfig.cmake"
 [ -f "$cmakedir/dlcConfigVersion.cmake" ] || fail "no lib/cmake/dlc/dlcConfigVersion.cmake"
 [ -f "$cmakedir/dlcTargets.cmake" ] || fail "no lib/cmake/dlc/dlcTargets.cmake"
