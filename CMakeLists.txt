@@ -33,48 +33,17 @@ if(DLC_FUZZ)
   include(cmake/dlc_fuzz.cmake)  # before the rooms: their code is what the fuzzers explore
 endif()
 
-# dlc_add_library(NAME SOURCES file... [DEPS target...]): a static library of this project whose
-# headers are included as "room/file.h" from the source tree (and from include/ once installed).
-function(dlc_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                            $<INSTALL_INTERFACE:include>)
-  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
-  set_property(GLOBAL APPEND PROPERTY DLC_LIBRARIES ${name})
-endfunction()
-
-# dlc_add_program(NAME SOURCES file... [DEPS target...]): an executable in build/bin, with the
-# command-line behaviour every program shares (dlc_command_line, cli/command_line.h).
-function(dlc_add_program name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} dlc_command_line)
-  if(TARGET CLI11::CLI11)
-    target_link_libraries(${name} PRIVATE CLI11::CLI11)
-  endif()
-  set_property(GLOBAL APPEND PROPERTY DLC_PROGRAMS ${name})
-endfunction()
-
-# The rooms (docs/architecture.md): models (core, the plant and learning models, run records)
-# know nothing of transport; transport and protocol know no model; the endpoints join a model
-# to the protocol; the programs join an endpoint to a bus.
+# The layers and programs (cmake/dlc_layers.txt, docs/architecture.md): every arrow points down,
+# and dlc_add_library / dlc_add_program (cmake/dlc_layers.cmake) refuse any other.
+include(cmake/dlc_layers.cmake)
 # `cmake --install` first builds what it installs and is not built yet (any --target build
 # before it): the first install rule, so nothing is installed unless everything is built.
 install(CODE "include(\"${CMAKE_BINARY_DIR}/dlc_build_before_install.cmake\")")
-add_subdirectory(lcmtypes)      # message definitions (generated C++, Java jar)
-add_subdirectory(core)          # trajectories, scenarios, lifted analysis, shared values
-add_subdirectory(plot)          # figures drawn in-process (SVG), rasterized on request (PNG)
-add_subdirectory(transport)     # the bus interface, in-memory and LCM buses, netns
-add_subdirectory(protocol)      # channels, session watch, report wire form, outboxes, wiring
-add_subdirectory(plant_server)  # plant models; the plant endpoint and plant_server
-add_subdirectory(axis_agent)    # learning models; the agent endpoint and axis_agent
-add_subdirectory(coordinator)   # run records; the coordinator endpoint and coordinator
-add_subdirectory(cli)           # the in-process study and the dlc command
+foreach(layer ${DLC_LAYERS})
+  add_subdirectory(${DLC_LAYER_${layer}_FOLDER})
+endforeach()
 add_subdirectory(tools)
 
-include(cmake/dlc_model_check.cmake)
-dlc_check_models_free_of_transport(dlc_core dlc_plot dlc_learning dlc_plant_models dlc_run_record dlc_study)
 include(cmake/dlc_install.cmake)  # install(), dlcConfig.cmake, CPack (DEB)
 
 if(DLC_BUILD_TESTS)

@@ -6,12 +6,12 @@
 #include <stdexcept>
 #include <utility>
 
-#include "protocol/protocol_mode_wire.h"
-#include "protocol/refusal.h"
-#include "protocol/report_message.h"
-#include "core/run_limits.h"
-#include "core/text_format.h"
-#include "protocol/channels.h"
+#include "dlc/protocol/protocol_mode_wire.h"
+#include "dlc/protocol/refusal.h"
+#include "dlc/protocol/report_message.h"
+#include "dlc/common/run_limits.h"
+#include "dlc/common/text_format.h"
+#include "dlc/protocol/channels.h"
 
 namespace dlc {
 

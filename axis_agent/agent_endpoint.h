@@ -6,13 +6,13 @@
 
 #include <Eigen/Dense>
 
-#include "axis_agent/agent_store.h"
-#include "axis_agent/axis_learner.h"
-#include "core/output_kind.h"
-#include "core/protocol_mode.h"
-#include "protocol/coordinator_watch.h"
-#include "protocol/outboxes.h"
-#include "protocol/protocol_counters.h"
+#include "dlc/learning/agent_store.h"
+#include "dlc/learning/axis_learner.h"
+#include "dlc/common/output_kind.h"
+#include "dlc/common/protocol_mode.h"
+#include "dlc/protocol/coordinator_watch.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/protocol_counters.h"
 #include "dlc/axis_history_t.hpp"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
@@ -49,7 +49,7 @@ namespace dlc {
 ///   ABORT: failure() (another process refused the run).
 /// A START this agent cannot run (another p, T or mode; a repetition its memory cannot be at,
 /// see CheckMemoryFitsTheRun) ends it with failure(), and it refuses the run to the plant and
-/// the coordinator (protocol/refusal.h), which then end at once naming it.
+/// the coordinator (dlc/protocol/refusal.h), which then end at once naming it.
 /// Everything else (another session, j < n stale, j > n out of range, k outside 0..p) is
 /// ignored and counted.
 ///
@@ -147,7 +147,7 @@ class AgentEndpoint {
   // How long the plant may be silent while rep n runs: batch adds the playing.
   Duration plant_timeout() const;
   void Fail(const std::string& why);
-  // Fail, and tell the plant and the coordinator (protocol/refusal.h): this agent cannot take
+  // Fail, and tell the plant and the coordinator (dlc/protocol/refusal.h): this agent cannot take
   // part in the run it hears (at repetition `rep`). Precondition: the session is bound.
   void Refuse(const std::string& why, int rep);
 

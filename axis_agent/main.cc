@@ -16,18 +16,18 @@
 #include <CLI/CLI.hpp>
 
 #include "axis_agent/agent_endpoint.h"
-#include "axis_agent/agent_store.h"
-#include "axis_agent/axis_learner.h"
-#include "core/folder_lock.h"
-#include "core/learning_rules.h"
-#include "core/process_config.h"
-#include "core/scenario.h"
-#include "core/trajectory_note.h"
-#include "protocol/outboxes.h"
-#include "protocol/wiring.h"
-#include "transport/endpoint_driver.h"
-#include "transport/process_bus.h"
-#include "cli/process_main.h"
+#include "dlc/learning/agent_store.h"
+#include "dlc/learning/axis_learner.h"
+#include "dlc/storage/folder_lock.h"
+#include "dlc/scenario/learning_rules.h"
+#include "dlc/scenario/process_config.h"
+#include "dlc/scenario/scenario.h"
+#include "dlc/scenario/trajectory_note.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/wiring.h"
+#include "dlc/transport/endpoint_driver.h"
+#include "dlc/transport/process_bus.h"
+#include "dlc/app/process_main.h"
 
 namespace dlc {
 namespace {

@@ -1,7 +1,7 @@
 // What an agent's durable state costs per repetition (AgentStore), at p = 50 and 1000, on the
 // temporary directory's file system and on /dev/shm (tmpfs, where fsync is free), so that the
 // share of the syncs and of formatting can be read apart. Each record is a SlottedFile: text,
-// checksum, written in place into the older of two slots, one fdatasync (core/slotted_file.h).
+// checksum, written in place into the older of two slots, one fdatasync (dlc/storage/slotted_file.h).
 // The counter syncs_per_repetition counts every fsync and fdatasync (SyncCalls), the two slots'
 // creation included (four syncs a record, once).
 // BM_DurableWrite compares the mechanisms alone on the very bytes of the learned record:
@@ -15,10 +15,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "axis_agent/agent_store.h"
-#include "cli/process_main.h"
-#include "core/durable_file.h"
-#include "core/slotted_file.h"
+#include "dlc/learning/agent_store.h"
+#include "dlc/app/process_main.h"
+#include "dlc/storage/durable_file.h"
+#include "dlc/storage/slotted_file.h"
 
 namespace dlc {
 namespace {
@@ -139,7 +139,7 @@ BENCHMARK(BM_DurableWriteWholeFileAtomically)
 }  // namespace
 }  // namespace dlc
 
-// As in axis_agent's main(): freed memory stays in the process (cli/process_main.h).
+// As in axis_agent's main(): freed memory stays in the process (dlc/app/process_main.h).
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--trimming-allocator") {
     --argc;

@@ -13,8 +13,8 @@
 #include "bench/bench_support.h"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/repetition_t.hpp"
-#include "protocol/key_set.h"
-#include "transport/message_auth.h"
+#include "dlc/protocol/key_set.h"
+#include "dlc/transport/message_auth.h"
 
 namespace dlc {
 namespace {

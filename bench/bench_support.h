@@ -29,8 +29,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "transport/ping_pong.h"
-#include "transport/private_netns.h"
+#include "dlc/transport/ping_pong.h"
+#include "dlc/transport/private_netns.h"
 
 namespace dlc {
 namespace bench {

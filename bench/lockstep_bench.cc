@@ -27,7 +27,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_support.h"
-#include "cli/chain_scenario.h"
+#include "dlc/study/chain_scenario.h"
 
 namespace dlc {
 namespace {

@@ -8,8 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "cli/study.h"
-#include "coordinator/run_record.h"
+#include "dlc/study/study.h"
+#include "dlc/records/run_record.h"
 
 namespace dlc {
 namespace {

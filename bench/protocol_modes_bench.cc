@@ -18,8 +18,8 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_support.h"
-#include "cli/study.h"
-#include "core/scenario.h"
+#include "dlc/study/study.h"
+#include "dlc/scenario/scenario.h"
 
 namespace dlc {
 namespace {

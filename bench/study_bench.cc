@@ -7,10 +7,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "axis_agent/learning_law.h"
-#include "cli/study.h"
-#include "core/lifted_analysis.h"
-#include "core/matrix_free_lifted.h"
+#include "dlc/learning/learning_law.h"
+#include "dlc/study/study.h"
+#include "dlc/analysis/lifted_analysis.h"
+#include "dlc/analysis/matrix_free_lifted.h"
 
 namespace dlc {
 namespace {

@@ -11,17 +11,17 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/simulate_command.h"
-#include "core/process_config.h"
-#include "cli/study.h"
-#include "coordinator/run_record.h"
-#include "core/eigenvalue_tracks.h"
-#include "core/lifted_analysis.h"
-#include "core/matrix_free_lifted.h"
-#include "core/plant_types.h"
-#include "core/tracking_error.h"
-#include "plant_server/plant.h"
-#include "plot/figure.h"
-#include "plot/figure_file.h"
+#include "dlc/scenario/process_config.h"
+#include "dlc/study/study.h"
+#include "dlc/records/run_record.h"
+#include "dlc/analysis/eigenvalue_tracks.h"
+#include "dlc/analysis/lifted_analysis.h"
+#include "dlc/analysis/matrix_free_lifted.h"
+#include "dlc/scenario/plant_types.h"
+#include "dlc/common/tracking_error.h"
+#include "dlc/plants/plant.h"
+#include "dlc/plot/figure.h"
+#include "dlc/plot/figure_file.h"
 
 namespace dlc {
 namespace {

@@ -5,11 +5,11 @@
 
 #include <Eigen/Dense>
 
-#include "cli/study.h"
-#include "core/lifted_analysis.h"
-#include "core/sampled_linear_model.h"
-#include "core/scenario.h"
-#include "plant_server/plant.h"
+#include "dlc/study/study.h"
+#include "dlc/analysis/lifted_analysis.h"
+#include "dlc/analysis/sampled_linear_model.h"
+#include "dlc/scenario/scenario.h"
+#include "dlc/plants/plant.h"
 
 namespace dlc {
 

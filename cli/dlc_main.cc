@@ -10,15 +10,15 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/analyze_command.h"
-#include "cli/command_line.h"
+#include "dlc/app/command_line.h"
 #include "cli/keys_command.h"
 #include "cli/launch_command.h"
 #include "cli/plot_command.h"
 #include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
-#include "coordinator/run_record.h"
-#include "core/scenario_error.h"
+#include "dlc/records/run_record.h"
+#include "dlc/common/scenario_error.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "protocol/key_set.h"
+#include "dlc/protocol/key_set.h"
 
 namespace dlc {
 

@@ -16,17 +16,17 @@
 #include "cli/child_process.h"
 #include "cli/lcm_recorder.h"
 #include "cli/lcm_url.h"
-#include "cli/study.h"
-#include "coordinator/run_folder.h"
-#include "coordinator/run_journal.h"
-#include "core/folder_lock.h"
-#include "core/yaml_view.h"  // Join
-#include "core/process_config.h"
-#include "core/trajectory_note.h"
-#include "plot/figure_file.h"
-#include "transport/private_netns.h"
-#include "protocol/key_set.h"
-#include "protocol/session.h"
+#include "dlc/study/study.h"
+#include "dlc/records/run_folder.h"
+#include "dlc/records/run_journal.h"
+#include "dlc/storage/folder_lock.h"
+#include "dlc/scenario/yaml_view.h"  // Join
+#include "dlc/scenario/process_config.h"
+#include "dlc/scenario/trajectory_note.h"
+#include "dlc/plot/figure_file.h"
+#include "dlc/transport/private_netns.h"
+#include "dlc/protocol/key_set.h"
+#include "dlc/common/session.h"
 
 namespace dlc {
 

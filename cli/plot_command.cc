@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include "coordinator/run_record.h"
-#include "coordinator/run_record_reader.h"
-#include "core/scenario_error.h"
-#include "core/scenario_readers.h"
-#include "plot/figure_file.h"
+#include "dlc/records/run_record.h"
+#include "dlc/records/run_record_reader.h"
+#include "dlc/common/scenario_error.h"
+#include "dlc/scenario/scenario_readers.h"
+#include "dlc/plot/figure_file.h"
 
 namespace dlc {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/plot_format.h"
+#include "dlc/common/plot_format.h"
 
 namespace dlc {
 

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "core/durable_file.h"
-#include "core/scenario.h"
-#include "core/scenario_error.h"
+#include "dlc/storage/durable_file.h"
+#include "dlc/scenario/scenario.h"
+#include "dlc/common/scenario_error.h"
 
 namespace dlc {
 

@@ -4,17 +4,17 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "cli/study.h"
-#include "coordinator/run_folder.h"
-#include "coordinator/run_journal_name.h"
-#include "core/folder_lock.h"
-#include "core/learning_forecast.h"
-#include "core/process_config.h"
-#include "core/run_limits.h"
-#include "core/scenario_readers.h"
-#include "core/trajectory_note.h"
-#include "core/yaml_view.h"
-#include "plot/figure_file.h"
+#include "dlc/study/study.h"
+#include "dlc/records/run_folder.h"
+#include "dlc/records/run_journal.h"
+#include "dlc/storage/folder_lock.h"
+#include "dlc/analysis/learning_forecast.h"
+#include "dlc/scenario/process_config.h"
+#include "dlc/common/run_limits.h"
+#include "dlc/scenario/scenario_readers.h"
+#include "dlc/scenario/trajectory_note.h"
+#include "dlc/scenario/yaml_view.h"
+#include "dlc/plot/figure_file.h"
 
 namespace dlc {
 

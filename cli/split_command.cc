@@ -2,9 +2,9 @@
 
 #include <iostream>
 
-#include "cli/study.h"
-#include "core/process_config.h"
-#include "core/trajectory_note.h"
+#include "dlc/study/study.h"
+#include "dlc/scenario/process_config.h"
+#include "dlc/scenario/trajectory_note.h"
 
 namespace dlc {
 

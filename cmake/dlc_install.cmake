@@ -2,7 +2,7 @@
 #   bin/                     the programs (dlc, plant_server, axis_agent, coordinator; nfqueue_delay)
 #   lib/                     every dlc library (static), exported as dlc::<name> (dlcTargets)
 #   lib/cmake/dlc/           dlcConfig.cmake, dlcConfigVersion.cmake, dlcTargets*.cmake
-#   include/<room>/*.h       the rooms' headers, included as "room/file.h" as in the source tree
+#   include/dlc/<layer>/*.h  the layers' headers, included as "dlc/<layer>/file.h" as in the source tree
 #   include/dlc/*.hpp        the generated LCM types (lcmtypes/CMakeLists.txt)
 #   share/dlc/lcmtypes/      the .lcm definitions; share/java/dlc-lcmtypes.jar (with a JDK)
 #   share/dlc/scenarios/     the scenarios (and any trajectory CSVs next to them)
@@ -61,10 +61,10 @@ install(TARGETS ${dlc_libraries} dlc_lcmtypes
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT dlcTargets NAMESPACE dlc:: DESTINATION ${DLC_INSTALL_CMAKEDIR})
 
-foreach(room core plot transport protocol plant_server axis_agent coordinator cli)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${room}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${room}
-          FILES_MATCHING PATTERN "*.h")
-endforeach()
+# Every layer's headers (cmake/dlc_layers.txt), included as "dlc/<layer>/file.h" as in the source
+# tree; the programs' folders hold no installed header.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/dlc/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dlc
+        FILES_MATCHING PATTERN "*.h")
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dlc/scenarios
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")

@@ -1,6 +1,6 @@
-# dlc_run_record: results of a run (CSV, plots via dlc_plot, progress lines), no LCM. dlc_coordinator: the
-# repetition state machine, an endpoint knowing nothing of dynamics or learning, and its journal
-# (the durable state a restarted coordinator resumes from).
-dlc_add_library(dlc_run_record SOURCES run_folder.cc run_record.cc run_record_reader.cc DEPS dlc_core dlc_plot)
-dlc_add_library(dlc_coordinator SOURCES repetition_coordinator.cc run_journal.cc DEPS dlc_protocol)
-dlc_add_program(coordinator SOURCES main.cc DEPS dlc_coordinator dlc_run_record dlc_lcm_bus dlc_process_main)
+# coordinator: the repetition state machine (dlc_coordinator), an endpoint knowing nothing of
+# dynamics or learning, over LCM, with its journal and results (dlc/records).
+dlc_add_library(dlc_coordinator LAYER coordinator SOURCES repetition_coordinator.cc
+  DEPS dlc_records dlc_protocol)
+dlc_add_program(coordinator LAYER coordinator SOURCES main.cc
+  DEPS dlc_coordinator dlc_records dlc_scenario dlc_lcm_bus dlc_process_main)

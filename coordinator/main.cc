@@ -13,7 +13,7 @@
 // gives way to DIR/coordinator.completed: started again then, the coordinator says the run is
 // complete and leaves its results alone (exit 0); --force deletes them and runs again.
 //
-// One process per folder: DIR is claimed (core/folder_lock.h) before anything is read or
+// One process per folder: DIR is claimed (dlc/storage/folder_lock.h) before anything is read or
 // written there, so a second coordinator on it is refused at start, naming the first's PID,
 // and a read-only folder or a full disk is found before repetition 1.
 #include <chrono>
@@ -26,23 +26,23 @@
 #include <CLI/CLI.hpp>
 
 #include "coordinator/repetition_coordinator.h"
-#include "coordinator/run_folder.h"
-#include "coordinator/run_journal.h"
-#include "coordinator/run_record.h"
-#include "core/folder_lock.h"
-#include "core/yaml_view.h"  // Join
-#include "core/process_config.h"
-#include "core/run_limits.h"
-#include "core/scenario.h"
-#include "core/scenario_readers.h"
-#include "core/text_format.h"
-#include "plot/figure_file.h"
-#include "protocol/outboxes.h"
-#include "protocol/session.h"
-#include "protocol/wiring.h"
-#include "transport/endpoint_driver.h"
-#include "transport/process_bus.h"
-#include "cli/process_main.h"
+#include "dlc/records/run_folder.h"
+#include "dlc/records/run_journal.h"
+#include "dlc/records/run_record.h"
+#include "dlc/storage/folder_lock.h"
+#include "dlc/scenario/yaml_view.h"  // Join
+#include "dlc/scenario/process_config.h"
+#include "dlc/common/run_limits.h"
+#include "dlc/scenario/scenario.h"
+#include "dlc/scenario/scenario_readers.h"
+#include "dlc/common/text_format.h"
+#include "dlc/plot/figure_file.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/common/session.h"
+#include "dlc/protocol/wiring.h"
+#include "dlc/transport/endpoint_driver.h"
+#include "dlc/transport/process_bus.h"
+#include "dlc/app/process_main.h"
 
 namespace dlc {
 namespace {

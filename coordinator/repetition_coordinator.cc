@@ -6,13 +6,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include "core/input_digest.h"
-#include "core/tracking_error.h"
-#include "protocol/protocol_mode_wire.h"
-#include "protocol/refusal.h"
-#include "protocol/report_message.h"
-#include "core/text_format.h"
-#include "protocol/channels.h"
+#include "dlc/common/input_digest.h"
+#include "dlc/common/tracking_error.h"
+#include "dlc/protocol/protocol_mode_wire.h"
+#include "dlc/protocol/refusal.h"
+#include "dlc/protocol/report_message.h"
+#include "dlc/common/text_format.h"
+#include "dlc/protocol/channels.h"
 
 namespace dlc {
 

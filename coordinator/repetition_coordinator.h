@@ -5,11 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "core/axis_report.h"
-#include "core/protocol_mode.h"
-#include "core/run_limits.h"
-#include "protocol/outboxes.h"
-#include "protocol/protocol_counters.h"
+#include "dlc/common/axis_report.h"
+#include "dlc/common/protocol_mode.h"
+#include "dlc/common/run_limits.h"
+#include "dlc/records/run_spec.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/protocol_counters.h"
 #include "dlc/axis_report_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
@@ -39,7 +40,7 @@ namespace dlc {
 /// inputs are not as many as the misses the plant counted for that axis (PLANT_STATUS DONE). No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
 /// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel. A refusal
 /// of our session (PLANT_STATUS REFUSED, or an AXIS<i>_REPORT without samples:
-/// protocol/refusal.h), in any phase, ends it at once with failure() naming the process and
+/// dlc/protocol/refusal.h), in any phase, ends it at once with failure() naming the process and
 /// why, after publishing ABORT so that every other process ends too.
 class RepetitionCoordinator {
  public:
@@ -59,18 +60,8 @@ class RepetitionCoordinator {
     std::optional<std::vector<int>> whole_repetitions;
   };
 
-  struct Run {
-    int64_t session = 0;  ///< non-zero, chosen at random per run
-    int num_axes = 0;
-    int steps = 0;        ///< p
-    int repetitions = 0;
-    double tolerance = 0.0;
-    double sample_time = 0.0;  ///< T [s], announced with p in every repetition_t
-    ProtocolMode mode = ProtocolMode::kLockstep;  ///< announced likewise
-    /// After a repetition beyond them (LimitExceeded) the run is stopped (STOP as usual) and
-    /// ends with failure() naming the axis.
-    RunLimits limits;
-  };
+  /// What the coordinator runs (dlc/records/run_spec.h: the journal records it too).
+  using Run = RunSpec;
 
   enum class Phase { kStarting, kRunning, kEnding, kStopping, kFinished };
 
@@ -125,7 +116,7 @@ class RepetitionCoordinator {
   void Publish(int8_t phase);
   void Enter(Phase phase, TimePoint now);
   void Fail(const std::string& why);
-  // A peer refused the run (protocol/refusal.h): Fail, and ABORT to every process, which then
+  // A peer refused the run (dlc/protocol/refusal.h): Fail, and ABORT to every process, which then
   // ends at once instead of after its timeout.
   void Refuse(const std::string& why);
 

@@ -6,7 +6,7 @@
 # Not dlc_add_library: nothing here is installed.
 add_library(dlc_fuzz_support STATIC datagram_script.cc fuzz_run.cc rogue_sender.cc)
 target_include_directories(dlc_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dlc_fuzz_support PUBLIC dlc_study dlc_plant_endpoint dlc_agent_endpoint
+target_link_libraries(dlc_fuzz_support PUBLIC dlc_commands dlc_plant_endpoint dlc_agent_endpoint
                                               dlc_coordinator)
 target_compile_definitions(dlc_fuzz_support PRIVATE DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

@@ -6,13 +6,13 @@
 #include <cstdint>
 
 #include "axis_agent/agent_endpoint.h"
-#include "axis_agent/axis_learner.h"
+#include "dlc/learning/axis_learner.h"
 #include "fuzz/fuzz_run.h"
 #include "fuzz/rogue_sender.h"
-#include "protocol/outboxes.h"
-#include "protocol/wiring.h"
-#include "transport/endpoint_driver.h"
-#include "transport/in_memory_bus.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/wiring.h"
+#include "dlc/transport/endpoint_driver.h"
+#include "dlc/transport/in_memory_bus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dlc;

@@ -4,9 +4,9 @@
 #include <memory>
 #include <optional>
 
-#include "cli/study.h"
-#include "plant_server/plant.h"
-#include "protocol/channels.h"
+#include "dlc/study/study.h"
+#include "dlc/plants/plant.h"
+#include "dlc/protocol/channels.h"
 
 namespace dlc {
 namespace fuzz {

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "core/protocol_mode.h"
-#include "core/scenario.h"
+#include "dlc/common/protocol_mode.h"
+#include "dlc/scenario/scenario.h"
 
 namespace dlc {
 namespace fuzz {
@@ -38,7 +38,7 @@ inline constexpr int kFuzzVariants = 4;
 /// whole repetition. Loaded once per variant. Precondition: variant 0..kFuzzVariants-1.
 const Scenario& FuzzScenario(int variant);
 
-/// The channels each endpoint hears, as protocol/wiring.h subscribes them (the harness checks
+/// The channels each endpoint hears, as dlc/protocol/wiring.h subscribes them (the harness checks
 /// that each one is delivered to a subscriber, so this list cannot drift from the wiring).
 std::vector<std::string> PlantChannels(int num_axes);
 std::vector<std::string> AgentChannels(int axis);

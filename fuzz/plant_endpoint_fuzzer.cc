@@ -6,12 +6,12 @@
 
 #include "fuzz/fuzz_run.h"
 #include "fuzz/rogue_sender.h"
-#include "plant_server/plant.h"
+#include "dlc/plants/plant.h"
 #include "plant_server/plant_endpoint.h"
-#include "protocol/outboxes.h"
-#include "protocol/wiring.h"
-#include "transport/endpoint_driver.h"
-#include "transport/in_memory_bus.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/wiring.h"
+#include "dlc/transport/endpoint_driver.h"
+#include "dlc/transport/in_memory_bus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dlc;

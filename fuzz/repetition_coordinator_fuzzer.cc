@@ -7,10 +7,10 @@
 #include "coordinator/repetition_coordinator.h"
 #include "fuzz/fuzz_run.h"
 #include "fuzz/rogue_sender.h"
-#include "protocol/outboxes.h"
-#include "protocol/wiring.h"
-#include "transport/endpoint_driver.h"
-#include "transport/in_memory_bus.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/wiring.h"
+#include "dlc/transport/endpoint_driver.h"
+#include "dlc/transport/in_memory_bus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dlc;

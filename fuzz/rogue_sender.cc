@@ -38,7 +38,7 @@ void RogueSender::Play(const std::uint8_t* data, std::size_t size,
     }
     if (target_.decode_failures() != target_.out_of_bounds()) {
       Finding(std::to_string(datagram.size) + " bytes on " + channel +
-              " passed WireBounds but did not decode: transport/lcm_wire_bounds.h no longer "
+              " passed WireBounds but did not decode: dlc/transport/lcm_wire_bounds.h no longer "
               "describes the message type");
     }
   }

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "fuzz/datagram_script.h"
-#include "transport/bus.h"
-#include "transport/in_memory_bus.h"
+#include "dlc/transport/bus.h"
+#include "dlc/transport/in_memory_bus.h"
 
 namespace dlc {
 namespace fuzz {
@@ -14,7 +14,7 @@ namespace fuzz {
 /// A sender on the InMemoryNetwork of an endpoint under fuzzing that publishes a script's raw
 /// datagrams (fuzz/datagram_script.h) on the endpoint's channels, so that every byte takes the
 /// receive path of a real process: the endpoint's own bus, Bus::Subscribe<Msg>'s WireBounds
-/// check, the generated decoder, the handler protocol/wiring.h binds, the endpoint.
+/// check, the generated decoder, the handler dlc/protocol/wiring.h binds, the endpoint.
 ///
 /// Aborts (a fuzzer finding) when a datagram reaches no subscriber of its channel (the channel
 /// list drifted from the wiring), or when the endpoint's bus counts a decode failure that its

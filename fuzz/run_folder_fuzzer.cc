@@ -1,4 +1,4 @@
-// libFuzzer harness: a run's folder as `dlc plot` reads it (coordinator/run_record_reader.h),
+// libFuzzer harness: a run's folder as `dlc plot` reads it (dlc/records/run_record_reader.h),
 // then drawn (WritePlots). The input is errors.csv, a NUL byte, and history.csv. Bad files must
 // end in an exception that derives from std::exception and says what is wrong (dlc reports
 // e.what() and exits); a crash, a hang, a leak, undefined behaviour or a record that breaks its
@@ -14,8 +14,8 @@
 #include <fstream>
 #include <string>
 
-#include "coordinator/run_record.h"
-#include "coordinator/run_record_reader.h"
+#include "dlc/records/run_record.h"
+#include "dlc/records/run_record_reader.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
-// libFuzzer harness: the scenario loader (core/scenario.h) fed YAML text, as `dlc simulate`,
+// libFuzzer harness: the scenario loader (dlc/scenario/scenario.h) fed YAML text, as `dlc simulate`,
 // `dlc split` and the three programs read a scenario; lines starting with "#set " (YAML
 // comments) are also passed as --set overrides. A loaded scenario is then split into what each
-// process reads (core/process_config.h). Bad text must end in an exception that derives from
+// process reads (dlc/scenario/process_config.h). Bad text must end in an exception that derives from
 // std::exception and says what is wrong (the programs report e.what() and exit); anything else,
 // a crash, a leak, undefined behaviour or a runaway allocation is a finding.
 #include <unistd.h>
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "core/process_config.h"
-#include "core/scenario.h"
+#include "dlc/scenario/process_config.h"
+#include "dlc/scenario/scenario.h"
 
 namespace {
 

@@ -18,16 +18,16 @@
 #include <vector>
 
 #include "axis_agent/agent_endpoint.h"
-#include "axis_agent/axis_learner.h"
+#include "dlc/learning/axis_learner.h"
 #include "coordinator/repetition_coordinator.h"
 #include "fuzz/datagram_script.h"
 #include "fuzz/fuzz_run.h"
-#include "plant_server/plant.h"
+#include "dlc/plants/plant.h"
 #include "plant_server/plant_endpoint.h"
-#include "protocol/outboxes.h"
-#include "protocol/wiring.h"
-#include "transport/endpoint_driver.h"
-#include "transport/in_memory_bus.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/wiring.h"
+#include "dlc/transport/endpoint_driver.h"
+#include "dlc/transport/in_memory_bus.h"
 
 namespace dlc {
 namespace fuzz {

@@ -16,6 +16,7 @@ add_custom_command(
 add_custom_target(dlc_lcmtypes_cpp DEPENDS ${DLC_LCM_HEADERS})
 set(DLC_LCM_HEADERS ${DLC_LCM_HEADERS} PARENT_SCOPE)  # built before install (dlc_install.cmake)
 add_library(dlc_lcmtypes INTERFACE)
+dlc_set_layer(dlc_lcmtypes lcmtypes)
 add_dependencies(dlc_lcmtypes dlc_lcmtypes_cpp)
 target_include_directories(dlc_lcmtypes SYSTEM INTERFACE
   $<BUILD_INTERFACE:${DLC_LCM_GEN_DIR}> "$<BUILD_INTERFACE:${LCM_INCLUDE_DIRS}>")

@@ -13,17 +13,17 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/process_config.h"
-#include "core/scenario.h"
-#include "core/text_format.h"
-#include "plant_server/plant.h"
+#include "dlc/scenario/process_config.h"
+#include "dlc/scenario/scenario.h"
+#include "dlc/common/text_format.h"
+#include "dlc/plants/plant.h"
 #include "plant_server/plant_endpoint.h"
 #include "plant_server/realtime_scheduling.h"
-#include "protocol/outboxes.h"
-#include "protocol/wiring.h"
-#include "transport/endpoint_driver.h"
-#include "transport/process_bus.h"
-#include "cli/process_main.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/wiring.h"
+#include "dlc/transport/endpoint_driver.h"
+#include "dlc/transport/process_bus.h"
+#include "dlc/app/process_main.h"
 
 namespace dlc {
 namespace {

@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <utility>
 
-#include "core/text_format.h"
-#include "protocol/protocol_mode_wire.h"
-#include "protocol/channels.h"
-#include "protocol/refusal.h"
+#include "dlc/common/text_format.h"
+#include "dlc/protocol/protocol_mode_wire.h"
+#include "dlc/protocol/channels.h"
+#include "dlc/protocol/refusal.h"
 
 namespace dlc {
 

@@ -8,19 +8,19 @@
 
 #include <Eigen/Dense>
 
-#include "core/input_digest.h"
-#include "core/lateness_stats.h"
-#include "core/protocol_mode.h"
-#include "protocol/coordinator_watch.h"
-#include "protocol/outboxes.h"
-#include "protocol/protocol_counters.h"
+#include "dlc/common/input_digest.h"
+#include "dlc/common/lateness_stats.h"
+#include "dlc/common/protocol_mode.h"
+#include "dlc/protocol/coordinator_watch.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/protocol_counters.h"
 #include "dlc/axis_history_t.hpp"
 #include "dlc/axis_input_t.hpp"
 #include "dlc/axis_output_t.hpp"
 #include "dlc/axis_table_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
-#include "plant_server/plant.h"
+#include "dlc/plants/plant.h"
 
 namespace dlc {
 
@@ -72,7 +72,7 @@ namespace dlc {
 /// A peer silent for `peer_timeout` (no DLC_REPETITION at all, or no AXIS<i>_INPUT
 /// while the plant waits for it) ends the endpoint with failure() naming the channel.
 ///
-/// Refusals (protocol/refusal.h): a START of our session that this plant cannot run (another
+/// Refusals (dlc/protocol/refusal.h): a START of our session that this plant cannot run (another
 /// p, T or mode), or, before any session, such STARTs alone for kUnfitStartGrace, end it with
 /// failure() and PLANT_STATUS REFUSED to that START's coordinator; an agent's refusal
 /// (AXIS<i>_INPUT restart = REFUSE) or the coordinator's ABORT of our session end it with
@@ -170,7 +170,7 @@ class PlantEndpoint {
   void SendStatus();
   plant_status_t Status() const;
   // Fail, and tell the coordinator of `session` (PLANT_STATUS REFUSED of `rep`,
-  // protocol/refusal.h): this plant cannot run the run it hears.
+  // dlc/protocol/refusal.h): this plant cannot run the run it hears.
   void Refuse(const std::string& why, int64_t session, int rep);
   // How long STARTs that this plant cannot run (another p, T or mode) may go on, before any it
   // can, until it refuses them: longer than any delayed copy, far shorter than a peer timeout.

@@ -33,7 +33,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli/command_line.h"
+#include "dlc/app/command_line.h"
 
 namespace dlc {
 namespace {

@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
-# The models (core, learning, plants, run records, the in-process study) build without LCM: no
+# The model layers (kind "model" in cmake/dlc_layers.txt, the one table) build without LCM: no
 # source of theirs is compiled with LCM's generated-types include path or -fno-strict-aliasing
 # (compile_commands.json), and `dlc` (simulate, analyze, launch) links no LCM library and holds
-# no LCM symbol. cmake/dlc_model_check.cmake checks the targets' link graph at configure time.
+# no LCM symbol. cmake/dlc_layers.cmake checks the targets' links at configure time.
 # Usage: models_have_no_lcm.sh SOURCE_DIR BINARY_DIR
 set -euo pipefail
 src="$1" bin="$2"
 commands="$bin/compile_commands.json"
 [ -f "$commands" ] || { echo "no $commands (CMAKE_EXPORT_COMPILE_COMMANDS)"; exit 1; }
 cd "$src"
-models=(core/*.cc axis_agent/learning_law.cc axis_agent/axis_learner.cc axis_agent/axis_memory.cc
-        axis_agent/agent_store.cc axis_agent/agent_file.cc plant_server/coupled_lti_plant.cc plant_server/plant.cc
-        plant_server/plant_registry.cc plant_server/polar_robot_plant.cc
-        plant_server/polar_robot_dynamics.cc plant_server/ltv_discretization.cc
-        coordinator/run_record.cc cli/study.cc cli/simulate_command.cc cli/analyze_command.cc
-        cli/split_command.cc)
+folders=$(sed 's/#.*//' cmake/dlc_layers.txt | awk '$2 == "model" { print $3 }')
+[ -n "$folders" ] || { echo "FAIL: no model layer in cmake/dlc_layers.txt"; exit 1; }
+models=()
+for folder in $folders; do
+  while IFS= read -r source; do models+=("$source"); done < <(find "$folder" -name '*.cc' | sort)
+done
 status=0
 python3 - "$commands" "$src" "${models[@]}" <<'PY' || status=1
 import json, sys

@@ -22,6 +22,7 @@ endif()
 function(dlc_add_integration_program)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_include_directories(${ARG_NAME} PRIVATE ${DLC_TESTS_INCLUDE_ROOT})
   target_link_libraries(${ARG_NAME} PRIVATE ${DLC_TEST_LIBRARIES})
   target_compile_definitions(${ARG_NAME} PRIVATE
     DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DLC_BINARY_DIR="${CMAKE_BINARY_DIR}")

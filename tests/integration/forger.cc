@@ -26,10 +26,10 @@
 #include "dlc/axis_report_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
-#include "protocol/channels.h"
-#include "protocol/key_set.h"
-#include "transport/lcm_bus.h"
-#include "transport/lcm_wire_bounds.h"
+#include "dlc/protocol/channels.h"
+#include "dlc/protocol/key_set.h"
+#include "dlc/transport/lcm_bus.h"
+#include "dlc/transport/lcm_wire_bounds.h"
 
 namespace {
 

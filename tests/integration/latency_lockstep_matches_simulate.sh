@@ -4,7 +4,7 @@
 # cannot add with netem. errors.csv must still equal `dlc simulate`'s to 1e-12 (Example 1 with
 # a = 5, 10 repetitions; Example 2, 4 repetitions), and the latency must really have applied.
 #   fault_plan: each agent's bus (a FaultyBus) holds back every message it receives for a uniform time in
-#     (0, 5] ms ($DLC_LCM_FAULTS delay=1, see transport/fault_plan.h), so messages also get
+#     (0, 5] ms ($DLC_LCM_FAULTS delay=1, see dlc/transport/fault_plan.h), so messages also get
 #     reordered; each agent must report at least one delayed message per step and repetition.
 #   nfqueue: latency in the kernel, for every process: on the plant's and both agents' hosts an
 #     iptables rule queues each incoming LCM packet (UDP to 239.255.76.67:7667) to

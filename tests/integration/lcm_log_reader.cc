@@ -31,7 +31,7 @@
 #include "dlc/axis_report_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
-#include "protocol/channels.h"
+#include "dlc/protocol/channels.h"
 
 namespace {
 

@@ -24,9 +24,9 @@
 #include "dlc/axis_table_t.hpp"
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
-#include "protocol/channels.h"
-#include "transport/lcm_bus.h"
-#include "transport/lcm_wire_bounds.h"
+#include "dlc/protocol/channels.h"
+#include "dlc/transport/lcm_bus.h"
+#include "dlc/transport/lcm_wire_bounds.h"
 
 namespace dlc {
 namespace {

@@ -1,6 +1,6 @@
 #!/bin/sh
 # An old signed log played into a new run changes nothing (the freshness rule,
-# transport/authenticating_bus.h). Run A (keyed, Example 1, a = 5) is recorded with the real
+# dlc/transport/authenticating_bus.h). Run A (keyed, Example 1, a = 5) is recorded with the real
 # lcm-logger. Run B, with the same key set, is started by hand WITHOUT --session (the plant and
 # the agents adopt the first session they hear); A's DLC_REPETITION is played with the real
 # lcm-logplayer, over and over, from before B's coordinator comes up (so a START of A is the

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Lock-step over a network that also delays and reorders: every process's bus (a FaultyBus around its LcmBus) injects
-# receive faults from $DLC_LCM_FAULTS (seeded; see transport/fault_plan.h): 15% of messages lost,
+# receive faults from $DLC_LCM_FAULTS (seeded; see dlc/transport/fault_plan.h): 15% of messages lost,
 # 10% duplicated, 30% held back up to 4 ms, so later messages overtake them. The run's
 # errors.csv must equal `dlc simulate`'s to 1e-12, and the faults must really have happened
 # (the plant retransmitted far more than a clean run does).

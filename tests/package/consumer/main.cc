@@ -8,8 +8,8 @@
 #include <iostream>
 #include <vector>
 
-#include "cli/study.h"
-#include "core/scenario.h"
+#include "dlc/study/study.h"
+#include "dlc/scenario/scenario.h"
 #include "dlc/repetition_t.hpp"
 
 int main(int argc, char** argv) {

@@ -1,0 +1,32 @@
+#include "dlc/common/text_buffer.h"
+
+#include <charconv>
+
+namespace dlc {
+
+namespace {
+// Enough for any double's shortest form (at most 24 characters, e.g. -2.2250738585072014e-308)
+// and any 64-bit integer.
+constexpr int kNumberCapacity = 32;
+}  // namespace
+
+TextBuffer& TextBuffer::operator<<(double value) {
+  char digits[kNumberCapacity];
+  const std::to_chars_result result = std::to_chars(digits, digits + kNumberCapacity, value);
+  text_.append(digits, result.ptr);
+  return *this;
+}
+
+template <typename Integer>
+TextBuffer& TextBuffer::AppendInteger(Integer value) {
+  char digits[kNumberCapacity];
+  const std::to_chars_result result = std::to_chars(digits, digits + kNumberCapacity, value);
+  text_.append(digits, result.ptr);
+  return *this;
+}
+
+template TextBuffer& TextBuffer::AppendInteger(int);
+template TextBuffer& TextBuffer::AppendInteger(long);
+template TextBuffer& TextBuffer::AppendInteger(unsigned long);
+
+}  // namespace dlc

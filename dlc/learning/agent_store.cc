@@ -1,0 +1,163 @@
+#include "dlc/learning/agent_store.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "dlc/learning/agent_file.h"
+
+namespace dlc {
+
+namespace {
+
+// Outputs format 2: AgentFileWriter's layout, checksummed (format 1 had none). The learned
+// file: the memory's lines, then the report's (with its held inputs).
+constexpr const char* kOutputsFormat = "dlc-axis-outputs";
+constexpr int kOutputsVersion = 2;
+constexpr const char* kLearnedFormat = "dlc-axis-learned";
+constexpr int kLearnedVersion = 1;
+
+// Held flags as a vector of 0/1 numbers (the file layout's one array type).
+Eigen::VectorXd HeldVector(const std::vector<std::int8_t>& held) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(held.size()));
+  for (std::size_t k = 0; k < held.size(); ++k) v(static_cast<Eigen::Index>(k)) = held[k];
+  return v;
+}
+
+std::vector<std::int8_t> HeldFlags(const Eigen::VectorXd& v, const AgentFileReader& file) {
+  std::vector<std::int8_t> held;
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    if (v(k) != 0.0 && v(k) != 1.0) throw file.Fail("held flags are 0 or 1");
+    held.push_back(static_cast<std::int8_t>(v(k)));
+  }
+  return held;
+}
+
+// The one way out of a damaged agent file: start afresh.
+std::runtime_error Damaged(const std::string& path, const std::string& problem) {
+  return std::runtime_error(path + ": corrupt agent file (" + problem +
+                            "); delete the --memory folder to start afresh");
+}
+
+AgentFileReader::ErrorFactory DamagedFile(const std::string& path) {
+  return [path](const std::string& problem) { return Damaged(path, problem); };
+}
+
+// The newest record of `file` as an AgentFileReader: nullopt when there is none. Every problem
+// names the slot files and the fix. `passed_over` (when given): the record's damaged other slot.
+std::optional<AgentFileReader> OpenRecord(SlottedFile& file, const char* format, int version,
+                                          const char* kind,
+                                          AgentStore::DamagedSlot* passed_over = nullptr) {
+  std::optional<SlottedFile::Record> record;
+  try {
+    record = file.Load();
+  } catch (const DurableFileError& e) {
+    throw Damaged(e.path(), e.problem());
+  }
+  if (!record) return std::nullopt;
+  if (passed_over != nullptr) {
+    *passed_over = {record->passed_over, record->passed_over_problem};
+  }
+  return AgentFileReader::FromCheckedLines(std::move(record->body), format, version, kind,
+                                           DamagedFile(record->path));
+}
+
+}  // namespace
+
+AgentStore::AgentStore(std::string dir, int axis, const SyncCalls& syncs)
+    : dir_(std::move(dir)),
+      axis_(axis),
+      learned_(Path(".learned"), syncs),
+      outputs_(Path(".outputs"), syncs) {
+  std::error_code error;
+  std::filesystem::create_directories(dir_, error);
+  if (error || !std::filesystem::is_directory(dir_)) {
+    throw std::runtime_error("--memory " + dir_ + ": cannot create the folder: " +
+                             error.message());
+  }
+}
+
+std::string AgentStore::Path(const std::string& suffix) const {
+  return (std::filesystem::path(dir_) / ("axis" + std::to_string(axis_) + suffix)).string();
+}
+
+void AgentStore::RefuseOlderFiles(const std::vector<std::string>& suffixes) const {
+  for (const std::string& suffix : suffixes) {
+    if (std::filesystem::exists(Path(suffix))) {
+      throw std::runtime_error(Path(suffix) + ": written by an older dlc (this one keeps " +
+                               learned_.slot_paths()[0] + " and .b, " +
+                               outputs_.slot_paths()[0] +
+                               " and .b); delete the --memory folder to start afresh");
+    }
+  }
+}
+
+std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_over) const {
+  std::optional<AgentFileReader> file = OpenRecord(learned_, kLearnedFormat, kLearnedVersion,
+                                                   "axis learned state", passed_over);
+  if (!file) {
+    // Memory and report apart (.memory, .report), then in one file written whole (.learned).
+    RefuseOlderFiles({".memory", ".report", ".learned"});
+    return std::nullopt;
+  }
+  Learned learned;
+  learned.memory = AxisMemory::ReadFrom(*file);
+  AxisRepetitionReport& report = learned.report;
+  report.rep = static_cast<int>(file->Integer("rep"));
+  report.axis = static_cast<int>(file->Integer("report_axis"));
+  report.max_abs_error = file->Real("max_abs_error");
+  report.rms_error = file->Real("rms_error");
+  report.desired = file->Vector("desired");
+  report.output = file->Vector("output");
+  report.input = file->Vector("reported_input");
+  report.held = HeldFlags(file->Vector("held"), *file);
+  file->ExpectEnd();
+  if (report.rep != learned.memory.completed_repetitions) {
+    throw Damaged(learned_.path(), "its report is of repetition " + std::to_string(report.rep) +
+                            ", its memory has learned " +
+                            std::to_string(learned.memory.completed_repetitions));
+  }
+  return learned;
+}
+
+void AgentStore::SaveLearned(const Learned& learned) const {
+  const AxisRepetitionReport& report = learned.report;
+  if (report.rep != learned.memory.completed_repetitions) {
+    throw std::invalid_argument("AgentStore::SaveLearned: report of repetition " +
+                                std::to_string(report.rep) + " with a memory that learned " +
+                                std::to_string(learned.memory.completed_repetitions));
+  }
+  AgentFileWriter file(kLearnedFormat, kLearnedVersion);
+  learned.memory.AppendTo(file);
+  file.Integer("rep", report.rep);
+  file.Integer("report_axis", report.axis);
+  file.Real("max_abs_error", report.max_abs_error);
+  file.Real("rms_error", report.rms_error);
+  file.Vector("desired", report.desired);
+  file.Vector("output", report.output);
+  file.Vector("reported_input", report.input);
+  file.Vector("held", HeldVector(report.held));
+  file.WriteTo(learned_);
+}
+
+std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
+  std::optional<AgentFileReader> file =
+      OpenRecord(outputs_, kOutputsFormat, kOutputsVersion, "axis outputs");
+  if (!file) {
+    RefuseOlderFiles({".outputs"});  // written whole
+    return std::nullopt;
+  }
+  Outputs outputs;
+  outputs.rep = static_cast<int>(file->Integer("rep"));
+  outputs.y = file->Vector("y");
+  file->ExpectEnd();
+  return outputs;
+}
+
+void AgentStore::SaveOutputs(const Outputs& outputs) const {
+  AgentFileWriter file(kOutputsFormat, kOutputsVersion);
+  file.Integer("rep", outputs.rep);
+  file.Vector("y", outputs.y);
+  file.WriteTo(outputs_);
+}
+
+}  // namespace dlc

@@ -1,0 +1,143 @@
+#include "dlc/learning/axis_learner.h"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "dlc/common/tracking_error.h"
+
+namespace dlc {
+namespace {
+
+std::string Count(Eigen::Index n) { return std::to_string(n); }
+
+}  // namespace
+
+AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law,
+                         Eigen::VectorXd initial_input)
+    : desired_(std::move(desired)), law_(std::move(law)) {
+  const int p = law_.steps();
+  if (axis < 0) throw std::invalid_argument("axis learner: axis must be >= 0");
+  if (desired_.size() != p + 1) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis) + ": desired has " +
+                                Count(desired_.size()) + " samples, expected p + 1 = " +
+                                Count(p + 1) + " (y*(k), k = 0..p)");
+  }
+  if (initial_input.size() != p) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis) + ": initial input has " +
+                                Count(initial_input.size()) + " samples, expected p = " +
+                                Count(p) + " (u(k), k = 0..p-1)");
+  }
+  memory_.axis = axis;
+  memory_.completed_repetitions = 0;
+  memory_.input = std::move(initial_input);
+  outputs_ = Eigen::VectorXd::Zero(p + 1);
+  recorded_ = Eigen::Matrix<bool, Eigen::Dynamic, 1>::Constant(p + 1, false);
+}
+
+void AxisLearner::RecordOutput(int k, double y) {
+  if (k < 0 || k > steps()) {
+    throw std::out_of_range("axis learner " + std::to_string(axis()) + ": output step " +
+                            std::to_string(k) + " outside 0.." + std::to_string(steps()));
+  }
+  outputs_(k) = y;
+  recorded_(k) = true;
+}
+
+bool AxisLearner::has_all_outputs() const { return recorded_.all(); }
+
+void AxisLearner::RecordAppliedInput(const Eigen::VectorXd& applied) {
+  if (applied.size() != steps()) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis()) + ": applied input has " +
+                                Count(applied.size()) + " samples, expected p = " +
+                                Count(steps()));
+  }
+  applied_ = applied;
+}
+
+AxisRepetitionReport AxisLearner::FinishRepetition() {
+  if (!has_all_outputs()) {
+    Eigen::Index first_missing = 0;
+    while (recorded_(first_missing)) ++first_missing;
+    throw std::logic_error("axis learner " + std::to_string(axis()) + ": repetition " +
+                           std::to_string(next_repetition()) + " cannot finish: output y(" +
+                           Count(first_missing) + ") not recorded (" +
+                           Count(recorded_.size() - recorded_.count()) + " of " +
+                           Count(recorded_.size()) + " missing)");
+  }
+  const Eigen::VectorXd error = TrackingError(desired_, outputs_);
+  const ErrorNorms norms = ErrorNormsOf(error);  // what the coordinator checks the report by
+
+  AxisRepetitionReport report;
+  report.rep = next_repetition();
+  report.axis = axis();
+  report.max_abs_error = norms.max_abs;
+  report.rms_error = norms.rms;
+  report.desired = desired_;
+  report.output = outputs_;
+  if (applied_) memory_.input = std::move(*applied_);
+  applied_.reset();
+  report.input = memory_.input;
+
+  memory_.input += law_.Correction(error);
+  memory_.last_error = error;
+  ++memory_.completed_repetitions;
+  recorded_.setConstant(false);
+  return report;
+}
+
+void AxisLearner::Restore(const AxisMemory& memory) {
+  if (memory.axis != axis()) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis()) +
+                                ": cannot restore the memory of axis " +
+                                std::to_string(memory.axis));
+  }
+  if (memory.input.size() != steps()) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis()) +
+                                ": saved memory has p = " + Count(memory.input.size()) +
+                                ", this learner p = " + Count(steps()) +
+                                " (was the sample time or duration changed? delete the memory "
+                                "file to start over)");
+  }
+  if (memory.last_error.size() != 0 && memory.last_error.size() != steps()) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis()) +
+                                ": saved last_error has " + Count(memory.last_error.size()) +
+                                " entries, expected 0 or " + Count(steps()));
+  }
+  if (memory.completed_repetitions < 0) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis()) +
+                                ": saved completed_repetitions is negative");
+  }
+  memory_ = memory;
+  recorded_.setConstant(false);
+}
+
+Eigen::VectorXd DesiredSamples(const AxisConfig& config) {
+  const Trajectory& trajectory = config.spec.trajectory;
+  const double T = config.sample_time;
+  const int p = config.steps();
+  return config.learning.output == OutputKind::kPosition ? trajectory.SamplePositions(T, p)
+                                                         : trajectory.SampleVelocities(T, p);
+}
+
+Eigen::VectorXd DesiredSamples(const Scenario& scenario, int axis) {
+  return DesiredSamples(AxisConfigOf(scenario, axis));
+}
+
+AxisLearner MakeAxisLearner(const AxisConfig& config) {
+  // Validates p first.
+  LearningLaw law = MakeLearningLaw(config, BuiltinLearningLawFactories());
+  Eigen::VectorXd desired = DesiredSamples(config);
+  const int p = law.steps();
+  // u^1(k) = y*(k+1): "simply commanding the desired trajectory in the learning control input".
+  Eigen::VectorXd initial = config.learning.initial_input == InitialInput::kDesired
+                                ? Eigen::VectorXd(desired.tail(p))
+                                : Eigen::VectorXd::Zero(p);
+  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial));
+}
+
+AxisLearner MakeAxisLearner(const Scenario& scenario, int axis) {
+  return MakeAxisLearner(AxisConfigOf(scenario, axis));  // validates the axis
+}
+
+}  // namespace dlc

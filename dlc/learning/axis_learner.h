@@ -1,0 +1,70 @@
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Dense>
+
+#include "dlc/learning/axis_memory.h"
+#include "dlc/learning/learning_law.h"
+#include "dlc/common/axis_report.h"
+#include "dlc/scenario/scenario.h"
+
+namespace dlc {
+
+/// One axis's learning controller, driven sample by sample. It knows its own desired trajectory
+/// and learning law, nothing of the plant or of other axes. Invariant: input().size() == p.
+class AxisLearner {
+ public:
+  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1.
+  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input);
+
+  int axis() const { return memory_.axis; }
+  int steps() const { return law_.steps(); }
+  /// The repetition this learner is ready to run: completed repetitions + 1.
+  int next_repetition() const { return memory_.completed_repetitions + 1; }
+
+  /// u(k) for the next repetition. Precondition: 0 <= k < p.
+  double Input(int k) const { return memory_.input(k); }
+  /// Records y(k), k = 0..p, of the running repetition. Recording a step again overwrites it.
+  void RecordOutput(int k, double y);
+  bool has_all_outputs() const;
+  /// The input the plant really applied in the running repetition, u~(k), k = 0..p-1, when it is
+  /// not Input(k) (protocol.mode realtime: a late input was replaced by the held previous one).
+  /// FinishRepetition then learns from it, u ← u~ + L e: e was caused by u~, and the update
+  /// contracts e only from the input that caused it (the lifted e^{j+1} = (I - P L) e^j assumes
+  /// u^{j+1} - u^j = L e^j, with u^j the input applied). Reports u~. Throws
+  /// std::invalid_argument unless it has p samples.
+  void RecordAppliedInput(const Eigen::VectorXd& applied);
+  /// Learns from the running repetition: reports its errors, sets u ← u + L e (u the applied
+  /// input) and clears the recorded outputs. Precondition: has_all_outputs().
+  AxisRepetitionReport FinishRepetition();
+
+  const AxisMemory& memory() const { return memory_; }
+  /// Resumes from a saved memory. Throws std::invalid_argument if axis or p differ.
+  void Restore(const AxisMemory& memory);
+  const Eigen::VectorXd& desired() const { return desired_; }
+
+ private:
+  Eigen::VectorXd desired_;
+  LearningLaw law_;
+  AxisMemory memory_;
+  Eigen::VectorXd outputs_;                 // y(k) of the running repetition
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
+  std::optional<Eigen::VectorXd> applied_;  // u~ of the running repetition, when recorded
+};
+
+/// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity
+/// per learning.output), its law, and u^1 per learning.initial_input (zero or y*(k+1)).
+/// Precondition: the axis's gain or input_influence is resolved. Throws ScenarioError.
+AxisLearner MakeAxisLearner(const Scenario& scenario, int axis);
+
+/// The learner an agent's configuration gives it (what MakeAxisLearner(scenario, axis) builds
+/// from AxisConfigOf(scenario, axis)). Throws ScenarioError.
+AxisLearner MakeAxisLearner(const AxisConfig& config);
+
+/// The desired samples y*(k), k = 0..p, of an axis's learned output.
+Eigen::VectorXd DesiredSamples(const Scenario& scenario, int axis);
+/// The desired samples y*(k), k = 0..p, of an agent's configuration.
+Eigen::VectorXd DesiredSamples(const AxisConfig& config);
+
+}  // namespace dlc

@@ -1,0 +1,102 @@
+#include "dlc/learning/axis_memory.h"
+
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+
+#include "dlc/learning/agent_file.h"
+#include "dlc/storage/durable_file.h"
+
+namespace dlc {
+namespace {
+
+// File format (AgentFileWriter's layout):
+//   dlc-axis-memory 1
+//   axis <i>
+//   completed_repetitions <j>
+//   steps <p>
+//   input <p>            followed by p lossless number lines
+//   last_error <0 or p>  followed by that many number lines
+//   checksum <16 hex digits: FNV-1a 64 of every byte above this line>
+//   end
+constexpr const char* kFormat = "dlc-axis-memory";
+constexpr int kVersion = 1;
+
+std::runtime_error Error(const std::string& path, const std::string& problem) {
+  return std::runtime_error("axis memory " + path + ": " + problem);
+}
+
+uint64_t DoubleBits(double value) {
+  uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+bool BitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  if (a.size() != b.size()) return false;
+  for (Eigen::Index k = 0; k < a.size(); ++k) {
+    if (DoubleBits(a(k)) != DoubleBits(b(k))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void AxisMemory::AppendTo(AgentFileWriter& file) const {
+  if (last_error.size() != 0 && last_error.size() != input.size()) {
+    throw std::invalid_argument("cannot save: last_error has " +
+                                std::to_string(last_error.size()) + " entries, expected 0 or p = " +
+                                std::to_string(input.size()));
+  }
+  file.Integer("axis", axis);
+  file.Integer("completed_repetitions", completed_repetitions);
+  file.Integer("steps", input.size());
+  file.Vector("input", input);
+  file.Vector("last_error", last_error);
+}
+
+AxisMemory AxisMemory::ReadFrom(AgentFileReader& file) {
+  AxisMemory memory;
+  memory.axis = static_cast<int>(file.Integer("axis"));
+  memory.completed_repetitions = static_cast<int>(file.Integer("completed_repetitions"));
+  const long steps = file.Integer("steps");
+  if (file.Integer("input") != steps) throw file.Fail("input size differs from steps");
+  memory.input = file.Values("input", steps);
+  const long error_size = file.Integer("last_error");
+  if (error_size != 0 && error_size != steps) {
+    throw file.Fail("last_error has " + std::to_string(error_size) + " entries, expected 0 or " +
+                    std::to_string(steps));
+  }
+  memory.last_error = file.Values("last_error", error_size);
+  return memory;
+}
+
+void AxisMemory::Save(const std::string& path) const {
+  AgentFileWriter file(kFormat, kVersion);
+  try {
+    AppendTo(file);
+    file.WriteTo(path);
+  } catch (const std::invalid_argument& e) {
+    throw Error(path, e.what());
+  } catch (const DurableFileError& e) {
+    throw Error(path, e.problem());
+  }
+}
+
+std::optional<AxisMemory> AxisMemory::Load(const std::string& path) {
+  std::optional<AgentFileReader> file =
+      AgentFileReader::Open(path, kFormat, kVersion, "axis memory",
+                            [&path](const std::string& problem) { return Error(path, problem); });
+  if (!file) return std::nullopt;
+  AxisMemory memory = ReadFrom(*file);
+  file->ExpectEnd();
+  return memory;
+}
+
+// Bit-for-bit equality, so a memory equals what Load() returns for it (also for -0.0 and NaN).
+bool operator==(const AxisMemory& a, const AxisMemory& b) {
+  return a.axis == b.axis && a.completed_repetitions == b.completed_repetitions &&
+         BitIdentical(a.input, b.input) && BitIdentical(a.last_error, b.last_error);
+}
+
+}  // namespace dlc

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "dlc/common/output_kind.h"
+#include "dlc/analysis/sampled_linear_model.h"
+#include "dlc/scenario/scenario.h"
+
+namespace dlc {
+
+/// A plant that repeats one maneuver of `steps` samples. It owns its dynamics and any joint
+/// servos; the learning inputs enter through Step(), one value per axis, held constant over the
+/// sample interval (zero-order hold). Deterministic: the same inputs after Reset() give the same
+/// measurements, bit for bit.
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  virtual int num_axes() const = 0;
+  double sample_time() const { return sample_time_; }
+  int steps() const { return steps_; }
+  /// Samples applied since the last Reset(); the measurement is at t = step() * sample_time().
+  int step() const { return step_; }
+
+  /// Back to the initial state at step 0.
+  void Reset();
+  /// Holds `input` (one value per axis) over [kT, (k+1)T] and advances to step k+1.
+  /// Preconditions: input.size() == num_axes(), step() < steps().
+  void Step(const Eigen::VectorXd& input);
+  /// Each joint's measurement at the current step.
+  virtual std::vector<JointMeasurement> Measure() const = 0;
+  /// True when Measure() reports joint velocities as well as positions.
+  virtual bool has_velocity() const = 0;
+
+  /// The sampled linear model over the maneuver (exact for LTI plants; for nonlinear ones the
+  /// exact discretization of the linearization about the desired trajectory), with C selecting
+  /// `output` of each axis. Throws std::invalid_argument when the plant lacks that output.
+  virtual SampledLinearModel Linearize(OutputKind output) const = 0;
+
+  /// C·B(0) of Linearize(output), num_axes() × num_axes(): what each output measures one
+  /// sample after a unit pulse on each input at the start of the maneuver. This default builds
+  /// the whole Linearize() (O(p)); plants that know B(0) directly override it so that resolving
+  /// the input influences stays O(1) at any p. Throws like Linearize().
+  virtual Eigen::MatrixXd FirstStepInfluence(OutputKind output) const;
+
+ protected:
+  Plant(double sample_time, int steps) : sample_time_(sample_time), steps_(steps) {}
+  virtual void DoReset() = 0;
+  virtual void DoStep(const Eigen::VectorXd& input) = 0;
+
+ private:
+  double sample_time_;
+  int steps_;
+  int step_ = 0;
+};
+
+/// Builds the plant a scenario describes. Throws ScenarioError for inconsistent specs.
+std::unique_ptr<Plant> MakePlant(const Scenario& scenario);
+
+}  // namespace dlc

@@ -1,0 +1,39 @@
+#include "dlc/scenario/plant_types.h"
+
+#include <stdexcept>
+
+#include "dlc/scenario/plant_types/coupled_lti_type.h"
+#include "dlc/scenario/plant_types/polar_robot_type.h"
+
+namespace dlc {
+
+const std::vector<PlantTypeDescriptor>& PlantTypes() {
+  // A new plant type is one line here, one PlantSpec::Type, and one factory in
+  // dlc/plants/plant_registry.cc (plant_registry_test fails until it exists).
+  static const std::vector<PlantTypeDescriptor> types = {CoupledLtiType(), PolarRobotType()};
+  return types;
+}
+
+std::vector<std::string> PlantTypeNames() {
+  std::vector<std::string> names;
+  for (const PlantTypeDescriptor& type : PlantTypes()) names.push_back(type.name);
+  return names;
+}
+
+const PlantTypeDescriptor* FindPlantType(const std::string& name) {
+  for (const PlantTypeDescriptor& type : PlantTypes()) {
+    if (type.name == name) return &type;
+  }
+  return nullptr;
+}
+
+const PlantTypeDescriptor& PlantTypeOf(const PlantSpec& spec) {
+  for (const PlantTypeDescriptor& type : PlantTypes()) {
+    if (type.type == spec.type) return type;
+  }
+  throw std::logic_error("PlantTypeOf: PlantSpec::Type " +
+                         std::to_string(static_cast<int>(spec.type)) +
+                         " has no descriptor in dlc/scenario/plant_types.cc");
+}
+
+}  // namespace dlc

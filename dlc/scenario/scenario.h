@@ -1,0 +1,111 @@
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "dlc/common/axis_label.h"
+#include "dlc/common/output_kind.h"
+#include "dlc/common/plot_format.h"
+#include "dlc/common/protocol_mode.h"
+#include "dlc/common/run_limits.h"
+#include "dlc/common/scenario_error.h"
+#include "dlc/scenario/trajectory.h"
+
+namespace dlc {
+
+enum class LearningRule { kIntegral, kAlternating, kAlternatingEigenvalue, kMatrix };
+LearningRule ParseLearningRule(const std::string& name);  ///< throws std::invalid_argument
+std::string ToString(LearningRule rule);
+
+enum class InitialInput { kZero, kDesired };
+
+/// One subsystem x_i(k+1) = A_i x_i(k) + B_i u_i(k), y_i = C_i x_i of a coupled LTI plant.
+/// Single input, single output: B_i is n_i×1, C_i is 1×n_i.
+struct LtiSubsystem {
+  Eigen::MatrixXd A, B, C;
+};
+
+/// Example 1 generalized: A = blockdiag(A_i) + coupling * coupling_matrix (state-dimension
+/// square), B = blockdiag(B_i), C = blockdiag(C_i), x(0) = 0.
+struct CoupledLtiSpec {
+  std::vector<LtiSubsystem> subsystems;
+  double coupling = 0.0;
+  Eigen::MatrixXd coupling_matrix;
+};
+
+/// Example 2, paper-spec §4.
+struct PolarRobotSpec {
+  enum class Model { kNonlinear, kLinearized };
+  Model model = Model::kNonlinear;
+  double mass_base = 39.28;    ///< mB [kg]
+  double mass_load = 10.0;     ///< mL [kg]
+  double load_offset = 0.6;    ///< ℓ [m]
+  double inertia = 1.93;       ///< I3 [kg m²]
+  // Joint servo gains: F = -kp_r (r - r*) - kd_r (ṙ - ṙ*) + u0, M likewise with θ and u1.
+  double kp_r = 985.6, kd_r = 443.5, kp_theta = 450.9, kd_theta = 182.2;
+  double integration_tolerance = 1e-11;  ///< relative and absolute, adaptive integrator
+};
+
+struct PlantSpec {
+  enum class Type { kCoupledLti, kPolarRobot };
+  Type type = Type::kCoupledLti;
+  CoupledLtiSpec lti;    ///< when type == kCoupledLti
+  PolarRobotSpec robot;  ///< when type == kPolarRobot
+};
+
+/// What one axis knows: its desired trajectory and its own learning parameters.
+struct AxisSpec {
+  Trajectory trajectory;
+  /// axes.<i>.name and axes.<i>.unit, each defaulting to the plant type's label of the axis
+  /// for the learned output (e.g. r in m, or dr/dt in m/s for learning.output=velocity).
+  AxisLabel label;
+  /// C_i B_i, the axis's own input-output influence at the first step. When absent, it is
+  /// resolved from the plant's sampled model before the learners are built (see study.h).
+  std::optional<double> input_influence;
+  std::optional<double> gain;  ///< φ directly; overrides eigenvalue and input_influence.
+  /// For rule `matrix`: the p×p lower-triangular L_i, or (learning_column) its first column
+  /// for a Toeplitz L_i. Exactly one is set for that rule.
+  std::optional<Eigen::MatrixXd> learning_matrix;
+  std::optional<Eigen::VectorXd> learning_column;
+};
+
+struct LearningSpec {
+  LearningRule rule = LearningRule::kAlternating;
+  double eigenvalue = 0.66;  ///< λ; φ = (1 - λ) / (C_i B_i)
+  InitialInput initial_input = InitialInput::kZero;
+  OutputKind output = OutputKind::kPosition;
+  /// Refuse to run when the lifted analysis says learning diverges (spectral radius >= 1).
+  bool refuse_unstable = false;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;      ///< file it was loaded from
+  int repetitions = 51;
+  double sample_time = 0.02;  ///< T [s]
+  double duration = 1.0;      ///< maneuver length [s]; steps p = round(duration / T)
+  double tolerance = 0.0;     ///< stop early when every axis's max_abs_error is below it (0: never)
+  PlantSpec plant;
+  std::vector<AxisSpec> axes;
+  LearningSpec learning;
+  std::vector<int> plot_repetitions;  ///< repetitions drawn in the error-history plots
+  PlotFormat plot_format = PlotFormat::kSvg;  ///< the plots' files (plots.format)
+  ProtocolSpec protocol;  ///< how the processes of a distributed run exchange a repetition
+  RunLimits limits;       ///< where a run stops because learning runs away
+
+  int steps() const;
+  int num_axes() const { return static_cast<int>(axes.size()); }
+  /// Every axis's label, in axis order.
+  std::vector<AxisLabel> axis_labels() const;
+};
+
+/// Loads a YAML scenario and applies `key=value` overrides (dotted keys; list items by index,
+/// e.g. `axes.0.gain=3`; values parsed as YAML) before validation. Unknown keys, wrong types
+/// and out-of-range values throw ScenarioError with one line naming the key and the fix.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace dlc

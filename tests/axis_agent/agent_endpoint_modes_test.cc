@@ -1,0 +1,222 @@
+// AgentEndpoint in protocol.mode realtime and batch, message by message: the table at every
+// START until the history is in, per-sample answers without recording, the history learned
+// from as applied (against a learner fed by hand), kept across a restart, a forged second
+// history refused.
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "axis_agent/agent_endpoint.h"
+#include "dlc/learning/agent_store.h"
+#include "dlc/study/study.h"
+#include "dlc/protocol/protocol_mode_wire.h"
+#include "tests/support/recording_outboxes.h"
+#include "tests/support/repetition_message.h"
+#include "tests/support/test_support.h"
+
+namespace dlc {
+namespace {
+
+using std::chrono::seconds;
+
+using RecordingOutbox = test::RecordingAgentOutbox;
+
+constexpr int64_t kSession = 99;
+constexpr int kAxis = 0;
+
+class AgentModesTest : public ::testing::Test {
+ protected:
+  AgentModesTest() {
+    scenario_ = LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml",
+                             {"plant.coupling=5", "sample_time=0.2",
+                              "axes.0.input_influence=0.099", "axes.1.input_influence=0.077"});
+    p_ = scenario_.steps();
+  }
+  std::unique_ptr<AgentEndpoint> NewAgent(ProtocolMode mode, RecordingOutbox& outbox,
+                                          const AgentStore* store = nullptr) {
+    mode_ = mode;
+    AgentEndpoint::Options options;
+    options.sample_time = scenario_.sample_time;
+    options.protocol.mode = mode;
+    return std::make_unique<AgentEndpoint>(MakeAxisLearner(scenario_, kAxis),
+                                           OutputKind::kPosition, outbox, store, options, t0_);
+  }
+  repetition_t Repetition(int rep, int8_t phase) const {
+    repetition_t m = test::RepetitionMessage(kSession, rep, p_, phase, scenario_.sample_time);
+    m.mode = WireMode(mode_);
+    return m;
+  }
+  // What the plant says happened: y(k) = 0.1 k + rep/100, u(1) held at u(0).
+  axis_history_t History(int rep, const std::vector<double>& applied) const {
+    axis_history_t h{};
+    h.session = kSession;
+    h.rep = rep;
+    h.num_samples = p_ + 1;
+    for (int k = 0; k <= p_; ++k) {
+      h.position.push_back(0.1 * k + rep / 100.0);
+      h.velocity.push_back(NAN);
+    }
+    h.num_inputs = p_;
+    h.input = applied;
+    h.held.assign(p_, 0);
+    h.held[1] = 1;
+    return h;
+  }
+  std::vector<double> AppliedOf(const AgentEndpoint& agent) const {
+    std::vector<double> u;
+    for (int k = 0; k < p_; ++k) u.push_back(agent.learner().Input(k));
+    u[1] = u[0];  // held
+    return u;
+  }
+
+  Scenario scenario_;
+  int p_ = 0;
+  ProtocolMode mode_ = ProtocolMode::kLockstep;
+  AgentEndpoint::TimePoint t0_{};
+  const test::FreshDir dir_{test::CurrentTestName()};
+};
+
+TEST_F(AgentModesTest, BatchSendsItsTableAtEveryStartAndAfterLearningTheOneApplied) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(ProtocolMode::kBatch, outbox);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  ASSERT_EQ(outbox.tables.size(), 2u);
+  EXPECT_EQ(outbox.tables[0].rep, 1);
+  ASSERT_EQ(outbox.tables[0].num_inputs, p_);
+  for (int k = 0; k < p_; ++k) EXPECT_EQ(outbox.tables[0].input[k], agent->learner().Input(k));
+  std::vector<double> table = outbox.tables[0].input;
+  axis_history_t history = History(1, table);
+  history.held.assign(p_, 0);
+  agent->OnHistory(history, t0_);
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  EXPECT_EQ(outbox.inputs[0].step, p_) << "acknowledged";
+  ASSERT_NE(agent->learner().Input(0), table[0]) << "it learned: its next table differs";
+  // A plant restarted before every agent had its history plays rep 1 again: the same table.
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  ASSERT_EQ(outbox.tables.size(), 3u);
+  EXPECT_EQ(outbox.tables[2].rep, 1);
+  EXPECT_EQ(outbox.tables[2].input, table);
+  agent->OnHistory(history, t0_);
+  EXPECT_EQ(agent->ignored().duplicate, 1) << "the replayed history is the one learned from";
+  EXPECT_EQ(outbox.inputs.size(), 2u) << "and acknowledged again";
+}
+
+TEST_F(AgentModesTest, RealtimeAnswersARepetitionPlayedAgainWithTheInputAppliedTheFirstTime) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(ProtocolMode::kRealtime, outbox);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  const std::vector<double> applied = AppliedOf(*agent);  // u(1) held at u(0)
+  agent->OnHistory(History(1, applied), t0_);
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  // A restarted plant plays rep 1 again: each output gets the input applied in rep 1, not the
+  // learned input of rep 2.
+  for (int k = 0; k < p_; ++k) {
+    axis_output_t y{};
+    y.session = kSession;
+    y.rep = 1;
+    y.step = k;
+    y.position = 0.1 * k;
+    agent->OnOutput(y, t0_);
+    ASSERT_EQ(outbox.inputs.size(), static_cast<size_t>(k) + 2);
+    EXPECT_EQ(outbox.inputs.back().rep, 1);
+    EXPECT_EQ(outbox.inputs.back().u, applied[k]) << k;
+    EXPECT_NE(outbox.inputs.back().u, agent->learner().Input(k)) << k;
+  }
+  EXPECT_EQ(agent->learner().memory().completed_repetitions, 1) << "nothing learned again";
+}
+
+TEST_F(AgentModesTest, RealtimeAnswersEachOutputAndLearnsFromTheAppliedHistory) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(ProtocolMode::kRealtime, outbox);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  axis_output_t y{};
+  y.session = kSession;
+  y.rep = 1;
+  y.step = 2;  // outputs 0 and 1 never came: still answered, no restart
+  y.position = 0.3;
+  agent->OnOutput(y, t0_);
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  EXPECT_EQ(outbox.inputs[0].step, 2);
+  EXPECT_EQ(outbox.inputs[0].restart, 0);
+  EXPECT_EQ(outbox.inputs[0].u, agent->learner().Input(2));
+
+  const std::vector<double> applied = AppliedOf(*agent);
+  // The truth: a learner given the history's outputs and the applied input by hand.
+  AxisLearner truth = MakeAxisLearner(scenario_, kAxis);
+  const axis_history_t history = History(1, applied);
+  for (int k = 0; k <= p_; ++k) truth.RecordOutput(k, history.position[k]);
+  truth.RecordAppliedInput(Eigen::Map<const Eigen::VectorXd>(applied.data(), p_));
+  const AxisRepetitionReport want = truth.FinishRepetition();
+
+  agent->OnHistory(history, t0_);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  const axis_report_t& got = outbox.reports[0];
+  EXPECT_EQ(got.max_abs_error, want.max_abs_error);
+  EXPECT_EQ(got.input, applied) << "the report holds what was applied";
+  EXPECT_EQ(got.held, history.held);
+  for (int k = 0; k < p_; ++k) EXPECT_EQ(agent->learner().Input(k), truth.Input(k)) << k;
+}
+
+TEST_F(AgentModesTest, AHistoryIsKeptAcrossARestartAndASecondOneIsRefused) {
+  const AgentStore store(dir_.string(), kAxis);
+  std::vector<double> applied;
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(ProtocolMode::kRealtime, outbox, &store);
+    agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+    applied = AppliedOf(*agent);
+    agent->OnHistory(History(1, applied), t0_);
+    axis_history_t forged = History(1, applied);
+    forged.position[3] += 1.0;
+    agent->OnHistory(forged, t0_);
+    EXPECT_EQ(agent->ignored().conflicting, 1);
+    EXPECT_EQ(outbox.inputs.size(), 2u) << "acknowledged again either way";
+  }  // killed after its ack, before END
+  RecordingOutbox outbox;
+  auto restarted = NewAgent(ProtocolMode::kRealtime, outbox, &store);
+  restarted->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 1u);
+  EXPECT_EQ(outbox.reports[0].input, applied) << "the applied input came back from disk";
+  EXPECT_EQ(outbox.reports[0].output[3], History(1, applied).position[3]) << "not the forgery";
+  EXPECT_EQ(outbox.reports[0].held, History(1, applied).held);
+}
+
+TEST_F(AgentModesTest, AHistoryOfAnotherSizeOrWithANonFiniteNumberChangesNothing) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(ProtocolMode::kBatch, outbox);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  axis_history_t short_history = History(1, AppliedOf(*agent));
+  short_history.input.pop_back();
+  short_history.held.pop_back();
+  short_history.num_inputs = p_ - 1;
+  agent->OnHistory(short_history, t0_);
+  axis_history_t nan = History(1, AppliedOf(*agent));
+  nan.input[2] = NAN;
+  agent->OnHistory(nan, t0_);
+  axis_history_t flags = History(1, AppliedOf(*agent));
+  flags.held[0] = 7;
+  agent->OnHistory(flags, t0_);
+  EXPECT_EQ(agent->ignored().out_of_range, 1);
+  EXPECT_EQ(agent->ignored().rejected, 2);
+  EXPECT_TRUE(outbox.inputs.empty());
+  EXPECT_FALSE(agent->learner().has_all_outputs());
+}
+
+TEST_F(AgentModesTest, ARunOfAnotherModeEndsTheAgentNamingBoth) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(ProtocolMode::kRealtime, outbox);
+  repetition_t start = Repetition(1, repetition_t::START);
+  start.mode = repetition_t::BATCH;
+  agent->OnRepetition(start, t0_);
+  EXPECT_NE(agent->failure().find("in batch mode, this agent's configuration 5 of T = 0.2 s in "
+                                  "realtime mode"),
+            std::string::npos)
+      << agent->failure();
+}
+
+}  // namespace
+}  // namespace dlc

@@ -1,0 +1,230 @@
+// PlantEndpoint in protocol.mode realtime and batch, driven message by message with explicit
+// time: the clock's deadlines, what is held, what a table may and may not change, and the
+// histories against the plant stepped by hand.
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "plant_server/plant_endpoint.h"
+#include "dlc/plants/plant_registry.h"
+#include "dlc/protocol/protocol_mode_wire.h"
+#include "tests/support/recording_outboxes.h"
+#include "tests/support/repetition_message.h"
+
+namespace dlc {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+using RecordingOutbox = test::RecordingPlantOutbox;
+
+constexpr int64_t kSession = 77;
+constexpr int8_t kDone = plant_status_t::DONE;
+
+// Example 1 with a = 5 and p = 5 (T = 0.2 s): short enough to follow every step.
+Scenario Small() {
+  return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml",
+                      {"plant.coupling=5", "sample_time=0.2"});
+}
+
+class PlantModesTest : public ::testing::Test {
+ protected:
+  void Make(ProtocolMode mode, double time_scale) {
+    PlantEndpoint::Options options;
+    options.mode = mode;
+    options.time_scale = time_scale;
+    options.retransmit_interval = milliseconds(20);
+    endpoint_ = std::make_unique<PlantEndpoint>(MakePlant(scenario_), outbox_, options, t0_);
+    mode_ = mode;
+  }
+  repetition_t Start(int rep) const {
+    repetition_t m = test::RepetitionMessage(kSession, rep, p_, repetition_t::START,
+                                             scenario_.sample_time);
+    m.mode = WireMode(mode_);
+    return m;
+  }
+  static axis_input_t Input(int rep, int step, double u) {
+    axis_input_t m{};
+    m.session = kSession;
+    m.rep = rep;
+    m.step = step;
+    m.u = u;
+    return m;
+  }
+  axis_input_t Bound(int axis, const axis_input_t& input) const {
+    return test::Answering(outbox_, axis, input);
+  }
+  static axis_table_t Table(int rep, std::vector<double> u) {
+    axis_table_t m{};
+    m.session = kSession;
+    m.rep = rep;
+    m.num_inputs = static_cast<int32_t>(u.size());
+    m.input = std::move(u);
+    return m;
+  }
+  std::vector<double> TableOf(int axis) const {
+    std::vector<double> u;
+    for (int k = 0; k < p_; ++k) u.push_back(0.01 * (axis + 1) * (k + 1));
+    return u;
+  }
+  // The plant stepped by hand with `inputs[axis][k]`: each axis's positions y(0..p).
+  std::vector<std::vector<double>> Truth(const std::vector<std::vector<double>>& inputs) const {
+    std::unique_ptr<Plant> plant = MakePlant(scenario_);
+    plant->Reset();
+    std::vector<std::vector<double>> y(2);
+    for (int k = 0; k <= p_; ++k) {
+      const std::vector<JointMeasurement> m = plant->Measure();
+      for (int i = 0; i < 2; ++i) y[i].push_back(m[i].position);
+      if (k < p_) plant->Step(Eigen::Vector2d(inputs[0][k], inputs[1][k]));
+    }
+    return y;
+  }
+  const axis_history_t& LastHistory(int axis) const {
+    for (auto it = outbox_.histories.rbegin(); it != outbox_.histories.rend(); ++it) {
+      if (it->first == axis) return it->second;
+    }
+    throw std::logic_error("no history");
+  }
+
+  Scenario scenario_ = Small();
+  int p_ = scenario_.steps();
+  RecordingOutbox outbox_;
+  PlantEndpoint::TimePoint t0_{};
+  ProtocolMode mode_ = ProtocolMode::kLockstep;
+  std::unique_ptr<PlantEndpoint> endpoint_;
+};
+
+TEST_F(PlantModesTest, BatchPlaysTheTablesAtOnceAndSendsWhatItApplied) {
+  Make(ProtocolMode::kBatch, 0.0);
+  ASSERT_EQ(p_, 5);
+  endpoint_->OnRepetition(Start(1), t0_);
+  EXPECT_TRUE(outbox_.outputs.empty()) << "no per-sample traffic in batch";
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_);
+  EXPECT_TRUE(outbox_.histories.empty()) << "played before every table was in";
+  endpoint_->OnTable(1, Table(1, TableOf(1)), t0_);
+  ASSERT_EQ(outbox_.histories.size(), 2u);
+  const auto truth = Truth({TableOf(0), TableOf(1)});
+  for (int i = 0; i < 2; ++i) {
+    const axis_history_t& h = LastHistory(i);
+    EXPECT_EQ(h.rep, 1);
+    EXPECT_EQ(h.position, truth[i]);  // bit for bit
+    EXPECT_EQ(h.input, TableOf(i));
+    EXPECT_EQ(h.held, std::vector<int8_t>(p_, 0));
+  }
+  EXPECT_NE(endpoint_->state(), kDone) << "DONE before the histories were acknowledged";
+  endpoint_->OnInput(0, Bound(0, Input(1, p_, 0.0)), t0_);
+  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), t0_);
+  EXPECT_EQ(endpoint_->state(), kDone);
+  EXPECT_EQ(endpoint_->timing().count(), 0u);
+}
+
+TEST_F(PlantModesTest, ATableIsKeptOnceInAndARepeatedOneAsksForTheHistoryAgain) {
+  Make(ProtocolMode::kBatch, 0.0);
+  endpoint_->OnRepetition(Start(1), t0_);
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_);
+  std::vector<double> forged = TableOf(0);
+  forged[2] = 99.0;
+  endpoint_->OnTable(0, Table(1, forged), t0_);
+  EXPECT_EQ(endpoint_->ignored().conflicting, 1);
+  endpoint_->OnTable(1, Table(1, {1.0, 2.0}), t0_);  // another p
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 1);
+  std::vector<double> bad = TableOf(1);
+  bad[0] = std::nan("");
+  endpoint_->OnTable(1, Table(1, bad), t0_);
+  EXPECT_EQ(endpoint_->ignored().rejected, 1);
+  EXPECT_TRUE(outbox_.histories.empty());
+  endpoint_->OnTable(1, Table(1, TableOf(1)), t0_);
+  ASSERT_EQ(outbox_.histories.size(), 2u);
+  EXPECT_EQ(LastHistory(0).input, TableOf(0)) << "the first table stays";
+  // Axis 1 acknowledges; axis 0 sends its table again (it lacks the history): sent again.
+  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), t0_);
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_ + milliseconds(5));
+  ASSERT_EQ(outbox_.histories.size(), 3u);
+  EXPECT_EQ(outbox_.histories.back().first, 0);
+  EXPECT_EQ(endpoint_->retransmissions(), 1);
+  // And unasked, after the retransmit interval.
+  endpoint_->OnTimer(t0_ + milliseconds(30));
+  EXPECT_EQ(outbox_.histories.size(), 4u);
+}
+
+TEST_F(PlantModesTest, BatchOnTheClockStepsAtItsDeadlines) {
+  Make(ProtocolMode::kBatch, 0.5);  // period 0.1 s
+  endpoint_->OnRepetition(Start(1), t0_);
+  const auto in = t0_ + milliseconds(3);
+  endpoint_->OnTable(0, Table(1, TableOf(0)), in);
+  endpoint_->OnTable(1, Table(1, TableOf(1)), in);
+  EXPECT_EQ(endpoint_->step(), 1) << "step 0 at once";
+  EXPECT_EQ(endpoint_->next_deadline(), in + milliseconds(100));
+  endpoint_->OnTimer(in + milliseconds(100) + std::chrono::microseconds(250));
+  EXPECT_EQ(endpoint_->step(), 2);
+  // Three periods late: every step due is played at once; absolute deadlines, no drift.
+  endpoint_->OnTimer(in + milliseconds(400));
+  EXPECT_EQ(endpoint_->step(), 5);
+  ASSERT_EQ(outbox_.histories.size(), 2u);
+  EXPECT_EQ(endpoint_->timing().count(), 5u);
+  EXPECT_EQ(endpoint_->timing().max(), 0.2) << "step 2 was due at +200 ms, played at +400";
+  EXPECT_EQ(endpoint_->timing().overruns(), 2u) << "steps 2 and 3 lost a whole period";
+  EXPECT_EQ(LastHistory(1).position, Truth({TableOf(0), TableOf(1)})[1]);
+}
+
+TEST_F(PlantModesTest, RealtimeHoldsWhatIsLateAndStartsItsClockWithEveryFirstInput) {
+  Make(ProtocolMode::kRealtime, 0.5);  // period 0.1 s
+  endpoint_->OnRepetition(Start(1), t0_);
+  ASSERT_EQ(outbox_.outputs.size(), 2u);  // y(0)
+  endpoint_->OnTimer(t0_ + milliseconds(25));  // no u(0) yet: y(0) again, the clock waits
+  EXPECT_EQ(outbox_.outputs.size(), 4u);
+  EXPECT_EQ(endpoint_->step(), 0);
+  const auto go = t0_ + milliseconds(30);
+  endpoint_->OnInput(0, Bound(0, Input(1, 0, 0.5)), go);
+  endpoint_->OnInput(1, Bound(1, Input(1, 0, 0.25)), go);
+  EXPECT_EQ(endpoint_->step(), 1) << "u(0) applied once every axis has one";
+  // Step 1: axis 0 in time, axis 1 late (after the deadline at go + 100 ms).
+  endpoint_->OnInput(0, Bound(0, Input(1, 1, 0.75)), go + milliseconds(60));
+  endpoint_->OnTimer(go + milliseconds(100));
+  EXPECT_EQ(endpoint_->step(), 2);
+  endpoint_->OnInput(1, Bound(1, Input(1, 1, 0.125)), go + milliseconds(101));
+  EXPECT_EQ(endpoint_->ignored().stale, 1) << "too late is stale, not applied";
+  for (int k = 2; k < p_; ++k) {
+    endpoint_->OnInput(0, Bound(0, Input(1, k, 0.5)), go + milliseconds(100 * k - 10));
+    endpoint_->OnInput(1, Bound(1, Input(1, k, 0.5)), go + milliseconds(100 * k - 10));
+    endpoint_->OnTimer(go + milliseconds(100 * k));
+  }
+  ASSERT_EQ(outbox_.histories.size(), 2u);
+  EXPECT_EQ(endpoint_->misses(), 1);
+  EXPECT_EQ(endpoint_->misses_this_repetition(), (std::vector<int>{0, 1}));
+  const axis_history_t& h = LastHistory(1);
+  EXPECT_EQ(h.input, (std::vector<double>{0.25, 0.25, 0.5, 0.5, 0.5})) << "u(1) held = u(0)";
+  EXPECT_EQ(h.held, (std::vector<int8_t>{0, 1, 0, 0, 0}));
+  EXPECT_EQ(h.position,
+            Truth({{0.5, 0.75, 0.5, 0.5, 0.5}, {0.25, 0.25, 0.5, 0.5, 0.5}})[1]);
+  endpoint_->OnInput(0, Bound(0, Input(1, p_, 0.0)), go + milliseconds(450));
+  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), go + milliseconds(450));
+  ASSERT_EQ(endpoint_->state(), kDone);
+  EXPECT_EQ(outbox_.statuses.back().misses, (std::vector<int32_t>{0, 1}));
+  EXPECT_EQ(outbox_.statuses.back().total_misses, 1);
+}
+
+TEST_F(PlantModesTest, ARunOfAnotherModeIsRefusedInOneLine) {
+  Make(ProtocolMode::kBatch, 0.0);
+  endpoint_->OnRepetition(Start(1), t0_);  // opens the session
+  repetition_t lockstep = Start(1);
+  lockstep.mode = repetition_t::LOCKSTEP;
+  endpoint_->OnRepetition(lockstep, t0_);
+  EXPECT_NE(endpoint_->failure().find("lockstep mode, this plant p = 5 of T = 0.2 s in batch mode"),
+            std::string::npos)
+      << endpoint_->failure();
+}
+
+TEST(PlantModesOptionsTest, RealtimeWithoutAClockIsAProgrammingError) {
+  PlantEndpoint::Options options;
+  options.mode = ProtocolMode::kRealtime;
+  options.time_scale = 0.0;
+  RecordingOutbox outbox;
+  EXPECT_THROW(PlantEndpoint(MakePlant(Small()), outbox, options, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dlc
