@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dlc/protocol/protocol_mode_wire.h"
+#include "dlc/protocol/admission.h"
 #include "dlc/protocol/refusal.h"
 #include "dlc/protocol/report_message.h"
 #include "dlc/common/run_limits.h"
@@ -65,22 +65,13 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
 void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
   const bool opens = message.phase == repetition_t::START || message.phase == repetition_t::END;
-  if (!coordinator_.Admit(message.session, message.auth.instance, opens, now)) {
-    ++ignored_.foreign_session;
-    return;
-  }
+  if (!AdmitRepetition(coordinator_, message, opens, now, ignored_)) return;
   const int next = learner_.next_repetition();
   switch (message.phase) {
     case repetition_t::START:
-      if (message.steps != steps_ || message.sample_time != options_.sample_time ||
-          message.mode != WireMode(options_.protocol.mode)) {
-        Refuse("the coordinator runs " + std::to_string(message.steps) +
-             " samples per repetition of T = " + FormatShortest(message.sample_time) + " s in " +
-             WireModeName(message.mode) + " mode, this agent's configuration " +
-             std::to_string(steps_) + " of T = " + FormatShortest(options_.sample_time) +
-             " s in " + ToString(options_.protocol.mode) +
-             " mode: give every process the files of one dlc split (or the same scenario and "
-             "--set options)", message.rep);
+      if (const RunShape ours{steps_, options_.sample_time, options_.protocol.mode};
+          !FitsRun(message, ours)) {
+        Refuse(RunMismatch(message, ours, "this agent's configuration"), message.rep);
         return;
       }
       if (!diverged_.empty() && message.rep == next) {
@@ -142,10 +133,7 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
 
 void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
   if (finished()) return;
-  if (!coordinator_.IsOurs(message.session)) {
-    ++ignored_.foreign_session;
-    return;
-  }
+  if (!AdmitSession(coordinator_, message.session, ignored_)) return;
   const int next = learner_.next_repetition();
   const bool replayed = options_.protocol.mode != ProtocolMode::kBatch && Replays(message.rep);
   if (message.rep < next && !replayed) {
@@ -213,10 +201,7 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
 
 void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
   if (finished()) return;
-  if (!coordinator_.IsOurs(message.session)) {
-    ++ignored_.foreign_session;
-    return;
-  }
+  if (!AdmitSession(coordinator_, message.session, ignored_)) return;
   const int next = learner_.next_repetition();
   const bool learned = message.rep == next - 1 && last_report_ && last_report_->rep == message.rep;
   if (message.rep < next && !learned) {

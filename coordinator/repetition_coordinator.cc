@@ -8,6 +8,7 @@
 
 #include "dlc/common/input_digest.h"
 #include "dlc/common/tracking_error.h"
+#include "dlc/protocol/admission.h"
 #include "dlc/protocol/protocol_mode_wire.h"
 #include "dlc/protocol/refusal.h"
 #include "dlc/protocol/report_message.h"
@@ -59,10 +60,7 @@ RepetitionCoordinator::RepetitionCoordinator(
 
 void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoint now) {
   if (finished()) return;
-  if (message.session != run_.session) {
-    ++ignored_.foreign_session;
-    return;
-  }
+  if (!AdmitSession(run_.session, message.session, ignored_)) return;
   if (message.state == plant_status_t::REFUSED) {
     Refuse("plant_server refused the run at repetition " + std::to_string(message.rep) +
            " and quit: its file is of another split (its p, T or protocol.mode differ from this "
@@ -71,10 +69,7 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
            "): give every process the files of one dlc split");
     return;
   }
-  if (message.rep != rep_) {
-    ++(message.rep < rep_ ? ignored_.stale : ignored_.out_of_range);
-    return;
-  }
+  if (!AdmitRep(message.rep, rep_, ignored_)) return;
   plant_heard_ = now;
   plant_status_ = message;
   const bool running = message.state == plant_status_t::RUNNING;
@@ -95,10 +90,7 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
 
 void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, TimePoint now) {
   if (finished()) return;
-  if (message.session != run_.session) {
-    ++ignored_.foreign_session;
-    return;
-  }
+  if (!AdmitSession(run_.session, message.session, ignored_)) return;
   if (IsRefusal(message)) {
     if (axis >= 0 && axis < run_.num_axes && message.axis == axis) {
       Refuse(DescribeAgentRefusal(axis, message.rep, rep_));
@@ -108,7 +100,7 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     return;
   }
   if (phase_ != Phase::kEnding || message.rep != rep_) {
-    ++(message.rep <= rep_ ? ignored_.stale : ignored_.out_of_range);
+    CountAfterEnd(message.rep, rep_, ignored_);
     return;
   }
   const auto samples = static_cast<std::size_t>(run_.steps) + 1;

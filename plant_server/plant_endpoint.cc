@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "dlc/common/text_format.h"
-#include "dlc/protocol/protocol_mode_wire.h"
+#include "dlc/protocol/admission.h"
 #include "dlc/protocol/channels.h"
 #include "dlc/protocol/refusal.h"
 
@@ -49,12 +49,10 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   // only one this plant can run: before the session is known, a START of another p or T may be
   // anybody's (it is remembered for the failure message); in our session it is a wrong setup.
   const bool opens = message.phase == repetition_t::START;
-  const bool fits = message.steps == plant_->steps() &&
-                    message.sample_time == plant_->sample_time() &&
-                    message.mode == WireMode(options_.mode);
+  const bool fits = FitsRun(message, Shape());
   if (opens && !coordinator_.bound() && !coordinator_.pinned() && (!fits || message.rep < 1)) {
     if (!fits) {
-      unfit_start_ = SamplingMismatch(message);
+      unfit_start_ = RunMismatch(message, Shape(), "this plant");
       // Repeated for longer than a stray or delayed copy could explain, and nothing else heard:
       // the coordinator of this plant's run has another split's file. Refuse it now.
       if (!unfit_since_) unfit_since_ = now;
@@ -66,14 +64,11 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
     ++ignored_.out_of_range;
     return;
   }
-  if (!coordinator_.Admit(message.session, message.auth.instance, opens, now)) {
-    ++ignored_.foreign_session;
-    return;
-  }
+  if (!AdmitRepetition(coordinator_, message, opens, now, ignored_)) return;
   switch (message.phase) {
     case repetition_t::START:
       if (!fits) {
-        Refuse(SamplingMismatch(message), message.session, message.rep);
+        Refuse(RunMismatch(message, Shape(), "this plant"), message.session, message.rep);
       } else if (state_ == plant_status_t::IDLE ||
                  (state_ == plant_status_t::DONE && message.rep == rep_ + 1)) {
         restarts_this_rep_ = 0;
@@ -107,11 +102,7 @@ bool PlantEndpoint::IsForUs(int axis, int64_t session) {
     ++ignored_.out_of_range;
     return false;
   }
-  if (!coordinator_.IsOurs(session)) {
-    ++ignored_.foreign_session;
-    return false;
-  }
-  return true;
+  return AdmitSession(coordinator_, session, ignored_);
 }
 
 void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now) {
@@ -547,13 +538,8 @@ plant_status_t PlantEndpoint::Status() const {
 
 void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " + why; }
 
-std::string PlantEndpoint::SamplingMismatch(const repetition_t& message) const {
-  return "the coordinator runs p = " + std::to_string(message.steps) + " samples of T = " +
-         FormatShortest(message.sample_time) + " s in " + WireModeName(message.mode) +
-         " mode, this plant p = " + std::to_string(plant_->steps()) + " of T = " +
-         FormatShortest(plant_->sample_time()) + " s in " + ToString(options_.mode) +
-         " mode: give every process the files of one dlc split (or the same scenario and --set "
-         "options)";
+RunShape PlantEndpoint::Shape() const {
+  return RunShape{plant_->steps(), plant_->sample_time(), options_.mode};
 }
 
 std::string PlantEndpoint::Summary() const {

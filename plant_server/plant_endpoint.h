@@ -11,6 +11,7 @@
 #include "dlc/common/input_digest.h"
 #include "dlc/common/lateness_stats.h"
 #include "dlc/common/protocol_mode.h"
+#include "dlc/protocol/admission.h"
 #include "dlc/protocol/coordinator_watch.h"
 #include "dlc/protocol/outboxes.h"
 #include "dlc/protocol/protocol_counters.h"
@@ -183,8 +184,8 @@ class PlantEndpoint {
   // sent `axis` last; counts it as unbound if not.
   bool AnswersOurs(int axis, const axis_input_t& message, bool history_ack);
   void Fail(const std::string& why);
-  // One line saying that `message`'s p or T is not this plant's, and the fix.
-  std::string SamplingMismatch(const repetition_t& message) const;
+  // This plant's p, T and mode, which every START must fit (dlc/protocol/admission.h).
+  RunShape Shape() const;
 
   std::unique_ptr<Plant> plant_;
   Outbox& outbox_;

@@ -212,7 +212,7 @@ TEST_F(AgentModesTest, ARunOfAnotherModeEndsTheAgentNamingBoth) {
   repetition_t start = Repetition(1, repetition_t::START);
   start.mode = repetition_t::BATCH;
   agent->OnRepetition(start, t0_);
-  EXPECT_NE(agent->failure().find("in batch mode, this agent's configuration 5 of T = 0.2 s in "
+  EXPECT_NE(agent->failure().find("in batch mode, this agent's configuration p = 5 of T = 0.2 s in "
                                   "realtime mode"),
             std::string::npos)
       << agent->failure();

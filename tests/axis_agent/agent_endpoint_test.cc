@@ -356,14 +356,14 @@ TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearE
   repetition_t start = Repetition(1, repetition_t::START);
   start.steps = p_ + 1;
   agent->OnRepetition(start, t0_);
-  EXPECT_NE(agent->failure().find("samples per repetition"), std::string::npos);
+  EXPECT_NE(agent->failure().find("the coordinator runs p = 51 samples"), std::string::npos);
 
   // The same p at another sample time is another maneuver: refused with both Ts named.
   auto other_t = NewAgent(outbox, nullptr);
   repetition_t start_t = Repetition(1, repetition_t::START);
   start_t.sample_time = scenario_.sample_time / 2;
   other_t->OnRepetition(start_t, t0_);
-  EXPECT_NE(other_t->failure().find("T = 0.01 s in lockstep mode, this agent's configuration 50 of T = 0.02 s"),
+  EXPECT_NE(other_t->failure().find("T = 0.01 s in lockstep mode, this agent's configuration p = 50 of T = 0.02 s"),
             std::string::npos)
       << other_t->failure();
   EXPECT_NE(other_t->failure().find("dlc split"), std::string::npos);

@@ -41,7 +41,7 @@ session=4242
 "$DLC_BIN/coordinator" --config "$out/a/coordinator.yaml" --session $session --out "$out/run" \
   --peer-timeout 4 > "$out/coordinator.log" 2>&1 &
 coordinator=$!
-expect_exit agent_of_another_t 1 "T = 0.02 s in lockstep mode, this agent's configuration 50 of T = 0.01 s" \
+expect_exit agent_of_another_t 1 "T = 0.02 s in lockstep mode, this agent's configuration p = 50 of T = 0.01 s" \
   "$DLC_BIN/axis_agent" --config "$out/b/axis0.yaml" --session $session --peer-timeout 4
 status=0
 wait "$coordinator" || status=$?
