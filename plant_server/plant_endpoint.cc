@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -20,28 +19,124 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       outbox_(outbox),
       options_(std::move(options)),
       num_axes_(plant_->num_axes()),
+      tape_(num_axes_, plant_->steps()),
       outputs_(num_axes_),
       history_nonces_(num_axes_, 0),
       nonces_(std::random_device{}()),
-      inputs_(Eigen::VectorXd::Zero(num_axes_)),
       answered_(num_axes_, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
       axis_heard_(num_axes_, now),
-      positions_(num_axes_),
-      velocities_(num_axes_),
-      applied_(num_axes_),
-      held_(num_axes_),
-      tables_(num_axes_),
-      has_table_(num_axes_, false),
-      misses_this_rep_(num_axes_, 0),
-      applied_digests_(num_axes_),
       restarts_by_axis_(num_axes_, 0) {
   if (options_.session != 0) coordinator_.Pin(options_.session);
   if (!(options_.time_scale >= 0.0) ||
       (options_.mode == ProtocolMode::kRealtime && options_.time_scale == 0.0)) {
     throw std::invalid_argument("plant endpoint: time_scale must be >= 0, and > 0 in realtime");
   }
+  if (options_.mode != ProtocolMode::kLockstep && options_.time_scale > 0.0) {
+    clock_.emplace(std::chrono::duration_cast<Duration>(
+        std::chrono::duration<double>(plant_->sample_time() * options_.time_scale)));
+  }
 }
+
+// ---- The state machine: its stages, its one table of transitions, and what each entry does.
+
+int8_t PlantEndpoint::StatusOf(Stage stage) {
+  switch (stage) {
+    case Stage::kIdle:
+      return plant_status_t::IDLE;
+    case Stage::kDone:
+      return plant_status_t::DONE;
+    default:
+      return plant_status_t::RUNNING;
+  }
+}
+
+bool PlantEndpoint::MayFollow(Stage from, Stage to) {
+  // A repetition starts from kIdle, from kDone (the next one) or, in lock-step, from kStepping
+  // again (an agent's restart request); it then follows its mode's line to kDone.
+  switch (to) {
+    case Stage::kStepping:
+      return from == Stage::kIdle || from == Stage::kDone || from == Stage::kStepping;
+    case Stage::kArming:
+    case Stage::kCollecting:
+      return from == Stage::kIdle || from == Stage::kDone;
+    case Stage::kPlayingLive:
+      return from == Stage::kArming;
+    case Stage::kPlayingTables:
+      return from == Stage::kCollecting;
+    case Stage::kDelivering:
+      return from == Stage::kPlayingLive || from == Stage::kPlayingTables;
+    case Stage::kDone:
+      return from == Stage::kStepping || from == Stage::kDelivering;
+    case Stage::kIdle:
+      return false;
+  }
+  return false;
+}
+
+PlantEndpoint::Stage PlantEndpoint::FirstStage() const {
+  switch (options_.mode) {
+    case ProtocolMode::kLockstep:
+      return Stage::kStepping;
+    case ProtocolMode::kRealtime:
+      return Stage::kArming;
+    case ProtocolMode::kBatch:
+      return Stage::kCollecting;
+  }
+  return Stage::kStepping;
+}
+
+void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
+  if (!MayFollow(stage_, next)) {
+    throw std::logic_error("plant endpoint: no transition from stage " +
+                           std::to_string(static_cast<int>(stage_)) + " to " +
+                           std::to_string(static_cast<int>(next)));
+  }
+  stage_ = next;
+  switch (next) {
+    case Stage::kStepping:
+    case Stage::kArming:
+    case Stage::kCollecting:
+      // Repetition rep_ from step 0: the plant at its start, an empty tape, y(0) measured.
+      plant_->Reset();
+      std::fill(axis_heard_.begin(), axis_heard_.end(), now);
+      tape_.Clear();
+      tape_.Measured(0, plant_->Measure(), plant_->has_velocity());
+      // Lock-step and realtime ask every axis for u(0); batch waits for the tables.
+      if (next != Stage::kCollecting) PublishStep(now);
+      SendStatus();
+      break;
+    case Stage::kPlayingLive:
+      clock_->Start(now);  // step 0 now, step k at now + k P
+      PlayDueSteps(now);
+      break;
+    case Stage::kPlayingTables:
+      if (clock_) {
+        clock_->Start(now);
+        PlayDueSteps(now);
+      } else {
+        while (plant_->step() < plant_->steps()) PlayStep();  // as fast as the plant can
+        TransitionTo(Stage::kDelivering, now);
+      }
+      break;
+    case Stage::kDelivering:
+      std::fill(answered_.begin(), answered_.end(), false);
+      std::fill(axis_heard_.begin(), axis_heard_.end(), now);
+      for (int i = 0; i < num_axes_; ++i) {
+        history_nonces_[i] = NewNonce();
+        SendHistory(i);
+      }
+      retransmit_at_ = now + options_.retransmit_interval;
+      break;
+    case Stage::kDone:
+      SendStatus();
+      break;
+    case Stage::kIdle:
+      break;
+  }
+}
+
+// ---- Messages.
 
 void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
@@ -69,18 +164,8 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
     case repetition_t::START:
       if (!fits) {
         Refuse(RunMismatch(message, Shape(), "this plant"), message.session, message.rep);
-      } else if (state_ == plant_status_t::IDLE ||
-                 (state_ == plant_status_t::DONE && message.rep == rep_ + 1)) {
-        restarts_this_rep_ = 0;
-        std::fill(restarts_by_axis_.begin(), restarts_by_axis_.end(), 0);
-        StartRepetition(message.rep, now);
-      } else if (message.rep == rep_) {
-        ++ignored_.duplicate;  // the coordinator's heartbeat: tell it where we are
-        SendStatus();
-      } else if (message.rep < rep_) {
-        ++ignored_.stale;
       } else {
-        ++ignored_.out_of_range;  // a START(j+1) while j still runs, or a skipped repetition
+        OnStart(message, now);
       }
       break;
     case repetition_t::END:
@@ -93,6 +178,22 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       break;
     default:
       ++ignored_.out_of_range;
+  }
+}
+
+void PlantEndpoint::OnStart(const repetition_t& message, TimePoint now) {
+  if (stage_ == Stage::kIdle || (stage_ == Stage::kDone && message.rep == rep_ + 1)) {
+    rep_ = message.rep;
+    restarts_this_rep_ = 0;
+    std::fill(restarts_by_axis_.begin(), restarts_by_axis_.end(), 0);
+    TransitionTo(FirstStage(), now);
+  } else if (message.rep == rep_) {
+    ++ignored_.duplicate;  // the coordinator's heartbeat: tell it where we are
+    SendStatus();
+  } else if (message.rep < rep_) {
+    ++ignored_.stale;
+  } else {
+    ++ignored_.out_of_range;  // a START(j+1) while j still runs, or a skipped repetition
   }
 }
 
@@ -113,51 +214,31 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
          "split (its own error says which); fix that agent and start the run again");
     return;
   }
-  if (state_ != plant_status_t::RUNNING || message.rep < rep_) {
+  if (!Running()) {
     // After DONE(j) every input of j is a late duplicate of an ack already counted.
-    if (message.rep <= rep_) {
-      ++ignored_.stale;
-    } else {
-      ++ignored_.out_of_range;
-    }
+    CountAfterEnd(message.rep, rep_, ignored_);
     return;
   }
-  if (message.rep > rep_) {
-    ++ignored_.out_of_range;
-    return;
-  }
-  if (stage_ != Stage::kLockstep) {
-    // Realtime inputs while playing; acknowledgements of the histories. No restarts: a played
-    // repetition never runs again (a restarted agent gets the whole history instead).
-    const bool ack = stage_ == Stage::kDelivering && message.step == plant_->steps();
-    const bool input = (stage_ == Stage::kPlaying || stage_ == Stage::kArming) &&
-                       options_.mode == ProtocolMode::kRealtime &&
-                       message.step == plant_->step() && message.step < plant_->steps();
-    if (message.restart || (!ack && !input)) {
+  if (!AdmitRep(message.rep, rep_, ignored_)) return;
+  switch (stage_) {
+    case Stage::kStepping:
+      OnAnswer(axis, message, now);
+      return;
+    case Stage::kArming:
+    case Stage::kPlayingLive:
+      OnLiveInput(axis, message, now);
+      return;
+    case Stage::kDelivering:
+      OnHistoryAck(axis, message, now);
+      return;
+    default:
+      // Batch takes no per-sample input: the tables are its inputs.
       ++(message.step < plant_->step() ? ignored_.stale : ignored_.out_of_range);
       return;
-    }
-    if (!AnswersOurs(axis, message, /*history_ack=*/ack)) return;
-    if (!std::isfinite(message.u)) {
-      ++ignored_.rejected;
-      return;
-    }
-    axis_heard_[axis] = now;
-    if (answered_[axis]) {
-      ++ignored_.duplicate;
-      return;
-    }
-    answered_[axis] = true;
-    const bool all = std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; });
-    if (input) {
-      inputs_(axis) = message.u;  // applied at the step's deadline
-      if (stage_ == Stage::kArming && all) BeginPlaying(now);
-    } else if (all) {
-      state_ = plant_status_t::DONE;
-      SendStatus();
-    }
-    return;
   }
+}
+
+void PlantEndpoint::OnAnswer(int axis, const axis_input_t& message, TimePoint now) {
   const int k = plant_->step();
   if (message.step < k) {
     ++ignored_.stale;
@@ -169,63 +250,101 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
   }
   // An input for step k exists only once output k does: one sent before it (a guess at the
   // next step) or by someone who never saw it carries another nonce. Restart requests too.
-  if (!AnswersOurs(axis, message, /*history_ack=*/false)) return;
+  if (!AcceptAnswer(axis, message, /*history_ack=*/false, now)) return;
+  if (message.restart) {
+    OnRestartRequest(axis, now);
+    return;
+  }
+  if (!FirstAnswer(axis)) return;
+  if (k < plant_->steps()) tape_.Write(axis, k, message.u);
+  if (!AllAnswered()) return;
+  if (k < plant_->steps()) {
+    PlayStep();
+    PublishStep(now);
+  } else {
+    TransitionTo(Stage::kDone, now);  // the answers to output p are acks: all of rep_ is out
+  }
+}
+
+void PlantEndpoint::OnLiveInput(int axis, const axis_input_t& message, TimePoint now) {
+  // The input for the step the clock takes next; no restarts: a played repetition never runs
+  // again (a restarted agent gets the whole history instead).
+  if (message.restart || message.step != plant_->step() || message.step >= plant_->steps()) {
+    ++(message.step < plant_->step() ? ignored_.stale : ignored_.out_of_range);
+    return;
+  }
+  if (!AcceptAnswer(axis, message, /*history_ack=*/false, now) || !FirstAnswer(axis)) return;
+  tape_.Write(axis, message.step, message.u);  // applied at the step's deadline
+  if (stage_ == Stage::kArming && AllAnswered()) TransitionTo(Stage::kPlayingLive, now);
+}
+
+void PlantEndpoint::OnHistoryAck(int axis, const axis_input_t& message, TimePoint now) {
+  if (message.restart || message.step != plant_->steps()) {
+    ++(message.step < plant_->step() ? ignored_.stale : ignored_.out_of_range);
+    return;
+  }
+  if (!AcceptAnswer(axis, message, /*history_ack=*/true, now) || !FirstAnswer(axis)) return;
+  if (AllAnswered()) TransitionTo(Stage::kDone, now);
+}
+
+void PlantEndpoint::OnRestartRequest(int axis, TimePoint now) {
+  // The agent lost its record of rep j; its input for j is unchanged (it learns only from a
+  // complete repetition), so running j again from the start reproduces the same samples.
+  ++restarts_;
+  ++restarts_this_rep_;
+  ++restarts_by_axis_[axis];
+  most_restarts_in_a_rep_ = std::max(most_restarts_in_a_rep_, restarts_this_rep_);
+  if (restarts_this_rep_ > options_.max_restarts_per_repetition) {
+    // Name the axis that asked most: the one that kept asking, not whoever came last.
+    const int worst = static_cast<int>(
+        std::max_element(restarts_by_axis_.begin(), restarts_by_axis_.end()) -
+        restarts_by_axis_.begin());
+    Fail("rep " + std::to_string(rep_) + " was restarted " + std::to_string(restarts_this_rep_) +
+         " times (more than " + std::to_string(options_.max_restarts_per_repetition) + "), " +
+         std::to_string(restarts_by_axis_[worst]) + " of them asked on " +
+         AxisInputChannel(worst) + ": is axis_agent --axis " + std::to_string(worst) +
+         " crashing in a loop, or is someone else publishing restart = 1 on " +
+         AxisInputChannel(worst) + "?");
+    return;
+  }
+  TransitionTo(Stage::kStepping, now);
+}
+
+bool PlantEndpoint::AcceptAnswer(int axis, const axis_input_t& message, bool history_ack,
+                                 TimePoint now) {
+  if (!AnswersOurs(axis, message, history_ack)) return false;
   // Checked before the axis counts as heard: an agent answering NaN is not alive. Acks and
   // restart requests carry an unused u, which the agent sends as 0: non-finite there is as
   // wrong as anywhere.
   if (!std::isfinite(message.u)) {
     ++ignored_.rejected;
-    return;
+    return false;
   }
   axis_heard_[axis] = now;
-  if (message.restart) {
-    // The agent lost its record of rep j; its input for j is unchanged (it learns only from a
-    // complete repetition), so running j again from the start reproduces the same samples.
-    ++restarts_;
-    ++restarts_this_rep_;
-    ++restarts_by_axis_[axis];
-    most_restarts_in_a_rep_ = std::max(most_restarts_in_a_rep_, restarts_this_rep_);
-    if (restarts_this_rep_ > options_.max_restarts_per_repetition) {
-      // Name the axis that asked most: the one that kept asking, not whoever came last.
-      const int worst = static_cast<int>(
-          std::max_element(restarts_by_axis_.begin(), restarts_by_axis_.end()) -
-          restarts_by_axis_.begin());
-      Fail("rep " + std::to_string(rep_) + " was restarted " + std::to_string(restarts_this_rep_) +
-           " times (more than " + std::to_string(options_.max_restarts_per_repetition) + "), " +
-           std::to_string(restarts_by_axis_[worst]) + " of them asked on " +
-           AxisInputChannel(worst) + ": is axis_agent --axis " + std::to_string(worst) +
-           " crashing in a loop, or is someone else publishing restart = 1 on " +
-           AxisInputChannel(worst) + "?");
-      return;
-    }
-    StartRepetition(rep_, now);
-    return;
-  }
+  return true;
+}
+
+bool PlantEndpoint::FirstAnswer(int axis) {
   if (answered_[axis]) {
     ++ignored_.duplicate;
-    return;
+    return false;
   }
   answered_[axis] = true;
-  if (k < plant_->steps()) inputs_(axis) = message.u;
-  if (!std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; })) return;
+  return true;
+}
 
-  if (k < plant_->steps()) {
-    StepPlant();
-    PublishStep(now);
-  } else {
-    state_ = plant_status_t::DONE;
-    SendStatus();
-  }
+bool PlantEndpoint::AllAnswered() const {
+  return std::all_of(answered_.begin(), answered_.end(), [](bool a) { return a; });
 }
 
 void PlantEndpoint::OnTable(int axis, const axis_table_t& message, TimePoint now) {
   if (!IsForUs(axis, message.session)) return;
   if (options_.mode != ProtocolMode::kBatch || message.rep > rep_ ||
-      (message.rep == rep_ && state_ == plant_status_t::IDLE)) {
+      (message.rep == rep_ && stage_ == Stage::kIdle)) {
     ++ignored_.out_of_range;
     return;
   }
-  if (message.rep < rep_ || state_ == plant_status_t::DONE) {
+  if (message.rep < rep_ || stage_ == Stage::kDone) {
     ++ignored_.stale;  // a repeated table of a repetition every agent has the history of
     return;
   }
@@ -240,21 +359,18 @@ void PlantEndpoint::OnTable(int axis, const axis_table_t& message, TimePoint now
     return;
   }
   axis_heard_[axis] = now;
-  if (has_table_[axis]) {
+  if (tape_.HasRow(axis)) {
     // The agent sends its table at every repeated START until it has the history; the first
     // table stays, so that no message can change a repetition once it is in.
-    ++(table == tables_[axis] ? ignored_.duplicate : ignored_.conflicting);
+    ++(table == tape_.Row(axis) ? ignored_.duplicate : ignored_.conflicting);
     if (stage_ == Stage::kDelivering && !answered_[axis]) {
       SendHistory(axis);  // it asks again: it lacks the history (lost, or it was restarted)
       ++retransmissions_;
     }
     return;
   }
-  tables_[axis] = table;
-  has_table_[axis] = true;
-  if (std::all_of(has_table_.begin(), has_table_.end(), [](bool h) { return h; })) {
-    BeginPlaying(now);
-  }
+  tape_.WriteRow(axis, table);
+  if (tape_.IsFull()) TransitionTo(Stage::kPlayingTables, now);
 }
 
 void PlantEndpoint::OnTimer(TimePoint now) {
@@ -264,8 +380,8 @@ void PlantEndpoint::OnTimer(TimePoint now) {
     Fail(unfit_start_.empty() ? silence : silence + " (heard only: " + unfit_start_ + ")");
     return;
   }
-  if (state_ != plant_status_t::RUNNING) return;
-  if (stage_ == Stage::kPlaying) PlayDueSteps(now);
+  if (!Running()) return;
+  if (Playing()) PlayDueSteps(now);
   for (int i = 0; i < num_axes_; ++i) {
     if (WaitingFor(i) && now - axis_heard_[i] >= options_.peer_timeout) {
       Fail(WaitDescription(i) + " for " + FormatSeconds(options_.peer_timeout) +
@@ -290,9 +406,9 @@ void PlantEndpoint::OnTimer(TimePoint now) {
 
 PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
   TimePoint deadline = coordinator_.deadline();
-  if (coordinator_.bound() && state_ == plant_status_t::RUNNING) {
+  if (coordinator_.bound() && Running()) {
     if (Retransmits()) deadline = std::min(deadline, retransmit_at_);
-    if (stage_ == Stage::kPlaying) deadline = std::min(deadline, step_deadline_);
+    if (Playing() && clock_) deadline = std::min(deadline, clock_->deadline());
     for (int i = 0; i < num_axes_; ++i) {
       if (WaitingFor(i)) deadline = std::min(deadline, axis_heard_[i] + options_.peer_timeout);
     }
@@ -301,22 +417,21 @@ PlantEndpoint::TimePoint PlantEndpoint::next_deadline() const {
 }
 
 bool PlantEndpoint::Retransmits() const {
-  // What is waited for is sent again: an output (lockstep, arming) or a history (delivering).
-  return stage_ == Stage::kLockstep || stage_ == Stage::kArming || stage_ == Stage::kDelivering;
+  // What is waited for is sent again: an output (stepping, arming) or a history (delivering).
+  return stage_ == Stage::kStepping || stage_ == Stage::kArming || stage_ == Stage::kDelivering;
 }
 
 bool PlantEndpoint::WaitingFor(int axis) const {
   switch (stage_) {
-    case Stage::kLockstep:
+    case Stage::kStepping:
     case Stage::kArming:
     case Stage::kDelivering:
       return !answered_[axis];
     case Stage::kCollecting:
-      return !has_table_[axis];
-    case Stage::kPlaying:
-      return false;  // the clock goes on without anyone
+      return !tape_.HasRow(axis);
+    default:
+      return false;  // playing: the clock goes on without anyone; idle, done: nothing is due
   }
-  return false;
 }
 
 std::string PlantEndpoint::WaitDescription(int axis) const {
@@ -333,138 +448,34 @@ std::string PlantEndpoint::WaitDescription(int axis) const {
   }
 }
 
-PlantEndpoint::Duration PlantEndpoint::period() const {
-  return std::chrono::duration_cast<Duration>(
-      std::chrono::duration<double>(plant_->sample_time() * options_.time_scale));
-}
-
-void PlantEndpoint::StartRepetition(int rep, TimePoint now) {
-  rep_ = rep;
-  state_ = plant_status_t::RUNNING;
-  plant_->Reset();
-  std::fill(axis_heard_.begin(), axis_heard_.end(), now);
-  std::fill(misses_this_rep_.begin(), misses_this_rep_.end(), 0);
-  for (InputDigest& digest : applied_digests_) digest.Reset();
-  switch (options_.mode) {
-    case ProtocolMode::kLockstep:
-      stage_ = Stage::kLockstep;
-      PublishStep(now);
-      break;
-    case ProtocolMode::kRealtime:
-      stage_ = Stage::kArming;
-      BeginHistory();
-      inputs_.setZero();
-      PublishStep(now);
-      break;
-    case ProtocolMode::kBatch:
-      stage_ = Stage::kCollecting;
-      std::fill(has_table_.begin(), has_table_.end(), false);
-      BeginHistory();
-      break;
-  }
-  SendStatus();
-}
-
-void PlantEndpoint::BeginHistory() {
-  const int p = plant_->steps();
-  for (int i = 0; i < num_axes_; ++i) {
-    positions_[i].resize(p + 1);
-    velocities_[i].resize(p + 1);
-    applied_[i].resize(p);
-    held_[i].assign(p, 0);
-  }
-  RecordMeasurement();
-}
-
-void PlantEndpoint::BeginPlaying(TimePoint now) {
-  stage_ = Stage::kPlaying;
-  if (options_.mode == ProtocolMode::kBatch && options_.time_scale == 0.0) {
-    while (plant_->step() < plant_->steps()) PlayStep();  // as fast as the plant can
-    EnterDelivering(now);
-    return;
-  }
-  step_deadline_ = now;  // step 0 now, step k at now + k P
-  PlayDueSteps(now);
-}
-
-void PlantEndpoint::RecordMeasurement() {
-  const std::vector<JointMeasurement> measured = plant_->Measure();
-  const int k = plant_->step();
-  const bool velocity = plant_->has_velocity();
-  for (int i = 0; i < num_axes_; ++i) {
-    positions_[i](k) = measured[i].position;
-    velocities_[i](k) = velocity ? measured[i].velocity : std::numeric_limits<double>::quiet_NaN();
-  }
-}
+// ---- Playing.
 
 void PlantEndpoint::PlayStep() {
-  const int k = plant_->step();
-  for (int i = 0; i < num_axes_; ++i) {
-    double u;
-    if (options_.mode == ProtocolMode::kBatch) {
-      u = tables_[i](k);
-    } else if (answered_[i]) {
-      u = inputs_(i);
-    } else {
-      // Missed: the actuator keeps what it had, the previous sample's input. (k = 0 cannot
-      // miss: the clock starts with every u(0) in.)
-      u = applied_[i](k - 1);
-      held_[i][k] = 1;
-      ++misses_this_rep_[i];
-      ++total_misses_;
-    }
-    applied_[i](k) = u;
-    inputs_(i) = u;
-  }
-  StepPlant();
-  RecordMeasurement();
+  Eigen::VectorXd u;
+  total_misses_ += tape_.Apply(plant_->step(), &u);
+  plant_->Step(u);
+  tape_.Measured(plant_->step(), plant_->Measure(), plant_->has_velocity());
   std::fill(answered_.begin(), answered_.end(), false);
 }
 
 void PlantEndpoint::PlayDueSteps(TimePoint now) {
-  const Duration each = period();
-  while (stage_ == Stage::kPlaying && now >= step_deadline_) {
-    lateness_.Record(now - step_deadline_, each);
+  while (Playing() && clock_->IsDue(now)) {
+    lateness_.Record(clock_->Take(now), clock_->period());
     PlayStep();
-    step_deadline_ += each;  // absolute deadlines: a late step does not delay the next ones
     if (plant_->step() == plant_->steps()) {
-      EnterDelivering(now);
-    } else if (options_.mode == ProtocolMode::kRealtime) {
-      PublishStep(now);
+      TransitionTo(Stage::kDelivering, now);
+    } else if (stage_ == Stage::kPlayingLive) {
+      PublishStep(now);  // live: the next step's inputs are asked for now
     }
   }
 }
 
-void PlantEndpoint::EnterDelivering(TimePoint now) {
-  stage_ = Stage::kDelivering;
-  std::fill(answered_.begin(), answered_.end(), false);
-  std::fill(axis_heard_.begin(), axis_heard_.end(), now);
-  for (int i = 0; i < num_axes_; ++i) {
-    history_nonces_[i] = NewNonce();
-    SendHistory(i);
-  }
-  retransmit_at_ = now + options_.retransmit_interval;
-}
-
 void PlantEndpoint::SendHistory(int axis) {
-  axis_history_t history{};
-  history.utime = 0;
+  axis_history_t history = tape_.History(axis);
   history.session = coordinator_.session();
   history.rep = rep_;
-  history.num_samples = plant_->steps() + 1;
-  history.position.assign(positions_[axis].data(), positions_[axis].data() + positions_[axis].size());
-  history.velocity.assign(velocities_[axis].data(),
-                          velocities_[axis].data() + velocities_[axis].size());
-  history.num_inputs = plant_->steps();
-  history.input.assign(applied_[axis].data(), applied_[axis].data() + applied_[axis].size());
-  history.held = held_[axis];
   history.nonce = history_nonces_[axis];
   outbox_.SendHistory(axis, history);
-}
-
-void PlantEndpoint::StepPlant() {
-  for (int i = 0; i < num_axes_; ++i) applied_digests_[i].Add(inputs_(i));
-  plant_->Step(inputs_);
 }
 
 std::int64_t PlantEndpoint::NewNonce() {
@@ -515,16 +526,16 @@ plant_status_t PlantEndpoint::Status() const {
   status.session = coordinator_.session();
   status.rep = rep_;
   status.step = plant_->step();
-  status.state = state_;
+  status.state = StatusOf(stage_);
   status.ignored_messages = ignored_.total();
   status.retransmissions = retransmissions_;
   status.restarts = restarts_;
   status.num_axes = num_axes_;
-  status.misses.assign(misses_this_rep_.begin(), misses_this_rep_.end());
+  status.misses.assign(tape_.misses().begin(), tape_.misses().end());
   status.applied_digest.assign(num_axes_, 0);
-  if (state_ == plant_status_t::DONE) {
+  if (stage_ == Stage::kDone) {
     for (int i = 0; i < num_axes_; ++i) {
-      status.applied_digest[i] = static_cast<std::int64_t>(applied_digests_[i].value());
+      status.applied_digest[i] = static_cast<std::int64_t>(tape_.digest(i));
     }
   }
   status.total_misses = total_misses_;

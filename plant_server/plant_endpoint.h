@@ -22,56 +22,31 @@
 #include "dlc/plant_status_t.hpp"
 #include "dlc/repetition_t.hpp"
 #include "dlc/plants/plant.h"
+#include "plant_server/clocked_player.h"
+#include "plant_server/repetition_tape.h"
 
 namespace dlc {
 
 /// The plant's side of the repetition protocol, as a plain class: decoded messages in, messages
 /// out through an Outbox, time given by the caller. plant_server's main wires it to LCM.
 ///
-/// State machine of protocol.mode lockstep (session s is Options::session when given, else
-/// adopted from the first START on DLC_REPETITION):
+/// Its state machine (the stages, what moves the plant from one to the next in each
+/// protocol.mode, and what it sends on the way) is drawn once, in docs/architecture.md,
+/// "The plant's state machine"; Stage below names the stages and TransitionTo holds every
+/// transition. What differs between the modes lives in the stages each mode passes through and
+/// in two objects: the repetition tape (RepetitionTape: the inputs by axis and sample, written
+/// per sample in lock-step and realtime, per table in batch, played the same way in every
+/// mode) and the clocked player (ClockedPlayer: step k at t0 + k P; realtime, and batch with
+/// time_scale > 0). The clocked steps' lateness is kept for the run (timing()); a step a whole
+/// period late is an overrun.
 ///
-///   IDLE --START(s,j)--> RUNNING(j, k=0): Reset(); publish AXIS<i>_OUTPUT(j,0) for every i
-///   RUNNING(j,k) --AXIS<i>_INPUT(j,k)--> store u_i(k); once every axis has answered step k:
-///        k < p: Step(u(k)), k+1, publish every AXIS<i>_OUTPUT(j,k+1)
-///        k = p: (the answers are acks: every agent has all of rep j's outputs) --> DONE(j)
-///   RUNNING(j,k) --AXIS<i>_INPUT(j,k,restart)--> RUNNING(j,0): an agent was restarted and lost
-///        part of rep j; its input for j is unchanged, so running j again gives the same result.
-///        More than Options::max_restarts_per_repetition of them in one repetition end the
-///        endpoint with failure() naming the axis (a restart costs a whole repetition, so an
-///        unbounded number is a denial of service, not a recovery)
-///   RUNNING(j,k) --retransmit timer--> AXIS<i>_OUTPUT(j,k) again for every axis not answered
-///   DONE(j) --START(s,j+1)--> RUNNING(j+1, 0)
-///   any --STOP(s)--> stopped()
-///
-/// protocol.mode realtime: the plant steps on its clock, not on the inputs. With period
-/// P = T * time_scale:
-///   START(j): Reset(); publish every AXIS<i>_OUTPUT(j, 0), again every retransmit interval
-///        until every axis answered it: like a robot at its start pose, the motion starts once
-///        every joint has its first input (and every agent has heard of the run). At that
-///        time t0 the clock starts:
-///   at t0 + k P, k = 0..p-1: u_i(k) = the AXIS<i>_INPUT(j, k) heard by then, or else u_i(k-1)
-///        held and counted as a miss of axis i; Step(u(k)); publish AXIS<i>_OUTPUT(j, k+1). So
-///        each input has one period from its output's publication. Inputs for an earlier step
-///        come too late and are counted stale.
-///   after step p: publish AXIS<i>_HISTORY(j) (y, the applied u, which were held) to every axis,
-///        again every retransmit interval until AXIS<i>_INPUT(j, p) acknowledges it --> DONE(j)
-/// protocol.mode batch: no per-sample traffic.
-///   START(j): Reset(); wait for every AXIS<i>_TABLE(j) (the agents send it again at every
-///        repeated START, so a lost table comes again); then play it, on the clock as above
-///        (time_scale > 0, step k at t0 + k P from the last table's arrival t0) or at once
-///        (time_scale 0); then the histories as in realtime.
-///   A table again while the histories wait for acknowledgement: that agent lacks its history
-///   (lost, or the agent was restarted): it is sent again at once.
-/// The clocked steps' lateness (how long after t0 + (k+1) P each ran) is kept for the run
-/// (timing()); a step a whole period late is an overrun.
-///
-/// Every START/END that is not new (the coordinator's heartbeat) is answered with PLANT_STATUS,
-/// so a lost status is recovered. Messages of another session, an earlier repetition or step
-/// (stale), a step already answered (duplicate) or a later one (out of range) change nothing and
-/// are counted; so is an input whose u is not finite (it does not count as hearing the axis).
-/// A peer silent for `peer_timeout` (no DLC_REPETITION at all, or no AXIS<i>_INPUT
-/// while the plant waits for it) ends the endpoint with failure() naming the channel.
+/// What is admitted (dlc/protocol/admission.h): messages of another session, an earlier
+/// repetition or step (stale), a step already answered (duplicate) or a later one (out of
+/// range) change nothing and are counted; so is an input whose u is not finite (it does not
+/// count as hearing the axis). Every START that is not new (the coordinator's heartbeat) is
+/// answered with PLANT_STATUS, so a lost status is recovered. A peer silent for
+/// `peer_timeout` (no DLC_REPETITION at all, or no AXIS<i>_INPUT while the plant waits for it)
+/// ends the endpoint with failure() naming the channel.
 ///
 /// Refusals (dlc/protocol/refusal.h): a START of our session that this plant cannot run (another
 /// p, T or mode), or, before any session, such STARTs alone for kUnfitStartGrace, end it with
@@ -120,7 +95,9 @@ class PlantEndpoint {
   const std::string& failure() const { return failure_; }
   bool finished() const { return stopped_ || !failure_.empty(); }
 
-  int8_t state() const { return state_; }
+  /// PLANT_STATUS's state: IDLE before the first repetition, DONE once the current one is
+  /// complete, RUNNING in between (StatusOf).
+  int8_t state() const { return StatusOf(stage_); }
   int rep() const { return rep_; }
   int step() const { return plant_->step(); }
   int64_t session() const { return coordinator_.session(); }
@@ -131,43 +108,68 @@ class PlantEndpoint {
   int restarts_this_repetition() const { return restarts_this_rep_; }
   /// Inputs that missed their deadline (realtime), in all and by axis in the current repetition.
   int64_t misses() const { return total_misses_; }
-  const std::vector<int>& misses_this_repetition() const { return misses_this_rep_; }
+  const std::vector<int>& misses_this_repetition() const { return tape_.misses(); }
   /// How late the clocked steps ran (realtime; batch with time_scale > 0).
   const LatenessStats& timing() const { return lateness_; }
   /// One line for the log at exit: counters.
   std::string Summary() const;
 
  private:
-  // Where a running repetition is. kLockstep: waiting for step k's inputs. kArming (realtime):
-  // waiting for every axis's u(0). kCollecting (batch): waiting for the tables. kPlaying
-  // (realtime, batch): stepping on the clock. kDelivering (realtime, batch): the histories
-  // sent, waiting for their acknowledgements.
-  enum class Stage { kLockstep, kArming, kCollecting, kPlaying, kDelivering };
+  // The stages of the plant (docs/architecture.md, "The plant's state machine"). A repetition
+  // starts in the first stage of the mode (lock-step kStepping, realtime kArming, batch
+  // kCollecting) and ends in kDone. finished() (stopped or failed) ends every stage.
+  enum class Stage {
+    kIdle,            // no repetition yet
+    kStepping,        // lock-step: waiting for every axis's answer to output k (at k = p: acks)
+    kArming,          // realtime: outputs of step 0 sent, waiting for every u(0)
+    kPlayingLive,     // realtime: on the clock, with what arrives in time, outputs every step
+    kCollecting,      // batch: waiting for every axis's table
+    kPlayingTables,   // batch: the tables played, on the clock or at once
+    kDelivering,      // realtime, batch: the histories sent, waiting for their acks
+    kDone,            // the repetition complete: every agent has all of it
+  };
+  // PLANT_STATUS's state of a stage: IDLE, DONE, or RUNNING for the stages in between.
+  static int8_t StatusOf(Stage stage);
+  // True when `to` may follow `from` (the one table of transitions).
+  static bool MayFollow(Stage from, Stage to);
+  // The first stage of a repetition in this plant's mode.
+  Stage FirstStage() const;
+  // Every transition: checks it against MayFollow (a programming error otherwise) and does
+  // what entering `next` does. Entering a first stage starts repetition rep_ from step 0.
+  void TransitionTo(Stage next, TimePoint now);
+  bool Running() const { return stage_ != Stage::kIdle && stage_ != Stage::kDone; }
+  bool Playing() const { return stage_ == Stage::kPlayingLive || stage_ == Stage::kPlayingTables; }
 
   // False, counting why, for a message of an axis the plant has not or of another session (or
   // when the endpoint has finished).
   bool IsForUs(int axis, int64_t session);
-  void StartRepetition(int rep, TimePoint now);
+  // A START of our session that fits this plant: a new repetition, a heartbeat or a stray.
+  void OnStart(const repetition_t& message, TimePoint now);
+  // An AXIS<i>_INPUT of the running repetition, by stage.
+  void OnAnswer(int axis, const axis_input_t& message, TimePoint now);   // kStepping
+  void OnLiveInput(int axis, const axis_input_t& message, TimePoint now);  // kArming, kPlayingLive
+  void OnHistoryAck(int axis, const axis_input_t& message, TimePoint now);  // kDelivering
+  // An agent's restart request: rep_ again from step 0 (or failure() past the bound).
+  void OnRestartRequest(int axis, TimePoint now);
+  // The checks an answer passes before it counts (its nonce, a finite u); then the axis counts
+  // as heard. False, counted, otherwise.
+  bool AcceptAnswer(int axis, const axis_input_t& message, bool history_ack, TimePoint now);
+  // True for the first answer of `axis` to what it was sent last; a second is a duplicate.
+  bool FirstAnswer(int axis);
+  bool AllAnswered() const;
+  // Publishes every axis's output of the current step, unanswered.
   void PublishStep(TimePoint now);
-  // Measures the current step into the repetition's history (realtime, batch).
-  void RecordMeasurement();
-  // Sizes the repetition's history and records y(0).
-  void BeginHistory();
-  // Starts the clock (realtime once every u(0) is in; batch once every table is) and plays the
-  // steps due: step 0 at once.
-  void BeginPlaying(TimePoint now);
-  // One step of a played repetition: the inputs the mode gives sample k (table, heard or held).
+  // Plays the current sample from the tape (RepetitionTape::Apply) and measures the next.
   void PlayStep();
-  // The clocked steps due at `now`, each timed against its deadline.
+  // The clocked steps due at `now`, each timed against its deadline; after the last,
+  // kDelivering.
   void PlayDueSteps(TimePoint now);
-  void EnterDelivering(TimePoint now);
   void SendHistory(int axis);
   // True in the stages whose unanswered messages are sent again every retransmit interval.
   bool Retransmits() const;
   // True while the repetition waits for something from `axis`, which may time out.
   bool WaitingFor(int axis) const;
   std::string WaitDescription(int axis) const;
-  Duration period() const;
   void SendStatus();
   plant_status_t Status() const;
   // Fail, and tell the coordinator of `session` (PLANT_STATUS REFUSED of `rep`,
@@ -176,8 +178,6 @@ class PlantEndpoint {
   // How long STARTs that this plant cannot run (another p, T or mode) may go on, before any it
   // can, until it refuses them: longer than any delayed copy, far shorter than a peer timeout.
   static constexpr Duration kUnfitStartGrace = std::chrono::milliseconds(500);
-  // Applies inputs_ for one step, keeping the record of what each axis got.
-  void StepPlant();
   // A fresh non-zero nonce for an output or a history.
   std::int64_t NewNonce();
   // Whether `message` answers the output (or, for a history's ack, the history) this plant
@@ -192,26 +192,17 @@ class PlantEndpoint {
   Options options_;
   int num_axes_;
 
-  int8_t state_ = plant_status_t::IDLE;
+  Stage stage_ = Stage::kIdle;
   int rep_ = 0;
+  RepetitionTape tape_;                 // rep_'s inputs, as they come in and as applied
+  std::optional<ClockedPlayer> clock_;  // realtime; batch with time_scale > 0
   std::vector<axis_output_t> outputs_;  // this step's message per axis, for retransmission
   std::vector<std::int64_t> history_nonces_;  // this repetition's history per axis
   std::mt19937_64 nonces_;              // never 0 (NewNonce): unpredictable to other hosts
-  Eigen::VectorXd inputs_;              // u_i(k) received so far
-  std::vector<bool> answered_;          // axis i answered step k
+  std::vector<bool> answered_;          // axis i answered what it was sent last
   TimePoint retransmit_at_;
   CoordinatorWatch coordinator_;        // the run's session; is the coordinator alive?
   std::vector<TimePoint> axis_heard_;   // last useful AXIS<i>_INPUT, or start of the wait
-
-  Stage stage_ = Stage::kLockstep;
-  TimePoint step_deadline_;             // kPlaying: when step k is applied
-  std::vector<Eigen::VectorXd> positions_, velocities_;  // y(0..p) by axis (realtime, batch)
-  std::vector<Eigen::VectorXd> applied_;                 // u(0..p-1) by axis, as applied
-  std::vector<std::vector<int8_t>> held_;                // by axis and sample
-  std::vector<Eigen::VectorXd> tables_;                  // batch: each axis's table
-  std::vector<bool> has_table_;
-  std::vector<int> misses_this_rep_;
-  std::vector<InputDigest> applied_digests_;  // rep's inputs as applied, by axis
   int64_t total_misses_ = 0;
   LatenessStats lateness_;
 

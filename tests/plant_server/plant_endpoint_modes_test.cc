@@ -218,6 +218,84 @@ TEST_F(PlantModesTest, ARunOfAnotherModeIsRefusedInOneLine) {
       << endpoint_->failure();
 }
 
+// Each stage takes only its own messages: a batch plant no per-sample input (collecting or
+// playing), a realtime one no restart request and no table, a delivering one no START of the
+// next repetition; each is counted and changes nothing that is played.
+TEST_F(PlantModesTest, EachStageTakesOnlyItsOwnMessages) {
+  Make(ProtocolMode::kBatch, 0.5);  // period 0.1 s
+  endpoint_->OnRepetition(Start(1), t0_);
+  endpoint_->OnInput(0, Input(1, 0, 7.0), t0_);  // collecting
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 1);
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_);
+  endpoint_->OnTable(1, Table(1, TableOf(1)), t0_);
+  ASSERT_EQ(endpoint_->step(), 1);                // playing on the clock
+  endpoint_->OnInput(0, Input(1, 0, 7.0), t0_);   // an earlier step: stale
+  endpoint_->OnInput(1, Input(1, 3, 7.0), t0_);   // a later one: out of range
+  EXPECT_EQ(endpoint_->ignored().stale, 1);
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 2);
+  endpoint_->OnTimer(t0_ + milliseconds(400));
+  ASSERT_EQ(outbox_.histories.size(), 2u);        // delivering
+  EXPECT_EQ(LastHistory(0).input, TableOf(0));
+  EXPECT_EQ(LastHistory(1).position, Truth({TableOf(0), TableOf(1)})[1]);
+  endpoint_->OnRepetition(Start(2), t0_ + milliseconds(410));
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 3) << "START(2) before every ack of 1";
+  EXPECT_EQ(endpoint_->rep(), 1);
+
+  Make(ProtocolMode::kRealtime, 0.5);
+  endpoint_->OnRepetition(Start(1), t0_);
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_);
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 1) << "a table in realtime";
+  axis_input_t restart = Bound(0, Input(1, 0, 0.0));
+  restart.restart = 1;
+  endpoint_->OnInput(0, restart, t0_);
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 2) << "a played repetition never runs again";
+  EXPECT_EQ(endpoint_->restarts(), 0);
+}
+
+// A repetition after DONE starts from an empty tape: batch takes the new tables (not the old
+// ones as duplicates), realtime counts its misses again from zero.
+TEST_F(PlantModesTest, TheNextRepetitionStartsFromAnEmptyTape) {
+  Make(ProtocolMode::kBatch, 0.0);
+  for (int rep = 1; rep <= 2; ++rep) {
+    endpoint_->OnRepetition(Start(rep), t0_);
+    std::vector<double> u0 = TableOf(0), u1 = TableOf(1);
+    for (double& u : u0) u *= rep;
+    for (double& u : u1) u *= -rep;
+    endpoint_->OnTable(0, Table(rep, u0), t0_);
+    endpoint_->OnTable(1, Table(rep, u1), t0_);
+    ASSERT_EQ(outbox_.histories.size(), 2u * rep);
+    EXPECT_EQ(LastHistory(0).input, u0);
+    EXPECT_EQ(LastHistory(1).position, Truth({u0, u1})[1]);
+    endpoint_->OnInput(0, Bound(0, Input(rep, p_, 0.0)), t0_);
+    endpoint_->OnInput(1, Bound(1, Input(rep, p_, 0.0)), t0_);
+    ASSERT_EQ(endpoint_->state(), kDone);
+  }
+  EXPECT_EQ(endpoint_->ignored().total(), 0);
+
+  outbox_ = RecordingOutbox{};
+  Make(ProtocolMode::kRealtime, 0.5);  // period 0.1 s
+  auto now = t0_;
+  for (int rep = 1; rep <= 2; ++rep) {
+    endpoint_->OnRepetition(Start(rep), now);
+    endpoint_->OnInput(0, Bound(0, Input(rep, 0, 0.5)), now);
+    endpoint_->OnInput(1, Bound(1, Input(rep, 0, 0.5)), now);
+    ASSERT_EQ(endpoint_->step(), 1);
+    // Axis 1 is silent for the rest: held at every step.
+    for (int k = 1; k < p_; ++k) {
+      endpoint_->OnInput(0, Bound(0, Input(rep, k, 0.5)), now + milliseconds(100 * k - 10));
+      endpoint_->OnTimer(now + milliseconds(100 * k));
+    }
+    ASSERT_EQ(outbox_.histories.size(), 2u * rep);
+    EXPECT_EQ(endpoint_->misses_this_repetition(), (std::vector<int>{0, p_ - 1}));
+    EXPECT_EQ(LastHistory(1).held, (std::vector<int8_t>{0, 1, 1, 1, 1}));
+    endpoint_->OnInput(0, Bound(0, Input(rep, p_, 0.0)), now + milliseconds(100 * p_));
+    endpoint_->OnInput(1, Bound(1, Input(rep, p_, 0.0)), now + milliseconds(100 * p_));
+    ASSERT_EQ(endpoint_->state(), kDone);
+    now += seconds(1);
+  }
+  EXPECT_EQ(endpoint_->misses(), 2 * (p_ - 1));
+}
+
 TEST(PlantModesOptionsTest, RealtimeWithoutAClockIsAProgrammingError) {
   PlantEndpoint::Options options;
   options.mode = ProtocolMode::kRealtime;
