@@ -44,10 +44,18 @@ root="$work/root"
 dpkg-deb -x "$deb" "$root"
 dpkg-deb -c "$deb" | awk '{print $NF}' | grep -v '^\./$' | grep -v '^\./usr/' &&
   fail "files outside /usr (listed above)"
+# Nothing outside dlc's own folders of the standard prefixes but the four programs and the
+# libdlc_*.a libraries (whose names are dlc's): no include/core/, no bin/nfqueue_delay.
+dpkg-deb -c "$deb" | awk '{print $NF}' | grep -v '/$' | grep -v -E \
+  -e '^\./usr/bin/(dlc|plant_server|axis_agent|coordinator)$' \
+  -e '^\./usr/lib/([^/]+/)?libdlc_[a-z_]+\.a$' \
+  -e '^\./usr/(include|share|share/doc|libexec)/dlc/' -e '^\./usr/lib/([^/]+/)?cmake/dlc/' \
+  -e '^\./usr/share/java/dlc-lcmtypes\.jar$' &&
+  fail "files outside dlc's folders (listed above)"
 for path in usr/bin/dlc usr/bin/plant_server usr/bin/axis_agent usr/bin/coordinator \
             usr/share/dlc/scenarios/example1.yaml usr/share/doc/dlc/paper-spec.md \
             usr/share/doc/dlc/LICENSE usr/share/doc/dlc/CITATION.cff \
-            usr/include/cli/study.h usr/include/dlc/repetition_t.hpp \
+            usr/include/dlc/study/study.h usr/include/dlc/repetition_t.hpp \
             usr/share/dlc/lcmtypes/repetition_t.lcm; do
   [ -e "$root/$path" ] || fail "/$path not in the package"
 done

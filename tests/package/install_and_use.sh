@@ -45,12 +45,11 @@ libdir=$(dirname "$libdir")
 for library in $libraries; do
   [ -f "$libdir/lib$library.a" ] || fail "$libdir/lib$library.a not installed"
 done
-for room in core transport protocol plant_server axis_agent coordinator cli; do
-  for header in "$src/$room"/*.h; do
-    cmp -s "$header" "$prefix/include/$room/$(basename "$header")" ||
-      fail "include/$room/$(basename "$header") missing or different"
-  done
+for header in $(cd "$src" && find dlc -name '*.h'); do
+  cmp -s "$src/$header" "$prefix/include/$header" || fail "include/$header missing or different"
 done
+outside=$(cd "$prefix/include" && find . -mindepth 1 -maxdepth 1 ! -name dlc)
+[ -z "$outside" ] || fail "include/ holds more than dlc/: $outside"
 for lcm in "$src"/lcmtypes/*.lcm; do
   name=$(basename "$lcm" .lcm)
   [ -f "$prefix/include/dlc/$name.hpp" ] || fail "include/dlc/$name.hpp (generated) not installed"
