@@ -34,7 +34,8 @@ for program in dlc plant_server axis_agent coordinator; do
   [ -x "$prefix/bin/$program" ] || fail "bin/$program not installed"
 done
 if [ -x "$bin/bin/nfqueue_delay" ]; then
-  [ -x "$prefix/bin/nfqueue_delay" ] || fail "bin/nfqueue_delay was built but not installed"
+  [ -x "$prefix/libexec/dlc/nfqueue_delay" ] || fail "libexec/dlc/nfqueue_delay was built but not installed"
+  [ ! -e "$prefix/bin/nfqueue_delay" ] || fail "bin/nfqueue_delay installed: a test tool must not land on the PATH"
 fi
 cmakedir=$(dirname "$(find "$prefix" -path '*/cmake/dlc/dlcConfig.cmake' -print -quit)")
 [ -f "$cmakedir/dlcConfig.cmake" ] || fail "no lib/cmake/dlc/dlcConfig.cmake"

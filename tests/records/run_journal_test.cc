@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "coordinator/repetition_coordinator.h"
 #include "dlc/storage/durable_file.h"
 #include "dlc/common/tracking_error.h"
 #include "tests/support/test_support.h"
