@@ -17,7 +17,6 @@
 // written there, so a second coordinator on it is refused at start, naming the first's PID,
 // and a read-only folder or a full disk is found before repetition 1.
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -27,9 +26,7 @@
 
 #include "coordinator/repetition_coordinator.h"
 #include "dlc/records/run_folder.h"
-#include "dlc/records/run_journal.h"
 #include "dlc/records/run_record.h"
-#include "dlc/storage/folder_lock.h"
 #include "dlc/scenario/yaml_view.h"  // Join
 #include "dlc/scenario/process_config.h"
 #include "dlc/common/run_limits.h"
@@ -47,14 +44,21 @@
 namespace dlc {
 namespace {
 
-// How an interrupted run goes on: by hand, the coordinator started again resumes it; under
-// dlc launch (which handed its --out down), dlc launch --resume starts every process again.
-std::string ResumeHint(const FolderLock& out_lock, const std::string& journal) {
-  if (out_lock.inherited()) {
-    return "run dlc launch --resume with the same arguments to continue it from " + journal;
-  }
-  return "start the coordinator again with the same arguments while the plant and the agents "
-         "still run to resume it from " + journal;
+// What the plant said of the whole run on its last PLANT_STATUS, with the run's protocol.
+PlantRunStats PlantRunStatsOf(const plant_status_t& plant, const ProtocolSpec& protocol) {
+  PlantRunStats stats;
+  stats.mode = ToString(protocol.mode);
+  stats.time_scale = protocol.time_scale;
+  stats.retransmissions = plant.retransmissions;
+  stats.restarts = plant.restarts;
+  stats.misses = plant.total_misses;
+  stats.overruns = plant.overruns;
+  stats.steps_timed = plant.steps_timed;
+  stats.lateness_p50 = plant.lateness_p50;
+  stats.lateness_p99 = plant.lateness_p99;
+  stats.lateness_max = plant.lateness_max;
+  stats.ignored = plant.ignored_messages;
+  return stats;
 }
 
 int Main(int argc, char** argv) {
@@ -88,11 +92,9 @@ int Main(int argc, char** argv) {
       config = CoordinatorConfigOf(scenario, StudyTitle(scenario.name, common.overrides));
     }
     if (!no_plots) RequirePlotRenderer(config.plot_format);  // now, not after the whole run
-    // Claimed first: nothing of the folder is read or deleted while another process writes it.
-    const FolderLock out_lock(out_dir, "--out");
-    const std::filesystem::path out(out_dir);
-    const std::string errors_csv = (out / "errors.csv").string();
-    const std::string history_csv = (out / "history.csv").string();
+    RunFolder folder(out_dir);  // claimed before anything of it is read or written
+    const std::string errors_csv = folder.errors_csv();
+    const std::string history_csv = folder.history_csv();
 
     ProcessBus process_bus(common.lcm_url, "coordinator", common.KeysFor(Role::Coordinator(), config.num_axes));
     Bus& bus = process_bus.bus();
@@ -102,62 +104,30 @@ int Main(int argc, char** argv) {
     // Every repetition is on disk (journal, CSVs) once recorded: memory keeps only what the
     // plots draw, so a long run's stays flat.
     options.whole_repetitions = config.plot_repetitions;
-    RepetitionCoordinator::Run run;
-    run.session = common.session;  // 0: the journal's, or a new one
-    run.num_axes = config.num_axes;
-    run.steps = config.steps();
-    run.repetitions = config.repetitions;
-    run.tolerance = config.tolerance;
-    run.sample_time = config.sample_time;
-    run.mode = config.protocol.mode;
-    run.limits = config.limits;
-    const std::string journal_path = (out / RunJournal::kFileName).string();
+    RepetitionCoordinator::Run asked;
+    asked.session = common.session;  // 0: the journal's, or a new one
+    asked.num_axes = config.num_axes;
+    asked.steps = config.steps();
+    asked.repetitions = config.repetitions;
+    asked.tolerance = config.tolerance;
+    asked.sample_time = config.sample_time;
+    asked.mode = config.protocol.mode;
+    asked.limits = config.limits;
     if (force) {
-      const std::vector<std::string> deleted = DeleteRunResults(out_dir);
+      const std::vector<std::string> deleted = folder.Clear();
       std::cerr << "coordinator: --force: "
                 << (deleted.empty() ? "no earlier results in " + out_dir
                                     : "deleted " + Join(deleted) + " in " + out_dir)
                 << std::endl;
     }
-    if (const std::optional<RunJournal::Completed> completed =
-            RunJournal::FindCompleted(journal_path, run)) {
-      std::cerr << "coordinator: " << out_dir << " holds this run, completed ("
-                << completed->repetitions << " of " << run.repetitions << " repetitions"
-                << (completed->exit_code != 0 ? ", stopped early with exit " +
-                                                    std::to_string(completed->exit_code)
-                                              : std::string())
-                << ", " << completed->path << "): its results are left as they are; to run it "
-                << "again, add --force (deletes them)" << std::endl;
-      return completed->exit_code;
+    RunFolder::Beginning beginning = folder.Begin(asked, config.axis_labels);
+    if (beginning.completed) {
+      std::cerr << "coordinator: " << folder.CompletedNote(*beginning.completed, asked.repetitions)
+                << std::endl;
+      return beginning.completed->exit_code;
     }
-    if (!std::filesystem::exists(journal_path)) {
-      // Results without a journal are no run of this coordinator's to resume: never deleted
-      // unasked.
-      for (const std::string& csv : {errors_csv, history_csv}) {
-        if (std::filesystem::exists(csv)) {
-          throw std::runtime_error(
-              csv + ": results of another run (no " + std::string(RunJournal::kFileName) +
-              " beside them); give another --out, or add --force to delete them and run here");
-        }
-      }
-    }
-    RunJournal journal(journal_path, run);
-    run = journal.run();
-    // The axes' names and units, for `dlc plot` to label the plots as this run does.
-    WriteAxesCsv(config.axis_labels, config.num_axes, (out / kAxesCsvName).string());
-    RunRecord record;
-    record.sample_time = config.sample_time;
-    record.num_axes = config.num_axes;
-    record.axis_labels = config.axis_labels;
-    record.repetitions = journal.TakeRecorded();
-    // The CSVs begin as the journal says: a cut-off row of a killed coordinator goes.
-    if (record.repetitions.empty()) {
-      std::filesystem::remove(errors_csv);
-      std::filesystem::remove(history_csv);
-    } else {
-      WriteErrorsCsv(record, errors_csv);
-      WriteHistoryCsv(record, history_csv);
-    }
+    const RepetitionCoordinator::Run& run = folder.run();
+    RunRecord& record = beginning.record;
 
     EndpointDriver<RepetitionCoordinator> driver(bus);
     WireCoordinator(driver, run.num_axes);
@@ -170,16 +140,16 @@ int Main(int argc, char** argv) {
     if (!config.forecast_warning.empty()) {
       std::cerr << "coordinator: " << config.forecast_warning << '\n';
     }
-    if (journal.size() > 0) {
-      std::cerr << "coordinator: resuming from " << journal.path() << ": " << journal.size()
+    if (folder.recorded() > 0) {
+      std::cerr << "coordinator: resuming from " << folder.journal_path() << ": "
+                << folder.recorded()
                 << " of " << run.repetitions << " repetitions recorded" << std::endl;
     }
     MissWarning miss_warning;
     RepetitionCoordinator coordinator(
         run, outbox, options,
         [&](const std::vector<AxisRepetitionReport>& reports) {
-          journal.Append(reports);  // durable before the next repetition can start
-          AppendRepetitionCsvs(reports, config.sample_time, errors_csv, history_csv);
+          folder.Record(reports);  // durable before the next repetition can start
           std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
           // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
           if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
@@ -196,45 +166,26 @@ int Main(int argc, char** argv) {
       // errno, and where the repetitions done are. The journal is ahead of the CSVs or level.
       ReportError("coordinator", e.what(), kExitFailed);
       std::cerr << "coordinator: partial results: "
-                << journal.size() << " of " << config.repetitions << " repetitions recorded in "
-                << journal.path() << " (" << errors_csv << " and " << history_csv
+                << folder.recorded() << " of " << config.repetitions
+                << " repetitions recorded in " << folder.journal_path() << " (" << errors_csv
+                << " and " << history_csv
                 << " hold them up to the failed write); once the folder can be written again, "
-                << ResumeHint(out_lock, journal.path()) << std::endl;
+                << folder.ResumeHint() << std::endl;
       return kExitFailed;
     }
     const int exit_code = ReportEndOfRun("coordinator", bus, coordinator.Summary(), interrupted,
                                          coordinator.failure());
 
     record.repetitions = coordinator.repetitions();
-    const plant_status_t& plant = coordinator.plant_status();
-    PlantRunStats stats;
-    stats.mode = ToString(config.protocol.mode);
-    stats.time_scale = config.protocol.time_scale;
-    stats.retransmissions = plant.retransmissions;
-    stats.restarts = plant.restarts;
-    stats.misses = plant.total_misses;
-    stats.overruns = plant.overruns;
-    stats.steps_timed = plant.steps_timed;
-    stats.lateness_p50 = plant.lateness_p50;
-    stats.lateness_p99 = plant.lateness_p99;
-    stats.lateness_max = plant.lateness_max;
-    stats.ignored = plant.ignored_messages;
-    if (!record.repetitions.empty()) {
-      WritePlantStatsCsv(stats, (out / "plant_stats.csv").string());
-    }
-    // The CSVs hold every recorded repetition already (appended as they came).
-    if (!record.repetitions.empty()) SyncFiles({errors_csv, history_csv});
-    // A run that ended on its own terms (all repetitions, the tolerance, a limit) needs no
-    // resuming; one interrupted or failed keeps its journal, to be resumed.
-    if (coordinator.phase() == RepetitionCoordinator::Phase::kFinished) journal.Complete(exit_code);
+    const PlantRunStats stats = PlantRunStatsOf(coordinator.plant_status(), config.protocol);
+    const bool finished = coordinator.phase() == RepetitionCoordinator::Phase::kFinished;
+    folder.End(stats, finished, exit_code);
     if (exit_code != 0) {
       // Interrupted or failed: keep what was done, said to be partial, and no plots.
       if (record.repetitions.empty()) return exit_code;
       std::cerr << "coordinator: partial results: " << record.repetitions.size() << " of "
                 << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
-                << (coordinator.phase() != RepetitionCoordinator::Phase::kFinished
-                        ? "; " + ResumeHint(out_lock, journal.path())
-                        : std::string())
+                << (!finished ? "; " + folder.ResumeHint() : std::string())
                 << std::endl;
       return exit_code;
     }
@@ -244,7 +195,7 @@ int Main(int argc, char** argv) {
                                                        config.repetitions, config.tolerance);
     if (!early.empty()) std::cout << "coordinator: " << early << std::endl;
     std::cout << "results: " << errors_csv << ", " << history_csv << ", "
-              << (out / "plant_stats.csv").string() << std::endl;
+              << folder.plant_stats_csv() << std::endl;
     if (config.protocol.clocked()) {
       std::cout << "plant clock: " << stats.steps_timed << " steps timed, lateness p50 "
                 << FormatNumber(stats.lateness_p50 * 1e6, 4) << " us, p99 "
