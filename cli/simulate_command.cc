@@ -50,8 +50,9 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   if (plots) RequirePlotRenderer(scenario.plot_format);  // now, not after the whole study
   // The guard: what the lifted analysis predicts (learning.refuse_unstable refuses here, before
   // the folder is touched), printed before the first repetition.
-  PreparedStudy study = PrepareStudy(scenario);
-  const LearningForecast forecast = ForecastStudy(study.scenario, *study.plant);
+  PreparedStudy study =
+      PrepareStudy(scenario, RefuseUnstable::kAsScenarioSays, StudyForecast::kCompute);
+  const LearningForecast forecast = *study.forecast;
   // One writer per folder, and a folder that cannot be written found before the study runs.
   const FolderLock out_lock(out_dir, "--out");
   ClearEarlierRun(out_dir, force);

@@ -11,14 +11,14 @@ namespace dlc {
 void RunSplit(const std::string& scenario_path, const std::vector<std::string>& overrides,
               const std::string& out_dir) {
   // The agents' C_i B_i come from the plant's sampled model: resolved here, once.
-  const PreparedStudy study =
-      PrepareStudy(LoadScenario(scenario_path, overrides), RefuseUnstable::kNever);
+  const PreparedStudy study = PrepareStudy(LoadScenario(scenario_path, overrides),
+                                           RefuseUnstable::kNever, StudyForecast::kCompute);
   for (const std::string& note : SparseTableNotes(study.scenario)) {
     std::cerr << "dlc split: note: " << note << '\n';
   }
   // The coordinator, which knows nothing of the plant, gets the guard's lines in its file.
-  const SplitFiles files = WriteSplit(scenario_path, overrides, study.scenario, out_dir,
-                                      ForecastStudy(study.scenario, *study.plant));
+  const SplitFiles files =
+      WriteSplit(scenario_path, overrides, study.scenario, out_dir, *study.forecast);
   std::cout << "wrote " << files.plant << "  (plant_server --config " << files.plant << ")\n";
   for (std::size_t i = 0; i < files.axes.size(); ++i) {
     std::cout << "wrote " << files.axes[i] << "  (axis_agent --config " << files.axes[i]

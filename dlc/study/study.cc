@@ -118,7 +118,7 @@ LearningForecast ForecastStudy(const Scenario& scenario, const Plant& plant) {
                           LearningKeysOf(scenario, plant));
 }
 
-PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
+PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse, StudyForecast forecast) {
   std::unique_ptr<Plant> plant = MakePlant(scenario);
   const int m = scenario.num_axes();
   if (plant->num_axes() != m) {
@@ -128,21 +128,31 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse) {
   }
   ResolveInputInfluences(scenario, *plant);
 
-  if (refuse == RefuseUnstable::kAsScenarioSays && scenario.learning.refuse_unstable) {
-    // Only the spectral radius is needed: E's diagonal blocks give it in O(p), no SVD.
-    std::vector<Eigen::VectorXd> diagonals;
-    for (int i = 0; i < m; ++i) diagonals.push_back(MakeLearningLaw(scenario, i).diagonal());
-    const LearningForecast forecast = ForecastDivergence(
-        plant->Linearize(scenario.learning.output), diagonals, LearningKeysOf(scenario, *plant));
-    if (forecast.diverges()) {
-      throw ScenarioError(scenario.source + ": " + forecast.divergence.key +
+  PreparedStudy study{std::move(scenario), std::move(plant), std::nullopt};
+  const Scenario& prepared = study.scenario;
+  // The whole guard holds the divergence forecast (ForecastLearning() begins with it): the
+  // refusal reads it from there rather than linearizing the plant twice.
+  if (forecast == StudyForecast::kCompute) study.forecast = ForecastStudy(prepared, *study.plant);
+  if (refuse == RefuseUnstable::kAsScenarioSays && prepared.learning.refuse_unstable) {
+    LearningForecast divergence;
+    if (study.forecast) {
+      divergence = *study.forecast;
+    } else {
+      // Only the spectral radius is needed: E's diagonal blocks give it in O(p), no SVD.
+      std::vector<Eigen::VectorXd> diagonals;
+      for (int i = 0; i < m; ++i) diagonals.push_back(MakeLearningLaw(prepared, i).diagonal());
+      divergence = ForecastDivergence(study.plant->Linearize(prepared.learning.output), diagonals,
+                                      LearningKeysOf(prepared, *study.plant));
+    }
+    if (divergence.diverges()) {
+      throw ScenarioError(prepared.source + ": " + divergence.divergence.key +
                           ": learning diverges (spectral radius " +
-                          FormatNumber(forecast.spectral_radius) + " >= 1): " +
-                          forecast.divergence_why + "; " + forecast.divergence.fix +
+                          FormatNumber(divergence.spectral_radius) + " >= 1): " +
+                          divergence.divergence_why + "; " + divergence.divergence.fix +
                           ", or set learning.refuse_unstable=false");
     }
   }
-  return {std::move(scenario), std::move(plant)};
+  return study;
 }
 
 RunRecord RunInProcessStudy(

@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "dlc/learning/learning_law.h"
@@ -46,11 +47,20 @@ LearningKeys LearningKeysOf(const Scenario& scenario, const Plant& plant);
 /// axes' learning laws, matrix-free (O(p) per product). Precondition: input influences resolved.
 LearningForecast ForecastStudy(const Scenario& scenario, const Plant& plant);
 
-/// A scenario made ready to run or analyze: its plant, and every axis's input influence C_iB_i
-/// that the scenario leaves open resolved from that plant.
+/// A scenario made ready to run or analyze: its plant, every axis's input influence C_iB_i
+/// that the scenario leaves open resolved from that plant, and the guard when asked for.
 struct PreparedStudy {
   Scenario scenario;             ///< the given scenario, input influences resolved
   std::unique_ptr<Plant> plant;  ///< never null
+  /// ForecastStudy() of the scenario and plant, when PrepareStudy() was asked for it
+  /// (StudyForecast::kCompute): the plant is linearized once for it and the refusal both.
+  std::optional<LearningForecast> forecast;
+};
+
+/// Whether PrepareStudy() computes the guard (ForecastStudy()) and returns it.
+enum class StudyForecast {
+  kSkip,     ///< no forecast (a refusal computes only the spectral radius, in O(p))
+  kCompute,  ///< PreparedStudy::forecast, for the runs that print it (simulate, launch, split)
 };
 
 /// Whether PrepareStudy() applies the scenario's learning.refuse_unstable.
@@ -60,12 +70,14 @@ enum class RefuseUnstable {
 };
 
 /// Makes the scenario's plant, checks that it has one axis per scenario axis, resolves the open
-/// input influences (ResolveInputInfluences()) and, as `refuse` says, refuses diverging
-/// learning. Throws ScenarioError naming the scenario, the key and the fix when the axis count
-/// differs or learning diverges (spectral radius of the lifted E >= 1, from E's diagonal blocks
-/// in O(p)) and is refused; the latter names the key that causes it (ForecastDivergence).
+/// input influences (ResolveInputInfluences()), computes the forecast as `forecast` says and,
+/// as `refuse` says, refuses diverging learning. Throws ScenarioError naming the scenario, the
+/// key and the fix when the axis count differs or learning diverges (spectral radius of the
+/// lifted E >= 1, from E's diagonal blocks in O(p)) and is refused; the latter names the key
+/// that causes it (ForecastDivergence). The plant is linearized at most once.
 PreparedStudy PrepareStudy(Scenario scenario,
-                           RefuseUnstable refuse = RefuseUnstable::kAsScenarioSays);
+                           RefuseUnstable refuse = RefuseUnstable::kAsScenarioSays,
+                           StudyForecast forecast = StudyForecast::kSkip);
 
 /// Runs the whole study in one process: for each repetition, reset the plant, step it with
 /// every learner's input, feed each learner its own axis's output, finish the repetition.

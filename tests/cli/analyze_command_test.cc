@@ -51,7 +51,7 @@ TEST(AnalyzeCommand, PredictedTransientIsTheSimulatedOneForALinearPlant) {
     Scenario loaded =
         LoadScenario(kScenarios + "example1.yaml", {"plant.coupling=" + coupling,
                                                     "repetitions=20"});
-    const auto [scenario, plant] = PrepareStudy(loaded, RefuseUnstable::kNever);
+    const auto [scenario, plant, no_forecast] = PrepareStudy(loaded, RefuseUnstable::kNever);
     const std::vector<double> simulated = SimulatedErrorNorms(scenario);
     ASSERT_EQ(simulated.size(), 20u);
     for (LiftedMethod method : {LiftedMethod::kDense, LiftedMethod::kMatrixFree}) {
@@ -68,7 +68,7 @@ TEST(AnalyzeCommand, PredictedTransientIsTheSimulatedOneForALinearPlant) {
 }
 
 TEST(AnalyzeCommand, FirstRepetitionErrorIsLiftedStepByStep) {
-  const auto [scenario, plant] =
+  const auto [scenario, plant, no_forecast] =
       PrepareStudy(LoadScenario(kScenarios + "three_axis_chain.yaml", {}), RefuseUnstable::kNever);
   const Eigen::VectorXd lifted = FirstRepetitionError(scenario);
   Scenario one = scenario;

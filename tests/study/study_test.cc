@@ -284,6 +284,43 @@ TEST(StudyTest, PrepareStudyResolvesInfluencesAndRefusesOnlyWhenAsked) {
   }
 }
 
+// The guard comes with the prepared study, equal to one computed apart from it, and its refusal
+// is the same as that of a study prepared without it.
+TEST(StudyTest, PrepareStudyReturnsTheForecastWhenAsked) {
+  const Scenario scenario = LoadScenario(kExample1, {});
+  EXPECT_FALSE(PrepareStudy(scenario).forecast.has_value());
+  const PreparedStudy study =
+      PrepareStudy(scenario, RefuseUnstable::kAsScenarioSays, StudyForecast::kCompute);
+  ASSERT_TRUE(study.forecast.has_value());
+  const LearningForecast apart = ForecastStudy(study.scenario, *study.plant);
+  EXPECT_EQ(study.forecast->spectral_radius, apart.spectral_radius);
+  EXPECT_EQ(study.forecast->max_singular_value, apart.max_singular_value);
+  EXPECT_EQ(study.forecast->has_max_singular_value, apart.has_max_singular_value);
+  EXPECT_EQ(study.forecast->growth.key, apart.growth.key);
+  EXPECT_EQ(ForecastLine(*study.forecast), ForecastLine(apart));
+
+  Scenario diverging = LoadScenario(kExample1, {"plant.coupling=5"});
+  diverging.learning.eigenvalue = 2.5;
+  diverging.learning.refuse_unstable = true;
+  std::string without, with;
+  try {
+    PrepareStudy(diverging);
+  } catch (const ScenarioError& e) {
+    without = e.what();
+  }
+  try {
+    PrepareStudy(diverging, RefuseUnstable::kAsScenarioSays, StudyForecast::kCompute);
+  } catch (const ScenarioError& e) {
+    with = e.what();
+  }
+  EXPECT_NE(without.find("spectral radius 2.5 >= 1"), std::string::npos) << without;
+  EXPECT_EQ(with, without);
+  const PreparedStudy reported =
+      PrepareStudy(diverging, RefuseUnstable::kNever, StudyForecast::kCompute);
+  ASSERT_TRUE(reported.forecast.has_value());
+  EXPECT_TRUE(reported.forecast->diverges());
+}
+
 TEST(StudyTest, PrepareStudyRefusesAMissingAxis) {
   Scenario scenario = LoadScenario(kExample1, {});
   scenario.axes.pop_back();
