@@ -6,9 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
-
-#include "dlc/common/input_digest.h"
 #include "dlc/common/lateness_stats.h"
 #include "dlc/common/protocol_mode.h"
 #include "dlc/protocol/admission.h"
