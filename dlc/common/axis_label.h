@@ -7,7 +7,7 @@ namespace dlc {
 
 /// What one axis measures, for the people reading its plots and progress lines: a short name
 /// (r, θ, y0) and the unit of the output it learns (m, rad; empty when the plant's outputs have
-/// none). Scenario keys axes.<i>.name and axes.<i>.unit; the defaults are the plant type's
+/// none). Scenario keys `axes.<i>.name` and `axes.<i>.unit`; the defaults are the plant type's
 /// (PlantTypeDescriptor::axis_label).
 struct AxisLabel {
   std::string name;

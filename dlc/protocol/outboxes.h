@@ -19,25 +19,35 @@ namespace dlc {
 /// RepetitionCoordinator) only call these; a test may record the calls, and the Bus* outboxes
 /// below publish each message on its channel with `utime` stamped.
 
+/// Where the plant's messages go.
 class PlantOutbox {
  public:
   virtual ~PlantOutbox() = default;
+  /// Axis `axis`'s measurement of one step (`AXIS<i>_OUTPUT`); 0 <= axis < the plant's axes.
   virtual void SendOutput(int axis, const axis_output_t& message) = 0;
+  /// Axis `axis`'s history of one repetition (`AXIS<i>_HISTORY`); 0 <= axis < the plant's axes.
   virtual void SendHistory(int axis, const axis_history_t& message) = 0;
+  /// The plant's status (PLANT_STATUS).
   virtual void SendStatus(const plant_status_t& message) = 0;
 };
 
+/// Where one axis agent's messages go.
 class AgentOutbox {
  public:
   virtual ~AgentOutbox() = default;
+  /// The input of one step (`AXIS<i>_INPUT`).
   virtual void SendInput(const axis_input_t& message) = 0;
+  /// The whole input of a repetition at once (`AXIS<i>_TABLE`; batch mode).
   virtual void SendTable(const axis_table_t& message) = 0;
+  /// The agent's report of a repetition (`AXIS<i>_REPORT`).
   virtual void SendReport(const axis_report_t& message) = 0;
 };
 
+/// Where the coordinator's messages go.
 class CoordinatorOutbox {
  public:
   virtual ~CoordinatorOutbox() = default;
+  /// A repetition's START, END, STOP or ABORT (DLC_REPETITION).
   virtual void SendRepetition(const repetition_t& message) = 0;
 };
 
@@ -48,21 +58,25 @@ void PublishStamped(Bus& bus, const std::string& channel, Msg message) {
   bus.Publish(channel, message);
 }
 
-/// The plant's messages: AXIS<i>_OUTPUT, AXIS<i>_HISTORY, PLANT_STATUS.
+/// The plant's messages: `AXIS<i>_OUTPUT`, `AXIS<i>_HISTORY`, PLANT_STATUS.
 class BusPlantOutbox final : public PlantOutbox {
  public:
+  /// Publishes on `bus` (which must outlive it) for axes 0 .. num_axes - 1.
   BusPlantOutbox(Bus& bus, int num_axes) : bus_(bus) {
     for (int i = 0; i < num_axes; ++i) {
       output_channels_.push_back(AxisOutputChannel(i));
       history_channels_.push_back(AxisHistoryChannel(i));
     }
   }
+  /// Publishes on axis `axis`'s output channel; throws std::out_of_range beyond num_axes.
   void SendOutput(int axis, const axis_output_t& message) override {
     PublishStamped(bus_, output_channels_.at(axis), message);
   }
+  /// Publishes on axis `axis`'s history channel; throws std::out_of_range beyond num_axes.
   void SendHistory(int axis, const axis_history_t& message) override {
     PublishStamped(bus_, history_channels_.at(axis), message);
   }
+  /// Publishes on PLANT_STATUS.
   void SendStatus(const plant_status_t& message) override {
     PublishStamped(bus_, PlantStatusChannel(), message);
   }
@@ -75,17 +89,21 @@ class BusPlantOutbox final : public PlantOutbox {
 /// Agent `axis`'s messages: AXIS<axis>_INPUT, AXIS<axis>_TABLE, AXIS<axis>_REPORT.
 class BusAgentOutbox final : public AgentOutbox {
  public:
+  /// Publishes axis `axis`'s messages on `bus`, which must outlive it.
   BusAgentOutbox(Bus& bus, int axis)
       : bus_(bus),
         input_channel_(AxisInputChannel(axis)),
         table_channel_(AxisTableChannel(axis)),
         report_channel_(AxisReportChannel(axis)) {}
+  /// Publishes on AXIS<axis>_INPUT.
   void SendInput(const axis_input_t& message) override {
     PublishStamped(bus_, input_channel_, message);
   }
+  /// Publishes on AXIS<axis>_TABLE.
   void SendTable(const axis_table_t& message) override {
     PublishStamped(bus_, table_channel_, message);
   }
+  /// Publishes on AXIS<axis>_REPORT.
   void SendReport(const axis_report_t& message) override {
     PublishStamped(bus_, report_channel_, message);
   }
@@ -98,7 +116,9 @@ class BusAgentOutbox final : public AgentOutbox {
 /// The coordinator's messages: DLC_REPETITION.
 class BusCoordinatorOutbox final : public CoordinatorOutbox {
  public:
+  /// Publishes on `bus`, which must outlive it.
   explicit BusCoordinatorOutbox(Bus& bus) : bus_(bus) {}
+  /// Publishes on DLC_REPETITION.
   void SendRepetition(const repetition_t& message) override {
     PublishStamped(bus_, RepetitionChannel(), message);
   }

@@ -7,7 +7,7 @@
 
 namespace dlc {
 
-/// The wire form of a report (AXIS<i>_REPORT), as an agent publishes it.
+/// The wire form of a report (`AXIS<i>_REPORT`), as an agent publishes it.
 axis_report_t ToMessage(const AxisRepetitionReport& report, int64_t session);
 
 /// A report as the coordinator receives it; the inverse of ToMessage, bit for bit.

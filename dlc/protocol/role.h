@@ -14,7 +14,7 @@ class Role {
   static Role Plant() { return Role(kPlant); }
   /// Precondition: axis >= 0.
   static Role Axis(int axis) { return Role(kAxis0 + axis); }
-  /// "coordinator", "plant", "axis<i>"; throws std::invalid_argument naming the accepted names.
+  /// "coordinator", "plant", "`axis<i>`"; throws std::invalid_argument naming the accepted names.
   static Role Parse(const std::string& name);
   /// The role of auth_t.signer; throws std::invalid_argument for a negative one.
   static Role FromSigner(std::int32_t signer);

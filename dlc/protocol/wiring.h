@@ -18,8 +18,8 @@ namespace dlc {
 // axis_agent, coordinator, the tests and the benchmarks all use. Templates over the endpoint
 // type, so that this room needs none of the endpoints' code (and their models) to link.
 
-/// The plant hears DLC_REPETITION (OnRepetition), every AXIS<i>_INPUT (OnInput(i, ...)) and
-/// every AXIS<i>_TABLE (OnTable(i, ...)).
+/// The plant hears DLC_REPETITION (OnRepetition), every `AXIS<i>_INPUT` (OnInput(i, ...)) and
+/// every `AXIS<i>_TABLE` (OnTable(i, ...)).
 template <class PlantEndpointT>
 void WirePlant(EndpointDriver<PlantEndpointT>& driver, int num_axes) {
   using Now = ProtocolClock::time_point;
@@ -52,7 +52,7 @@ void WireAgent(EndpointDriver<AgentEndpointT>& driver, int axis) {
       [](AgentEndpointT& e, const axis_history_t& m, Now now) { e.OnHistory(m, now); });
 }
 
-/// The coordinator hears PLANT_STATUS and every AXIS<i>_REPORT (OnReport(i, ...)).
+/// The coordinator hears PLANT_STATUS and every `AXIS<i>_REPORT` (OnReport(i, ...)).
 template <class CoordinatorT>
 void WireCoordinator(EndpointDriver<CoordinatorT>& driver, int num_axes) {
   using Now = ProtocolClock::time_point;

@@ -16,7 +16,7 @@ struct RunRecord {
   std::vector<std::vector<AxisRepetitionReport>> repetitions;  ///< [rep-1][axis]
   /// Why the run stopped before its repetitions (a limit, LimitExceeded()); empty otherwise.
   std::string stopped_by;
-  /// Each axis's name and unit (axes.csv); empty: the generic y<i> without unit (LabelOf()).
+  /// Each axis's name and unit (axes.csv); empty: the generic `y<i>` without unit (LabelOf()).
   std::vector<AxisLabel> axis_labels;
 };
 
@@ -76,7 +76,7 @@ struct PlantRunStats {
 /// row; written atomically.
 void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path);
 
-/// The run's plots in `dir`, drawn in-process (plot/): error_history_axis<i> (the chosen
+/// The run's plots in `dir`, drawn in-process (plot/): `error_history_axis<i>` (the chosen
 /// repetitions' e(k) against t; repetitions not in the record are skipped, none left means the
 /// first and the last) and error_per_repetition (max_abs_error per repetition, log scale, one
 /// panel per unit when the axes' units differ), every y axis naming the axis and its unit, as

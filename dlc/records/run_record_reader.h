@@ -16,7 +16,7 @@ namespace dlc {
 /// output, input and held, read from history.csv. The numbers are exactly those written (the
 /// CSVs' shortest round-trip text), so plots drawn from the record equal the run's own.
 /// sample_time is history.csv's t at k = 1. The axes' labels are DIR/axes.csv's, when the
-/// folder has one (else none: the plots use the generic y<i>).
+/// folder has one (else none: the plots use the generic `y<i>`).
 ///
 /// Throws std::runtime_error naming the file, the line and what is wrong, with the fix, when a
 /// file is missing, its header is not dlc's, a row is malformed, the rows are out of order

@@ -35,7 +35,7 @@ struct PlantTypeDescriptor {
   /// with k: `dlc analyze` draws them (paper Figs. 6-9).
   bool sampled_continuous;
   /// The default name and unit of axis `axis` (0 <= axis < num_axes(spec)) when it learns
-  /// `output` (axes.<i>.name and .unit override them).
+  /// `output` (`axes.<i>.name` and .unit override them).
   AxisLabel (*axis_label)(const PlantSpec& spec, int axis, OutputKind output);
 };
 

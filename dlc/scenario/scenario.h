@@ -17,50 +17,66 @@
 
 namespace dlc {
 
+/// The learning law of every axis (learning.rule; docs/paper-spec.md §2): integral,
+/// alternating, alternating_eigenvalue, or matrix (an explicit L_i per axis).
 enum class LearningRule { kIntegral, kAlternating, kAlternatingEigenvalue, kMatrix };
 LearningRule ParseLearningRule(const std::string& name);  ///< throws std::invalid_argument
+/// The rule's scenario spelling (`integral`, `alternating`, ...), as ParseLearningRule reads it.
 std::string ToString(LearningRule rule);
 
+/// The input of repetition 1 (learning.initial_input): zero, or the desired output one sample
+/// ahead, u¹(k) = y*(k+1).
 enum class InitialInput { kZero, kDesired };
 
 /// One subsystem x_i(k+1) = A_i x_i(k) + B_i u_i(k), y_i = C_i x_i of a coupled LTI plant.
 /// Single input, single output: B_i is n_i×1, C_i is 1×n_i.
 struct LtiSubsystem {
+  /// @{
+  /// The state matrix A_i (n_i×n_i), input matrix B_i (n_i×1) and output matrix C_i (1×n_i).
   Eigen::MatrixXd A, B, C;
+  /// @}
 };
 
 /// Example 1 generalized: A = blockdiag(A_i) + coupling * coupling_matrix (state-dimension
 /// square), B = blockdiag(B_i), C = blockdiag(C_i), x(0) = 0.
 struct CoupledLtiSpec {
-  std::vector<LtiSubsystem> subsystems;
-  double coupling = 0.0;
+  std::vector<LtiSubsystem> subsystems;  ///< one per axis, in axis order
+  double coupling = 0.0;  ///< the coupling `a` (plant.coupling; Example 1)
+  /// N×N over the total state dimension N (plant.coupling_matrix); zeros when coupling is 0.
   Eigen::MatrixXd coupling_matrix;
 };
 
 /// Example 2, paper-spec §4.
 struct PolarRobotSpec {
+  /// plant.model: the nonlinear robot, or its time-varying linearization about the desired
+  /// trajectory (eq. 33).
   enum class Model { kNonlinear, kLinearized };
-  Model model = Model::kNonlinear;
+  Model model = Model::kNonlinear;  ///< which of the two is simulated
   double mass_base = 39.28;    ///< mB [kg]
   double mass_load = 10.0;     ///< mL [kg]
   double load_offset = 0.6;    ///< ℓ [m]
   double inertia = 1.93;       ///< I3 [kg m²]
-  // Joint servo gains: F = -kp_r (r - r*) - kd_r (ṙ - ṙ*) + u0, M likewise with θ and u1.
+  /// @{
+  /// Joint servo gains (eq. 32): F = -kp_r (r - r*) - kd_r (ṙ - ṙ*) + u0 [N], M likewise with
+  /// θ, kp_theta, kd_theta and u1 [N m]; r in m, θ in rad.
   double kp_r = 985.6, kd_r = 443.5, kp_theta = 450.9, kd_theta = 182.2;
+  /// @}
   double integration_tolerance = 1e-11;  ///< relative and absolute, adaptive integrator
 };
 
+/// The plant of a scenario (plant.*): its type and that type's parameters.
 struct PlantSpec {
+  /// plant.type: `coupled_lti` or `polar_robot`.
   enum class Type { kCoupledLti, kPolarRobot };
-  Type type = Type::kCoupledLti;
+  Type type = Type::kCoupledLti;  ///< which of `lti` and `robot` holds the parameters
   CoupledLtiSpec lti;    ///< when type == kCoupledLti
   PolarRobotSpec robot;  ///< when type == kPolarRobot
 };
 
 /// What one axis knows: its desired trajectory and its own learning parameters.
 struct AxisSpec {
-  Trajectory trajectory;
-  /// axes.<i>.name and axes.<i>.unit, each defaulting to the plant type's label of the axis
+  Trajectory trajectory;  ///< y*(t), the axis's desired output
+  /// `axes.N.name` and `axes.N.unit`, each defaulting to the plant type's label of the axis
   /// for the learned output (e.g. r in m, or dr/dt in m/s for learning.output=velocity).
   AxisLabel label;
   /// C_i B_i, the axis's own input-output influence at the first step. When absent, it is
@@ -70,34 +86,39 @@ struct AxisSpec {
   /// For rule `matrix`: the p×p lower-triangular L_i, or (learning_column) its first column
   /// for a Toeplitz L_i. Exactly one is set for that rule.
   std::optional<Eigen::MatrixXd> learning_matrix;
-  std::optional<Eigen::VectorXd> learning_column;
+  std::optional<Eigen::VectorXd> learning_column;  ///< p values: L_i's first column (Toeplitz)
 };
 
+/// What every axis learns by (learning.*).
 struct LearningSpec {
-  LearningRule rule = LearningRule::kAlternating;
+  LearningRule rule = LearningRule::kAlternating;  ///< the learning law
   double eigenvalue = 0.66;  ///< λ; φ = (1 - λ) / (C_i B_i)
-  InitialInput initial_input = InitialInput::kZero;
-  OutputKind output = OutputKind::kPosition;
+  InitialInput initial_input = InitialInput::kZero;  ///< the input of repetition 1
+  OutputKind output = OutputKind::kPosition;  ///< the measured output learned from
   /// Refuse to run when the lifted analysis says learning diverges (spectral radius >= 1).
   bool refuse_unstable = false;
 };
 
+/// A study, as LoadScenario read and validated it from a scenario file: the plant, one AxisSpec
+/// per axis, the learning and the run's repetitions, sample time, plots, protocol and limits.
 struct Scenario {
-  std::string name;
+  std::string name;  ///< label of the study (name; defaults to the file's name)
   std::string source;      ///< file it was loaded from
-  int repetitions = 51;
+  int repetitions = 51;  ///< number of repetitions, ≥ 1
   double sample_time = 0.02;  ///< T [s]
   double duration = 1.0;      ///< maneuver length [s]; steps p = round(duration / T)
   double tolerance = 0.0;     ///< stop early when every axis's max_abs_error is below it (0: never)
-  PlantSpec plant;
-  std::vector<AxisSpec> axes;
-  LearningSpec learning;
+  PlantSpec plant;  ///< the plant and its parameters
+  std::vector<AxisSpec> axes;  ///< one per subsystem or joint, in axis order
+  LearningSpec learning;  ///< the learning shared by every axis
   std::vector<int> plot_repetitions;  ///< repetitions drawn in the error-history plots
   PlotFormat plot_format = PlotFormat::kSvg;  ///< the plots' files (plots.format)
   ProtocolSpec protocol;  ///< how the processes of a distributed run exchange a repetition
   RunLimits limits;       ///< where a run stops because learning runs away
 
+  /// p, the samples of one repetition: round(duration / sample_time).
   int steps() const;
+  /// The number of axes, axes.size().
   int num_axes() const { return static_cast<int>(axes.size()); }
   /// Every axis's label, in axis order.
   std::vector<AxisLabel> axis_labels() const;

@@ -19,7 +19,7 @@ struct Scenario;
 std::string SparseTableNote(const Trajectory& trajectory, const std::string& key,
                             double sample_time, int steps);
 
-/// SparseTableNote of every axis of `scenario` that has one ("axes.<i>.trajectory_csv").
+/// SparseTableNote of every axis of `scenario` that has one ("`axes.<i>.trajectory_csv`").
 std::vector<std::string> SparseTableNotes(const Scenario& scenario);
 
 }  // namespace dlc

@@ -16,7 +16,7 @@ namespace dlc {
 /// Who may write one channel, and the key its messages are tagged and checked with.
 struct ChannelAuthority {
   std::int32_t writer = 0;  ///< the one signer whose messages the channel accepts
-  ChannelKey key;
+  ChannelKey key;  ///< how its messages are tagged and checked
 };
 
 /// What one process may write and can check: built from its key file (dlc/protocol/key_set.h).
@@ -24,7 +24,7 @@ struct ChannelAuthority {
 struct AuthPolicy {
   std::int64_t key_set = 0;  ///< non-zero
   std::int32_t self = 0;     ///< this process's signer id
-  std::map<std::string, ChannelAuthority> channels;
+  std::map<std::string, ChannelAuthority> channels;  ///< by channel name
 };
 
 /// A bus that signs everything it publishes and hands its subscribers only messages that are
@@ -61,12 +61,16 @@ class AuthenticatingBus final : public WrappingBus {
 
   const AuthRejections* auth_rejections() const override { return &rejections_; }
 
+  /// What this process may write and can check.
   const AuthPolicy& policy() const { return policy_; }
+  /// This process's random writer id (auth_t.instance), drawn at construction.
   std::int64_t instance() const { return instance_; }
-  /// Messages published and accepted so far.
+  /// Messages published (signed) so far.
   long signed_count() const { return signed_; }
+  /// Messages received and accepted (handed to the subscribers) so far.
   long accepted_count() const { return accepted_; }
 
+  /// The system's wall clock in nanoseconds since the epoch: the default `clock`.
   static std::int64_t SystemWallClockNanos();
 
  private:

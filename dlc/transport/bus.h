@@ -26,6 +26,7 @@ struct InjectedFaults {
   long dropped = 0;     ///< copies never delivered
   long duplicated = 0;  ///< messages delivered (up to) twice
   long delayed = 0;     ///< copies held back
+  /// Every fault: dropped + duplicated + delayed.
   long total() const { return dropped + duplicated + delayed; }
 };
 
@@ -45,13 +46,14 @@ struct AuthRejections {
   // What the failure line names (dlc/transport/authenticating_bus.h, RejectionHint).
   std::int64_t key_set = 0;        ///< this process's
   std::int64_t other_key_set = 0;  ///< the last foreign key set heard
-  std::string other_key_set_channel;
+  std::string other_key_set_channel;  ///< the channel it was heard on
   std::int64_t window_ns = 0;      ///< the accepted distance from this host's clock
   /// Of the messages outside the window: the one farthest from this host's clock, as its
   /// writer's clock minus ours [ns] (negative: signed in the past), and its channel.
   std::int64_t worst_skew_ns = 0;
-  std::string worst_skew_channel;
+  std::string worst_skew_channel;  ///< the channel of that message
 
+  /// Every refusal: the sum of the reasons' counts.
   long total() const {
     return malformed + unsigned_messages + foreign_key_set + wrong_writer + bad_tag + replayed +
            outside_window;
@@ -66,7 +68,7 @@ struct AuthRejections {
 /// name, one-shot timers on the bus's clock, and a loop that runs handlers one at a time.
 /// Implementations: LcmBus (LCM on a Boost.Asio loop), InMemoryBus (a seeded lossy network in
 /// virtual time, for tests and studies) and FaultyBus (wraps any bus and injects receive
-/// faults). Messages are bytes; Publish<Msg>/Subscribe<Msg> encode and decode lcm-gen types
+/// faults). Messages are bytes; `Publish<Msg>`/`Subscribe<Msg>` encode and decode lcm-gen types
 /// (a message that does not decode is counted and never delivered). Subscribe<Msg> checks the
 /// bytes against WireBounds<Msg> (dlc/transport/wire_bounds.h) before the generated decoder runs:
 /// the decoder trusts the array counts it reads, so a forged count must never reach it.
@@ -75,10 +77,11 @@ struct AuthRejections {
 /// before it runs).
 class Bus {
  public:
-  using TimePoint = BusClock::time_point;
-  using Duration = BusClock::duration;
+  using TimePoint = BusClock::time_point;  ///< a moment on the bus's clock
+  using Duration = BusClock::duration;    ///< a span on the bus's clock
+  /// Receives one message's bytes; they are valid only during the call.
   using RawHandler = std::function<void(const std::uint8_t* data, std::size_t size)>;
-  using TimerId = std::uint64_t;
+  using TimerId = std::uint64_t;  ///< names a timer of ScheduleAt(), for Cancel()
 
   virtual ~Bus() = default;
   Bus(const Bus&) = delete;
@@ -124,12 +127,14 @@ class Bus {
 
   /// Messages that arrived but could not be decoded (all channels / one channel).
   long decode_failures() const { return decode_failures_; }
+  /// Messages of `channel` that arrived but could not be decoded.
   long decode_failures(const std::string& channel) const;
   /// Of decode_failures(): messages refused by WireBounds before decoding (a size or an array
   /// count that does not fit the bytes: truncated, padded or forged).
   long out_of_bounds() const { return out_of_bounds_; }
   /// Messages decoded and handed to handlers (all channels).
   long messages_delivered() const { return messages_delivered_; }
+  /// Messages that could not be encoded or sent (Publish and PublishRaw returned false).
   long publish_failures() const { return publish_failures_; }
 
   /// Throws std::invalid_argument unless `channel` is a plain name (see SubscribeRaw).
@@ -137,7 +142,10 @@ class Bus {
 
  protected:
   Bus() = default;
+  /// Sends `size` bytes on `channel` (a plain name, already checked); false when it cannot.
   virtual bool DoPublish(const std::string& channel, const void* data, std::size_t size) = 0;
+  /// Delivers every message of `channel` (a plain name, already checked) to `handler`, from the
+  /// loop, after the handlers subscribed before it.
   virtual void DoSubscribe(const std::string& channel, RawHandler handler) = 0;
 
  private:

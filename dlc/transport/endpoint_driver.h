@@ -18,6 +18,7 @@ namespace dlc {
 template <class Endpoint>
 class EndpointDriver {
  public:
+  /// Drives on `bus` (see the precondition above); Attach() the endpoint before Run().
   explicit EndpointDriver(Bus& bus) : bus_(bus) {}
   ~EndpointDriver() {
     if (armed_) bus_.Cancel(timer_);
@@ -25,6 +26,7 @@ class EndpointDriver {
   EndpointDriver(const EndpointDriver&) = delete;
   EndpointDriver& operator=(const EndpointDriver&) = delete;
 
+  /// The bus it drives on.
   Bus& bus() { return bus_; }
 
   /// The endpoint to drive; must be set before Run() and outlive it. Arms its timer.

@@ -13,11 +13,11 @@ namespace dlc {
 /// Draws come from a generator seeded with `seed`: a plan replays the same decisions for the
 /// same sequence of messages.
 struct FaultPlan {
-  double drop = 0;
-  double duplicate = 0;
-  double delay = 0;
-  std::chrono::microseconds max_delay{0};
-  std::uint64_t seed = 1;
+  double drop = 0;       ///< probability that a copy is lost, in [0, 1]
+  double duplicate = 0;  ///< probability that a message is delivered twice, in [0, 1]
+  double delay = 0;      ///< probability that a copy is held back, in [0, 1]
+  std::chrono::microseconds max_delay{0};  ///< longest hold of a delayed copy
+  std::uint64_t seed = 1;  ///< seeds the generator of every decision
 
   /// True when the plan changes anything.
   bool active() const { return drop > 0 || duplicate > 0 || (delay > 0 && max_delay.count() > 0); }

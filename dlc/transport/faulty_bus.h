@@ -19,11 +19,13 @@ namespace dlc {
 /// Precondition: as WrappingBus's.
 class FaultyBus final : public WrappingBus {
  public:
+  /// Injects `plan`'s faults into every message `inner` delivers to this bus's subscribers.
   FaultyBus(Bus& inner, const FaultPlan& plan);
   ~FaultyBus() override;
 
   InjectedFaults injected_faults() const override { return injected_; }
 
+  /// The faults this bus injects.
   const FaultPlan& plan() const { return plan_; }
 
  private:

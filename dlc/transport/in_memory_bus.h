@@ -17,11 +17,11 @@ class InMemoryBus;
 
 /// How an InMemoryNetwork's links behave (see InMemoryNetwork).
 struct InMemoryLink {
-  double drop = 0.0;
-  double duplicate = 0.0;
-  std::chrono::microseconds min_latency{10};
-  std::chrono::microseconds max_latency{10};
-  std::uint64_t seed = 1;
+  double drop = 0.0;       ///< probability that a copy is lost, in [0, 1]
+  double duplicate = 0.0;  ///< probability that a message's copy is delivered twice, in [0, 1]
+  std::chrono::microseconds min_latency{10};  ///< shortest delivery delay, ≥ 0
+  std::chrono::microseconds max_latency{10};  ///< longest delivery delay, ≥ min_latency
+  std::uint64_t seed = 1;  ///< seeds the one generator of every draw
 };
 
 /// A deterministic network in virtual time for InMemoryBus endpoints: every message published
@@ -33,9 +33,9 @@ struct InMemoryLink {
 /// deliveries. Nothing sleeps: time jumps to the next event.
 class InMemoryNetwork {
  public:
-  using TimePoint = BusClock::time_point;
+  using TimePoint = BusClock::time_point;  ///< a moment of virtual time
 
-  using Options = InMemoryLink;
+  using Options = InMemoryLink;  ///< how the links behave
 
   /// Throws std::invalid_argument for probabilities outside [0, 1] or a latency range that is
   /// negative or empty.
@@ -44,6 +44,7 @@ class InMemoryNetwork {
   InMemoryNetwork(const InMemoryNetwork&) = delete;
   InMemoryNetwork& operator=(const InMemoryNetwork&) = delete;
 
+  /// The virtual time: that of the last event run (the clock's epoch before any).
   TimePoint now() const { return now_; }
   /// Calls `callback` at `when` (virtual time), outside any bus: e.g. a test restarting a
   /// process. Not cancellable.
@@ -55,9 +56,9 @@ class InMemoryNetwork {
   /// Returns the number of events run.
   long RunUntil(const std::function<bool()>& done, long max_events = 100000000);
 
-  long delivered() const { return delivered_; }
-  long dropped() const { return dropped_; }
-  long duplicated() const { return duplicated_; }
+  long delivered() const { return delivered_; }  ///< copies handed to a bus's handlers
+  long dropped() const { return dropped_; }  ///< copies lost (`drop`)
+  long duplicated() const { return duplicated_; }  ///< messages sent twice to a bus (`duplicate`)
 
  private:
   friend class InMemoryBus;
@@ -94,6 +95,7 @@ class InMemoryNetwork {
 /// Precondition: the network outlives the bus.
 class InMemoryBus final : public Bus {
  public:
+  /// Attaches a bus named `name` (its url() is "memory:NAME") to `network`.
   InMemoryBus(InMemoryNetwork& network, std::string name);
   ~InMemoryBus() override;
 

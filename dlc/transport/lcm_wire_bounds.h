@@ -28,6 +28,7 @@ struct WireBounds<axis_input_t> : wire::FixedSize<axis_input_t> {};
 // The variable-size types, walked field by field in the order of their .lcm definition (int64 8,
 // int32 4, double 8, int8 1 bytes). wire_bounds_test checks every walk against the generated
 // encoder, so a changed .lcm cannot drift silently. Every type ends with its auth_t trailer.
+/// The auth_t trailer that ends every type [bytes].
 constexpr std::uint64_t kTrailer = AuthTrailer::kSize;
 
 /// plant_status_t: utime, session, rep, step, state, ignored, retransmissions, restarts;
@@ -35,6 +36,7 @@ constexpr std::uint64_t kTrailer = AuthTrailer::kSize;
 /// steps_timed, 3 doubles, overruns; auth.
 template <>
 struct WireBounds<plant_status_t> {
+  /// True when `size` bytes can be exactly one plant_status_t (see WireBounds).
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<plant_status_t>(data, size) && w.Fixed(8 + 8 + 4 + 4 + 1 + 8 + 8 + 8) &&
@@ -47,6 +49,7 @@ struct WireBounds<plant_status_t> {
 /// (2^31 - 1) does not fit an int, which is how LCM's own check is fooled.
 template <>
 struct WireBounds<axis_report_t> {
+  /// True when `size` bytes can be exactly one axis_report_t (see WireBounds).
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<axis_report_t>(data, size) && w.Fixed(8 + 8 + 4 + 4 + 8 + 8) &&
@@ -57,6 +60,7 @@ struct WireBounds<axis_report_t> {
 /// axis_table_t: utime, session, rep; num_inputs, input (double).
 template <>
 struct WireBounds<axis_table_t> {
+  /// True when `size` bytes can be exactly one axis_table_t (see WireBounds).
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<axis_table_t>(data, size) && w.Fixed(8 + 8 + 4) && w.Counted(8) &&
@@ -68,6 +72,7 @@ struct WireBounds<axis_table_t> {
 /// num_inputs, input (double) and held (int8); nonce.
 template <>
 struct WireBounds<axis_history_t> {
+  /// True when `size` bytes can be exactly one axis_history_t (see WireBounds).
   static bool Check(const std::uint8_t* data, std::size_t size) {
     wire::Walker w(data, size);
     return wire::HasFingerprint<axis_history_t>(data, size) && w.Fixed(8 + 8 + 4) &&

@@ -13,17 +13,19 @@ namespace dlc {
 
 /// A secret shared by exactly two roles: HMAC-SHA256 tags on the channels between them.
 using LinkKey = std::array<std::uint8_t, 32>;
+/// @{
 /// Ed25519: the secret signs, the public key checks; for a channel with many readers.
 using SigningSecret = std::array<std::uint8_t, 64>;
 using SigningPublic = std::array<std::uint8_t, 32>;
+/// @}
 
 /// The fields of auth_t as they sit in the last kSize bytes of an encoded message.
 struct AuthTrailer {
   static constexpr std::size_t kSize = 8 + 4 + 8 + 8 + 64;  ///< key_set, signer, instance, counter, tag
-  static constexpr std::size_t kTagSize = 64;
+  static constexpr std::size_t kTagSize = 64;  ///< the tag: the trailer's last 64 bytes
 
   std::int64_t key_set = 0;  ///< 0: not signed
-  std::int32_t signer = 0;
+  std::int32_t signer = 0;  ///< the writer's role (auth_t: COORDINATOR, PLANT, AXIS0 + i)
   std::int64_t instance = 0;  ///< the writer process's random id
   std::int64_t counter = 0;   ///< the writer's wall clock at sending [ns since the epoch]
 
@@ -36,15 +38,16 @@ struct AuthTrailer {
 
 /// How the messages of one channel are tagged and checked.
 struct ChannelKey {
+  /// Which of the two tags the channel carries.
   enum class Kind {
     kLink,       ///< HMAC-SHA256 with `link` (first 32 tag bytes; the other 32 are 0)
     kSignature,  ///< Ed25519: signed with `secret` (the writer only), checked with `public_key`
   };
-  Kind kind = Kind::kLink;
-  LinkKey link{};
+  Kind kind = Kind::kLink;  ///< which tag, and so which of the keys below is used
+  LinkKey link{};  ///< kLink: the two roles' shared key
   bool has_secret = false;  ///< kSignature: whether this process holds `secret`
-  SigningSecret secret{};
-  SigningPublic public_key{};
+  SigningSecret secret{};  ///< kSignature: the writer's signing key (zeros unless has_secret)
+  SigningPublic public_key{};  ///< kSignature: the writer's public key, which checks
 };
 
 /// Tags bytes [0, size − 64) of a message together with `channel` and writes the tag into its

@@ -18,17 +18,22 @@ struct PingPongOptions {
   std::chrono::milliseconds timeout{60000};
 };
 
+/// What MeasureLcmPingPong measured.
 struct PingPongResult {
   long round_trips = 0;       ///< timed round trips completed
   long retransmissions = 0;   ///< pings sent again during the timed part
   double seconds = 0;         ///< wall time of the timed part
+  /// Timed round trips per second of wall time. Precondition: seconds > 0.
   double RoundTripsPerSecond() const { return round_trips / seconds; }
+  /// The mean round trip [µs]. Precondition: round_trips > 0.
   double MeanRoundTripMicros() const { return 1e6 * seconds / round_trips; }
 };
 
+/// @{
 /// Channels of the measurement (not part of a dlc run).
 inline constexpr char kPingChannel[] = "DLC_PING";
 inline constexpr char kPongChannel[] = "DLC_PONG";
+/// @}
 
 /// Forks an echo process that answers every axis_output_t on DLC_PING with an axis_input_t on
 /// DLC_PONG (same session, rep, step), then plays ping-pong with it, one message in flight, both

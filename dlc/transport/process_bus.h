@@ -23,7 +23,10 @@ class ProcessBus {
   ProcessBus(const std::string& url, const std::string& who,
              std::optional<AuthPolicy> policy);
 
+  /// The outermost bus (authenticating, else faulty, else LCM): the one to publish and
+  /// subscribe on. Valid while this ProcessBus lives.
   Bus& bus() { return *outer_; }
+  /// The same, read-only (its counters).
   const Bus& bus() const { return *outer_; }
 
  private:

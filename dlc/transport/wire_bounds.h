@@ -50,6 +50,7 @@ bool HasFingerprint(const std::uint8_t* data, std::size_t size) {
 /// encoded size.
 template <class Msg>
 struct FixedSize {
+  /// True when `size` is Msg's encoded size and the bytes start with its fingerprint.
   static bool Check(const std::uint8_t* data, std::size_t size) {
     // Msg{}'s size is computed from the field types only (there is no count to read).
     static const std::size_t kSize = static_cast<std::size_t>(Msg{}.getEncodedSize());
@@ -65,6 +66,7 @@ struct FixedSize {
 ///   return HasFingerprint<Msg>(data, size) && w.Fixed(20) && w.Counted(8) && w.AtEnd();
 class Walker {
  public:
+  /// Walks the `size` bytes at `data`, which must outlive it.
   Walker(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
 
   /// Skips `bytes` of fixed fields; false when they are not all there.

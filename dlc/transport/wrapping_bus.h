@@ -28,7 +28,9 @@ class WrappingBus : public Bus {
   const AuthRejections* auth_rejections() const override { return inner_.auth_rejections(); }
 
  protected:
+  /// Wraps `inner` (see the precondition above).
   explicit WrappingBus(Bus& inner) : inner_(inner) {}
+  /// The wrapped bus.
   Bus& inner() { return inner_; }
 
  private:
