@@ -20,28 +20,30 @@ struct LearningKey {
 /// What to blame: the key behind each axis's own L_i, and behind the coupling between axes.
 struct LearningKeys {
   std::vector<LearningKey> axes;  ///< one per axis
-  LearningKey coupling;
+  LearningKey coupling;  ///< the key behind the coupling (e.g. plant.coupling)
 };
 
 /// What the lifted analysis predicts of a run before it starts (the guard of dlc simulate, dlc
 /// launch and the coordinator): e^{j+1} = E e^j converges iff the spectral radius ρ(E) < 1, and
 /// ‖e‖₂ decays monotonically when σ_max(E) < 1.
 struct LearningForecast {
-  double spectral_radius = 0.0;
+  double spectral_radius = 0.0;  ///< ρ(E)
   /// σ_max(E) (Lanczos); when not settled, the estimate reached, which is a lower bound.
   double max_singular_value = 0.0;
-  bool max_singular_value_settled = true;
+  bool max_singular_value_settled = true;  ///< whether Lanczos reached its tolerance
   bool has_max_singular_value = false;  ///< false: only ρ was asked for, or p·m too large
   /// p·m when σ_max was left out for it (above kForecastSingularValueSize), else 0.
   long long skipped_size = 0;
   /// When ρ >= 1: the key that makes it so, and the figure that shows it.
   LearningKey divergence;
-  std::string divergence_why;
+  std::string divergence_why;  ///< that figure, in words: an axis's own loop, or the coupling
   /// When σ_max >= 1: likewise for the transient.
   LearningKey growth;
-  std::string growth_why;
+  std::string growth_why;  ///< likewise, e.g. "axis 0's own loop σ_max 5.223"
 
+  /// True when ρ(E) >= 1 (or not a number): learning diverges.
   bool diverges() const { return !(spectral_radius < 1.0); }
+  /// True when σ_max(E) was computed and is >= 1: ‖e‖₂ may grow before it decays.
   bool may_grow() const { return has_max_singular_value && !(max_singular_value < 1.0); }
 };
 

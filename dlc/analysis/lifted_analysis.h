@@ -18,25 +18,31 @@ Eigen::MatrixXd DecoupledLiftedPlant(const Eigen::MatrixXd& lifted_plant, int nu
 /// Block-diagonal per time step across axes (eq. 19): entry (k·m+i, l·m+i) = L_i(k, l).
 Eigen::MatrixXd LiftedLearning(const std::vector<Eigen::MatrixXd>& axis_learning);
 
+/// One axis alone (decoupled: the other axes' influence left out), from spec §5.
 struct AxisAnalysis {
+  /// @{
   /// The decoupled axis: E = I − P L (p×p); empty from AnalyzeLiftedMatrixFree().
   Eigen::MatrixXd P, L, E;
+  /// @}
   double gain = 0.0;                 ///< L_i(0, 0): φ for every named rule (φ_0 for alternating_eigenvalue)
-  double spectral_radius = 0.0;
-  double max_singular_value = 0.0;
+  double spectral_radius = 0.0;     ///< of E_i: below 1 means the axis alone converges
+  double max_singular_value = 0.0;  ///< of E_i: below 1 means monotone decay of ‖e_i‖₂
   /// Relative error bound of max_singular_value: 0 for the dense SVD (exact to rounding), the
   /// Lanczos bound on the matrix-free path.
   double max_singular_value_bound = 0.0;
   Eigen::VectorXd condition;         ///< (17) per step: |1 − c_i B_i(k) L_i(k,k)|, k = 0..p-1
 };
 
+/// The whole coupled plant with every axis's learning (spec §5), and each axis alone.
 struct LiftedAnalysis {
+  /// @{
   /// Coupled: E = I − P L, e^j = E e^{j−1} (eqs. 6-7); empty from AnalyzeLiftedMatrixFree().
   Eigen::MatrixXd P, L, E;
+  /// @}
   double spectral_radius = 0.0;      ///< of E: below 1 means convergence
   double max_singular_value = 0.0;   ///< of E: below 1 means monotone decay of ‖e‖₂
   double max_singular_value_bound = 0.0;  ///< as AxisAnalysis::max_singular_value_bound
-  std::vector<AxisAnalysis> axes;
+  std::vector<AxisAnalysis> axes;  ///< each axis decoupled, in axis order
   /// (21) per step: the largest |eigenvalue| of I − C B(k) Λ(k), Λ(k) = diag_i L_i(k,k).
   Eigen::VectorXd coupled_condition;
   double decoupled_condition_max = 0.0;  ///< max over axes and steps of (17)

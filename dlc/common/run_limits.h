@@ -9,12 +9,14 @@
 
 namespace dlc {
 
-/// Where a run stops because learning is running away (scenario keys `limits.*`): without a
-/// limit a diverging gain ran on to max|e| 6.9e18 and ended with exit 0. 0 means no limit.
+/// Where a run stops because learning is running away (scenario keys limits.max_error and
+/// limits.max_input): without a limit a diverging gain ran on to max|e| 6.9e18 and ended with
+/// exit 0. 0 means no limit.
 struct RunLimits {
   double max_error = 0.0;  ///< largest max|e| any axis may reach in a repetition
   double max_input = 0.0;  ///< largest |u(k)| any axis may apply in a repetition
 
+  /// True when either limit is set.
   bool any() const { return max_error > 0.0 || max_input > 0.0; }
 };
 

@@ -20,22 +20,30 @@ class TextBuffer {
   /// Room for `bytes` characters in all (at least), e.g. before appending many numbers.
   void Reserve(std::size_t bytes) { text_.reserve(bytes); }
 
+  /// Appends one character.
   TextBuffer& operator<<(char c) {
     text_.push_back(c);
     return *this;
   }
+  /// Appends `text` as it is.
   TextBuffer& operator<<(std::string_view text) {
     text_.append(text);
     return *this;
   }
+  /// Appends the NUL-terminated `text`. Precondition: not null.
   TextBuffer& operator<<(const char* text) { return *this << std::string_view(text); }
+  /// @{
+  /// Appends the integer in decimal, e.g. "-42".
   TextBuffer& operator<<(int value) { return AppendInteger(value); }
   TextBuffer& operator<<(long value) { return AppendInteger(value); }
   TextBuffer& operator<<(unsigned long value) { return AppendInteger(value); }
+  /// @}
   /// Shortest round-trip form.
   TextBuffer& operator<<(double value);
 
+  /// The text so far.
   const std::string& str() const { return text_; }
+  /// Its length in bytes.
   std::size_t size() const { return text_.size(); }
   /// The text, moved out (no copy of a file-sized string); the buffer is left empty.
   std::string Release() { return std::exchange(text_, {}); }

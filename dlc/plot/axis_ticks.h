@@ -8,7 +8,7 @@ namespace dlc {
 /// The ticks of one plot axis: the range drawn and the values marked in it.
 struct AxisTicks {
   double min = 0.0;  ///< the range drawn: min < max
-  double max = 1.0;
+  double max = 1.0;  ///< the range's upper end
   std::vector<double> values;  ///< ascending, each within [min, max]
   /// Linear: the spacing of the values (1, 2 or 5 × 10^k). Log: the decades between them.
   double step = 1.0;

@@ -15,28 +15,32 @@ namespace dlc {
 /// shows as a gap.
 struct PlotSeries {
   std::string name;  ///< in the legend
-  std::vector<double> x;
+  std::vector<double> x;  ///< the points' abscissae
   std::vector<double> y;  ///< same size as x
 };
 
+/// How a panel's y axis maps values: linearly, or by decades (positive values only).
 enum class PlotScale { kLinear, kLog };
 
 /// One set of axes.
 struct PlotPanel {
-  std::string x_label;
-  std::string y_label;
-  PlotScale y_scale = PlotScale::kLinear;
+  std::string x_label;  ///< under the x axis
+  std::string y_label;  ///< beside the y axis
+  PlotScale y_scale = PlotScale::kLinear;  ///< how y values are mapped
+  /// @{
   /// The x range drawn; by default the data's, widened to whole ticks.
   std::optional<double> x_min, x_max;
-  std::vector<PlotSeries> series;
+  /// @}
+  std::vector<PlotSeries> series;  ///< the lines, in legend order
 };
 
+/// A whole plot: a title over panels stacked top to bottom, and its size.
 struct Figure {
-  std::string title;
+  std::string title;  ///< above the top panel
   int width = 900;   ///< pixels (SVG user units)
   int height = 600;  ///< pixels, all panels together (the legends are beside them, never on
                      ///< the data)
-  std::vector<PlotPanel> panels;
+  std::vector<PlotPanel> panels;  ///< top to bottom; at least one to be drawn
 };
 
 }  // namespace dlc

@@ -9,7 +9,7 @@ namespace dlc {
 /// `figure` as a standalone SVG 1.1 document, drawn in-process: no plotting program, no font
 /// loaded (the text is left to the viewer's sans-serif font), a few kB for a few lines, so that
 /// a study's plots cost less than the study. Each panel has a frame, ticks and a dotted grid
-/// (AxisTicks), its labels, and a legend to its right, outside the frame (a <g class="legend">);
+/// (AxisTicks), its labels, and a legend to its right, outside the frame (a `<g class="legend">`);
 /// each series is a polyline clipped to its panel, with
 /// round markers when it has at most kSvgMarkersUpTo points, thinned to ColumnExtremes() when it
 /// has more points than the panel has pixel columns. Text is XML-escaped; characters XML cannot

@@ -11,8 +11,8 @@ namespace dlc {
 
 /// Everything a study records: one report per axis per repetition, in repetition order.
 struct RunRecord {
-  double sample_time = 0.0;
-  int num_axes = 0;
+  double sample_time = 0.0;  ///< T [s]
+  int num_axes = 0;  ///< axes per repetition
   std::vector<std::vector<AxisRepetitionReport>> repetitions;  ///< [rep-1][axis]
   /// Why the run stopped before its repetitions (a limit, LimitExceeded()); empty otherwise.
   std::string stopped_by;
@@ -27,10 +27,13 @@ struct RunRecord {
 // Every double in them is the shortest text that strtod reads back as exactly that double
 // (TextBuffer), so a CSV written by one process equals, bit for bit, what another computed.
 
+/// @{
 /// The CSVs' header lines (with their newline): the one spelling, for writers and readers.
 inline constexpr char kErrorsCsvHeader[] = "rep,axis,max_abs_error,rms_error,misses\n";
 inline constexpr char kHistoryCsvHeader[] = "rep,axis,k,t,y_desired,y,error,u,held\n";
 inline constexpr char kAxesCsvHeader[] = "axis,name,unit\n";
+/// @}
+/// The file name of the axes' labels in a run's folder.
 inline constexpr char kAxesCsvName[] = "axes.csv";
 
 /// DIR/errors.csv: `rep,axis,max_abs_error,rms_error,misses` (rep from 1, axis from 0), full
@@ -43,8 +46,9 @@ void WriteHistoryCsv(const RunRecord& record, const std::string& path);
 /// DIR/axes.csv: `axis,name,unit`, one row per axis (LabelOf(labels, axis) for axis <
 /// num_axes), written atomically: what `dlc plot` needs to label a run's plots as the run did.
 void WriteAxesCsv(const std::vector<AxisLabel>& labels, int num_axes, const std::string& path);
-/// The texts those write.
+/// The text WriteErrorsCsv writes.
 std::string ErrorsCsv(const RunRecord& record);
+/// The text WriteHistoryCsv writes; throws as it does.
 std::string HistoryCsv(const RunRecord& record);
 
 /// Appends one repetition's rows (its reports, by axis) to errors.csv and history.csv, each
@@ -69,7 +73,10 @@ struct PlantRunStats {
   long misses = 0;           ///< inputs held because they missed their deadline
   long overruns = 0;         ///< clocked steps a whole period late
   long steps_timed = 0;      ///< clocked steps; the lateness is over these
-  double lateness_p50 = 0.0, lateness_p99 = 0.0, lateness_max = 0.0;  ///< [s]
+  /// @{
+  /// The clocked steps' lateness: median, 99th percentile and largest [s].
+  double lateness_p50 = 0.0, lateness_p99 = 0.0, lateness_max = 0.0;
+  /// @}
   long ignored = 0;          ///< messages the plant ignored
 };
 /// DIR/plant_stats.csv: a header (those fields' names, lateness as lateness_p50_s etc.) and one
@@ -102,6 +109,7 @@ std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports, int t
 /// for every other call.
 class MissWarning {
  public:
+  /// The warning for one repetition's `reports` (by axis), or "" (see above).
   std::string Check(const std::vector<AxisRepetitionReport>& reports);
 
  private:

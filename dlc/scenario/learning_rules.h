@@ -13,7 +13,7 @@ namespace dlc {
 /// builds (its L_i) lives with the agents (dlc/learning/learning_law.h), whose table holds one
 /// for every rule listed by LearningRules().
 struct LearningRuleDescriptor {
-  LearningRule rule;
+  LearningRule rule;  ///< the rule it describes
   std::string name;  ///< the value of learning.rule
   /// The axes.N keys from which the rule builds an axis's L_i (with learning.eigenvalue).
   std::vector<std::string> axis_keys;

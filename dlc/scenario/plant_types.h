@@ -16,7 +16,7 @@ namespace dlc {
 /// for every type listed by PlantTypes().
 struct PlantTypeDescriptor {
   std::string name;  ///< the value of plant.type
-  PlantSpec::Type type;
+  PlantSpec::Type type;  ///< the PlantSpec::type it reads into
   std::vector<std::string> keys;  ///< keys of the plant map, "type" included
   /// Maps nested in the plant map, by key pattern relative to it; list items are written "#",
   /// e.g. "subsystems.#" for every item of the list `subsystems`.
@@ -35,7 +35,7 @@ struct PlantTypeDescriptor {
   /// with k: `dlc analyze` draws them (paper Figs. 6-9).
   bool sampled_continuous;
   /// The default name and unit of axis `axis` (0 <= axis < num_axes(spec)) when it learns
-  /// `output` (`axes.<i>.name` and .unit override them).
+  /// `output` (`axes.N.name` and `axes.N.unit` override them).
   AxisLabel (*axis_label)(const PlantSpec& spec, int axis, OutputKind output);
 };
 

@@ -12,12 +12,15 @@ namespace dlc {
 // (plant_types.h), and the keys an axis's learning law reads from the learning rules
 // (learning_rules.h): each owns its own.
 
+/// The keys of the top-level map (name, repetitions, sample_time, ..., limits).
 extern const std::vector<std::string> kTopKeys;
+/// The keys of an item of `axes`: its trajectory's, its label's and every learning rule's
+/// LearningRuleDescriptor::axis_keys.
 extern const std::vector<std::string> kAxisKeys;
-extern const std::vector<std::string> kLearningKeys;
-extern const std::vector<std::string> kPlotsKeys;
-extern const std::vector<std::string> kProtocolKeys;
-extern const std::vector<std::string> kLimitsKeys;
+extern const std::vector<std::string> kLearningKeys;  ///< the keys of `learning`
+extern const std::vector<std::string> kPlotsKeys;     ///< the keys of `plots`
+extern const std::vector<std::string> kProtocolKeys;  ///< the keys of `protocol`
+extern const std::vector<std::string> kLimitsKeys;    ///< the keys of `limits`
 
 /// Keys of the map at `pattern`, or nullptr when `pattern` is not a map of the schema. The plant
 /// map gets the keys of every plant type unless `plant_type` names one; then the result is that

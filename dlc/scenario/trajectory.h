@@ -11,12 +11,15 @@ namespace dlc {
 /// the first third, constant velocity over the middle third, the mirror image over the last.
 /// Position, velocity, acceleration and jerk are continuous. Precondition: t1 > t0.
 struct Ramp {
-  double t0 = 0.0;
-  double t1 = 1.0;
-  double distance = 1.0;
+  double t0 = 0.0;        ///< start of the move [s]
+  double t1 = 1.0;        ///< end of the move [s]
+  double distance = 1.0;  ///< how far it moves (the axis's unit)
 
+  /// The displacement at time `t` [s]: 0 before t0, `distance` after t1.
   double Position(double t) const;
+  /// d/dt of Position at `t` (0 outside [t0, t1]).
   double Velocity(double t) const;
+  /// d²/dt² of Position at `t` (0 outside [t0, t1]).
   double Acceleration(double t) const;
 };
 
@@ -36,8 +39,11 @@ class Trajectory {
   /// trajectory holds still. Throws std::runtime_error naming the file, line and problem.
   static Trajectory FromCsv(const std::string& path);
 
+  /// y*(t) at time `t` [s].
   double Position(double t) const;
+  /// dy*/dt at `t` (a table's velocity column, or its finite differences).
   double Velocity(double t) const;
+  /// d²y*/dt² at `t` (a table's acceleration column, or its finite differences).
   double Acceleration(double t) const;
 
   /// Rows of a CSV table (0 for a shape).
@@ -47,8 +53,9 @@ class Trajectory {
   /// shape.
   int InterpolatedSamples(double sample_time, int steps) const;
 
-  /// Position (or velocity) at t = k·T for k = 0 .. steps.
+  /// Position at t = k·T for k = 0 .. steps (steps + 1 values); T = `sample_time` [s].
   Eigen::VectorXd SamplePositions(double sample_time, int steps) const;
+  /// Velocity at t = k·T for k = 0 .. steps (steps + 1 values).
   Eigen::VectorXd SampleVelocities(double sample_time, int steps) const;
 
  private:
