@@ -60,8 +60,11 @@ class LiftedErrorOperator {
 
   /// p·m, the length of a lifted vector.
   Eigen::Index size() const { return static_cast<Eigen::Index>(model_.steps()) * num_axes(); }
+  /// m, the model's axes.
   int num_axes() const { return model_.num_axes(); }
+  /// The sampled model whose P it applies.
   const SampledLinearModel& model() const { return model_; }
+  /// Each axis's L_i, in axis order.
   const std::vector<AxisLearningOperator>& learning() const { return learning_; }
 
  private:

@@ -15,8 +15,9 @@ struct MatrixFreeOptions {
   /// Relative error bound on each σ_max: Lanczos on EᵀE runs until its Ritz residual r satisfies
   /// r <= this · θ, which bounds |σ − √θ| / √θ by it (an eigenvalue of EᵀE lies within r of θ).
   double relative_tolerance = 1e-10;
-  /// Lanczos basis (memory p·m × this doubles) and restarts, see LanczosOptions.
+  /// Lanczos basis (memory p·m × this doubles), see LanczosOptions.
   int basis_size = 64;
+  /// Lanczos restarts before it gives up (see LanczosOptions).
   int max_restarts = 200;
 };
 

@@ -15,9 +15,9 @@ struct SampledLinearModel {
   std::vector<Eigen::MatrixXd> B;  ///< B(k), n×m.
   Eigen::MatrixXd C;               ///< m×n; row i is axis i's learned output.
 
-  int steps() const { return static_cast<int>(A.size()); }
-  int num_axes() const { return static_cast<int>(C.rows()); }
-  int num_states() const { return static_cast<int>(C.cols()); }
+  int steps() const { return static_cast<int>(A.size()); }      ///< p: the size of A
+  int num_axes() const { return static_cast<int>(C.rows()); }   ///< m: C's rows
+  int num_states() const { return static_cast<int>(C.cols()); } ///< n: C's columns
 };
 
 }  // namespace dlc

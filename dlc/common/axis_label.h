@@ -10,9 +10,10 @@ namespace dlc {
 /// none). Scenario keys `axes.<i>.name` and `axes.<i>.unit`; the defaults are the plant type's
 /// (PlantTypeDescriptor::axis_label).
 struct AxisLabel {
-  std::string name;
+  std::string name;  ///< non-empty, e.g. "r", "θ", "y0"
   std::string unit;  ///< may be empty: no unit
 
+  /// Same name and same unit.
   bool operator==(const AxisLabel& other) const {
     return name == other.name && unit == other.unit;
   }

@@ -15,6 +15,7 @@ namespace dlc {
 /// unsigned forgeries, not against a key holder, whose messages are trusted anyway).
 class InputDigest {
  public:
+  /// Adds the next input `u` (its 8 bytes, least significant first).
   void Add(double u) {
     std::uint64_t bits = 0;
     std::memcpy(&bits, &u, sizeof bits);
@@ -23,9 +24,12 @@ class InputDigest {
       hash_ *= kPrime;
     }
   }
+  /// The digest of the inputs added since construction or Reset().
   std::uint64_t value() const { return hash_; }
+  /// Forgets every input: back to the digest of none.
   void Reset() { hash_ = kOffset; }
 
+  /// The digest of `inputs` in order: what a digest to which each was added holds.
   static std::uint64_t Of(const Eigen::VectorXd& inputs) {
     InputDigest digest;
     for (Eigen::Index k = 0; k < inputs.size(); ++k) digest.Add(inputs(k));

@@ -26,6 +26,7 @@ class LatenessStats {
   static constexpr double kLinearBinWidth = 1e-6;
   /// End of the 1 µs bins, in seconds.
   static constexpr double kLinearRange = 0.1;
+  /// Bins per octave from kLinearRange on.
   static constexpr int kLogBinsPerOctave = 64;
   /// The log bins end at kLinearRange · 2^kLogOctaves.
   static constexpr int kLogOctaves = 24;
@@ -41,6 +42,7 @@ class LatenessStats {
   void Record(double lateness_seconds, double period_seconds);
   /// Record() of a std::chrono duration (any duration converts: nanoseconds, steady_clock's).
   void Record(std::chrono::duration<double> lateness) { Record(lateness.count()); }
+  /// Record(lateness, period) of std::chrono durations.
   void Record(std::chrono::duration<double> lateness, std::chrono::duration<double> period) {
     Record(lateness.count(), period.count());
   }

@@ -18,6 +18,7 @@ enum class PlotFormat {
 std::vector<std::string> PlotFormatNames();
 /// One of PlotFormatNames(); throws std::invalid_argument naming them otherwise.
 PlotFormat ParsePlotFormat(const std::string& name);
+/// The format's name, one of PlotFormatNames().
 std::string ToString(PlotFormat format);
 
 }  // namespace dlc

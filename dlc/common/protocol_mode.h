@@ -26,11 +26,12 @@ const std::vector<ProtocolMode>& ProtocolModes();
 std::vector<std::string> ProtocolModeNames();
 /// One of ProtocolModeNames(); throws std::invalid_argument naming them otherwise.
 ProtocolMode ParseProtocolMode(const std::string& name);
+/// The mode's name, one of ProtocolModeNames().
 std::string ToString(ProtocolMode mode);
 
 /// The scenario's `protocol` section.
 struct ProtocolSpec {
-  ProtocolMode mode = ProtocolMode::kLockstep;
+  ProtocolMode mode = ProtocolMode::kLockstep;  ///< protocol.mode
   /// The plant's wall-clock period is T * time_scale (1: real speed, 0.1: ten times faster).
   /// realtime needs > 0; batch plays as fast as it can with 0; lockstep has no clock.
   double time_scale = 1.0;

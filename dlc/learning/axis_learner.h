@@ -18,7 +18,9 @@ class AxisLearner {
   /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1.
   AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input);
 
+  /// Which axis it learns, 0-based.
   int axis() const { return memory_.axis; }
+  /// p, the samples of one repetition.
   int steps() const { return law_.steps(); }
   /// The repetition this learner is ready to run: completed repetitions + 1.
   int next_repetition() const { return memory_.completed_repetitions + 1; }
@@ -27,6 +29,7 @@ class AxisLearner {
   double Input(int k) const { return memory_.input(k); }
   /// Records y(k), k = 0..p, of the running repetition. Recording a step again overwrites it.
   void RecordOutput(int k, double y);
+  /// True when every y(k), k = 0..p, of the running repetition is recorded.
   bool has_all_outputs() const;
   /// The input the plant really applied in the running repetition, u~(k), k = 0..p-1, when it is
   /// not Input(k) (protocol.mode realtime: a late input was replaced by the held previous one).
@@ -39,9 +42,11 @@ class AxisLearner {
   /// input) and clears the recorded outputs. Precondition: has_all_outputs().
   AxisRepetitionReport FinishRepetition();
 
+  /// What it has learned so far: what Restore() takes back after a restart.
   const AxisMemory& memory() const { return memory_; }
   /// Resumes from a saved memory. Throws std::invalid_argument if axis or p differ.
   void Restore(const AxisMemory& memory);
+  /// y*(k), k = 0..p.
   const Eigen::VectorXd& desired() const { return desired_; }
 
  private:

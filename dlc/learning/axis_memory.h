@@ -12,7 +12,7 @@ class AgentFileWriter;
 
 /// What an axis has learned: enough to resume after a restart.
 struct AxisMemory {
-  int axis = 0;
+  int axis = 0;  ///< which axis learned it, 0-based
   int completed_repetitions = 0;  ///< j: repetitions learned from so far
   Eigen::VectorXd input;          ///< u^{j+1}(k), k = 0 .. p-1: the input for the next repetition
   Eigen::VectorXd last_error;     ///< e^j(k+1), k = 0 .. p-1 (empty before repetition 1 ends)
@@ -33,6 +33,7 @@ struct AxisMemory {
   static AxisMemory ReadFrom(AgentFileReader& file);
 };
 
+/// Same axis and repetitions, and the same input and last error bit for bit.
 bool operator==(const AxisMemory& a, const AxisMemory& b);
 
 }  // namespace dlc

@@ -42,6 +42,7 @@ class LearningLaw {
   /// The lifted p×p matrix L, built on each call except for FromMatrix: O(p²) time and memory
   /// (80 GB at p = 10^5). Only the lifted analysis, itself O(p³), needs it; learning does not.
   Eigen::MatrixXd matrix() const;
+  /// p: the size of L and of the vectors it takes.
   int steps() const { return steps_; }
 
  private:

@@ -19,8 +19,11 @@ class Plant {
  public:
   virtual ~Plant() = default;
 
+  /// The number of axes: inputs (one per axis) and joints measured.
   virtual int num_axes() const = 0;
+  /// T [s], the hold interval of each input.
   double sample_time() const { return sample_time_; }
+  /// p, the samples of one maneuver.
   int steps() const { return steps_; }
   /// Samples applied since the last Reset(); the measurement is at t = step() * sample_time().
   int step() const { return step_; }
@@ -47,8 +50,12 @@ class Plant {
   virtual Eigen::MatrixXd FirstStepInfluence(OutputKind output) const;
 
  protected:
+  /// A plant of `steps` samples of `sample_time` [s] each, at step 0.
   Plant(double sample_time, int steps) : sample_time_(sample_time), steps_(steps) {}
+  /// Resets the dynamics to the initial state (Reset() then sets step() to 0).
   virtual void DoReset() = 0;
+  /// Advances the dynamics by one sample holding `input`; Step() has checked its
+  /// preconditions and then counts the step.
   virtual void DoStep(const Eigen::VectorXd& input) = 0;
 
  private:

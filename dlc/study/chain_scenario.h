@@ -14,6 +14,7 @@ enum class ChainOrder {
 };
 /// "first", "second" or "mixed"; throws std::invalid_argument naming the choices otherwise.
 ChainOrder ParseChainOrder(const std::string& name);
+/// "first", "second" or "mixed": what ParseChainOrder reads.
 std::string ToString(ChainOrder order);
 
 /// What `dlc scenario chain` generates: N single-input single-output LTI subsystems in a chain,
@@ -23,7 +24,7 @@ std::string ToString(ChainOrder order);
 struct ChainScenarioOptions {
   int axes = 4;                        ///< N >= 1
   double coupling = 0.5;               ///< steady-state gain of each link, |coupling| < 1
-  ChainOrder order = ChainOrder::kMixed;
+  ChainOrder order = ChainOrder::kMixed;  ///< the subsystems' orders
   int repetitions = 60;                ///< >= 1
   double eigenvalue = 0.66;            ///< λ of the alternating rule, |λ| < 1
 };

@@ -21,10 +21,15 @@ class CoupledLtiPlant final : public Plant {
   /// matrix means "no coupling" and is accepted only with coupling == 0.
   CoupledLtiPlant(const CoupledLtiSpec& spec, double sample_time, int steps);
 
+  /// The number of subsystems.
   int num_axes() const override { return static_cast<int>(C_.rows()); }
+  /// N, the total state dimension (the subsystems' n_i summed).
   int num_states() const { return static_cast<int>(A_.rows()); }
+  /// The coupled state matrix, N×N.
   const Eigen::MatrixXd& A() const { return A_; }
+  /// blockdiag(B_i), N × num_axes().
   const Eigen::MatrixXd& B() const { return B_; }
+  /// blockdiag(C_i), num_axes() × N.
   const Eigen::MatrixXd& C() const { return C_; }
 
   /// position = y_i, velocity = NaN.

@@ -19,8 +19,8 @@ namespace dlc {
 /// no gravity term.
 class PolarRobotDynamics {
  public:
-  using State = Eigen::Vector4d;
-  using Input = Eigen::Vector2d;
+  using State = Eigen::Vector4d;  ///< [r, ṙ, θ, θ̇] (m, m/s, rad, rad/s)
+  using Input = Eigen::Vector2d;  ///< [u0 (N), u1 (N·m)]
   /// The learning input as a function of time (a zero-order hold is a constant one).
   using InputSignal = std::function<Input(double t)>;
 
@@ -30,8 +30,9 @@ class PolarRobotDynamics {
   /// ẋ = f(t, x, u) of the closed loop.
   State Derivative(double t, const State& x, const Input& u) const;
 
-  /// x*(t) and its time derivative.
+  /// x*(t), the desired state at time `t` [s].
   State DesiredState(double t) const;
+  /// ẋ*(t), the time derivative of DesiredState.
   State DesiredStateDerivative(double t) const;
 
   /// u*(t): the learning input that keeps the robot exactly on x*(t) (inverse dynamics, the

@@ -30,6 +30,7 @@ class PolarRobotPlant final : public Plant {
   PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desired, Trajectory theta_desired,
                   double sample_time, int steps);
 
+  /// Two: r (axis 0) and θ (axis 1).
   int num_axes() const override { return 2; }
   /// Axis 0: r [m], ṙ [m/s]; axis 1: θ [rad], θ̇ [rad/s].
   std::vector<JointMeasurement> Measure() const override;
@@ -40,6 +41,7 @@ class PolarRobotPlant final : public Plant {
   /// C·B(0) from the stored first sample, without copying all p of them.
   Eigen::MatrixXd FirstStepInfluence(OutputKind output) const override;
 
+  /// The continuous-time closed loop it simulates.
   const PolarRobotDynamics& dynamics() const { return dynamics_; }
   /// The sampled linearization with its repetitive disturbance w(k).
   const std::vector<AffineLinearMap>& sampled_linearization() const { return sampled_; }
