@@ -14,9 +14,9 @@ namespace dlc {
 
 /// Exit codes of every program.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailed = 1;         // a runtime failure; one line on stderr says why
-inline constexpr int kExitBadUsage = 2;       // bad usage or a bad scenario; one line says why
-inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM ended it first
+inline constexpr int kExitFailed = 1;         ///< a runtime failure; one line on stderr says why
+inline constexpr int kExitBadUsage = 2;       ///< bad usage or a bad scenario; one line says why
+inline constexpr int kExitInterrupted = 130;  ///< SIGINT/SIGTERM ended it first
 
 /// The project's version (CMake's PROJECT_VERSION), e.g. "0.1.0".
 const char* ProjectVersion();
@@ -36,6 +36,7 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* 
 
 /// Validators whose message is short, e.g. "--peer-timeout: must be > 0 (got -1)".
 CLI::Validator PositiveNumber();
+/// Likewise for a number >= 0, e.g. "must be >= 0 (got -1)".
 CLI::Validator NonNegativeNumber();
 /// An integer in [min, max], e.g. "--axes: must be an integer in 1..1000 (got 0)" (not CLI11's
 /// "Value 0 not in range 1 to 1000"); --help shows "(in 1..1000)".

@@ -21,11 +21,11 @@ namespace dlc {
 /// The command-line options common to the run's processes. They must all be given the same
 /// scenario and --set options (dlc launch does so).
 struct ProcessOptions {
-  std::string scenario_path;
-  std::string config_path;             // --config: the process's file of a dlc split
-  std::vector<std::string> overrides;  // --set key=value, in the order given
-  std::string lcm_url;                 // empty: LCM's default (or $LCM_DEFAULT_URL)
-  double peer_timeout_seconds = 10.0;
+  std::string scenario_path;           ///< --scenario: the scenario file (the whole study)
+  std::string config_path;             ///< --config: the process's file of a dlc split
+  std::vector<std::string> overrides;  ///< --set key=value, in the order given
+  std::string lcm_url;                 ///< empty: LCM's default (or $LCM_DEFAULT_URL)
+  double peer_timeout_seconds = 10.0;  ///< --peer-timeout: how long a silent peer is waited for [s]
   /// --session: the run's id. The coordinator uses it; the plant and the agents accept no other.
   /// 0 (the default): the coordinator draws one, the others adopt the first they hear.
   int64_t session = 0;

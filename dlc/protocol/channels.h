@@ -28,9 +28,9 @@ std::string PlantStatusChannel();
 
 /// One channel of a run: its one writer and its readers.
 struct ChannelRoute {
-  std::string channel;
-  Role writer;
-  std::vector<Role> readers;
+  std::string channel;        ///< its name, e.g. "AXIS0_INPUT"
+  Role writer;                ///< the one role that may write it
+  std::vector<Role> readers;  ///< the roles that subscribe to it
 };
 
 /// Every channel of a run with `num_axes` axes, who writes it and who reads it: the table the

@@ -15,16 +15,19 @@ namespace dlc {
 /// gone (or, before any message, that it never started).
 class CoordinatorWatch {
  public:
-  using TimePoint = ProtocolClock::time_point;
-  using Duration = ProtocolClock::duration;
+  using TimePoint = ProtocolClock::time_point;  ///< a moment on the protocol's clock
+  using Duration = ProtocolClock::duration;     ///< a span on the protocol's clock
 
-  /// `channel` is the repetition channel, named in failure messages.
+  /// `channel` is the repetition channel, named in failure messages; silence for `timeout` from
+  /// `now` on means the coordinator is gone.
   CoordinatorWatch(std::string channel, Duration timeout, TimePoint now)
       : channel_(std::move(channel)), timeout_(timeout), heard_(now) {}
 
+  /// True once a session is adopted (Bind, or Admit of the opening message).
   bool bound() const { return bound_; }
   /// True when the run's session was given up front (Pin).
   bool pinned() const { return pinned_ != 0; }
+  /// The adopted session; 0 before bound().
   int64_t session() const { return session_; }
   /// Adopts the run's session. Precondition: !bound().
   void Bind(int64_t session) {

@@ -28,9 +28,11 @@ struct IgnoredMessages {
   /// (sent before the output it claims to answer existed) or forged.
   int64_t unbound = 0;
 
+  /// Every message ignored, whatever the reason.
   int64_t total() const {
     return foreign_session + stale + duplicate + out_of_range + rejected + conflicting + unbound;
   }
+  /// One line: the total, then each reason's count, e.g. "ignored 3 (foreign session 1, ...)".
   std::string ToString() const {
     return "ignored " + std::to_string(total()) + " (foreign session " +
            std::to_string(foreign_session) + ", stale " + std::to_string(stale) +

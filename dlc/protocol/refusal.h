@@ -17,6 +17,7 @@ namespace dlc {
 // checked: with --keys, only the channel's writer can sign one. Every refusal is sent
 // kRefusalCopies times at once (a lost one leaves the peers their timeouts, as before).
 
+/// How many copies of a refusal are sent at once.
 inline constexpr int kRefusalCopies = 3;
 
 /// Agent -> plant: the refusal of `session` (no output answered).
