@@ -14,7 +14,7 @@ std::string ToString(OutputKind kind);
 
 /// One joint's measurement at a sample. velocity is NaN when the plant has no velocity output.
 struct JointMeasurement {
-  double position = 0.0;  ///< the joint's position (the axis's unit)
+  double position = 0.0;  ///< the measured position (y_i for a coupled LTI plant)
   double velocity = 0.0;  ///< its rate of change (unit per second), or NaN
 };
 

@@ -50,8 +50,8 @@ struct CoordinatorConfig {
   /// What the lifted analysis predicts (ForecastLine, ForecastWarning; dlc split computes it,
   /// knowing the plant): printed at start. Empty when not known (--scenario, or not split).
   std::string forecast;
-  /// The forecast's warning (ForecastWarning: learning will diverge, or converge slowly);
-  /// empty when there is none or it is not known.
+  /// The forecast's warning (ForecastWarning: learning will diverge); empty when there is
+  /// none or it is not known.
   std::string forecast_warning;
 
   /// p, the samples of one repetition: duration / sample_time.

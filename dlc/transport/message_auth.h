@@ -46,7 +46,7 @@ struct ChannelKey {
   Kind kind = Kind::kLink;  ///< which tag, and so which of the keys below is used
   LinkKey link{};  ///< kLink: the two roles' shared key
   bool has_secret = false;  ///< kSignature: whether this process holds `secret`
-  SigningSecret secret{};  ///< kSignature: the writer's signing key (zeros unless has_secret)
+  SigningSecret secret{};  ///< kSignature, when has_secret: the writer's signing key
   SigningPublic public_key{};  ///< kSignature: the writer's public key, which checks
 };
 
