@@ -22,7 +22,7 @@ namespace dlc {
 struct RunShape {
   int steps = 0;             ///< p: samples per repetition
   double sample_time = 0.0;  ///< T in seconds
-  ProtocolMode mode = ProtocolMode::kLockstep;
+  ProtocolMode mode = ProtocolMode::kLockstep;  ///< protocol.mode
 };
 
 /// True when START `message` is of a run of shape `ours`: the same p, the same mode and the

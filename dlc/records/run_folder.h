@@ -94,10 +94,12 @@ class RunFolder {
   /// `completed`): what it holds and that --force runs it again.
   std::string CompletedNote(const RunJournal::Completed& completed, int total) const;
 
+  /// The folder (--out), as given.
   const std::string& dir() const { return dir_; }
-  std::string errors_csv() const;
-  std::string history_csv() const;
-  std::string plant_stats_csv() const;
+  std::string errors_csv() const;       ///< the path of the folder's errors.csv
+  std::string history_csv() const;      ///< the path of the folder's history.csv
+  std::string plant_stats_csv() const;  ///< the path of the folder's plant_stats.csv
+  /// The path of the coordinator's journal (RunJournal::kFileName) in the folder.
   std::string journal_path() const;
 
  private:

@@ -18,10 +18,10 @@ namespace dlc {
 /// One sample time of a Result-2 sweep: the coupled learning's convergence figures and how much
 /// the discretization couples the axes' inputs.
 struct SampleTimeSweepRow {
-  double sample_time = 0.0;
-  int steps = 0;
-  double spectral_radius = 0.0;
-  double max_singular_value = 0.0;
+  double sample_time = 0.0;         ///< T [s]
+  int steps = 0;                    ///< p at that T: round(duration / T)
+  double spectral_radius = 0.0;     ///< ρ(E) of the coupled learning
+  double max_singular_value = 0.0;  ///< σ_max(E) of the coupled learning
   double max_coupling_ratio = 0.0;  ///< see MaxCrossAxisCouplingRatio
 };
 
@@ -84,16 +84,16 @@ struct ScenarioAnalysis {
   std::string source;                  ///< the scenario file as given
   std::vector<std::string> overrides;  ///< `--set key=value`, in order
   std::string title;                   ///< the plots' (StudyTitle())
-  PlotFormat plot_format = PlotFormat::kSvg;
-  double sample_time = 0.0;
-  int steps = 0;
-  int repetitions = 0;
-  int num_axes = 0;
-  LearningRule rule = LearningRule::kIntegral;
-  OutputKind output = OutputKind::kPosition;
-  LiftedMethod method = LiftedMethod::kDense;
+  PlotFormat plot_format = PlotFormat::kSvg;  ///< the figures' files (plots.format)
+  double sample_time = 0.0;  ///< T [s]
+  int steps = 0;             ///< p
+  int repetitions = 0;       ///< the scenario's repetitions, as many as predicted_error_norm
+  int num_axes = 0;          ///< m
+  LearningRule rule = LearningRule::kIntegral;  ///< learning.rule
+  OutputKind output = OutputKind::kPosition;    ///< learning.output
+  LiftedMethod method = LiftedMethod::kDense;   ///< the lifted analysis used
   std::vector<double> input_influence;  ///< C_iB_i per axis, as resolved
-  LiftedAnalysis lifted;
+  LiftedAnalysis lifted;  ///< the lifted analysis (P, L, E empty from kMatrixFree)
   std::vector<double> predicted_error_norm;  ///< PredictedTransient()
 
   /// The rest only for a plant sampled from a continuous one (PlantType::sampled_continuous).
