@@ -34,8 +34,9 @@ namespace dlc {
 /// axis_agent claims its part of the folder first (FolderLock on axis<i>.lock).
 class AgentStore {
  public:
+  /// What the plant measured in the repetition being finished (lock-step).
   struct Outputs {
-    int rep = 0;
+    int rep = 0;  ///< the repetition, from 1
     Eigen::VectorXd y;  ///< y(k), k = 0..p
   };
 
@@ -45,14 +46,14 @@ class AgentStore {
 
   /// A slot file passed over on load, and what is wrong with it; path empty: none.
   struct DamagedSlot {
-    std::string path;
-    std::string problem;
+    std::string path;     ///< the slot file
+    std::string problem;  ///< what is wrong with it
   };
 
   /// What the agent has learned: its memory after repetition j and j's report.
   struct Learned {
-    AxisMemory memory;
-    AxisRepetitionReport report;
+    AxisMemory memory;           ///< after repetition j
+    AxisRepetitionReport report;  ///< repetition j's report
   };
 
   /// Nothing when the agent has learned nothing yet (no file). Load and Save are const: they
@@ -63,9 +64,12 @@ class AgentStore {
   /// Precondition: learned.report.rep == learned.memory.completed_repetitions (checked:
   /// std::invalid_argument).
   void SaveLearned(const Learned& learned) const;
+  /// The outputs last saved; nothing when none were (no file). Throws like LoadLearned().
   std::optional<Outputs> LoadOutputs() const;
+  /// Saves `outputs` durably before returning.
   void SaveOutputs(const Outputs& outputs) const;
 
+  /// The --memory folder.
   const std::string& dir() const { return dir_; }
 
  private:

@@ -18,12 +18,12 @@ namespace dlc {
 /// it has no other axis's link keys and cannot sign a START, END or STOP.
 struct KeyFile {
   std::int64_t key_set = 0;  ///< non-zero, the same in every file of one set
-  Role role = Role::Plant();
-  int num_axes = 0;
+  Role role = Role::Plant();  ///< whose file it is
+  int num_axes = 0;  ///< the axes of the run the set was made for
   std::map<Role, LinkKey> links;  ///< by peer
-  SigningPublic coordinator_public{};
+  SigningPublic coordinator_public{};  ///< checks DLC_REPETITION; in every file
   bool has_coordinator_secret = false;  ///< the coordinator's file only
-  SigningSecret coordinator_secret{};
+  SigningSecret coordinator_secret{};  ///< signs DLC_REPETITION; when has_coordinator_secret
 };
 
 /// A new key set for a run of `num_axes` axes: one file's content per role (coordinator,

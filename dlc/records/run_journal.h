@@ -37,7 +37,8 @@ inline constexpr char kRunCompletedFileName[] = "coordinator.completed";
 /// not be.
 class RunJournal {
  public:
-  using Run = RunSpec;
+  using Run = RunSpec;  ///< the run a journal records
+  /// Reports by repetition, then by axis: [rep-1][axis].
   using Repetitions = std::vector<std::vector<AxisRepetitionReport>>;
 
   /// The journal's name in the coordinator's --out folder.
@@ -59,14 +60,14 @@ class RunJournal {
   Repetitions TakeRecorded() { return std::move(recorded_); }
   /// How many repetitions are recorded: those found when opened and those appended since.
   int size() const { return size_; }
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return path_; }  ///< the journal file
 
   /// Appends one repetition's reports, durably. Precondition: reports.size() == num_axes, by
   /// axis, all of repetition size() + 1 (std::invalid_argument otherwise, nothing written).
   void Append(const std::vector<AxisRepetitionReport>& reports);
 
   /// The run has ended on its own terms (all repetitions, the tolerance or a limit) with
-  /// `exit_code` and its results are written: records so in <folder>/coordinator.completed
+  /// `exit_code` and its results are written: records so in `<folder>/coordinator.completed`
   /// (the run's block and a block "completed <repetitions> exit <code>", written atomically),
   /// then deletes the journal (Remove()). A coordinator started again on the folder finds the
   /// record (FindCompleted()) and leaves the results alone instead of running again.

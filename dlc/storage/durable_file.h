@@ -19,10 +19,11 @@ namespace dlc {
 /// parts are kept, so that a caller can say more (e.g. which file it was and how to fix it).
 class DurableFileError : public std::runtime_error {
  public:
+  /// The error of `path`: `problem` says what is wrong, e.g. "cannot rename: No space left".
   DurableFileError(const std::string& path, const std::string& problem)
       : std::runtime_error(path + ": " + problem), path_(path), problem_(problem) {}
-  const std::string& path() const { return path_; }
-  const std::string& problem() const { return problem_; }
+  const std::string& path() const { return path_; }        ///< the file
+  const std::string& problem() const { return problem_; }  ///< what is wrong with it
 
  private:
   std::string path_;
@@ -37,6 +38,7 @@ struct SyncCalls {
   std::function<int(int fd)> data;    ///< a file's bytes and size (not its times): fdatasync(2)
   std::function<int(int fd)> folder;  ///< a folder's entries (a rename, a new file): fsync(2)
 };
+/// The system's calls: fsync, fdatasync and fsync.
 const SyncCalls& SystemSyncCalls();
 
 /// Writes `content` to `path` atomically: a unique temporary file beside the target, every byte

@@ -44,6 +44,7 @@ class FolderLock {
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
+  /// Takes over `other`'s claim; `other` then holds none.
   FolderLock(FolderLock&& other) noexcept;
   FolderLock& operator=(FolderLock&& other) = delete;
 
@@ -52,8 +53,9 @@ class FolderLock {
   /// Set it just around starting the one program that is to share it.
   void HandDown(bool inherited);
 
+  /// The folder claimed (whole or in part).
   const std::string& dir() const { return dir_; }
-  /// What is locked: the folder, or its lock file <dir>/<name>.
+  /// What is locked: the folder, or its lock file `<dir>/<name>`.
   const std::string& path() const { return path_; }
   /// True when this lock was handed down by the process that started this one.
   bool inherited() const { return inherited_; }

@@ -24,7 +24,7 @@ namespace dlc {
 ///
 /// Each slot is text, in the layout of every other durable file (WithChecksum()):
 ///   dlc-slot 1
-///   sequence <n>          1 for the first record, one more for each later write
+///   sequence N            1 for the first record, one more for each later write
 ///   <the record's bytes>  as given to Write()
 ///   checksum <16 hex>     FNV-1a 64 of every byte above
 ///   end
@@ -34,22 +34,23 @@ namespace dlc {
 /// its newest record overwritten.
 class SlottedFile {
  public:
+  /// One record as Load() found it.
   struct Record {
-    std::uint64_t sequence = 0;
+    std::uint64_t sequence = 0;  ///< its write's number: 1 for the first
     std::string body;  ///< the bytes given to Write()
     std::string path;  ///< the slot it was read from
     /// The other slot when it exists but is damaged (torn by a crash or a full disk mid-write,
     /// or corrupt), and what is wrong with it: it may have held a newer record. Empty otherwise.
     std::string passed_over;
-    std::string passed_over_problem;
+    std::string passed_over_problem;  ///< what is wrong with `passed_over`
   };
 
   /// `path` names the record; its slots are `path` + ".a" and ".b". Nothing is read yet.
   explicit SlottedFile(std::string path, SyncCalls syncs = SystemSyncCalls());
   SlottedFile(const SlottedFile&) = delete;  // two writers of one record: see above
   SlottedFile& operator=(const SlottedFile&) = delete;
-  SlottedFile(SlottedFile&&) = default;
-  SlottedFile& operator=(SlottedFile&&) = default;
+  SlottedFile(SlottedFile&&) = default;  ///< the moved-from object must not be used
+  SlottedFile& operator=(SlottedFile&&) = default;  ///< likewise
 
   /// The newest complete record; nullopt when neither slot exists. A damaged slot (torn,
   /// truncated, corrupt, not a slot) is passed over when the other is complete, and named in
@@ -64,7 +65,9 @@ class SlottedFile {
   /// complete record is then still the one before.
   void Write(std::string_view body);
 
+  /// The record's name; the slots are beside it.
   const std::string& path() const { return path_; }
+  /// The two slot files: path() + ".a" and ".b".
   const std::array<std::string, 2>& slot_paths() const { return slot_paths_; }
 
  private:
