@@ -27,6 +27,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # message authentication
 find_program(LCM_GEN lcm-gen REQUIRED)
+include(cmake/dlc_mujoco.cmake)  # MuJoCo::mujoco, for plant.type: mujoco
+if(NOT TARGET MuJoCo::mujoco)
+  message(FATAL_ERROR "MuJoCo not found (mujoco/mujoco.h, libmujoco.so): apt-get install "
+                      "libmujoco-dev (scripts/install_deps installs it)")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(DLC_FUZZ)

@@ -69,7 +69,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/dlc/ DESTINATION ${CMAKE_INSTALL_INCLUDE
         FILES_MATCHING PATTERN "*.h")
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dlc/scenarios
-        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")
+        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv" PATTERN "*.xml")  # .xml: MuJoCo models
 install(FILES ${PROJECT_SOURCE_DIR}/docs/paper-spec.md ${PROJECT_SOURCE_DIR}/README.md
               ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
@@ -92,6 +92,7 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/dlcConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/dlcConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/dlcConfig.cmake ${PROJECT_BINARY_DIR}/dlcConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/dlc_mujoco.cmake
         DESTINATION ${DLC_INSTALL_CMAKEDIR})
 
 # --- CPack: one Debian package, dlc --------------------------------------------------------------
@@ -122,7 +123,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 # (GLIBC_2.34 and GLIBCXX_3.4.29 are the newest symbol versions they use: objdump -T.)
 set(dlc_deb_depends "libc6 (>= 2.34)" "libstdc++6 (>= 11)" "libgcc-s1 (>= 3.0)" "liblcm1 (>= 1.3.1)"
-                    "libyaml-cpp0.7 (>= 0.7.0)" "libsodium23 (>= 1.0.18)")
+                    "libyaml-cpp0.7 (>= 0.7.0)" "libsodium23 (>= 1.0.18)"
+                    "libmujoco2.2.2 (>= 2.2.2)")  # plant.type: mujoco
 if(TARGET nfqueue_delay)
   list(APPEND dlc_deb_depends "libnetfilter-queue1 (>= 1.0)")
 endif()
@@ -130,5 +132,5 @@ list(JOIN dlc_deb_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
 # lcm-logger, for dlc launch --lcm-log; rsvg-convert, for plots.format: png.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "liblcm-bin, librsvg2-bin")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "liblcm-dev, libglib2.0-dev, libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, libcli11-dev, libsodium-dev, pkg-config, liblcm-java")
+    "liblcm-dev, libglib2.0-dev, libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, libcli11-dev, libsodium-dev, libmujoco-dev, pkg-config, liblcm-java")
 include(CPack)

@@ -2,12 +2,16 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dlc/scenario/plant_types/coupled_lti_type.h"
 #include "dlc/scenario/plant_types.h"
+#include "dlc/scenario/plant_types/mujoco_type.h"
 #include "dlc/scenario/plant_types/polar_robot_type.h"
 #include "dlc/scenario/yaml_view.h"
 #include "dlc/plants/coupled_lti/coupled_lti_plant.h"
+#include "dlc/plants/mujoco/mujoco_plant.h"
 #include "dlc/plants/polar_robot/polar_robot_plant.h"
 
 namespace dlc {
@@ -39,12 +43,27 @@ std::unique_ptr<Plant> MakePolarRobotPlant(const Scenario& scenario) {
                                            scenario.steps());
 }
 
+std::unique_ptr<Plant> MakeMujocoPlant(const Scenario& scenario) {
+  // LoadScenario has checked one axis per joint; each axis's trajectory is its servo's reference.
+  std::vector<Trajectory> references;
+  for (const AxisSpec& axis : scenario.axes) references.push_back(axis.trajectory);
+  try {
+    return std::make_unique<MujocoPlant>(scenario.plant.mujoco, std::move(references),
+                                         scenario.sample_time, scenario.steps());
+  } catch (const ScenarioError& e) {
+    // The model's problems are the scenario's: name its file as LoadScenario's errors do.
+    if (scenario.source.empty()) throw;
+    throw ScenarioError(scenario.source + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 const PlantFactories& BuiltinPlantFactories() {
   static const PlantFactories factories = {
       {CoupledLtiType().name, MakeCoupledLtiPlant},
       {PolarRobotType().name, MakePolarRobotPlant},
+      {MujocoType().name, MakeMujocoPlant},
   };
   return factories;
 }

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "dlc/scenario/plant_types/coupled_lti_type.h"
+#include "dlc/scenario/plant_types/mujoco_type.h"
 #include "dlc/scenario/plant_types/polar_robot_type.h"
 
 namespace dlc {
@@ -10,7 +11,8 @@ namespace dlc {
 const std::vector<PlantTypeDescriptor>& PlantTypes() {
   // A new plant type is one line here, one PlantSpec::Type, and one factory in
   // dlc/plants/plant_registry.cc (plant_registry_test fails until it exists).
-  static const std::vector<PlantTypeDescriptor> types = {CoupledLtiType(), PolarRobotType()};
+  static const std::vector<PlantTypeDescriptor> types = {CoupledLtiType(), PolarRobotType(),
+                                                            MujocoType()};
   return types;
 }
 

@@ -64,13 +64,34 @@ struct PolarRobotSpec {
   double integration_tolerance = 1e-11;  ///< relative and absolute, adaptive integrator
 };
 
+/// A plant given by a model file stepped with MuJoCo (plant.type: mujoco): one hinge or slide
+/// joint per axis, each with a PD servo tracking its axis's trajectory, the learning input added
+/// to the servo's generalized force (as in Example 2). dlc/plants/mujoco/mujoco_plant.h steps it.
+struct MujocoSpec {
+  std::string model;       ///< plant.model as written (MJCF or URDF, relative to the scenario)
+  std::string model_path;  ///< the file it names: relative to the scenario file's folder
+  std::vector<std::string> joints;  ///< plant.joints: the joint of each axis, in axis order
+  /// @{
+  /// plant.kp, plant.kd: each joint's servo gains, force = -kp (q - q*) - kd (q̇ - q̇*) + u, in
+  /// the joint's units (N/m and N s/m for a slide, N m/rad and N m s/rad for a hinge).
+  std::vector<double> kp, kd;
+  /// @}
+  /// The initial state of every repetition: the model keyframe of this name (plant.keyframe),
+  /// or the whole qpos and qvel (plant.qpos, plant.qvel, the model's nq and nv values); when
+  /// none is given, the model's qpos0 at rest with each axis's joint at its trajectory's
+  /// position and velocity at t = 0 (as polar_robot starts).
+  std::string keyframe;
+  std::vector<double> qpos, qvel;  ///< empty when not given
+};
+
 /// The plant of a scenario (plant.*): its type and that type's parameters.
 struct PlantSpec {
-  /// plant.type: `coupled_lti` or `polar_robot`.
-  enum class Type { kCoupledLti, kPolarRobot };
-  Type type = Type::kCoupledLti;  ///< which of `lti` and `robot` holds the parameters
+  /// plant.type: `coupled_lti`, `polar_robot` or `mujoco`.
+  enum class Type { kCoupledLti, kPolarRobot, kMujoco };
+  Type type = Type::kCoupledLti;  ///< which of `lti`, `robot` and `mujoco` holds the parameters
   CoupledLtiSpec lti;    ///< when type == kCoupledLti
   PolarRobotSpec robot;  ///< when type == kPolarRobot
+  MujocoSpec mujoco;     ///< when type == kMujoco
 };
 
 /// What one axis knows: its desired trajectory and its own learning parameters.

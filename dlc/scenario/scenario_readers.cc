@@ -16,12 +16,13 @@ const std::vector<std::string> kInitialInputs = {"zero", "desired"};
 const std::vector<std::string> kOutputs = {"position", "velocity"};
 const std::vector<std::string> kShapes = {"s1", "s2"};
 
-std::string Directory(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
-
 }  // namespace
+
+std::string BesideScenario(const std::string& scenario_path, const std::string& file) {
+  if (!file.empty() && file.front() == '/') return file;
+  const size_t slash = scenario_path.find_last_of('/');
+  return (slash == std::string::npos ? std::string() : scenario_path.substr(0, slash + 1)) + file;
+}
 
 std::string ReadAxisLabelText(const MapView& map, const std::string& key, bool is_unit,
                               const std::string& fallback) {
@@ -62,8 +63,7 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path,
                       "applies to trajectory shapes only; put it into the CSV values instead");
       }
     }
-    std::string csv = axis.String("trajectory_csv", "");
-    if (csv.empty() || csv.front() != '/') csv = Directory(scenario_path) + csv;
+    const std::string csv = BesideScenario(scenario_path, axis.String("trajectory_csv", ""));
     try {
       spec.trajectory = Trajectory::FromCsv(csv);
     } catch (const std::exception& e) {

@@ -51,6 +51,9 @@ void ReadSampling(const MapView& top, double& sample_time, double& duration);
 /// repetitions (>= 1), the sampling (ReadSampling) and tolerance (>= 0).
 void ReadRunKeys(const MapView& top, int& repetitions, double& sample_time, double& duration,
                  double& tolerance);
+/// The file a scenario at `scenario_path` names `file`: `file` itself when absolute, else
+/// relative to the scenario's folder (trajectory_csv, plant.model).
+std::string BesideScenario(const std::string& scenario_path, const std::string& file);
 /// The file name without folder and extension: a study's default name.
 std::string Stem(const std::string& path);
 /// Loads `path` as YAML and checks it is a map; `kind` ("scenario", "configuration") and

@@ -387,6 +387,52 @@ TEST(DlcCliTest, ALearningRunningAwayStopsAtItsLimitWithExit1KeepingTheRepetitio
   EXPECT_FALSE(fs::exists(out / "error_per_repetition.svg")) << "a stopped run is not plotted";
 }
 
+// The max|e| of each axis in repetition `rep` of a run's errors.csv.
+std::vector<double> MaxErrorsOf(const fs::path& errors_csv, const std::string& rep) {
+  std::vector<double> max_errors;
+  for (const std::string& line : Lines(errors_csv)) {
+    const std::vector<std::string> fields = dlc::test::Fields(line);
+    if (fields.size() >= 3 && fields[0] == rep) max_errors.push_back(std::stod(fields[2]));
+  }
+  return max_errors;
+}
+
+// Example 2 with the robot as a MuJoCo model converges as the built-in plant does: the final
+// errors agree with example2.yaml's to 5e-6 (measured: the plants agree to 7e-11, the gains
+// from C·B(0) by finite differences to 7e-7).
+TEST(DlcCliTest, SimulateOfTheMujocoPolarRobotConvergesAsExample2Does) {
+  const FreshDir dir("mujoco_simulate");
+  const Outcome run = RunDlc({"simulate", std::string(DLC_SOURCE_DIR) +
+                                              "/scenarios/mujoco_polar_robot.yaml",
+                              "--out", (dir / "mujoco").string()},
+                             dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  const Outcome builtin = RunDlc({"simulate", kExample2, "--out", (dir / "builtin").string()}, dir);
+  ASSERT_EQ(builtin.exit_code, 0);
+  const std::vector<double> first = MaxErrorsOf(dir / "mujoco" / "errors.csv", "1");
+  const std::vector<double> last = MaxErrorsOf(dir / "mujoco" / "errors.csv", "51");
+  const std::vector<double> want = MaxErrorsOf(dir / "builtin" / "errors.csv", "51");
+  ASSERT_EQ(first.size(), 2u);
+  ASSERT_EQ(last.size(), 2u);
+  ASSERT_EQ(want.size(), 2u);
+  for (size_t axis = 0; axis < 2; ++axis) {
+    EXPECT_LT(last[axis], 0.01 * first[axis]) << "axis " << axis;  // learned: 0.23 -> 2e-4 m
+    EXPECT_NEAR(last[axis], want[axis], 5e-6 * want[axis]) << "axis " << axis;
+  }
+}
+
+TEST(DlcCliTest, AMissingMujocoModelIsExit2WithOneLineNamingIt) {
+  const FreshDir dir("mujoco_missing_model");
+  const Outcome run = RunDlc({"simulate", std::string(DLC_SOURCE_DIR) +
+                                              "/scenarios/mujoco_polar_robot.yaml",
+                              "--set", "plant.model=nowhere.xml", "--out", (dir / "out").string()},
+                             dir);
+  ExpectOneLineError(run, 2, "plant.model: MuJoCo cannot load ");
+  ASSERT_EQ(run.err.size(), 1u);
+  EXPECT_NE(run.err.front().find("scenarios/nowhere.xml"), std::string::npos) << run.err.front();
+  EXPECT_NE(run.err.front().find("XML_ERROR_FILE_NOT_FOUND"), std::string::npos);  // MuJoCo's
+}
+
 TEST(DlcCliTest, MissingOutIsAUsageError) {
   const FreshDir dir("missing_out");
   ExpectOneLineError(RunDlc({"simulate", kExample1}, dir), 2, "--out");

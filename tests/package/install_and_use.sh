@@ -60,10 +60,12 @@ if [ -f "$bin/lcmtypes.jar" ]; then
   cmp -s "$bin/lcmtypes.jar" "$prefix/share/java/dlc-lcmtypes.jar" ||
     fail "share/java/dlc-lcmtypes.jar missing or different from build/lcmtypes.jar"
 fi
-for scenario in "$src"/scenarios/*; do
-  cmp -s "$scenario" "$prefix/share/dlc/scenarios/$(basename "$scenario")" ||
-    fail "share/dlc/scenarios/$(basename "$scenario") missing or different"
-done
+# Every file under scenarios/, the model files of scenarios/models/ included.
+while IFS= read -r scenario; do
+  relative=${scenario#"$src"/scenarios/}
+  cmp -s "$scenario" "$prefix/share/dlc/scenarios/$relative" ||
+    fail "share/dlc/scenarios/$relative missing or different"
+done < <(find "$src/scenarios" -type f)
 for doc in docs/paper-spec.md LICENSE CITATION.cff; do
   cmp -s "$src/$doc" "$prefix/share/doc/dlc/$(basename "$doc")" ||
     fail "share/doc/dlc/$(basename "$doc") missing or different"

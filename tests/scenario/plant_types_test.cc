@@ -44,7 +44,7 @@ TEST(PlantTypesTest, EveryTypeIsFoundByItsNameAndByItsSpec) {
     ASSERT_NE(type.num_axes, nullptr);
     ASSERT_NE(type.describe_axes, nullptr);
   }
-  EXPECT_EQ(PlantTypeNames(), (std::vector<std::string>{"coupled_lti", "polar_robot"}));
+  EXPECT_EQ(PlantTypeNames(), (std::vector<std::string>{"coupled_lti", "polar_robot", "mujoco"}));
   EXPECT_EQ(FindPlantType("scara"), nullptr);
 }
 
@@ -97,7 +97,7 @@ TEST(PlantTypesTest, VelocityOutputOnlyForTypesThatMeasureIt) {
   for (const PlantTypeDescriptor& type : PlantTypes()) {
     if (type.has_velocity) with_velocity.push_back(type.name);
   }
-  EXPECT_EQ(with_velocity, (std::vector<std::string>{"polar_robot"}));
+  EXPECT_EQ(with_velocity, (std::vector<std::string>{"polar_robot", "mujoco"}));
   for (const std::string& path : {kExample1, kExample2, kChain}) {
     const PlantTypeDescriptor& type = PlantTypeOf(LoadScenario(path).plant);
     if (type.has_velocity) {
@@ -106,7 +106,7 @@ TEST(PlantTypesTest, VelocityOutputOnlyForTypesThatMeasureIt) {
     } else {
       const std::string error = ErrorOf(path, {"learning.output=velocity"});
       EXPECT_NE(error.find("learning.output: velocity needs a plant that measures velocities "
-                           "(polar_robot); the " + type.name + " plant has position outputs only"),
+                           "(polar_robot, mujoco); the " + type.name + " plant has position outputs only"),
                 std::string::npos)
           << error;
     }
