@@ -106,26 +106,24 @@ TEST(MujocoPlantTest, TheMjcfPolarRobotAgreesWithTheBuiltInPlant) {
 
 // The linearization by finite differences of MuJoCo samples along x*(t), u*(t) against the
 // built-in plant's exact discretization of its analytic linearization (PolarRobotDynamics::
-// Linearization), sample by sample. MuJoCo's tangent state is [θ, r, θ̇, ṙ] (the model's
-// joint order), the built-in's [r, ṙ, θ, θ̇]: x_builtin = P z. Measured: max over k of
+// Linearization), sample by sample, in the same state [r, ṙ, θ, θ̇] (the axes' joints grouped
+// in axis order, whatever the model's joint order, here θ then r). Measured: max over k of
 // |A_mujoco(k) − A(k)| / |A(k)| is 6e-9, of B 2e-7, C·B(0) agrees to 7e-7 (the finite
 // differences' steps of 1e-6 and the rounding they amplify).
 TEST(MujocoPlantTest, TheLinearizationAgreesWithTheBuiltInOne) {
   const std::unique_ptr<Plant> mujoco = MakePlant(LoadScenario(kMujocoRobot));
   const std::unique_ptr<Plant> builtin = MakePlant(LoadScenario(kBuiltinRobot));
-  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
-  P(0, 1) = P(1, 3) = P(2, 0) = P(3, 2) = 1.0;  // r ← z1, ṙ ← z3, θ ← z0, θ̇ ← z2
   for (OutputKind output : {OutputKind::kPosition, OutputKind::kVelocity}) {
     const SampledLinearModel got = mujoco->Linearize(output);
     const SampledLinearModel want = builtin->Linearize(output);
     ASSERT_EQ(got.steps(), want.steps());
     ASSERT_EQ(got.num_states(), 4);
-    EXPECT_TRUE((got.C * P.transpose()).isApprox(want.C, 0.0)) << got.C;
+    EXPECT_EQ(got.C, want.C);
     double a_relative = 0, b_relative = 0;
     for (int k = 0; k < got.steps(); ++k) {
-      a_relative = std::max(a_relative, (P * got.A[k] * P.transpose() - want.A[k]).norm() /
+      a_relative = std::max(a_relative, (got.A[k] - want.A[k]).norm() /
                                             want.A[k].norm());
-      b_relative = std::max(b_relative, (P * got.B[k] - want.B[k]).norm() / want.B[k].norm());
+      b_relative = std::max(b_relative, (got.B[k] - want.B[k]).norm() / want.B[k].norm());
     }
     const Eigen::MatrixXd first = mujoco->FirstStepInfluence(output);
     const Eigen::MatrixXd first_want = builtin->FirstStepInfluence(output);

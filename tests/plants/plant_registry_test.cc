@@ -53,6 +53,7 @@ TEST(PlantRegistryTest, EachModelOffersWhatItsDescriptorSays) {
       {kChain, {}},
       {kExample2, {"plant.model=nonlinear"}},
       {kExample2, {"plant.model=linearized"}},
+      {std::string(DLC_SOURCE_DIR) + "/scenarios/mujoco_polar_robot.yaml", {}},
   };
   for (const auto& [path, overrides] : cases) {
     SCOPED_TRACE(path + (overrides.empty() ? "" : " " + overrides[0]));

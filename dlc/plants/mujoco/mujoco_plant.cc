@@ -166,6 +166,21 @@ MujocoPlant::MujocoPlant(const MujocoSpec& spec, std::vector<Trajectory> referen
                        spec.kd[i]});
   }
 
+  // The linearization's states: each axis's joint position and velocity, in axis order (as
+  // the built-in plants group them), then the other degrees of freedom's, then activations.
+  std::vector<bool> is_axis(m->nv, false);
+  for (const Joint& joint : joints_) {
+    state_order_.push_back(joint.dof_address);
+    state_order_.push_back(m->nv + joint.dof_address);
+    is_axis[joint.dof_address] = true;
+  }
+  for (int dof = 0; dof < m->nv; ++dof) {
+    if (is_axis[dof]) continue;
+    state_order_.push_back(dof);
+    state_order_.push_back(m->nv + dof);
+  }
+  for (int a = 0; a < m->na; ++a) state_order_.push_back(2 * m->nv + a);
+
   initial_.reset(mj_makeData(m));
   data_.reset(mj_makeData(m));
   mjData* d = initial_.get();
@@ -307,27 +322,36 @@ void MujocoPlant::LinearizeSample(int k, bool with_a, Eigen::MatrixXd* A,
     return Eigen::VectorXd(column / (2.0 * step));
   };
 
+  // The columns in MuJoCo's tangent order, then each matrix in the plant's (state_order_).
   const Eigen::VectorXd no_input = Eigen::VectorXd::Zero(num_axes());
   if (with_a) {
-    A->resize(n, n);
+    Eigen::MatrixXd tangent(n, n);
     for (int j = 0; j < n; ++j) {
       const Eigen::VectorXd dz = Eigen::VectorXd::Unit(n, j) * kStateStep;
-      A->col(j) = central(run_sample(dz, no_input), run_sample(-dz, no_input), kStateStep);
+      tangent.col(j) = central(run_sample(dz, no_input), run_sample(-dz, no_input), kStateStep);
+    }
+    A->resize(n, n);
+    for (int row = 0; row < n; ++row) {
+      for (int col = 0; col < n; ++col) (*A)(row, col) = tangent(state_order_[row], state_order_[col]);
     }
   }
-  B->resize(n, num_axes());
+  Eigen::MatrixXd tangent(n, num_axes());
   const Eigen::VectorXd no_move = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < num_axes(); ++i) {
-    const double step = kRelativeInputStep * std::max(1.0, std::abs(base->qfrc_inverse[joints_[i].dof_address]));
+    const double step =
+        kRelativeInputStep * std::max(1.0, std::abs(base->qfrc_inverse[joints_[i].dof_address]));
     const Eigen::VectorXd du = Eigen::VectorXd::Unit(num_axes(), i) * step;
-    B->col(i) = central(run_sample(no_move, du), run_sample(no_move, -du), step);
+    tangent.col(i) = central(run_sample(no_move, du), run_sample(no_move, -du), step);
   }
+  B->resize(n, num_axes());
+  for (int row = 0; row < n; ++row) B->row(row) = tangent.row(state_order_[row]);
 }
 
 Eigen::MatrixXd MujocoPlant::OutputMatrix(OutputKind output) const {
-  const int offset = output == OutputKind::kPosition ? 0 : model_->nv;
+  // Axis i's position and velocity are states 2i and 2i + 1 (state_order_).
+  const int offset = output == OutputKind::kPosition ? 0 : 1;
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(num_axes(), tangent_size());
-  for (int i = 0; i < num_axes(); ++i) C(i, offset + joints_[i].dof_address) = 1.0;
+  for (int i = 0; i < num_axes(); ++i) C(i, 2 * i + offset) = 1.0;
   return C;
 }
 

@@ -52,8 +52,10 @@ class MujocoPlant final : public Plant {
   /// The sampled linearization along the trajectories x*(t), u*(t) (u*: what keeps the joints
   /// on them, by mj_inverse; the model's other degrees of freedom at their initial values):
   /// central finite differences of one sample (all its substeps), from x*(kT) with u*(t)
-  /// applied over the sample and the perturbation held, in MuJoCo's tangent state
-  /// [dq (nv), q̇ (nv), act (na)]. 2·(2nv + na + axes) sample runs per sample.
+  /// applied over the sample and the perturbation held; 2·(2nv + na + axes) sample runs per
+  /// sample. The state is [q_0, q̇_0, q_1, q̇_1, ...] of the axes' joints in axis order (as
+  /// the built-in plants group them), then the other degrees of freedom's [q, q̇] (in MuJoCo's
+  /// tangent space), then the actuator activations.
   SampledLinearModel Linearize(OutputKind output) const override;
   /// C·B(0) from the first sample alone.
   Eigen::MatrixXd FirstStepInfluence(OutputKind output) const override;
@@ -94,6 +96,7 @@ class MujocoPlant final : public Plant {
   std::unique_ptr<mjData_, void (*)(mjData_*)> initial_;  // every repetition's start
   std::unique_ptr<mjData_, void (*)(mjData_*)> data_;     // the running repetition
   std::vector<Joint> joints_;
+  std::vector<int> state_order_;  // the tangent index ([dq, q̇, act]) of each linearized state
   std::vector<Trajectory> references_;
   int substeps_;
 };
