@@ -5,7 +5,7 @@
 // learning law, its own C_i B_i: the file `dlc split` writes for it, AxisConfig) and subscribes
 // to exactly AXIS<I>_OUTPUT and DLC_REPETITION.
 // With --memory it saves what it learned after every repetition and resumes from it when
-// started again (see agent_endpoint.h for the protocol).
+// started again (its state machine: docs/architecture.md#the-agents-state-machine).
 #include <chrono>
 #include <iostream>
 #include <memory>

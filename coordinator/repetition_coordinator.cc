@@ -52,9 +52,37 @@ RepetitionCoordinator::RepetitionCoordinator(
   if (done_.empty()) {
     Enter(run_.repetitions >= 1 ? Phase::kStarting : Phase::kStopping, now);
   } else {
+    // Resumed: where the first coordinator was once the last recorded repetition was in.
     rep_ = static_cast<int>(done_.size());
+    phase_ = Phase::kEnding;
     Advance(now);
   }
+}
+
+bool RepetitionCoordinator::MayMove(Phase from, Phase to) {
+  switch (from) {
+    case Phase::kStarting:
+      return to == Phase::kRunning || to == Phase::kFailed;
+    case Phase::kRunning:
+      return to == Phase::kEnding || to == Phase::kFailed;
+    case Phase::kEnding:
+      return to == Phase::kStarting || to == Phase::kStopping || to == Phase::kFailed;
+    case Phase::kStopping:
+      return to == Phase::kFinished || to == Phase::kFailed;
+    case Phase::kFinished:
+    case Phase::kFailed:
+      return false;
+  }
+  return false;
+}
+
+void RepetitionCoordinator::TransitionTo(Phase phase, TimePoint now) {
+  if (!MayMove(phase_, phase)) {
+    throw std::logic_error("RepetitionCoordinator: no transition from phase " +
+                           std::to_string(static_cast<int>(phase_)) + " to " +
+                           std::to_string(static_cast<int>(phase)));
+  }
+  Enter(phase, now);
 }
 
 void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoint now) {
@@ -68,7 +96,8 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
            " and quit: its file is of another split (its p, T or protocol.mode differ from this "
            "coordinator's p = " + std::to_string(run_.steps) + ", T = " +
            FormatShortest(run_.sample_time) + " s, " + ToString(run_.mode) +
-           "): give every process the files of one dlc split");
+           "): give every process the files of one dlc split",
+           now);
     return;
   }
   if (message.rep != rep_) {
@@ -89,8 +118,8 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
       return;
     }
   }
-  if (phase_ == Phase::kStarting && (running || done)) Enter(Phase::kRunning, now);
-  if (phase_ == Phase::kRunning && done) Enter(Phase::kEnding, now);
+  if (phase_ == Phase::kStarting && (running || done)) TransitionTo(Phase::kRunning, now);
+  if (phase_ == Phase::kRunning && done) TransitionTo(Phase::kEnding, now);
 }
 
 void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, TimePoint now) {
@@ -101,7 +130,7 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
   }
   if (IsRefusal(message)) {
     if (axis >= 0 && axis < run_.num_axes && message.axis == axis) {
-      Refuse(DescribeAgentRefusal(axis, message.rep, rep_));
+      Refuse(DescribeAgentRefusal(axis, message.rep, rep_), now);
     } else {
       ++ignored_.out_of_range;
     }
@@ -131,7 +160,7 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     // better, so the run stops now (STOP as usual), the repetitions before it kept.
     stopped_by_ = "coordinator: stopped at " + beyond + " (the report of axis_agent " +
                   std::to_string(axis) + " on " + AxisReportChannel(axis) + " carries it)";
-    Enter(Phase::kStopping, now);
+    TransitionTo(Phase::kStopping, now);
     return;
   }
   std::optional<AxisRepetitionReport> checked = Checked(std::move(report));
@@ -181,12 +210,12 @@ void RepetitionCoordinator::Advance(TimePoint now) {
   if (!beyond.empty()) {
     // Stopped like a finished run, so that every process exits; failed once STOP is out.
     stopped_by_ = "coordinator: stopped at " + beyond;
-    Enter(Phase::kStopping, now);
+    TransitionTo(Phase::kStopping, now);
   } else if (rep_ >= run_.repetitions || converged) {
-    Enter(Phase::kStopping, now);
+    TransitionTo(Phase::kStopping, now);
   } else {
     ++rep_;
-    Enter(Phase::kStarting, now);
+    TransitionTo(Phase::kStarting, now);
   }
 }
 
@@ -219,7 +248,8 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
       if (now - plant_heard_ >= options_.peer_timeout) {
         Fail("no reply on " + PlantStatusChannel() + " to START(" + std::to_string(rep_) +
              ") for " + FormatSeconds(options_.peer_timeout) + ": is plant_server running (same " +
-             "scenario, same --lcm-url)?");
+             "scenario, same --lcm-url)?",
+             now);
         return;
       }
       Publish(repetition_t::START);
@@ -233,7 +263,8 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
                     ? ": refused " + std::to_string(unlike_plant_[i]) +
                           " whose inputs are not those the plant applied (its DONE's record): "
                           "a forged report, or an agent and a plant that disagree"
-                    : ": is axis_agent --axis " + std::to_string(i) + " running?"));
+                    : ": is axis_agent --axis " + std::to_string(i) + " running?"),
+               now);
           return;
         }
       }
@@ -241,14 +272,14 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
       break;
     case Phase::kStopping:
       if (stops_sent_ >= options_.stop_repeats) {
-        phase_ = Phase::kFinished;
-        failure_ = stopped_by_;
+        TransitionTo(Phase::kFinished, now);
         return;
       }
       Publish(repetition_t::STOP);
       ++stops_sent_;
       break;
     case Phase::kFinished:
+    case Phase::kFailed:
       return;
   }
   next_deadline_ = now + options_.heartbeat;
@@ -273,7 +304,10 @@ void RepetitionCoordinator::Enter(Phase phase, TimePoint now) {
       stops_sent_ = 1;
       break;
     case Phase::kFinished:
+      failure_ = stopped_by_;  // a limit stopped the run: failed once the STOPs are out
       break;
+    case Phase::kFailed:
+      break;  // failure_ says why (Fail)
   }
   next_deadline_ = now + options_.heartbeat;
 }
@@ -290,10 +324,13 @@ void RepetitionCoordinator::Publish(int8_t phase) {
   outbox_.SendRepetition(message);
 }
 
-void RepetitionCoordinator::Fail(const std::string& why) { failure_ = "coordinator: " + why; }
+void RepetitionCoordinator::Fail(const std::string& why, TimePoint now) {
+  failure_ = "coordinator: " + why;
+  TransitionTo(Phase::kFailed, now);
+}
 
-void RepetitionCoordinator::Refuse(const std::string& why) {
-  Fail(why);
+void RepetitionCoordinator::Refuse(const std::string& why, TimePoint now) {
+  Fail(why, now);
   for (int copy = 0; copy < kRefusalCopies; ++copy) Publish(repetition_t::ABORT);
 }
 

@@ -17,31 +17,28 @@
 
 namespace dlc {
 
-/// The coordinator's side of the lock-step protocol, as a plain class (no LCM). It says when a
+/// The coordinator's side of the protocol, as a plain class (no LCM). It says when a
 /// repetition starts and ends and collects the agents' reports; it knows nothing of dynamics or
-/// learning. State machine, for j = 1, 2, ...:
-///
-///   STARTING(j) : publish START(j) every heartbeat until PLANT_STATUS(j, RUNNING or DONE)
-///   RUNNING(j)  : keep publishing START(j) every heartbeat (the plant answers each with its
-///                 status, so a lost DONE is recovered; restarted agents learn the session)
-///                 until PLANT_STATUS(j, DONE)
-///   ENDING(j)   : publish END(j) every heartbeat until every AXIS<i>_REPORT(j) is in; then
-///                 on_repetition(reports) and STARTING(j+1), or STOPPING after `repetitions`
-///                 repetitions or when every axis's max_abs_error < tolerance (tolerance > 0)
-///   STOPPING    : publish STOP `stop_repeats` times, one heartbeat apart; then finished()
-///                 (with failure() when a repetition went beyond Run::limits)
+/// learning, and does the same in every protocol mode. A state machine: one Phase, moved only
+/// by TransitionTo along the table MayMove, drawn with its triggers in
+/// docs/architecture.md#the-coordinators-state-machine. In short, for j = 1, 2, ...: START(j)
+/// until the plant runs j (kStarting) and says DONE (kRunning), END(j) until every axis's
+/// report is in (kEnding), then on_repetition(reports) and START(j+1), or STOP `stop_repeats`
+/// times (kStopping) after `repetitions` repetitions, when every axis's max_abs_error <
+/// tolerance (tolerance > 0), or beyond Run::limits; then kFinished.
 ///
 /// Messages of another session, another repetition, duplicates and malformed reports are
 /// ignored and counted. A report is checked before it is recorded: one holding a number that
-/// is not finite (NonFiniteIn: learning diverged) stops the run at once, STOPPING and then
+/// is not finite (NonFiniteIn: learning diverged) stops the run at once, kStopping and then
 /// failure() naming the repetition and the axis; its max|e| and rms must be the ones its own y*
 /// and y give (ErrorNormsOf, the learner's function); one that is not is counted as rejected
-/// and the axis stays unreported. So is one whose held
-/// inputs are not as many as the misses the plant counted for that axis (PLANT_STATUS DONE). No PLANT_STATUS for `peer_timeout` (STARTING, RUNNING) or a report
-/// missing for `peer_timeout` (ENDING) ends it with failure() naming the channel. A refusal
-/// of our session (PLANT_STATUS REFUSED, or an AXIS<i>_REPORT without samples:
-/// dlc/protocol/refusal.h), in any phase, ends it at once with failure() naming the process and
-/// why, after publishing ABORT so that every other process ends too.
+/// and the axis stays unreported. So is one whose held inputs are not as many as the misses the
+/// plant counted for that axis (PLANT_STATUS DONE). No PLANT_STATUS for `peer_timeout`
+/// (kStarting, kRunning) or a report missing for `peer_timeout` (kEnding) ends it (kFailed)
+/// with failure() naming the channel. A refusal of our session (PLANT_STATUS REFUSED, or an
+/// AXIS<i>_REPORT without samples: dlc/protocol/refusal.h), in any phase, ends it at once
+/// (kFailed) with failure() naming the process and why, after publishing ABORT so that every
+/// other process ends too.
 class RepetitionCoordinator {
  public:
   using TimePoint = ProtocolClock::time_point;
@@ -63,7 +60,19 @@ class RepetitionCoordinator {
   /// What the coordinator runs (dlc/records/run_spec.h: the journal records it too).
   using Run = RunSpec;
 
-  enum class Phase { kStarting, kRunning, kEnding, kStopping, kFinished };
+  /// Where the run is (rep() = j).
+  enum class Phase {
+    kStarting,  ///< START(j) every heartbeat until PLANT_STATUS(j, RUNNING or DONE)
+    kRunning,   ///< START(j) every heartbeat (the plant answers each with its status, so a
+                ///< lost DONE is recovered; restarted agents learn the session) until DONE(j)
+    kEnding,    ///< END(j) every heartbeat until every AXIS<i>_REPORT(j) is in
+    kStopping,  ///< STOP, stop_repeats times one heartbeat apart
+    kFinished,  ///< ended on its own terms (failure() set when a limit stopped it)
+    kFailed,    ///< failure(): a silent peer or a refusal
+  };
+  /// Whether the coordinator may go from phase `from` to `to`: the one table of its
+  /// transitions (kFinished and kFailed lead nowhere).
+  static bool MayMove(Phase from, Phase to);
 
   /// Called with each repetition's reports once every axis's is in, before anything of the
   /// next repetition is published: what it persists (RunJournal) is on disk before the plant
@@ -93,7 +102,7 @@ class RepetitionCoordinator {
 
   Phase phase() const { return phase_; }
   int rep() const { return rep_; }
-  bool finished() const { return phase_ == Phase::kFinished || !failure_.empty(); }
+  bool finished() const { return phase_ == Phase::kFinished || phase_ == Phase::kFailed; }
   const std::string& failure() const { return failure_; }
   /// Every completed repetition's reports, [rep-1][axis].
   /// Every recorded repetition's reports (see Options::whole_repetitions).
@@ -108,17 +117,20 @@ class RepetitionCoordinator {
   /// finite or the reported errors are not those of the samples (to 1e-10, relative).
   /// Precondition: desired and output have run_.steps + 1 >= 2 samples.
   static std::optional<AxisRepetitionReport> Checked(AxisRepetitionReport report);
-  // After repetition rep_ is recorded (done_.back()): STOPPING when it ends the run, else
-  // STARTING(rep_ + 1).
+  // After repetition rep_ is recorded (done_.back()): kStopping when it ends the run, else
+  // kStarting of rep_ + 1.
   void Advance(TimePoint now);
   // Options::whole_repetitions: drops a no longer latest repetition's samples unless plotted.
   void KeepWholeOnlyWhatIsPlotted(std::vector<AxisRepetitionReport>& reports) const;
   void Publish(int8_t phase);
+  // Every change of phase: checks MayMove (std::logic_error otherwise, a bug), then Enter.
+  void TransitionTo(Phase phase, TimePoint now);
+  // The phase's entry action (what it publishes at once); also the constructor's first phase.
   void Enter(Phase phase, TimePoint now);
-  void Fail(const std::string& why);
+  void Fail(const std::string& why, TimePoint now);
   // A peer refused the run (dlc/protocol/refusal.h): Fail, and ABORT to every process, which then
   // ends at once instead of after its timeout.
-  void Refuse(const std::string& why);
+  void Refuse(const std::string& why, TimePoint now);
 
   Run run_;
   Outbox& outbox_;

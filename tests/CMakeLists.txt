@@ -44,6 +44,8 @@ dlc_add_test(axis_agent/agent_endpoint_modes_test DEPS dlc_agent_endpoint dlc_le
   dlc_protocol dlc_lcmtypes)
 dlc_add_test(axis_agent/agent_endpoint_test DEPS dlc_agent_endpoint dlc_learning dlc_scenario
   dlc_protocol dlc_lcmtypes)
+dlc_add_test(axis_agent/agent_state_machine_test DEPS dlc_agent_endpoint dlc_learning
+  dlc_scenario dlc_protocol dlc_lcmtypes)
 dlc_add_test(cli/analyze_command_test DEPS dlc_commands dlc_study)
 dlc_add_test(cli/citation_test DEPS yaml-cpp)
 dlc_add_test(cli/dlc_cli_test DEPS dlc_protocol)

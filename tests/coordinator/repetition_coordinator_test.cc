@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -379,6 +380,66 @@ TEST_F(CoordinatorTest, ThePlantsRefusalEndsTheRunAtOnceNamingIt) {
             std::string::npos)
       << c->failure();
   EXPECT_EQ(outbox_.sent.back().phase, kAbort);
+}
+
+// The coordinator's state machine (docs/architecture.md#the-coordinators-state-machine): the
+// table of its transitions against the one drawn there.
+TEST(CoordinatorPhaseTableTest, IsTheOneDrawnInTheArchitecture) {
+  using Phase = RepetitionCoordinator::Phase;
+  const std::set<std::pair<Phase, Phase>> drawn = {
+      {Phase::kStarting, Phase::kRunning},  {Phase::kStarting, Phase::kFailed},
+      {Phase::kRunning, Phase::kEnding},    {Phase::kRunning, Phase::kFailed},
+      {Phase::kEnding, Phase::kStarting},   {Phase::kEnding, Phase::kStopping},
+      {Phase::kEnding, Phase::kFailed},     {Phase::kStopping, Phase::kFinished},
+      {Phase::kStopping, Phase::kFailed},
+  };
+  const Phase phases[] = {Phase::kStarting, Phase::kRunning,  Phase::kEnding,
+                          Phase::kStopping, Phase::kFinished, Phase::kFailed};
+  for (Phase from : phases) {
+    for (Phase to : phases) {
+      EXPECT_EQ(RepetitionCoordinator::MayMove(from, to), drawn.count({from, to}) == 1)
+          << static_cast<int>(from) << " -> " << static_cast<int>(to);
+    }
+  }
+}
+
+// A failure is a phase of its own, apart from a run that ended on its own terms (which the
+// coordinator's main completes the journal of), even one a limit stopped.
+TEST_F(CoordinatorTest, AFailedRunIsInPhaseFailedAndSaysNothingMore) {
+  auto silent = Make(2);
+  for (int i = 1; i <= 200 && !silent->finished(); ++i) {
+    silent->OnTimer(t0_ + milliseconds(50 * i));
+  }
+  EXPECT_EQ(silent->phase(), RepetitionCoordinator::Phase::kFailed);
+  const std::size_t sent = outbox_.sent.size();
+  silent->OnTimer(t0_ + seconds(20));
+  silent->OnPlantStatus(Status(1, plant_status_t::DONE), t0_ + seconds(20));
+  EXPECT_EQ(outbox_.sent.size(), sent) << "a failed coordinator publishes nothing more";
+  EXPECT_EQ(silent->phase(), RepetitionCoordinator::Phase::kFailed);
+
+  // STOPPING -> FAILED: the plant refuses the run while the STOPs go out.
+  auto stopping = Make(1);
+  stopping->OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+  stopping->OnReport(0, Report(1, 0, 0.2, 5), t0_);
+  stopping->OnReport(1, Report(1, 1, 0.2, 5), t0_);
+  ASSERT_EQ(stopping->phase(), RepetitionCoordinator::Phase::kStopping);
+  stopping->OnPlantStatus(Status(1, plant_status_t::REFUSED), t0_ + milliseconds(10));
+  EXPECT_EQ(stopping->phase(), RepetitionCoordinator::Phase::kFailed);
+  EXPECT_EQ(outbox_.sent.back().phase, kAbort);
+  EXPECT_NE(stopping->failure().find("plant_server refused the run"), std::string::npos);
+
+  // A limit: STOPPING, then FINISHED with the failure said.
+  RepetitionCoordinator::Run run{kSession, 2, 5, 10, 0.0, 0.02, ProtocolMode::kLockstep,
+                                 RunLimits{0.4, 0.0}};
+  RepetitionCoordinator::Options options;
+  options.stop_repeats = 2;
+  RepetitionCoordinator limited(run, outbox_, options, {}, t0_);
+  limited.OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+  limited.OnReport(0, Report(1, 0, 0.5, 5), t0_);
+  limited.OnReport(1, Report(1, 1, 0.3, 5), t0_);
+  for (int i = 1; i <= 5 && !limited.finished(); ++i) limited.OnTimer(t0_ + milliseconds(50 * i));
+  EXPECT_EQ(limited.phase(), RepetitionCoordinator::Phase::kFinished);
+  EXPECT_FALSE(limited.failure().empty());
 }
 
 TEST(ReportMessageTest, FromMessageInvertsToMessage) {

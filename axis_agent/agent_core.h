@@ -1,0 +1,90 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "dlc/learning/agent_store.h"
+#include "dlc/learning/axis_learner.h"
+#include "dlc/common/axis_report.h"
+#include "dlc/common/output_kind.h"
+#include "dlc/protocol/coordinator_watch.h"
+#include "dlc/protocol/outboxes.h"
+#include "dlc/protocol/protocol_counters.h"
+
+namespace dlc {
+
+/// What every protocol mode of an axis agent works on (AgentMode), owned by AgentEndpoint: the
+/// learner (n = its next repetition), the report of the repetition it learned last, the
+/// --memory folder both are saved in, the agent's replies in the run's session, and the
+/// counters of what it ignored. It keeps no stage: AgentEndpoint does
+/// (docs/architecture.md#the-agents-state-machine).
+class AgentCore {
+ public:
+  /// `store` may be null (nothing is saved); `coordinator` gives the session of every reply.
+  /// Both must outlive this.
+  AgentCore(AxisLearner learner, OutputKind output, AgentOutbox& outbox, const AgentStore* store,
+            const CoordinatorWatch& coordinator);
+
+  AxisLearner& learner() { return learner_; }
+  const AxisLearner& learner() const { return learner_; }
+  /// The learner's next repetition, n = completed + 1.
+  int next() const { return learner_.next_repetition(); }
+  /// p: samples 0..p per repetition, inputs 0..p-1.
+  int steps() const { return learner_.steps(); }
+  int axis() const { return learner_.axis(); }
+  OutputKind output() const { return output_; }
+  const AgentStore* store() const { return store_; }
+
+  /// The report of repetition n - 1 (saved with the memory), if the agent learned one.
+  const std::optional<AxisRepetitionReport>& last_report() const { return last_report_; }
+  /// True when `rep` is n - 1 and its report (with its input and samples, whole) is here: the
+  /// repetition learned last, run or played again, is answered from that report's input.
+  bool Replays(int rep) const;
+  /// True when `rep` is n - 1 and its report is here: a history of it is the one learned from.
+  bool LearnedLast(int rep) const;
+
+  /// The memory and report an AgentStore held: the learner resumes after that repetition.
+  void Restore(AgentStore::Learned learned);
+  /// Learns from the recorded repetition n (n becomes n + 1); saves memory and report in one
+  /// durable write. `held`: which inputs the plant held (realtime), or empty. Precondition:
+  /// learner().has_all_outputs().
+  void Learn(const std::vector<std::int8_t>& held);
+  /// Why the last learning diverged (a number not finite in its report or its next input), or
+  /// empty.
+  const std::string& diverged() const { return diverged_; }
+
+  /// AXIS<i>_INPUT(rep, step, u); `answers`: the nonce of the output or history it replies to.
+  void SendInput(int rep, int step, double u, bool restart, std::int64_t answers);
+  /// The acknowledgement AXIS<i>_INPUT(rep, p): y(0..p) of `rep` (or its history) is in.
+  void SendAck(int rep, std::int64_t answers) { SendInput(rep, steps(), 0.0, false, answers); }
+  /// AXIS<i>_TABLE(rep): u(0..p-1).
+  void SendTable(int rep, const Eigen::VectorXd& u);
+  /// AXIS<i>_REPORT of the repetition learned last. Precondition: last_report().
+  void SendReport();
+  /// The refusal of the run at repetition `rep` (dlc/protocol/refusal.h), to the plant and the
+  /// coordinator, kRefusalCopies times.
+  void SendRefusal(int rep);
+
+  IgnoredMessages& ignored() { return ignored_; }
+  const IgnoredMessages& ignored() const { return ignored_; }
+  /// A restart = 1 input was sent (lock-step: outputs before this one are missing).
+  void CountRestartRequest() { ++restart_requests_; }
+  std::int64_t restart_requests() const { return restart_requests_; }
+
+ private:
+  AxisLearner learner_;
+  OutputKind output_;
+  AgentOutbox& outbox_;
+  const AgentStore* store_;
+  const CoordinatorWatch& coordinator_;
+  std::optional<AxisRepetitionReport> last_report_;
+  std::string diverged_;
+  IgnoredMessages ignored_;
+  std::int64_t restart_requests_ = 0;
+};
+
+}  // namespace dlc
