@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dlc/protocol/protocol_mode_wire.h"
+#include "dlc/protocol/admission.h"
 #include "dlc/protocol/refusal.h"
 #include "dlc/common/text_format.h"
 #include "dlc/protocol/channels.h"
@@ -69,10 +69,7 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
 void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
   const bool opens = message.phase == repetition_t::START || message.phase == repetition_t::END;
-  if (!coordinator_.Admit(message.session, message.auth.instance, opens, now)) {
-    ++core_.ignored().foreign_session;
-    return;
-  }
+  if (!AdmitRepetition(coordinator_, message, opens, now, core_.ignored())) return;
   Apply(Event::kCoordinatorHeard, now);
   switch (message.phase) {
     case repetition_t::START:
@@ -93,17 +90,9 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
 }
 
 void AgentEndpoint::OnStart(const repetition_t& message, TimePoint now) {
-  const int p = core_.steps();
-  if (message.steps != p || message.sample_time != options_.sample_time ||
-      message.mode != WireMode(options_.protocol.mode)) {
-    Refuse("the coordinator runs " + std::to_string(message.steps) +
-               " samples per repetition of T = " + FormatShortest(message.sample_time) +
-               " s in " + WireModeName(message.mode) + " mode, this agent's configuration " +
-               std::to_string(p) + " of T = " + FormatShortest(options_.sample_time) + " s in " +
-               ToString(options_.protocol.mode) +
-               " mode: give every process the files of one dlc split (or the same scenario and "
-               "--set options)",
-           message.rep, now);
+  if (const RunShape ours{core_.steps(), options_.sample_time, options_.protocol.mode};
+      !FitsRun(message, ours)) {
+    Refuse(RunMismatch(message, ours, "this agent's configuration"), message.rep, now);
     return;
   }
   const int next = core_.next();
@@ -112,12 +101,10 @@ void AgentEndpoint::OnStart(const repetition_t& message, TimePoint now) {
     Fail("stopped at " + core_.diverged(), now);
     return;
   }
-  Apply(message.rep == next ? Event::kStartOfNext : Event::kStartOfOther, now);
-  if (message.rep < next) {
-    ++core_.ignored().stale;
-  } else if (message.rep > next) {
-    ++core_.ignored().out_of_range;
-  }
+  // Another repetition is counted, yet heard: it may be the replay of n - 1, or a memory that
+  // does not fit the run.
+  const bool of_next = AdmitRep(message.rep, next, core_.ignored());
+  Apply(of_next ? Event::kStartOfNext : Event::kStartOfOther, now);
   CheckMemoryFitsTheRun(message.rep, now);
   if (!finished()) mode_->OnStart(message.rep);
 }
@@ -127,19 +114,14 @@ void AgentEndpoint::OnEnd(int rep, TimePoint now) {
   const int next = core_.next();
   if (rep == next - 1 && core_.last_report()) {
     mode_->OnEndOfLearned();
-  } else if (rep == next) {
+  } else if (AdmitRep(rep, next, core_.ignored())) {
     mode_->OnEndOfRunning();
-  } else {
-    ++(rep < next ? core_.ignored().stale : core_.ignored().out_of_range);
   }
 }
 
 void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
   if (finished()) return;
-  if (!coordinator_.IsOurs(message.session)) {
-    ++core_.ignored().foreign_session;
-    return;
-  }
+  if (!AdmitSession(coordinator_, message.session, core_.ignored())) return;
   const int next = core_.next();
   if (message.rep < next && !mode_->AnswersOutputsOf(message.rep)) {
     ++core_.ignored().stale;
@@ -162,10 +144,7 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
 
 void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
   if (finished()) return;
-  if (!coordinator_.IsOurs(message.session)) {
-    ++core_.ignored().foreign_session;
-    return;
-  }
+  if (!AdmitSession(coordinator_, message.session, core_.ignored())) return;
   if (message.rep < core_.next() && !core_.LearnedLast(message.rep)) {
     ++core_.ignored().stale;
     return;
