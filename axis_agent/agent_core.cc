@@ -68,12 +68,15 @@ void AgentCore::SendTable(int rep, const Eigen::VectorXd& u) {
   outbox_.SendTable(table);
 }
 
-void AgentCore::SendReport() { outbox_.SendReport(ToMessage(*last_report_, coordinator_.session())); }
+void AgentCore::SendReport() {
+  outbox_.SendReport(ToMessage(*last_report_, coordinator_.session()));
+}
 
 void AgentCore::SendRefusal(int rep) {
   const int64_t session = coordinator_.session();
   const axis_input_t input = RefusalInput(session, rep);
-  const axis_report_t report = RefusalReport(session, axis(), learner_.memory().completed_repetitions);
+  const axis_report_t report =
+      RefusalReport(session, axis(), learner_.memory().completed_repetitions);
   for (int copy = 0; copy < kRefusalCopies; ++copy) {
     outbox_.SendInput(input);
     outbox_.SendReport(report);

@@ -33,7 +33,7 @@ AgentEndpoint::Stage AgentEndpoint::After(Stage stage, Event event) {
   return stage;
 }
 
-void AgentEndpoint::Apply(Event event, TimePoint now) {
+void AgentEndpoint::TransitionOn(Event event, TimePoint now) {
   const Stage next = After(stage_, event);
   if (next == stage_) return;
   stage_ = next;
@@ -70,7 +70,7 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
   const bool opens = message.phase == repetition_t::START || message.phase == repetition_t::END;
   if (!AdmitRepetition(coordinator_, message, opens, now, core_.ignored())) return;
-  Apply(Event::kCoordinatorHeard, now);
+  TransitionOn(Event::kCoordinatorHeard, now);
   switch (message.phase) {
     case repetition_t::START:
       OnStart(message, now);
@@ -79,7 +79,7 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
       OnEnd(message.rep, now);
       break;
     case repetition_t::STOP:
-      Apply(Event::kStop, now);
+      TransitionOn(Event::kStop, now);
       break;
     case repetition_t::ABORT:
       Fail(DescribeAbort(message.rep), now);
@@ -104,13 +104,13 @@ void AgentEndpoint::OnStart(const repetition_t& message, TimePoint now) {
   // Another repetition is counted, yet heard: it may be the replay of n - 1, or a memory that
   // does not fit the run.
   const bool of_next = AdmitRep(message.rep, next, core_.ignored());
-  Apply(of_next ? Event::kStartOfNext : Event::kStartOfOther, now);
+  TransitionOn(of_next ? Event::kStartOfNext : Event::kStartOfOther, now);
   CheckMemoryFitsTheRun(message.rep, now);
   if (!finished()) mode_->OnStart(message.rep);
 }
 
 void AgentEndpoint::OnEnd(int rep, TimePoint now) {
-  Apply(Event::kEnd, now);
+  TransitionOn(Event::kEnd, now);
   const int next = core_.next();
   if (rep == next - 1 && core_.last_report()) {
     mode_->OnEndOfLearned();
@@ -157,7 +157,7 @@ void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
       break;
     case AgentMode::Heard::kLearned:
       plant_heard_ = now;
-      Apply(Event::kLearned, now);
+      TransitionOn(Event::kLearned, now);
       break;
   }
 }
@@ -177,7 +177,9 @@ void AgentEndpoint::OnTimer(TimePoint now) {
 
 AgentEndpoint::TimePoint AgentEndpoint::next_deadline() const {
   TimePoint deadline = coordinator_.deadline();
-  if (stage_ == Stage::kRunning) deadline = std::min(deadline, plant_heard_ + mode_->plant_timeout());
+  if (stage_ == Stage::kRunning) {
+    deadline = std::min(deadline, plant_heard_ + mode_->plant_timeout());
+  }
   return deadline;
 }
 
@@ -213,7 +215,7 @@ void AgentEndpoint::CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now) {
 
 void AgentEndpoint::Fail(const std::string& why, TimePoint now) {
   failure_ = "axis_agent " + std::to_string(core_.axis()) + ": " + why;
-  Apply(Event::kFailure, now);
+  TransitionOn(Event::kFailure, now);
 }
 
 void AgentEndpoint::Refuse(const std::string& why, int rep, TimePoint now) {

@@ -22,9 +22,10 @@ namespace dlc {
 /// One axis agent's side of the protocol, as a plain class (no LCM): decoded messages in,
 /// messages out through an Outbox, time given by the caller. axis_agent's main wires it.
 ///
-/// A state machine: one Stage, moved only by After (the table of its transitions), and a mode
-/// object (AgentMode: LockstepAgentMode, RealtimeAgentMode, BatchAgentMode) for what differs
-/// between the protocol modes. Both are drawn in docs/architecture.md#the-agents-state-machine.
+/// A state machine: one Stage, changed only by TransitionOn along After (the table of its
+/// transitions), and a mode object (AgentMode: LockstepAgentMode, RealtimeAgentMode,
+/// BatchAgentMode) for what differs between the protocol modes. Both are drawn in
+/// docs/architecture.md#the-agents-state-machine.
 /// The endpoint admits every message: another session is ignored (the agent accepts only
 /// Options::session when given; otherwise it adopts the session of the first START or END it
 /// hears, which the coordinator repeats as a heartbeat), so are j < n (stale, unless the mode
@@ -113,8 +114,8 @@ class AgentEndpoint {
  private:
   void OnStart(const repetition_t& message, TimePoint now);
   void OnEnd(int rep, TimePoint now);
-  // Moves the stage (After); entering kRunning starts the plant's timer.
-  void Apply(Event event, TimePoint now);
+  // Every change of stage: to After(stage(), event); entering kRunning starts the plant's timer.
+  void TransitionOn(Event event, TimePoint now);
   // Fails when the coordinator keeps running a repetition this agent's memory cannot be at.
   void CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now);
   // How long a START that does not fit the memory may go on before it is refused: longer than

@@ -56,6 +56,10 @@ class AgentMode {
 
  protected:
   explicit AgentMode(AgentCore& core) : core_(core) {}
+  /// What the mode answers through and learns with.
+  AgentCore& core() const { return core_; }
+
+ private:
   AgentCore& core_;
 };
 

@@ -14,19 +14,19 @@ BatchAgentMode::BatchAgentMode(AgentCore& core, Duration peer_timeout, double sa
                          core.steps() * sample_time * time_scale))) {}
 
 void BatchAgentMode::OnStart(int rep) {
-  if (rep == core_.next()) {
-    core_.SendTable(rep, core_.learner().memory().input);
-  } else if (core_.Replays(rep)) {
+  if (rep == core().next()) {
+    core().SendTable(rep, core().learner().memory().input);
+  } else if (core().Replays(rep)) {
     // A plant restarted after we learned from its history, before every agent had: it plays
     // the repetition again, with the table it played (our saved report's input).
-    core_.SendTable(rep, core_.last_report()->input);
+    core().SendTable(rep, core().last_report()->input);
   }
 }
 
 void BatchAgentMode::OnOutput(const axis_output_t&) {
-  ++core_.ignored().out_of_range;  // a batch plant sends no per-sample outputs
+  ++core().ignored().out_of_range;  // a batch plant sends no per-sample outputs
 }
 
-std::string BatchAgentMode::PlantChannels() const { return AxisHistoryChannel(core_.axis()); }
+std::string BatchAgentMode::PlantChannels() const { return AxisHistoryChannel(core().axis()); }
 
 }  // namespace dlc

@@ -13,11 +13,11 @@ LockstepAgentMode::LockstepAgentMode(AgentCore& core, Duration peer_timeout)
       peer_timeout_(peer_timeout),
       y_(Eigen::VectorXd::Zero(core.steps() + 1)),
       recorded_(core.steps() + 1, false) {
-  const AgentStore* store = core_.store();
+  const AgentStore* store = core.store();
   if (store == nullptr) return;
-  const int p = core_.steps();
+  const int p = core.steps();
   const std::optional<AgentStore::Outputs> saved = store->LoadOutputs();
-  if (!saved || saved->rep != core_.next()) return;
+  if (!saved || saved->rep != core.next()) return;
   if (saved->y.size() != p + 1) {
     throw std::runtime_error(store->dir() + ": saved outputs have " +
                              std::to_string(saved->y.size()) + " samples, expected " +
@@ -25,7 +25,7 @@ LockstepAgentMode::LockstepAgentMode(AgentCore& core, Duration peer_timeout)
   }
   y_ = saved->y;
   for (int k = 0; k <= p; ++k) {
-    core_.learner().RecordOutput(k, y_(k));
+    core.learner().RecordOutput(k, y_(k));
     recorded_[k] = true;
   }
   saved_outputs_rep_ = saved->rep;
@@ -34,29 +34,29 @@ LockstepAgentMode::LockstepAgentMode(AgentCore& core, Duration peer_timeout)
 void LockstepAgentMode::OnOutput(const axis_output_t& message) {
   const int k = message.step;
   const double y = SelectOutput(JointMeasurement{message.position, message.velocity},
-                                core_.output());
-  if (message.rep < core_.next()) {
+                                core().output());
+  if (message.rep < core().next()) {
     Replay(message.rep, k, y, message.nonce);
     return;
   }
   if (!has_outputs_before(k)) {
-    core_.CountRestartRequest();
-    core_.SendInput(message.rep, k, 0.0, /*restart=*/true, message.nonce);
+    core().CountRestartRequest();
+    core().SendInput(message.rep, k, 0.0, /*restart=*/true, message.nonce);
     return;
   }
-  IgnoredMessages& ignored = core_.ignored();
+  IgnoredMessages& ignored = core().ignored();
   if (recorded_[k]) {
     // A retransmission, or the plant running the repetition again for another agent: either
     // way the same value (the plant is deterministic). A different one is a forgery or a
     // broken plant; the first stays, so that no message can rewrite a recorded sample.
     ++(y == y_(k) ? ignored.duplicate : ignored.conflicting);
   } else {
-    core_.learner().RecordOutput(k, y);
+    core().learner().RecordOutput(k, y);
     y_(k) = y;
     recorded_[k] = true;
   }
-  if (k < core_.steps()) {
-    core_.SendInput(message.rep, k, core_.learner().Input(k), false, message.nonce);
+  if (k < core().steps()) {
+    core().SendInput(message.rep, k, core().learner().Input(k), false, message.nonce);
     return;
   }
   SaveOutputsThenAck(message.rep, message.nonce);
@@ -66,44 +66,44 @@ void LockstepAgentMode::Replay(int rep, int k, double y, std::int64_t nonce) {
   // Every process was restarted after we learned `rep` but before the coordinator's journal
   // held it. The plant gets what it got the first time (the saved report's input, then the
   // ack), so that every agent can end it again.
-  const AxisRepetitionReport& learned = *core_.last_report();
-  IgnoredMessages& ignored = core_.ignored();
+  const AxisRepetitionReport& learned = *core().last_report();
+  IgnoredMessages& ignored = core().ignored();
   ++(y == learned.output(k) ? ignored.duplicate : ignored.conflicting);
-  core_.SendInput(rep, k, k < core_.steps() ? learned.input(k) : 0.0, false, nonce);
+  core().SendInput(rep, k, k < core().steps() ? learned.input(k) : 0.0, false, nonce);
 }
 
 void LockstepAgentMode::SaveOutputsThenAck(int rep, std::int64_t answers) {
   // The ack of the last sample tells the plant "I can learn from this repetition": make that
   // true across a restart before saying it.
-  if (core_.store() != nullptr && saved_outputs_rep_ != rep) {
-    core_.store()->SaveOutputs(AgentStore::Outputs{rep, y_});
+  if (core().store() != nullptr && saved_outputs_rep_ != rep) {
+    core().store()->SaveOutputs(AgentStore::Outputs{rep, y_});
   }
   saved_outputs_rep_ = rep;
-  core_.SendAck(rep, answers);
+  core().SendAck(rep, answers);
 }
 
 AgentMode::Heard LockstepAgentMode::OnHistory(const axis_history_t&) {
-  ++core_.ignored().out_of_range;  // a lock-step plant sends no histories
+  ++core().ignored().out_of_range;  // a lock-step plant sends no histories
   return Heard::kIgnored;
 }
 
 void LockstepAgentMode::OnEndOfLearned() {
-  ++core_.ignored().duplicate;  // the coordinator lacks our report: answered again
-  core_.SendReport();
+  ++core().ignored().duplicate;  // the coordinator lacks our report: answered again
+  core().SendReport();
 }
 
 bool LockstepAgentMode::OnEndOfRunning() {
-  if (!core_.learner().has_all_outputs()) {
-    ++core_.ignored().out_of_range;  // cannot happen in the protocol: DONE needs our ack
+  if (!core().learner().has_all_outputs()) {
+    ++core().ignored().out_of_range;  // cannot happen in the protocol: DONE needs our ack
     return false;
   }
-  core_.Learn({});
+  core().Learn({});
   std::fill(recorded_.begin(), recorded_.end(), false);
-  core_.SendReport();
+  core().SendReport();
   return true;
 }
 
-std::string LockstepAgentMode::PlantChannels() const { return AxisOutputChannel(core_.axis()); }
+std::string LockstepAgentMode::PlantChannels() const { return AxisOutputChannel(core().axis()); }
 
 bool LockstepAgentMode::has_outputs_before(int k) const {
   return std::all_of(recorded_.begin(), recorded_.begin() + k, [](bool r) { return r; });

@@ -36,7 +36,7 @@ class LockstepAgentMode final : public AgentMode {
   LockstepAgentMode(AgentCore& core, Duration peer_timeout);
 
   void OnStart(int) override {}
-  bool AnswersOutputsOf(int rep) const override { return core_.Replays(rep); }
+  bool AnswersOutputsOf(int rep) const override { return core().Replays(rep); }
   void OnOutput(const axis_output_t& message) override;
   Heard OnHistory(const axis_history_t&) override;
   void OnEndOfLearned() override;

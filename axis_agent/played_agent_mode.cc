@@ -8,10 +8,10 @@
 namespace dlc {
 
 AgentMode::Heard PlayedAgentMode::OnHistory(const axis_history_t& message) {
-  const int p = core_.steps();
+  const int p = core().steps();
   const auto samples = static_cast<std::size_t>(p) + 1;
-  IgnoredMessages& ignored = core_.ignored();
-  if (message.rep > core_.next() || message.num_samples != p + 1 || message.num_inputs != p ||
+  IgnoredMessages& ignored = core().ignored();
+  if (message.rep > core().next() || message.num_samples != p + 1 || message.num_inputs != p ||
       message.position.size() != samples || message.velocity.size() != samples ||
       message.input.size() != samples - 1 || message.held.size() != samples - 1) {
     ++ignored.out_of_range;
@@ -20,7 +20,7 @@ AgentMode::Heard PlayedAgentMode::OnHistory(const axis_history_t& message) {
   Eigen::VectorXd y(p + 1);
   for (int k = 0; k <= p; ++k) {
     y(k) = SelectOutput(JointMeasurement{message.position[k], message.velocity[k]},
-                        core_.output());
+                        core().output());
   }
   const Eigen::Map<const Eigen::VectorXd> applied(message.input.data(), p);
   const bool flags = std::all_of(message.held.begin(), message.held.end(),
@@ -30,29 +30,29 @@ AgentMode::Heard PlayedAgentMode::OnHistory(const axis_history_t& message) {
     ++ignored.rejected;
     return Heard::kIgnored;
   }
-  if (core_.LearnedLast(message.rep)) {
+  if (core().LearnedLast(message.rep)) {
     // Our acknowledgement was lost (or we were restarted after learning): the same history
     // again. Another one is a forgery or a broken plant, and what was learned stays.
-    const AxisRepetitionReport& r = *core_.last_report();
+    const AxisRepetitionReport& r = *core().last_report();
     const std::vector<std::int8_t> none(message.held.size(), 0);
     const bool same = y == r.output && applied == r.input &&
                       message.held == (r.held.empty() ? none : r.held);
     ++(same ? ignored.duplicate : ignored.conflicting);
-    core_.SendAck(message.rep, message.nonce);
+    core().SendAck(message.rep, message.nonce);
     return Heard::kPlant;
   }
   // A played repetition is never run again, so the history is final: learn from it now, the
   // learned memory on disk before the acknowledgement (the plant's DONE then means "every
   // agent has learned"), and the report goes at END. No outputs file: one durable write.
-  for (int k = 0; k <= p; ++k) core_.learner().RecordOutput(k, y(k));
-  core_.learner().RecordAppliedInput(applied);
-  core_.Learn(message.held);
-  core_.SendAck(message.rep, message.nonce);
+  for (int k = 0; k <= p; ++k) core().learner().RecordOutput(k, y(k));
+  core().learner().RecordAppliedInput(applied);
+  core().Learn(message.held);
+  core().SendAck(message.rep, message.nonce);
   return Heard::kLearned;
 }
 
 bool PlayedAgentMode::OnEndOfRunning() {
-  ++core_.ignored().out_of_range;  // cannot happen in the protocol: DONE needs our history's ack
+  ++core().ignored().out_of_range;  // cannot happen in the protocol: DONE needs our history's ack
   return false;
 }
 

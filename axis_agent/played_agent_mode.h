@@ -15,7 +15,7 @@ namespace dlc {
 class PlayedAgentMode : public AgentMode {
  public:
   Heard OnHistory(const axis_history_t& message) final;
-  void OnEndOfLearned() final { core_.SendReport(); }
+  void OnEndOfLearned() final { core().SendReport(); }
   /// The history learns, so END(n) comes only after n is learned, as END(n - 1).
   bool OnEndOfRunning() final;
 

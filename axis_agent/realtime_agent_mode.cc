@@ -6,15 +6,15 @@ namespace dlc {
 
 void RealtimeAgentMode::OnOutput(const axis_output_t& message) {
   const int k = message.step;
-  if (k >= core_.steps()) return;  // y(p) asks for no input: the history acknowledges it
-  const bool replayed = message.rep < core_.next();
-  core_.SendInput(message.rep, k,
-                  replayed ? core_.last_report()->input(k) : core_.learner().Input(k), false,
+  if (k >= core().steps()) return;  // y(p) asks for no input: the history acknowledges it
+  const bool replayed = message.rep < core().next();
+  core().SendInput(message.rep, k,
+                  replayed ? core().last_report()->input(k) : core().learner().Input(k), false,
                   message.nonce);
 }
 
 std::string RealtimeAgentMode::PlantChannels() const {
-  return AxisOutputChannel(core_.axis()) + " or " + AxisHistoryChannel(core_.axis());
+  return AxisOutputChannel(core().axis()) + " or " + AxisHistoryChannel(core().axis());
 }
 
 }  // namespace dlc

@@ -18,7 +18,7 @@ class RealtimeAgentMode final : public PlayedAgentMode {
       : PlayedAgentMode(core), peer_timeout_(peer_timeout) {}
 
   void OnStart(int) override {}
-  bool AnswersOutputsOf(int rep) const override { return core_.Replays(rep); }
+  bool AnswersOutputsOf(int rep) const override { return core().Replays(rep); }
   void OnOutput(const axis_output_t& message) override;
   Duration plant_timeout() const override { return peer_timeout_; }
   std::string PlantChannels() const override;

@@ -60,7 +60,7 @@ RepetitionCoordinator::RepetitionCoordinator(
   }
 }
 
-bool RepetitionCoordinator::MayMove(Phase from, Phase to) {
+bool RepetitionCoordinator::MayFollow(Phase from, Phase to) {
   switch (from) {
     case Phase::kStarting:
       return to == Phase::kRunning || to == Phase::kFailed;
@@ -78,7 +78,7 @@ bool RepetitionCoordinator::MayMove(Phase from, Phase to) {
 }
 
 void RepetitionCoordinator::TransitionTo(Phase phase, TimePoint now) {
-  if (!MayMove(phase_, phase)) {
+  if (!MayFollow(phase_, phase)) {
     throw std::logic_error("RepetitionCoordinator: no transition from phase " +
                            std::to_string(static_cast<int>(phase_)) + " to " +
                            std::to_string(static_cast<int>(phase)));

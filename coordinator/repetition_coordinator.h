@@ -20,7 +20,7 @@ namespace dlc {
 /// The coordinator's side of the protocol, as a plain class (no LCM). It says when a
 /// repetition starts and ends and collects the agents' reports; it knows nothing of dynamics or
 /// learning, and does the same in every protocol mode. A state machine: one Phase, moved only
-/// by TransitionTo along the table MayMove, drawn with its triggers in
+/// by TransitionTo along the table MayFollow, drawn with its triggers in
 /// docs/architecture.md#the-coordinators-state-machine. In short, for j = 1, 2, ...: START(j)
 /// until the plant runs j (kStarting) and says DONE (kRunning), END(j) until every axis's
 /// report is in (kEnding), then on_repetition(reports) and START(j+1), or STOP `stop_repeats`
@@ -72,7 +72,7 @@ class RepetitionCoordinator {
   };
   /// Whether the coordinator may go from phase `from` to `to`: the one table of its
   /// transitions (kFinished and kFailed lead nowhere).
-  static bool MayMove(Phase from, Phase to);
+  static bool MayFollow(Phase from, Phase to);
 
   /// Called with each repetition's reports once every axis's is in, before anything of the
   /// next repetition is published: what it persists (RunJournal) is on disk before the plant
@@ -123,7 +123,7 @@ class RepetitionCoordinator {
   // Options::whole_repetitions: drops a no longer latest repetition's samples unless plotted.
   void KeepWholeOnlyWhatIsPlotted(std::vector<AxisRepetitionReport>& reports) const;
   void Publish(int8_t phase);
-  // Every change of phase: checks MayMove (std::logic_error otherwise, a bug), then Enter.
+  // Every change of phase: checks MayFollow (std::logic_error otherwise, a bug), then Enter.
   void TransitionTo(Phase phase, TimePoint now);
   // The phase's entry action (what it publishes at once); also the constructor's first phase.
   void Enter(Phase phase, TimePoint now);

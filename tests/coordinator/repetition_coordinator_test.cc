@@ -397,7 +397,7 @@ TEST(CoordinatorPhaseTableTest, IsTheOneDrawnInTheArchitecture) {
                           Phase::kStopping, Phase::kFinished, Phase::kFailed};
   for (Phase from : phases) {
     for (Phase to : phases) {
-      EXPECT_EQ(RepetitionCoordinator::MayMove(from, to), drawn.count({from, to}) == 1)
+      EXPECT_EQ(RepetitionCoordinator::MayFollow(from, to), drawn.count({from, to}) == 1)
           << static_cast<int>(from) << " -> " << static_cast<int>(to);
     }
   }
