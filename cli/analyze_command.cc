@@ -19,7 +19,10 @@ void RunAnalyze(const std::string& scenario_path, const std::vector<std::string>
   std::vector<std::string> stems;
   for (const std::string& stem : analysis.FigureStems()) stems.push_back((dir / stem).string());
   const std::vector<std::string> written =
-      WriteFigures(analysis.Figures(), stems, analysis.plot_format);
+      WriteFigures(analysis.Figures(), stems, analysis.plot_format,
+                   [](const std::string& path, const std::string& content) {
+                     WriteFileAtomically(path, content);
+                   });
   const std::string json_path = (dir / "analysis.json").string();
   WriteFileAtomically(json_path, analysis.ToJson());
   std::cout << "wrote " << json_path << "\n";

@@ -87,6 +87,15 @@ bool OnPath(const std::string& program) {
   }
 }
 
+// The bytes rsvg-convert wrote to `path`.
+std::string ReadWhole(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in) throw std::runtime_error(path + ": cannot read the rendered PNG");
+  return bytes.str();
+}
+
 // Removes the files of `paths` (PNG drawings never left behind when rendering failed).
 void RemoveAll(const std::vector<std::string>& paths) {
   std::error_code ignored;
@@ -102,7 +111,8 @@ void RequirePlotRenderer(PlotFormat format) {
 }
 
 std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
-                                      const std::vector<std::string>& stems, PlotFormat format) {
+                                      const std::vector<std::string>& stems, PlotFormat format,
+                                      const FigureFileWriter& write) {
   if (figures.size() != stems.size()) {
     throw std::invalid_argument("WriteFigures: one stem per figure");
   }
@@ -112,7 +122,7 @@ std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
     std::vector<std::string> written;
     for (size_t i = 0; i < figures.size(); ++i) {
       written.push_back(stems[i] + ".svg");
-      WriteSvgFigure(figures[i], written.back());
+      write(written.back(), SvgFigure(figures[i]));
     }
     return written;
   }
@@ -139,7 +149,7 @@ std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
         errors[finished++] = running.front().Finish();
         running.pop_front();
       }
-      running.emplace_back(written[i], stems[i] + ".png", stems[i] + ".render.log");
+      running.emplace_back(written[i], stems[i] + ".render.png", stems[i] + ".render.log");
       written[i] = stems[i] + ".png";
     }
   } catch (...) {  // a fork failed: leave no child behind, nor a drawing
@@ -148,12 +158,22 @@ std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
     throw;
   }
   for (; !running.empty(); running.pop_front()) errors[finished++] = running.front().Finish();
+  std::vector<std::string> rendered;  // the .render.png files, each gone once it is written
+  for (const std::string& stem : stems) rendered.push_back(stem + ".render.png");
   for (const std::string& error : errors) {  // the first figure's error, whatever finished first
     if (!error.empty()) {
       RemoveAll(drawings);
+      RemoveAll(rendered);
       throw std::runtime_error(error);
     }
   }
+  try {
+    for (size_t i = 0; i < figures.size(); ++i) write(written[i], ReadWhole(rendered[i]));
+  } catch (...) {
+    RemoveAll(rendered);
+    throw;
+  }
+  RemoveAll(rendered);
   return written;
 }
 

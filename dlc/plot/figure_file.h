@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,16 +14,22 @@ namespace dlc {
 /// call before its run, so that it does not fail only after the whole study.
 void RequirePlotRenderer(PlotFormat format);
 
-/// Writes figures[i] to stems[i] + ".svg" or ".png" and returns those paths, in order. SVG is
-/// drawn here (WriteSvgFigure()); PNG is that drawing rasterized by `rsvg-convert` from
-/// stems[i] + ".png.svg" (removed once it is a PNG, and every one of them removed when
-/// anything fails; a stems[i] + ".svg" is never touched), the renderers running side by side,
-/// one per core. Throws std::runtime_error naming the file, or, for PNG, RequirePlotRenderer()'s
+/// How WriteFigures() puts a finished plot file in place: all of `content` at `path`, e.g.
+/// atomically (WriteFileAtomically() of dlc/storage, which this layer does not use), so that a
+/// reader never sees half a plot. Throws std::runtime_error naming the path when it cannot.
+using FigureFileWriter = std::function<void(const std::string& path, const std::string& content)>;
+
+/// Writes figures[i] to stems[i] + ".svg" or ".png" (each by `write`, whole) and returns those
+/// paths, in order. SVG is drawn here (SvgFigure()); PNG is that drawing rasterized by
+/// `rsvg-convert` from stems[i] + ".png.svg" into stems[i] + ".render.png" (both removed once
+/// the PNG is written, and every one of them removed when anything fails; a stems[i] + ".svg"
+/// is never touched), the renderers running side by side, one per core. Throws std::runtime_error naming the file, or, for PNG, RequirePlotRenderer()'s
 /// message before anything is written when the renderer is missing, and rsvg-convert's own
 /// message when it fails; every renderer started is waited for first, and the error is the
 /// first figure's (in figure order).
 /// Precondition (std::invalid_argument): one stem per figure.
 std::vector<std::string> WriteFigures(const std::vector<Figure>& figures,
-                                      const std::vector<std::string>& stems, PlotFormat format);
+                                      const std::vector<std::string>& stems, PlotFormat format,
+                                      const FigureFileWriter& write);
 
 }  // namespace dlc

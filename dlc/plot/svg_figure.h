@@ -21,8 +21,9 @@ std::string SvgFigure(const Figure& figure);
 /// Series with at most this many points get a marker at each point.
 inline constexpr int kSvgMarkersUpTo = 100;
 
-/// Writes SvgFigure(figure) to `path` (not atomically: a plot is redrawn from the CSVs, not
-/// recovered). Throws std::runtime_error naming the path when it cannot.
+/// Writes SvgFigure(figure) to `path`, not atomically: for a scratch drawing (WriteFigures()
+/// rasterizes a PNG from it and deletes it), or a file no reader waits on. Throws
+/// std::runtime_error naming the path when it cannot.
 void WriteSvgFigure(const Figure& figure, const std::string& path);
 
 }  // namespace dlc

@@ -279,7 +279,11 @@ std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<i
   }
   figures.push_back(ErrorPerRepetitionFigure(record, title));
   stems.push_back((fs::path(dir) / "error_per_repetition").string());
-  return WriteFigures(figures, stems, format);
+  // Atomically: a plot can be drawn again from the CSVs, but a reader never sees half of one.
+  return WriteFigures(figures, stems, format,
+                      [](const std::string& path, const std::string& content) {
+                        WriteFileAtomically(path, content);
+                      });
 }
 
 std::string ProgressLine(const std::vector<AxisRepetitionReport>& reports,

@@ -80,7 +80,8 @@ void WritePlantStatsCsv(const PlantRunStats& stats, const std::string& path);
 /// repetitions' e(k) against t; repetitions not in the record are skipped, none left means the
 /// first and the last) and error_per_repetition (max_abs_error per repetition, log scale, one
 /// panel per unit when the axes' units differ), every y axis naming the axis and its unit, as
-/// .svg, or .png (rasterized by rsvg-convert). Returns the files written. Throws
+/// .svg, or .png (rasterized by rsvg-convert), each written atomically (WriteFileAtomically()).
+/// Returns the files written. Throws
 /// std::invalid_argument for a record without repetitions, std::runtime_error (WriteFigures()'s
 /// message) when a file cannot be written or rendered.
 std::vector<std::string> WritePlots(const RunRecord& record, const std::vector<int>& repetitions,

@@ -276,6 +276,32 @@ TEST(RunRecordTest, PngPlotsLeaveTheSvgsBesideThem) {
   EXPECT_FALSE(fs::exists(dir / "error_history_axis0.png.svg")) << "the PNG's drawing is removed";
 }
 
+// A plot is written whole and put in place by a rename (WriteFileAtomically): an earlier plot
+// of that name is replaced, not overwritten in place, so a reader holding it (here: a hard link
+// to it) keeps the old one whole and never sees half of the new one.
+TEST(RunRecordTest, PlotsReplaceEarlierOnesAtomically) {
+  const RunRecord record = MakeRecord(4, 1, 8);
+  const FreshDir dir("plots_atomic");
+  std::vector<PlotFormat> formats = {PlotFormat::kSvg};
+  if (OnPath("rsvg-convert")) formats.push_back(PlotFormat::kPng);
+  for (const PlotFormat format : formats) {
+    const std::string extension = format == PlotFormat::kPng ? ".png" : ".svg";
+    const fs::path plot = dir / ("error_per_repetition" + extension);
+    const fs::path reader = dir / (format == PlotFormat::kPng ? "reader_png" : "reader_svg");
+    std::ofstream(plot) << "an earlier plot";
+    fs::create_hard_link(plot, reader);
+    WritePlots(record, {1}, dir.string(), "t", format);
+    EXPECT_EQ(Text(reader), "an earlier plot") << extension;
+    EXPECT_NE(Text(plot), "an earlier plot") << extension;
+    EXPECT_EQ(fs::hard_link_count(plot), 1u) << extension << ": a new file in place";
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir.path())) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(name.find(".render."), std::string::npos) << "left behind: " << name;
+    EXPECT_EQ(name.find(".png.svg"), std::string::npos) << "left behind: " << name;
+  }
+}
+
 TEST(RunRecordTest, PngPlotsWithoutTheRendererSayHowToInstallIt) {
   const RunRecord record = MakeRecord(2, 1, 4);
   const FreshDir dir("no_renderer");
