@@ -1,6 +1,5 @@
 #include "dlc/storage/folder_lock.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
@@ -67,32 +66,23 @@ long HolderPid(int fd) {
   return 0;
 }
 
-// A descriptor of the file or folder `fd` refers to, handed down across exec by the process that
-// started this one (open, not close-on-exec), whose lock this process can take: -1 if none.
-int InheritedLock(int fd) {
-  struct stat ours {};
-  if (::fstat(fd, &ours) != 0) return -1;
-  DIR* fds = ::opendir("/proc/self/fd");
-  if (fds == nullptr) return -1;
-  int found = -1;
-  while (const dirent* entry = ::readdir(fds)) {
-    char* end = nullptr;
-    const long other = std::strtol(entry->d_name, &end, 10);
-    if (end == entry->d_name || *end != '\0' || other == fd || other == ::dirfd(fds)) continue;
-    const int flags = ::fcntl(static_cast<int>(other), F_GETFD);
-    struct stat theirs {};
-    if (flags < 0 || (flags & FD_CLOEXEC) != 0 || ::fstat(static_cast<int>(other), &theirs) != 0 ||
-        theirs.st_dev != ours.st_dev || theirs.st_ino != ours.st_ino) {
-      continue;
-    }
-    // Succeeds when this descriptor's open file is the holder (it shares the lock).
-    if (::flock(static_cast<int>(other), LOCK_EX | LOCK_NB) == 0) {
-      found = static_cast<int>(other);
-      break;
-    }
+// The descriptor the process that started this one handed down (HandDown(): its number in
+// FolderLock::kHandedDownVariable, open across exec) when it is of the file or folder `fd`
+// refers to and holds its lock: -1 otherwise.
+int HandedDownLock(int fd) {
+  const char* value = std::getenv(FolderLock::kHandedDownVariable);
+  if (value == nullptr) return -1;
+  char* end = nullptr;
+  const long handed = std::strtol(value, &end, 10);
+  if (end == value || *end != '\0' || handed < 0 || handed == fd) return -1;
+  const int other = static_cast<int>(handed);
+  struct stat ours {}, theirs {};
+  if (::fstat(fd, &ours) != 0 || ::fstat(other, &theirs) != 0 || theirs.st_dev != ours.st_dev ||
+      theirs.st_ino != ours.st_ino) {
+    return -1;
   }
-  ::closedir(fds);
-  return found;
+  // Succeeds when this descriptor's open file is the holder (it shares the lock).
+  return ::flock(other, LOCK_EX | LOCK_NB) == 0 ? other : -1;
 }
 
 // Creates, fills with one block, fsyncs and deletes a file in `dir`: fails (errno set, false)
@@ -142,7 +132,7 @@ FolderLock::FolderLock(std::string dir, std::string name, std::string option)
   }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int lock_error = errno;
-    const int inherited = lock_error == EWOULDBLOCK ? InheritedLock(fd_) : -1;
+    const int inherited = lock_error == EWOULDBLOCK ? HandedDownLock(fd_) : -1;
     if (inherited < 0) {
       const long pid = lock_error == EWOULDBLOCK ? HolderPid(fd_) : 0;
       ::close(fd_);
@@ -162,9 +152,13 @@ FolderLock::FolderLock(std::string dir, std::string name, std::string option)
           "give another " + option);
     }
     ::close(fd_);
-    // A descriptor of our own (the inherited one is not ours to close), not handed further down.
-    fd_ = ::fcntl(inherited, F_DUPFD_CLOEXEC, 0);
-    if (fd_ < 0) throw Unwritable(option, dir_, "take over the lock of " + path_, errno);
+    // Handed to this process: its own now, and not handed further down (to the programs it
+    // starts) unless it says so.
+    fd_ = inherited;
+    if (::fcntl(fd_, F_SETFD, FD_CLOEXEC) != 0) {
+      throw Unwritable(option, dir_, "take over the lock of " + path_, errno);
+    }
+    ::unsetenv(kHandedDownVariable);
     inherited_ = true;
   }
   const auto fail = [&](const std::string& what) {
@@ -196,6 +190,11 @@ FolderLock::~FolderLock() {
 
 void FolderLock::HandDown(bool inherited) {
   ::fcntl(fd_, F_SETFD, inherited ? 0 : FD_CLOEXEC);
+  if (inherited) {
+    ::setenv(kHandedDownVariable, std::to_string(fd_).c_str(), 1);
+  } else {
+    ::unsetenv(kHandedDownVariable);
+  }
 }
 
 }  // namespace dlc

@@ -26,12 +26,17 @@ namespace dlc {
 ///
 /// A lock can be handed down to a program the holder starts (HandDown()): `dlc launch` holds
 /// its --out and hands it down to its coordinator, whose own claim of that folder then takes the
-/// inherited descriptor over instead of being refused.
+/// inherited descriptor over instead of being refused. The hand-down is explicit: the
+/// descriptor stays open across exec and its number is in the environment variable
+/// kHandedDownVariable; a claim takes it over only when it is of the same folder and holds its
+/// lock.
 class FolderLock {
  public:
   /// How the probe file's name begins (then the PID): one left by a process killed while it
   /// probed is a file of dlc's.
   static constexpr const char* kProbePrefix = ".dlc-write-probe.";
+  /// The environment variable that names a handed-down lock's descriptor (HandDown()).
+  static constexpr const char* kHandedDownVariable = "DLC_HANDED_DOWN_LOCK_FD";
 
   /// Creates `dir` if needed and claims the whole folder. `option` is how the user named it
   /// (e.g. "--out"), for the messages. Throws FolderLockError when another process holds it
@@ -47,9 +52,10 @@ class FolderLock {
   FolderLock(FolderLock&& other) noexcept;
   FolderLock& operator=(FolderLock&& other) = delete;
 
-  /// true: the lock's descriptor stays open across exec, so a program started now shares the
-  /// lock (its FolderLock of the same file takes it over); false (the default): it does not.
-  /// Set it just around starting the one program that is to share it.
+  /// true: the lock's descriptor stays open across exec and kHandedDownVariable names it, so a
+  /// program started now shares the lock (its FolderLock of the same file takes it over);
+  /// false (the default): neither. Set it just around starting the one program that is to
+  /// share it (it sets this process's environment: not while other threads start programs).
   void HandDown(bool inherited);
 
   const std::string& dir() const { return dir_; }

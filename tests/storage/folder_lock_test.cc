@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -165,6 +166,45 @@ TEST(FolderLockTest, AHandedDownLockIsTakenOverAndOnlyThen) {
   EXPECT_EQ(child_claims(), 0);
   parent.HandDown(false);
   EXPECT_EQ(child_claims(), 1);
+}
+
+// The hand-down is explicit: the descriptor named in the environment, and only when it is of
+// the folder claimed and holds its lock; a descriptor merely left open is not taken.
+TEST(FolderLockTest, AHandDownIsTheDescriptorNamedInTheEnvironment) {
+  test::FreshDir dir("lock_hand_down_named");
+  test::FreshDir other("lock_hand_down_other");
+  FolderLock parent(dir.string(), "--out");
+  FolderLock elsewhere(other.string(), "--out");
+  const auto child_claims = [&](const char* variable) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (variable != nullptr) ::setenv(FolderLock::kHandedDownVariable, variable, 1);
+      try {
+        FolderLock child(dir.string(), "--out");
+        // Taken over, and not handed further down.
+        ::_exit(child.inherited() && std::getenv(FolderLock::kHandedDownVariable) == nullptr ? 0
+                                                                                           : 2);
+      } catch (...) {
+        ::_exit(1);
+      }
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WEXITSTATUS(status);
+  };
+  parent.HandDown(true);
+  const std::string named = std::getenv(FolderLock::kHandedDownVariable);
+  EXPECT_EQ(child_claims(nullptr), 0) << "HandDown() names it: " << named;
+  ::unsetenv(FolderLock::kHandedDownVariable);  // open across exec, but not named
+  EXPECT_EQ(child_claims(nullptr), 1);
+  elsewhere.HandDown(true);  // a lock of another folder
+  EXPECT_EQ(child_claims(std::getenv(FolderLock::kHandedDownVariable)), 1);
+  elsewhere.HandDown(false);
+  EXPECT_EQ(child_claims("not a number"), 1);
+  EXPECT_EQ(child_claims("-1"), 1);
+  EXPECT_EQ(child_claims(named.c_str()), 0);
+  parent.HandDown(false);
+  EXPECT_EQ(std::getenv(FolderLock::kHandedDownVariable), nullptr);
 }
 
 TEST(FolderLockTest, AFolderThatCannotBeCreatedIsNamed) {
