@@ -67,8 +67,20 @@ for process in plant axis0 axis1 coordinator; do expect first "$process" 0 ""; d
 
 run second lockstep lockstep lockstep
 within_3s second
-expect second axis0 1 "it is another run's memory; give a fresh --memory folder"
-expect second axis1 1 "it is another run's memory; give a fresh --memory folder"
+# Each agent refuses on its own memory, unless the other's refusal ended the run first: on a
+# loaded machine one agent can start late and hear the coordinator's abort before any START.
+# At least one must be the refuser.
+memory_line="it is another run's memory; give a fresh --memory folder"
+abort_line="the coordinator ended the run at repetition 1: another process refused it"
+refusers=0
+for agent in axis0 axis1; do
+  if tail -n 1 "$out/second/$agent.log" | grep -qF -- "$memory_line"; then
+    expect second "$agent" 1 "$memory_line"; refusers=$((refusers + 1))
+  else
+    expect second "$agent" 1 "$abort_line"
+  fi
+done
+[ "$refusers" -ge 1 ] || { echo "second: no agent refused its memory" >&2; exit 1; }
 expect second coordinator 1 "refused the run at repetition 1 and quit: its --memory folder has learned 51 repetitions: it is another run's memory"
 grep -q "refused the run\|ended the run at repetition 1" "$out/second/plant.log" ||
   { cat "$out/second/plant.log" >&2; exit 1; }
