@@ -46,8 +46,8 @@ class AgentMode {
   virtual Heard OnHistory(const axis_history_t& message) = 0;
   /// END(n - 1) while its report is here: the coordinator lacks it.
   virtual void OnEndOfLearned() = 0;
-  /// END(n). Returns true when the agent learned n (n is now n + 1).
-  virtual bool OnEndOfRunning() = 0;
+  /// END(n) (the stage is kAwaitingStart already): lock-step learns n here.
+  virtual void OnEndOfRunning() = 0;
 
   /// How long the plant may be silent while the coordinator runs n.
   virtual Duration plant_timeout() const = 0;

@@ -92,15 +92,14 @@ void LockstepAgentMode::OnEndOfLearned() {
   core().SendReport();
 }
 
-bool LockstepAgentMode::OnEndOfRunning() {
+void LockstepAgentMode::OnEndOfRunning() {
   if (!core().learner().has_all_outputs()) {
     ++core().ignored().out_of_range;  // cannot happen in the protocol: DONE needs our ack
-    return false;
+    return;
   }
   core().Learn({});
   std::fill(recorded_.begin(), recorded_.end(), false);
   core().SendReport();
-  return true;
 }
 
 std::string LockstepAgentMode::PlantChannels() const { return AxisOutputChannel(core().axis()); }

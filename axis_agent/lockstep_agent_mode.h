@@ -40,7 +40,7 @@ class LockstepAgentMode final : public AgentMode {
   void OnOutput(const axis_output_t& message) override;
   Heard OnHistory(const axis_history_t&) override;
   void OnEndOfLearned() override;
-  bool OnEndOfRunning() override;
+  void OnEndOfRunning() override;
   Duration plant_timeout() const override { return peer_timeout_; }
   std::string PlantChannels() const override;
 

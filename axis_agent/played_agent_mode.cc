@@ -51,9 +51,8 @@ AgentMode::Heard PlayedAgentMode::OnHistory(const axis_history_t& message) {
   return Heard::kLearned;
 }
 
-bool PlayedAgentMode::OnEndOfRunning() {
+void PlayedAgentMode::OnEndOfRunning() {
   ++core().ignored().out_of_range;  // cannot happen in the protocol: DONE needs our history's ack
-  return false;
 }
 
 }  // namespace dlc

@@ -17,7 +17,7 @@ class PlayedAgentMode : public AgentMode {
   Heard OnHistory(const axis_history_t& message) final;
   void OnEndOfLearned() final { core().SendReport(); }
   /// The history learns, so END(n) comes only after n is learned, as END(n - 1).
-  bool OnEndOfRunning() final;
+  void OnEndOfRunning() final;
 
  protected:
   using AgentMode::AgentMode;
