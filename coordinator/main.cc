@@ -61,6 +61,30 @@ PlantRunStats PlantRunStatsOf(const plant_status_t& plant, const ProtocolSpec& p
   return stats;
 }
 
+// The run the coordinator announces: its file's (or scenario's) figures, and `session` (0: the
+// journal's, or a new one).
+RunSpec RunSpecOf(const CoordinatorConfig& config, int64_t session) {
+  RunSpec run;
+  run.session = session;
+  run.num_axes = config.num_axes;
+  run.steps = config.steps();
+  run.repetitions = config.repetitions;
+  run.tolerance = config.tolerance;
+  run.sample_time = config.sample_time;
+  run.mode = config.protocol.mode;
+  run.limits = config.limits;
+  return run;
+}
+
+// The plant clock's figures, after a clocked run.
+std::string PlantClockLine(const PlantRunStats& stats) {
+  return "plant clock: " + std::to_string(stats.steps_timed) + " steps timed, lateness p50 " +
+         FormatNumber(stats.lateness_p50 * 1e6, 4) + " us, p99 " +
+         FormatNumber(stats.lateness_p99 * 1e6, 4) + " us, max " +
+         FormatNumber(stats.lateness_max * 1e6, 4) + " us, overruns " +
+         std::to_string(stats.overruns) + "; inputs missed " + std::to_string(stats.misses);
+}
+
 int Main(int argc, char** argv) {
   KeepFreedMemory();
   CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
@@ -96,7 +120,8 @@ int Main(int argc, char** argv) {
     const std::string errors_csv = folder.errors_csv();
     const std::string history_csv = folder.history_csv();
 
-    ProcessBus process_bus(common.lcm_url, "coordinator", common.KeysFor(Role::Coordinator(), config.num_axes));
+    ProcessBus process_bus(common.lcm_url, "coordinator",
+                           common.KeysFor(Role::Coordinator(), config.num_axes));
     Bus& bus = process_bus.bus();
     BusCoordinatorOutbox outbox(bus);
     RepetitionCoordinator::Options options;
@@ -104,15 +129,7 @@ int Main(int argc, char** argv) {
     // Every repetition is on disk (journal, CSVs) once recorded: memory keeps only what the
     // plots draw, so a long run's stays flat.
     options.whole_repetitions = config.plot_repetitions;
-    RepetitionCoordinator::Run asked;
-    asked.session = common.session;  // 0: the journal's, or a new one
-    asked.num_axes = config.num_axes;
-    asked.steps = config.steps();
-    asked.repetitions = config.repetitions;
-    asked.tolerance = config.tolerance;
-    asked.sample_time = config.sample_time;
-    asked.mode = config.protocol.mode;
-    asked.limits = config.limits;
+    const RunSpec asked = RunSpecOf(config, common.session);
     if (force) {
       const std::vector<std::string> deleted = folder.Clear();
       std::cerr << "coordinator: --force: "
@@ -196,13 +213,7 @@ int Main(int argc, char** argv) {
     if (!early.empty()) std::cout << "coordinator: " << early << std::endl;
     std::cout << "results: " << errors_csv << ", " << history_csv << ", "
               << folder.plant_stats_csv() << std::endl;
-    if (config.protocol.clocked()) {
-      std::cout << "plant clock: " << stats.steps_timed << " steps timed, lateness p50 "
-                << FormatNumber(stats.lateness_p50 * 1e6, 4) << " us, p99 "
-                << FormatNumber(stats.lateness_p99 * 1e6, 4) << " us, max "
-                << FormatNumber(stats.lateness_max * 1e6, 4) << " us, overruns " << stats.overruns
-                << "; inputs missed " << stats.misses << std::endl;
-    }
+    if (config.protocol.clocked()) std::cout << PlantClockLine(stats) << std::endl;
     if (no_plots) return 0;
     // The same title as dlc simulate's plots.
     const std::vector<int> plotted =
