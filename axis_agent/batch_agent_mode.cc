@@ -1,0 +1,32 @@
+#include "axis_agent/batch_agent_mode.h"
+
+#include <chrono>
+
+#include "dlc/protocol/channels.h"
+
+namespace dlc {
+
+BatchAgentMode::BatchAgentMode(AgentCore& core, Duration peer_timeout, double sample_time,
+                               double time_scale)
+    : PlayedAgentMode(core),
+      plant_timeout_(peer_timeout +
+                     std::chrono::duration_cast<Duration>(std::chrono::duration<double>(
+                         core.steps() * sample_time * time_scale))) {}
+
+void BatchAgentMode::OnStart(int rep) {
+  if (rep == core().next()) {
+    core().SendTable(rep, core().learner().memory().input);
+  } else if (core().Replays(rep)) {
+    // A plant restarted after we learned from its history, before every agent had: it plays
+    // the repetition again, with the table it played (our saved report's input).
+    core().SendTable(rep, core().last_report()->input);
+  }
+}
+
+void BatchAgentMode::OnOutput(const axis_output_t&) {
+  ++core().ignored().out_of_range;  // a batch plant sends no per-sample outputs
+}
+
+std::string BatchAgentMode::PlantChannels() const { return AxisHistoryChannel(core().axis()); }
+
+}  // namespace dlc
