@@ -150,3 +150,7 @@ set_tests_properties(api_docs_fails_on_undocumented PROPERTIES LABELS build TIME
 add_test(NAME layers_table_is_documented
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build/layers_table_is_documented.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(layers_table_is_documented PROPERTIES LABELS build TIMEOUT 60)
+add_test(NAME state_machines_are_documented
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build/state_machines_are_documented.sh
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(state_machines_are_documented PROPERTIES LABELS build TIMEOUT 60)
