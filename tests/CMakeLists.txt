@@ -44,6 +44,8 @@ dlc_add_test(axis_agent/agent_endpoint_modes_test DEPS dlc_agent_endpoint dlc_le
   dlc_protocol dlc_lcmtypes)
 dlc_add_test(axis_agent/agent_endpoint_test DEPS dlc_agent_endpoint dlc_learning dlc_scenario
   dlc_protocol dlc_lcmtypes)
+dlc_add_test(axis_agent/agent_state_machine_test DEPS dlc_agent_endpoint dlc_learning
+  dlc_scenario dlc_protocol dlc_lcmtypes)
 dlc_add_test(cli/analyze_command_test DEPS dlc_commands dlc_study)
 dlc_add_test(cli/citation_test DEPS yaml-cpp)
 dlc_add_test(cli/dlc_cli_test DEPS dlc_protocol)
@@ -150,3 +152,7 @@ set_tests_properties(api_docs_fails_on_undocumented PROPERTIES LABELS build TIME
 add_test(NAME layers_table_is_documented
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build/layers_table_is_documented.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(layers_table_is_documented PROPERTIES LABELS build TIMEOUT 60)
+add_test(NAME state_machines_are_documented
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build/state_machines_are_documented.sh
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(state_machines_are_documented PROPERTIES LABELS build TIMEOUT 60)
