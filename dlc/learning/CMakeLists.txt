@@ -1,5 +1,5 @@
 # dlc_learning: learning laws, the axis learner, its memory and the agent's durable store. Knows
 # no plant: an agent knows only its own axis.
 dlc_add_library(dlc_learning LAYER learning
-  SOURCES agent_file.cc agent_store.cc axis_learner.cc axis_memory.cc learning_law.cc
+  SOURCES agent_store.cc axis_learner.cc axis_memory.cc learning_law.cc
   DEPS dlc_scenario dlc_storage)

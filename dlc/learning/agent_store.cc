@@ -3,13 +3,14 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "dlc/learning/agent_file.h"
+#include "dlc/storage/record_format.h"
 
 namespace dlc {
 
 namespace {
 
-// Outputs format 2: AgentFileWriter's layout, checksummed (format 1 had none). The learned
+// Outputs format 2: the record format (dlc/storage/record_format.h), checksummed (format 1
+// had none). The learned
 // file: the memory's lines, then the report's (with its held inputs).
 constexpr const char* kOutputsFormat = "dlc-axis-outputs";
 constexpr int kOutputsVersion = 2;
@@ -23,10 +24,10 @@ Eigen::VectorXd HeldVector(const std::vector<std::int8_t>& held) {
   return v;
 }
 
-std::vector<std::int8_t> HeldFlags(const Eigen::VectorXd& v, const AgentFileReader& file) {
+std::vector<std::int8_t> HeldFlags(const Eigen::VectorXd& v, const RecordReader& file) {
   std::vector<std::int8_t> held;
   for (Eigen::Index k = 0; k < v.size(); ++k) {
-    if (v(k) != 0.0 && v(k) != 1.0) throw file.Fail("held flags are 0 or 1");
+    if (v(k) != 0.0 && v(k) != 1.0) file.Fail("held flags are 0 or 1");
     held.push_back(static_cast<std::int8_t>(v(k)));
   }
   return held;
@@ -38,15 +39,11 @@ std::runtime_error Damaged(const std::string& path, const std::string& problem) 
                             "); delete the --memory folder to start afresh");
 }
 
-AgentFileReader::ErrorFactory DamagedFile(const std::string& path) {
-  return [path](const std::string& problem) { return Damaged(path, problem); };
-}
-
-// The newest record of `file` as an AgentFileReader: nullopt when there is none. Every problem
-// names the slot files and the fix. `passed_over` (when given): the record's damaged other slot.
-std::optional<AgentFileReader> OpenRecord(SlottedFile& file, const char* format, int version,
-                                          const char* kind,
-                                          AgentStore::DamagedSlot* passed_over = nullptr) {
+// The newest record of `file`, its header read: nullopt when there is none. Every problem names
+// the slot file and the fix. `passed_over` (when given): the record's damaged other slot.
+std::optional<RecordReader> OpenRecord(SlottedFile& file, const char* format, int version,
+                                       const char* what,
+                                       AgentStore::DamagedSlot* passed_over = nullptr) {
   std::optional<SlottedFile::Record> record;
   try {
     record = file.Load();
@@ -57,8 +54,15 @@ std::optional<AgentFileReader> OpenRecord(SlottedFile& file, const char* format,
   if (passed_over != nullptr) {
     *passed_over = {record->passed_over, record->passed_over_problem};
   }
-  return AgentFileReader::FromCheckedLines(std::move(record->body), format, version, kind,
-                                           DamagedFile(record->path));
+  const std::string path = record->path;
+  if (record->body.empty()) throw Damaged(path, "empty record");
+  std::optional<RecordReader> reader(std::in_place, std::move(record->body),
+                                     [path](const std::string& problem) {
+                                       throw Damaged(path, problem);
+                                     },
+                                     record->first_line);
+  reader->Header(format, version, what);
+  return reader;
 }
 
 }  // namespace
@@ -92,8 +96,8 @@ void AgentStore::RefuseOlderFiles(const std::vector<std::string>& suffixes) cons
 }
 
 std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_over) const {
-  std::optional<AgentFileReader> file = OpenRecord(learned_, kLearnedFormat, kLearnedVersion,
-                                                   "axis learned state", passed_over);
+  std::optional<RecordReader> file = OpenRecord(learned_, kLearnedFormat, kLearnedVersion,
+                                                "an axis learned state", passed_over);
   if (!file) {
     // Memory and report apart (.memory, .report), then in one file written whole (.learned).
     RefuseOlderFiles({".memory", ".report", ".learned"});
@@ -102,8 +106,8 @@ std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_o
   Learned learned;
   learned.memory = AxisMemory::ReadFrom(*file);
   AxisRepetitionReport& report = learned.report;
-  report.rep = static_cast<int>(file->Integer("rep"));
-  report.axis = static_cast<int>(file->Integer("report_axis"));
+  report.rep = static_cast<int>(file->Count("rep"));
+  report.axis = static_cast<int>(file->Count("report_axis"));
   report.max_abs_error = file->Real("max_abs_error");
   report.rms_error = file->Real("rms_error");
   report.desired = file->Vector("desired");
@@ -126,38 +130,38 @@ void AgentStore::SaveLearned(const Learned& learned) const {
                                 std::to_string(report.rep) + " with a memory that learned " +
                                 std::to_string(learned.memory.completed_repetitions));
   }
-  AgentFileWriter file(kLearnedFormat, kLearnedVersion);
+  RecordWriter file(kLearnedFormat, kLearnedVersion);
   learned.memory.AppendTo(file);
-  file.Integer("rep", report.rep);
-  file.Integer("report_axis", report.axis);
-  file.Real("max_abs_error", report.max_abs_error);
-  file.Real("rms_error", report.rms_error);
+  file.Field("rep", report.rep);
+  file.Field("report_axis", report.axis);
+  file.Field("max_abs_error", report.max_abs_error);
+  file.Field("rms_error", report.rms_error);
   file.Vector("desired", report.desired);
   file.Vector("output", report.output);
   file.Vector("reported_input", report.input);
   file.Vector("held", HeldVector(report.held));
-  file.WriteTo(learned_);
+  learned_.Write(file.text());
 }
 
 std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
-  std::optional<AgentFileReader> file =
-      OpenRecord(outputs_, kOutputsFormat, kOutputsVersion, "axis outputs");
+  std::optional<RecordReader> file =
+      OpenRecord(outputs_, kOutputsFormat, kOutputsVersion, "an axis outputs file");
   if (!file) {
     RefuseOlderFiles({".outputs"});  // written whole
     return std::nullopt;
   }
   Outputs outputs;
-  outputs.rep = static_cast<int>(file->Integer("rep"));
+  outputs.rep = static_cast<int>(file->Count("rep"));
   outputs.y = file->Vector("y");
   file->ExpectEnd();
   return outputs;
 }
 
 void AgentStore::SaveOutputs(const Outputs& outputs) const {
-  AgentFileWriter file(kOutputsFormat, kOutputsVersion);
-  file.Integer("rep", outputs.rep);
+  RecordWriter file(kOutputsFormat, kOutputsVersion);
+  file.Field("rep", outputs.rep);
   file.Vector("y", outputs.y);
-  file.WriteTo(outputs_);
+  outputs_.Write(file.text());
 }
 
 }  // namespace dlc

@@ -17,7 +17,7 @@ namespace dlc {
 /// An agent's durable state in its --memory folder, so that a restarted agent (same folder)
 /// resumes exactly where it was. Two records, each a SlottedFile (two slot files written in
 /// turn in place: one fdatasync a write once both slots exist, and a crash mid-write leaves the
-/// record before) holding AgentFileWriter's checksummed lines:
+/// record before) holding a record (dlc/storage/record_format.h):
 ///   axis<i>.learned.a/.b  the AxisMemory after the last repetition learned from, and that
 ///                         repetition's report, in one record: one durable write per repetition
 ///                         holds both, so neither can be on disk without the other, and a

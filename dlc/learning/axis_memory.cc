@@ -4,13 +4,13 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "dlc/learning/agent_file.h"
 #include "dlc/storage/durable_file.h"
+#include "dlc/storage/record_format.h"
 
 namespace dlc {
 namespace {
 
-// File format (AgentFileWriter's layout):
+// File format (the record format, dlc/storage/record_format.h):
 //   dlc-axis-memory 1
 //   axis <i>
 //   completed_repetitions <j>
@@ -25,6 +25,9 @@ constexpr int kVersion = 1;
 std::runtime_error Error(const std::string& path, const std::string& problem) {
   return std::runtime_error("axis memory " + path + ": " + problem);
 }
+
+// The file is its own record: its header names it.
+constexpr const char* kWhat = "an axis memory file";
 
 uint64_t DoubleBits(double value) {
   uint64_t bits;
@@ -42,29 +45,29 @@ bool BitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-void AxisMemory::AppendTo(AgentFileWriter& file) const {
+void AxisMemory::AppendTo(RecordWriter& file) const {
   if (last_error.size() != 0 && last_error.size() != input.size()) {
     throw std::invalid_argument("cannot save: last_error has " +
                                 std::to_string(last_error.size()) + " entries, expected 0 or p = " +
                                 std::to_string(input.size()));
   }
-  file.Integer("axis", axis);
-  file.Integer("completed_repetitions", completed_repetitions);
-  file.Integer("steps", input.size());
+  file.Field("axis", axis);
+  file.Field("completed_repetitions", completed_repetitions);
+  file.Field("steps", static_cast<long>(input.size()));
   file.Vector("input", input);
   file.Vector("last_error", last_error);
 }
 
-AxisMemory AxisMemory::ReadFrom(AgentFileReader& file) {
+AxisMemory AxisMemory::ReadFrom(RecordReader& file) {
   AxisMemory memory;
-  memory.axis = static_cast<int>(file.Integer("axis"));
-  memory.completed_repetitions = static_cast<int>(file.Integer("completed_repetitions"));
-  const long steps = file.Integer("steps");
-  if (file.Integer("input") != steps) throw file.Fail("input size differs from steps");
+  memory.axis = static_cast<int>(file.Count("axis"));
+  memory.completed_repetitions = static_cast<int>(file.Count("completed_repetitions"));
+  const long steps = file.Count("steps");
+  if (file.Count("input") != steps) file.Fail("input size differs from steps");
   memory.input = file.Values("input", steps);
-  const long error_size = file.Integer("last_error");
+  const long error_size = file.Count("last_error");
   if (error_size != 0 && error_size != steps) {
-    throw file.Fail("last_error has " + std::to_string(error_size) + " entries, expected 0 or " +
+    file.Fail("last_error has " + std::to_string(error_size) + " entries, expected 0 or " +
                     std::to_string(steps));
   }
   memory.last_error = file.Values("last_error", error_size);
@@ -72,10 +75,10 @@ AxisMemory AxisMemory::ReadFrom(AgentFileReader& file) {
 }
 
 void AxisMemory::Save(const std::string& path) const {
-  AgentFileWriter file(kFormat, kVersion);
+  RecordWriter file(kFormat, kVersion);
   try {
     AppendTo(file);
-    file.WriteTo(path);
+    WriteFileAtomically(path, file.Checksummed());
   } catch (const std::invalid_argument& e) {
     throw Error(path, e.what());
   } catch (const DurableFileError& e) {
@@ -84,9 +87,9 @@ void AxisMemory::Save(const std::string& path) const {
 }
 
 std::optional<AxisMemory> AxisMemory::Load(const std::string& path) {
-  std::optional<AgentFileReader> file =
-      AgentFileReader::Open(path, kFormat, kVersion, "axis memory",
-                            [&path](const std::string& problem) { return Error(path, problem); });
+  std::optional<RecordReader> file = RecordReader::OpenChecksummed(
+      path, kFormat, kVersion, kWhat,
+      [&path](const std::string& problem) { throw Error(path, problem); });
   if (!file) return std::nullopt;
   AxisMemory memory = ReadFrom(*file);
   file->ExpectEnd();

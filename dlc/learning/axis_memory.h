@@ -7,8 +7,8 @@
 
 namespace dlc {
 
-class AgentFileReader;
-class AgentFileWriter;
+class RecordReader;
+class RecordWriter;
 
 /// What an axis has learned: enough to resume after a restart.
 struct AxisMemory {
@@ -28,9 +28,9 @@ struct AxisMemory {
   /// The memory's lines (axis, completed_repetitions, steps, input, last_error), for a file that
   /// holds more than the memory (AgentStore's). Throws std::invalid_argument when last_error is
   /// neither empty nor p long.
-  void AppendTo(AgentFileWriter& file) const;
-  /// Reads those lines; throws `file`'s error when they are not a memory.
-  static AxisMemory ReadFrom(AgentFileReader& file);
+  void AppendTo(RecordWriter& file) const;
+  /// Reads those lines; throws `file`'s refusal when they are not a memory.
+  static AxisMemory ReadFrom(RecordReader& file);
 };
 
 bool operator==(const AxisMemory& a, const AxisMemory& b);

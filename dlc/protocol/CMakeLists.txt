@@ -5,4 +5,4 @@
 dlc_add_library(dlc_protocol LAYER protocol
   SOURCES channels.cc coordinator_census.cc coordinator_watch.cc key_set.cc refusal.cc
           report_message.cc role.cc
-  DEPS dlc_common dlc_bus dlc_auth dlc_lcmtypes)
+  DEPS dlc_common dlc_storage dlc_bus dlc_auth dlc_lcmtypes)

@@ -6,16 +6,18 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
 
 #include "dlc/protocol/channels.h"
+#include "dlc/storage/durable_file.h"
+#include "dlc/storage/record_format.h"
 
 namespace dlc {
 namespace {
 
-constexpr char kHeader[] = "dlc-keys 1";
+constexpr char kFormat[] = "dlc-keys";
+constexpr int kVersion = 1;
 
 template <std::size_t N>
 std::string Hex(const std::array<std::uint8_t, N>& bytes) {
@@ -45,19 +47,21 @@ bool ParseHex(const std::string& text, std::array<std::uint8_t, N>& bytes) {
   return true;
 }
 
+// The file's text: a comment for whoever opens it, then the record (the record format,
+// dlc/storage/record_format.h, without a checksum: a changed key fails every message's tag).
 std::string Format(const KeyFile& file) {
-  std::ostringstream out;
-  out << "# dlc key file (dlc keys): role " << file.role.name() << " of key set "
-      << FormatKeySetId(file.key_set) << ". Secret: keep it mode 0600, give it only to the "
-      << file.role.name() << "'s process (--keys).\n"
-      << kHeader << '\n'
-      << "key-set " << FormatKeySetId(file.key_set) << '\n'
-      << "role " << file.role.name() << '\n'
-      << "axes " << file.num_axes << '\n';
-  for (const auto& [peer, key] : file.links) out << "link " << peer.name() << ' ' << Hex(key) << '\n';
-  out << "coordinator-public " << Hex(file.coordinator_public) << '\n';
-  if (file.has_coordinator_secret) out << "coordinator-secret " << Hex(file.coordinator_secret) << '\n';
-  return out.str();
+  RecordWriter out;
+  out.Comment("dlc key file (dlc keys): role " + file.role.name() + " of key set " +
+              FormatKeySetId(file.key_set) + ". Secret: keep it mode 0600, give it only to the " +
+              file.role.name() + "'s process (--keys).");
+  out.Header(kFormat, kVersion);
+  out.Field("key-set", FormatKeySetId(file.key_set));
+  out.Field("role", file.role.name());
+  out.Field("axes", file.num_axes);
+  for (const auto& [peer, key] : file.links) out.Field("link", peer.name(), Hex(key));
+  out.Field("coordinator-public", Hex(file.coordinator_public));
+  if (file.has_coordinator_secret) out.Field("coordinator-secret", Hex(file.coordinator_secret));
+  return out.Release();
 }
 
 }  // namespace
@@ -104,16 +108,10 @@ void WriteKeyFile(const std::string& path, const KeyFile& file) {
         (error == EEXIST ? " (a key set is never overwritten: remove the old one or choose another --out)"
                          : ""));
   }
-  const std::string text = Format(file);
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ::close(fd);
-      throw std::runtime_error("cannot write key file " + path + ": " + std::strerror(errno));
-    }
-    written += static_cast<std::size_t>(n);
+  if (!WriteAll(fd, Format(file))) {
+    const int error = errno;
+    ::close(fd);
+    throw std::runtime_error("cannot write key file " + path + ": " + std::strerror(error));
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     throw std::runtime_error("cannot write key file " + path + ": " + std::strerror(errno));
@@ -126,83 +124,78 @@ KeyFile ReadKeyFile(const std::string& path) {
     throw std::runtime_error("key file " + path + ": " + std::strerror(errno) +
                              " (dlc keys --out DIR --axes N makes a key set)");
   }
-  if (S_ISDIR(st.st_mode)) {
-    throw std::runtime_error("key file " + path + " is a folder: give one file of the key set, "
-                             "e.g. " + KeyPath(path, Role::Plant()));
-  }
-  if ((st.st_mode & 077) != 0) {
+  if (S_ISREG(st.st_mode) && (st.st_mode & 077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
     throw std::runtime_error("key file " + path + " is readable by others (mode " + mode +
                              "): a secret must be its owner's only; chmod 600 " + path);
   }
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read key file " + path);
-  KeyFile file;
-  bool header = false, has_set = false, has_role = false, has_axes = false, has_public = false;
-  std::string line;
-  int number = 0;
-  const auto fail = [&](const std::string& why) {
-    throw std::runtime_error("key file " + path + " line " + std::to_string(number) + ": " + why +
+  std::optional<std::string> text;
+  try {
+    text = ReadFileIfExists(path);  // refuses what is not a regular file (a folder, a fifo)
+  } catch (const DurableFileError& e) {
+    throw std::runtime_error("key file " + path + ": " + e.problem() +
+                             " (dlc keys --out DIR --axes N makes a key set)");
+  }
+  if (!text) throw std::runtime_error("cannot read key file " + path);
+  RecordReader in(std::move(*text), [&path](const std::string& problem) {
+    throw std::runtime_error("key file " + path + " " + problem +
                              " (make a new key set with dlc keys)");
-  };
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      if (line != kHeader) fail("not a dlc key file (expected '" + std::string(kHeader) + "')");
-      header = true;
-      continue;
-    }
-    std::istringstream fields(line);
-    std::string name, a, b, extra;
-    fields >> name >> a >> b >> extra;
-    if (!extra.empty()) fail("too many fields");
-    if (name == "key-set" && b.empty()) {
+  });
+  in.AllowComments();
+  in.Header(kFormat, kVersion, "a dlc key file");
+  KeyFile file;
+  bool has_set = false, has_role = false, has_axes = false, has_public = false;
+  while (std::optional<RecordLine> line = in.Next()) {
+    const std::string_view name = line->name();
+    const std::string a(line->Word("its value"));
+    if (name == "key-set") {
       std::array<std::uint8_t, 8> bytes;
-      if (!ParseHex(a, bytes)) fail("key-set must be 16 hex digits");
+      if (!ParseHex(a, bytes)) line->Fail("key-set must be 16 hex digits");
       std::uint64_t id = 0;
       for (std::uint8_t byte : bytes) id = (id << 8) | byte;
       file.key_set = static_cast<std::int64_t>(id);
-      if (file.key_set == 0) fail("key-set 0 means unsigned");
+      if (file.key_set == 0) line->Fail("key-set 0 means unsigned");
       has_set = true;
-    } else if (name == "role" && b.empty()) {
+    } else if (name == "role") {
       try {
         file.role = Role::Parse(a);
       } catch (const std::invalid_argument& e) {
-        fail(e.what());
+        line->Fail(e.what());
       }
       has_role = true;
-    } else if (name == "axes" && b.empty()) {
+    } else if (name == "axes") {
       try {
         file.num_axes = std::stoi(a);
       } catch (const std::exception&) {
-        fail("axes must be a number");
+        line->Fail("axes must be a number");
       }
-      if (file.num_axes < 1) fail("axes must be at least 1");
+      if (file.num_axes < 1) line->Fail("axes must be at least 1");
       has_axes = true;
-    } else if (name == "link" && !b.empty()) {
+    } else if (name == "link") {
       LinkKey key;
       Role peer = Role::Plant();
       try {
         peer = Role::Parse(a);
       } catch (const std::invalid_argument& e) {
-        fail(e.what());
+        line->Fail(e.what());
       }
-      if (!ParseHex(b, key)) fail("a link key must be 64 hex digits");
-      if (!file.links.emplace(peer, key).second) fail("a second link key with " + a);
-    } else if (name == "coordinator-public" && b.empty()) {
-      if (!ParseHex(a, file.coordinator_public)) fail("coordinator-public must be 64 hex digits");
+      if (!ParseHex(std::string(line->Word("its key")), key)) {
+        line->Fail("a link key must be 64 hex digits");
+      }
+      if (!file.links.emplace(peer, key).second) line->Fail("a second link key with " + a);
+    } else if (name == "coordinator-public") {
+      if (!ParseHex(a, file.coordinator_public)) line->Fail("coordinator-public must be 64 hex digits");
       has_public = true;
-    } else if (name == "coordinator-secret" && b.empty()) {
-      if (!ParseHex(a, file.coordinator_secret)) fail("coordinator-secret must be 128 hex digits");
+    } else if (name == "coordinator-secret") {
+      if (!ParseHex(a, file.coordinator_secret)) line->Fail("coordinator-secret must be 128 hex digits");
       file.has_coordinator_secret = true;
     } else {
-      fail("unknown entry '" + name + "'");
+      line->Fail("unknown entry '" + std::string(name) + "'");
     }
+    if (!line->AtEnd()) line->Fail("too many fields");
   }
-  if (!header || !has_set || !has_role || !has_axes || !has_public) {
-    number = 0;
+  if (!has_set || !has_role || !has_axes || !has_public) {
     throw std::runtime_error("key file " + path +
                              " is incomplete (it needs dlc-keys, key-set, role, axes and "
                              "coordinator-public): make a new key set with dlc keys");
@@ -250,7 +243,8 @@ AuthPolicy PolicyFor(const KeyFile& file) {
 }
 
 AuthPolicy LoadAuthPolicy(const std::string& path, const Role& expected, int num_axes) {
-  // A key set's folder (what dlc launch --keys takes) instead of this process's file of it.
+  // A key set's folder (what dlc launch --keys takes) instead of this process's file of it:
+  // named here, where the role is known (ReadKeyFile() refuses a folder as no regular file).
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
     throw std::runtime_error("--keys " + path + " is a folder (a key set, what dlc launch --keys "

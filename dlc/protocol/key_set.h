@@ -38,7 +38,8 @@ std::string KeyPath(const std::string& dir, const Role& role);
 /// Writes `file` to `path`, readable by its owner only (mode 0600), never over an existing
 /// file. Throws std::runtime_error naming the path and the fix.
 void WriteKeyFile(const std::string& path, const KeyFile& file);
-/// Reads a key file. Throws std::runtime_error naming the path and the fix when it is missing,
+/// Reads a key file (a record of dlc/storage/record_format.h, comments allowed, no checksum).
+/// Throws std::runtime_error naming the path and the fix when it is missing, not a regular file,
 /// readable by group or others (chmod 600), or malformed (naming the line).
 KeyFile ReadKeyFile(const std::string& path);
 

@@ -8,17 +8,20 @@
 #include <cstring>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 #include <utility>
 
 #include "dlc/storage/durable_file.h"
+#include "dlc/storage/record_format.h"
 #include "dlc/common/protocol_mode.h"
 #include "dlc/common/session.h"
 
 namespace dlc {
 namespace {
 
-constexpr const char* kFormat = "dlc-coordinator-journal 1";
+// The header of the journal and of the completed record (their first block's first line).
+constexpr const char* kFormat = "dlc-coordinator-journal";
+constexpr int kVersion = 1;
+constexpr const char* kWhat = "a coordinator journal";
 
 // The ways on, said at the end of every refusal: from another run's journal, and from a
 // damaged one (which cannot be resumed).
@@ -36,119 +39,50 @@ RunJournalError Refused(const std::string& path, const std::string& problem) {
                          kRunAfresh);
 }
 
-void AppendNumber(std::string& text, double value) {
-  std::array<char, 48> buffer;
-  text += FormatHexFloat(value, buffer);
-}
-
-// "<name> <n> <v0> ... <vn-1>\n": a vector on one line.
-template <typename Values>
-void AppendVector(std::string& text, const char* name, const Values& values, long size) {
-  text += name;
-  text += ' ';
-  text += std::to_string(size);
-  for (long k = 0; k < size; ++k) {
-    text += ' ';
-    AppendNumber(text, static_cast<double>(values[k]));
-  }
-  text += '\n';
-}
-
+// The run's block: the header, then the run item by item.
 std::string RunBlock(const RunJournal::Run& run) {
-  std::string body = std::string(kFormat) + "\n";
-  body += "session " + std::to_string(run.session) + "\n";
-  body += "num_axes " + std::to_string(run.num_axes) + "\n";
-  body += "steps " + std::to_string(run.steps) + "\n";
-  body += "sample_time ";
-  AppendNumber(body, run.sample_time);
-  body += "\nmode " + ToString(run.mode) + "\n";
-  body += "repetitions " + std::to_string(run.repetitions) + "\n";
-  body += "tolerance ";
-  AppendNumber(body, run.tolerance);
-  body += "\nmax_error ";
-  AppendNumber(body, run.limits.max_error);
-  body += "\nmax_input ";
-  AppendNumber(body, run.limits.max_input);
-  body += "\n";
-  return WithChecksum(body);
+  RecordWriter block(kFormat, kVersion);
+  block.Field("session", run.session);
+  block.Field("num_axes", run.num_axes);
+  block.Field("steps", run.steps);
+  block.Field("sample_time", run.sample_time);
+  block.Field("mode", ToString(run.mode));
+  block.Field("repetitions", run.repetitions);
+  block.Field("tolerance", run.tolerance);
+  block.Field("max_error", run.limits.max_error);
+  block.Field("max_input", run.limits.max_input);
+  return block.Checksummed();
 }
 
-// Reads one block's body word by word; every problem names the block.
-class BlockReader {
- public:
-  BlockReader(const std::string& body, std::string block, const std::string& path)
-      : in_(body), block_(std::move(block)), path_(path) {}
+// A reader of one block's body whose every refusal names `block` and the file, e.g.
+// "damaged coordinator journal (the block of repetition 2: line 14: bad number ...)".
+RecordReader BlockReader(const std::string& body, int first_line, const std::string& block,
+                         const std::string& path) {
+  return RecordReader(body, [block, path](const std::string& problem) {
+    throw Refused(path, "damaged coordinator journal (" + block + ": " + problem + ")");
+  }, first_line);
+}
 
-  void Expect(const std::string& word) {
-    if (Word() != word) throw Damaged("expected '" + word + "'");
-  }
-  std::string Word() {
-    std::string word;
-    if (!(in_ >> word)) throw Damaged("ends early");
-    return word;
-  }
-  long Integer() {
-    const std::string word = Word();
-    char* end = nullptr;
-    errno = 0;
-    const long value = std::strtol(word.c_str(), &end, 10);
-    if (word.empty() || *end != '\0' || errno != 0) throw Damaged("'" + word + "' is no integer");
-    return value;
-  }
-  double Number() {
-    const std::string word = Word();
-    const std::optional<double> value = ParseHexFloat(word);
-    if (!value) throw Damaged("'" + word + "' is no number");
-    return *value;
-  }
-  Eigen::VectorXd Vector(const std::string& name, long size) {
-    Expect(name);
-    if (Integer() != size) throw Damaged(name + " has not " + std::to_string(size) + " values");
-    Eigen::VectorXd values(size);
-    for (long k = 0; k < size; ++k) values(k) = Number();
-    return values;
-  }
-  void ExpectEnd() {
-    std::string extra;
-    if (in_ >> extra) throw Damaged("unexpected '" + extra + "'");
-  }
-  RunJournalError Damaged(const std::string& problem) const {
-    return Refused(path_, "damaged coordinator journal (" + block_ + ": " + problem + ")");
-  }
-
- private:
-  std::istringstream in_;
-  std::string block_;
-  const std::string& path_;
-};
-
-RunJournal::Run ReadRun(const std::string& body, const std::string& path) {
-  // Precondition: the body begins with the format line (checked on the whole file first).
-  BlockReader in(body.substr(std::strlen(kFormat)), "run block", path);
+RunJournal::Run ReadRun(const std::string& body, int first_line, const std::string& path) {
+  RecordReader in = BlockReader(body, first_line, "run block", path);
+  in.Header(kFormat, kVersion, kWhat);
   RunJournal::Run run;
-  in.Expect("session");
-  run.session = in.Integer();
-  in.Expect("num_axes");
-  run.num_axes = static_cast<int>(in.Integer());
-  in.Expect("steps");
-  run.steps = static_cast<int>(in.Integer());
-  in.Expect("sample_time");
-  run.sample_time = in.Number();
-  in.Expect("mode");
-  const std::string mode = in.Word();
+  run.session = in.Integer("session");
+  run.num_axes = static_cast<int>(in.Integer("num_axes"));
+  run.steps = static_cast<int>(in.Integer("steps"));
+  run.sample_time = in.Real("sample_time");
+  RecordLine mode = in.Item("mode");
+  const std::string name(mode.Word("the mode"));
   try {
-    run.mode = ParseProtocolMode(mode);
+    run.mode = ParseProtocolMode(name);
   } catch (const std::invalid_argument&) {
-    throw in.Damaged("mode '" + mode + "'");
+    mode.Fail("mode '" + name + "'");
   }
-  in.Expect("repetitions");
-  run.repetitions = static_cast<int>(in.Integer());
-  in.Expect("tolerance");
-  run.tolerance = in.Number();
-  in.Expect("max_error");
-  run.limits.max_error = in.Number();
-  in.Expect("max_input");
-  run.limits.max_input = in.Number();
+  mode.ExpectEnd();
+  run.repetitions = static_cast<int>(in.Integer("repetitions"));
+  run.tolerance = in.Real("tolerance");
+  run.limits.max_error = in.Real("max_error");
+  run.limits.max_input = in.Real("max_input");
   in.ExpectEnd();
   return run;
 }
@@ -189,34 +123,48 @@ std::string Difference(const RunJournal::Run& there, const RunJournal::Run& here
   return "";
 }
 
-std::vector<AxisRepetitionReport> ReadRepetition(const std::string& body, int rep,
+// A vector on its line: "<name> <size> <v0> ... <v(size-1)>".
+Eigen::VectorXd ReadRow(RecordReader& in, const char* name, long size) {
+  RecordLine line = in.Item(name);
+  if (line.Count() != size) {
+    line.Fail(std::string(name) + " has not " + std::to_string(size) + " values");
+  }
+  Eigen::VectorXd values = line.Reals(size);
+  line.ExpectEnd();
+  return values;
+}
+
+std::vector<AxisRepetitionReport> ReadRepetition(const std::string& body, int first_line, int rep,
                                                  const RunJournal::Run& run,
                                                  const std::string& path) {
-  BlockReader in(body, "the block of repetition " + std::to_string(rep), path);
-  in.Expect("rep");
-  if (in.Integer() != rep) {
-    throw in.Damaged("not of repetition " + std::to_string(rep) + ", the next one");
+  RecordReader in =
+      BlockReader(body, first_line, "the block of repetition " + std::to_string(rep), path);
+  RecordLine first = in.Item("rep");
+  if (first.Integer() != rep) {
+    first.Fail("not of repetition " + std::to_string(rep) + ", the next one");
   }
+  first.ExpectEnd();
   std::vector<AxisRepetitionReport> reports(run.num_axes);
   for (int i = 0; i < run.num_axes; ++i) {
     AxisRepetitionReport& r = reports[i];
     r.rep = rep;
-    in.Expect("axis");
-    if (in.Integer() != i) throw in.Damaged("axes out of order");
+    RecordLine axis = in.Item("axis");
+    if (axis.Integer() != i) axis.Fail("axes out of order");
     r.axis = i;
-    r.max_abs_error = in.Number();
-    r.rms_error = in.Number();
-    r.desired = in.Vector("desired", run.steps + 1);
-    r.output = in.Vector("output", run.steps + 1);
-    r.input = in.Vector("input", run.steps);
-    in.Expect("held");
-    const long held = in.Integer();
-    if (held != 0 && held != run.steps) throw in.Damaged("held has neither 0 nor p values");
-    for (long k = 0; k < held; ++k) {
-      const double flag = in.Number();
-      if (flag != 0.0 && flag != 1.0) throw in.Damaged("held flags are 0 or 1");
+    r.max_abs_error = axis.Real();
+    r.rms_error = axis.Real();
+    axis.ExpectEnd();
+    r.desired = ReadRow(in, "desired", run.steps + 1);
+    r.output = ReadRow(in, "output", run.steps + 1);
+    r.input = ReadRow(in, "input", run.steps);
+    RecordLine held = in.Item("held");
+    const long count = held.Count();
+    if (count != 0 && count != run.steps) held.Fail("held has neither 0 nor p values");
+    for (const double flag : held.Reals(count)) {
+      if (flag != 0.0 && flag != 1.0) held.Fail("held flags are 0 or 1");
       r.held.push_back(static_cast<std::int8_t>(flag));
     }
+    held.ExpectEnd();
   }
   in.ExpectEnd();
   return reports;
@@ -237,49 +185,45 @@ void AppendDurably(const std::string& path, const std::string& bytes, long trunc
     return error;
   };
   if (truncate_to >= 0 && ::ftruncate(fd, truncate_to) != 0) throw fail("cannot truncate");
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw fail("write failed");
-    }
-    written += static_cast<std::size_t>(n);
-  }
+  if (!WriteAll(fd, bytes)) throw fail("write failed");
   if (::fdatasync(fd) != 0) throw fail("fdatasync failed");
   if (::close(fd) != 0) throw SystemError(path, "close failed");
 }
 
-// Refuses a file that does not begin with this format's line.
+// Refuses a file that does not begin with this format's header.
 void CheckFormat(const std::string& text, const std::string& path) {
   if (text.empty()) throw Refused(path, "damaged coordinator journal (empty)");
-  if (text.compare(0, std::strlen(kFormat) + 1, std::string(kFormat) + "\n") != 0) {
-    throw Refused(path, "not a coordinator journal of this dlc (its first line is not '" +
-                            std::string(kFormat) + "')");
-  }
+  const std::string problem = RecordReader::HeaderProblem(
+      std::string_view(text).substr(0, text.find('\n')), kFormat, kVersion, kWhat);
+  if (!problem.empty()) throw Refused(path, "line 1: " + problem);
 }
 
-// Calls on_block(i, body) for each complete block of `text` (one ending with a line "end") in
-// order, once its checksum is checked (a wrong one is refused naming name(i)). Returns the
-// length of the complete blocks: what follows them is a block cut off by a kill.
+// Calls on_block(i, body, first_line) for each complete block of `text` (one ending with a line
+// "end") in order, once its checksum is checked (a wrong one is refused naming name(i));
+// first_line: the file's line on which the block begins. Returns the length of the complete
+// blocks: what follows them is a block cut off by a kill.
 template <typename Name, typename OnBlock>
 std::size_t ForEachBlock(const std::string& text, const std::string& path, const Name& name,
                          const OnBlock& on_block) {
   std::size_t start = 0;
   std::size_t good = 0;
   int block = 0;
+  int number = 0;       // of the line at `line`, less one
+  int first_line = 1;   // of the block at `start`
   for (std::size_t line = 0; line < text.size();) {
     const std::size_t newline = text.find('\n', line);
     if (newline == std::string::npos) break;
+    ++number;
     if (text.compare(line, newline - line, "end") == 0) {
       const ChecksumVerdict verdict = VerifyChecksum(text.substr(start, newline + 1 - start));
       if (!verdict.problem.empty()) {
         throw Refused(path,
                       "damaged coordinator journal (" + name(block) + ": " + verdict.problem + ")");
       }
-      on_block(block, verdict.body);
+      on_block(block, verdict.body, first_line);
       ++block;
       start = good = newline + 1;
+      first_line = number + 1;
     }
     line = newline + 1;
   }
@@ -301,8 +245,9 @@ std::string Mismatch(const RunJournal::Run& there, const RunJournal::Run& here) 
 
 // The completed record's second block: "completed <repetitions> exit <code>".
 std::string CompletionBlock(int repetitions, int exit_code) {
-  return WithChecksum("completed " + std::to_string(repetitions) + " exit " +
-                      std::to_string(exit_code) + "\n");
+  RecordWriter block;
+  block.Field("completed", repetitions, "exit", exit_code);
+  return block.Checksummed();
 }
 
 std::string CompletedPath(const std::string& journal_path) {
@@ -324,15 +269,16 @@ RunJournal::RunJournal(std::string path, Run run) : path_(std::move(path)), run_
                       : "the block of repetition " + std::to_string(block);
   };
   int blocks = 0;
-  const std::size_t good = ForEachBlock(*text, path_, name, [&](int block, const std::string& body) {
+  const std::size_t good = ForEachBlock(*text, path_, name, [&](int block, const std::string& body,
+                                                                 int first_line) {
     if (block == 0) {
-      const Run there = ReadRun(body, path_);
+      const Run there = ReadRun(body, first_line, path_);
       if (const std::string mismatch = Mismatch(there, run_); !mismatch.empty()) {
         throw Foreign(path_, "a journal " + mismatch);
       }
       run_.session = there.session;
     } else {
-      recorded_.push_back(ReadRepetition(body, block, run_, path_));
+      recorded_.push_back(ReadRepetition(body, first_line, block, run_, path_));
       if (block > run_.repetitions) {
         throw Refused(path_, "damaged coordinator journal (more repetitions than the run's " +
                                  std::to_string(run_.repetitions) + ")");
@@ -353,8 +299,8 @@ RunJournal::Run RunJournal::RecordedRun(const std::string& path) {
   CheckFormat(*text, path);
   std::optional<Run> run;
   ForEachBlock(*text, path, [](int) { return std::string("run block"); },
-               [&](int block, const std::string& body) {
-                 if (block == 0) run = ReadRun(body, path);
+               [&](int block, const std::string& body, int first_line) {
+                 if (block == 0) run = ReadRun(body, first_line, path);
                });
   if (!run) throw Refused(path, "damaged coordinator journal (no complete run block)");
   return *run;
@@ -377,20 +323,17 @@ void RunJournal::Append(const std::vector<AxisRepetitionReport>& reports) {
     }
     bytes += 64 + 24 * (r.desired.size() + r.output.size() + r.input.size()) + 4 * r.held.size();
   }
-  std::string body;
-  body.reserve(bytes);
-  body += "rep " + std::to_string(rep) + "\n";
+  RecordWriter block;
+  block.Reserve(bytes);
+  block.Field("rep", rep);
   for (const AxisRepetitionReport& r : reports) {
-    body += "axis " + std::to_string(r.axis) + " ";
-    AppendNumber(body, r.max_abs_error);
-    body += ' ';
-    AppendNumber(body, r.rms_error);
-    body += '\n';
-    AppendVector(body, "desired", r.desired, r.desired.size());
-    AppendVector(body, "output", r.output, r.output.size());
-    AppendVector(body, "input", r.input, r.input.size());
-    AppendVector(body, "held", r.held, static_cast<long>(r.held.size()));
+    block.Field("axis", r.axis, r.max_abs_error, r.rms_error);
+    block.Row("desired", r.desired, r.desired.size());
+    block.Row("output", r.output, r.output.size());
+    block.Row("input", r.input, r.input.size());
+    block.Row("held", r.held, static_cast<long>(r.held.size()));
   }
+  std::string body = block.Release();
   AppendChecksum(body);
   AppendDurably(path_, body);
   ++size_;
@@ -418,18 +361,19 @@ std::optional<RunJournal::Completed> RunJournal::FindCompleted(const std::string
   int blocks = 0;
   const std::size_t good = ForEachBlock(
       *text, path, [](int block) { return std::string(block == 0 ? "run block" : "completion block"); },
-      [&](int block, const std::string& body) {
+      [&](int block, const std::string& body, int first_line) {
         if (block == 0) {
-          completed.run = ReadRun(body, path);
+          completed.run = ReadRun(body, first_line, path);
           if (const std::string mismatch = Mismatch(completed.run, run); !mismatch.empty()) {
             throw refused("the record of a completed run " + mismatch);
           }
         } else if (block == 1) {
-          BlockReader in(body, "completion block", path);
-          in.Expect("completed");
-          completed.repetitions = static_cast<int>(in.Integer());
-          in.Expect("exit");
-          completed.exit_code = static_cast<int>(in.Integer());
+          RecordReader in = BlockReader(body, first_line, "completion block", path);
+          RecordLine line = in.Item("completed", "<repetitions> exit <code>");
+          completed.repetitions = static_cast<int>(line.Integer());
+          line.ExpectWord("exit");
+          completed.exit_code = static_cast<int>(line.Integer());
+          line.ExpectEnd();
           in.ExpectEnd();
         }
         blocks = block + 1;

@@ -20,18 +20,20 @@ inline constexpr char kRunCompletedFileName[] = "coordinator.completed";
 /// coordinator killed in the middle of a run and started again with the same arguments resumes
 /// it: the same session, from the first repetition not fully recorded, with the same results.
 ///
-/// The file is a sequence of checksummed blocks (WithChecksum(): body, "checksum <hex>", "end"):
+/// The file is a sequence of checksummed blocks, each a record of dlc/storage/record_format.h
+/// (its lines, "checksum <hex>", "end"):
 ///   the run's block   session, axes, p, T, mode, repetitions, tolerance and limits; written
 ///                     atomically (WriteFileAtomically) when the journal is created;
 ///   one per repetition every axis's report (rep, axis, max|e|, rms, y*, y, u as applied, held),
 ///                     appended once the repetition's last report is in and made durable
 ///                     (fdatasync) before Append() returns, i.e. before the coordinator publishes
 ///                     anything of the next repetition.
-/// Every double is stored losslessly (FormatHexFloat). A kill while a block is appended leaves a
-/// block without its "end" line: it was never recorded, so it is cut off when the journal is
-/// opened again (that repetition is run or reported again). A complete block whose checksum or
-/// contents are wrong, a header that is not this format's, or a run block of another run
-/// (another session, p, T, mode, ...) is refused: RunJournalError naming the file and the fix.
+/// Every double is stored losslessly (FormatHexFloat, a NaN's payload too). A kill while a block
+/// is appended leaves a block without its "end" line: it was never recorded, so it is cut off
+/// when the journal is opened again (that repetition is run or reported again). A complete
+/// block whose checksum or contents are wrong, a header that is not this format's, or a run
+/// block of another run (another session, p, T, mode, ...) is refused: RunJournalError naming
+/// the file (and the line) and the fix.
 /// Only the repetitions the coordinator has all the reports of are kept: the agents answer a
 /// repeated END with the report they saved, so the reports of the repetition being ended need
 /// not be.

@@ -153,19 +153,6 @@ void AppendHistoryRows(const std::vector<AxisRepetitionReport>& reports, double 
   }
 }
 
-// Writes all of `bytes` to `fd` at its offset (an O_APPEND file's end), retrying short and
-// interrupted writes; false with errno set when it cannot.
-bool WriteAll(int fd, std::string_view bytes) {
-  while (!bytes.empty()) {
-    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n == 0) errno = EIO;
-    if (n <= 0) return false;
-    bytes.remove_prefix(static_cast<std::size_t>(n));
-  }
-  return true;
-}
-
 // Appends `text` to `path`, first `header` when the file does not exist or is empty. Every
 // failure names the file and errno (a full disk, a read-only folder).
 void AppendText(const std::string& path, const char* header, const std::string& text) {

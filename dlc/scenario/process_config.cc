@@ -22,10 +22,10 @@ constexpr char kAxisRole[] = "axis_agent";
 constexpr char kCoordinatorRole[] = "coordinator";
 const std::vector<std::string> kAxisConfigKeys = {"role",        "name",     "axis",
                                                   "sample_time", "duration", "learning",
-                                                  "axis_spec",   "protocol"};
+                                                  "axis_spec",   kProtocolKey};
 const std::vector<std::string> kCoordinatorConfigKeys = {
     "role", "name", "title", "repetitions", "sample_time", "duration", "tolerance", "axes",
-    "axis_labels", "plots", "protocol", "limits", "forecast"};
+    "axis_labels", "plots", kProtocolKey, "limits", "forecast"};
 const std::vector<std::string> kAxisLabelKeys = {"name", "unit"};
 
 int Steps(double duration, double sample_time) {
@@ -97,8 +97,8 @@ void WriteYaml(const std::string& path, const std::string& comment, const YAML::
 // The protocol section of an agent's and the coordinator's file.
 YAML::Node ProtocolNode(const ProtocolSpec& protocol) {
   YAML::Node node(YAML::NodeType::Map);
-  node["mode"] = ToString(protocol.mode);
-  node["time_scale"] = Exact(protocol.time_scale);
+  node[kProtocolModeKey] = ToString(protocol.mode);
+  node[kTimeScaleKey] = Exact(protocol.time_scale);
   return node;
 }
 
@@ -275,7 +275,7 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
     config["duration"] = Exact(resolved.duration);
     if (learning.size() > 0) config["learning"] = learning;
     config["axis_spec"] = axes[i];
-    config["protocol"] = ProtocolNode(resolved.protocol);
+    config[kProtocolKey] = ProtocolNode(resolved.protocol);
     files.axes.push_back((out / ("axis" + std::to_string(i) + ".yaml")).string());
     WriteYaml(files.axes.back(),
               "axis_agent --config: axis " + std::to_string(i) + " of " + resolved.name +
@@ -304,7 +304,7 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   for (int rep : resolved.plot_repetitions) plot_list.push_back(rep);
   coordinator["plots"]["repetitions"] = plot_list;
   coordinator["plots"]["format"] = ToString(resolved.plot_format);
-  coordinator["protocol"] = ProtocolNode(resolved.protocol);
+  coordinator[kProtocolKey] = ProtocolNode(resolved.protocol);
   if (resolved.limits.any()) {
     coordinator["limits"]["max_error"] = Exact(resolved.limits.max_error);
     coordinator["limits"]["max_input"] = Exact(resolved.limits.max_input);

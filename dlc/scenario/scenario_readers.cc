@@ -100,20 +100,21 @@ LearningSpec ReadLearning(const MapView& learning) {
 
 ProtocolSpec ReadProtocol(const MapView& top) {
   ProtocolSpec spec;
-  const std::optional<YAML::Node> node = top.Get("protocol");
+  const std::optional<YAML::Node> node = top.Get(kProtocolKey);
   if (!node) return spec;
-  const MapView protocol(*node, "protocol", top.reporter());
+  const MapView protocol(*node, kProtocolKey, top.reporter());
   protocol.RequireKnownKeys(kProtocolKeys);
   spec.mode = ParseProtocolMode(
-      protocol.Choice("mode", ProtocolModeNames(), ToString(spec.mode)));
-  spec.time_scale = protocol.Double("time_scale", spec.time_scale);
+      protocol.Choice(kProtocolModeKey, ProtocolModeNames(), ToString(spec.mode)));
+  spec.time_scale = protocol.Double(kTimeScaleKey, spec.time_scale);
+  const std::string time_scale = Child(kProtocolKey, kTimeScaleKey);
   if (!(spec.time_scale >= 0.0) || !std::isfinite(spec.time_scale)) {
-    top.reporter().Fail("protocol.time_scale",
+    top.reporter().Fail(time_scale,
                         "must be a finite number >= 0 (got " + FormatNumber(spec.time_scale, 12) +
                             "); 1 runs at real speed, 0.1 ten times faster");
   }
   if (spec.mode == ProtocolMode::kRealtime && spec.time_scale == 0.0) {
-    top.reporter().Fail("protocol.time_scale",
+    top.reporter().Fail(time_scale,
                         "0 means no clock, but realtime steps on one; set time_scale > 0 (1 is "
                         "real speed), or mode=batch to play as fast as the plant can");
   }

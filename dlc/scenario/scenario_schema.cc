@@ -22,7 +22,7 @@ std::vector<std::string> Union(std::vector<std::string> a, const std::vector<std
 const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_time",
                                            "duration", "tolerance",   "plant",
                                            "axes",     "learning",    "plots",
-                                           "protocol", "limits"};
+                                           kProtocolKey, "limits"};
 // An axis's trajectory keys, then the keys its learning law may read, which the rules own.
 const std::vector<std::string> kAxisKeys = [] {
   std::vector<std::string> keys = {"trajectory", "offset", "scale", "trajectory_csv", "name",
@@ -33,7 +33,7 @@ const std::vector<std::string> kAxisKeys = [] {
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
                                                 "refuse_unstable"};
 const std::vector<std::string> kPlotsKeys = {"repetitions", "format"};
-const std::vector<std::string> kProtocolKeys = {"mode", "time_scale"};
+const std::vector<std::string> kProtocolKeys = {kProtocolModeKey, kTimeScaleKey};
 const std::vector<std::string> kLimitsKeys = {"max_error", "max_input"};
 
 const std::vector<std::string>* MapKeys(const std::string& pattern,
@@ -47,7 +47,7 @@ const std::vector<std::string>* MapKeys(const std::string& pattern,
         {"axes.#", kAxisKeys},
         {"learning", kLearningKeys},
         {"plots", kPlotsKeys},
-        {"protocol", kProtocolKeys},
+        {kProtocolKey, kProtocolKeys},
         {"limits", kLimitsKeys},
     };
     for (const PlantTypeDescriptor& type : PlantTypes()) {

@@ -12,6 +12,12 @@ namespace dlc {
 // (plant_types.h), and the keys an axis's learning law reads from the learning rules
 // (learning_rules.h): each owns its own.
 
+/// The protocol map's keys, each spelled once: the schema lists them, ReadProtocol() reads them
+/// and the process files write them (process_config.h).
+inline constexpr char kProtocolKey[] = "protocol";
+inline constexpr char kProtocolModeKey[] = "mode";
+inline constexpr char kTimeScaleKey[] = "time_scale";
+
 extern const std::vector<std::string> kTopKeys;
 extern const std::vector<std::string> kAxisKeys;
 extern const std::vector<std::string> kLearningKeys;

@@ -47,6 +47,21 @@ std::string ChecksumHex(std::string_view body) {
   return hex;
 }
 
+// Calls write(data, size, written) (a write(2) or pwrite(2) of the bytes from `written` on)
+// until every byte is out: a short write goes on with the rest, an interrupted one is retried.
+template <typename Write>
+bool WriteEvery(std::string_view bytes, const Write& write) {
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = write(bytes.data() + written, bytes.size() - written, written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n == 0) errno = EIO;  // no progress on a non-empty write: give up, not spin
+    if (n <= 0) return false;
+    written += static_cast<size_t>(n);
+  }
+  return true;
+}
+
 }  // namespace
 
 const SyncCalls& SystemSyncCalls() {
@@ -57,17 +72,15 @@ const SyncCalls& SystemSyncCalls() {
 }
 
 bool WriteAllAt(int fd, std::string_view bytes, long offset) {
-  size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::pwrite(fd, bytes.data() + written, bytes.size() - written,
-                               static_cast<off_t>(offset + static_cast<long>(written)));
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    written += static_cast<size_t>(n);
-  }
-  return true;
+  return WriteEvery(bytes, [&](const char* data, size_t size, size_t written) {
+    return ::pwrite(fd, data, size, static_cast<off_t>(offset + static_cast<long>(written)));
+  });
+}
+
+bool WriteAll(int fd, std::string_view bytes) {
+  return WriteEvery(bytes, [&](const char* data, size_t size, size_t) {
+    return ::write(fd, data, size);
+  });
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content,

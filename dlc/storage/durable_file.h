@@ -49,6 +49,8 @@ void WriteFileAtomically(const std::string& path, const std::string& content,
 /// Writes all of `bytes` to the open file `fd` from offset `offset` (pwrite), retrying short and
 /// interrupted writes. False with errno set when it cannot.
 bool WriteAllAt(int fd, std::string_view bytes, long offset);
+/// The same at the file's offset (write): for an O_APPEND file, at its end.
+bool WriteAll(int fd, std::string_view bytes);
 
 /// The contents of the regular file `path`, or nullopt when it does not exist. Throws
 /// DurableFileError when it exists but is not a regular file or cannot be read.

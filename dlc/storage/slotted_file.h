@@ -38,6 +38,7 @@ class SlottedFile {
     std::uint64_t sequence = 0;
     std::string body;  ///< the bytes given to Write()
     std::string path;  ///< the slot it was read from
+    int first_line = 0;  ///< the slot file's line on which body begins (for a reader's errors)
     /// The other slot when it exists but is damaged (torn by a crash or a full disk mid-write,
     /// or corrupt), and what is wrong with it: it may have held a newer record. Empty otherwise.
     std::string passed_over;

@@ -17,6 +17,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/record_fixtures.h"
 #include "tests/support/test_support.h"
 
 namespace dlc {
@@ -212,6 +213,23 @@ TEST_F(AxisMemoryTest, SaveFailuresNameThePath) {
   inconsistent.last_error.resize(3);
   EXPECT_THROW(inconsistent.Save(Path("bad")), std::runtime_error);
   EXPECT_TRUE(Listing().empty());
+}
+
+// A memory file as dlc wrote it before the shared record format (tests/learning/data/
+// axis1.memory, written from this memory by dlc at cb256b0): read back bit for bit, and written
+// again byte for byte.
+TEST_F(AxisMemoryTest, AFileOfTheFormerFormatCodeIsReadAndWrittenAgainByteForByte) {
+  AxisMemory memory;
+  memory.axis = 1;
+  memory.completed_repetitions = 3;
+  memory.input = test::AwkwardNumbers(8, 1.0);
+  memory.last_error = test::AwkwardNumbers(8, 1.0).reverse();
+  const std::optional<AxisMemory> loaded =
+      AxisMemory::Load(test::FixturePath("learning/data/axis1.memory"));
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_TRUE(*loaded == memory);
+  memory.Save(Path("axis1.memory"));
+  EXPECT_EQ(Read(Path("axis1.memory")), test::FixtureBytes("learning/data/axis1.memory"));
 }
 
 }  // namespace

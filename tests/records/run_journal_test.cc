@@ -3,6 +3,7 @@
 // file and the fix; and a coordinator resumed from it starting where the first one stopped.
 #include "dlc/records/run_journal.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -13,8 +14,10 @@
 
 #include <gtest/gtest.h>
 
+#include "coordinator/repetition_coordinator.h"
 #include "dlc/storage/durable_file.h"
 #include "dlc/common/tracking_error.h"
+#include "tests/support/record_fixtures.h"
 #include "tests/support/test_support.h"
 
 namespace dlc {
@@ -266,6 +269,83 @@ TEST_F(RunJournalTest, RecordedRunReadsTheSessionForALauncherThatResumes) {
   EXPECT_EQ(RunJournal::RecordedRun(path_).session, 77);
   EXPECT_EQ(RunJournal::RecordedRun(path_).repetitions, 5);
   EXPECT_THROW(RunJournal::RecordedRun((dir_ / "none").string()), RunJournalError);
+}
+
+// --- files of the format's former code --------------------------------------------------------
+
+// The run and repetitions that dlc at cb256b0 (before the shared record format) recorded in
+// tests/records/data/: a session beyond a double's 53 bits, an infinite limit, NaNs with
+// payloads (one as an rms, the reader of that code could not read them back), held flags.
+RunJournal::Run FormerRun() {
+  RunJournal::Run run;
+  run.session = 4611686018427387905;  // 2^62 + 1
+  run.num_axes = 2;
+  run.steps = 8;
+  run.sample_time = 0.1;
+  run.mode = ProtocolMode::kRealtime;
+  run.repetitions = 5;
+  run.tolerance = 1e-3;
+  run.limits.max_error = 1e3;
+  run.limits.max_input = std::numeric_limits<double>::infinity();
+  return run;
+}
+
+std::vector<AxisRepetitionReport> FormerRepetition(int rep) {
+  std::vector<AxisRepetitionReport> reports(2);
+  for (int i = 0; i < 2; ++i) {
+    AxisRepetitionReport& r = reports[i];
+    r.rep = rep;
+    r.axis = i;
+    r.max_abs_error = 1.0 / (rep + i + 2);
+    r.rms_error = i == 1 ? test::FromBits(0x7ff8000000000001ull) : 0.25 / (rep + 1);
+    r.desired = test::AwkwardNumbers(9, rep + i);
+    r.output = test::AwkwardNumbers(9, rep * 3.0 + i).reverse();
+    r.input = test::AwkwardNumbers(8, 1.0 / (rep + i + 1));
+    if (i == 0 && rep == 2) r.held = {0, 1, 0, 0, 1, 1, 0, 0};
+  }
+  return reports;
+}
+
+TEST_F(RunJournalTest, AJournalOfTheFormerFormatCodeIsResumedAndWrittenAgainByteForByte) {
+  const std::string former = test::FixtureBytes("records/data/coordinator.journal");
+  Overwrite(path_, former);
+  {
+    RunJournal resumed(path_, FormerRun());
+    ExpectSameRepetitions(resumed.recorded(), {FormerRepetition(1), FormerRepetition(2)});
+    EXPECT_EQ(resumed.run().session, FormerRun().session);
+  }
+  EXPECT_EQ(RunJournal::RecordedRun(path_).session, FormerRun().session);
+  EXPECT_EQ(Bits(RunJournal::RecordedRun(path_).limits.max_input), Bits(FormerRun().limits.max_input));
+  std::filesystem::remove(path_);
+  RunJournal journal(path_, FormerRun());
+  journal.Append(FormerRepetition(1));
+  journal.Append(FormerRepetition(2));
+  EXPECT_EQ(ReadAll(path_), former);
+  journal.Complete(3);
+  const std::string record = (dir_ / kRunCompletedFileName).string();
+  EXPECT_EQ(ReadAll(record), test::FixtureBytes("records/data/coordinator.completed"));
+  const std::optional<RunJournal::Completed> completed =
+      RunJournal::FindCompleted(path_, FormerRun());
+  ASSERT_TRUE(completed);
+  EXPECT_EQ(completed->repetitions, 2);
+  EXPECT_EQ(completed->exit_code, 3);
+}
+
+TEST_F(RunJournalTest, ADamagedItemIsRefusedNamingItsLineInTheFile) {
+  Record(2);
+  std::string text = ReadAll(path_);
+  // The second axis of repetition 2 written as axis 3, its checksum made right again.
+  const size_t block = text.rfind("rep 2\n");
+  std::string body = text.substr(block, text.rfind("checksum ") - block);
+  body.replace(body.find("axis 1 "), 7, "axis 3 ");
+  Overwrite(path_, text.substr(0, block) + WithChecksum(body));
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + block, '\n')) +
+                   static_cast<int>(std::count(body.begin(), body.begin() + body.find("axis 3"), '\n'));
+  const std::string refusal = Refusal(path_, TheRun());
+  EXPECT_NE(refusal.find("damaged coordinator journal (the block of repetition 2: line " +
+                         std::to_string(line) + ": axes out of order)"),
+            std::string::npos)
+      << refusal;
 }
 
 // --- the coordinator resumed from what it recorded ------------------------------------------

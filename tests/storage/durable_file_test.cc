@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include "dlc/learning/agent_store.h"
+#include "tests/support/record_fixtures.h"
 #include "tests/support/test_support.h"
 
 namespace dlc {
@@ -429,6 +430,54 @@ TEST_F(AgentFilesTest, AFolderOfAnOlderDlcIsRefusedNotTakenForAFreshOne) {
   EXPECT_THAT(message, HasSubstr(Path(".memory")));
   EXPECT_THAT(message, HasSubstr("older dlc"));
   EXPECT_THAT(message, HasSubstr("delete the --memory folder"));
+}
+
+// An agent's two records as dlc wrote them before the shared record format (tests/learning/
+// data/axis1.learned.a and .outputs.a, written from these values by dlc at cb256b0): read back
+// bit for bit, and written again byte for byte.
+TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteForByte) {
+  AgentStore::Learned learned;
+  learned.memory.axis = 1;
+  learned.memory.completed_repetitions = 3;
+  learned.memory.input = test::AwkwardNumbers(8, 1.0);
+  learned.memory.last_error = test::AwkwardNumbers(8, 1.0).reverse();
+  AxisRepetitionReport& report = learned.report;
+  report.rep = 3;
+  report.axis = 1;
+  report.max_abs_error = 0.1 + 0.2;
+  report.rms_error = FromBits(0x7ff8000000000001ull);
+  report.desired = test::AwkwardNumbers(9, 2.0);
+  report.output = test::AwkwardNumbers(9, 3.0).reverse();
+  report.input = test::AwkwardNumbers(8, 5.0);
+  report.held = {0, 1, 0, 0, 1, 1, 0, 0};
+  const AgentStore::Outputs outputs{3, test::AwkwardNumbers(9, 7.0)};
+
+  const test::FreshDir former("former_records");
+  for (const char* slot : {"axis1.learned.a", "axis1.outputs.a"}) {
+    std::filesystem::copy_file(test::FixturePath(std::string("learning/data/") + slot),
+                               former / slot);
+  }
+  const AgentStore reader(former.string(), 1);
+  const std::optional<AgentStore::Learned> read = reader.LoadLearned();
+  ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(read->memory, learned.memory);
+  EXPECT_EQ(read->report.rep, report.rep);
+  EXPECT_EQ(read->report.axis, report.axis);
+  EXPECT_EQ(Bits(read->report.max_abs_error), Bits(report.max_abs_error));
+  EXPECT_EQ(Bits(read->report.rms_error), Bits(report.rms_error));
+  EXPECT_TRUE(test::SameBits(read->report.desired, report.desired));
+  EXPECT_TRUE(test::SameBits(read->report.output, report.output));
+  EXPECT_TRUE(test::SameBits(read->report.input, report.input));
+  EXPECT_EQ(read->report.held, report.held);
+  const std::optional<AgentStore::Outputs> read_outputs = reader.LoadOutputs();
+  ASSERT_TRUE(read_outputs.has_value());
+  EXPECT_EQ(read_outputs->rep, 3);
+  EXPECT_TRUE(test::SameBits(read_outputs->y, outputs.y));
+
+  store_.SaveLearned(learned);
+  store_.SaveOutputs(outputs);
+  EXPECT_EQ(Read(Path(".learned.a")), test::FixtureBytes("learning/data/axis1.learned.a"));
+  EXPECT_EQ(Read(Path(".outputs.a")), test::FixtureBytes("learning/data/axis1.outputs.a"));
 }
 
 }  // namespace
