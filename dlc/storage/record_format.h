@@ -101,7 +101,7 @@ class RecordReader;
 
 /// One line of a record as RecordReader gives it: its name (the first word) and a cursor over
 /// its fields (the words after it, separated by spaces or tabs), read in order. Every refusal
-/// names the line. Valid while its reader lives.
+/// names the line. Valid while its reader lives (and is not moved).
 class RecordLine {
  public:
   /// The largest Count(): a size read from a file is refused before it is allocated.
