@@ -12,11 +12,11 @@ namespace dlc {
 // (plant_types.h), and the keys an axis's learning law reads from the learning rules
 // (learning_rules.h): each owns its own.
 
-/// The protocol map's keys, each spelled once: the schema lists them, ReadProtocol() reads them
-/// and the process files write them (process_config.h).
-inline constexpr char kProtocolKey[] = "protocol";
-inline constexpr char kProtocolModeKey[] = "mode";
-inline constexpr char kTimeScaleKey[] = "time_scale";
+// The protocol map's keys, each spelled once: the schema lists them, ReadProtocol() reads them
+// and the process files write them (process_config.h).
+inline constexpr char kProtocolKey[] = "protocol";     ///< the top-level map `protocol`
+inline constexpr char kProtocolModeKey[] = "mode";     ///< `protocol.mode`: ProtocolMode
+inline constexpr char kTimeScaleKey[] = "time_scale";  ///< `protocol.time_scale`: ProtocolSpec
 
 /// The keys of the top-level map (name, repetitions, sample_time, ..., limits).
 extern const std::vector<std::string> kTopKeys;

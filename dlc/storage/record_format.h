@@ -18,15 +18,15 @@ namespace dlc {
 /// The one text layout of dlc's record files: an agent's files (its memory, what it learned, its
 /// outputs), the coordinator's journal blocks and its record of a completed run, and a key set's
 /// files. One item a line, so that a human can read a file and a diff shows what changed:
-///   # <text>               a comment (where the reader allows them: AllowComments())
-///   <format> <version>     the header, e.g. "dlc-axis-memory 1"
-///   <name> <field> ...     an item: its name, then its fields, each after one space
-///   <name> <n>             a vector over lines (Vector()): followed by n lines of one real each
-///   <name> <n> <v> ...     a vector on its line (Row())
+///   # TEXT                 a comment (where the reader allows them: AllowComments())
+///   FORMAT VERSION         the header, e.g. "dlc-axis-memory 1"
+///   NAME FIELD ...         an item: its name, then its fields, each after one space
+///   NAME N                 a vector over lines (Vector()): followed by N lines of one real each
+///   NAME N V ...           a vector on its line (Row())
 ///   checksum <16 hex>      when checksummed (WithChecksum(): FNV-1a 64 of every byte above)
 ///   end
 /// A field is an integer (decimal), a real (FormatHexFloat: every double reads back bit for bit,
-/// a NaN's sign and payload included, as the two words "nan <16 hex>") or a word.
+/// a NaN's sign and payload included, as the two words "nan" and its 16 hex digits) or a word.
 
 /// Builds a record's text line by line (RecordReader reads it back). Appends in place: no stream
 /// and no allocation per number, for records of many numbers (an agent writes p of them a
@@ -107,6 +107,7 @@ class RecordLine {
   /// The largest Count(): a size read from a file is refused before it is allocated.
   static constexpr long kMaxCount = 100000000;
 
+  /// The line's first word: the item's name (a vector's value line has none: its number).
   std::string_view name() const { return name_; }
   /// The line's number in the file (RecordReader's first_line for its first line).
   int number() const { return number_; }
