@@ -2,6 +2,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dlc/scenario/scenario.h"
@@ -37,6 +38,10 @@ struct PlantTypeDescriptor {
   /// The default name and unit of axis `axis` (0 <= axis < num_axes(spec)) when it learns
   /// `output` (`axes.N.name` and `axes.N.unit` override them).
   AxisLabel (*axis_label)(const PlantSpec& spec, int axis, OutputKind output);
+  /// The files the plant map names (a model file), as the key of the plant map and the file as
+  /// written there (relative to the scenario's folder unless absolute); `dlc split` copies each
+  /// beside plant.yaml. nullptr: the type names none.
+  std::vector<std::pair<std::string, std::string>> (*files)(const PlantSpec& spec);
 };
 
 /// Every plant type a scenario may name, in the order error messages list them.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "dlc/scenario/plant_types.h"
 #include "dlc/storage/durable_file.h"
 #include "dlc/scenario/scenario_readers.h"
 #include "dlc/scenario/scenario_schema.h"
@@ -73,18 +74,23 @@ struct ConfigFile {
 // A number written so that reading it back gives the same double.
 std::string Exact(double value) { return FormatShortest(value); }
 
-// Copies a CSV trajectory next to the split files and points `axis` at the copy, so that the
-// folder is complete: copy it to another machine and it still works.
-void CopyTrajectoryCsv(YAML::Node axis, const std::string& scenario_path, const fs::path& out) {
-  const std::optional<YAML::Node> csv = Find(axis, "trajectory_csv");
-  if (!csv || !csv->IsScalar()) return;
-  fs::path source = csv->Scalar();
+// Copies `source` next to the split files (unless it is there already) and returns the name
+// the files name it by, so that the folder is complete: copy it to another machine and it
+// still works.
+std::string CopyBeside(fs::path source, const std::string& scenario_path, const fs::path& out) {
   if (source.is_relative()) source = fs::path(scenario_path).parent_path() / source;
   const fs::path target = out / source.filename();
   if (fs::absolute(source).lexically_normal() != fs::absolute(target).lexically_normal()) {
     fs::copy_file(source, target, fs::copy_options::overwrite_existing);
   }
-  axis["trajectory_csv"] = source.filename().string();
+  return source.filename().string();
+}
+
+// A CSV trajectory copied beside the split files, `axis` pointed at the copy.
+void CopyTrajectoryCsv(YAML::Node axis, const std::string& scenario_path, const fs::path& out) {
+  const std::optional<YAML::Node> csv = Find(axis, "trajectory_csv");
+  if (!csv || !csv->IsScalar()) return;
+  axis["trajectory_csv"] = CopyBeside(csv->Scalar(), scenario_path, out);
 }
 
 void WriteYaml(const std::string& path, const std::string& comment, const YAML::Node& node) {
@@ -255,6 +261,15 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
       axis["input_influence"] = Exact(*resolved.axes[i].input_influence);
     }
     CopyTrajectoryCsv(axis, scenario_path, out);
+  }
+  // The plant's own files (a MuJoCo model) beside plant.yaml, as the CSVs: plant.yaml names
+  // them by their file name.
+  const PlantTypeDescriptor& plant_type = PlantTypeOf(resolved.plant);
+  if (plant_type.files != nullptr) {
+    YAML::Node plant = tree["plant"];
+    for (const auto& [key, path] : plant_type.files(resolved.plant)) {
+      plant[key] = CopyBeside(path, scenario_path, out);
+    }
   }
   if (!Find(tree, "name")) tree["name"] = resolved.name;
 

@@ -2,7 +2,9 @@
 # The real processes (dlc launch: plant_server, two axis_agents, coordinator over udpm in this
 # private network namespace) give the same errors.csv as the in-process `dlc simulate`, to 1e-12:
 # Example 1 with a = 5 (51 repetitions), Example 2, the nonlinear robot (4 repetitions), and the
-# three-axis chain (three agents; 10 repetitions); and the coordinator's plots are simulate's.
+# three-axis chain (three agents; 10 repetitions), Example 2's robot as a MuJoCo model (the
+# plant_server loads the model file dlc split copied beside plant.yaml; 4 repetitions); and the
+# coordinator's plots are simulate's.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -27,3 +29,5 @@ check example1_a5 "$DLC_SOURCE_DIR/scenarios/example1.yaml" --set plant.coupling
 check example2 "$DLC_SOURCE_DIR/scenarios/example2.yaml" --set repetitions=4 \
   --set "plots.repetitions=[1,2,4]"
 check three_axis_chain "$DLC_SOURCE_DIR/scenarios/three_axis_chain.yaml" --set repetitions=10
+check mujoco_polar_robot "$DLC_SOURCE_DIR/scenarios/mujoco_polar_robot.yaml" --set repetitions=4 \
+  --set "plots.repetitions=[1,2,4]"

@@ -69,7 +69,8 @@ TEST_P(SplitTest, EachProcessReadsBackExactlyItsPartOfTheScenario) {
     EXPECT_EQ(config.protocol.time_scale, truth.protocol.time_scale);
     // Nothing of the plant, nor of another axis's trajectory parameters.
     const std::string text = Read(split.files.axes[i]);
-    for (const char* plant_word : {"plant:", "subsystems", "coupling", "mass_", "kp_"}) {
+    for (const char* plant_word :
+         {"plant:", "subsystems", "coupling", "mass_", "kp_", "joints", ".xml"}) {
       EXPECT_EQ(text.find(plant_word), std::string::npos) << plant_word << " in\n" << text;
     }
   }
@@ -114,7 +115,24 @@ INSTANTIATE_TEST_SUITE_P(
                                                               "plots.format=png"}),
                       std::make_pair("three_axis_chain.yaml",
                                      std::vector<std::string>{"protocol.mode=batch",
-                                                              "protocol.time_scale=0"})));
+                                                              "protocol.time_scale=0"}),
+                      std::make_pair("mujoco_polar_robot.yaml", std::vector<std::string>{})));
+
+// A MuJoCo plant's model file is copied beside plant.yaml, which names it by its file name:
+// the folder is complete without the scenario's.
+TEST(SplitTest, TheModelFileIsCopiedBesideThePlantsFile) {
+  const FreshDir dir("split_model");
+  const std::string scenario = std::string(DLC_SOURCE_DIR "/scenarios/mujoco_polar_robot.yaml");
+  const Split split = SplitOf(scenario, {}, dir);
+  EXPECT_EQ(Read((dir / "polar_robot.xml").string()),
+            Read(std::string(DLC_SOURCE_DIR "/scenarios/models/polar_robot.xml")));
+  const Scenario from_plant_file = LoadScenario(split.files.plant);
+  EXPECT_EQ(from_plant_file.plant.mujoco.model, "polar_robot.xml");
+  EXPECT_EQ(from_plant_file.plant.mujoco.model_path, (dir / "polar_robot.xml").string());
+  for (const std::string& axis_file : split.files.axes) {
+    EXPECT_EQ(Read(axis_file).find("polar_robot.xml"), std::string::npos) << Read(axis_file);
+  }
+}
 
 TEST(SplitTest, TheCoordinatorsTitleNamesTheOverridesLikeSimulatesPlots) {
   const FreshDir dir("split_title");

@@ -86,6 +86,7 @@ const PlantTypeDescriptor& CoupledLtiType() {
       /*sampled_continuous=*/false,
       // Subsystem outputs y_i of no physical unit (the paper's Example 1).
       [](const PlantSpec&, int axis, OutputKind) { return GenericAxisLabel(axis); },
+      /*files=*/nullptr,
   };
   return descriptor;
 }

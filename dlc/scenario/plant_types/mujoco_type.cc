@@ -99,6 +99,10 @@ const PlantTypeDescriptor& MujocoType() {
       [](const PlantSpec& spec, int axis, OutputKind output) {
         return AxisLabel{AxisName(spec.mujoco, axis, output), ""};
       },
+      // Only the model file itself: what it includes or loads (meshes) is not copied.
+      [](const PlantSpec& spec) {
+        return std::vector<std::pair<std::string, std::string>>{{"model", spec.mujoco.model}};
+      },
   };
   return descriptor;
 }

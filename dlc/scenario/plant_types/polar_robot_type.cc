@@ -62,6 +62,7 @@ const PlantTypeDescriptor& PolarRobotType() {
                    ? AxisLabel{radial ? "dr/dt" : "dθ/dt", radial ? "m/s" : "rad/s"}
                    : AxisLabel{radial ? "r" : "θ", radial ? "m" : "rad"};
       },
+      /*files=*/nullptr,
   };
   return descriptor;
 }
