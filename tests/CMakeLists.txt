@@ -141,8 +141,14 @@ add_test(NAME layering_check_can_fail
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build/layering_check_can_fail.sh ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR})
 set_tests_properties(layering_check_can_fail PROPERTIES LABELS build TIMEOUT 120)
-# The API reference (scripts/api_docs, docs/api/Doxyfile): the check can fail (a fixture header
-# with undocumented members); skipped (77) only when doxygen is not installed.
+# The API reference (scripts/api_docs, docs/api/Doxyfile): every public member of an installed
+# header documented, no warning; and the check can fail (a fixture header with undocumented
+# members). Both are skipped (77) only when doxygen is not installed.
+add_test(NAME api_reference_has_no_warnings
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/api_docs --out ${CMAKE_BINARY_DIR}/api_docs
+                 --lcmtypes ${CMAKE_BINARY_DIR}/lcmtypes_gen/dlc)
+set_tests_properties(api_reference_has_no_warnings PROPERTIES LABELS build TIMEOUT 120
+                     SKIP_RETURN_CODE 77)
 add_test(NAME api_docs_fails_on_undocumented
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build/api_docs_fails_on_undocumented.sh)
 set_tests_properties(api_docs_fails_on_undocumented PROPERTIES LABELS build TIMEOUT 120
