@@ -16,12 +16,13 @@ const std::vector<std::string> kInitialInputs = {"zero", "desired"};
 const std::vector<std::string> kOutputs = {"position", "velocity"};
 const std::vector<std::string> kShapes = {"s1", "s2"};
 
-std::string Directory(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
-
 }  // namespace
+
+std::string BesideScenario(const std::string& scenario_path, const std::string& file) {
+  if (!file.empty() && file.front() == '/') return file;
+  const size_t slash = scenario_path.find_last_of('/');
+  return (slash == std::string::npos ? std::string() : scenario_path.substr(0, slash + 1)) + file;
+}
 
 std::string ReadAxisLabelText(const MapView& map, const std::string& key, bool is_unit,
                               const std::string& fallback) {
@@ -62,8 +63,7 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path,
                       "applies to trajectory shapes only; put it into the CSV values instead");
       }
     }
-    std::string csv = axis.String("trajectory_csv", "");
-    if (csv.empty() || csv.front() != '/') csv = Directory(scenario_path) + csv;
+    const std::string csv = BesideScenario(scenario_path, axis.String("trajectory_csv", ""));
     try {
       spec.trajectory = Trajectory::FromCsv(csv);
     } catch (const std::exception& e) {
@@ -100,20 +100,21 @@ LearningSpec ReadLearning(const MapView& learning) {
 
 ProtocolSpec ReadProtocol(const MapView& top) {
   ProtocolSpec spec;
-  const std::optional<YAML::Node> node = top.Get("protocol");
+  const std::optional<YAML::Node> node = top.Get(kProtocolKey);
   if (!node) return spec;
-  const MapView protocol(*node, "protocol", top.reporter());
+  const MapView protocol(*node, kProtocolKey, top.reporter());
   protocol.RequireKnownKeys(kProtocolKeys);
   spec.mode = ParseProtocolMode(
-      protocol.Choice("mode", ProtocolModeNames(), ToString(spec.mode)));
-  spec.time_scale = protocol.Double("time_scale", spec.time_scale);
+      protocol.Choice(kProtocolModeKey, ProtocolModeNames(), ToString(spec.mode)));
+  spec.time_scale = protocol.Double(kTimeScaleKey, spec.time_scale);
+  const std::string time_scale = Child(kProtocolKey, kTimeScaleKey);
   if (!(spec.time_scale >= 0.0) || !std::isfinite(spec.time_scale)) {
-    top.reporter().Fail("protocol.time_scale",
+    top.reporter().Fail(time_scale,
                         "must be a finite number >= 0 (got " + FormatNumber(spec.time_scale, 12) +
                             "); 1 runs at real speed, 0.1 ten times faster");
   }
   if (spec.mode == ProtocolMode::kRealtime && spec.time_scale == 0.0) {
-    top.reporter().Fail("protocol.time_scale",
+    top.reporter().Fail(time_scale,
                         "0 means no clock, but realtime steps on one; set time_scale > 0 (1 is "
                         "real speed), or mode=batch to play as fast as the plant can");
   }
