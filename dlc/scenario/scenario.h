@@ -81,7 +81,10 @@ struct MujocoSpec {
   /// none is given, the model's qpos0 at rest with each axis's joint at its trajectory's
   /// position and velocity at t = 0 (as polar_robot starts).
   std::string keyframe;
-  std::vector<double> qpos, qvel;  ///< empty when not given
+  /// @{
+  /// plant.qpos and plant.qvel (nq and nv values); empty when not given.
+  std::vector<double> qpos, qvel;
+  /// @}
 };
 
 /// The plant of a scenario (plant.*): its type and that type's parameters.
