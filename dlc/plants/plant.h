@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -10,6 +11,14 @@
 #include "dlc/scenario/scenario.h"
 
 namespace dlc {
+
+/// The plant cannot go on with the maneuver (its simulation went unstable): what() is one line
+/// naming what failed and where in the plant (the joint), without the step, which the caller
+/// knows. A run stops at that repetition and keeps the repetitions done.
+class PlantFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// A plant that repeats one maneuver of `steps` samples. It owns its dynamics and any joint
 /// servos; the learning inputs enter through Step(), one value per axis, held constant over the
@@ -31,7 +40,8 @@ class Plant {
   /// Back to the initial state at step 0.
   void Reset();
   /// Holds `input` (one value per axis) over [kT, (k+1)T] and advances to step k+1.
-  /// Preconditions: input.size() == num_axes(), step() < steps().
+  /// Preconditions: input.size() == num_axes(), step() < steps(). Throws PlantFailure when the
+  /// plant cannot go on; it is then only good for Reset().
   void Step(const Eigen::VectorXd& input);
   /// Each joint's measurement at the current step.
   virtual std::vector<JointMeasurement> Measure() const = 0;

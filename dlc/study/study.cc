@@ -188,11 +188,18 @@ RunRecord RunPreparedStudy(
 
   for (int rep = 1; rep <= scenario.repetitions; ++rep) {
     plant.Reset();
-    for (int k = 0; k < p; ++k) {
+    for (int k = 0; k < p && record.stopped_by.empty(); ++k) {
       record_outputs(k);
       for (int i = 0; i < m; ++i) input(i) = learners[i].Input(k);
-      plant.Step(input);
+      try {
+        plant.Step(input);
+      } catch (const PlantFailure& failure) {
+        // The repetition cannot be finished: the run ends with those done.
+        record.stopped_by = "repetition " + std::to_string(rep) + ", sample " +
+                            std::to_string(k) + ": " + failure.what();
+      }
     }
+    if (!record.stopped_by.empty()) break;
     record_outputs(p);
 
     std::vector<AxisRepetitionReport> reports;

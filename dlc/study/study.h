@@ -83,7 +83,8 @@ PreparedStudy PrepareStudy(Scenario scenario,
 /// every learner's input, feed each learner its own axis's output, finish the repetition.
 /// Calls `on_repetition` after each repetition (progress). Stops early at scenario.tolerance,
 /// after the first repetition beyond scenario.limits or whose learned input is not finite, and
-/// before recording one whose report holds a number that is not finite (NonFiniteIn); the
+/// before recording one whose report holds a number that is not finite (NonFiniteIn), and at
+/// a repetition the plant cannot finish (PlantFailure: its simulation went unstable); the
 /// record's stopped_by says why.
 /// Throws ScenarioError when learning.refuse_unstable is set and the analysis diverges.
 RunRecord RunInProcessStudy(

@@ -433,6 +433,33 @@ TEST(DlcCliTest, AMissingMujocoModelIsExit2WithOneLineNamingIt) {
   EXPECT_NE(run.err.front().find("XML_ERROR_FILE_NOT_FOUND"), std::string::npos);  // MuJoCo's
 }
 
+// A learning gain so large that a later repetition's input makes the MuJoCo simulation
+// unstable: the run stops there (exit 1, one line naming the repetition, sample and joint) and
+// keeps the repetitions done in errors.csv.
+TEST(DlcCliTest, AnUnstableMujocoSimulationStopsTheRunKeepingTheRepetitionsDone) {
+  const FreshDir dir("mujoco_unstable");
+  const fs::path out = dir / "out";
+  const Outcome run = RunDlc({"simulate", std::string(DLC_SOURCE_DIR) +
+                                              "/scenarios/mujoco_polar_robot.yaml",
+                              "--set", "axes.0.gain=1e12", "--out", out.string()},
+                             dir);
+  EXPECT_EQ(run.exit_code, 1);
+  ASSERT_FALSE(run.err.empty());
+  const std::string& error = run.err.back();
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(
+      error, match,
+      std::regex("^dlc: error: stopped at repetition ([0-9]+), sample [0-9]+: the MuJoCo "
+                 "simulation went unstable at t = [0-9.e-]+ s, joint 'r': MuJoCo warning: .*"
+                 "\\(the ([0-9]+) repetitions done are in errors.csv and history.csv\\)$")))
+      << error;
+  const int stopped_at = std::stoi(match[1]);
+  EXPECT_GE(stopped_at, 2);  // repetition 1 is feedback only
+  EXPECT_EQ(std::stoi(match[2]), stopped_at - 1);
+  EXPECT_EQ(MaxErrorsOf(out / "errors.csv", std::to_string(stopped_at - 1)).size(), 2u);
+  EXPECT_TRUE(MaxErrorsOf(out / "errors.csv", std::to_string(stopped_at)).empty());
+}
+
 TEST(DlcCliTest, MissingOutIsAUsageError) {
   const FreshDir dir("missing_out");
   ExpectOneLineError(RunDlc({"simulate", kExample1}, dir), 2, "--out");

@@ -226,5 +226,53 @@ TEST_F(MujocoBadInputTest, AKeyframeSetsTheInitialState) {
   EXPECT_EQ(start[1].position, 0.25);  // theta
 }
 
+// A servo too stiff for the timestep makes RK4 diverge: MuJoCo's warning stops the step with a
+// PlantFailure naming the time and the joint (r is the model's second degree of freedom, so a
+// joint found from MuJoCo's index is not the first one by default).
+TEST(MujocoPlantTest, AnUnstableSimulationIsAPlantFailureNamingTheJoint) {
+  const std::unique_ptr<Plant> plant =
+      MakePlant(LoadScenario(kMujocoRobot, {"plant.kp=[1e9, 450.9]"}));
+  try {
+    for (int k = 0; k < plant->steps(); ++k) plant->Step(Eigen::Vector2d::Zero());
+    FAIL() << "no failure";
+  } catch (const PlantFailure& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the MuJoCo simulation went unstable at t = "));
+    EXPECT_THAT(e.what(), HasSubstr(" s, joint 'r': MuJoCo warning: Nan, Inf or huge value in "));
+    EXPECT_THAT(e.what(), HasSubstr("; lower the gains or the model's timestep"));
+    std::cout << e.what() << "\n";
+  }
+  // Reset() makes the plant usable again: its first sample is the same as before.
+  plant->Reset();
+  EXPECT_EQ(plant->Measure()[0].position, 0.4);
+}
+
+// URDF, which mj_loadXML reads too: a revolute joint is a hinge, a prismatic one a slide.
+TEST_F(MujocoBadInputTest, AUrdfModelIsSteppedLikeAnMjcfOne) {
+  const std::string urdf =
+      "<robot name=\"arm\">"
+      "<link name=\"base\"/>"
+      "<link name=\"arm\"><inertial><mass value=\"2\"/>"
+      "<inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+      "<link name=\"carriage\"><inertial><mass value=\"1\"/>"
+      "<inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+      "<joint name=\"theta\" type=\"continuous\"><parent link=\"base\"/><child link=\"arm\"/>"
+      "<axis xyz=\"0 0 1\"/></joint>"
+      "<joint name=\"r\" type=\"prismatic\"><parent link=\"arm\"/><child link=\"carriage\"/>"
+      "<axis xyz=\"1 0 0\"/><limit lower=\"-10\" upper=\"10\" effort=\"100\" velocity=\"10\"/></joint>"
+      "</robot>";
+  std::ofstream(dir_ / "arm.urdf") << urdf;
+  const std::unique_ptr<Plant> plant =
+      MakePlant(LoadScenario(kMujocoRobot, {"plant.model=" + (dir_ / "arm.urdf").string()}));
+  const auto& mujoco = dynamic_cast<const MujocoPlant&>(*plant);
+  EXPECT_EQ(mujoco.timestep(), 0.002);  // MuJoCo's default: a URDF sets none
+  EXPECT_EQ(mujoco.substeps(), 50);
+  const std::vector<JointMeasurement> a = RunOnce(*plant);
+  const std::vector<JointMeasurement> b = RunOnce(*plant);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(JointMeasurement)), 0);
+  EXPECT_EQ(a[0].position, 0.4);                   // r starts on r*(0)
+  EXPECT_NE(a.back().position, a[0].position);     // and moves
+}
+
 }  // namespace
 }  // namespace dlc

@@ -251,20 +251,39 @@ void MujocoPlant::StepSample(mjData* data, int k, const Eigen::VectorXd& input,
     try {
       mj_step(m, data);
     } catch (const MujocoError& e) {
-      throw std::runtime_error(std::string(e.what()) + " (in sample " + std::to_string(k) +
-                               ", t = " + FormatNumber(data->time, 12) + " s, of " +
-                               model_file_ + ")");
+      throw PlantFailure("the MuJoCo simulation went unstable at t = " +
+                         FormatNumber(data->time, 12) + " s" + UnstableJoint(data, e.what()) + ": " +
+                         e.what() + "; lower the gains or the model's timestep");
     }
     for (const Joint& joint : joints_) {
       if (!std::isfinite(data->qpos[joint.qpos_address]) ||
           !std::isfinite(data->qvel[joint.dof_address])) {
-        throw std::runtime_error("the MuJoCo plant went unstable in sample " + std::to_string(k) +
-                                 " (t = " + FormatNumber(data->time, 12) + " s): joint '" +
-                                 joint.name + "' is no longer finite; lower the gains or the "
-                                 "model's timestep");
+        throw PlantFailure("the MuJoCo simulation went unstable at t = " +
+                           FormatNumber(data->time, 12) + " s: joint '" + joint.name +
+                           "' is no longer finite; lower the gains or the model's timestep");
       }
     }
   }
+}
+
+std::string MujocoPlant::UnstableJoint(const mjData* data, const std::string& warning) const {
+  // mj_checkPos/Vel/Acc keep the first bad index as their warning's lastinfo, saved before
+  // they warn (and so before our handler throws); their message names which check it was.
+  const mjModel* m = model_.get();
+  int joint = -1;
+  if (warning.find("QPOS") != std::string::npos) {
+    const int index = data->warning[mjWARN_BADQPOS].lastinfo;
+    for (int j = 0; j < m->njnt; ++j) {
+      if (m->jnt_qposadr[j] <= index) joint = j;  // the addresses grow with j
+    }
+  } else {
+    const int bad = warning.find("QVEL") != std::string::npos   ? mjWARN_BADQVEL
+                    : warning.find("QACC") != std::string::npos ? mjWARN_BADQACC
+                                                                : -1;
+    const int dof = bad >= 0 ? data->warning[bad].lastinfo : -1;
+    if (dof >= 0 && dof < m->nv) joint = m->dof_jntid[dof];
+  }
+  return joint >= 0 ? ", joint '" + JointName(m, joint) + "'" : "";
 }
 
 int MujocoPlant::tangent_size() const { return 2 * model_->nv + model_->na; }

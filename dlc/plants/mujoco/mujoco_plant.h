@@ -79,8 +79,8 @@ class MujocoPlant final : public Plant {
   void DoReset() override;
   void DoStep(const Eigen::VectorXd& input) override;
   // Steps `data` over sample k, [kT, (k+1)T], holding `input`, plus the reference input
-  // u*(t) when `feedforward` (scratch data for mj_inverse) is given. Throws std::runtime_error
-  // naming the sample and joint when the state stops being finite or MuJoCo warns.
+  // u*(t) when `feedforward` (scratch data for mj_inverse) is given. Throws PlantFailure
+  // naming the time and joint when the state stops being finite or MuJoCo warns.
   void StepSample(mjData_* data, int k, const Eigen::VectorXd& input, mjData_* feedforward) const;
   // Sets the joints of `data` to the reference at time t (position, velocity, acceleration;
   // the other degrees of freedom keep theirs) and runs mj_inverse: qfrc_inverse at each
@@ -89,6 +89,9 @@ class MujocoPlant final : public Plant {
   // A(k) (when `with_a`) and B(k) of one sample by central differences.
   void LinearizeSample(int k, bool with_a, Eigen::MatrixXd* A, Eigen::MatrixXd* B) const;
   Eigen::MatrixXd OutputMatrix(OutputKind output) const;
+  // ", joint 'NAME'" of the joint MuJoCo's `warning` (QPOS, QVEL or QACC not finite) is about,
+  // or "" when it names none.
+  std::string UnstableJoint(const mjData_* data, const std::string& warning) const;
   int tangent_size() const;
 
   std::string model_file_;
