@@ -13,9 +13,10 @@ plant:
   joints: [r, theta]              # axis 0 drives the slide r, axis 1 the hinge theta
   kp: [985.6, 450.9]              # servo gains of eq. 32: N/m, N m/rad
   kd: [443.5, 182.2]              # N s/m, N m s/rad
+  units: [m, rad]                 # the joints' positions (velocities: m/s, rad/s)
 axes:                    # (no keyframe, qpos or qvel: the robot starts on the trajectory)
-  - {trajectory: s1, offset: 0.4, unit: m}   # r*(t) = 0.4 + s1(t) [m]
-  - {trajectory: s2, unit: rad}              # θ*(t) = s2(t) [rad]
+  - {trajectory: s1, offset: 0.4}   # r*(t) = 0.4 + s1(t) [m]
+  - {trajectory: s2}                # θ*(t) = s2(t) [rad]
 learning:
   rule: alternating
   eigenvalue: 0.66

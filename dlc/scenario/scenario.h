@@ -76,6 +76,10 @@ struct MujocoSpec {
   /// the joint's units (N/m and N s/m for a slide, N m/rad and N m s/rad for a hinge).
   std::vector<double> kp, kd;
   /// @}
+  /// plant.units: each joint's position unit (m for a slide, rad for a hinge), its velocity's
+  /// being that per second; empty when not given (the axes then have no unit unless
+  /// axes.N.unit gives one).
+  std::vector<std::string> units;
   /// The initial state of every repetition: the model keyframe of this name (plant.keyframe),
   /// or the whole qpos and qvel (plant.qpos, plant.qvel, the model's nq and nv values); when
   /// none is given, the model's qpos0 at rest with each axis's joint at its trajectory's

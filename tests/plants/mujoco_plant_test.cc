@@ -178,7 +178,8 @@ TEST_F(MujocoBadInputTest, AMissingModelFileIsNamedWithMujocosMessage) {
 
 TEST_F(MujocoBadInputTest, AMalformedModelIsNamedWithMujocosMessage) {
   const std::string error = ErrorOf("broken.xml", "<mujoco><worldbody><body name=\"a\">");
-  EXPECT_THAT(error, HasSubstr("plant.model: MuJoCo cannot load " + (dir_ / "broken.xml").string()));
+  EXPECT_THAT(error,
+              HasSubstr("plant.model: MuJoCo cannot load " + (dir_ / "broken.xml").string()));
   EXPECT_THAT(error, HasSubstr("XML"));  // MuJoCo's own words follow
   std::cout << error << "\n";
 }

@@ -41,14 +41,18 @@ TEST(MujocoTypeTest, TheShippedScenarioReadsIntoTheSpec) {
   EXPECT_TRUE(spec.qpos.empty());
   EXPECT_TRUE(spec.qvel.empty());
   EXPECT_EQ(MujocoType().num_axes(s.plant), 2);
-  // The joint names label the axes; the units are the scenario's (axes.N.unit).
+  EXPECT_EQ(spec.units, (std::vector<std::string>{"m", "rad"}));
+  // The joint names label the axes, plant.units gives their units.
   EXPECT_EQ(s.axes[0].label, (AxisLabel{"r", "m"}));
   EXPECT_EQ(s.axes[1].label, (AxisLabel{"theta", "rad"}));
+  const Scenario velocity = LoadScenario(kShipped, {"learning.output=velocity"});
+  EXPECT_EQ(velocity.axes[0].label, (AxisLabel{"dr/dt", "m/s"}));
+  EXPECT_EQ(velocity.axes[1].label, (AxisLabel{"dtheta/dt", "rad/s"}));
   EXPECT_TRUE(MujocoType().has_velocity);
 }
 
 TEST(MujocoTypeTest, LabelsNameTheJointOrItsRate) {
-  const Scenario s = LoadScenario(kShipped);
+  const Scenario s = LoadScenario(kShipped, {"plant.units="});  // no units
   EXPECT_EQ(MujocoType().axis_label(s.plant, 1, OutputKind::kPosition), (AxisLabel{"theta", ""}));
   EXPECT_EQ(MujocoType().axis_label(s.plant, 0, OutputKind::kVelocity), (AxisLabel{"dr/dt", ""}));
   // A name that cannot label an axis (a comma goes into axes.csv) falls back to y<axis>.
@@ -79,6 +83,11 @@ TEST(MujocoTypeTest, BadKeysAreNamed) {
             std::string::npos);
   EXPECT_NE(ErrorOf({"plant.kd=[1, -2]"}).find("plant.kd.1: must be >= 0 (got -2)"),
             std::string::npos);
+  EXPECT_NE(
+      ErrorOf({"plant.units=[m]"})
+          .find("plant.units: has 1 units but plant.joints names 2 joints; give one per joint"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf({"plant.units=[m, 'a,b']"}).find("plant.units.1: "), std::string::npos);
   EXPECT_NE(ErrorOf({"plant.joints=[r, r]"}).find("plant.joints.1: joint 'r' is named twice"),
             std::string::npos);
   EXPECT_NE(ErrorOf({"plant.joints=[]"}).find("plant.joints: expected a non-empty list"),
@@ -87,7 +96,7 @@ TEST(MujocoTypeTest, BadKeysAreNamed) {
             std::string::npos);
   EXPECT_NE(ErrorOf({"plant.mass_base=3"}).find("plant.mass_base"), std::string::npos);
   // One axis per joint: the count is the descriptor's, the error lists the joints.
-  EXPECT_NE(ErrorOf({"plant.joints=[r]", "plant.kp=[1]", "plant.kd=[1]"})
+  EXPECT_NE(ErrorOf({"plant.joints=[r]", "plant.kp=[1]", "plant.kd=[1]", "plant.units=[m]"})
                 .find("axes: has 2 items but the plant mujoco has 1 joints (r of plant.joints)"),
             std::string::npos);
 }

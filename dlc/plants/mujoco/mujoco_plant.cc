@@ -193,9 +193,9 @@ MujocoPlant::MujocoPlant(const MujocoSpec& spec, std::vector<Trajectory> referen
         const char* name = mj_id2name(m, mjOBJ_KEY, k);
         if (name != nullptr && *name != '\0') keys.push_back(name);
       }
-      throw ScenarioError("plant.keyframe: " + model_file_ + " has no keyframe '" +
-                          spec.keyframe + "'; " +
-                          (keys.empty() ? "it has no named one" : "its keyframes are " + Join(keys)));
+      throw ScenarioError(
+          "plant.keyframe: " + model_file_ + " has no keyframe '" + spec.keyframe + "'; " +
+          (keys.empty() ? "it has no named one" : "its keyframes are " + Join(keys)));
     }
     mj_resetDataKeyframe(m, d, key);
   } else {
@@ -252,8 +252,8 @@ void MujocoPlant::StepSample(mjData* data, int k, const Eigen::VectorXd& input,
       mj_step(m, data);
     } catch (const MujocoError& e) {
       throw PlantFailure("the MuJoCo simulation went unstable at t = " +
-                         FormatNumber(data->time, 12) + " s" + UnstableJoint(data, e.what()) + ": " +
-                         e.what() + "; lower the gains or the model's timestep");
+                         FormatNumber(data->time, 12) + " s" + UnstableJoint(data, e.what()) +
+                         ": " + e.what() + "; lower the gains or the model's timestep");
     }
     for (const Joint& joint : joints_) {
       if (!std::isfinite(data->qpos[joint.qpos_address]) ||
@@ -351,7 +351,9 @@ void MujocoPlant::LinearizeSample(int k, bool with_a, Eigen::MatrixXd* A,
     }
     A->resize(n, n);
     for (int row = 0; row < n; ++row) {
-      for (int col = 0; col < n; ++col) (*A)(row, col) = tangent(state_order_[row], state_order_[col]);
+      for (int col = 0; col < n; ++col) {
+        (*A)(row, col) = tangent(state_order_[row], state_order_[col]);
+      }
     }
   }
   Eigen::MatrixXd tangent(n, num_axes());

@@ -1,5 +1,6 @@
 #include "dlc/scenario/plant_types/mujoco_type.h"
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -19,7 +20,8 @@ std::vector<double> PerJoint(const MapView& plant, const std::string& name, size
   if (static_cast<size_t>(values.size()) != joints) {
     plant.reporter().Fail(plant.key(name), "has " + std::to_string(values.size()) +
                                                " values but plant.joints names " +
-                                               std::to_string(joints) + " joints; give one per joint");
+                                               std::to_string(joints) +
+                                               " joints; give one per joint");
   }
   for (int i = 0; i < values.size(); ++i) {
     if (positive ? !(values(i) > 0.0) : !(values(i) >= 0.0)) {
@@ -51,12 +53,33 @@ void ReadMujoco(const MapView& plant, MujocoSpec& spec) {
       reporter.Fail(key, "expected a joint name of the model, got " + Describe(item));
     }
     if (!seen.insert(item.Scalar()).second) {
-      reporter.Fail(key, "joint '" + item.Scalar() + "' is named twice; give each axis its own joint");
+      reporter.Fail(key, "joint '" + item.Scalar() +
+                             "' is named twice; give each axis its own joint");
     }
     spec.joints.push_back(item.Scalar());
   }
   spec.kp = PerJoint(plant, "kp", spec.joints.size(), /*positive=*/false, "[985.6, 450.9]");
   spec.kd = PerJoint(plant, "kd", spec.joints.size(), /*positive=*/false, "[443.5, 182.2]");
+
+  if (const std::optional<YAML::Node> units = plant.Get("units")) {
+    int unit_index = 0;
+    for (const YAML::Node& item : ListItems(*units, plant.key("units"), reporter, "[m, rad]")) {
+      const std::string key = plant.key("units") + "." + std::to_string(unit_index++);
+      const std::string unit = item.IsScalar() ? item.Scalar() : "";
+      // The velocity's unit is the longer one: if it can label an axis, so can the position's.
+      const std::string problem = item.IsScalar()
+                                      ? AxisLabelProblem(unit + "/s", /*is_unit=*/true)
+                                      : "expected a unit, e.g. m or rad";
+      if (!problem.empty()) reporter.Fail(key, problem);
+      spec.units.push_back(unit);
+    }
+    if (spec.units.size() != spec.joints.size()) {
+      reporter.Fail(plant.key("units"), "has " + std::to_string(spec.units.size()) +
+                                            " units but plant.joints names " +
+                                            std::to_string(spec.joints.size()) +
+                                            " joints; give one per joint");
+    }
+  }
 
   spec.keyframe = plant.String("keyframe", "");
   for (const char* name : {"qpos", "qvel"}) {
@@ -84,7 +107,7 @@ const PlantTypeDescriptor& MujocoType() {
   static const PlantTypeDescriptor descriptor{
       "mujoco",
       PlantSpec::Type::kMujoco,
-      {"type", "model", "joints", "kp", "kd", "keyframe", "qpos", "qvel"},
+      {"type", "model", "joints", "kp", "kd", "units", "keyframe", "qpos", "qvel"},
       {},
       [](const MapView& plant, PlantSpec& spec) { ReadMujoco(plant, spec.mujoco); },
       [](const PlantSpec& spec) { return static_cast<int>(spec.mujoco.joints.size()); },
@@ -94,10 +117,14 @@ const PlantTypeDescriptor& MujocoType() {
       },
       /*has_velocity=*/true,
       /*sampled_continuous=*/true,
-      // The joint's name; no unit, since only the model file says whether it is a hinge (rad)
-      // or a slide (m): axes.N.unit sets it.
+      // The joint's name, and its unit when plant.units gives it (only the model file says
+      // whether a joint is a hinge or a slide, and this layer does not read it).
       [](const PlantSpec& spec, int axis, OutputKind output) {
-        return AxisLabel{AxisName(spec.mujoco, axis, output), ""};
+        const std::vector<std::string>& units = spec.mujoco.units;
+        const std::string unit = units.empty() ? std::string()
+                                 : output == OutputKind::kVelocity ? units[axis] + "/s"
+                                                                   : units[axis];
+        return AxisLabel{AxisName(spec.mujoco, axis, output), unit};
       },
       // Only the model file itself: what it includes or loads (meshes) is not copied.
       [](const PlantSpec& spec) {
