@@ -421,6 +421,32 @@ TEST(DlcCliTest, SimulateOfTheMujocoPolarRobotConvergesAsExample2Does) {
   }
 }
 
+// The shipped two-link planar arm (MuJoCo model, capsule links): dlc simulate converges, each
+// joint from max|e| ~0.1 rad at repetition 1 to below 1e-4 rad at 51 (measured: 1.2e-5 and
+// 2.5e-5 rad), as its forecast line says (spectral radius 0.77 < 1).
+TEST(DlcCliTest, SimulateOfTheMujocoTwoLinkArmConverges) {
+  const FreshDir dir("mujoco_two_link");
+  const Outcome run = RunDlc({"simulate", std::string(DLC_SOURCE_DIR) +
+                                              "/scenarios/mujoco_two_link_arm.yaml",
+                              "--no-plots", "--out", (dir / "out").string()},
+                             dir);
+  ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
+  bool forecast_converges = false;
+  for (const std::string& line : run.out) {
+    forecast_converges = forecast_converges ||
+                         line.find("learning converges") != std::string::npos;
+  }
+  EXPECT_TRUE(forecast_converges);
+  const std::vector<double> first = MaxErrorsOf(dir / "out" / "errors.csv", "1");
+  const std::vector<double> last = MaxErrorsOf(dir / "out" / "errors.csv", "51");
+  ASSERT_EQ(first.size(), 2u);
+  ASSERT_EQ(last.size(), 2u);
+  for (size_t axis = 0; axis < 2; ++axis) {
+    EXPECT_GT(first[axis], 0.05) << "axis " << axis;
+    EXPECT_LT(last[axis], 1e-4) << "axis " << axis;
+  }
+}
+
 TEST(DlcCliTest, AMissingMujocoModelIsExit2WithOneLineNamingIt) {
   const FreshDir dir("mujoco_missing_model");
   const Outcome run = RunDlc({"simulate", std::string(DLC_SOURCE_DIR) +
