@@ -5,6 +5,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
 #include <cmath>
@@ -136,11 +137,11 @@ TEST(MujocoPlantTest, TheLinearizationAgreesWithTheBuiltInOne) {
   }
 }
 
-// --- bad input ---------------------------------------------------------------------------
+// --- model files of the test's own: bad input, URDF, a closed form ------------------------
 
-class MujocoBadInputTest : public ::testing::Test {
+class MujocoModelFileTest : public ::testing::Test {
  protected:
-  MujocoBadInputTest() : dir_(CurrentTestName()) {}
+  MujocoModelFileTest() : dir_(CurrentTestName()) {}
 
   // The error of building the shipped scenario's plant with model file `model` (written into
   // the test's folder when `xml` is not empty) and the `overrides`.
@@ -169,14 +170,14 @@ std::string TwoJointModel(const std::string& second = "<joint name=\"theta\" typ
          "<geom size=\"0.1\" mass=\"1\"/></body></body></worldbody></mujoco>";
 }
 
-TEST_F(MujocoBadInputTest, AMissingModelFileIsNamedWithMujocosMessage) {
+TEST_F(MujocoModelFileTest, AMissingModelFileIsNamedWithMujocosMessage) {
   const std::string error = ErrorOf("nowhere.xml", "");
   EXPECT_THAT(error, HasSubstr("mujoco_polar_robot.yaml: plant.model: MuJoCo cannot load "));
   EXPECT_THAT(error, HasSubstr((dir_ / "nowhere.xml").string()));
   std::cout << error << "\n";
 }
 
-TEST_F(MujocoBadInputTest, AMalformedModelIsNamedWithMujocosMessage) {
+TEST_F(MujocoModelFileTest, AMalformedModelIsNamedWithMujocosMessage) {
   const std::string error = ErrorOf("broken.xml", "<mujoco><worldbody><body name=\"a\">");
   EXPECT_THAT(error,
               HasSubstr("plant.model: MuJoCo cannot load " + (dir_ / "broken.xml").string()));
@@ -184,13 +185,13 @@ TEST_F(MujocoBadInputTest, AMalformedModelIsNamedWithMujocosMessage) {
   std::cout << error << "\n";
 }
 
-TEST_F(MujocoBadInputTest, AnUnknownJointIsNamedWithTheModelsJoints) {
+TEST_F(MujocoModelFileTest, AnUnknownJointIsNamedWithTheModelsJoints) {
   EXPECT_THAT(ErrorOf("arm.xml", TwoJointModel(), {"plant.joints=[r, phi]"}),
               HasSubstr("plant.joints.1: " + (dir_ / "arm.xml").string() +
                         " has no joint 'phi'; its joints are theta, r"));
 }
 
-TEST_F(MujocoBadInputTest, BallAndFreeJointsAreRefused) {
+TEST_F(MujocoModelFileTest, BallAndFreeJointsAreRefused) {
   EXPECT_THAT(ErrorOf("ball.xml", TwoJointModel("<joint name=\"theta\" type=\"ball\"/>")),
               HasSubstr("plant.joints.1: 'theta' is a ball joint (3 degrees of freedom); an axis "
                         "drives one hinge or slide joint"));
@@ -198,13 +199,13 @@ TEST_F(MujocoBadInputTest, BallAndFreeJointsAreRefused) {
               HasSubstr("plant.joints.1: 'theta' is a free joint (6 degrees of freedom)"));
 }
 
-TEST_F(MujocoBadInputTest, ATimestepThatDoesNotDivideTIsRefusedWithBoth) {
+TEST_F(MujocoModelFileTest, ATimestepThatDoesNotDivideTIsRefusedWithBoth) {
   EXPECT_THAT(ErrorOf("coarse.xml", TwoJointModel("<joint name=\"theta\" type=\"hinge\"/>", "0.003")),
               HasSubstr("sample_time: 0.1 s is not a whole multiple of the timestep 0.003 s of " +
                         (dir_ / "coarse.xml").string()));
 }
 
-TEST_F(MujocoBadInputTest, AnUnknownKeyframeAndAWrongQposAreNamed) {
+TEST_F(MujocoModelFileTest, AnUnknownKeyframeAndAWrongQposAreNamed) {
   EXPECT_THAT(ErrorOf("arm.xml", TwoJointModel(), {"plant.keyframe=home"}),
               HasSubstr("plant.keyframe: " + (dir_ / "arm.xml").string() +
                         " has no keyframe 'home'; it has no named one"));
@@ -213,7 +214,7 @@ TEST_F(MujocoBadInputTest, AnUnknownKeyframeAndAWrongQposAreNamed) {
                         " has qpos of size 2"));
 }
 
-TEST_F(MujocoBadInputTest, AKeyframeSetsTheInitialState) {
+TEST_F(MujocoModelFileTest, AKeyframeSetsTheInitialState) {
   const std::string xml = TwoJointModel();
   const std::string keyed = xml.substr(0, xml.size() - std::string("</mujoco>").size()) +
                             "<keyframe><key name=\"home\" qpos=\"0.25 0.5\" qvel=\"0 0.1\"/>"
@@ -247,8 +248,45 @@ TEST(MujocoPlantTest, AnUnstableSimulationIsAPlantFailureNamingTheJoint) {
   EXPECT_EQ(plant->Measure()[0].position, 0.4);
 }
 
+// The finite-difference linearization against a closed form: one hinge of inertia I = 0.5
+// kg m² about its axis with the servo, I q̈ = −kp (q − q*) − kd (q̇ − q̇*) + u, is linear, so
+// its sampled model is exactly A = e^{A_c T}, B = ∫_0^T e^{A_c s} ds B_c (one matrix
+// exponential of the augmented [A_c B_c; 0 0]), the same at every sample. Measured: A agrees
+// to 4e-10 relative, B to 5e-9 (RK4 at 1 ms, central differences of 1e-6).
+TEST_F(MujocoModelFileTest, TheLinearizationOfOneHingeIsItsExactDiscretization) {
+  std::ofstream(dir_ / "hinge.xml")
+      << "<mujoco><compiler inertiafromgeom=\"false\"/>"
+         "<option timestep=\"0.001\" integrator=\"RK4\" gravity=\"0 0 0\"/><worldbody>"
+         "<body name=\"link\"><joint name=\"q\" type=\"hinge\" axis=\"0 0 1\"/>"
+         "<inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"0.3 0.3 0.5\"/></body>"
+         "</worldbody></mujoco>";
+  const double inertia = 0.5, kp = 20.0, kd = 3.0, T = 0.1;
+  const std::unique_ptr<Plant> plant = MakePlant(LoadScenario(
+      kMujocoRobot, {"plant.model=" + (dir_ / "hinge.xml").string(), "plant.joints=[q]",
+                     "plant.kp=[20]", "plant.kd=[3]", "plant.units=[rad]",
+                     "axes=[{trajectory: s2}]"}));
+  Eigen::Matrix3d augmented = Eigen::Matrix3d::Zero();
+  augmented.block<2, 2>(0, 0) << 0.0, 1.0, -kp / inertia, -kd / inertia;
+  augmented(1, 2) = 1.0 / inertia;
+  const Eigen::Matrix3d exact = (augmented * T).exp();
+  const Eigen::Matrix2d A = exact.block<2, 2>(0, 0);
+  const Eigen::Vector2d B = exact.block<2, 1>(0, 2);
+  const SampledLinearModel model = plant->Linearize(OutputKind::kPosition);
+  ASSERT_EQ(model.steps(), 10);
+  double a_relative = 0, b_relative = 0;
+  for (int k = 0; k < model.steps(); ++k) {
+    a_relative = std::max(a_relative, (model.A[k] - A).norm() / A.norm());
+    b_relative = std::max(b_relative, (model.B[k] - B).norm() / B.norm());
+  }
+  std::cout << "one hinge: max_k relative difference A " << a_relative << ", B " << b_relative
+            << "\n";
+  EXPECT_LT(a_relative, 1e-6);
+  EXPECT_LT(b_relative, 1e-6);
+  EXPECT_EQ(model.C, (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished());
+}
+
 // URDF, which mj_loadXML reads too: a revolute joint is a hinge, a prismatic one a slide.
-TEST_F(MujocoBadInputTest, AUrdfModelIsSteppedLikeAnMjcfOne) {
+TEST_F(MujocoModelFileTest, AUrdfModelIsSteppedLikeAnMjcfOne) {
   const std::string urdf =
       "<robot name=\"arm\">"
       "<link name=\"base\"/>"
