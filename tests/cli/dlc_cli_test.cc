@@ -421,13 +421,13 @@ TEST(DlcCliTest, SimulateOfTheMujocoPolarRobotConvergesAsExample2Does) {
   }
 }
 
-// The shipped two-link planar arm (MuJoCo model, capsule links): dlc simulate converges, each
-// joint from max|e| ~0.1 rad at repetition 1 to below 1e-4 rad at 51 (measured: 1.2e-5 and
-// 2.5e-5 rad), as its forecast line says (spectral radius 0.77 < 1).
-TEST(DlcCliTest, SimulateOfTheMujocoTwoLinkArmConverges) {
-  const FreshDir dir("mujoco_two_link");
-  const Outcome run = RunDlc({"simulate", std::string(DLC_SOURCE_DIR) +
-                                              "/scenarios/mujoco_two_link_arm.yaml",
+// `dlc simulate` of a shipped scenario: it forecasts convergence, and every axis's max|e| is
+// above `first_above` at repetition 1 and below `last_below` at 51.
+void ExpectShippedScenarioConverges(const std::string& scenario, double first_above,
+                                    double last_below) {
+  const FreshDir dir(scenario);
+  const Outcome run = RunDlc({"simulate", std::string(DLC_SOURCE_DIR) + "/scenarios/" + scenario +
+                                              ".yaml",
                               "--no-plots", "--out", (dir / "out").string()},
                              dir);
   ASSERT_EQ(run.exit_code, 0) << (run.err.empty() ? "" : run.err.front());
@@ -439,12 +439,24 @@ TEST(DlcCliTest, SimulateOfTheMujocoTwoLinkArmConverges) {
   EXPECT_TRUE(forecast_converges);
   const std::vector<double> first = MaxErrorsOf(dir / "out" / "errors.csv", "1");
   const std::vector<double> last = MaxErrorsOf(dir / "out" / "errors.csv", "51");
-  ASSERT_EQ(first.size(), 2u);
-  ASSERT_EQ(last.size(), 2u);
-  for (size_t axis = 0; axis < 2; ++axis) {
-    EXPECT_GT(first[axis], 0.05) << "axis " << axis;
-    EXPECT_LT(last[axis], 1e-4) << "axis " << axis;
+  ASSERT_FALSE(first.empty());
+  ASSERT_EQ(last.size(), first.size());
+  for (size_t axis = 0; axis < first.size(); ++axis) {
+    EXPECT_GT(first[axis], first_above) << "axis " << axis;
+    EXPECT_LT(last[axis], last_below) << "axis " << axis;
   }
+}
+
+// The two-link planar arm (capsule links): from max|e| ~0.1 rad at repetition 1 to below 1e-4
+// rad at 51 (measured: 1.2e-5 and 2.5e-5 rad); forecast spectral radius 0.77 < 1.
+TEST(DlcCliTest, SimulateOfTheMujocoTwoLinkArmConverges) {
+  ExpectShippedScenarioConverges("mujoco_two_link_arm", 0.05, 1e-4);
+}
+
+// The six-joint UR5e-class arm with gravity: from 5e-4 to 0.1 rad at repetition 1 to below 1e-6
+// rad at 51 (measured: 1.1e-8 to 3.4e-7 rad); forecast spectral radius 0.71 < 1.
+TEST(DlcCliTest, SimulateOfTheMujocoUr5eClassArmConverges) {
+  ExpectShippedScenarioConverges("mujoco_ur5e_class_arm", 4e-4, 1e-6);
 }
 
 TEST(DlcCliTest, AMissingMujocoModelIsExit2WithOneLineNamingIt) {

@@ -3,8 +3,9 @@
 # private network namespace) give the same errors.csv as the in-process `dlc simulate`, to 1e-12:
 # Example 1 with a = 5 (51 repetitions), Example 2, the nonlinear robot (4 repetitions), and the
 # three-axis chain (three agents; 10 repetitions), Example 2's robot as a MuJoCo model (the
-# plant_server loads the model file dlc split copied beside plant.yaml; 4 repetitions); and the
-# coordinator's plots are simulate's.
+# plant_server loads the model file dlc split copied beside plant.yaml; 4 repetitions) and the
+# six-joint UR5e-class arm (six agents; 3 repetitions); and the coordinator's plots are
+# simulate's.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -31,3 +32,5 @@ check example2 "$DLC_SOURCE_DIR/scenarios/example2.yaml" --set repetitions=4 \
 check three_axis_chain "$DLC_SOURCE_DIR/scenarios/three_axis_chain.yaml" --set repetitions=10
 check mujoco_polar_robot "$DLC_SOURCE_DIR/scenarios/mujoco_polar_robot.yaml" --set repetitions=4 \
   --set "plots.repetitions=[1,2,4]"
+check mujoco_ur5e_class_arm "$DLC_SOURCE_DIR/scenarios/mujoco_ur5e_class_arm.yaml" \
+  --set repetitions=3 --set "plots.repetitions=[1,3]"
