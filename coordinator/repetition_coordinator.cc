@@ -98,6 +98,14 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
            now);
     return;
   }
+  if (message.state == plant_status_t::FAILED) {
+    Refuse("plant_server stopped the run at repetition " + std::to_string(message.rep) +
+           ", sample " + std::to_string(message.step) +
+           ": its plant cannot go on (the simulation went unstable; plant_server's error names "
+           "the joint); the repetitions before it are kept",
+           now);
+    return;
+  }
   if (!AdmitRep(message.rep, rep_, ignored_)) return;
   plant_heard_ = now;
   plant_status_ = message;

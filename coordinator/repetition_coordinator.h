@@ -35,7 +35,8 @@ namespace dlc {
 /// and the axis stays unreported. So is one whose held inputs are not as many as the misses the
 /// plant counted for that axis (PLANT_STATUS DONE). No PLANT_STATUS for `peer_timeout`
 /// (kStarting, kRunning) or a report missing for `peer_timeout` (kEnding) ends it (kFailed)
-/// with failure() naming the channel. A refusal of our session (PLANT_STATUS REFUSED, or an
+/// with failure() naming the channel. A refusal of our session (PLANT_STATUS REFUSED or FAILED,
+/// the plant's simulation gone unstable; or an
 /// AXIS<i>_REPORT without samples: dlc/protocol/refusal.h), in any phase, ends it at once
 /// (kFailed) with failure() naming the process and why, after publishing ABORT so that every
 /// other process ends too.

@@ -115,8 +115,8 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
         clock_->Start(now);
         PlayDueSteps(now);
       } else {
-        while (plant_->step() < plant_->steps()) PlayStep();  // as fast as the plant can
-        TransitionTo(Stage::kDelivering, now);
+        while (!finished() && plant_->step() < plant_->steps()) PlayStep();  // at once
+        if (!finished()) TransitionTo(Stage::kDelivering, now);
       }
       break;
     case Stage::kDelivering:
@@ -260,7 +260,7 @@ void PlantEndpoint::OnAnswer(int axis, const axis_input_t& message, TimePoint no
   if (!AllAnswered()) return;
   if (k < plant_->steps()) {
     PlayStep();
-    PublishStep(now);
+    if (!finished()) PublishStep(now);
   } else {
     TransitionTo(Stage::kDone, now);  // the answers to output p are acks: all of rep_ is out
   }
@@ -453,7 +453,15 @@ std::string PlantEndpoint::WaitDescription(int axis) const {
 void PlantEndpoint::PlayStep() {
   Eigen::VectorXd u;
   total_misses_ += tape_.Apply(plant_->step(), &u);
-  plant_->Step(u);
+  try {
+    plant_->Step(u);
+  } catch (const PlantFailure& failure) {
+    // As in dlc simulate, the run stops here; the coordinator keeps the repetitions done.
+    Fail("repetition " + std::to_string(rep_) + ", sample " + std::to_string(plant_->step()) +
+         ": " + failure.what());
+    TellCoordinator(plant_status_t::FAILED, coordinator_.session(), rep_);
+    return;
+  }
   tape_.Measured(plant_->step(), plant_->Measure(), plant_->has_velocity());
   std::fill(answered_.begin(), answered_.end(), false);
 }
@@ -462,6 +470,7 @@ void PlantEndpoint::PlayDueSteps(TimePoint now) {
   while (Playing() && clock_->IsDue(now)) {
     lateness_.Record(clock_->Take(now), clock_->period());
     PlayStep();
+    if (finished()) return;
     if (plant_->step() == plant_->steps()) {
       TransitionTo(Stage::kDelivering, now);
     } else if (stage_ == Stage::kPlayingLive) {
@@ -513,10 +522,14 @@ void PlantEndpoint::SendStatus() { outbox_.SendStatus(Status()); }
 
 void PlantEndpoint::Refuse(const std::string& why, int64_t session, int rep) {
   Fail(why);
+  TellCoordinator(plant_status_t::REFUSED, session, rep);
+}
+
+void PlantEndpoint::TellCoordinator(int8_t state, int64_t session, int rep) {
   plant_status_t status = Status();
   status.session = session;
   status.rep = rep;
-  status.state = plant_status_t::REFUSED;
+  status.state = state;
   for (int copy = 0; copy < kRefusalCopies; ++copy) outbox_.SendStatus(status);
 }
 

@@ -49,7 +49,9 @@ namespace dlc {
 /// p, T or mode), or, before any session, such STARTs alone for kUnfitStartGrace, end it with
 /// failure() and PLANT_STATUS REFUSED to that START's coordinator; an agent's refusal
 /// (AXIS<i>_INPUT restart = REFUSE) or the coordinator's ABORT of our session end it with
-/// failure() naming who refused.
+/// failure() naming who refused. A step the plant cannot take (Plant::Step throws
+/// PlantFailure: its simulation went unstable) ends it with failure() naming the repetition,
+/// the sample and PlantFailure's line, and PLANT_STATUS FAILED of that repetition and sample.
 class PlantEndpoint {
  public:
   using TimePoint = ProtocolClock::time_point;
@@ -172,6 +174,9 @@ class PlantEndpoint {
   // Fail, and tell the coordinator of `session` (PLANT_STATUS REFUSED of `rep`,
   // dlc/protocol/refusal.h): this plant cannot run the run it hears.
   void Refuse(const std::string& why, int64_t session, int rep);
+  // Sends the coordinator of `session` kRefusalCopies of PLANT_STATUS `state` (REFUSED or
+  // FAILED) of `rep`, at the current step.
+  void TellCoordinator(int8_t state, int64_t session, int rep);
   // How long STARTs that this plant cannot run (another p, T or mode) may go on, before any it
   // can, until it refuses them: longer than any delayed copy, far shorter than a peer timeout.
   static constexpr Duration kUnfitStartGrace = std::chrono::milliseconds(500);

@@ -44,7 +44,8 @@ std::string DescribeAgentRefusal(int axis, int learned, int rep) {
 
 std::string DescribeAbort(int rep) {
   return "the coordinator ended the run at repetition " + std::to_string(rep) +
-         ": another process refused it (the coordinator's error names it and the fix)";
+         ": another process refused it or could not go on (the coordinator's error names it "
+         "and the fix)";
 }
 
 }  // namespace dlc

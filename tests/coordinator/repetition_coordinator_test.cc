@@ -382,6 +382,24 @@ TEST_F(CoordinatorTest, ThePlantsRefusalEndsTheRunAtOnceNamingIt) {
   EXPECT_EQ(outbox_.sent.back().phase, kAbort);
 }
 
+TEST_F(CoordinatorTest, ThePlantsFailureEndsTheRunAtOnceNamingWhereKeepingTheRepetitionsDone) {
+  auto c = Make(3);
+  c->OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+  c->OnReport(0, Report(1, 0, 0.5, 5), t0_);
+  c->OnReport(1, Report(1, 1, 0.3, 5), t0_);
+  ASSERT_EQ(c->rep(), 2);  // repetition 1 recorded
+  plant_status_t failed = Status(2, plant_status_t::FAILED);
+  failed.step = 3;
+  c->OnPlantStatus(failed, t0_ + milliseconds(30));
+  EXPECT_EQ(c->phase(), RepetitionCoordinator::Phase::kFailed);
+  EXPECT_NE(c->failure().find("coordinator: plant_server stopped the run at repetition 2, "
+                              "sample 3: its plant cannot go on"),
+            std::string::npos)
+      << c->failure();
+  EXPECT_EQ(outbox_.sent.back().phase, kAbort);
+  EXPECT_EQ(c->repetitions().size(), 1u);  // repetition 1 kept
+}
+
 // The coordinator's state machine (docs/architecture.md#the-coordinators-state-machine): the
 // table of its transitions against the one drawn there.
 TEST(CoordinatorPhaseTableTest, IsTheOneDrawnInTheArchitecture) {

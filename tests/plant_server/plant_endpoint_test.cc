@@ -28,10 +28,34 @@ constexpr int8_t kRunning = plant_status_t::RUNNING;
 constexpr int8_t kDone = plant_status_t::DONE;
 constexpr int8_t kIdle = plant_status_t::IDLE;
 constexpr int8_t kRefused = plant_status_t::REFUSED;
+constexpr int8_t kFailed = plant_status_t::FAILED;
 
 Scenario Example1() {
   return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml", {"plant.coupling=5"});
 }
+
+// A plant whose step `fail_at` (of every repetition) throws PlantFailure, as a MuJoCo plant
+// gone unstable does; otherwise the plant it wraps.
+class FailingPlant : public Plant {
+ public:
+  FailingPlant(std::unique_ptr<Plant> inner, int fail_at)
+      : Plant(inner->sample_time(), inner->steps()), inner_(std::move(inner)), fail_at_(fail_at) {}
+  int num_axes() const override { return inner_->num_axes(); }
+  std::vector<JointMeasurement> Measure() const override { return inner_->Measure(); }
+  bool has_velocity() const override { return inner_->has_velocity(); }
+  SampledLinearModel Linearize(OutputKind output) const override {
+    return inner_->Linearize(output);
+  }
+
+ private:
+  void DoReset() override { inner_->Reset(); }
+  void DoStep(const Eigen::VectorXd& input) override {
+    if (inner_->step() == fail_at_) throw PlantFailure("joint q2 went unstable");
+    inner_->Step(input);
+  }
+  std::unique_ptr<Plant> inner_;
+  int fail_at_;
+};
 
 class PlantEndpointTest : public ::testing::Test {
  protected:
@@ -408,6 +432,39 @@ TEST_F(PlantEndpointTest, TheCoordinatorsAbortEndsThePlantAtOnce) {
   EXPECT_EQ(endpoint_.failure(),
             "plant_server: " + DescribeAbort(1));
   EXPECT_FALSE(endpoint_.stopped());
+}
+
+TEST_F(PlantEndpointTest, AStepThePlantCannotTakeEndsItNamingWhereAndTellsTheCoordinator) {
+  constexpr int kFailAt = 3;
+  PlantEndpoint failing(std::make_unique<FailingPlant>(MakePlant(scenario_), kFailAt), outbox_,
+                        Options(), t0_);
+  failing.OnRepetition(Repetition(1, repetition_t::START), t0_);
+  for (int k = 0; k < kFailAt; ++k) {
+    for (int i = 0; i < 2; ++i) failing.OnInput(i, Bound(i, Input(1, k, U(i, k))), t0_);
+  }
+  ASSERT_TRUE(failing.failure().empty()) << failing.failure();
+  ASSERT_EQ(failing.step(), kFailAt);
+  const std::size_t outputs_before = outbox_.outputs.size();
+  const std::size_t statuses_before = outbox_.statuses.size();
+  for (int i = 0; i < 2; ++i) {
+    failing.OnInput(i, Bound(i, Input(1, kFailAt, U(i, kFailAt))), t0_);
+  }
+  EXPECT_EQ(failing.failure(),
+            "plant_server: repetition 1, sample 3: joint q2 went unstable");
+  EXPECT_TRUE(failing.finished());
+  EXPECT_EQ(outbox_.outputs.size(), outputs_before) << "no output after the failed step";
+  ASSERT_EQ(outbox_.statuses.size(), statuses_before + kRefusalCopies);
+  for (std::size_t s = statuses_before; s < outbox_.statuses.size(); ++s) {
+    EXPECT_EQ(outbox_.statuses[s].state, kFailed);
+    EXPECT_EQ(outbox_.statuses[s].session, kSession);
+    EXPECT_EQ(outbox_.statuses[s].rep, 1);
+    EXPECT_EQ(outbox_.statuses[s].step, kFailAt);
+  }
+  // Finished: nothing more is sent, whatever comes.
+  failing.OnTimer(t0_ + seconds(1));
+  failing.OnRepetition(Repetition(1, repetition_t::START), t0_ + seconds(1));
+  EXPECT_EQ(outbox_.statuses.size(), statuses_before + kRefusalCopies);
+  EXPECT_EQ(outbox_.outputs.size(), outputs_before);
 }
 
 }  // namespace
