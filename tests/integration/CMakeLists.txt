@@ -187,6 +187,10 @@ dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_e
 # at once, each naming the one that refused, not after its peer timeout.
 dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_every_process.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+# A plant whose simulation goes unstable ends every process at once, keeping the repetitions done.
+dlc_add_integration_test(NAME unstable_plant_ends_every_process
+                         COMMAND unstable_plant_ends_every_process.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 
 # Ctrl-C keeps the repetitions done, equal to dlc simulate's, and says they are partial.
 # Runaway learning: a report that is not finite stops the distributed run at once, naming it.
