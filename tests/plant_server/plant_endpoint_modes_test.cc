@@ -10,6 +10,7 @@
 #include "plant_server/plant_endpoint.h"
 #include "dlc/plants/plant_registry.h"
 #include "dlc/protocol/protocol_mode_wire.h"
+#include "tests/support/failing_plant.h"
 #include "tests/support/recording_outboxes.h"
 #include "tests/support/repetition_message.h"
 
@@ -23,6 +24,7 @@ using RecordingOutbox = test::RecordingPlantOutbox;
 
 constexpr int64_t kSession = 77;
 constexpr int8_t kDone = plant_status_t::DONE;
+constexpr int8_t kFailed = plant_status_t::FAILED;
 
 // Example 1 with a = 5 and p = 5 (T = 0.2 s): short enough to follow every step.
 Scenario Small() {
@@ -32,12 +34,15 @@ Scenario Small() {
 
 class PlantModesTest : public ::testing::Test {
  protected:
-  void Make(ProtocolMode mode, double time_scale) {
+  // `fail_at` >= 0: the plant's step fail_at throws PlantFailure (test::FailingPlant).
+  void Make(ProtocolMode mode, double time_scale, int fail_at = -1) {
+    std::unique_ptr<Plant> plant = MakePlant(scenario_);
+    if (fail_at >= 0) plant = std::make_unique<test::FailingPlant>(std::move(plant), fail_at);
     PlantEndpoint::Options options;
     options.mode = mode;
     options.time_scale = time_scale;
     options.retransmit_interval = milliseconds(20);
-    endpoint_ = std::make_unique<PlantEndpoint>(MakePlant(scenario_), outbox_, options, t0_);
+    endpoint_ = std::make_unique<PlantEndpoint>(std::move(plant), outbox_, options, t0_);
     mode_ = mode;
   }
   repetition_t Start(int rep) const {
@@ -205,6 +210,42 @@ TEST_F(PlantModesTest, RealtimeHoldsWhatIsLateAndStartsItsClockWithEveryFirstInp
   ASSERT_EQ(endpoint_->state(), kDone);
   EXPECT_EQ(outbox_.statuses.back().misses, (std::vector<int32_t>{0, 1}));
   EXPECT_EQ(outbox_.statuses.back().total_misses, 1);
+}
+
+// A step the plant cannot take, in either playing stage: the plant ends naming the repetition
+// and the sample, tells the coordinator (PLANT_STATUS FAILED there) and plays nothing more.
+TEST_F(PlantModesTest, AStepThePlantCannotTakeEndsItInBatchAndRealtime) {
+  const std::string line =
+      std::string("plant_server: repetition 1, sample 2: ") + test::FailingPlant::kWhat;
+  auto expect_failed_at_2 = [&] {
+    EXPECT_EQ(endpoint_->failure(), line);
+    EXPECT_EQ(endpoint_->step(), 2);
+    EXPECT_TRUE(outbox_.histories.empty()) << "no history of a repetition not played";
+    ASSERT_FALSE(outbox_.statuses.empty());
+    EXPECT_EQ(outbox_.statuses.back().state, kFailed);
+    EXPECT_EQ(outbox_.statuses.back().rep, 1);
+    EXPECT_EQ(outbox_.statuses.back().step, 2);
+  };
+  // Batch, at once: the tape stops at the step that failed.
+  Make(ProtocolMode::kBatch, 0.0, /*fail_at=*/2);
+  endpoint_->OnRepetition(Start(1), t0_);
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_);
+  endpoint_->OnTable(1, Table(1, TableOf(1)), t0_);
+  expect_failed_at_2();
+
+  // Realtime, on the clock (period 0.1 s).
+  outbox_ = RecordingOutbox();
+  Make(ProtocolMode::kRealtime, 0.5, /*fail_at=*/2);
+  endpoint_->OnRepetition(Start(1), t0_);
+  for (int i = 0; i < 2; ++i) endpoint_->OnInput(i, Bound(i, Input(1, 0, 0.5)), t0_);
+  ASSERT_EQ(endpoint_->step(), 1);
+  const std::size_t outputs = outbox_.outputs.size();
+  endpoint_->OnTimer(t0_ + milliseconds(100));  // step 1
+  ASSERT_EQ(endpoint_->step(), 2);
+  ASSERT_EQ(outbox_.outputs.size(), outputs + 2);  // y(2)
+  endpoint_->OnTimer(t0_ + milliseconds(400));  // steps 2, 3, 4 due: step 2 fails
+  expect_failed_at_2();
+  EXPECT_EQ(outbox_.outputs.size(), outputs + 2) << "no output after the failed step";
 }
 
 TEST_F(PlantModesTest, ARunOfAnotherModeIsRefusedInOneLine) {

@@ -11,6 +11,7 @@
 #include "dlc/scenario/scenario.h"
 #include "dlc/plants/plant.h"
 #include "dlc/protocol/refusal.h"
+#include "tests/support/failing_plant.h"
 #include "tests/support/recording_outboxes.h"
 #include "tests/support/repetition_message.h"
 
@@ -33,29 +34,6 @@ constexpr int8_t kFailed = plant_status_t::FAILED;
 Scenario Example1() {
   return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml", {"plant.coupling=5"});
 }
-
-// A plant whose step `fail_at` (of every repetition) throws PlantFailure, as a MuJoCo plant
-// gone unstable does; otherwise the plant it wraps.
-class FailingPlant : public Plant {
- public:
-  FailingPlant(std::unique_ptr<Plant> inner, int fail_at)
-      : Plant(inner->sample_time(), inner->steps()), inner_(std::move(inner)), fail_at_(fail_at) {}
-  int num_axes() const override { return inner_->num_axes(); }
-  std::vector<JointMeasurement> Measure() const override { return inner_->Measure(); }
-  bool has_velocity() const override { return inner_->has_velocity(); }
-  SampledLinearModel Linearize(OutputKind output) const override {
-    return inner_->Linearize(output);
-  }
-
- private:
-  void DoReset() override { inner_->Reset(); }
-  void DoStep(const Eigen::VectorXd& input) override {
-    if (inner_->step() == fail_at_) throw PlantFailure("joint q2 went unstable");
-    inner_->Step(input);
-  }
-  std::unique_ptr<Plant> inner_;
-  int fail_at_;
-};
 
 class PlantEndpointTest : public ::testing::Test {
  protected:
@@ -436,7 +414,7 @@ TEST_F(PlantEndpointTest, TheCoordinatorsAbortEndsThePlantAtOnce) {
 
 TEST_F(PlantEndpointTest, AStepThePlantCannotTakeEndsItNamingWhereAndTellsTheCoordinator) {
   constexpr int kFailAt = 3;
-  PlantEndpoint failing(std::make_unique<FailingPlant>(MakePlant(scenario_), kFailAt), outbox_,
+  PlantEndpoint failing(std::make_unique<test::FailingPlant>(MakePlant(scenario_), kFailAt), outbox_,
                         Options(), t0_);
   failing.OnRepetition(Repetition(1, repetition_t::START), t0_);
   for (int k = 0; k < kFailAt; ++k) {
