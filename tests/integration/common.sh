@@ -71,6 +71,20 @@ launch() {
   [ $status -eq 0 ] || { cat "$dir/launch.log"; tail -n 3 "$dir"/launch/logs/*.log; exit 1; }
 }
 
+# launch_that_fails SCENARIO ARGS...: dlc launch SCENARIO ARGS --out $out/launch (60 s at most)
+# must exit 1 (77 is passed on as SKIP); sets $elapsed, the seconds it took. On another exit it
+# prints dlc launch's and every process's log.
+launch_that_fails() {
+  started=$(date +%s)
+  status=0
+  timeout 60 "$DLC_BIN/dlc" launch "$@" --out "$out/launch" > "$out/launch.log" 2>&1 ||
+    status=$?
+  [ $status -ne 77 ] || { cat "$out/launch.log"; exit 77; }
+  elapsed=$(($(date +%s) - started))
+  [ $status -eq 1 ] ||
+    { echo "dlc launch exit $status, expected 1" >&2; cat "$out/launch.log" "$out"/launch/logs/*.log >&2; exit 1; }
+}
+
 expect_same_errors() {
   "$here/compare_errors.sh" "$1/simulate/errors.csv" "$1/launch/errors.csv"
 }

@@ -18,13 +18,7 @@ run_logged "$out/generate.log" "$DLC_BIN/dlc" scenario chain --axes 4 --out "$sc
 set -- --set axes.0.gain=1e6 --set limits.max_error=0 --set limits.max_input=0 --no-plots
 
 show() { cat "$out/launch.log" "$out"/launch/logs/*.log >&2; }
-started=$(date +%s)
-status=0
-timeout 60 "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/launch" > "$out/launch.log" 2>&1 ||
-  status=$?
-[ $status -ne 77 ] || { cat "$out/launch.log"; exit 77; }
-elapsed=$(($(date +%s) - started))
-[ $status -eq 1 ] || { echo "dlc launch exit $status, expected 1" >&2; show; exit 1; }
+launch_that_fails "$scenario" "$@"
 grep -q "^dlc launch: warning: learning will diverge: spectral radius [0-9.e+]* >= 1 because of axes.0.gain (axis 0's own loop" \
   "$out/launch.log" || { echo "no warning naming axes.0.gain" >&2; show; exit 1; }
 line=$(grep "^coordinator: stopped at repetition [0-9]*, axis 0: rms(e) inf is not finite: learning runs away" \

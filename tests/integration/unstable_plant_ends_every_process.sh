@@ -23,13 +23,7 @@ where=$(sed -n 's/^dlc: error: stopped at \(repetition [0-9]*, sample [0-9]*\): 
 [ -n "$where" ] || { echo "dlc simulate does not say where it stopped" >&2; cat "$out/simulate.log" >&2; exit 1; }
 rep=$(echo "$where" | sed 's/^repetition \([0-9]*\),.*/\1/')
 
-started=$(date +%s)
-status=0
-timeout 60 "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/launch" > "$out/launch.log" 2>&1 ||
-  status=$?
-[ $status -ne 77 ] || { cat "$out/launch.log"; exit 77; }
-elapsed=$(($(date +%s) - started))
-[ $status -eq 1 ] || { echo "dlc launch exit $status, expected 1" >&2; show; exit 1; }
+launch_that_fails "$scenario" "$@"
 grep -q "^plant_server: $where: the MuJoCo simulation went unstable at t = [0-9.e-]* s, joint 'r': MuJoCo warning: " \
   "$out/launch/logs/plant_server.log" || { echo "the plant does not name where and the joint" >&2; show; exit 1; }
 grep -q "^coordinator: plant_server stopped the run at $where: its plant cannot go on" \
