@@ -80,7 +80,7 @@ int Main(int argc, char** argv) {
     }
     axis = config.axis;
     const std::string who = "axis_agent " + std::to_string(axis);
-    if (NeedsInputInfluence(config.learning.rule) && !config.spec.gain &&
+    if (NeedsInputInfluence(AxisRule(config.learning, config.spec)) && !config.spec.gain &&
         !config.spec.input_influence) {
       return ReportError(who, prefix + ".input_influence not given; dlc split writes it, or run "
                                        "dlc analyze to see it (then --set " + prefix +

@@ -34,6 +34,29 @@ MatrixFreeOptions GuardOptions() {
 
 std::string AxisLoop(int axis) { return "axis " + std::to_string(axis) + "'s own loop"; }
 
+// ForecastDivergence for a non-causal L_i (lead, norm_optimal), whose E is not block
+// triangular: ρ of E, and of each E_i, from LiftedSpectralRadius().
+LearningForecast ForecastNonCausal(const SampledLinearModel& model,
+                                   const std::vector<AxisLearningOperator>& learning,
+                                   const LearningKeys& keys) {
+  LearningForecast forecast;
+  forecast.spectral_radius = LiftedSpectralRadius(LiftedErrorOperator(model, learning));
+  if (!forecast.diverges()) return forecast;
+  for (int i = 0; i < model.num_axes(); ++i) {
+    const double own =
+        LiftedSpectralRadius(LiftedErrorOperator(DecoupledModel(model, i), {learning[i]}));
+    if (!(own < 1.0)) {
+      forecast.divergence = keys.axes[i];
+      forecast.divergence_why = AxisLoop(i) + " spectral radius " + FormatNumber(own, 4);
+      return forecast;
+    }
+  }
+  forecast.divergence = keys.coupling;
+  forecast.divergence_why = "every axis's own loop is below 1: the coupling between the axes "
+                            "makes it";
+  return forecast;
+}
+
 }  // namespace
 
 LearningForecast ForecastDivergence(const SampledLinearModel& model,
@@ -66,8 +89,13 @@ LearningForecast ForecastLearning(const SampledLinearModel& model,
   RequireOneKeyPerAxis(model, keys, learning.size());
   std::vector<Eigen::VectorXd> diagonals;
   diagonals.reserve(learning.size());
-  for (const AxisLearningOperator& op : learning) diagonals.push_back(op.diagonal);
-  LearningForecast forecast = ForecastDivergence(model, diagonals, keys);
+  bool causal = true;
+  for (const AxisLearningOperator& op : learning) {
+    diagonals.push_back(op.diagonal);
+    causal = causal && op.causal;
+  }
+  LearningForecast forecast =
+      causal ? ForecastDivergence(model, diagonals, keys) : ForecastNonCausal(model, learning, keys);
 
   const long long size = static_cast<long long>(model.steps()) * model.num_axes();
   if (size > kForecastSingularValueSize) {

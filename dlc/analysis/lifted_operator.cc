@@ -37,6 +37,7 @@ AxisLearningOperator DenseLearningOperator(Eigen::MatrixXd learning) {
   }
   AxisLearningOperator op;
   op.diagonal = learning.diagonal();
+  op.causal = learning.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0.0);
   // Shared, not copied, by the two products.
   const auto stored = std::make_shared<const Eigen::MatrixXd>(std::move(learning));
   op.times = [stored](const Eigen::VectorXd& x) -> Eigen::VectorXd { return *stored * x; };

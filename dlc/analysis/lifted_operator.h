@@ -12,15 +12,19 @@ namespace dlc {
 /// A linear map given by its product x ↦ M x, for operators too large to store.
 using LinearMap = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
 
-/// One axis's learning matrix L_i (p×p, lower-triangular, causal) as the lifted analysis needs
-/// it: its products and its diagonal, so that the O(p) rules never become a p×p matrix.
+/// One axis's learning matrix L_i (p×p) as the lifted analysis needs it: its products and its
+/// diagonal, so that the O(p) rules never become a p×p matrix.
 struct AxisLearningOperator {
   LinearMap times;            ///< x ↦ L_i x
   LinearMap transpose_times;  ///< x ↦ L_iᵀ x
   Eigen::VectorXd diagonal;   ///< L_i(k, k), k = 0 .. p-1
+  /// L_i lower-triangular (causal in time): then E's spectrum is its diagonal blocks'
+  /// (conditions (17), (21)); when false (phase lead, norm-optimal) it is not.
+  bool causal = true;
 };
 
-/// A stored L_i as an operator: the dense cross-check, and tests independent of any rule.
+/// A stored L_i as an operator: the dense cross-check, and tests independent of any rule;
+/// causal when nothing above its diagonal is non-zero.
 AxisLearningOperator DenseLearningOperator(Eigen::MatrixXd learning);
 
 /// Throws std::invalid_argument naming the mismatch unless the model has steps, a non-empty C

@@ -27,7 +27,38 @@ SingularValueEstimate MaxSingularValue(const LiftedErrorOperator& error,
   return result;
 }
 
+bool AllCausal(const std::vector<AxisLearningOperator>& learning) {
+  return std::all_of(learning.begin(), learning.end(),
+                     [](const AxisLearningOperator& op) { return op.causal; });
+}
+
 }  // namespace
+
+double LiftedSpectralRadius(const LiftedErrorOperator& error) {
+  const std::vector<AxisLearningOperator>& learning = error.learning();
+  if (AllCausal(learning)) {
+    std::vector<Eigen::VectorXd> diagonals;
+    for (const AxisLearningOperator& op : learning) diagonals.push_back(op.diagonal);
+    return CoupledCondition(error.model(), diagonals).maxCoeff();
+  }
+  const Eigen::Index size = error.size();
+  if (size > kAssembledSpectralSizeMax) {
+    throw std::invalid_argument(
+        "lifted analysis: the spectral radius of a non-causal learning law (lead, norm_optimal) "
+        "needs E whole: p·m = " + std::to_string(size) + " would need " +
+        FormatNumber(8.0 * static_cast<double>(size) * size / 1e6, 4) + " MB; it is limited to "
+        "p·m <= " + std::to_string(kAssembledSpectralSizeMax) +
+        " (fewer samples, or causal laws)");
+  }
+  Eigen::MatrixXd assembled(size, size);
+  Eigen::VectorXd unit = Eigen::VectorXd::Zero(size);
+  for (Eigen::Index j = 0; j < size; ++j) {
+    unit(j) = 1.0;
+    assembled.col(j) = error.Times(unit);
+    unit(j) = 0.0;
+  }
+  return assembled.eigenvalues().cwiseAbs().maxCoeff();
+}
 
 SingularValueEstimate EstimateMaxSingularValue(const LiftedErrorOperator& error,
                                                const MatrixFreeOptions& options) {
@@ -63,18 +94,22 @@ LiftedAnalysis AnalyzeLiftedMatrixFree(const SampledLinearModel& model,
     diagonals.push_back(axis_learning[i].diagonal);
     axis.gain = diagonals.back()(0);
     axis.condition = DecoupledCondition(model, i, diagonals.back());
-    // E_i is lower-triangular with diagonal 1 − (C B(k))_ii L_i(k,k): (17) is its spectrum.
-    axis.spectral_radius = axis.condition.maxCoeff();
     const LiftedErrorOperator alone(DecoupledModel(model, i), {axis_learning[i]});
+    // E_i is lower-triangular with diagonal 1 − (C B(k))_ii L_i(k,k) for a causal L_i: (17)
+    // is its spectrum.
+    axis.spectral_radius =
+        axis_learning[i].causal ? axis.condition.maxCoeff() : LiftedSpectralRadius(alone);
     const SingularValueEstimate sigma = MaxSingularValue(alone, options, "E_" + std::to_string(i));
     axis.max_singular_value = sigma.value;
     axis.max_singular_value_bound = sigma.relative_bound;
-    result.decoupled_condition_max = std::max(result.decoupled_condition_max, axis.spectral_radius);
+    result.decoupled_condition_max =
+        std::max(result.decoupled_condition_max, axis.condition.maxCoeff());
     result.axes.push_back(std::move(axis));
   }
   result.coupled_condition = CoupledCondition(model, diagonals);
   result.coupled_condition_max = result.coupled_condition.maxCoeff();
-  result.spectral_radius = result.coupled_condition_max;
+  result.spectral_radius =
+      AllCausal(axis_learning) ? result.coupled_condition_max : LiftedSpectralRadius(coupled);
   return result;
 }
 

@@ -34,10 +34,22 @@ struct SingularValueEstimate {
 SingularValueEstimate EstimateMaxSingularValue(const LiftedErrorOperator& error,
                                                const MatrixFreeOptions& options = {});
 
+/// The largest p·m whose E LiftedSpectralRadius() assembles for a non-causal L: E is then
+/// (p·m)² doubles (128 MB here) and its eigenvalues O((p·m)³) (about a minute here).
+inline constexpr long long kAssembledSpectralSizeMax = 4000;
+
+/// ρ(E). With every L_i causal, exactly from E's diagonal blocks I − C B(k) Λ(k) in O(p m³)
+/// (CoupledCondition). With a non-causal L_i (phase lead, norm-optimal) E is not block
+/// triangular and no O(p) formula holds: E is assembled column by column from p·m products
+/// and its eigenvalues computed densely; std::invalid_argument, naming the memory it would
+/// need, above kAssembledSpectralSizeMax.
+double LiftedSpectralRadius(const LiftedErrorOperator& error);
+
 /// The analysis of AnalyzeLifted() without any p×p matrix, in O(p) memory and O(p) time per
 /// product (LiftedErrorOperator): σ_max(E) and each decoupled σ_max(E_i) by Lanczos on EᵀE; the
 /// spectral radius, exactly as the dense path's, from E's diagonal blocks I − C B(k) Λ(k)
-/// (condition (21); (17) for each axis). P, L and E of the result (and of its axes) stay empty;
+/// (condition (21); (17) for each axis) when the L_i are causal, else LiftedSpectralRadius()
+/// (which does hold E, see there). P, L and E of the result (and of its axes) stay empty;
 /// max_singular_value_bound holds the bound reached. Throws std::invalid_argument like
 /// LiftedErrorOperator, and std::runtime_error naming the bound reached when Lanczos does not
 /// reach the tolerance within its restarts.

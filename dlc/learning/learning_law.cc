@@ -111,6 +111,43 @@ LearningLaw MatrixLaw(const AxisSpec& spec, int axis, int steps) {
                       " entries)");
 }
 
+// Rule `norm_optimal`: P_i from the axis's file (its block, or its first column when the axis's
+// plant is time-invariant), the weights q and r.
+LearningLaw NormOptimalLaw(const AxisSpec& spec, int axis, int steps) {
+  const std::string block_key = Key(axis, "lifted_plant");
+  const std::string column_key = Key(axis, "impulse_response");
+  const std::string p = std::to_string(steps);
+  if (steps > kNormOptimalStepsMax) {
+    throw ScenarioError(Key(axis, "rule") + ": " + NormOptimalSizeProblem(steps));
+  }
+  Eigen::MatrixXd lifted_plant;
+  if (spec.lifted_plant) {
+    if (spec.lifted_plant->rows() != steps || spec.lifted_plant->cols() != steps) {
+      throw ScenarioError(block_key + ": expected " + p + "x" + p + " (p = " + p + "), got " +
+                          std::to_string(spec.lifted_plant->rows()) + "x" +
+                          std::to_string(spec.lifted_plant->cols()));
+    }
+    lifted_plant = *spec.lifted_plant;
+  } else if (spec.impulse_response) {
+    if (spec.impulse_response->size() != steps) {
+      throw ScenarioError(column_key + ": expected " + p + " entries (p = " + p + "), got " +
+                          std::to_string(spec.impulse_response->size()));
+    }
+    lifted_plant = LowerToeplitz(*spec.impulse_response);
+  } else {
+    throw ScenarioError(column_key + ": rule norm_optimal needs the axis's lifted plant P_i: " +
+                        column_key + " (p = " + p + " Markov parameters C_iA^kB_i) or " +
+                        block_key + " (" + p + "x" + p + "); dlc split writes it, dlc simulate "
+                        "resolves it from the plant");
+  }
+  try {
+    return LearningLaw::NormOptimal(lifted_plant, spec.weight_q.value_or(kDefaultWeightQ),
+                                    spec.weight_r.value_or(kDefaultWeightR));
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(Key(axis, "rule") + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 LearningLaw LearningLaw::Integral(double gain, int steps) {
@@ -169,6 +206,77 @@ LearningLaw LearningLaw::FromMatrix(Eigen::MatrixXd learning_matrix) {
   return law;
 }
 
+LearningLaw LearningLaw::ProportionalDerivative(double proportional_gain,
+                                                double derivative_gain, int steps) {
+  RequirePositiveSteps(steps);
+  RequireFinite(proportional_gain, "proportional gain");
+  RequireFinite(derivative_gain, "derivative gain");
+  // δu(k) = −γd e(k) + (γp + γd) e(k+1): taps at offsets −1 and 0 of the error vector.
+  LearningLaw law(Form::kBanded, steps);
+  law.band_offset_ = -1;
+  law.coefficients_.resize(2);
+  law.coefficients_ << -derivative_gain, proportional_gain + derivative_gain;
+  return law;
+}
+
+LearningLaw LearningLaw::PhaseLead(double gain, int lead, int steps) {
+  RequirePositiveSteps(steps);
+  RequireFinite(gain, "gain");
+  if (lead < 0 || lead >= steps) {
+    throw std::invalid_argument("learning law: lead must be in 0.." + std::to_string(steps - 1) +
+                                " samples (p = " + std::to_string(steps) + "), got " +
+                                std::to_string(lead));
+  }
+  LearningLaw law(Form::kBanded, steps);
+  law.band_offset_ = lead;
+  law.coefficients_ = Eigen::VectorXd::Constant(1, gain);
+  return law;
+}
+
+LearningLaw LearningLaw::NormOptimal(const Eigen::MatrixXd& lifted_plant, double error_weight,
+                                     double input_weight) {
+  const Eigen::Index p = lifted_plant.rows();
+  if (p == 0 || lifted_plant.cols() != p) {
+    throw std::invalid_argument("norm-optimal law: P_i must be square and non-empty (got " +
+                                std::to_string(p) + "x" + std::to_string(lifted_plant.cols()) +
+                                ")");
+  }
+  if (p > kNormOptimalStepsMax) {
+    throw std::invalid_argument(NormOptimalSizeProblem(static_cast<int>(p)));
+  }
+  if (!lifted_plant.allFinite()) {
+    throw std::invalid_argument("norm-optimal law: P_i has non-finite entries");
+  }
+  if (!(error_weight > 0.0) || !std::isfinite(error_weight) || !(input_weight > 0.0) ||
+      !std::isfinite(input_weight)) {
+    throw std::invalid_argument("norm-optimal law: weights q and r must be finite and > 0 (got " +
+                                FormatNumber(error_weight) + ", " + FormatNumber(input_weight) +
+                                ")");
+  }
+  // (Pᵀ q P + r I) L = Pᵀ q: the normal matrix is symmetric positive definite for r > 0.
+  Eigen::MatrixXd normal = error_weight * (lifted_plant.transpose() * lifted_plant);
+  normal.diagonal().array() += input_weight;
+  const Eigen::LLT<Eigen::MatrixXd> cholesky(normal);
+  if (cholesky.info() != Eigen::Success) {
+    throw std::invalid_argument("norm-optimal law: P_iᵀ q P_i + r I is not positive definite to "
+                                "rounding; raise the input weight r");
+  }
+  LearningLaw law(Form::kFull, static_cast<int>(p));
+  law.dense_ = cholesky.solve(error_weight * lifted_plant.transpose());
+  return law;
+}
+
+bool LearningLaw::causal() const {
+  switch (form_) {
+    case Form::kBanded:
+      return band_offset_ + coefficients_.size() - 1 <= 0;
+    case Form::kFull:
+      return false;
+    default:
+      return true;
+  }
+}
+
 LearningLaw LearningLaw::FromColumn(const Eigen::VectorXd& first_column) {
   if (first_column.size() == 0) throw std::invalid_argument("learning column must not be empty");
   if (!first_column.allFinite()) {
@@ -205,6 +313,10 @@ Eigen::VectorXd LearningLaw::Correction(const Eigen::VectorXd& error) const {
       }
       return correction;
     }
+    case Form::kBanded:
+      return BandProduct(error, band_offset_, /*transposed=*/false);
+    case Form::kFull:
+      return dense_ * error;
     case Form::kDense:
       break;
   }
@@ -238,10 +350,32 @@ Eigen::VectorXd LearningLaw::TransposedCorrection(const Eigen::VectorXd& x) cons
       }
       return product;
     }
+    case Form::kBanded:
+      return BandProduct(x, band_offset_, /*transposed=*/true);
+    case Form::kFull:
+      return dense_.transpose() * x;
     case Form::kDense:
       break;
   }
   return dense_.triangularView<Eigen::Lower>().transpose() * x;
+}
+
+Eigen::VectorXd LearningLaw::BandProduct(const Eigen::VectorXd& x, int offset,
+                                         bool transposed) const {
+  // L(k, k + offset + t) = c(t): (L x)(k) = Σ_t c(t) x(k + offset + t), and
+  // (Lᵀ x)(l) = Σ_t c(t) x(l − offset − t); entries outside 0 .. p−1 count as 0.
+  const Eigen::Index p = x.size();
+  Eigen::VectorXd product = Eigen::VectorXd::Zero(p);
+  for (Eigen::Index k = 0; k < p; ++k) {
+    double sum = 0.0;
+    for (Eigen::Index t = 0; t < coefficients_.size(); ++t) {
+      const Eigen::Index shift = offset + t;
+      const Eigen::Index index = transposed ? k - shift : k + shift;
+      if (index >= 0 && index < p) sum += coefficients_(t) * x(index);
+    }
+    product(k) = sum;
+  }
+  return product;
 }
 
 Eigen::VectorXd LearningLaw::diagonal() const {
@@ -252,7 +386,13 @@ Eigen::VectorXd LearningLaw::diagonal() const {
       return Eigen::VectorXd::Constant(steps_, gain_);
     case Form::kToeplitz:
       return Eigen::VectorXd::Constant(steps_, coefficients_(0));
+    case Form::kBanded: {
+      const Eigen::Index tap = -band_offset_;  // the tap at offset 0, if the band holds one
+      const bool has = tap >= 0 && tap < coefficients_.size();
+      return Eigen::VectorXd::Constant(steps_, has ? coefficients_(tap) : 0.0);
+    }
     case Form::kDense:
+    case Form::kFull:
       break;
   }
   return dense_.diagonal();
@@ -269,7 +409,18 @@ Eigen::MatrixXd LearningLaw::matrix() const {
     }
     case Form::kToeplitz:
       return LowerToeplitz(coefficients_);
+    case Form::kBanded: {
+      Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(steps_, steps_);
+      for (int k = 0; k < steps_; ++k) {
+        for (Eigen::Index t = 0; t < coefficients_.size(); ++t) {
+          const Eigen::Index column = k + band_offset_ + t;
+          if (column >= 0 && column < steps_) matrix(k, column) = coefficients_(t);
+        }
+      }
+      return matrix;
+    }
     case Form::kDense:
+    case Form::kFull:
       break;
   }
   return dense_;
@@ -298,6 +449,25 @@ const LearningLawFactories& BuiltinLearningLawFactories() {
        [](const LearningSpec&, const AxisSpec& spec, int axis, int steps) {
          return MatrixLaw(spec, axis, steps);
        }},
+      {LearningRuleOf(LearningRule::kPd).name,
+       [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
+         return LearningLaw::ProportionalDerivative(Gain(learning, spec, Key(axis, "")),
+                                                    spec.derivative_gain.value_or(0.0), steps);
+       }},
+      {LearningRuleOf(LearningRule::kLead).name,
+       [](const LearningSpec& learning, const AxisSpec& spec, int axis, int steps) {
+         const int lead = spec.lead.value_or(0);
+         if (lead < 0 || lead >= steps) {
+           throw ScenarioError(Key(axis, "lead") + ": must be a whole number of samples in 0.." +
+                               std::to_string(steps - 1) + " (p = " + std::to_string(steps) +
+                               "), got " + std::to_string(lead));
+         }
+         return LearningLaw::PhaseLead(Gain(learning, spec, Key(axis, "")), lead, steps);
+       }},
+      {LearningRuleOf(LearningRule::kNormOptimal).name,
+       [](const LearningSpec&, const AxisSpec& spec, int axis, int steps) {
+         return NormOptimalLaw(spec, axis, steps);
+       }},
   };
   return factories;
 }
@@ -318,10 +488,12 @@ LearningLaw MakeLearningLaw(const AxisConfig& config, const LearningLawFactories
                         " steps at sample_time " + FormatNumber(config.sample_time) +
                         "; make duration at least one sample_time");
   }
-  const std::string& rule = LearningRuleOf(config.learning.rule).name;
+  const LearningRule axis_rule = AxisRule(config.learning, config.spec);
+  const std::string& rule = LearningRuleOf(axis_rule).name;
   const auto factory = factories.find(rule);
   if (factory == factories.end()) {
-    throw ScenarioError(where + "learning.rule: " + rule +
+    const std::string key = config.spec.rule ? Key(config.axis, "rule") : "learning.rule";
+    throw ScenarioError(where + key + ": " + rule +
                         " has no learning law in this build (no factory in "
                         "dlc/learning/learning_law.cc)");
   }

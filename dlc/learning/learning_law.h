@@ -6,17 +6,21 @@
 
 #include <Eigen/Dense>
 
+#include "dlc/scenario/learning_rules.h"
 #include "dlc/scenario/process_config.h"
 #include "dlc/scenario/scenario.h"
 
 namespace dlc {
 
-/// One axis's learning law u^{j+1} = u^j + L e^j (paper-spec §2), with L lower-triangular p×p.
+/// One axis's learning law u^{j+1} = u^j + L e^j (paper-spec §2), with L p×p: lower-triangular
+/// (causal in time) for every law but PhaseLead and NormOptimal, which also use errors of later
+/// samples of the previous repetition (causal in repetition, see causal()).
 /// Element k of an error vector is e(k+1), of an input vector u(k), k = 0 .. p-1.
 ///
 /// A law stores only what its rule needs, so that p can reach 10^5 and beyond: the diagonal
 /// (integral, alternating_eigenvalue, O(p)), the gain (alternating, O(1)), the first column
-/// (FromColumn, O(p)); only FromMatrix keeps a dense p×p matrix.
+/// (FromColumn, O(p)), a few band taps (ProportionalDerivative, PhaseLead, O(1)); only
+/// FromMatrix and NormOptimal keep a dense p×p matrix.
 class LearningLaw {
  public:
   /// φ·I.
@@ -29,6 +33,22 @@ class LearningLaw {
   static LearningLaw FromMatrix(Eigen::MatrixXd learning_matrix);
   /// Toeplitz lower-triangular L from its first column (kept as the column alone).
   static LearningLaw FromColumn(const Eigen::VectorXd& first_column);
+  /// PD-type: δu(k) = γp e(k+1) + γd (e(k+1) − e(k)), the error before the first sample,
+  /// e(0), taken as 0 (it is the initial state's, which no input of the repetition changes):
+  /// L lower-bidiagonal with γp + γd on the diagonal and −γd below it.
+  static LearningLaw ProportionalDerivative(double proportional_gain, double derivative_gain,
+                                            int steps);
+  /// Phase lead by `lead` samples: δu(k) = γ e(k+1+lead), the errors beyond the last sample
+  /// (k + 1 + lead > p) taken as 0, so the last `lead` inputs keep their values: L(k, k+lead)
+  /// = γ. Precondition: 0 <= lead < steps.
+  static LearningLaw PhaseLead(double gain, int lead, int steps);
+  /// Norm-optimal (Amann, Owens and Rogers): the δu minimizing q‖e^{j+1}‖² + r‖δu‖² for
+  /// e^{j+1} = e^j − P_i δu, L = (P_iᵀ q P_i + r I)⁻¹ P_iᵀ q, by Cholesky of the (symmetric
+  /// positive definite) normal matrix: O(p³) time, two p×p matrices. Throws
+  /// std::invalid_argument unless P_i is square and finite, q > 0 and r > 0 (finite), and
+  /// steps <= kNormOptimalStepsMax (dlc/scenario/learning_rules.h).
+  static LearningLaw NormOptimal(const Eigen::MatrixXd& lifted_plant, double error_weight,
+                                 double input_weight);
 
   /// δu = L e: O(p) for the diagonal and alternating laws (the alternating one by its
   /// recursion), O(p²) time and no p×p storage for a Toeplitz column, the dense triangular
@@ -44,21 +64,30 @@ class LearningLaw {
   Eigen::MatrixXd matrix() const;
   /// p: the size of L and of the vectors it takes.
   int steps() const { return steps_; }
+  /// True when L is lower-triangular (δu(k) uses e(1) .. e(k+1) only): then E = I − P L is
+  /// block lower-triangular and its spectrum is its diagonal blocks'. False for PhaseLead with
+  /// lead > 0 and for NormOptimal.
+  bool causal() const;
 
  private:
   enum class Form {
     kDiagonal,     // L = diag(coefficients_)
     kAlternating,  // L Toeplitz with first column gain_, −gain_, gain_, …
     kToeplitz,     // L Toeplitz with first column coefficients_
-    kDense,        // L = dense_
+    kDense,        // L = dense_, lower-triangular
+    kBanded,       // L(k, k + band_offset_ + t) = coefficients_(t): a Toeplitz band
+    kFull,         // L = dense_, any p×p (NormOptimal)
   };
   LearningLaw(Form form, int steps) : form_(form), steps_(steps) {}
+  // kBanded's L x (or Lᵀ x when `transposed`), band at `offset`.
+  Eigen::VectorXd BandProduct(const Eigen::VectorXd& x, int offset, bool transposed) const;
 
   Form form_;
   int steps_;
   double gain_ = 0.0;              // kAlternating only
-  Eigen::VectorXd coefficients_;   // kDiagonal, kToeplitz: p entries
-  Eigen::MatrixXd dense_;          // kDense only: p×p, lower-triangular
+  int band_offset_ = 0;            // kBanded only: the offset of coefficients_(0) from k
+  Eigen::VectorXd coefficients_;   // kDiagonal, kToeplitz: p entries; kBanded: the taps
+  Eigen::MatrixXd dense_;          // kDense (lower-triangular), kFull: p×p
 };
 
 /// The gain φ = (1 − λ)/(C_i B_i) unless the axis gives φ directly.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "dlc/common/text_format.h"
 
@@ -9,9 +10,9 @@ namespace dlc {
 namespace {
 
 /// The matrix rule needs, per axis, exactly one of a p×p lower-triangular L_i or its first column.
-void CheckLearningMatrices(const Scenario& scenario, const Reporter& reporter) {
+void CheckLearningMatrices(const Scenario& scenario, int i, const Reporter& reporter) {
   const int p = scenario.steps();
-  for (int i = 0; i < scenario.num_axes(); ++i) {
+  {
     const AxisSpec& axis = scenario.axes[i];
     const std::string key = "axes." + std::to_string(i);
     if (axis.learning_matrix.has_value() == axis.learning_column.has_value()) {
@@ -46,7 +47,85 @@ void CheckLearningMatrices(const Scenario& scenario, const Reporter& reporter) {
   }
 }
 
+std::string AxisKey(int axis, const std::string& field) {
+  return "axes." + std::to_string(axis) + "." + field;
+}
+
+/// Phase lead needs m < p.
+void CheckLead(const Scenario& scenario, int i, const Reporter& reporter) {
+  const int p = scenario.steps();
+  const int lead = scenario.axes[i].lead.value_or(0);
+  if (lead >= p) {
+    reporter.Fail(AxisKey(i, "lead"), "must be a whole number of samples in 0.." +
+                                          std::to_string(p - 1) + " (p = " + std::to_string(p) +
+                                          "), got " + std::to_string(lead));
+  }
+}
+
+/// Norm-optimal needs p within its dense limit, and P_i (when given) of size p, once.
+void CheckNormOptimal(const Scenario& scenario, int i, const Reporter& reporter) {
+  const int p = scenario.steps();
+  const AxisSpec& axis = scenario.axes[i];
+  const std::string size = std::to_string(p) + "x" + std::to_string(p);
+  if (p > kNormOptimalStepsMax) reporter.Fail(AxisKey(i, "rule"), NormOptimalSizeProblem(p));
+  if (axis.lifted_plant && axis.impulse_response) {
+    reporter.Fail(AxisKey(i, "lifted_plant"), "give lifted_plant or impulse_response, not both");
+  }
+  if (axis.lifted_plant && (axis.lifted_plant->rows() != p || axis.lifted_plant->cols() != p)) {
+    reporter.Fail(AxisKey(i, "lifted_plant"),
+                  "must be " + size + " (p = duration / sample_time), got " +
+                      std::to_string(axis.lifted_plant->rows()) + "x" +
+                      std::to_string(axis.lifted_plant->cols()));
+  }
+  if (axis.impulse_response && axis.impulse_response->size() != p) {
+    reporter.Fail(AxisKey(i, "impulse_response"),
+                  "must have " + std::to_string(p) + " numbers (p = duration / sample_time), got " +
+                      std::to_string(axis.impulse_response->size()));
+  }
+}
+
 }  // namespace
+
+std::string NormOptimalSizeProblem(int steps) {
+  const double megabytes = 2.0 * 8.0 * static_cast<double>(steps) * steps / 1e6;
+  return "norm_optimal builds a dense p x p L_i: p = " + std::to_string(steps) + " would need " +
+         FormatNumber(megabytes, 4) + " MB and an O(p^3) solve; it is limited to p <= " +
+         std::to_string(kNormOptimalStepsMax) + " (fewer samples: raise sample_time or "
+         "shorten duration), or choose another rule";
+}
+
+void CheckKeysOfAxisRule(const AxisSpec& axis, LearningRule rule, const std::string& prefix,
+                         const Reporter& reporter) {
+  const std::vector<std::pair<const char*, bool>> given = {
+      {"derivative_gain", axis.derivative_gain.has_value()},
+      {"lead", axis.lead.has_value()},
+      {"weight_q", axis.weight_q.has_value()},
+      {"weight_r", axis.weight_r.has_value()},
+      {"impulse_response", axis.impulse_response.has_value()},
+      {"lifted_plant", axis.lifted_plant.has_value()}};
+  const std::vector<std::string>& reads = LearningRuleOf(rule).axis_keys;
+  for (const auto& [key, has] : given) {
+    if (!has || std::find(reads.begin(), reads.end(), key) != reads.end()) continue;
+    std::string readers;
+    for (const LearningRuleDescriptor& other : LearningRules()) {
+      if (std::find(other.axis_keys.begin(), other.axis_keys.end(), key) !=
+          other.axis_keys.end()) {
+        readers += (readers.empty() ? "" : " or ") + other.name;
+      }
+    }
+    reporter.Fail(prefix + "." + key, "is read only by rule " + readers + ", but this axis learns "
+                                      "by " + LearningRuleOf(rule).name + "; remove it, or set " +
+                                      prefix + ".rule=" + readers.substr(0, readers.find(' ')));
+  }
+}
+
+void CheckAxisRules(const Scenario& scenario, const Reporter& reporter) {
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    const LearningRule rule = AxisRule(scenario.learning, scenario.axes[i]);
+    CheckKeysOfAxisRule(scenario.axes[i], rule, "axes." + std::to_string(i), reporter);
+    if (const auto check = LearningRuleOf(rule).check) check(scenario, i, reporter);
+  }
+}
 
 const std::vector<LearningRuleDescriptor>& LearningRules() {
   // A new rule is one line here, one LearningRule value, and one law in
@@ -62,6 +141,12 @@ const std::vector<LearningRuleDescriptor>& LearningRules() {
        "matrix",
        {"learning_matrix", "learning_column"},
        CheckLearningMatrices},
+      {LearningRule::kPd, "pd", {"input_influence", "gain", "derivative_gain"}, nullptr},
+      {LearningRule::kLead, "lead", {"input_influence", "gain", "lead"}, CheckLead},
+      {LearningRule::kNormOptimal,
+       "norm_optimal",
+       {"weight_q", "weight_r", "impulse_response", "lifted_plant"},
+       CheckNormOptimal},
   };
   return rules;
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "dlc/scenario/learning_rules.h"
 #include "dlc/scenario/plant_types.h"
 #include "dlc/storage/durable_file.h"
 #include "dlc/scenario/scenario_readers.h"
@@ -73,6 +74,14 @@ struct ConfigFile {
 
 // A number written so that reading it back gives the same double.
 std::string Exact(double value) { return FormatShortest(value); }
+
+// A flow list of numbers, each exact.
+YAML::Node NumbersNode(const Eigen::VectorXd& values) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (Eigen::Index k = 0; k < values.size(); ++k) list.push_back(Exact(values(k)));
+  list.SetStyle(YAML::EmitterStyle::Flow);
+  return list;
+}
 
 // Copies `source` next to the split files (unless it is there already) and returns the name
 // the files name it by, so that the folder is complete: copy it to another machine and it
@@ -212,6 +221,7 @@ AxisConfig LoadAxisConfig(const std::string& path) {
       MapView(top.Require("axis_spec", "axis_spec: {trajectory: s1, input_influence: 0.1}"),
               "axis_spec", reporter),
       path, GenericAxisLabel(config.axis));
+  CheckKeysOfAxisRule(config.spec, AxisRule(config.learning, config.spec), "axis_spec", reporter);
   return config;
 }
 
@@ -259,6 +269,18 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
     YAML::Node axis = axes[i];
     if (resolved.axes[i].input_influence) {
       axis["input_influence"] = Exact(*resolved.axes[i].input_influence);
+    }
+    // A norm-optimal agent's own P_i, resolved from the plant as C_i B_i is.
+    if (resolved.axes[i].impulse_response) {
+      axis["impulse_response"] = NumbersNode(*resolved.axes[i].impulse_response);
+    }
+    if (resolved.axes[i].lifted_plant) {
+      YAML::Node rows(YAML::NodeType::Sequence);
+      const Eigen::MatrixXd& block = *resolved.axes[i].lifted_plant;
+      for (Eigen::Index r = 0; r < block.rows(); ++r) {
+        rows.push_back(NumbersNode(block.row(r).transpose()));
+      }
+      axis["lifted_plant"] = rows;
     }
     CopyTrajectoryCsv(axis, scenario_path, out);
   }

@@ -85,7 +85,7 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
                                          " plant has position outputs only; use "
                                          "learning.output=position");
   }
-  if (const auto check = LearningRuleOf(scenario.learning.rule).check) check(scenario, reporter);
+  CheckAxisRules(scenario, reporter);
 
   scenario.plot_repetitions = ReadPlots(top, scenario.repetitions);
   scenario.plot_format = ReadPlotFormat(top);

@@ -17,9 +17,18 @@
 
 namespace dlc {
 
-/// The learning law of every axis (learning.rule; docs/paper-spec.md §2): integral,
-/// alternating, alternating_eigenvalue, or matrix (an explicit L_i per axis).
-enum class LearningRule { kIntegral, kAlternating, kAlternatingEigenvalue, kMatrix };
+/// An axis's learning law (learning.rule for every axis, axes.N.rule for one; docs/cli.md
+/// "Learning laws"): integral, alternating, alternating_eigenvalue, matrix (an explicit L_i per
+/// axis; docs/paper-spec.md §2), pd, lead (phase lead) or norm_optimal.
+enum class LearningRule {
+  kIntegral,
+  kAlternating,
+  kAlternatingEigenvalue,
+  kMatrix,
+  kPd,
+  kLead,
+  kNormOptimal,
+};
 LearningRule ParseLearningRule(const std::string& name);  ///< throws std::invalid_argument
 /// The rule's scenario spelling (`integral`, `alternating`, ...), as ParseLearningRule reads it.
 std::string ToString(LearningRule rule);
@@ -115,7 +124,30 @@ struct AxisSpec {
   /// for a Toeplitz L_i. Exactly one is set for that rule.
   std::optional<Eigen::MatrixXd> learning_matrix;
   std::optional<Eigen::VectorXd> learning_column;  ///< p values: L_i's first column (Toeplitz)
+  /// axes.N.rule: this axis's law instead of learning.rule's (AxisRule()).
+  std::optional<LearningRule> rule;
+  /// For rule `pd`: γd of δu(k) = γp e(k+1) + γd (e(k+1) − e(k)) (γp is the gain); 0 if absent.
+  std::optional<double> derivative_gain;
+  /// For rule `lead`: m of δu(k) = γ e(k+1+m), in samples, 0 <= m < p; 0 if absent.
+  std::optional<int> lead;
+  /// @{
+  /// For rule `norm_optimal`: q and r of min q‖e^{j+1}‖² + r‖u^{j+1} − u^j‖², each > 0;
+  /// kDefaultWeightQ and kDefaultWeightR if absent.
+  std::optional<double> weight_q, weight_r;
+  /// @}
+  /// For rule `norm_optimal`: the axis's own lifted plant P_i (its decoupled p×p block of P),
+  /// either whole (lifted_plant, any plant) or as its first column (impulse_response: the
+  /// Markov parameters C_i A^k B_i of a time-invariant axis, P_i Toeplitz). Resolved from the
+  /// plant's sampled model when absent (study.h), as input_influence is.
+  std::optional<Eigen::MatrixXd> lifted_plant;
+  std::optional<Eigen::VectorXd> impulse_response;  ///< p values: P_i's first column
 };
+
+/// @{
+/// The norm-optimal weights q and r when an axis gives none.
+inline constexpr double kDefaultWeightQ = 1.0;
+inline constexpr double kDefaultWeightR = 1.0;
+/// @}
 
 /// What every axis learns by (learning.*).
 struct LearningSpec {
@@ -126,6 +158,11 @@ struct LearningSpec {
   /// Refuse to run when the lifted analysis says learning diverges (spectral radius >= 1).
   bool refuse_unstable = false;
 };
+
+/// The law axis `axis` learns by: its own axes.N.rule, else learning.rule.
+inline LearningRule AxisRule(const LearningSpec& learning, const AxisSpec& axis) {
+  return axis.rule.value_or(learning.rule);
+}
 
 /// A study, as LoadScenario read and validated it from a scenario file: the plant, one AxisSpec
 /// per axis, the learning and the run's repetitions, sample time, plots, protocol and limits.

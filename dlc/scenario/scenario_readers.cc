@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "dlc/scenario/learning_rules.h"
 #include "dlc/scenario/scenario_schema.h"
@@ -15,6 +16,52 @@ namespace {
 const std::vector<std::string> kInitialInputs = {"zero", "desired"};
 const std::vector<std::string> kOutputs = {"position", "velocity"};
 const std::vector<std::string> kShapes = {"s1", "s2"};
+
+// What the pd, lead and norm_optimal laws read of an axis (axes.N.rule too), each value
+// checked for its range here; what depends on p (lead < p, P_i's size) is the rule's check.
+void ReadAxisLaw(const MapView& axis, AxisSpec& spec) {
+  const Reporter& reporter = axis.reporter();
+  if (axis.Has("rule")) {
+    spec.rule = ParseLearningRule(axis.Choice("rule", LearningRuleNames(), ""));
+  }
+  spec.derivative_gain = axis.OptionalDouble("derivative_gain");
+  if (spec.derivative_gain && !std::isfinite(*spec.derivative_gain)) {
+    reporter.Fail(axis.key("derivative_gain"),
+                  "must be a finite number (got " + FormatNumber(*spec.derivative_gain, 12) +
+                      "); it is γd of rule pd, e.g. derivative_gain: 0.5");
+  }
+  if (axis.Has("lead")) {
+    spec.lead = axis.Int("lead", 0);
+    if (*spec.lead < 0) {
+      reporter.Fail(axis.key("lead"), "must be a whole number of samples >= 0 and < p (got " +
+                                          std::to_string(*spec.lead) + "); e.g. lead: 2");
+    }
+  }
+  for (auto [key, weight] : {std::pair<const char*, std::optional<double>*>{"weight_q",
+                                                                            &spec.weight_q},
+                             std::pair<const char*, std::optional<double>*>{"weight_r",
+                                                                            &spec.weight_r}}) {
+    *weight = axis.OptionalDouble(key);
+    if (*weight && !(**weight > 0.0 && std::isfinite(**weight))) {
+      reporter.Fail(axis.key(key), "must be a finite number > 0 (got " +
+                                       FormatNumber(**weight, 12) + "); a norm-optimal weight, "
+                                       "e.g. " + key + ": 1");
+    }
+  }
+  if (std::optional<YAML::Node> node = axis.Get("lifted_plant")) {
+    spec.lifted_plant = axis.Matrix(*node, axis.key("lifted_plant"), MapView::Flat::kReject);
+    if (!spec.lifted_plant->allFinite()) {
+      reporter.Fail(axis.key("lifted_plant"), "must hold finite numbers only (P_i, p x p)");
+    }
+  }
+  if (std::optional<YAML::Node> node = axis.Get("impulse_response")) {
+    spec.impulse_response = axis.Vector(*node, axis.key("impulse_response"));
+    if (!spec.impulse_response->allFinite()) {
+      reporter.Fail(axis.key("impulse_response"),
+                    "must hold finite numbers only (P_i's first column, p numbers)");
+    }
+  }
+}
 
 }  // namespace
 
@@ -82,6 +129,7 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path,
   if (std::optional<YAML::Node> node = axis.Get("learning_column")) {
     spec.learning_column = axis.Vector(*node, axis.key("learning_column"));
   }
+  ReadAxisLaw(axis, spec);
   return spec;
 }
 

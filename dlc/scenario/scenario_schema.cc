@@ -26,7 +26,7 @@ const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_ti
 // An axis's trajectory keys, then the keys its learning law may read, which the rules own.
 const std::vector<std::string> kAxisKeys = [] {
   std::vector<std::string> keys = {"trajectory", "offset", "scale", "trajectory_csv", "name",
-                                   "unit"};
+                                   "unit", "rule"};
   for (const LearningRuleDescriptor& rule : LearningRules()) keys = Union(keys, rule.axis_keys);
   return keys;
 }();

@@ -221,6 +221,7 @@ ScenarioAnalysis AnalyzeScenarioFile(const Scenario& loaded, const std::string& 
   report.method = ChooseLiftedMethod(method_choice, scenario.steps(), scenario.num_axes());
   for (const AxisSpec& axis : scenario.axes) {
     report.input_influence.push_back(axis.input_influence.value_or(0.0));
+    report.axis_rule.push_back(AxisRule(scenario.learning, axis));
   }
   report.lifted = AnalyzeScenario(scenario, *plant, report.method);
   report.predicted_error_norm = PredictedTransient(scenario, *plant, report.lifted, report.method);
@@ -260,6 +261,7 @@ std::string ScenarioAnalysis::ToJson() const {
                     {"max_singular_value_bound", axis.max_singular_value_bound},
                     {"decoupled_condition", ToStd(axis.condition)},
                     {"decoupled_condition_max", axis.condition.maxCoeff()}});
+    if (axis_rule[i] != rule) axes.back()["rule"] = ToString(axis_rule[i]);
   }
   out["input_influence"] = influences;
   out["gain"] = gains;
@@ -304,7 +306,9 @@ std::string ScenarioAnalysis::Summary() const {
       << ToString(output) << ", " << ToString(method) << " lifted analysis\n";
   for (int i = 0; i < num_axes; ++i) {
     const AxisAnalysis& axis = lifted.axes[i];
-    out << "axis " << i << ": C_iB_i = " << Fixed("%.6g", input_influence[i])
+    out << "axis " << i << ": "
+        << (axis_rule[i] != rule ? "rule " + ToString(axis_rule[i]) + ", " : std::string())
+        << "C_iB_i = " << Fixed("%.6g", input_influence[i])
         << ", gain phi = " << Fixed("%.6g", axis.gain)
         << ", decoupled: spectral radius " << Fixed("%.6g", axis.spectral_radius)
         << ", max singular value " << Fixed("%.6g", axis.max_singular_value)

@@ -90,6 +90,9 @@ struct ScenarioAnalysis {
   int repetitions = 0;       ///< the scenario's repetitions, as many as predicted_error_norm
   int num_axes = 0;          ///< m
   LearningRule rule = LearningRule::kIntegral;  ///< learning.rule
+  /// Each axis's law (AxisRule()): learning.rule unless its axes.N.rule says otherwise; the
+  /// summary and analysis.json name it for the axes where it differs from `rule`.
+  std::vector<LearningRule> axis_rule;
   OutputKind output = OutputKind::kPosition;    ///< learning.output
   LiftedMethod method = LiftedMethod::kDense;   ///< the lifted analysis used
   std::vector<double> input_influence;  ///< C_iB_i per axis, as resolved

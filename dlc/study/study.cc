@@ -31,11 +31,39 @@ void ResolveInputInfluences(Scenario& scenario, const Plant& plant) {
   }
 }
 
+void ResolveLiftedPlants(Scenario& scenario, const Plant& plant) {
+  std::vector<int> open;
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    const AxisSpec& axis = scenario.axes[i];
+    if (AxisRule(scenario.learning, axis) == LearningRule::kNormOptimal && !axis.lifted_plant &&
+        !axis.impulse_response && scenario.steps() <= kNormOptimalStepsMax) {
+      open.push_back(i);
+    }
+  }
+  if (open.empty()) return;  // linearizing a nonlinear plant is not free
+  const SampledLinearModel model = plant.Linearize(scenario.learning.output);
+  for (int i : open) {
+    Eigen::MatrixXd block = LiftedPlant(DecoupledModel(model, i));
+    // Toeplitz exactly (each column the first one shifted down) for a time-invariant axis:
+    // then its first column is all an agent's file needs.
+    bool toeplitz = true;
+    for (Eigen::Index l = 1; l < block.cols() && toeplitz; ++l) {
+      toeplitz = block.col(l).tail(block.rows() - l) == block.col(0).head(block.rows() - l);
+    }
+    if (toeplitz) {
+      scenario.axes[i].impulse_response = block.col(0);
+    } else {
+      scenario.axes[i].lifted_plant = std::move(block);
+    }
+  }
+}
+
 AxisLearningOperator LearningOperatorOf(LearningLaw law) {
   // Shared by the two products, not copied (a rule-matrix law holds p×p doubles).
   const auto shared = std::make_shared<const LearningLaw>(std::move(law));
   AxisLearningOperator op;
   op.diagonal = shared->diagonal();
+  op.causal = shared->causal();
   op.times = [shared](const Eigen::VectorXd& x) { return shared->Correction(x); };
   op.transpose_times = [shared](const Eigen::VectorXd& x) {
     return shared->TransposedCorrection(x);
@@ -68,6 +96,13 @@ LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant,
 
 namespace {
 
+bool AllCausal(const Scenario& scenario) {
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    if (!MakeLearningLaw(scenario, i).causal()) return false;
+  }
+  return true;
+}
+
 std::string AxisKey(int axis, const std::string& field) {
   return "axes." + std::to_string(axis) + "." + field;
 }
@@ -78,7 +113,22 @@ LearningKey AxisLearningKey(const Scenario& scenario, int axis, double plant_inf
   const std::string i = std::to_string(axis);
   const std::string cb = "C_" + i + "B_" + i;
   const std::string cb_is = cb + " = " + FormatNumber(plant_influence, 4) + " at the first step";
-  if (scenario.learning.rule == LearningRule::kMatrix) {
+  const LearningRule rule = AxisRule(scenario.learning, spec);
+  if (rule == LearningRule::kNormOptimal) {
+    return {AxisKey(axis, "weight_r"),
+            "raise " + AxisKey(axis, "weight_r") + " (smaller, slower steps) or give the plant's "
+            "own P_" + i + " (leave " + AxisKey(axis, "impulse_response") + " and " +
+            AxisKey(axis, "lifted_plant") + " out)"};
+  }
+  if (rule == LearningRule::kLead && spec.lead.value_or(0) > 0) {
+    return {AxisKey(axis, "lead"),
+            "choose a smaller " + AxisKey(axis, "lead") + " or a smaller gain (" + cb_is + ")"};
+  }
+  if (rule == LearningRule::kPd && spec.derivative_gain) {
+    return {AxisKey(axis, "derivative_gain"),
+            "make |1 - " + cb + " (gain + derivative_gain)| < 1 (" + cb_is + ")"};
+  }
+  if (rule == LearningRule::kMatrix) {
     return {AxisKey(axis, spec.learning_matrix ? "learning_matrix" : "learning_column"),
             "make |1 - " + cb + "(k) L_" + i + "(k,k)| < 1 at every step (" + cb_is + ")"};
   }
@@ -127,6 +177,7 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse, StudyForeca
                         "; give one axis per plant input");
   }
   ResolveInputInfluences(scenario, *plant);
+  ResolveLiftedPlants(scenario, *plant);
 
   PreparedStudy study{std::move(scenario), std::move(plant), std::nullopt};
   const Scenario& prepared = study.scenario;
@@ -137,6 +188,9 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse, StudyForeca
     LearningForecast divergence;
     if (study.forecast) {
       divergence = *study.forecast;
+    } else if (!AllCausal(prepared)) {
+      // A non-causal L_i (lead, norm_optimal): E's diagonal blocks no longer give ρ.
+      divergence = ForecastStudy(prepared, *study.plant);
     } else {
       // Only the spectral radius is needed: E's diagonal blocks give it in O(p), no SVD.
       std::vector<Eigen::VectorXd> diagonals;

@@ -19,6 +19,12 @@ namespace dlc {
 /// entry of C·B(0) of the plant's sampled (linearized) model (paper-spec §2).
 void ResolveInputInfluences(Scenario& scenario, const Plant& plant);
 
+/// Fills the lifted plant P_i of every norm_optimal axis that gives none (axes.N.lifted_plant,
+/// impulse_response) from the plant's sampled model: its decoupled p×p block of P, kept as its
+/// first column (impulse_response) when the block is Toeplitz (a time-invariant axis), whole
+/// otherwise. Axes beyond kNormOptimalStepsMax are left for their law to refuse.
+void ResolveLiftedPlants(Scenario& scenario, const Plant& plant);
+
 /// How the lifted analysis is computed; both give the same figures (tests compare them).
 enum class LiftedMethod {
   kDense,       ///< the lifted matrices (AnalyzeLifted): O((pm)³) time, O((pm)²) memory

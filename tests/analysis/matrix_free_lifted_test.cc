@@ -69,6 +69,18 @@ std::vector<Case> Cases() {
       ScenarioCase("example2.yaml", {"plant.model=linearized", "sample_time=0.02"}),
       ScenarioCase("example2.yaml", {"plant.model=nonlinear", "sample_time=0.04"}),
       ScenarioCase("three_axis_chain.yaml", {}),
+      // The laws pd, lead and norm_optimal, every axis alike or each its own (axes.N.rule);
+      // lead and norm_optimal are not causal: their ρ comes from E whole on both paths.
+      ScenarioCase("example1.yaml", {"learning.rule=pd", "axes.0.derivative_gain=0.5",
+                                     "axes.1.derivative_gain=-0.3"}),
+      ScenarioCase("example1.yaml", {"axes.0.rule=lead", "axes.0.lead=2", "axes.0.gain=2",
+                                     "axes.1.rule=norm_optimal", "axes.1.weight_r=0.01"}),
+      ScenarioCase("example1.yaml", {"plant.coupling=5", "learning.rule=norm_optimal",
+                                     "axes.0.weight_q=4", "axes.1.weight_r=0.001"}),
+      // LTV: norm_optimal's P_0 is the whole block, not a Toeplitz column.
+      ScenarioCase("example2.yaml", {"plant.model=linearized", "sample_time=0.05",
+                                     "axes.0.rule=norm_optimal", "axes.0.weight_r=1e-4",
+                                     "axes.1.rule=lead", "axes.1.lead=1"}),
   };
 }
 

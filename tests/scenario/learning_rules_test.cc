@@ -27,24 +27,28 @@ TEST(LearningRulesTest, EveryRuleRoundTripsThroughItsName) {
     EXPECT_EQ(ToString(rule.rule), rule.name);
     EXPECT_EQ(&LearningRuleOf(rule.rule), &rule);
   }
-  EXPECT_EQ(LearningRuleNames(), (std::vector<std::string>{"integral", "alternating",
-                                                           "alternating_eigenvalue", "matrix"}));
+  EXPECT_EQ(LearningRuleNames(),
+            (std::vector<std::string>{"integral", "alternating", "alternating_eigenvalue",
+                                      "matrix", "pd", "lead", "norm_optimal"}));
   EXPECT_THROW(LearningRuleOf(static_cast<LearningRule>(99)), std::logic_error);
 }
 
-TEST(LearningRulesTest, OnlyTheMatrixRuleDoesWithoutInputInfluence) {
+TEST(LearningRulesTest, OnlyTheMatrixAndNormOptimalRulesDoWithoutInputInfluence) {
   EXPECT_TRUE(NeedsInputInfluence(LearningRule::kIntegral));
   EXPECT_TRUE(NeedsInputInfluence(LearningRule::kAlternating));
   EXPECT_TRUE(NeedsInputInfluence(LearningRule::kAlternatingEigenvalue));
   EXPECT_FALSE(NeedsInputInfluence(LearningRule::kMatrix));
+  EXPECT_TRUE(NeedsInputInfluence(LearningRule::kPd));
+  EXPECT_TRUE(NeedsInputInfluence(LearningRule::kLead));
+  EXPECT_FALSE(NeedsInputInfluence(LearningRule::kNormOptimal));  // it takes P_i whole
   EXPECT_NE(LearningRuleOf(LearningRule::kMatrix).check, nullptr);  // sizes against p
 }
 
 TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryLabelAndRulesKeys) {
-  // The trajectory's keys, the axis's label (name and unit on plots and progress lines), then
-  // each rule's own.
+  // The trajectory's keys, the axis's label (name and unit on plots and progress lines), its
+  // own rule, then each rule's own keys.
   std::vector<std::string> expected = {"trajectory", "offset", "scale", "trajectory_csv",
-                                       "name", "unit"};
+                                       "name", "unit", "rule"};
   for (const LearningRuleDescriptor& rule : LearningRules()) {
     for (const std::string& key : rule.axis_keys) {
       if (std::find(expected.begin(), expected.end(), key) == expected.end()) {
@@ -55,9 +59,12 @@ TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryLabelAndRulesKeys)
   ASSERT_NE(MapKeys("axes.#"), nullptr);
   EXPECT_EQ(*MapKeys("axes.#"), expected);
   // The order "known keys here" lists them in, as before the rules owned them.
-  EXPECT_EQ(expected, (std::vector<std::string>{"trajectory", "offset", "scale", "trajectory_csv",
-                                                "name", "unit", "input_influence", "gain",
-                                                "learning_matrix", "learning_column"}));
+  EXPECT_EQ(expected,
+            (std::vector<std::string>{"trajectory", "offset", "scale", "trajectory_csv", "name",
+                                      "unit", "rule", "input_influence", "gain",
+                                      "learning_matrix", "learning_column", "derivative_gain",
+                                      "lead", "weight_q", "weight_r", "impulse_response",
+                                      "lifted_plant"}));
 }
 
 TEST(LearningRulesTest, EveryRuleHasALawAndEveryLawARule) {
