@@ -2,5 +2,5 @@
 # the Lanczos largest singular value, the learning forecast, eigenvalue tracks. Eigen only.
 dlc_add_library(dlc_analysis LAYER analysis
   SOURCES eigenvalue_tracks.cc largest_eigenvalue.cc learning_forecast.cc lifted_analysis.cc
-          lifted_operator.cc matrix_free_lifted.cc
+          lifted_operator.cc matrix_free_lifted.cc reducible_spectral_radius.cc
   DEPS dlc_common)

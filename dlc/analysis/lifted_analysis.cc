@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dlc/analysis/lifted_operator.h"
+#include "dlc/analysis/reducible_spectral_radius.h"
 
 namespace dlc {
 namespace {
@@ -30,15 +31,15 @@ double SpectralRadiusOf(const Eigen::MatrixXd& matrix) {
 // Spectral radius of a matrix built from causal (block lower-triangular) factors. Its eigenvalues
 // are exactly those of its diagonal blocks; a general eigensolver on the whole matrix would be
 // useless here, since E typically has one eigenvalue repeated p times in a long Jordan chain,
-// where rounding ε moves the computed eigenvalues by about ε^(1/p). Falls back to the whole
-// matrix if it is not block lower-triangular.
+// where rounding ε moves the computed eigenvalues by about ε^(1/p). A matrix that is not block
+// lower-triangular (a non-causal law) goes by the components of its pattern, for that reason.
 double BlockTriangularSpectralRadius(const Eigen::MatrixXd& matrix, Index block) {
   const Index size = matrix.rows();
   bool lower = true;
   for (Index start = 0; start + block < size && lower; start += block) {
     lower = matrix.block(start, start + block, block, size - start - block).isZero(0.0);
   }
-  if (!lower) return SpectralRadiusOf(matrix);
+  if (!lower) return ReducibleSpectralRadius(matrix);
   double radius = 0.0;
   for (Index start = 0; start < size; start += block) {
     radius = std::max(radius, SpectralRadiusOf(matrix.block(start, start, block, block)));

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "dlc/analysis/largest_eigenvalue.h"
+#include "dlc/analysis/reducible_spectral_radius.h"
 #include "dlc/common/text_format.h"
 
 namespace dlc {
@@ -57,7 +58,7 @@ double LiftedSpectralRadius(const LiftedErrorOperator& error) {
     assembled.col(j) = error.Times(unit);
     unit(j) = 0.0;
   }
-  return assembled.eigenvalues().cwiseAbs().maxCoeff();
+  return ReducibleSpectralRadius(assembled);
 }
 
 SingularValueEstimate EstimateMaxSingularValue(const LiftedErrorOperator& error,

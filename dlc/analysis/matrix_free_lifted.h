@@ -41,8 +41,8 @@ inline constexpr long long kAssembledSpectralSizeMax = 4000;
 /// ρ(E). With every L_i causal, exactly from E's diagonal blocks I − C B(k) Λ(k) in O(p m³)
 /// (CoupledCondition). With a non-causal L_i (phase lead, norm-optimal) E is not block
 /// triangular and no O(p) formula holds: E is assembled column by column from p·m products
-/// and its eigenvalues computed densely; std::invalid_argument, naming the memory it would
-/// need, above kAssembledSpectralSizeMax.
+/// and its eigenvalues computed densely, block by block (ReducibleSpectralRadius());
+/// std::invalid_argument, naming the memory it would need, above kAssembledSpectralSizeMax.
 double LiftedSpectralRadius(const LiftedErrorOperator& error);
 
 /// The analysis of AnalyzeLifted() without any p×p matrix, in O(p) memory and O(p) time per
