@@ -30,6 +30,6 @@ check example2_norm_optimal_lead "$DLC_SOURCE_DIR/scenarios/example2.yaml" --set
 # The agent's file holds its own P_i (the block: the robot is time-varying) and nothing of the
 # plant.
 config=$out/example2_norm_optimal_lead/launch/config
-grep -q '^  lifted_plant:' "$config/axis0.yaml" ||
+grep -q 'lifted_plant: \[\[' "$config/axis0.yaml" ||
   { echo "example2: axis0.yaml holds no lifted_plant" >&2; exit 1; }
 ! grep -q '^plant:' "$config/axis0.yaml" || { echo "example2: axis0.yaml holds the plant" >&2; exit 1; }
