@@ -14,6 +14,7 @@
 #include "cli/keys_command.h"
 #include "cli/launch_command.h"
 #include "cli/plot_command.h"
+#include "cli/replay_command.h"
 #include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
@@ -44,7 +45,7 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 
 int main(int argc, char** argv) {
   CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch, "
-               "plot, keys, scenario)"};
+               "replay, spy, plot, keys, scenario)"};
   dlc::ConfigureCommandLine(app, "dlc");
   app.require_subcommand(1);
 
@@ -121,6 +122,37 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plot->add_option("--title", plot_options.title, "the plots' title (default: the folder's name)");
   plot->add_option("--out", plot_options.out_dir, "folder for the plots (default: the run's)");
+  dlc::ReplayOptions replay_options;
+  CLI::App* replay = app.add_subcommand(
+      "replay", "rebuild a run's folder (errors.csv, history.csv, plant_stats.csv, plots) from "
+                "an LCM log of it (dlc launch --lcm-log, lcm-logger)");
+  replay->add_option("log", replay_options.log, "the LCM log")
+      ->required()
+      ->check(CLI::ExistingFile);
+  replay->add_option("--out", replay_options.out_dir, "the run folder to write")->required();
+  replay->add_option("--config", replay_options.config_path,
+                     "the run's coordinator file (dlc launch leaves it in OUT/config/"
+                     "coordinator.yaml; dlc split writes it)")
+      ->check(CLI::ExistingFile);
+  replay->add_option("--scenario", replay_options.scenario_path,
+                     "or the run's scenario (with the --set options it was launched with)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--config");
+  replay->add_option("--set", replay_options.overrides,
+                     "a --set of the launch, with --scenario (repeatable)")
+      ->default_str("")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  replay->add_option("--keys", replay_options.keys_dir,
+                     "the run's key set folder (dlc keys): every record's tag is checked, and "
+                     "what fails is named with its place in the log and left out");
+  replay->add_option("--session", replay_options.session,
+                     "the session to rebuild, for a log of several (without it such a log's "
+                     "sessions are named)");
+  bool replay_no_plots = false;
+  replay->add_flag("--no-plots", replay_no_plots, dlc::kNoPlotsHelp);
+  replay->add_flag("--force", replay_options.force,
+                   "delete an earlier run's results in --out first");
   std::string keys_out;
   int keys_axes = 0;
   CLI::App* keys = app.add_subcommand(
@@ -173,6 +205,9 @@ int main(int argc, char** argv) {
     } else if (*plot) {
       plot_options.format = dlc::ParsePlotFormat(plot_format);
       dlc::RunPlot(plot_options);
+    } else if (*replay) {
+      replay_options.plots = !replay_no_plots;
+      dlc::RunReplay(replay_options);
     } else if (*keys) {
       dlc::RunKeys(keys_out, keys_axes);
     }

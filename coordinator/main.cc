@@ -16,6 +16,11 @@
 // One process per folder: DIR is claimed (dlc/storage/folder_lock.h) before anything is read or
 // written there, so a second coordinator on it is refused at start, naming the first's PID,
 // and a read-only folder or a full disk is found before repetition 1.
+//
+// coordinator --replay LOG --config coordinator.yaml --out DIR [--keys coordinator.key] [--session S]
+// (what `dlc replay` runs) rebuilds DIR from an LCM log of the run instead: the same coordinator,
+// driven by the messages the log holds in the log's own time (replay_bus.h), writes the same
+// records. Exit 0 when the log holds the whole run, kExitPartial (3) when it ends before.
 #include <chrono>
 #include <iostream>
 #include <optional>
@@ -25,6 +30,9 @@
 #include <CLI/CLI.hpp>
 
 #include "coordinator/repetition_coordinator.h"
+#include "coordinator/replay_bus.h"
+#include "dlc/protocol/channels.h"
+#include "dlc/protocol/protocol_mode_wire.h"
 #include "dlc/records/run_folder.h"
 #include "dlc/records/run_record.h"
 #include "dlc/scenario/yaml_view.h"  // Join
@@ -85,6 +93,163 @@ std::string PlantClockLine(const PlantRunStats& stats) {
          std::to_string(stats.overruns) + "; inputs missed " + std::to_string(stats.misses);
 }
 
+// A session of the log for --replay: --session's, or the only one; else an error naming those
+// found (with their repetitions) and how to pick one. The log's p, T and mode must be `run`'s.
+int64_t ReplayedSession(const std::string& log, const std::optional<AuthPolicy>& keys,
+                        const RunSpec& run) {
+  const std::vector<LoggedSession> sessions = SessionsInLog(log, keys);
+  const std::string keyed = keys ? " authentic (signed in the key set of --keys)" : "";
+  if (sessions.empty()) {
+    throw std::runtime_error(log + ": no" + keyed + " message of a coordinator on " +
+                             RepetitionChannel() +
+                             ": not the recording of a run (record one with dlc launch --lcm-log)");
+  }
+  const LoggedSession* chosen = nullptr;
+  for (const LoggedSession& s : sessions) {
+    if (run.session == 0 ? sessions.size() == 1 : s.session == run.session) chosen = &s;
+  }
+  if (chosen == nullptr) {
+    throw std::runtime_error(
+        log + (run.session == 0 ? " holds " + std::to_string(sessions.size()) + " sessions: "
+                                : " holds no session " + std::to_string(run.session) + ", only ") +
+        DescribeSessions(sessions) + "; pick one with --session");
+  }
+  if (chosen->steps != run.steps || chosen->sample_time != run.sample_time ||
+      chosen->mode != WireMode(run.mode)) {
+    throw std::runtime_error(
+        log + ": session " + std::to_string(chosen->session) + " runs p = " +
+        std::to_string(chosen->steps) + ", T = " + FormatShortest(chosen->sample_time) + " s, " +
+        WireModeName(chosen->mode) + ", not this file's p = " + std::to_string(run.steps) +
+        ", T = " + FormatShortest(run.sample_time) + " s, " + ToString(run.mode) +
+        ": give the coordinator file (or scenario) of the run that was recorded");
+  }
+  return chosen->session;
+}
+
+// The run on `bus` into `folder`, from the folder's start to its results: the coordinator's
+// whole life once it knows what to run and where. `replay` is set when the bus plays a log back
+// (--replay): the same records are built from the messages it holds, and a log that ends before
+// the run did gives partial results (kExitPartial).
+int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, const RunSpec& asked,
+               const RepetitionCoordinator::Options& options, bool force, bool no_plots,
+               const ReplayBus* replay) {
+  const std::string who = replay != nullptr ? "dlc replay" : "coordinator";
+  const std::string& out_dir = folder.dir();
+  const std::string errors_csv = folder.errors_csv();
+  const std::string history_csv = folder.history_csv();
+  BusCoordinatorOutbox outbox(bus);
+  if (force) {
+    const std::vector<std::string> deleted = folder.Clear();
+    std::cerr << who << ": --force: "
+              << (deleted.empty() ? "no earlier results in " + out_dir
+                                  : "deleted " + Join(deleted) + " in " + out_dir)
+              << std::endl;
+  }
+  RunFolder::Beginning beginning = folder.Begin(asked, config.axis_labels);
+  if (beginning.completed) {
+    std::cerr << who << ": " << folder.CompletedNote(*beginning.completed, asked.repetitions)
+              << std::endl;
+    return beginning.completed->exit_code;
+  }
+  const RepetitionCoordinator::Run& run = folder.run();
+  RunRecord& record = beginning.record;
+
+  EndpointDriver<RepetitionCoordinator> driver(bus);
+  WireCoordinator(driver, run.num_axes);
+  std::cerr << who << ": " << config.name << ", session " << run.session << ", " << run.num_axes
+            << " axes, p = " << run.steps << ", T = " << run.sample_time << " s, "
+            << ToString(run.mode) << ", LCM " << bus.url() << '\n';
+  // The guard dlc split computed (the coordinator knows nothing of the plant).
+  if (!config.forecast.empty()) std::cerr << who << ": " << config.forecast << '\n';
+  if (!config.forecast_warning.empty()) {
+    std::cerr << who << ": " << config.forecast_warning << '\n';
+  }
+  if (folder.recorded() > 0) {
+    std::cerr << who << ": resuming from " << folder.journal_path() << ": " << folder.recorded()
+              << " of " << run.repetitions << " repetitions recorded" << std::endl;
+  }
+  MissWarning miss_warning;
+  RepetitionCoordinator coordinator(
+      run, outbox, options,
+      [&](const std::vector<AxisRepetitionReport>& reports) {
+        folder.Record(reports);  // durable before the next repetition can start
+        std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
+        // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
+        if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
+          std::cout << who << ": " << warning << std::endl;
+        }
+      },
+      bus.Now(), std::move(record.repetitions));
+  driver.Attach(&coordinator);
+  bool interrupted = false;
+  try {
+    interrupted = driver.Run();
+  } catch (const std::exception& e) {
+    // A write that failed mid-run (a full disk, a folder made read-only): say so with its
+    // errno, and where the repetitions done are. The journal is ahead of the CSVs or level.
+    ReportError(who, e.what(), kExitFailed);
+    std::cerr << who << ": partial results: " << folder.recorded() << " of "
+              << config.repetitions << " repetitions recorded in " << folder.journal_path()
+              << " (" << errors_csv << " and " << history_csv
+              << " hold them up to the failed write); once the folder can be written again, "
+              << folder.ResumeHint() << std::endl;
+    return kExitFailed;
+  }
+  // A replay is never interrupted: its bus returns when the log ran out.
+  const bool log_ran_out = replay != nullptr && interrupted && !coordinator.finished();
+  if (replay != nullptr) interrupted = false;
+  int exit_code = ReportEndOfRun(who, bus, coordinator.Summary(), interrupted,
+                                 coordinator.failure());
+  if (replay != nullptr) {
+    std::cerr << who << ": " << replay->log().path() << ": " << replay->log().events_read()
+              << " events read, " << replay->refused() << " refused and left out" << std::endl;
+    if (log_ran_out) exit_code = kExitPartial;
+  }
+
+  record.repetitions = coordinator.repetitions();
+  const PlantRunStats stats = PlantRunStatsOf(coordinator.plant_status(), config.protocol);
+  const bool finished = coordinator.phase() == RepetitionCoordinator::Phase::kFinished;
+  folder.End(stats, finished, exit_code);
+  if (exit_code != 0) {
+    // Interrupted or failed: keep what was done, said to be partial, and no plots.
+    if (log_ran_out) {
+      const LcmLogBus& log = replay->log();
+      std::cerr << who << ": partial results: " << log.path()
+                << (log.cut_short() ? " is cut short (no whole event after byte " +
+                                          std::to_string(log.cut_at()) + " of " +
+                                          std::to_string(log.file_size()) + ")"
+                                    : " ends")
+                << " in repetition " << coordinator.rep() << " of session " << run.session
+                << ": " << record.repetitions.size() << " of " << config.repetitions
+                << " repetitions in " << errors_csv << ", " << history_csv << std::endl;
+      return exit_code;
+    }
+    if (record.repetitions.empty()) return exit_code;
+    std::cerr << who << ": partial results: " << record.repetitions.size() << " of "
+              << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
+              << (!finished ? "; " + folder.ResumeHint() : std::string()) << std::endl;
+    return exit_code;
+  }
+  const std::string early = record.repetitions.empty()
+                                ? std::string()
+                                : StoppedAtTolerance(record.repetitions.back(),
+                                                     config.repetitions, config.tolerance);
+  if (!early.empty()) std::cout << who << ": " << early << std::endl;
+  std::cout << "results: " << errors_csv << ", " << history_csv << ", "
+            << folder.plant_stats_csv() << std::endl;
+  if (config.protocol.clocked()) std::cout << PlantClockLine(stats) << std::endl;
+  if (no_plots) return 0;
+  // The same title as dlc simulate's plots.
+  const std::vector<int> plotted =
+      PlotRepetitionsOfRun(config.plot_repetitions, config.repetitions,
+                           static_cast<int>(record.repetitions.size()));
+  for (const std::string& plot :
+       WritePlots(record, plotted, out_dir, config.title, config.plot_format)) {
+    std::cout << "plot: " << plot << '\n';
+  }
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   KeepFreedMemory();
   CLI::App app{"dlc coordinator: repetition start/end of a dlc run, and its results"};
@@ -102,12 +267,17 @@ int Main(int argc, char** argv) {
   app.add_flag("--force", force,
                "delete the results, journal and plots of an earlier run in --out and run afresh "
                "(without it, a completed run's results are kept and a foreign one's refused)");
+  std::string replay_log;
+  app.add_option("--replay", replay_log,
+                 "rebuild --out from this LCM log of the run (lcm-logger's, dlc launch "
+                 "--lcm-log) instead of running it: nothing is published (dlc replay)");
   if (const std::optional<int> exit_code = ParseCommandLine(app, argc, argv)) return *exit_code;
+  const std::string who = replay_log.empty() ? "coordinator" : "dlc replay";
   if (const std::string missing = common.MissingInput("coordinator"); !missing.empty()) {
-    return ReportError("coordinator", missing, kExitBadUsage);
+    return ReportError(who, missing, kExitBadUsage);
   }
 
-  return RunReportingErrors("coordinator", [&] {
+  return RunReportingErrors(who, [&] {
     CoordinatorConfig config;
     if (!common.config_path.empty()) {
       config = LoadCoordinatorConfig(common.config_path);
@@ -116,114 +286,28 @@ int Main(int argc, char** argv) {
       config = CoordinatorConfigOf(scenario, StudyTitle(scenario.name, common.overrides));
     }
     if (!no_plots) RequirePlotRenderer(config.plot_format);  // now, not after the whole run
-    RunFolder folder(out_dir);  // claimed before anything of it is read or written
-    const std::string errors_csv = folder.errors_csv();
-    const std::string history_csv = folder.history_csv();
-
-    ProcessBus process_bus(common.lcm_url, "coordinator",
-                           common.KeysFor(Role::Coordinator(), config.num_axes));
-    Bus& bus = process_bus.bus();
-    BusCoordinatorOutbox outbox(bus);
     RepetitionCoordinator::Options options;
     options.peer_timeout = common.peer_timeout();
     // Every repetition is on disk (journal, CSVs) once recorded: memory keeps only what the
     // plots draw, so a long run's stays flat.
     options.whole_repetitions = config.plot_repetitions;
-    const RunSpec asked = RunSpecOf(config, common.session);
-    if (force) {
-      const std::vector<std::string> deleted = folder.Clear();
-      std::cerr << "coordinator: --force: "
-                << (deleted.empty() ? "no earlier results in " + out_dir
-                                    : "deleted " + Join(deleted) + " in " + out_dir)
-                << std::endl;
+    RunSpec asked = RunSpecOf(config, common.session);
+    if (replay_log.empty()) {
+      RunFolder folder(out_dir);  // claimed before anything of it is read or written
+      ProcessBus process_bus(common.lcm_url, "coordinator",
+                             common.KeysFor(Role::Coordinator(), config.num_axes));
+      NameSecondCoordinator(process_bus.bus(), "coordinator");
+      return Coordinate(config, process_bus.bus(), folder, asked, options, force, no_plots,
+                        nullptr);
     }
-    RunFolder::Beginning beginning = folder.Begin(asked, config.axis_labels);
-    if (beginning.completed) {
-      std::cerr << "coordinator: " << folder.CompletedNote(*beginning.completed, asked.repetitions)
-                << std::endl;
-      return beginning.completed->exit_code;
-    }
-    const RepetitionCoordinator::Run& run = folder.run();
-    RunRecord& record = beginning.record;
-
-    EndpointDriver<RepetitionCoordinator> driver(bus);
-    WireCoordinator(driver, run.num_axes);
-    NameSecondCoordinator(bus, "coordinator");
-    std::cerr << "coordinator: " << config.name << ", session " << run.session << ", "
-              << run.num_axes << " axes, p = " << run.steps << ", T = " << run.sample_time
-              << " s, " << ToString(run.mode) << ", LCM " << bus.url() << '\n';
-    // The guard dlc split computed (the coordinator knows nothing of the plant).
-    if (!config.forecast.empty()) std::cerr << "coordinator: " << config.forecast << '\n';
-    if (!config.forecast_warning.empty()) {
-      std::cerr << "coordinator: " << config.forecast_warning << '\n';
-    }
-    if (folder.recorded() > 0) {
-      std::cerr << "coordinator: resuming from " << folder.journal_path() << ": "
-                << folder.recorded()
-                << " of " << run.repetitions << " repetitions recorded" << std::endl;
-    }
-    MissWarning miss_warning;
-    RepetitionCoordinator coordinator(
-        run, outbox, options,
-        [&](const std::vector<AxisRepetitionReport>& reports) {
-          folder.Record(reports);  // durable before the next repetition can start
-          std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
-          // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
-          if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
-            std::cout << "coordinator: " << warning << std::endl;
-          }
-        },
-        bus.Now(), std::move(record.repetitions));
-    driver.Attach(&coordinator);
-    bool interrupted = false;
-    try {
-      interrupted = driver.Run();
-    } catch (const std::exception& e) {
-      // A write that failed mid-run (a full disk, a folder made read-only): say so with its
-      // errno, and where the repetitions done are. The journal is ahead of the CSVs or level.
-      ReportError("coordinator", e.what(), kExitFailed);
-      std::cerr << "coordinator: partial results: "
-                << folder.recorded() << " of " << config.repetitions
-                << " repetitions recorded in " << folder.journal_path() << " (" << errors_csv
-                << " and " << history_csv
-                << " hold them up to the failed write); once the folder can be written again, "
-                << folder.ResumeHint() << std::endl;
-      return kExitFailed;
-    }
-    const int exit_code = ReportEndOfRun("coordinator", bus, coordinator.Summary(), interrupted,
-                                         coordinator.failure());
-
-    record.repetitions = coordinator.repetitions();
-    const PlantRunStats stats = PlantRunStatsOf(coordinator.plant_status(), config.protocol);
-    const bool finished = coordinator.phase() == RepetitionCoordinator::Phase::kFinished;
-    folder.End(stats, finished, exit_code);
-    if (exit_code != 0) {
-      // Interrupted or failed: keep what was done, said to be partial, and no plots.
-      if (record.repetitions.empty()) return exit_code;
-      std::cerr << "coordinator: partial results: " << record.repetitions.size() << " of "
-                << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
-                << (!finished ? "; " + folder.ResumeHint() : std::string())
-                << std::endl;
-      return exit_code;
-    }
-    const std::string early = record.repetitions.empty()
-                                  ? std::string()
-                                  : StoppedAtTolerance(record.repetitions.back(),
-                                                       config.repetitions, config.tolerance);
-    if (!early.empty()) std::cout << "coordinator: " << early << std::endl;
-    std::cout << "results: " << errors_csv << ", " << history_csv << ", "
-              << folder.plant_stats_csv() << std::endl;
-    if (config.protocol.clocked()) std::cout << PlantClockLine(stats) << std::endl;
-    if (no_plots) return 0;
-    // The same title as dlc simulate's plots.
-    const std::vector<int> plotted =
-        PlotRepetitionsOfRun(config.plot_repetitions, config.repetitions,
-                             static_cast<int>(record.repetitions.size()));
-    for (const std::string& plot :
-         WritePlots(record, plotted, out_dir, config.title, config.plot_format)) {
-      std::cout << "plot: " << plot << '\n';
-    }
-    return 0;
+    std::optional<AuthPolicy> keys = common.KeysFor(Role::Coordinator(), config.num_axes);
+    asked.session = ReplayedSession(replay_log, keys, asked);
+    RunFolder folder(out_dir);
+    ReplayBus replay(replay_log, std::move(keys), std::cerr);
+    // The recorded run's silences were the live coordinator's to judge: a replay never gives
+    // up on a peer (a log of several sessions holds long ones), it reads to the log's end.
+    options.peer_timeout = std::chrono::hours(24 * 365);
+    return Coordinate(config, replay.bus(), folder, asked, options, force, no_plots, &replay);
   });
 }
 

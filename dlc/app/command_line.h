@@ -16,6 +16,9 @@ namespace dlc {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailed = 1;         ///< a runtime failure; one line on stderr says why
 inline constexpr int kExitBadUsage = 2;       ///< bad usage or a bad scenario; one line says why
+/// The input ended before the run did (dlc replay of a log cut short): the results hold what it
+/// held, said to be partial.
+inline constexpr int kExitPartial = 3;
 inline constexpr int kExitInterrupted = 130;  ///< SIGINT/SIGTERM ended it first
 
 /// The project's version (CMake's PROJECT_VERSION), e.g. "0.1.0".
