@@ -28,8 +28,10 @@ void Spawn(ChildProcess& child, const std::vector<std::string>& argv, bool pipe_
     throw std::runtime_error("cannot start " + argv.front() + ": pipe: " + std::strerror(errno));
   }
   const int log_fd =
-      ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
-  if (log_fd < 0) {
+      child.log.empty()
+          ? -1
+          : ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
+  if (!child.log.empty() && log_fd < 0) {
     throw std::runtime_error("cannot write " + child.log + ": " + std::strerror(errno));
   }
   std::fflush(nullptr);
@@ -46,8 +48,12 @@ void Spawn(ChildProcess& child, const std::vector<std::string>& argv, bool pipe_
     }
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
-    ::dup2(pipe_stdout ? pipe_fds[1] : log_fd, STDOUT_FILENO);
-    ::dup2(log_fd, STDERR_FILENO);
+    if (pipe_stdout) {
+      ::dup2(pipe_fds[1], STDOUT_FILENO);
+    } else if (log_fd >= 0) {
+      ::dup2(log_fd, STDOUT_FILENO);
+    }
+    if (log_fd >= 0) ::dup2(log_fd, STDERR_FILENO);
     if (pipe_stdout) {
       ::close(pipe_fds[0]);
       ::close(pipe_fds[1]);
@@ -59,7 +65,7 @@ void Spawn(ChildProcess& child, const std::vector<std::string>& argv, bool pipe_
     std::fprintf(stderr, "dlc launch: cannot run %s: %s\n", args[0], std::strerror(errno));
     ::_exit(127);
   }
-  ::close(log_fd);
+  if (log_fd >= 0) ::close(log_fd);
   if (pipe_stdout) {
     ::close(pipe_fds[1]);
     child.stdout_pipe = pipe_fds[0];

@@ -18,7 +18,7 @@ struct ChildProcess {
 };
 
 /// Forks and execs `argv` (argv[0] a path) with its output in child.log (stdout piped back if
-/// `pipe_stdout`). The child gets SIGTERM when dlc launch dies, and the default SIGINT/SIGTERM
+/// `pipe_stdout`); with an empty child.log it keeps this process's stdout and stderr. The child gets SIGTERM when dlc launch dies, and the default SIGINT/SIGTERM
 /// handling. With `ahead`, the program runs ahead of every normal process: the lowest real-time
 /// priority (SCHED_FIFO 1), set before exec so that every thread it starts inherits it (needs
 /// root; the caller checks that it took). Throws std::runtime_error when it cannot start.

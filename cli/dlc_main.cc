@@ -17,6 +17,7 @@
 #include "cli/replay_command.h"
 #include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
+#include "cli/spy_command.h"
 #include "cli/split_command.h"
 #include "dlc/records/run_record.h"
 #include "dlc/common/scenario_error.h"
@@ -103,25 +104,6 @@ int main(int argc, char** argv) {
   launch->add_option("--keys", launch_keys,
                      "a key set's folder (dlc keys): every process signs what it sends and "
                      "accepts only what its writer signed");
-  dlc::PlotOptions plot_options;
-  std::string plot_format = dlc::ToString(plot_options.format);
-  CLI::App* plot = app.add_subcommand(
-      "plot", "draw a finished run's plots again from its errors.csv and history.csv");
-  plot->add_option("run", plot_options.run_dir,
-                   "the run's folder (the --out of dlc simulate or dlc launch)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
-  plot->add_option("--repetitions", plot_options.repetitions,
-                   "repetitions of the error-history plots: numbers from 1 or last, e.g. "
-                   "1,2,last (default 1,2,3,5,10,last)")
-      ->delimiter(',')
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  plot->add_option("--format", plot_format, "svg (drawn here) or png (by rsvg-convert)")
-      ->check(CLI::IsMember(dlc::PlotFormatNames()))
-      ->capture_default_str();
-  plot->add_option("--title", plot_options.title, "the plots' title (default: the folder's name)");
-  plot->add_option("--out", plot_options.out_dir, "folder for the plots (default: the run's)");
   dlc::ReplayOptions replay_options;
   CLI::App* replay = app.add_subcommand(
       "replay", "rebuild a run's folder (errors.csv, history.csv, plant_stats.csv, plots) from "
@@ -153,6 +135,32 @@ int main(int argc, char** argv) {
   replay->add_flag("--no-plots", replay_no_plots, dlc::kNoPlotsHelp);
   replay->add_flag("--force", replay_options.force,
                    "delete an earlier run's results in --out first");
+  std::string spy_url;
+  bool spy_print_classpath = false;
+  CLI::App* spy = app.add_subcommand(
+      "spy", "start lcm-spy with dlc's types (its classpath and Java options set) to watch a run");
+  spy->add_option("--lcm-url", spy_url, "LCM provider URL of the run; default: LCM's own (udpm)");
+  spy->add_flag("--print-classpath", spy_print_classpath,
+                "print the classpath lcm-spy would get (lcm.jar, jchart2d, dlc's types) and exit");
+  dlc::PlotOptions plot_options;
+  std::string plot_format = dlc::ToString(plot_options.format);
+  CLI::App* plot = app.add_subcommand(
+      "plot", "draw a finished run's plots again from its errors.csv and history.csv");
+  plot->add_option("run", plot_options.run_dir,
+                   "the run's folder (the --out of dlc simulate or dlc launch)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  plot->add_option("--repetitions", plot_options.repetitions,
+                   "repetitions of the error-history plots: numbers from 1 or last, e.g. "
+                   "1,2,last (default 1,2,3,5,10,last)")
+      ->delimiter(',')
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  plot->add_option("--format", plot_format, "svg (drawn here) or png (by rsvg-convert)")
+      ->check(CLI::IsMember(dlc::PlotFormatNames()))
+      ->capture_default_str();
+  plot->add_option("--title", plot_options.title, "the plots' title (default: the folder's name)");
+  plot->add_option("--out", plot_options.out_dir, "folder for the plots (default: the run's)");
   std::string keys_out;
   int keys_axes = 0;
   CLI::App* keys = app.add_subcommand(
@@ -208,6 +216,8 @@ int main(int argc, char** argv) {
     } else if (*replay) {
       replay_options.plots = !replay_no_plots;
       dlc::RunReplay(replay_options);
+    } else if (*spy) {
+      return dlc::RunSpy(spy_url, spy_print_classpath);
     } else if (*keys) {
       dlc::RunKeys(keys_out, keys_axes);
     }

@@ -731,8 +731,8 @@ TEST(DlcCliTest, UnknownSubcommandListsTheSubcommands) {
   EXPECT_EQ(run.exit_code, 2);
   ASSERT_EQ(run.err.size(), 1u);
   EXPECT_EQ(run.err.front(),
-            "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, plot, "
-            "keys or scenario (see dlc --help)");
+            "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, replay, "
+            "spy, plot, keys or scenario (see dlc --help)");
 }
 
 // Reads errors.csv's max_abs_error of `rep` per axis.

@@ -66,6 +66,8 @@ add_custom_target(dlc_integration)
 dlc_add_integration_program(NAME lcm_probe SOURCES lcm_probe.cc)
 dlc_add_integration_test(NAME lcm_spy_decodes_every_channel COMMAND lcm_spy_test.sh
                          TIMEOUT 180 DEPENDS lcm_probe)
+dlc_add_integration_test(NAME dlc_spy_decodes_every_channel COMMAND lcm_spy_test.sh dlc
+                         TIMEOUT 180 DEPENDS lcm_probe dlc)
 if(TARGET dlc_lcmtypes_jar)
   add_dependencies(dlc_integration dlc_lcmtypes_jar)
 endif()
@@ -178,6 +180,16 @@ dlc_add_integration_test(NAME dead_peer_names_the_channel COMMAND dead_peer_name
 dlc_add_integration_program(NAME lcm_log_reader SOURCES lcm_log_reader.cc)
 dlc_add_integration_test(NAME lcm_log_records_the_run COMMAND lcm_log_records_the_run.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator lcm_log_reader)
+
+# dlc replay: the run's folder rebuilt from its LCM log, byte for byte, in every protocol mode;
+# what the key set refuses in an edited log named and counted, a cut log partial, two sessions.
+foreach(mode lockstep realtime batch)
+  dlc_add_integration_test(NAME replay_rebuilds_the_${mode}_run
+                           COMMAND replay_rebuilds_the_run.sh ${mode}
+                           TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+endforeach()
+dlc_add_integration_test(NAME replay_names_what_it_refuses COMMAND replay_names_what_it_refuses.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 
 # dlc split: each process's own file, and a run of another T refused by plant and agent.
 dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_enforced.sh

@@ -1,6 +1,11 @@
 #!/bin/sh
+# Usage: lcm_spy_test.sh [dlc]
 # The real lcm-spy, with the project's lcmtypes.jar, runs under Xvfb and decodes every dlc
-# channel that the C++ side (lcm_probe, through LcmBus) publishes.
+# channel that the C++ side (lcm_probe, through LcmBus) publishes. With `dlc`, lcm-spy is
+# started by `dlc spy` instead, with neither CLASSPATH nor JDK_JAVA_OPTIONS set (dlc spy sets
+# both), and the checker gets the classpath `dlc spy --print-classpath` names; then SIGTERM to
+# dlc spy must end it (exit 130) and its lcm-spy within 5 s. Before that, `dlc spy` without
+# java on PATH must fail in one line naming the Debian packages.
 #
 # Inside a private network namespace (ctest wraps this in scripts/in_netns):
 #  1. Xvfb on a free display; lcm-spy on it with CLASSPATH=lcmtypes.jar:jchart2d.jar.
@@ -26,6 +31,17 @@ done
 [ -f "$jchart" ] || skip "$jchart is missing (libjchart2d-java)"
 [ -n "${DLC_JAR:-}" ] && [ -f "$DLC_JAR" ] || skip "no lcmtypes.jar (build the target dlc_lcmtypes_jar; needs a JDK)"
 [ -x "$probe" ] || { echo "lcm_spy_test: missing $probe: build the target lcm_probe" >&2; exit 1; }
+
+via=${1:-lcm-spy}
+if [ "$via" = dlc ]; then
+  [ -x "$DLC_BIN/dlc" ] || { echo "lcm_spy_test: build dlc first" >&2; exit 1; }
+  status=0
+  nojava=$(PATH=/nonexistent "$DLC_BIN/dlc" spy 2>&1) || status=$?
+  echo "without java: $nojava"
+  [ "$status" -eq 1 ] && [ "$(echo "$nojava" | wc -l)" -eq 1 ] &&
+    echo "$nojava" | grep -q "apt-get install default-jre liblcm-java libjchart2d-java" ||
+    { echo "lcm_spy_test: dlc spy without java: exit $status, not one line naming the packages" >&2; exit 1; }
+fi
 
 out="${DLC_TEST_OUT:-$(mktemp -d)}"
 mkdir -p "$out"
@@ -67,9 +83,16 @@ export DISPLAY="$display"
 wait_for "Xvfb on $display" xwininfo -root || { cat "$work/xvfb.log" >&2; exit 1; }
 
 # 2. lcm-spy, exactly as a user starts it.
-export CLASSPATH="$DLC_JAR:$jchart"
-export JDK_JAVA_OPTIONS="-XX:+IgnoreUnrecognizedVMOptions"  # lcm-spy's script passes -Xincgc
-lcm-spy --lcm-url="$url" >"$work/spy.log" 2>&1 &
+if [ "$via" = dlc ]; then
+  unset CLASSPATH JDK_JAVA_OPTIONS
+  checker_cp="$("$DLC_BIN/dlc" spy --print-classpath):$work"
+  "$DLC_BIN/dlc" spy --lcm-url="$url" >"$work/spy.log" 2>&1 &
+else
+  export CLASSPATH="$DLC_JAR:$jchart"
+  export JDK_JAVA_OPTIONS="-XX:+IgnoreUnrecognizedVMOptions"  # lcm-spy's script passes -Xincgc
+  checker_cp="$lcm_jar:$jchart:$DLC_JAR:$work"
+  lcm-spy --lcm-url="$url" >"$work/spy.log" 2>&1 &
+fi
 spy=$!
 pids="$pids $spy"
 wait_for "lcm-spy to load the dlc types" grep -q "Found .* LCM types" "$work/spy.log" ||
@@ -88,7 +111,7 @@ echo "lcm-spy window is up on $display"
 
 # 3. The checker, then the traffic.
 javac -nowarn -cp "$lcm_jar" -d "$work" "$here/LcmJarCheck.java"
-java -cp "$lcm_jar:$jchart:$DLC_JAR:$work" LcmJarCheck "$url" 2 60 "$out/lcm_spy.png" >"$work/check.log" 2>&1 &
+CLASSPATH=${checker_cp%:"$work"} java -cp "$checker_cp" LcmJarCheck "$url" 2 60 "$out/lcm_spy.png" >"$work/check.log" 2>&1 &
 checker=$!
 wait_for "the checker to subscribe" grep -q ready "$work/check.log" || { cat "$work/check.log" >&2; exit 1; }
 "$probe" publish --url "$url" --axes 2 --rounds 400 --interval-ms 10 &
@@ -105,3 +128,17 @@ if grep -q -i "exception" "$work/spy.log"; then
 fi
 [ "$status" -eq 0 ] || exit "$status"
 echo "lcm-spy ran; every dlc channel decoded; screenshot: $out/lcm_spy.png"
+if [ "$via" = dlc ]; then
+  java_pid=$(pgrep -P "$spy" | head -1)
+  [ -n "$java_pid" ] || { echo "lcm_spy_test: dlc spy has no lcm-spy child" >&2; exit 1; }
+  kill -TERM "$spy"
+  i=0
+  while kill -0 "$spy" 2>/dev/null && [ "$i" -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
+  kill -0 "$spy" 2>/dev/null && { echo "lcm_spy_test: dlc spy did not end on SIGTERM" >&2; exit 1; }
+  status=0
+  wait "$spy" || status=$?
+  [ "$status" -eq 130 ] || { cat "$work/spy.log" >&2; echo "lcm_spy_test: dlc spy exited $status on SIGTERM, not 130" >&2; exit 1; }
+  kill -0 "$java_pid" 2>/dev/null && { echo "lcm_spy_test: lcm-spy (pid $java_pid) outlived dlc spy" >&2; exit 1; }
+  grep "dlc spy:" "$work/spy.log"
+  echo "dlc spy ended on SIGTERM (exit 130), and its lcm-spy with it"
+fi
