@@ -66,9 +66,21 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
   mode_ = MakeAgentMode(options_.protocol, core_, options_.peer_timeout, options_.sample_time);
 }
 
+RunShape AgentEndpoint::Shape() const {
+  return RunShape{core_.steps(), options_.sample_time, options_.protocol.mode};
+}
+
 void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
   const bool opens = message.phase == repetition_t::START || message.phase == repetition_t::END;
+  if (opens && !coordinator_.bound() && !coordinator_.pinned() && !FitsRun(message, Shape())) {
+    // Before the session is known a run of another p, T or mode may be anybody's (a stranger
+    // on the network): it opens nothing and stops nothing; its line is kept for the failure
+    // message should our own coordinator never be heard (docs/protocol.md, "Opening a session").
+    unfit_start_ = RunMismatch(message, Shape(), "this agent's configuration");
+    ++core_.ignored().out_of_range;
+    return;
+  }
   if (!AdmitRepetition(coordinator_, message, opens, now, core_.ignored())) return;
   TransitionOn(Event::kCoordinatorHeard, now);
   switch (message.phase) {
@@ -90,8 +102,7 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
 }
 
 void AgentEndpoint::OnStart(const repetition_t& message, TimePoint now) {
-  if (const RunShape ours{core_.steps(), options_.sample_time, options_.protocol.mode};
-      !FitsRun(message, ours)) {
+  if (const RunShape ours = Shape(); !FitsRun(message, ours)) {
     Refuse(RunMismatch(message, ours, "this agent's configuration"), message.rep, now);
     return;
   }
@@ -166,7 +177,9 @@ void AgentEndpoint::OnTimer(TimePoint now) {
   if (finished()) return;
   const std::string silence = coordinator_.Silence(now);
   if (!silence.empty()) {
-    Fail(silence, now);
+    Fail(unfit_start_.empty() || coordinator_.bound() ? silence
+                                                      : silence + " (heard only: " + unfit_start_ + ")",
+         now);
   } else if (stage_ == Stage::kRunning && now - plant_heard_ >= mode_->plant_timeout()) {
     Fail("no message on " + mode_->PlantChannels() + " for rep " +
              std::to_string(core_.next()) + " within " + FormatSeconds(mode_->plant_timeout()) +

@@ -10,6 +10,7 @@
 #include "dlc/learning/axis_learner.h"
 #include "dlc/common/output_kind.h"
 #include "dlc/common/protocol_mode.h"
+#include "dlc/protocol/admission.h"
 #include "dlc/protocol/coordinator_watch.h"
 #include "dlc/protocol/outboxes.h"
 #include "dlc/protocol/protocol_counters.h"
@@ -28,11 +29,12 @@ namespace dlc {
 /// docs/architecture.md#the-agents-state-machine.
 /// The endpoint admits every message: another session is ignored (the agent accepts only
 /// Options::session when given; otherwise it adopts the session of the first START or END it
-/// hears, which the coordinator repeats as a heartbeat), so are j < n (stale, unless the mode
+/// hears of a run of its p, T and mode, which the coordinator repeats as a heartbeat; one of
+/// another run's shape opens nothing and is counted out of range), so are j < n (stale, unless the mode
 /// answers the repetition learned last again), j > n and k outside 0..p (out of range), and an
 /// output whose learned value (or position) is not finite (rejected: not even a sign of the
-/// plant). All are counted. A START this agent cannot run (another p, T or mode; a repetition
-/// its memory cannot be at, see CheckMemoryFitsTheRun) ends it with failure(), and it refuses
+/// plant). All are counted. A START of the run's session this agent cannot run (another p, T or
+/// mode; a repetition its memory cannot be at, see CheckMemoryFitsTheRun) ends it with failure(), and it refuses
 /// the run to the plant and the coordinator (dlc/protocol/refusal.h), which then end at once
 /// naming it. STOP ends it with stopped(), ABORT (another process refused the run) with
 /// failure().
@@ -112,6 +114,8 @@ class AgentEndpoint {
   const std::string& resume_note() const { return resume_note_; }
 
  private:
+  // p, T and protocol.mode of this agent's configuration.
+  RunShape Shape() const;
   void OnStart(const repetition_t& message, TimePoint now);
   void OnEnd(int rep, TimePoint now);
   // Every change of stage: to After(stage(), event); entering kRunning starts the plant's timer.
@@ -133,6 +137,7 @@ class AgentEndpoint {
   Stage stage_ = Stage::kAwaitingSession;
   TimePoint plant_heard_;  // last useful output or history, or when kRunning was entered
   std::optional<TimePoint> unfit_since_;  // first START since then that the memory cannot fit
+  std::string unfit_start_;  // the last START of another run's shape heard before any session
 
   AgentStore::DamagedSlot damaged_slot_;  // passed over on load (path empty: none)
   std::string resume_note_;

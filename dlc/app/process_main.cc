@@ -75,6 +75,12 @@ void NameSecondCoordinator(Bus& bus, const std::string& who) {
   });
 }
 
+std::string ErrorLine(const std::string& who, const std::string& failure) {
+  const std::string prefix = who + ": ";
+  const bool named = failure.compare(0, prefix.size(), prefix) == 0;
+  return prefix + "error: " + (named ? failure.substr(prefix.size()) : failure);
+}
+
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure) {
   std::cerr << summary << ", undecodable " << bus.decode_failures();

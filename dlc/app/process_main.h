@@ -61,6 +61,10 @@ void KeepFreedMemory();
 /// there (dlc/protocol/coordinator_census.h). Precondition: `bus` outlives its loop's last run.
 void NameSecondCoordinator(Bus& bus, const std::string& who);
 
+/// `failure` (an endpoint's failure(), "<who>: WHY") in the form of every program's error line,
+/// "<who>: error: WHY" (docs/cli.md); a failure not starting with "<who>: " gets it in front.
+std::string ErrorLine(const std::string& who, const std::string& failure);
+
 /// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
 /// undecodable messages, the messages its keys refused (by reason) and any receive faults
 /// injected by $DLC_LCM_FAULTS; then

@@ -35,9 +35,11 @@ class AgentModesTest : public ::testing::Test {
     p_ = scenario_.steps();
   }
   std::unique_ptr<AgentEndpoint> NewAgent(ProtocolMode mode, RecordingOutbox& outbox,
-                                          const AgentStore* store = nullptr) {
+                                          const AgentStore* store = nullptr,
+                                          int64_t pinned_session = 0) {
     mode_ = mode;
     AgentEndpoint::Options options;
+    options.session = pinned_session;
     options.sample_time = scenario_.sample_time;
     options.protocol.mode = mode;
     return std::make_unique<AgentEndpoint>(MakeAxisLearner(scenario_, kAxis),
@@ -208,7 +210,8 @@ TEST_F(AgentModesTest, AHistoryOfAnotherSizeOrWithANonFiniteNumberChangesNothing
 
 TEST_F(AgentModesTest, ARunOfAnotherModeEndsTheAgentNamingBoth) {
   RecordingOutbox outbox;
-  auto agent = NewAgent(ProtocolMode::kRealtime, outbox);
+  // Of the run's session (pinned): a wrong setup. Before any session it would be a stranger's.
+  auto agent = NewAgent(ProtocolMode::kRealtime, outbox, nullptr, kSession);
   repetition_t start = Repetition(1, repetition_t::START);
   start.mode = repetition_t::BATCH;
   agent->OnRepetition(start, t0_);

@@ -352,14 +352,15 @@ TEST_F(AgentEndpointTest, ADamagedNewestMemorySlotIsNamedOnResumeAndWhenTheRunIs
 
 TEST_F(AgentEndpointTest, AScenarioMismatchOrASilentCoordinatorEndsItWithAClearError) {
   RecordingOutbox outbox;
-  auto agent = NewAgent(outbox, nullptr);
+  // Of the run's session (given up front, as dlc launch does): a wrong setup, refused at once.
+  auto agent = NewAgent(outbox, nullptr, kSession);
   repetition_t start = Repetition(1, repetition_t::START);
   start.steps = p_ + 1;
   agent->OnRepetition(start, t0_);
   EXPECT_NE(agent->failure().find("the coordinator runs p = 51 samples"), std::string::npos);
 
   // The same p at another sample time is another maneuver: refused with both Ts named.
-  auto other_t = NewAgent(outbox, nullptr);
+  auto other_t = NewAgent(outbox, nullptr, kSession);
   repetition_t start_t = Repetition(1, repetition_t::START);
   start_t.sample_time = scenario_.sample_time / 2;
   other_t->OnRepetition(start_t, t0_);
@@ -532,7 +533,7 @@ TEST_F(AgentEndpointTest, ARefusedRunIsToldToThePlantAndTheCoordinator) {
 
 TEST_F(AgentEndpointTest, AStartOfAnotherSplitIsRefusedToThePeersAtOnce) {
   RecordingOutbox outbox;
-  auto agent = NewAgent(outbox, nullptr);
+  auto agent = NewAgent(outbox, nullptr, kSession);
   repetition_t other = Repetition(1, repetition_t::START);
   other.mode = repetition_t::REALTIME;
   agent->OnRepetition(other, t0_);
@@ -547,6 +548,54 @@ TEST_F(AgentEndpointTest, AStartOfAnotherSplitIsRefusedToThePeersAtOnce) {
             std::string::npos);
   ASSERT_FALSE(outbox.inputs.empty());
   EXPECT_EQ(outbox.inputs.front().restart, kRefuse);
+}
+
+// Before a session is known, a run of another p, T or mode is anybody's (a stranger on the
+// network): it must neither open the session nor stop the agent, which then runs its own run.
+TEST_F(AgentEndpointTest, AStrangersStartOfAnotherShapeNeverStopsAnAgentWaitingForItsRun) {
+  RecordingOutbox outbox;
+  auto agent = NewAgent(outbox, nullptr);  // no --session: it adopts the first run that fits
+  repetition_t other_p = Repetition(3, repetition_t::START, kSession + 1);
+  other_p.steps = p_ + 1;
+  repetition_t other_t = Repetition(1, repetition_t::START, kSession + 2);
+  other_t.sample_time = std::nextafter(scenario_.sample_time, 1.0);  // one ulp off: another T
+  repetition_t other_mode = Repetition(1, repetition_t::END, kSession + 3);
+  other_mode.mode = repetition_t::BATCH;
+  // Repeated for longer than any grace a refusal could have (0.5 s), well within the timeout.
+  for (int i = 0; i < 40; ++i) {
+    const auto at = t0_ + milliseconds(50 * i);
+    agent->OnRepetition(other_p, at);
+    agent->OnRepetition(other_t, at);
+    agent->OnRepetition(other_mode, at);
+    agent->OnTimer(at);
+  }
+  EXPECT_EQ(agent->failure(), "");
+  EXPECT_EQ(agent->stage(), AgentEndpoint::Stage::kAwaitingSession);
+  EXPECT_EQ(agent->session(), 0) << "a run of another shape adopted";
+  EXPECT_EQ(agent->ignored().out_of_range, 120);
+  EXPECT_TRUE(outbox.inputs.empty()) << "refused (or answered) a stranger's run";
+  EXPECT_TRUE(outbox.reports.empty()) << "refused (or answered) a stranger's run";
+
+  // Its own run, heard after all that, is run as if the stranger had never been there.
+  LearnRepetitions(*agent, 2);
+  EXPECT_EQ(agent->session(), kSession);
+  EXPECT_EQ(agent->failure(), "");
+  const std::vector<AxisRepetitionReport> truth = Truth(2);
+  ASSERT_EQ(outbox.reports.size(), 2u);
+  for (int j = 0; j < 2; ++j) ExpectSame(outbox.reports[j], truth[j]);
+
+  // Its own coordinator never heard: the timeout's line names what it heard instead.
+  RecordingOutbox lonely_outbox;
+  auto lonely = NewAgent(lonely_outbox, nullptr);
+  lonely->OnRepetition(other_p, t0_);
+  lonely->OnTimer(t0_ + seconds(10));
+  EXPECT_EQ(lonely->failure(),
+            "axis_agent 1: no START on DLC_REPETITION within 10 s: is the coordinator running "
+            "(same --lcm-url)? (heard only: the coordinator runs p = 51 samples of T = 0.02 s in "
+            "lockstep mode, this agent's configuration p = 50 of T = 0.02 s in lockstep mode: "
+            "give every process the files of one dlc split (or the same scenario and --set "
+            "options))");
+  EXPECT_TRUE(lonely_outbox.reports.empty());
 }
 
 TEST_F(AgentEndpointTest, TheCoordinatorsAbortEndsTheAgentAtOnce) {
