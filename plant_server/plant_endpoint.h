@@ -113,24 +113,26 @@ class PlantEndpoint {
   /// One line for the log at exit: counters.
   std::string Summary() const;
 
- private:
-  // The stages of the plant (docs/architecture.md, "The plant's state machine"). A repetition
-  // starts in the first stage of the mode (lock-step kStepping, realtime kArming, batch
-  // kCollecting) and ends in kDone. finished() (stopped or failed) ends every stage.
+  /// The stages of the plant (docs/architecture.md, "The plant's state machine"; the table of
+  /// transitions in docs/protocol.md is generated from MayFollow). A repetition starts in the
+  /// first stage of the mode (lock-step kStepping, realtime kArming, batch kCollecting) and
+  /// ends in kDone. finished() (stopped or failed) ends every stage.
   enum class Stage {
-    kIdle,            // no repetition yet
-    kStepping,        // lock-step: waiting for every axis's answer to output k (at k = p: acks)
-    kArming,          // realtime: outputs of step 0 sent, waiting for every u(0)
-    kPlayingLive,     // realtime: on the clock, with what arrives in time, outputs every step
-    kCollecting,      // batch: waiting for every axis's table
-    kPlayingTables,   // batch: the tables played, on the clock or at once
-    kDelivering,      // realtime, batch: the histories sent, waiting for their acks
-    kDone,            // the repetition complete: every agent has all of it
+    kIdle,            ///< no repetition yet
+    kStepping,        ///< lock-step: waiting for every axis's answer to output k (at k = p: acks)
+    kArming,          ///< realtime: outputs of step 0 sent, waiting for every u(0)
+    kPlayingLive,     ///< realtime: on the clock, with what arrives in time, outputs every step
+    kCollecting,      ///< batch: waiting for every axis's table
+    kPlayingTables,   ///< batch: the tables played, on the clock or at once
+    kDelivering,      ///< realtime, batch: the histories sent, waiting for their acks
+    kDone,            ///< the repetition complete: every agent has all of it
   };
-  // PLANT_STATUS's state of a stage: IDLE, DONE, or RUNNING for the stages in between.
+  /// PLANT_STATUS's state of a stage: IDLE, DONE, or RUNNING for the stages in between.
   static int8_t StatusOf(Stage stage);
-  // True when `to` may follow `from` (the one table of transitions).
+  /// True when `to` may follow `from` (the one table of transitions).
   static bool MayFollow(Stage from, Stage to);
+
+ private:
   // The first stage of a repetition in this plant's mode.
   Stage FirstStage() const;
   // Every transition: checks it against MayFollow (a programming error otherwise) and does

@@ -76,6 +76,7 @@ dlc_add_test(protocol/admission_test DEPS dlc_protocol)
 dlc_add_test(protocol/coordinator_census_test DEPS dlc_protocol)
 dlc_add_test(protocol/coordinator_watch_test DEPS dlc_protocol)
 dlc_add_test(protocol/key_set_test DEPS dlc_protocol)
+dlc_add_test(protocol/protocol_vectors_test DEPS dlc_protocol dlc_auth dlc_lcmtypes)
 dlc_add_test(records/run_folder_test DEPS dlc_records)
 dlc_add_test(records/run_journal_test DEPS dlc_records dlc_coordinator)
 dlc_add_test(records/run_record_test DEPS dlc_records dlc_storage dlc_plot)
@@ -93,6 +94,8 @@ dlc_add_test(study/chain_scenario_test DEPS dlc_study dlc_scenario dlc_plants)
 dlc_add_test(study/study_test DEPS dlc_study dlc_plants)
 dlc_add_test(system/crash_windows_test DEPS dlc_agent_endpoint dlc_learning dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)
+dlc_add_test(system/state_tables_test DEPS dlc_agent_endpoint dlc_plant_endpoint dlc_coordinator
+  dlc_learning dlc_plants dlc_protocol dlc_lcmtypes)
 dlc_add_test(system/protocol_modes_test DEPS dlc_learning dlc_common dlc_agent_endpoint dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)
 dlc_add_test(transport/authenticating_bus_test DEPS dlc_auth dlc_lcmtypes dlc_protocol dlc_bus

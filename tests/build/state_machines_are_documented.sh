@@ -2,7 +2,10 @@
 # docs/architecture.md's "State machines" draws every stage of the agent (AgentEndpoint::Stage)
 # and every phase of the coordinator (RepetitionCoordinator::Phase), each in its own subsection,
 # in the diagrams' spelling (kAwaitingSession: AWAITING_SESSION): a stage added to the code and
-# not to the one drawing of it fails here.
+# not to the one drawing of it fails here. docs/protocol.md's tables of transitions, which
+# state_tables_test generates from the code's own tables (AgentEndpoint::After, the plant's and
+# the coordinator's MayFollow), must name every enumerator of those enums too (the agent's
+# Event included), so that the test's list of names cannot leave one out.
 # Usage: state_machines_are_documented.sh SOURCE_DIR
 set -euo pipefail
 src="$1"
@@ -41,6 +44,33 @@ check() {
   fi
 }
 
+# The text of docs/protocol.md between "<!-- generated: NAME -->" and "<!-- end: NAME -->".
+generated() {
+  awk -v first="<!-- generated: $1 -->" -v last="<!-- end: $1 -->" \
+    '$0 == first {inside = 1; next} $0 == last {exit} inside {print}' "$src/docs/protocol.md"
+}
+
+check_table() {
+  local header="$1" enum="$2" table="$3"
+  local names text missing=0
+  names=$(enumerators "$src/$header" "$enum")
+  text=$(generated "$table")
+  [ -n "$text" ] || { echo "FAIL: docs/protocol.md has no generated table '$table'"; failed=1; return; }
+  for name in $names; do
+    grep -qw "$name" <<<"$text" ||
+      { echo "FAIL: $enum's $name ($header) is not in docs/protocol.md's '$table'"; missing=1; }
+  done
+  if [ "$missing" = 0 ]; then
+    echo "docs/protocol.md's '$table' names every $enum: $(echo $names)"
+  else
+    failed=1
+  fi
+}
+
 check axis_agent/agent_endpoint.h Stage "The agent's state machine"
 check coordinator/repetition_coordinator.h Phase "The coordinator's state machine"
+check_table axis_agent/agent_endpoint.h Stage "agent transitions"
+check_table axis_agent/agent_endpoint.h Event "agent transitions"
+check_table plant_server/plant_endpoint.h Stage "plant transitions"
+check_table coordinator/repetition_coordinator.h Phase "coordinator transitions"
 exit $failed

@@ -183,6 +183,12 @@ dlc_add_integration_test(NAME lcm_log_records_the_run COMMAND lcm_log_records_th
 dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_enforced.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 
+# A stranger's run (another T, its own session) heard first never stops an agent without
+# --session, and a lonely agent fails in the one-line error form (docs/protocol.md §4.2, §10).
+dlc_add_integration_test(NAME strangers_run_never_stops_an_agent
+                         COMMAND strangers_run_never_stops_an_agent.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+
 # A process that refuses the run (another run's --memory, another split) ends every other one
 # at once, each naming the one that refused, not after its peer timeout.
 dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_every_process.sh
