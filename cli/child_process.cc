@@ -82,10 +82,21 @@ int ExitCode(int status) {
 std::string Tail(const std::string& path, size_t lines) {
   std::ifstream in(path);
   std::deque<std::string> last;
+  std::string error_line;
+  size_t count = 0, error_number = 0;
   std::string line;
   while (std::getline(in, line)) {
+    ++count;
     last.push_back(line);
     if (last.size() > lines) last.pop_front();
+    if (line.find(": error: ") != std::string::npos) {
+      error_line = line;
+      error_number = count;
+    }
+  }
+  if (!error_line.empty() && count - error_number >= lines) {
+    last.push_front("...");
+    last.push_front(error_line);
   }
   std::string text;
   for (const std::string& l : last) text += "  | " + l + "\n";

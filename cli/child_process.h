@@ -30,7 +30,10 @@ std::string DescribeExitStatus(int status);
 /// A wait status as a shell would report it: the exit status, or 128 + the signal.
 int ExitCode(int status);
 
-/// The last `lines` lines of a log, each indented as "  | ...", for an error message.
+/// The last `lines` lines of a log, each indented as "  | ...", for an error message, led by
+/// the log's last error line ("PROGRAM: error: MESSAGE") and "..." when that line is older than
+/// the tail: libraries may write after a program's error (LCM's tcpq client retries its
+/// connection, a line at a time, while the program exits), and the error is what the reader needs.
 std::string Tail(const std::string& path, size_t lines);
 
 /// Sends `signal` to every running child.

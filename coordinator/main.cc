@@ -179,14 +179,15 @@ int Main(int argc, char** argv) {
     try {
       interrupted = driver.Run();
     } catch (const std::exception& e) {
-      // A write that failed mid-run (a full disk, a folder made read-only): say so with its
-      // errno, and where the repetitions done are. The journal is ahead of the CSVs or level.
+      // A write that failed mid-run (a full disk, a folder made read-only: the error names its
+      // errno) or a lost LCM connection: say where the repetitions done are. The journal is
+      // ahead of the CSVs or level.
       ReportError("coordinator", e.what(), kExitFailed);
       std::cerr << "coordinator: partial results: "
                 << folder.recorded() << " of " << config.repetitions
                 << " repetitions recorded in " << folder.journal_path() << " (" << errors_csv
                 << " and " << history_csv
-                << " hold them up to the failed write); once the folder can be written again, "
+                << " hold them up to the failure); once what the error names is mended, "
                 << folder.ResumeHint() << std::endl;
       return kExitFailed;
     }

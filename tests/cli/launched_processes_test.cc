@@ -103,6 +103,27 @@ TEST(LaunchedProcessesTest, AnotherProgramsFailureStopsTheRest) {
   EXPECT_NE(said.str().find("no memory"), std::string::npos) << said.str();
 }
 
+// LCM's tcpq client writes retry lines after the program's own error, while it exits: the
+// excerpt of the log still shows the error, then the last lines.
+TEST(LaunchedProcessesTest, TheErrorLineLeadsTheExcerptWhenLinesFollowIt) {
+  test::FreshDir out("launched_error_then_noise");
+  FolderLock lock(out.string(), "--out");
+  LaunchedProcesses run(ShellPlan(
+      out, "sleep 30", "sleep 30",
+      "echo 'coordinator: error: LCM lost its connection' >&2; "
+      "for i in 1 2 3 4 5 6 7; do echo \"LCM tcpq: connecting... $i\" >&2; done; exit 1"));
+  run.Start(lock);
+  volatile std::sig_atomic_t no_signal = 0;
+  std::ostringstream echo, said;
+  const LaunchOutcome outcome = run.Watch(no_signal, echo, said);
+  EXPECT_EQ(outcome.exit_code, 1);
+  const std::string text = said.str();
+  const size_t error = text.find("  | coordinator: error: LCM lost its connection\n  | ...\n");
+  EXPECT_NE(error, std::string::npos) << text;
+  EXPECT_NE(text.find("  | LCM tcpq: connecting... 7\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("connecting... 2"), std::string::npos) << "only the tail: " << text;
+}
+
 TEST(LaunchedProcessesTest, ASignalStopsEveryProgram) {
   test::FreshDir out("launched_signal");
   FolderLock lock(out.string(), "--out");
