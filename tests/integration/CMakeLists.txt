@@ -189,6 +189,23 @@ dlc_add_integration_test(NAME strangers_run_never_stops_an_agent
                          COMMAND strangers_run_never_stops_an_agent.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 
+# The conformance suite of docs/protocol.md §14, for the project's own three programs: each run
+# as the process under test against the project's others.
+foreach(conformance_role plant agent coordinator)
+  if(conformance_role STREQUAL plant)
+    set(conformance_program plant_server)
+  elseif(conformance_role STREQUAL agent)
+    set(conformance_program axis_agent)
+  else()
+    set(conformance_program coordinator)
+  endif()
+  dlc_add_integration_test(NAME conformance_${conformance_role}
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/conformance --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/integration/conformance_${conformance_role}
+            ${conformance_role} ${CMAKE_BINARY_DIR}/bin/${conformance_program}
+    TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+endforeach()
+
 # A process that refuses the run (another run's --memory, another split) ends every other one
 # at once, each naming the one that refused, not after its peer timeout.
 dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_every_process.sh
