@@ -9,11 +9,6 @@ dlc_add_library(dlc_commands LAYER cli
   DEPS dlc_study nlohmann_json::nlohmann_json)
 dlc_add_library(dlc_launch LAYER cli
   SOURCES child_process.cc keys_command.cc launch_command.cc launch_plan.cc launched_processes.cc
-          lcm_recorder.cc lcm_url.cc replay_command.cc spy_command.cc watch_command.cc
+          lcm_recorder.cc lcm_url.cc replay_command.cc spy_command.cc
   DEPS dlc_commands dlc_netns dlc_protocol dlc_command_line)
 dlc_add_program(dlc LAYER cli SOURCES dlc_main.cc DEPS dlc_commands dlc_launch)
-# `dlc watch` runs dlc_watch (it listens on LCM, which dlc does not link): a session's live view
-# (session_view.h, no LCM) fed by what it overhears.
-dlc_add_library(dlc_session_view LAYER cli SOURCES session_view.cc DEPS dlc_protocol dlc_lcmtypes)
-dlc_add_program(dlc_watch LAYER cli SOURCES watch_main.cc
-  DEPS dlc_session_view dlc_lcm_bus dlc_auth dlc_protocol)

@@ -18,7 +18,6 @@
 #include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
 #include "cli/spy_command.h"
-#include "cli/watch_command.h"
 #include "cli/split_command.h"
 #include "dlc/records/run_record.h"
 #include "dlc/common/scenario_error.h"
@@ -143,11 +142,6 @@ int main(int argc, char** argv) {
   spy->add_option("--lcm-url", spy_url, "LCM provider URL of the run; default: LCM's own (udpm)");
   spy->add_flag("--print-classpath", spy_print_classpath,
                 "print the classpath lcm-spy would get (lcm.jar, jchart2d, dlc's types) and exit");
-  std::vector<std::string> watch_args;
-  CLI::App* watch = app.add_subcommand(
-      "watch", "a live, read-only view of a running session: each axis's errors, the plant's "
-               "counters, the repetition and the time left (dlc_watch --help)");
-  watch->allow_extras()->prefix_command();  // its options are dlc_watch's
   dlc::PlotOptions plot_options;
   std::string plot_format = dlc::ToString(plot_options.format);
   CLI::App* plot = app.add_subcommand(
@@ -224,8 +218,6 @@ int main(int argc, char** argv) {
       dlc::RunReplay(replay_options);
     } else if (*spy) {
       return dlc::RunSpy(spy_url, spy_print_classpath);
-    } else if (*watch) {
-      dlc::RunWatch(watch->remaining());
     } else if (*keys) {
       dlc::RunKeys(keys_out, keys_axes);
     }

@@ -48,7 +48,6 @@ dlc_add_test(axis_agent/agent_state_machine_test DEPS dlc_agent_endpoint dlc_lea
   dlc_scenario dlc_protocol dlc_lcmtypes)
 dlc_add_test(cli/analyze_command_test DEPS dlc_commands dlc_study)
 dlc_add_test(cli/citation_test DEPS yaml-cpp)
-dlc_add_test(cli/session_view_test DEPS dlc_session_view dlc_protocol dlc_lcmtypes)
 dlc_add_test(cli/dlc_cli_test DEPS dlc_protocol)
 dlc_add_test(cli/lcm_url_test DEPS dlc_launch)
 dlc_add_test(cli/launch_plan_test DEPS dlc_launch dlc_records)

@@ -732,7 +732,7 @@ TEST(DlcCliTest, UnknownSubcommandListsTheSubcommands) {
   ASSERT_EQ(run.err.size(), 1u);
   EXPECT_EQ(run.err.front(),
             "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, replay, "
-            "spy, watch, plot, keys or scenario (see dlc --help)");
+            "spy, plot, keys or scenario (see dlc --help)");
 }
 
 // Reads errors.csv's max_abs_error of `rep` per axis.

@@ -191,10 +191,6 @@ endforeach()
 dlc_add_integration_test(NAME replay_names_what_it_refuses COMMAND replay_names_what_it_refuses.sh
                          TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 
-# dlc watch: line mode and a terminal (tmux) against running launches; it publishes nothing.
-dlc_add_integration_test(NAME watch_shows_the_session COMMAND watch_shows_the_session.sh
-                         TIMEOUT 120 DEPENDS dlc dlc_watch plant_server axis_agent coordinator)
-
 # dlc split: each process's own file, and a run of another T refused by plant and agent.
 dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_enforced.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)

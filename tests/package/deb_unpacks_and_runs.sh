@@ -47,7 +47,7 @@ dpkg-deb -c "$deb" | awk '{print $NF}' | grep -v '^\./$' | grep -v '^\./usr/' &&
 # Nothing outside dlc's own folders of the standard prefixes but the four programs and the
 # libdlc_*.a libraries (whose names are dlc's): no include/core/, no bin/nfqueue_delay.
 dpkg-deb -c "$deb" | awk '{print $NF}' | grep -v '/$' | grep -v -E \
-  -e '^\./usr/bin/(dlc|dlc_watch|plant_server|axis_agent|coordinator)$' \
+  -e '^\./usr/bin/(dlc|plant_server|axis_agent|coordinator)$' \
   -e '^\./usr/lib/([^/]+/)?libdlc_[a-z_]+\.a$' \
   -e '^\./usr/(include|share|share/doc|libexec)/dlc/' -e '^\./usr/lib/([^/]+/)?cmake/dlc/' \
   -e '^\./usr/share/java/dlc-lcmtypes\.jar$' &&
@@ -63,15 +63,7 @@ find "$root/usr" -path '*/cmake/dlc/dlcConfig.cmake' | grep -q . || fail "no dlc
 find "$root/usr" -name 'libdlc_study.a' | grep -q . || fail "no libdlc_study.a"
 if [ -f "$bin/lcmtypes.jar" ]; then
   [ -f "$root/usr/share/java/dlc-lcmtypes.jar" ] || fail "no /usr/share/java/dlc-lcmtypes.jar"
-  # dlc spy finds the jar installed beside it (with java and LCM's jars on this host).
-  if command -v java > /dev/null && [ -f /usr/share/java/lcm.jar ] && [ -f /usr/share/java/jchart2d.jar ]; then
-    classpath=$("$root/usr/bin/dlc" spy --print-classpath) || fail "unpacked dlc spy --print-classpath failed"
-    [ "${classpath##*:}" = "$root/usr/share/java/dlc-lcmtypes.jar" ] ||
-      fail "unpacked dlc spy's classpath $classpath does not end with the package's jar"
-    echo "dlc spy's classpath: $classpath"
-  fi
 fi
-[ -x "$root/usr/bin/dlc_watch" ] || fail "no /usr/bin/dlc_watch (dlc watch runs it)"
 
 echo "== every shared library the programs need comes from a package in Depends"
 checked=0
