@@ -9,6 +9,11 @@ dlc_add_library(dlc_commands LAYER cli
   DEPS dlc_study nlohmann_json::nlohmann_json)
 dlc_add_library(dlc_launch LAYER cli
   SOURCES child_process.cc keys_command.cc launch_command.cc launch_plan.cc launched_processes.cc
-          lcm_recorder.cc lcm_url.cc
+          lcm_recorder.cc lcm_url.cc watch_command.cc
   DEPS dlc_commands dlc_netns dlc_protocol dlc_command_line)
 dlc_add_program(dlc LAYER cli SOURCES dlc_main.cc DEPS dlc_commands dlc_launch)
+# `dlc watch`: its view (watch_board.h, no LCM) and its program, dlc_watch, which `dlc watch`
+# runs: the one program of this folder that links LCM.
+dlc_add_library(dlc_watch_board LAYER cli SOURCES watch_board.cc DEPS dlc_lcmtypes)
+dlc_add_program(dlc_watch LAYER cli SOURCES watch_main.cc
+  DEPS dlc_watch_board dlc_launch dlc_netns dlc_lcm_bus dlc_auth dlc_command_line)

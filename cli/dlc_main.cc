@@ -17,6 +17,7 @@
 #include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
 #include "cli/split_command.h"
+#include "cli/watch_command.h"
 #include "dlc/records/run_record.h"
 #include "dlc/common/scenario_error.h"
 
@@ -129,6 +130,10 @@ int main(int argc, char** argv) {
   keys->add_option("--axes", keys_axes, "number of axes of the run")
       ->required()
       ->check(dlc::IntegerRange(1, 1000));
+  CLI::App* watch = app.add_subcommand(
+      "watch", "a live, read-only view of a running session (dlc watch --help for its options)");
+  watch->prefix_command();  // its options are dlc_watch's, which parses them
+  watch->set_help_flag();
   CLI::App* scenario = app.add_subcommand("scenario", "generate a scenario file");
   scenario->require_subcommand(1);
   dlc::ChainScenarioOptions chain_options;
@@ -175,6 +180,8 @@ int main(int argc, char** argv) {
       dlc::RunPlot(plot_options);
     } else if (*keys) {
       dlc::RunKeys(keys_out, keys_axes);
+    } else if (*watch) {
+      dlc::RunWatch(watch->remaining());
     }
     return dlc::kExitOk;
   });

@@ -1,6 +1,7 @@
 # Installation and packaging (included by the top-level CMakeLists.txt after every room):
 #   bin/                     the programs (dlc, plant_server, axis_agent, coordinator)
-#   libexec/dlc/             nfqueue_delay (a test tool: network latency through NFQUEUE)
+#   libexec/dlc/             dlc_watch (what `dlc watch` runs), nfqueue_delay (a test tool:
+#                            network latency through NFQUEUE)
 #   lib/                     every dlc library (static), exported as dlc::<name> (dlcTargets)
 #   lib/cmake/dlc/           dlcConfig.cmake, dlcConfigVersion.cmake, dlcTargets*.cmake
 #   include/dlc/<layer>/*.h  the layers' headers, included as "dlc/<layer>/file.h" as in the source tree
@@ -14,7 +15,10 @@ include(CMakePackageConfigHelpers)
 set(DLC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dlc)
 
 get_property(dlc_programs GLOBAL PROPERTY DLC_PROGRAMS)
+list(REMOVE_ITEM dlc_programs dlc_watch)  # run by `dlc watch`, not by users
 install(TARGETS ${dlc_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS dlc_watch RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/dlc)
+list(APPEND dlc_programs dlc_watch)  # built before install like the others
 if(TARGET nfqueue_delay)
   install(TARGETS nfqueue_delay RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/dlc)
   list(APPEND dlc_programs nfqueue_delay)  # built before install like the others
