@@ -55,7 +55,8 @@ WatchBoard::WatchBoard(Options options) : options_(options) {
 }
 
 bool WatchBoard::Watches(std::int64_t session) {
-  if (session_ != 0 && session == session_) return true;
+  if (session_ == 0) return false;  // before any START: whose it is cannot be told
+  if (session == session_) return true;
   ++other_session_;
   return false;
 }
@@ -118,14 +119,13 @@ void WatchBoard::OnReport(const axis_report_t& message, bool verified) {
   WriteFinishedLines();
 }
 
-int WatchBoard::KnownAxes() const {
-  return have_status_ ? status_.num_axes : static_cast<int>(axes_.size());
-}
+int WatchBoard::KnownAxes() const { return have_status_ ? status_.num_axes : 0; }
 
 void WatchBoard::WriteFinishedLines() {
   while (line_rep_ < rep_) {
     const int rep = line_rep_ + 1;
     const auto found = unwritten_.find(rep);
+    // How many axes there are, only the plant's status says.
     const bool complete = found != unwritten_.end() && KnownAxes() > 0 &&
                           static_cast<int>(found->second.size()) >= KnownAxes();
     if (!complete && !ended_ && rep_ < rep + 2) return;

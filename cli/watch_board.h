@@ -54,7 +54,8 @@ class WatchBoard {
   std::int64_t session() const { return session_; }
   /// True once the watched session's coordinator said STOP or ABORT.
   bool ended() const { return ended_; }
-  /// Messages of another session than the one watched.
+  /// Messages of another session than the one watched (none is counted before the first START:
+  /// until then there is no session to tell them from).
   long other_session_messages() const { return other_session_; }
 
  private:

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -35,6 +36,21 @@ namespace {
 constexpr int kWatchedAxes = 256;
 constexpr auto kRedrawPeriod = std::chrono::milliseconds(250);
 
+// "checked: A, B; unverified: C" over the channels of a run of `num_axes` axes (0: no key file).
+std::string CheckedChannels(const std::function<bool(const std::string&)>& checked,
+                            int num_axes) {
+  if (num_axes == 0) return "no --keys: nothing is checked, every value shown is unverified";
+  std::vector<std::string> channels = {RepetitionChannel(), PlantStatusChannel()};
+  for (int axis = 0; axis < num_axes; ++axis) channels.push_back(AxisReportChannel(axis));
+  std::string yes, no;
+  for (const std::string& channel : channels) {
+    std::string& list = checked(channel) ? yes : no;
+    list += (list.empty() ? "" : ", ") + channel;
+  }
+  return "checked: " + (yes.empty() ? std::string("none") : yes) +
+         "; unverified: " + (no.empty() ? std::string("none") : no);
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"dlc watch: a live, read-only view of a running session (it never publishes)"};
   ConfigureCommandLine(app, "dlc watch");
@@ -53,6 +69,13 @@ int Main(int argc, char** argv) {
   app.add_flag("--lines", lines, "one line per repetition even on a terminal");
   if (const std::optional<int> exit = ParseCommandLine(app, argc, argv)) return *exit;
 
+  std::unique_ptr<AuthenticatingBus> auth;
+  int file_axes = 0;
+  std::optional<KeyFile> file;
+  if (!keys_path.empty()) {
+    file = ReadKeyFile(keys_path);  // a bad file is named before anything else
+    file_axes = file->num_axes;
+  }
   if (IsMulticastUrl(lcm_url) && !InsidePrivateNetworkNamespace() && !HasMulticastRoute()) {
     // LCM would join the run's group on the host's external interface.
     throw std::runtime_error(
@@ -62,11 +85,8 @@ int Main(int argc, char** argv) {
         "which nothing outside it hears)");
   }
   LcmBus lcm(lcm_url);
-  std::unique_ptr<AuthenticatingBus> auth;
-  if (!keys_path.empty()) {
-    const KeyFile file = ReadKeyFile(keys_path);
-    auth = std::make_unique<AuthenticatingBus>(lcm, PolicyFor(file));
-  }
+  if (file) auth = std::make_unique<AuthenticatingBus>(lcm, PolicyFor(*file));
+
   // A channel the key file can check goes through the authenticating bus; any other is heard
   // unchecked and marked so.
   auto checked = [&](const std::string& channel) {
@@ -121,11 +141,17 @@ int Main(int argc, char** argv) {
     std::cout << "dlc watch: listening on " << (lcm_url.empty() ? "LCM's default URL" : lcm_url)
               << (session != 0 ? ", session " + std::to_string(session) : std::string())
               << std::endl;
+    std::cout << "dlc watch: " << CheckedChannels(checked, file_axes) << std::endl;
   }
   tick();
   const bool interrupted = lcm.Run();
   show();
-  if (redraw) std::cout << "\n";
+  if (redraw) {
+    std::cout << "\n";
+  } else {
+    std::cout << "dlc watch: rejected here: " << rejected() << "; "
+              << board.other_session_messages() << " messages of other sessions" << std::endl;
+  }
   return interrupted ? kExitInterrupted : kExitOk;
 }
 

@@ -732,7 +732,36 @@ TEST(DlcCliTest, UnknownSubcommandListsTheSubcommands) {
   ASSERT_EQ(run.err.size(), 1u);
   EXPECT_EQ(run.err.front(),
             "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, plot, "
-            "keys or scenario (see dlc --help)");
+            "keys, watch or scenario (see dlc --help)");
+}
+
+// dlc watch runs dlc_watch with its arguments, which answers as every program does, in the
+// name the user typed.
+TEST(DlcCliTest, WatchTakesItsOptionsLikeEveryProgram) {
+  const FreshDir dir("watch_options");
+  const Outcome bogus = RunDlc({"watch", "--bogus"}, dir);
+  EXPECT_EQ(bogus.exit_code, 2);
+  ASSERT_EQ(bogus.err.size(), 1u);
+  EXPECT_EQ(bogus.err.front(),
+            "dlc watch: error: unknown option '--bogus' (see dlc watch --help)");
+  const Outcome negative = RunDlc({"watch", "--repetitions", "-1"}, dir);
+  EXPECT_EQ(negative.exit_code, 2);
+  ASSERT_EQ(negative.err.size(), 1u);
+  EXPECT_EQ(negative.err.front(),
+            "dlc watch: error: --repetitions: must be >= 0 (got -1) (see dlc watch --help)");
+  const Outcome version = RunDlc({"watch", "--version"}, dir);
+  EXPECT_EQ(version.exit_code, 0);
+  ASSERT_EQ(version.out.size(), 1u);
+  EXPECT_EQ(version.out.front(), std::string("dlc watch ") + DLC_PROJECT_VERSION);
+  const Outcome help = RunDlc({"watch", "--help"}, dir);
+  EXPECT_EQ(help.exit_code, 0);
+  ASSERT_FALSE(help.out.empty());
+  EXPECT_NE(help.out.front().find("it never publishes"), std::string::npos) << help.out.front();
+  const Outcome missing_keys = RunDlc({"watch", "--keys", (dir.path() / "none.key").string()}, dir);
+  EXPECT_EQ(missing_keys.exit_code, 1);
+  ASSERT_EQ(missing_keys.err.size(), 1u);
+  EXPECT_EQ(missing_keys.err.front().rfind("dlc watch: error: ", 0), 0u) << missing_keys.err.front();
+  EXPECT_NE(missing_keys.err.front().find("none.key"), std::string::npos) << missing_keys.err.front();
 }
 
 // Reads errors.csv's max_abs_error of `rep` per axis.

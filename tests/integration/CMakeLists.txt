@@ -218,3 +218,8 @@ dlc_add_integration_test(NAME many_axes_lockstep_matches_simulate
 dlc_add_integration_test(NAME tcpq_lockstep_matches_simulate
                          COMMAND tcpq_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# dlc watch on real keyed runs: its lines equal errors.csv, it sends nothing but LCM's self
+# test (strace), and under tmux its screen shows both axes and what its key file cannot check.
+dlc_add_integration_test(NAME watch_shows_a_running_session
+                         COMMAND watch_shows_a_running_session.sh
+                         TIMEOUT 120 DEPENDS dlc dlc_watch plant_server axis_agent coordinator)

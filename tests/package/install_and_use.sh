@@ -100,6 +100,11 @@ for program in dlc plant_server axis_agent coordinator; do
   [ "$out" = "$program $version" ] || fail "$program --version says '$out', not '$program $version'"
 done
 echo "--version: $version for every installed program"
+[ -x "$prefix/libexec/dlc/dlc_watch" ] || fail "libexec/dlc/dlc_watch not installed"
+[ ! -e "$prefix/bin/dlc_watch" ] || fail "bin/dlc_watch installed: dlc watch runs it, users do not"
+out=$("$prefix/bin/dlc" watch --version 2>&1) || fail "installed dlc watch --version failed: $out"
+[ "$out" = "dlc watch $version" ] || fail "dlc watch --version says '$out', not 'dlc watch $version'"
+echo "dlc watch runs the installed libexec/dlc/dlc_watch"
 "$prefix/bin/dlc" --help > "$work/dlc_help.txt" 2>&1 || fail "installed dlc --help failed"
 grep -q simulate "$work/dlc_help.txt" || fail "installed dlc --help does not list simulate"
 for program in plant_server axis_agent coordinator; do
