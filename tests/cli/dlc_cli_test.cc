@@ -731,8 +731,8 @@ TEST(DlcCliTest, UnknownSubcommandListsTheSubcommands) {
   EXPECT_EQ(run.exit_code, 2);
   ASSERT_EQ(run.err.size(), 1u);
   EXPECT_EQ(run.err.front(),
-            "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, plot, "
-            "keys, watch or scenario (see dlc --help)");
+            "dlc: error: unknown subcommand 'frob'; use simulate, analyze, split, launch, replay, "
+            "spy, plot, keys, watch or scenario (see dlc --help)");
 }
 
 // dlc watch runs dlc_watch with its arguments, which answers as every program does, in the
