@@ -127,11 +127,7 @@ int Main(int argc, char** argv) {
     if (endpoint.failure().empty() && !endpoint.diverged().empty()) {
       std::cerr << who << ": stopped at " << endpoint.diverged() << '\n';
     }
-    // Its failures in every program's error form; the plant's and the coordinator's lines stay
-    // as the tests and the documents quote them (docs/protocol.md, "Exit codes and error lines").
-    const std::string failure =
-        endpoint.failure().empty() ? std::string() : ErrorLine(who, endpoint.failure());
-    return ReportEndOfRun(who, bus, endpoint.Summary(), interrupted, failure);
+    return ReportEndOfRun(who, bus, endpoint.Summary(), interrupted, endpoint.failure());
   });
 }
 

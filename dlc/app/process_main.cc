@@ -98,7 +98,7 @@ int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& su
     return kExitInterrupted;
   }
   if (!failure.empty()) {
-    std::cerr << failure << '\n';
+    std::cerr << ErrorLine(who, failure) << '\n';
     // A peer given another key set (or none) looks dead from here: say what was refused.
     const AuthRejections* rejected = bus.auth_rejections();
     if (rejected != nullptr && rejected->total() > 0) {

@@ -68,7 +68,7 @@ std::string ErrorLine(const std::string& who, const std::string& failure);
 /// Reports on stderr how an endpoint's run ended: one line with `summary`, the bus's count of
 /// undecodable messages, the messages its keys refused (by reason) and any receive faults
 /// injected by $DLC_LCM_FAULTS; then
-/// "<who>: interrupted" or `failure`, if either. Returns kExitInterrupted, kExitFailed, or 0
+/// "<who>: interrupted" or `failure` as ErrorLine(who, failure), if either. Returns kExitInterrupted, kExitFailed, or 0
 /// when the endpoint finished without failure.
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure);

@@ -21,7 +21,7 @@ show() { cat "$out/launch.log" "$out"/launch/logs/*.log >&2; }
 launch_that_fails "$scenario" "$@"
 grep -q "^dlc launch: warning: learning will diverge: spectral radius [0-9.e+]* >= 1 because of axes.0.gain (axis 0's own loop" \
   "$out/launch.log" || { echo "no warning naming axes.0.gain" >&2; show; exit 1; }
-line=$(grep "^coordinator: stopped at repetition [0-9]*, axis 0: rms(e) inf is not finite: learning runs away" \
+line=$(grep "^coordinator: error: stopped at repetition [0-9]*, axis 0: rms(e) inf is not finite: learning runs away" \
   "$out/launch/logs/coordinator.log") || { echo "the coordinator does not say why" >&2; show; exit 1; }
 case $line in
   *"(the report of axis_agent 0 on AXIS0_REPORT carries it)") ;;
@@ -30,7 +30,7 @@ esac
 # Stopped on the report itself: not after the peer timeout, blaming a running agent.
 ! grep -q "no report on AXIS0_REPORT" "$out/launch/logs/coordinator.log" ||
   { echo "blamed a running agent" >&2; show; exit 1; }
-rep=$(echo "$line" | sed 's/^coordinator: stopped at repetition \([0-9]*\),.*/\1/')
+rep=$(echo "$line" | sed 's/^coordinator: error: stopped at repetition \([0-9]*\),.*/\1/')
 grep -q "^axis_agent 0: stopped at repetition $rep, axis 0: rms(e) inf is not finite" \
   "$out/launch/logs/axis_agent0.log" || { echo "the agent does not say why it stopped" >&2; show; exit 1; }
 
@@ -53,9 +53,9 @@ status=0
 timeout 60 "$DLC_BIN/dlc" launch "$scenario" --set axes.0.gain=20 --no-plots --out "$out/limit" \
   > "$out/limit.log" 2>&1 || status=$?
 [ $status -eq 1 ] || { echo "gain 20: dlc launch exit $status, expected 1" >&2; cat "$out/limit.log" >&2; exit 1; }
-grep -q "^coordinator: stopped at repetition [0-9]*, axis 0: max|e| [0-9.e+]* is beyond limits.max_error 1000" \
+grep -q "^coordinator: error: stopped at repetition [0-9]*, axis 0: max|e| [0-9.e+]* is beyond limits.max_error 1000" \
   "$out/limit/logs/coordinator.log" || { cat "$out/limit.log" "$out/limit/logs/coordinator.log" >&2; exit 1; }
-echo "gain 20: $(grep '^coordinator: stopped at' "$out/limit/logs/coordinator.log" | cut -c1-80)"
+echo "gain 20: $(grep '^coordinator: error: stopped at' "$out/limit/logs/coordinator.log" | cut -c1-80)"
 
 # An early stop at the tolerance (Example 1, rep 28 of 51) says so, and its plots draw rep 28.
 run_logged "$out/tolerance.log" "$DLC_BIN/dlc" launch "$DLC_SOURCE_DIR/scenarios/example1.yaml" \

@@ -45,7 +45,7 @@ expect_exit agent_of_another_t 1 "T = 0.02 s in lockstep mode, this agent's conf
   "$DLC_BIN/axis_agent" --config "$out/b/axis0.yaml" --session $session --peer-timeout 4
 status=0
 wait "$coordinator" || status=$?
-[ "$status" -eq 1 ] && grep -qF "coordinator: axis_agent 0 refused the run at repetition 1 and quit: its file is of another split" "$out/coordinator.log" ||
+[ "$status" -eq 1 ] && grep -qF "coordinator: error: axis_agent 0 refused the run at repetition 1 and quit: its file is of another split" "$out/coordinator.log" ||
   { echo "the coordinator should end at once naming the agent's refusal" >&2; cat "$out/coordinator.log" >&2; exit 1; }
 echo "coordinator after the agent's refusal: exit $status, $(tail -n 1 "$out/coordinator.log")"
 
@@ -57,7 +57,7 @@ expect_exit plant_of_another_t 1 "the coordinator runs p = 50 samples of T = 0.0
   "$DLC_BIN/plant_server" --config "$out/b/plant.yaml" --session $session --peer-timeout 4
 status=0
 wait "$coordinator" || status=$?
-[ "$status" -eq 1 ] && grep -qF "coordinator: plant_server refused the run at repetition 1 and quit: its file is of another split" "$out/coordinator2.log" ||
+[ "$status" -eq 1 ] && grep -qF "coordinator: error: plant_server refused the run at repetition 1 and quit: its file is of another split" "$out/coordinator2.log" ||
   { echo "the coordinator should end at once naming the plant's refusal" >&2; cat "$out/coordinator2.log" >&2; exit 1; }
 echo "coordinator after the plant's refusal: exit $status, $(tail -n 1 "$out/coordinator2.log")"
 echo "split files: every program refuses another's file; plant and agent refuse another T, and the coordinator names them"

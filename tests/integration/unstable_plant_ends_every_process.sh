@@ -24,9 +24,9 @@ where=$(sed -n 's/^dlc: error: stopped at \(repetition [0-9]*, sample [0-9]*\): 
 rep=$(echo "$where" | sed 's/^repetition \([0-9]*\),.*/\1/')
 
 launch_that_fails "$scenario" "$@"
-grep -q "^plant_server: $where: the MuJoCo simulation went unstable at t = [0-9.e-]* s, joint 'r': MuJoCo warning: " \
+grep -q "^plant_server: error: $where: the MuJoCo simulation went unstable at t = [0-9.e-]* s, joint 'r': MuJoCo warning: " \
   "$out/launch/logs/plant_server.log" || { echo "the plant does not name where and the joint" >&2; show; exit 1; }
-grep -q "^coordinator: plant_server stopped the run at $where: its plant cannot go on" \
+grep -q "^coordinator: error: plant_server stopped the run at $where: its plant cannot go on" \
   "$out/launch/logs/coordinator.log" || { echo "the coordinator does not name the plant's failure" >&2; show; exit 1; }
 ! grep -q "no reply on PLANT_STATUS\|no PLANT_STATUS" "$out/launch/logs/coordinator.log" ||
   { echo "the coordinator blamed a silent plant" >&2; show; exit 1; }
