@@ -215,7 +215,7 @@ foreach(conformance_role plant agent coordinator)
     COMMAND ${CMAKE_SOURCE_DIR}/scripts/conformance --bin ${CMAKE_BINARY_DIR}/bin
             --out ${CMAKE_BINARY_DIR}/integration/conformance_${conformance_role}
             ${conformance_role} ${CMAKE_BINARY_DIR}/bin/${conformance_program}
-    TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+    TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator rogue_publisher)
 endforeach()
 
 # A process that refuses the run (another run's --memory, another split) ends every other one
