@@ -40,6 +40,7 @@ dlc_add_test(analysis/eigenvalue_tracks_test DEPS dlc_analysis)
 dlc_add_test(analysis/learning_forecast_test DEPS dlc_analysis dlc_learning dlc_study dlc_scenario)
 dlc_add_test(analysis/lifted_analysis_test DEPS dlc_analysis)
 dlc_add_test(analysis/matrix_free_lifted_test DEPS dlc_analysis dlc_learning dlc_study)
+dlc_add_test(analysis/zero_phase_filter_test DEPS dlc_analysis)
 dlc_add_test(axis_agent/agent_endpoint_modes_test DEPS dlc_agent_endpoint dlc_learning dlc_study
   dlc_protocol dlc_lcmtypes)
 dlc_add_test(axis_agent/agent_endpoint_test DEPS dlc_agent_endpoint dlc_learning dlc_scenario
