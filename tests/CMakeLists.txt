@@ -63,6 +63,7 @@ dlc_add_test(coordinator/repetition_coordinator_test DEPS dlc_coordinator dlc_ag
 dlc_add_test(learning/axis_learner_test DEPS dlc_learning)
 dlc_add_test(learning/axis_memory_test DEPS dlc_learning)
 dlc_add_test(learning/learning_law_test DEPS dlc_learning)
+dlc_add_test(learning/q_filtered_learner_test DEPS dlc_learning)
 dlc_add_test(plant_server/plant_endpoint_modes_test DEPS dlc_plant_endpoint dlc_plants dlc_protocol
   dlc_lcmtypes)
 dlc_add_test(plant_server/plant_endpoint_test DEPS dlc_plant_endpoint dlc_scenario dlc_plants
@@ -84,6 +85,7 @@ dlc_add_test(scenario/learning_rules_test DEPS dlc_scenario dlc_learning)
 dlc_add_test(scenario/mujoco_type_test DEPS dlc_scenario)
 dlc_add_test(scenario/plant_types_test DEPS dlc_scenario)
 dlc_add_test(scenario/process_config_test DEPS dlc_scenario dlc_learning dlc_study)
+dlc_add_test(scenario/q_filter_spec_test DEPS dlc_scenario)
 dlc_add_test(scenario/scenario_test DEPS dlc_scenario)
 dlc_add_test(scenario/trajectory_test DEPS dlc_scenario)
 dlc_add_test(storage/durable_file_test DEPS dlc_storage dlc_learning)

@@ -14,8 +14,8 @@ std::string Count(Eigen::Index n) { return std::to_string(n); }
 }  // namespace
 
 AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law,
-                         Eigen::VectorXd initial_input)
-    : desired_(std::move(desired)), law_(std::move(law)) {
+                         Eigen::VectorXd initial_input, std::optional<ZeroPhaseFilter> q_filter)
+    : desired_(std::move(desired)), law_(std::move(law)), q_filter_(std::move(q_filter)) {
   const int p = law_.steps();
   if (axis < 0) throw std::invalid_argument("axis learner: axis must be >= 0");
   if (desired_.size() != p + 1) {
@@ -27,6 +27,12 @@ AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law,
     throw std::invalid_argument("axis learner " + std::to_string(axis) + ": initial input has " +
                                 Count(initial_input.size()) + " samples, expected p = " +
                                 Count(p) + " (u(k), k = 0..p-1)");
+  }
+  if (q_filter_ && p < q_filter_->min_length()) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis) +
+                                ": the Q-filter needs p >= " +
+                                std::to_string(q_filter_->min_length()) +
+                                " (longer than its padlen), p = " + Count(p));
   }
   memory_.axis = axis;
   memory_.completed_repetitions = 0;
@@ -80,6 +86,8 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
   report.input = memory_.input;
 
   memory_.input += law_.Correction(error);
+  // Without a filter the update stays the bare sum above, bit for bit.
+  if (q_filter_) memory_.input = q_filter_->Apply(memory_.input);
   memory_.last_error = error;
   ++memory_.completed_repetitions;
   recorded_.setConstant(false);
@@ -133,7 +141,10 @@ AxisLearner MakeAxisLearner(const AxisConfig& config) {
   Eigen::VectorXd initial = config.learning.initial_input == InitialInput::kDesired
                                 ? Eigen::VectorXd(desired.tail(p))
                                 : Eigen::VectorXd::Zero(p);
-  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial));
+  std::optional<ZeroPhaseFilter> q_filter;
+  if (config.spec.q_filter) q_filter.emplace(config.spec.q_filter->Filter());
+  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial),
+                     std::move(q_filter));
 }
 
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis) {

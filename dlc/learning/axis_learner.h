@@ -6,6 +6,7 @@
 
 #include "dlc/learning/axis_memory.h"
 #include "dlc/learning/learning_law.h"
+#include "dlc/analysis/zero_phase_filter.h"
 #include "dlc/common/axis_report.h"
 #include "dlc/scenario/scenario.h"
 
@@ -15,8 +16,11 @@ namespace dlc {
 /// and learning law, nothing of the plant or of other axes. Invariant: input().size() == p.
 class AxisLearner {
  public:
-  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1.
-  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input);
+  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1. With `q_filter`, each
+  /// update is u ← Q(u + L e), Q the filter applied zero-phase over the p inputs; throws
+  /// std::invalid_argument when p is not longer than its padlen (ZeroPhaseFilter::min_length).
+  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input,
+              std::optional<ZeroPhaseFilter> q_filter = std::nullopt);
 
   /// Which axis it learns, 0-based.
   int axis() const { return memory_.axis; }
@@ -39,7 +43,8 @@ class AxisLearner {
   /// std::invalid_argument unless it has p samples.
   void RecordAppliedInput(const Eigen::VectorXd& applied);
   /// Learns from the running repetition: reports its errors, sets u ← u + L e (u the applied
-  /// input) and clears the recorded outputs. Precondition: has_all_outputs().
+  /// input), or u ← Q(u + L e) with a Q-filter, and clears the recorded outputs.
+  /// Precondition: has_all_outputs().
   AxisRepetitionReport FinishRepetition();
 
   /// What it has learned so far: what Restore() takes back after a restart.
@@ -52,6 +57,7 @@ class AxisLearner {
  private:
   Eigen::VectorXd desired_;
   LearningLaw law_;
+  std::optional<ZeroPhaseFilter> q_filter_;
   AxisMemory memory_;
   Eigen::VectorXd outputs_;                 // y(k) of the running repetition
   Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
@@ -59,7 +65,8 @@ class AxisLearner {
 };
 
 /// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity
-/// per learning.output), its law, and u^1 per learning.initial_input (zero or y*(k+1)).
+/// per learning.output), its law, its Q-filter (axes.N.q_filter) and u^1 per
+/// learning.initial_input (zero or y*(k+1)).
 /// Precondition: the axis's gain or input_influence is resolved. Throws ScenarioError.
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis);
 

@@ -212,6 +212,9 @@ AxisConfig LoadAxisConfig(const std::string& path) {
       MapView(top.Require("axis_spec", "axis_spec: {trajectory: s1, input_influence: 0.1}"),
               "axis_spec", reporter),
       path, GenericAxisLabel(config.axis));
+  if (config.spec.q_filter) {
+    RequireQFilterFits(*config.spec.q_filter, config.steps(), reporter, "axis_spec.q_filter");
+  }
   return config;
 }
 

@@ -86,6 +86,11 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
                                          "learning.output=position");
   }
   if (const auto check = LearningRuleOf(scenario.learning.rule).check) check(scenario, reporter);
+  for (int i = 0; i < scenario.num_axes(); ++i) {
+    if (const std::optional<QFilterSpec>& q = scenario.axes[i].q_filter) {
+      RequireQFilterFits(*q, scenario.steps(), reporter, "axes." + std::to_string(i) + ".q_filter");
+    }
+  }
 
   scenario.plot_repetitions = ReadPlots(top, scenario.repetitions);
   scenario.plot_format = ReadPlotFormat(top);

@@ -13,6 +13,7 @@
 #include "dlc/common/protocol_mode.h"
 #include "dlc/common/run_limits.h"
 #include "dlc/common/scenario_error.h"
+#include "dlc/scenario/q_filter_spec.h"
 #include "dlc/scenario/trajectory.h"
 
 namespace dlc {
@@ -115,6 +116,9 @@ struct AxisSpec {
   /// for a Toeplitz L_i. Exactly one is set for that rule.
   std::optional<Eigen::MatrixXd> learning_matrix;
   std::optional<Eigen::VectorXd> learning_column;  ///< p values: L_i's first column (Toeplitz)
+  /// `axes.N.q_filter`: u^{j+1} = Q(u^j + L e^j) with Q this filter applied zero-phase; none:
+  /// u^{j+1} = u^j + L e^j.
+  std::optional<QFilterSpec> q_filter;
 };
 
 /// What every axis learns by (learning.*).

@@ -82,6 +82,9 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path,
   if (std::optional<YAML::Node> node = axis.Get("learning_column")) {
     spec.learning_column = axis.Vector(*node, axis.key("learning_column"));
   }
+  if (std::optional<YAML::Node> node = axis.Get("q_filter")) {
+    spec.q_filter = ReadQFilter(MapView(*node, axis.key("q_filter"), reporter));
+  }
   return spec;
 }
 

@@ -5,6 +5,7 @@
 
 #include "dlc/scenario/learning_rules.h"
 #include "dlc/scenario/plant_types.h"
+#include "dlc/scenario/q_filter_spec.h"
 #include "dlc/scenario/yaml_view.h"
 
 namespace dlc {
@@ -26,7 +27,7 @@ const std::vector<std::string> kTopKeys = {"name",     "repetitions", "sample_ti
 // An axis's trajectory keys, then the keys its learning law may read, which the rules own.
 const std::vector<std::string> kAxisKeys = [] {
   std::vector<std::string> keys = {"trajectory", "offset", "scale", "trajectory_csv", "name",
-                                   "unit"};
+                                   "unit", "q_filter"};
   for (const LearningRuleDescriptor& rule : LearningRules()) keys = Union(keys, rule.axis_keys);
   return keys;
 }();
@@ -45,6 +46,7 @@ const std::vector<std::string>* MapKeys(const std::string& pattern,
     std::map<std::string, std::vector<std::string>> maps = {
         {"", kTopKeys},
         {"axes.#", kAxisKeys},
+        {"axes.#.q_filter", kQFilterKeys},
         {"learning", kLearningKeys},
         {"plots", kPlotsKeys},
         {kProtocolKey, kProtocolKeys},
