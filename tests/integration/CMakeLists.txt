@@ -66,6 +66,8 @@ add_custom_target(dlc_integration)
 dlc_add_integration_program(NAME lcm_probe SOURCES lcm_probe.cc)
 dlc_add_integration_test(NAME lcm_spy_decodes_every_channel COMMAND lcm_spy_test.sh
                          TIMEOUT 180 DEPENDS lcm_probe)
+dlc_add_integration_test(NAME dlc_spy_decodes_every_channel COMMAND lcm_spy_test.sh dlc
+                         TIMEOUT 180 DEPENDS lcm_probe dlc)
 if(TARGET dlc_lcmtypes_jar)
   add_dependencies(dlc_integration dlc_lcmtypes_jar)
 endif()
@@ -182,9 +184,42 @@ dlc_add_integration_program(NAME lcm_log_reader SOURCES lcm_log_reader.cc)
 dlc_add_integration_test(NAME lcm_log_records_the_run COMMAND lcm_log_records_the_run.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator lcm_log_reader)
 
+# dlc replay: the run's folder rebuilt from its LCM log, byte for byte, in every protocol mode;
+# what the key set refuses in an edited log named and counted, a cut log partial, two sessions.
+foreach(mode lockstep realtime batch)
+  dlc_add_integration_test(NAME replay_rebuilds_the_${mode}_run
+                           COMMAND replay_rebuilds_the_run.sh ${mode}
+                           TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+endforeach()
+dlc_add_integration_test(NAME replay_names_what_it_refuses COMMAND replay_names_what_it_refuses.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+
 # dlc split: each process's own file, and a run of another T refused by plant and agent.
 dlc_add_integration_test(NAME split_files_are_enforced COMMAND split_files_are_enforced.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+
+# A stranger's run (another T, its own session) heard first never stops an agent without
+# --session, and a lonely agent fails in the one-line error form (docs/protocol.md §4.2, §10).
+dlc_add_integration_test(NAME strangers_run_never_stops_an_agent
+                         COMMAND strangers_run_never_stops_an_agent.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+
+# The conformance suite of docs/protocol.md §14, for the project's own three programs: each run
+# as the process under test against the project's others.
+foreach(conformance_role plant agent coordinator)
+  if(conformance_role STREQUAL plant)
+    set(conformance_program plant_server)
+  elseif(conformance_role STREQUAL agent)
+    set(conformance_program axis_agent)
+  else()
+    set(conformance_program coordinator)
+  endif()
+  dlc_add_integration_test(NAME conformance_${conformance_role}
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/conformance --bin ${CMAKE_BINARY_DIR}/bin
+            --out ${CMAKE_BINARY_DIR}/integration/conformance_${conformance_role}
+            ${conformance_role} ${CMAKE_BINARY_DIR}/bin/${conformance_program}
+    TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+endforeach()
 
 # A process that refuses the run (another run's --memory, another split) ends every other one
 # at once, each naming the one that refused, not after its peer timeout.
