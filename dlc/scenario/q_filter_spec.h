@@ -11,9 +11,9 @@
 namespace dlc {
 
 /// `axes.<i>.q_filter`: the axis's Q-filter, u^{j+1} = Q(u^j + L e^j) with Q applied zero-phase
-/// (ZeroPhaseFilter: scipy.signal.filtfilt). Either a Butterworth low-pass, `{order: N, cutoff:
-/// Wn}` (scipy.signal.butter(N, Wn), Wn a fraction of the Nyquist frequency), or FIR taps,
-/// `{taps: [b0, b1, ...]}`.
+/// (ZeroPhaseFilter: scipy.signal.filtfilt). Either a Butterworth low-pass,
+/// `{order: N, cutoff: Wn}` (scipy.signal.butter(N, Wn), Wn a fraction of the Nyquist
+/// frequency), or FIR taps, `{taps: [b0, b1, ...]}`.
 struct QFilterSpec {
   int order = 0;        ///< Butterworth order, 1..kMaxButterworthOrder; 0 for taps
   double cutoff = 0.0;  ///< Butterworth cutoff, 0 < cutoff < 1 (of Nyquist)
