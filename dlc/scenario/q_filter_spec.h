@@ -10,7 +10,7 @@
 
 namespace dlc {
 
-/// `axes.<i>.q_filter`: the axis's Q-filter, u^{j+1} = Q(u^j + L e^j) with Q applied zero-phase
+/// `axes.N.q_filter`: the axis's Q-filter, u^{j+1} = Q(u^j + L e^j) with Q applied zero-phase
 /// (ZeroPhaseFilter: scipy.signal.filtfilt). Either a Butterworth low-pass,
 /// `{order: N, cutoff: Wn}` (scipy.signal.butter(N, Wn), Wn a fraction of the Nyquist
 /// frequency), or FIR taps, `{taps: [b0, b1, ...]}`.
