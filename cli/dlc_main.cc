@@ -127,8 +127,9 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   replay->add_option("--keys", replay_options.keys_dir,
-                     "the run's key set folder (dlc keys): every record's tag is checked, and "
-                     "what fails is named with its place in the log and left out");
+                     "the run's key set folder (dlc keys), or its coordinator.key: every "
+                     "record's tag is checked, and what fails is named with its place in the log "
+                     "and left out");
   replay->add_option("--session", replay_options.session,
                      "the session to rebuild, for a log of several (without it such a log's "
                      "sessions are named)");

@@ -33,8 +33,11 @@ std::vector<std::string> ReplayCommand(const ReplayOptions& options,
   }
   // The coordinator's key checks everything a run folder is made of: the reports and the
   // plant's status (its link keys) and DLC_REPETITION (its own signature).
+  // A key set's folder (as dlc launch --keys takes it), or the coordinator's file itself.
   if (!options.keys_dir.empty()) {
-    argv.insert(argv.end(), {"--keys", KeyPath(options.keys_dir, Role::Coordinator())});
+    argv.insert(argv.end(), {"--keys", fs::is_directory(options.keys_dir)
+                                           ? KeyPath(options.keys_dir, Role::Coordinator())
+                                           : options.keys_dir});
   }
   if (!options.session.empty()) argv.insert(argv.end(), {"--session", options.session});
   if (!options.plots) argv.push_back("--no-plots");

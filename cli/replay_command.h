@@ -12,7 +12,9 @@ struct ReplayOptions {
   std::string config_path;             ///< the run's coordinator.yaml (dlc split, dlc launch)
   std::string scenario_path;           ///< or its scenario
   std::vector<std::string> overrides;  ///< `--set key=value` with the scenario, in order
-  std::string keys_dir;                ///< a key set's folder: every record's tag is checked
+  /// A key set's folder (its coordinator.key is used) or the coordinator's key file: every
+  /// record's tag is checked.
+  std::string keys_dir;
   std::string session;                 ///< the session to rebuild; empty: the log's only one
   bool plots = true;                   ///< false (--no-plots): only the CSVs
   bool force = false;                  ///< clear an earlier run's results in out_dir first

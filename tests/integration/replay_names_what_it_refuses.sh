@@ -29,12 +29,13 @@ run_logged "$out/keys.log" "$DLC_BIN/dlc" keys --out "$out/keys" --axes 2
 launch "$out" "$DLC_BIN/dlc" launch "$scenario" "$@" --keys "$out/keys" --lcm-log "$out/run.lcm"
 config=$out/launch/config/coordinator.yaml
 
-# replay NAME LOG STATUS [ARGS...]: dlc replay LOG --keys into $out/NAME, which must exit STATUS.
+# replay NAME LOG STATUS [ARGS...]: dlc replay LOG --keys into $out/NAME, which must exit STATUS;
+# --keys is the key set's folder, or $keys.
 replay() {
   name=$1 log=$2 want=$3
   shift 3
   status=0
-  timeout 60 "$DLC_BIN/dlc" replay "$log" --config "$config" --keys "$out/keys" \
+  timeout 60 "$DLC_BIN/dlc" replay "$log" --config "$config" --keys "${keys:-$out/keys}" \
     --out "$out/$name" "$@" > "$out/$name.log" 2>&1 || status=$?
   [ "$status" -eq "$want" ] ||
     { cat "$out/$name.log"; echo "$name: dlc replay exited $status, not $want" >&2; exit 1; }
@@ -83,7 +84,7 @@ names forged "unsigned" "$edits"
 same_folder forged
 
 edits=$(python3 "$edit" duplicate "$out/run.lcm" "$out/replayed.lcm" PLANT_STATUS 3)
-replay replayed "$out/replayed.lcm" 0
+keys=$out/keys/coordinator.key replay replayed "$out/replayed.lcm" 0  # the file, not the folder
 names replayed "replayed" "$edits"
 same_folder replayed
 
