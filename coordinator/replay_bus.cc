@@ -44,6 +44,9 @@ ReplayBus::ReplayBus(const std::string& log_path, std::optional<AuthPolicy> poli
                                                 [this] { return log_.WallClockNanos(); });
     outer_ = auth_.get();
   }
+  // The coordinator reads no DLC_REPETITION, but the log's are the recorded coordinator's, and
+  // what the sessions are named by (SessionsInLog): checked, and named when refused, as well.
+  outer_->SubscribeRaw(RepetitionChannel(), [](const std::uint8_t*, std::size_t) {});
   log_.SetAfterEachEvent([this](const LogEventPlace& place) { NameRefusal(place); });
 }
 

@@ -7,7 +7,8 @@
 #             so the replay is partial (exit 3) and holds rep 1 exactly as the run's first rows;
 #   forged    an unsigned AXIS1_REPORT of rep 2 (max|e| 0) inserted before the real one: named
 #             "unsigned"; the folder is the run's, byte for byte;
-#   replayed  a PLANT_STATUS recorded twice: the copy named "replayed"; the folder is the run's;
+#   replayed  a PLANT_STATUS recorded twice, and in another log a DLC_REPETITION: the copy named
+#             "replayed"; the folder is the run's;
 #   cut       the log cut inside rep 3's first AXIS0_REPORT: exit 3, said to be cut short at
 #             that event's byte, with reps 1 and 2 exactly as the run's first rows.
 # And a log of two sessions (lcm-logger recording two launches): without --session the replay
@@ -87,6 +88,11 @@ edits=$(python3 "$edit" duplicate "$out/run.lcm" "$out/replayed.lcm" PLANT_STATU
 keys=$out/keys/coordinator.key replay replayed "$out/replayed.lcm" 0  # the file, not the folder
 names replayed "replayed" "$edits"
 same_folder replayed
+
+edits=$(python3 "$edit" duplicate "$out/run.lcm" "$out/repeated.lcm" DLC_REPETITION 2)
+replay repeated "$out/repeated.lcm" 0
+names repeated "replayed" "$edits"
+same_folder repeated
 
 edits=$(python3 "$edit" cut "$out/run.lcm" "$out/cut.lcm" AXIS0_REPORT 3)
 replay cut "$out/cut.lcm" 3
