@@ -132,7 +132,7 @@ int64_t ReplayedSession(const std::string& log, const std::optional<AuthPolicy>&
 // the run did gives partial results (kExitPartial).
 int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, const RunSpec& asked,
                const RepetitionCoordinator::Options& options, bool force, bool no_plots,
-               const ReplayBus* replay) {
+               ReplayBus* replay) {
   const std::string who = replay != nullptr ? "dlc replay" : "coordinator";
   const std::string& out_dir = folder.dir();
   const std::string errors_csv = folder.errors_csv();
@@ -181,6 +181,15 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
       },
       bus.Now(), std::move(record.repetitions));
   driver.Attach(&coordinator);
+  if (replay != nullptr) {
+    // A report the coordinator refuses for what it says is named like one the keys refuse.
+    replay->AlsoNameRefusalsOf([&coordinator, rejected = int64_t{0}]() mutable -> std::string {
+      if (coordinator.ignored().rejected == rejected) return "";
+      rejected = coordinator.ignored().rejected;
+      return "its figures are not those of its own samples or its inputs not those the plant "
+             "applied";
+    });
+  }
   bool interrupted = false;
   try {
     interrupted = driver.Run();

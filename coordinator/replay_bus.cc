@@ -61,6 +61,7 @@ void ReplayBus::NameRefusal(const LogEventPlace& place) {
     why = "does not decode as its channel's type";
     undecodable_ = outer_->decode_failures();
   }
+  if (why.empty() && endpoint_refusal_) why = endpoint_refusal_();
   if (why.empty()) return;
   ++refused_;
   say_ << log_.path() << ": " << place.ToString() << " on " << place.channel << ": refused ("

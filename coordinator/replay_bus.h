@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -36,6 +37,12 @@ class ReplayBus {
   /// Messages refused so far, every reason.
   long refused() const { return refused_; }
 
+  /// Asked after each event, once the bus's own checks passed it: why the endpoint refused the
+  /// event's message ("" when it did not), so that it is named and counted like the others.
+  /// E.g. the coordinator's check that a report's figures are those of its samples, which is
+  /// all that stands between a log without keys and a tampered report.
+  void AlsoNameRefusalsOf(std::function<std::string()> refusal) { endpoint_refusal_ = std::move(refusal); }
+
  private:
   // After each event: names it when the checks above refused it.
   void NameRefusal(const LogEventPlace& place);
@@ -47,6 +54,7 @@ class ReplayBus {
   AuthRejections seen_;  // the rejections counted up to the last event
   long undecodable_ = 0;
   long refused_ = 0;
+  std::function<std::string()> endpoint_refusal_;
 };
 
 /// One session found in a log: its repetitions and what its coordinator announced.

@@ -3,7 +3,9 @@
 dlc replay tests, and says where each edited event sits in the new log, independently of dlc.
 
     lcm_log_edit.py list LOG
-    lcm_log_edit.py flip LOG OUT CHANNEL REP      flip a byte of max|e| in every report of REP
+    lcm_log_edit.py flip LOG OUT CHANNEL REP [B]  flip a bit of max|e|'s byte B (0 the first of
+                                                  its 8, big-endian; default 7, the last) in
+                                                  every report of REP
     lcm_log_edit.py forge LOG OUT CHANNEL REP     insert, before the first report of REP, an
                                                   unsigned copy with max|e| 0
     lcm_log_edit.py duplicate LOG OUT CHANNEL N   insert an exact copy after the Nth event of
@@ -81,7 +83,7 @@ def main():
     if command == "flip":
         edited = [i for i in mine if rep_of(events[i]) == target]
         for i in edited:
-            events[i][2][MAX_ABS_ERROR_AT + 7] ^= 0x01
+            events[i][2][MAX_ABS_ERROR_AT + (int(sys.argv[6]) if len(sys.argv) > 6 else 7)] ^= 0x01
     elif command == "forge":
         first = next(i for i in mine if rep_of(events[i]) == target)
         forged = [channel, events[first][1], bytearray(events[first][2])]

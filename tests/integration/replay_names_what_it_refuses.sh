@@ -5,6 +5,7 @@
 #   flipped   a byte of max|e| flipped in every AXIS0_REPORT of rep 2: each named "bad tag"
 #             with its event number and byte offset, and counted; rep 2 can then not be rebuilt,
 #             so the replay is partial (exit 3) and holds rep 1 exactly as the run's first rows;
+#             without keys the coordinator's own check refuses it, named and counted alike;
 #   forged    an unsigned AXIS1_REPORT of rep 2 (max|e| 0) inserted before the real one: named
 #             "unsigned"; the folder is the run's, byte for byte;
 #   replayed  a PLANT_STATUS recorded twice, and in another log a DLC_REPETITION: the copy named
@@ -78,6 +79,17 @@ names flipped "bad tag" "$edits"
 first_rows flipped 1
 grep -q "partial results: .* ends in repetition 2" "$out/flipped.log" ||
   { cat "$out/flipped.log"; echo "flipped: not said to be partial" >&2; exit 1; }
+
+# Without keys the coordinator's own check (a report's max|e| must be its samples') refuses it
+# when the flip changes max|e| by more than its margin (1e-10 relative: a bit of its second byte;
+# the last bit is within it, and errors.csv holds the coordinator's own norms anyway).
+edits=$(python3 "$edit" flip "$out/run.lcm" "$out/unkeyed.lcm" AXIS0_REPORT 2 1)
+status=0
+timeout 60 "$DLC_BIN/dlc" replay "$out/unkeyed.lcm" --config "$config" --out "$out/unkeyed" \
+  > "$out/unkeyed.log" 2>&1 || status=$?
+[ "$status" -eq 3 ] || { cat "$out/unkeyed.log"; echo "unkeyed: exit $status, not 3" >&2; exit 1; }
+names unkeyed "its figures are not those of its own samples or its inputs not those the plant applied" "$edits"
+first_rows unkeyed 1
 
 edits=$(python3 "$edit" forge "$out/run.lcm" "$out/forged.lcm" AXIS1_REPORT 2)
 replay forged "$out/forged.lcm" 0
