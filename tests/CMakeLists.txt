@@ -41,6 +41,7 @@ dlc_add_test(analysis/learning_forecast_test DEPS dlc_analysis dlc_learning dlc_
 dlc_add_test(analysis/lifted_analysis_test DEPS dlc_analysis)
 dlc_add_test(analysis/matrix_free_lifted_test DEPS dlc_analysis dlc_learning dlc_study)
 dlc_add_test(analysis/reducible_spectral_radius_test DEPS dlc_analysis)
+dlc_add_test(analysis/zero_phase_filter_test DEPS dlc_analysis)
 dlc_add_test(axis_agent/agent_endpoint_modes_test DEPS dlc_agent_endpoint dlc_learning dlc_study
   dlc_protocol dlc_lcmtypes)
 dlc_add_test(axis_agent/agent_endpoint_test DEPS dlc_agent_endpoint dlc_learning dlc_scenario
@@ -53,6 +54,7 @@ dlc_add_test(cli/dlc_cli_test DEPS dlc_protocol)
 dlc_add_test(cli/lcm_url_test DEPS dlc_launch)
 dlc_add_test(cli/launch_plan_test DEPS dlc_launch dlc_records)
 dlc_add_test(cli/launched_processes_test DEPS dlc_launch dlc_storage)
+dlc_add_test(cli/watch_board_test DEPS dlc_watch_board)
 dlc_add_test(common/axis_label_test DEPS dlc_common dlc_study dlc_records dlc_scenario)
 dlc_add_test(common/lateness_stats_test DEPS dlc_common)
 dlc_add_test(common/run_limits_test DEPS dlc_common dlc_study dlc_scenario)
@@ -64,6 +66,7 @@ dlc_add_test(learning/axis_learner_test DEPS dlc_learning)
 dlc_add_test(learning/axis_memory_test DEPS dlc_learning)
 dlc_add_test(learning/learning_law_test DEPS dlc_learning)
 dlc_add_test(learning/pd_lead_norm_optimal_test DEPS dlc_learning)
+dlc_add_test(learning/q_filtered_learner_test DEPS dlc_learning)
 dlc_add_test(plant_server/plant_endpoint_modes_test DEPS dlc_plant_endpoint dlc_plants dlc_protocol
   dlc_lcmtypes)
 dlc_add_test(plant_server/plant_endpoint_test DEPS dlc_plant_endpoint dlc_scenario dlc_plants
@@ -78,6 +81,7 @@ dlc_add_test(protocol/admission_test DEPS dlc_protocol)
 dlc_add_test(protocol/coordinator_census_test DEPS dlc_protocol)
 dlc_add_test(protocol/coordinator_watch_test DEPS dlc_protocol)
 dlc_add_test(protocol/key_set_test DEPS dlc_protocol)
+dlc_add_test(protocol/protocol_vectors_test DEPS dlc_protocol dlc_auth dlc_lcmtypes)
 dlc_add_test(records/run_folder_test DEPS dlc_records)
 dlc_add_test(records/run_journal_test DEPS dlc_records dlc_coordinator)
 dlc_add_test(records/run_record_test DEPS dlc_records dlc_storage dlc_plot)
@@ -85,6 +89,7 @@ dlc_add_test(scenario/learning_rules_test DEPS dlc_scenario dlc_learning)
 dlc_add_test(scenario/mujoco_type_test DEPS dlc_scenario)
 dlc_add_test(scenario/plant_types_test DEPS dlc_scenario)
 dlc_add_test(scenario/process_config_test DEPS dlc_scenario dlc_learning dlc_study)
+dlc_add_test(scenario/q_filter_spec_test DEPS dlc_scenario)
 dlc_add_test(scenario/scenario_test DEPS dlc_scenario)
 dlc_add_test(scenario/trajectory_test DEPS dlc_scenario)
 dlc_add_test(storage/durable_file_test DEPS dlc_storage dlc_learning)
@@ -96,12 +101,15 @@ dlc_add_test(study/study_test DEPS dlc_study dlc_plants)
 dlc_add_test(study/learning_laws_study_test DEPS dlc_study dlc_plants)
 dlc_add_test(system/crash_windows_test DEPS dlc_agent_endpoint dlc_learning dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)
+dlc_add_test(system/state_tables_test DEPS dlc_agent_endpoint dlc_plant_endpoint dlc_coordinator
+  dlc_learning dlc_plants dlc_protocol dlc_lcmtypes)
 dlc_add_test(system/protocol_modes_test DEPS dlc_learning dlc_common dlc_agent_endpoint dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)
 dlc_add_test(transport/authenticating_bus_test DEPS dlc_auth dlc_lcmtypes dlc_protocol dlc_bus
   dlc_lcm_bus dlc_agent_endpoint dlc_learning dlc_study dlc_coordinator dlc_records dlc_storage
   dlc_plant_endpoint dlc_plants)
 dlc_add_test(transport/in_memory_bus_test DEPS dlc_bus dlc_lcmtypes dlc_lcm_bus)
+dlc_add_test(transport/lcm_log_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_bus)
 dlc_add_test(transport/lcm_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_protocol dlc_bus dlc_netns)
 dlc_add_test(transport/wire_bounds_test DEPS dlc_lcm_bus dlc_protocol dlc_bus)
 

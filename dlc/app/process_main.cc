@@ -75,6 +75,12 @@ void NameSecondCoordinator(Bus& bus, const std::string& who) {
   });
 }
 
+std::string ErrorLine(const std::string& who, const std::string& failure) {
+  const std::string prefix = who + ": ";
+  const bool named = failure.compare(0, prefix.size(), prefix) == 0;
+  return prefix + "error: " + (named ? failure.substr(prefix.size()) : failure);
+}
+
 int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& summary,
                    bool interrupted, const std::string& failure) {
   std::cerr << summary << ", undecodable " << bus.decode_failures();
@@ -92,7 +98,7 @@ int ReportEndOfRun(const std::string& who, const Bus& bus, const std::string& su
     return kExitInterrupted;
   }
   if (!failure.empty()) {
-    std::cerr << failure << '\n';
+    std::cerr << ErrorLine(who, failure) << '\n';
     // A peer given another key set (or none) looks dead from here: say what was refused.
     const AuthRejections* rejected = bus.auth_rejections();
     if (rejected != nullptr && rejected->total() > 0) {

@@ -222,6 +222,9 @@ AxisConfig LoadAxisConfig(const std::string& path) {
               "axis_spec", reporter),
       path, GenericAxisLabel(config.axis));
   CheckKeysOfAxisRule(config.spec, AxisRule(config.learning, config.spec), "axis_spec", reporter);
+  if (config.spec.q_filter) {
+    RequireQFilterFits(*config.spec.q_filter, config.steps(), reporter, "axis_spec.q_filter");
+  }
   return config;
 }
 

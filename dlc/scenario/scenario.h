@@ -13,6 +13,7 @@
 #include "dlc/common/protocol_mode.h"
 #include "dlc/common/run_limits.h"
 #include "dlc/common/scenario_error.h"
+#include "dlc/scenario/q_filter_spec.h"
 #include "dlc/scenario/trajectory.h"
 
 namespace dlc {
@@ -141,6 +142,9 @@ struct AxisSpec {
   /// plant's sampled model when absent (study.h), as input_influence is.
   std::optional<Eigen::MatrixXd> lifted_plant;
   std::optional<Eigen::VectorXd> impulse_response;  ///< p values: P_i's first column
+  /// `axes.N.q_filter`: u^{j+1} = Q(u^j + L e^j) with Q this filter applied zero-phase; none:
+  /// u^{j+1} = u^j + L e^j.
+  std::optional<QFilterSpec> q_filter;
 };
 
 /// @{
