@@ -10,12 +10,14 @@
 namespace dlc {
 
 AgentCore::AgentCore(AxisLearner learner, OutputKind output, AgentOutbox& outbox,
-                     const AgentStore* store, const CoordinatorWatch& coordinator)
+                     const AgentStore* store, const CoordinatorWatch& coordinator,
+                     std::function<void(const std::string&)> note)
     : learner_(std::move(learner)),
       output_(output),
       outbox_(outbox),
       store_(store),
-      coordinator_(coordinator) {}
+      coordinator_(coordinator),
+      note_(std::move(note)) {}
 
 bool AgentCore::Replays(int rep) const {
   return rep == next() - 1 && last_report_ && last_report_->rep == rep &&
@@ -37,6 +39,7 @@ void AgentCore::Learn(const std::vector<std::int8_t>& held) {
   // Memory and report in one durable write: a memory that says "learned from j" always has
   // j's report beside it.
   if (store_ != nullptr) store_->SaveLearned({learner_.memory(), report});
+  if (learner_.identified_last() && note_) note_(learner_.IdentificationLine());
   // Learning that ran past what a double holds: said at once in the report (the coordinator
   // stops the run on it) or, when only the next input overflowed, when the run goes on.
   diverged_ = NonFiniteIn({report});

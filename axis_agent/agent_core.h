@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,9 +26,11 @@ namespace dlc {
 class AgentCore {
  public:
   /// `store` may be null (nothing is saved); `coordinator` gives the session of every reply.
-  /// Both must outlive this.
+  /// Both must outlive this. `note` (may be empty) takes the lines the learner has to say (its
+  /// identified C_iB_i and gain, AxisLearner::IdentificationLine()) when it says them.
   AgentCore(AxisLearner learner, OutputKind output, AgentOutbox& outbox, const AgentStore* store,
-            const CoordinatorWatch& coordinator);
+            const CoordinatorWatch& coordinator,
+            std::function<void(const std::string&)> note = {});
 
   AxisLearner& learner() { return learner_; }
   const AxisLearner& learner() const { return learner_; }
@@ -81,6 +84,7 @@ class AgentCore {
   AgentOutbox& outbox_;
   const AgentStore* store_;
   const CoordinatorWatch& coordinator_;
+  std::function<void(const std::string&)> note_;
   std::optional<AxisRepetitionReport> last_report_;
   std::string diverged_;
   IgnoredMessages ignored_;

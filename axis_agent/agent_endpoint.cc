@@ -44,7 +44,7 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
                              const AgentStore* store, Options options, TimePoint now)
     : options_(std::move(options)),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
-      core_(std::move(learner), output, outbox, store, coordinator_),
+      core_(std::move(learner), output, outbox, store, coordinator_, options_.note),
       plant_heard_(now) {
   if (!(options_.sample_time > 0.0)) {
     throw std::invalid_argument("agent endpoint: Options::sample_time must be > 0 (the T of "
@@ -228,7 +228,18 @@ std::string AgentEndpoint::Summary() const {
          std::to_string(coordinator_.session()) + ", repetitions learned " +
          std::to_string(core_.learner().memory().completed_repetitions) + ", " +
          core_.ignored().ToString() + ", restart requests " +
-         std::to_string(core_.restart_requests());
+         std::to_string(core_.restart_requests()) + IdentificationSummary();
+}
+
+std::string AgentEndpoint::IdentificationSummary() const {
+  const AxisLearner& learner = core_.learner();
+  const std::optional<InputInfluenceIdentification>& identification =
+      learner.memory().identification;
+  if (!identification) return "";
+  if (identification->identified()) return "; " + learner.IdentificationLine();
+  const int done = identification->repetitions();
+  return "; identifying C_iB_i from its own input and output, " + std::to_string(done) +
+         " repetition" + (done == 1 ? "" : "s") + " done";
 }
 
 }  // namespace dlc

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,9 @@ class AgentEndpoint {
     /// protocol.mode (a START of another ends the agent, like another p or T) and time_scale:
     /// a batch agent waits for its history up to peer_timeout plus the playing, p T time_scale.
     ProtocolSpec protocol;
+    /// Takes the lines the learner has to say when it says them (AgentCore's `note`); may be
+    /// empty.
+    std::function<void(const std::string&)> note;
   };
 
   /// Where the agent is in the run, with n = the learner's next repetition (completed + 1).
@@ -105,7 +109,12 @@ class AgentEndpoint {
   int64_t session() const { return coordinator_.session(); }
   const IgnoredMessages& ignored() const { return core_.ignored(); }
   int64_t restart_requests() const { return core_.restart_requests(); }
+  /// The end-of-run line: session, repetitions learned, what was ignored, restart requests,
+  /// and then an identifying learner's IdentificationSummary().
   std::string Summary() const;
+  /// Empty unless the learner identifies its C_iB_i; else "; " and its IdentificationLine(), or
+  /// how far the identification has come.
+  std::string IdentificationSummary() const;
   /// One line for the log at start, empty when there is nothing to say: the store's newest
   /// memory slot was damaged and the agent resumed from the older one (AgentStore::Learned::
   /// passed_over). A memory that then does not fit the run fails naming that slot.

@@ -81,7 +81,7 @@ int Main(int argc, char** argv) {
     axis = config.axis;
     const std::string who = "axis_agent " + std::to_string(axis);
     if (NeedsInputInfluence(config.learning.rule) && !config.spec.gain &&
-        !config.spec.input_influence) {
+        !config.spec.input_influence && !config.spec.identify_input_influence) {
       return ReportError(who, prefix + ".input_influence not given; dlc split writes it, or run "
                                        "dlc analyze to see it (then --set " + prefix +
                                        ".input_influence=VALUE)",
@@ -108,6 +108,7 @@ int Main(int argc, char** argv) {
     options.session = common.session;
     options.sample_time = config.sample_time;
     options.protocol = config.protocol;
+    options.note = [&who](const std::string& note) { std::cerr << who << ": " << note << '\n'; };
 
     EndpointDriver<AgentEndpoint> driver(bus);
     WireAgent(driver, axis);
@@ -122,6 +123,10 @@ int Main(int argc, char** argv) {
               << ", LCM " << bus.url() << '\n';
     if (!endpoint.resume_note().empty()) {
       std::cerr << who << ": " << endpoint.resume_note() << '\n';
+    }
+    if (const std::string identification = endpoint.IdentificationSummary();
+        !identification.empty()) {
+      std::cerr << who << identification << '\n';
     }
     const bool interrupted = driver.Run();
     if (endpoint.failure().empty() && !endpoint.diverged().empty()) {

@@ -70,10 +70,13 @@ void RunSimulate(const std::string& scenario_path, const std::vector<std::string
   if (forecast.diverges()) std::cerr << "dlc simulate: " << ForecastWarning(forecast) << std::endl;
 
   const RunRecord record =
-      RunPreparedStudy(std::move(study), [&](const std::vector<AxisRepetitionReport>& reports) {
-        std::cout << ProgressLine(reports, scenario.repetitions, scenario.axis_labels())
-                  << std::endl;
-      });
+      RunPreparedStudy(
+          std::move(study),
+          [&](const std::vector<AxisRepetitionReport>& reports) {
+            std::cout << ProgressLine(reports, scenario.repetitions, scenario.axis_labels())
+                      << std::endl;
+          },
+          [](const std::string& note) { std::cout << "dlc simulate: " << note << std::endl; });
   if (!record.repetitions.empty()) {
     const std::string early =
         StoppedAtTolerance(record.repetitions.back(), scenario.repetitions, scenario.tolerance);

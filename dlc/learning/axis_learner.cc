@@ -1,5 +1,6 @@
 #include "dlc/learning/axis_learner.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -15,8 +16,28 @@ std::string Count(Eigen::Index n) { return std::to_string(n); }
 
 AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law,
                          Eigen::VectorXd initial_input)
-    : desired_(std::move(desired)), law_(std::move(law)) {
-  const int p = law_.steps();
+    : desired_(std::move(desired)), steps_(law.steps()), law_(std::move(law)) {
+  Initialize(axis, std::move(initial_input));
+}
+
+AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, Identifying identifying,
+                         Eigen::VectorXd initial_input)
+    : desired_(std::move(desired)),
+      steps_(static_cast<int>(initial_input.size())),
+      identifying_(std::move(identifying)) {
+  if (!identifying_->law || identifying_->probe == 0.0 || !std::isfinite(identifying_->probe)) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis) +
+                                ": identifying needs a law and a finite non-zero probe");
+  }
+  if (steps_ <= 0) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis) + ": p must be > 0");
+  }
+  Initialize(axis, std::move(initial_input));
+  memory_.identification.emplace();
+}
+
+void AxisLearner::Initialize(int axis, Eigen::VectorXd initial_input) {
+  const int p = steps_;
   if (axis < 0) throw std::invalid_argument("axis learner: axis must be >= 0");
   if (desired_.size() != p + 1) {
     throw std::invalid_argument("axis learner " + std::to_string(axis) + ": desired has " +
@@ -79,7 +100,23 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
   applied_.reset();
   report.input = memory_.input;
 
-  memory_.input += law_.Correction(error);
+  identified_last_ = false;
+  if (memory_.identification && !memory_.identification->identified()) {
+    InputInfluenceIdentification& identification = *memory_.identification;
+    InputInfluenceIdentification::Next next = identification.Observe(
+        memory_.input, error, outputs_(1), identifying_->probe, identifying_->key);
+    if (identification.identified()) {
+      // Learn from the reference: the probe leaves no trace in what is learned.
+      law_ = identifying_->law(identification.estimate());
+      memory_.input = std::move(next.learn_input);
+      memory_.input += law_->Correction(next.learn_error);
+      identified_last_ = true;
+    } else {
+      memory_.input = std::move(next.probe_input);
+    }
+  } else {
+    memory_.input += law_->Correction(error);
+  }
   memory_.last_error = error;
   ++memory_.completed_repetitions;
   recorded_.setConstant(false);
@@ -108,8 +145,30 @@ void AxisLearner::Restore(const AxisMemory& memory) {
     throw std::invalid_argument("axis learner " + std::to_string(axis()) +
                                 ": saved completed_repetitions is negative");
   }
+  if (memory.identification.has_value() != identifying_.has_value()) {
+    throw std::invalid_argument(
+        "axis learner " + std::to_string(axis()) + ": saved memory " +
+        (memory.identification ? "identifies C_iB_i, this learner is given it"
+                               : "was given C_iB_i, this learner identifies it") +
+        " (was input_influence changed? delete the memory file to start over)");
+  }
+  if (identifying_) {
+    law_.reset();
+    if (memory.identification->identified()) {
+      law_ = identifying_->law(memory.identification->estimate());
+    }
+  }
   memory_ = memory;
   recorded_.setConstant(false);
+}
+
+std::string AxisLearner::IdentificationLine() const {
+  if (!memory_.identification || !memory_.identification->identified()) return "";
+  const Eigen::VectorXd gains = law_->diagonal();
+  std::optional<double> odd_gain;
+  if (gains.size() > 1 && gains(1) != gains(0)) odd_gain = gains(1);
+  return memory_.identification->Line(axis(), identifying_->probe, gains(0), odd_gain,
+                                      identifying_->rule);
 }
 
 Eigen::VectorXd DesiredSamples(const AxisConfig& config) {
@@ -125,14 +184,33 @@ Eigen::VectorXd DesiredSamples(const Scenario& scenario, int axis) {
 }
 
 AxisLearner MakeAxisLearner(const AxisConfig& config) {
-  // Validates p first.
-  LearningLaw law = MakeLearningLaw(config, BuiltinLearningLawFactories());
+  // The law of an identified C_iB_i: the config's, given the estimate.
+  const auto law_of = [config](double input_influence) {
+    AxisConfig identified = config;
+    identified.spec.input_influence = input_influence;
+    return MakeLearningLaw(identified, BuiltinLearningLawFactories());
+  };
+  // Validates p first (and, identifying, the rest of the law now rather than after the
+  // identification: its C_iB_i only scales the gain).
+  LearningLaw law = config.spec.identify_input_influence
+                        ? law_of(1.0)
+                        : MakeLearningLaw(config, BuiltinLearningLawFactories());
   Eigen::VectorXd desired = DesiredSamples(config);
   const int p = law.steps();
   // u^1(k) = y*(k+1): "simply commanding the desired trajectory in the learning control input".
   Eigen::VectorXd initial = config.learning.initial_input == InitialInput::kDesired
                                 ? Eigen::VectorXd(desired.tail(p))
                                 : Eigen::VectorXd::Zero(p);
+  if (config.spec.identify_input_influence) {
+    AxisLearner::Identifying identifying;
+    identifying.law = law_of;
+    identifying.probe = config.spec.probe.value_or(AxisSpec::kDefaultProbe);
+    identifying.key = (config.source.empty() ? "" : config.source + ": ") + "axes." +
+                      std::to_string(config.axis) + ".input_influence";
+    identifying.rule = ToString(config.learning.rule);
+    return AxisLearner(config.axis, std::move(desired), std::move(identifying),
+                       std::move(initial));
+  }
   return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial));
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <functional>
 #include <optional>
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -13,15 +15,30 @@ namespace dlc {
 
 /// One axis's learning controller, driven sample by sample. It knows its own desired trajectory
 /// and learning law, nothing of the plant or of other axes. Invariant: input().size() == p.
+/// An identifying learner (axes.N.input_influence: identify) has no law until it has found its
+/// C_iB_i from its own first repetitions (InputInfluenceIdentification), then learns as any.
 class AxisLearner {
  public:
   /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1.
   AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input);
 
+  /// How an identifying learner makes its law once it knows C_iB_i.
+  struct Identifying {
+    /// The rule's law for an estimated C_iB_i, with p steps. Throws like MakeLearningLaw.
+    std::function<LearningLaw(double input_influence)> law;
+    double probe = AxisSpec::kDefaultProbe;  ///< δ, added to u(0) in the probe repetition
+    std::string key;   ///< axes.N.input_influence, which a failed identification names
+    std::string rule;  ///< learning.rule, named in IdentificationLine()
+  };
+  /// An identifying learner: as above, its law made by `identifying.law` once identified.
+  /// Throws std::invalid_argument unless `identifying.probe` is finite and non-zero.
+  AxisLearner(int axis, Eigen::VectorXd desired, Identifying identifying,
+              Eigen::VectorXd initial_input);
+
   /// Which axis it learns, 0-based.
   int axis() const { return memory_.axis; }
   /// p, the samples of one repetition.
-  int steps() const { return law_.steps(); }
+  int steps() const { return steps_; }
   /// The repetition this learner is ready to run: completed repetitions + 1.
   int next_repetition() const { return memory_.completed_repetitions + 1; }
 
@@ -39,19 +56,35 @@ class AxisLearner {
   /// std::invalid_argument unless it has p samples.
   void RecordAppliedInput(const Eigen::VectorXd& applied);
   /// Learns from the running repetition: reports its errors, sets u ← u + L e (u the applied
-  /// input) and clears the recorded outputs. Precondition: has_all_outputs().
+  /// input) and clears the recorded outputs. Precondition: has_all_outputs(). While
+  /// identifying, the repetition goes to the identification instead (the next input is its
+  /// probe); the repetition that identifies C_iB_i makes the law and learns from the reference
+  /// repetition. Throws std::runtime_error when the identification finds no C_iB_i.
   AxisRepetitionReport FinishRepetition();
+
+  /// True when the repetition finished last identified C_iB_i.
+  bool identified_last() const { return identified_last_; }
+  /// Once identified: the line an agent and dlc simulate print (the estimate, its uncertainty,
+  /// its repetitions and the gain its law derives, InputInfluenceIdentification::Line()).
+  /// Empty for a learner that does not identify or has not yet.
+  std::string IdentificationLine() const;
 
   /// What it has learned so far: what Restore() takes back after a restart.
   const AxisMemory& memory() const { return memory_; }
-  /// Resumes from a saved memory. Throws std::invalid_argument if axis or p differ.
+  /// Resumes from a saved memory (an identified one makes its law again from the estimate).
+  /// Throws std::invalid_argument if axis or p differ, or one identifies and the other not.
   void Restore(const AxisMemory& memory);
   /// y*(k), k = 0..p.
   const Eigen::VectorXd& desired() const { return desired_; }
 
  private:
+  void Initialize(int axis, Eigen::VectorXd initial_input);
+
   Eigen::VectorXd desired_;
-  LearningLaw law_;
+  int steps_;
+  std::optional<LearningLaw> law_;          // empty while identifying
+  std::optional<Identifying> identifying_;  // set when the learner identifies
+  bool identified_last_ = false;
   AxisMemory memory_;
   Eigen::VectorXd outputs_;                 // y(k) of the running repetition
   Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
@@ -60,7 +93,8 @@ class AxisLearner {
 
 /// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity
 /// per learning.output), its law, and u^1 per learning.initial_input (zero or y*(k+1)).
-/// Precondition: the axis's gain or input_influence is resolved. Throws ScenarioError.
+/// Precondition: the axis's gain or input_influence is resolved, or it identifies. Throws
+/// ScenarioError.
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis);
 
 /// The learner an agent's configuration gives it (what MakeAxisLearner(scenario, axis) builds

@@ -17,6 +17,7 @@ namespace {
 //   steps <p>
 //   input <p>            followed by p lossless number lines
 //   last_error <0 or p>  followed by that many number lines
+//   identification_...   only when identifying (InputInfluenceIdentification::AppendTo)
 //   checksum <16 hex digits: FNV-1a 64 of every byte above this line>
 //   end
 constexpr const char* kFormat = "dlc-axis-memory";
@@ -56,6 +57,7 @@ void AxisMemory::AppendTo(RecordWriter& file) const {
   file.Field("steps", static_cast<long>(input.size()));
   file.Vector("input", input);
   file.Vector("last_error", last_error);
+  if (identification) identification->AppendTo(file);
 }
 
 AxisMemory AxisMemory::ReadFrom(RecordReader& file) {
@@ -71,6 +73,9 @@ AxisMemory AxisMemory::ReadFrom(RecordReader& file) {
                     std::to_string(steps));
   }
   memory.last_error = file.Values("last_error", error_size);
+  if (file.NextIs(InputInfluenceIdentification::kFirstItem)) {
+    memory.identification = InputInfluenceIdentification::ReadFrom(file, steps);
+  }
   return memory;
 }
 
@@ -99,7 +104,8 @@ std::optional<AxisMemory> AxisMemory::Load(const std::string& path) {
 // Bit-for-bit equality, so a memory equals what Load() returns for it (also for -0.0 and NaN).
 bool operator==(const AxisMemory& a, const AxisMemory& b) {
   return a.axis == b.axis && a.completed_repetitions == b.completed_repetitions &&
-         BitIdentical(a.input, b.input) && BitIdentical(a.last_error, b.last_error);
+         BitIdentical(a.input, b.input) && BitIdentical(a.last_error, b.last_error) &&
+         a.identification == b.identification;
 }
 
 }  // namespace dlc

@@ -337,7 +337,13 @@ LearningLaw MakeLearningLaw(const AxisConfig& config, const LearningLawFactories
 
 LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,
                             const LearningLawFactories& factories) {
-  return MakeLearningLaw(AxisConfigOf(scenario, axis), factories);
+  AxisConfig config = AxisConfigOf(scenario, axis);
+  // An identifying axis's agent is not given C_iB_i (AxisConfigOf); its law here, for the
+  // analysis, is the one of the value the identification is to find (resolved from the plant).
+  if (config.spec.identify_input_influence) {
+    config.spec.input_influence = scenario.axes[axis].input_influence;
+  }
+  return MakeLearningLaw(config, factories);
 }
 
 LearningLaw MakeLearningLaw(const Scenario& scenario, int axis) {

@@ -80,7 +80,9 @@ const LearningLawFactories& BuiltinLearningLawFactories();
 /// The rules of LearningRules() that `factories` cannot build, in LearningRules() order.
 std::vector<std::string> LearningRulesWithoutLaw(const LearningLawFactories& factories);
 
-/// The law a scenario gives axis `axis` (its rule, gain and p), built by `factories`. Throws
+/// The law a scenario gives axis `axis` (its rule, gain and p), built by `factories`; for an
+/// identifying axis, the law of the C_iB_i resolved from the plant (what the analysis assumes
+/// the identification finds; its learner makes its own, MakeAxisLearner). Throws
 /// ScenarioError when the axis lacks what its rule needs (input_influence, a learning matrix of
 /// size p, ...) or when `factories` has no law for the rule.
 LearningLaw MakeLearningLaw(const Scenario& scenario, int axis,

@@ -157,6 +157,9 @@ AxisConfig AxisConfigOf(const Scenario& scenario, int axis) {
   config.sample_time = scenario.sample_time;
   config.duration = scenario.duration;
   config.spec = scenario.axes[axis];
+  // An identifying agent finds C_iB_i itself: the model's value (resolved for the analysis)
+  // never reaches it.
+  if (config.spec.identify_input_influence) config.spec.input_influence.reset();
   config.learning = scenario.learning;
   config.protocol = scenario.protocol;
   return config;
@@ -208,10 +211,10 @@ AxisConfig LoadAxisConfig(const std::string& path) {
     config.learning = ReadLearning(MapView(*learning, "learning", reporter));
   }
   // The agent prints nothing per axis: its label is only carried, as given or generic.
-  config.spec = ReadAxis(
-      MapView(top.Require("axis_spec", "axis_spec: {trajectory: s1, input_influence: 0.1}"),
-              "axis_spec", reporter),
-      path, GenericAxisLabel(config.axis));
+  const MapView axis(top.Require("axis_spec", "axis_spec: {trajectory: s1, input_influence: 0.1}"),
+                     "axis_spec", reporter);
+  config.spec = ReadAxis(axis, path, GenericAxisLabel(config.axis));
+  CheckIdentification(axis, config.spec, config.learning);
   return config;
 }
 
@@ -257,7 +260,8 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   YAML::Node axes = tree["axes"];
   for (int i = 0; i < resolved.num_axes(); ++i) {
     YAML::Node axis = axes[i];
-    if (resolved.axes[i].input_influence) {
+    // An identifying axis keeps `identify`: its agent is given no model-derived number.
+    if (resolved.axes[i].input_influence && !resolved.axes[i].identify_input_influence) {
       axis["input_influence"] = Exact(*resolved.axes[i].input_influence);
     }
     CopyTrajectoryCsv(axis, scenario_path, out);

@@ -66,8 +66,9 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
     const AxisLabel default_label =
         index < plant_axes ? plant_type.axis_label(scenario.plant, index, scenario.learning.output)
                            : GenericAxisLabel(index);
-    scenario.axes.push_back(
-        ReadAxis(MapView(item, "axes." + std::to_string(index), reporter), path, default_label));
+    const MapView axis(item, "axes." + std::to_string(index), reporter);
+    scenario.axes.push_back(ReadAxis(axis, path, default_label));
+    CheckIdentification(axis, scenario.axes.back(), scenario.learning);
     ++index;
   }
   if (scenario.num_axes() != plant_axes) {

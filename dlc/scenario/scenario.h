@@ -110,6 +110,18 @@ struct AxisSpec {
   /// C_i B_i, the axis's own input-output influence at the first step. When absent, it is
   /// resolved from the plant's sampled model before the learners are built (see study.h).
   std::optional<double> input_influence;
+  /// `axes.N.input_influence: identify`: the axis's learner finds C_i B_i itself, from its own
+  /// input and output (InputInfluenceIdentification, dlc/learning), and is given no model-derived
+  /// number (AxisConfigOf leaves input_influence out). The analysis still resolves
+  /// input_influence from the plant: the value the identification is to find.
+  bool identify_input_influence = false;
+  /// `axes.N.probe`: δ, what the identification adds to u(0) in its probe repetition (with
+  /// identify only; absent: kDefaultProbe).
+  std::optional<double> probe;
+  /// The probe when axes.N.probe is absent, in the axis's input unit.
+  static constexpr double kDefaultProbe = 1.0;
+  /// The value of axes.N.input_influence that asks for identification.
+  static constexpr const char* kIdentify = "identify";
   std::optional<double> gain;  ///< φ directly; overrides eigenvalue and input_influence.
   /// For rule `matrix`: the p×p lower-triangular L_i, or (learning_column) its first column
   /// for a Toeplitz L_i. Exactly one is set for that rule.

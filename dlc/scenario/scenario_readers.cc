@@ -70,10 +70,33 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path,
       reporter.Fail(axis.key("trajectory_csv"), e.what());
     }
   }
-  spec.input_influence = axis.OptionalDouble("input_influence");
+  if (const std::optional<YAML::Node> node = axis.Get("input_influence");
+      node && node->IsScalar() && node->Scalar() == AxisSpec::kIdentify) {
+    spec.identify_input_influence = true;
+  } else if (node) {
+    double value = 0.0;
+    if (!node->IsScalar() || !YAML::convert<double>::decode(*node, value) ||
+        !std::isfinite(value)) {
+      reporter.Fail(axis.key("input_influence"),
+                    "expected a finite non-zero number or " + std::string(AxisSpec::kIdentify) + ", got " +
+                        Describe(*node));
+    }
+    spec.input_influence = value;
+  }
   if (spec.input_influence && *spec.input_influence == 0.0) {
     reporter.Fail(axis.key("input_influence"),
                   "must be non-zero: the gain is (1 - eigenvalue) / input_influence");
+  }
+  spec.probe = axis.OptionalDouble("probe");
+  if (spec.probe && !spec.identify_input_influence) {
+    reporter.Fail(axis.key("probe"), "is the probe of input_influence: " +
+                                         std::string(AxisSpec::kIdentify) + "; set " +
+                                         axis.key("input_influence") + "=" + AxisSpec::kIdentify +
+                                         " or drop it");
+  }
+  if (spec.probe && *spec.probe == 0.0) {
+    reporter.Fail(axis.key("probe"), "must be a finite non-zero number (the input added to u(0) "
+                                     "to identify C_iB_i), got 0");
   }
   spec.gain = axis.OptionalDouble("gain");
   if (std::optional<YAML::Node> node = axis.Get("learning_matrix")) {
@@ -83,6 +106,26 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& scenario_path,
     spec.learning_column = axis.Vector(*node, axis.key("learning_column"));
   }
   return spec;
+}
+
+void CheckIdentification(const MapView& axis, const AxisSpec& spec,
+                         const LearningSpec& learning) {
+  if (!spec.identify_input_influence) return;
+  const std::string key = axis.key("input_influence");
+  if (!NeedsInputInfluence(learning.rule)) {
+    std::vector<std::string> rules;
+    for (const LearningRuleDescriptor& rule : LearningRules()) {
+      if (NeedsInputInfluence(rule.rule)) rules.push_back(rule.name);
+    }
+    axis.reporter().Fail(key, std::string(AxisSpec::kIdentify) +
+                                  " finds the C_iB_i a gain is derived from, but learning.rule " +
+                                  ToString(learning.rule) + " derives none; use it with " +
+                                  Join(rules) + ", or give a number");
+  }
+  if (spec.gain) {
+    axis.reporter().Fail(key, std::string(AxisSpec::kIdentify) + " finds C_iB_i for the gain, "
+                              "but " + axis.key("gain") + " gives the gain; drop one of them");
+  }
 }
 
 LearningSpec ReadLearning(const MapView& learning) {

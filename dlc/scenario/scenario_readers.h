@@ -20,6 +20,10 @@ namespace dlc {
 /// folder; name and unit default to `default_label`'s.
 AxisSpec ReadAxis(const MapView& axis, const std::string& source_path,
                   const AxisLabel& default_label);
+/// Refuses, naming the key, `input_influence: identify` where it cannot apply: with a rule
+/// that derives no gain from C_iB_i (NeedsInputInfluence) or beside `gain`. `axis` is the map
+/// ReadAxis read `spec` from.
+void CheckIdentification(const MapView& axis, const AxisSpec& spec, const LearningSpec& learning);
 /// A name or unit key of `map` (AxisLabelProblem() refused, naming the key), or `fallback`.
 std::string ReadAxisLabelText(const MapView& map, const std::string& key, bool is_unit,
                               const std::string& fallback);

@@ -28,6 +28,7 @@ const std::vector<std::string> kAxisKeys = [] {
   std::vector<std::string> keys = {"trajectory", "offset", "scale", "trajectory_csv", "name",
                                    "unit"};
   for (const LearningRuleDescriptor& rule : LearningRules()) keys = Union(keys, rule.axis_keys);
+  keys.push_back("probe");  // the identification's (input_influence: identify), whatever the rule
   return keys;
 }();
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",

@@ -209,6 +209,16 @@ std::optional<RecordLine> RecordReader::Next() {
   return RecordLine(*this, *text, line_);
 }
 
+bool RecordReader::NextIs(std::string_view name) {
+  const std::size_t at = at_;
+  const int line = line_;
+  const std::optional<std::string_view> text = NextText();
+  const bool is = text && RecordLine(*this, *text, line_).name() == name;
+  at_ = at;
+  line_ = line;
+  return is;
+}
+
 RecordLine RecordReader::NextOrFail(std::string_view expecting) {
   std::optional<RecordLine> line = Next();
   if (!line) {

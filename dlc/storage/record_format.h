@@ -186,6 +186,9 @@ class RecordReader {
 
   /// The next line, or nullopt when the record has no more.
   std::optional<RecordLine> Next();
+  /// True when the next line is an item `name` (nothing is read): for an item a record holds
+  /// only sometimes.
+  bool NextIs(std::string_view name);
   /// The next line, which must be an item `name`; `fields` words the refusal otherwise, e.g.
   /// "expected 'steps <n>', got 'input 12'".
   RecordLine Item(std::string_view name, std::string_view fields = "");

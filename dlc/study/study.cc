@@ -157,13 +157,15 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse, StudyForeca
 
 RunRecord RunInProcessStudy(
     Scenario given,
-    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition) {
-  return RunPreparedStudy(PrepareStudy(std::move(given)), on_repetition);
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition,
+    const std::function<void(const std::string&)>& on_note) {
+  return RunPreparedStudy(PrepareStudy(std::move(given)), on_repetition, on_note);
 }
 
 RunRecord RunPreparedStudy(
     PreparedStudy study,
-    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition) {
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition,
+    const std::function<void(const std::string&)>& on_note) {
   const Scenario& scenario = study.scenario;
   Plant& plant = *study.plant;
   const int m = scenario.num_axes();
@@ -208,6 +210,7 @@ RunRecord RunPreparedStudy(
     for (AxisLearner& learner : learners) {
       reports.push_back(learner.FinishRepetition());
       within_tolerance = within_tolerance && reports.back().max_abs_error < scenario.tolerance;
+      if (learner.identified_last() && on_note) on_note(learner.IdentificationLine());
     }
     // A number past what a double holds ends the run before it is recorded: the repetitions
     // kept are all finite, which the CSVs' readers (dlc plot) require.

@@ -3,6 +3,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "dlc/learning/learning_law.h"
@@ -16,7 +17,9 @@
 namespace dlc {
 
 /// Fills every axis's input_influence that the scenario leaves open with the i-th diagonal
-/// entry of C·B(0) of the plant's sampled (linearized) model (paper-spec §2).
+/// entry of C·B(0) of the plant's sampled (linearized) model (paper-spec §2). An identifying
+/// axis (identify_input_influence) gets it too, for the analysis and the forecast: the value its
+/// identification is to find; its learner is never given it (AxisConfigOf).
 void ResolveInputInfluences(Scenario& scenario, const Plant& plant);
 
 /// How the lifted analysis is computed; both give the same figures (tests compare them).
@@ -85,16 +88,20 @@ PreparedStudy PrepareStudy(Scenario scenario,
 /// after the first repetition beyond scenario.limits or whose learned input is not finite, and
 /// before recording one whose report holds a number that is not finite (NonFiniteIn), and at
 /// a repetition the plant cannot finish (PlantFailure: its simulation went unstable); the
-/// record's stopped_by says why.
+/// record's stopped_by says why. Calls `on_note` with each line a learner has to say: an
+/// identifying axis's C_iB_i and the gain derived from it (AxisLearner::IdentificationLine()),
+/// after the repetition that identified it, before that repetition's on_repetition.
 /// Throws ScenarioError when learning.refuse_unstable is set and the analysis diverges.
 RunRecord RunInProcessStudy(
     Scenario scenario,
-    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition = {});
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition = {},
+    const std::function<void(const std::string&)>& on_note = {});
 
 /// RunInProcessStudy() of a study already prepared (PrepareStudy()), e.g. one whose plant a
 /// caller has already used for the forecast: the plant is made and linearized once.
 RunRecord RunPreparedStudy(
     PreparedStudy study,
-    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition = {});
+    const std::function<void(const std::vector<AxisRepetitionReport>&)>& on_repetition = {},
+    const std::function<void(const std::string&)>& on_note = {});
 
 }  // namespace dlc
