@@ -228,7 +228,8 @@ std::string AgentEndpoint::Summary() const {
          std::to_string(coordinator_.session()) + ", repetitions learned " +
          std::to_string(core_.learner().memory().completed_repetitions) + ", " +
          core_.ignored().ToString() + ", restart requests " +
-         std::to_string(core_.restart_requests()) + IdentificationSummary();
+         std::to_string(core_.restart_requests()) +
+         (IdentificationSummary().empty() ? "" : "; " + IdentificationSummary());
 }
 
 std::string AgentEndpoint::IdentificationSummary() const {
@@ -236,9 +237,9 @@ std::string AgentEndpoint::IdentificationSummary() const {
   const std::optional<InputInfluenceIdentification>& identification =
       learner.memory().identification;
   if (!identification) return "";
-  if (identification->identified()) return "; " + learner.IdentificationLine();
+  if (identification->identified()) return learner.IdentificationLine();
   const int done = identification->repetitions();
-  return "; identifying C_iB_i from its own input and output, " + std::to_string(done) +
+  return "identifying C_iB_i from its own input and output, " + std::to_string(done) +
          " repetition" + (done == 1 ? "" : "s") + " done";
 }
 

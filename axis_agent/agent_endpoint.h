@@ -112,8 +112,8 @@ class AgentEndpoint {
   /// The end-of-run line: session, repetitions learned, what was ignored, restart requests,
   /// and then an identifying learner's IdentificationSummary().
   std::string Summary() const;
-  /// Empty unless the learner identifies its C_iB_i; else "; " and its IdentificationLine(), or
-  /// how far the identification has come.
+  /// Empty unless the learner identifies its C_iB_i; else its IdentificationLine(), or how far
+  /// the identification has come.
   std::string IdentificationSummary() const;
   /// One line for the log at start, empty when there is nothing to say: the store's newest
   /// memory slot was damaged and the agent resumed from the older one (AgentStore::Learned::

@@ -126,7 +126,7 @@ int Main(int argc, char** argv) {
     }
     if (const std::string identification = endpoint.IdentificationSummary();
         !identification.empty()) {
-      std::cerr << who << identification << '\n';
+      std::cerr << who << ": " << identification << '\n';
     }
     const bool interrupted = driver.Run();
     if (endpoint.failure().empty() && !endpoint.diverged().empty()) {

@@ -61,6 +61,7 @@ dlc_add_test(coordinator/repetition_coordinator_test DEPS dlc_coordinator dlc_ag
   dlc_plants)
 dlc_add_test(learning/axis_learner_test DEPS dlc_learning)
 dlc_add_test(learning/axis_memory_test DEPS dlc_learning)
+dlc_add_test(learning/input_influence_identification_test DEPS dlc_learning)
 dlc_add_test(learning/learning_law_test DEPS dlc_learning)
 dlc_add_test(plant_server/plant_endpoint_modes_test DEPS dlc_plant_endpoint dlc_plants dlc_protocol
   dlc_lcmtypes)
@@ -91,6 +92,7 @@ dlc_add_test(storage/record_format_test DEPS dlc_storage)
 dlc_add_test(storage/slotted_file_test DEPS dlc_storage)
 dlc_add_test(study/chain_scenario_test DEPS dlc_study dlc_scenario dlc_plants)
 dlc_add_test(study/study_test DEPS dlc_study dlc_plants)
+dlc_add_test(study/identification_study_test DEPS dlc_study dlc_plants)
 dlc_add_test(system/crash_windows_test DEPS dlc_agent_endpoint dlc_learning dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)
 dlc_add_test(system/protocol_modes_test DEPS dlc_learning dlc_common dlc_agent_endpoint dlc_study

@@ -78,6 +78,8 @@ dlc_add_integration_test(NAME reordering_lockstep_matches_simulate
 # --- protocol (plant_server, axis_agent, coordinator): add yours below -------------------------
 dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME identify_matches_simulate COMMAND identify_matches_simulate.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME mujoco_modes_match_simulate COMMAND mujoco_modes_match_simulate.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_program(NAME forger SOURCES forger.cc)

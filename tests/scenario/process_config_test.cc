@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dlc/common/text_format.h"
 #include "dlc/learning/axis_learner.h"
 #include "dlc/study/study.h"
 #include "tests/support/test_support.h"
@@ -45,6 +46,34 @@ void ExpectSameLearner(const AxisLearner& got, const AxisLearner& want) {
   EXPECT_EQ(got.steps(), want.steps());
   EXPECT_EQ(got.desired(), want.desired());       // bit for bit
   EXPECT_EQ(got.memory().input, want.memory().input);
+}
+
+// With identify, no model-derived number reaches the agent: its file says identify, its
+// configuration holds no C_iB_i (though the scenario resolved one for the analysis), and its
+// learner is the identifying learner dlc simulate builds.
+TEST(SplitIdentifyTest, TheAgentFileHoldsNoInputInfluence) {
+  const FreshDir dir("split_identify");
+  const std::string scenario = DLC_SOURCE_DIR "/scenarios/example2.yaml";
+  const Split split = SplitOf(scenario, {"axes.0.input_influence=identify", "axes.0.probe=0.5"},
+                              dir);
+  ASSERT_TRUE(split.resolved.axes[0].input_influence.has_value());  // for the analysis
+  const std::string text = Read(split.files.axes[0]);
+  EXPECT_NE(text.find("input_influence: identify"), std::string::npos) << text;
+  EXPECT_EQ(text.find("gain"), std::string::npos) << text;
+  EXPECT_EQ(text.find(FormatShortest(*split.resolved.axes[0].input_influence)), std::string::npos)
+      << text;
+  const AxisConfig config = LoadAxisConfig(split.files.axes[0]);
+  EXPECT_TRUE(config.spec.identify_input_influence);
+  EXPECT_FALSE(config.spec.input_influence.has_value());
+  EXPECT_EQ(config.spec.probe, 0.5);
+  EXPECT_FALSE(AxisConfigOf(split.resolved, 0).spec.input_influence.has_value());
+  const AxisLearner learner = MakeAxisLearner(config);
+  ASSERT_TRUE(learner.memory().identification.has_value());
+  EXPECT_TRUE(learner.memory() == MakeAxisLearner(split.resolved, 0).memory());
+  // The plant's file asks for it too, and axis 1 keeps the model's C_iB_i.
+  EXPECT_NE(Read(split.files.plant).find("input_influence: identify"), std::string::npos);
+  EXPECT_EQ(*LoadAxisConfig(split.files.axes[1]).spec.input_influence,
+            *split.resolved.axes[1].input_influence);
 }
 
 class SplitTest : public ::testing::TestWithParam<std::pair<const char*, std::vector<std::string>>> {};

@@ -189,6 +189,16 @@ TEST(ScenarioOverrideTest, KnownKeysMissingFromTheFileCanBeAdded) {
   ExpectSameTrajectory(s.axes[1].trajectory, Trajectory::Shape("s2", -1.0, 2.0));
 }
 
+TEST(ScenarioOverrideTest, InputInfluenceIdentifyAndItsProbe) {
+  const Scenario s = LoadScenario(kExample1, {"axes.1.input_influence=identify",
+                                              "axes.1.probe=0.25"});
+  EXPECT_FALSE(s.axes[0].identify_input_influence);
+  EXPECT_FALSE(s.axes[0].probe);
+  EXPECT_TRUE(s.axes[1].identify_input_influence);
+  EXPECT_FALSE(s.axes[1].input_influence);
+  EXPECT_EQ(s.axes[1].probe, 0.25);
+}
+
 TEST(ScenarioOverrideTest, MatrixRuleTakesAColumnOrAMatrixOfSizeP) {
   // p = 5 with sample_time 0.2: a Toeplitz first column for axis 0, a full matrix for axis 1.
   const std::string matrix = "[[1,0,0,0,0],[2,1,0,0,0],[0,2,1,0,0],[0,0,2,1,0],[0,0,0,2,1]]";
@@ -268,6 +278,23 @@ TEST(ScenarioValidationTest, WrongTypesAndRangesNameTheKeyAndTheFix) {
       {{"axes.0.trajectory=s3"}, "axes.0.trajectory", {"'s3'", "s1, s2"}},
       {{"axes.0.trajectory_csv=x.csv"}, "axes.0", {"not both"}},
       {{"axes.0.input_influence=0"}, "axes.0.input_influence", {"non-zero"}},
+      {{"axes.0.input_influence=idenfity"},
+       "axes.0.input_influence",
+       {"expected a finite non-zero number or identify, got 'idenfity'"}},
+      {{"axes.0.input_influence=[identify]"}, "axes.0.input_influence", {"or identify"}},
+      {{"axes.0.input_influence=identify", "learning.rule=matrix",
+        "axes.0.learning_column=[1]", "axes.1.learning_column=[1]", "sample_time=1"},
+       "axes.0.input_influence",
+       {"learning.rule matrix derives none", "integral, alternating, alternating_eigenvalue"}},
+      {{"axes.0.input_influence=identify", "axes.0.gain=3"},
+       "axes.0.input_influence",
+       {"axes.0.gain gives the gain; drop one"}},
+      {{"axes.0.probe=0.1"}, "axes.0.probe", {"set axes.0.input_influence=identify or drop it"}},
+      {{"axes.0.input_influence=identify", "axes.0.probe=0"}, "axes.0.probe", {"non-zero"}},
+      {{"axes.0.input_influence=identify", "axes.0.probe=.inf"}, "axes.0.probe", {"finite"}},
+      {{"axes.0.input_influence=identify", "axes.0.probe=small"},
+       "axes.0.probe",
+       {"expected a number, got 'small'"}},
       {{"axes.0.gain=big"}, "axes.0.gain", {"expected a number"}},
       {{"learning.rule=matrix"}, "axes.0", {"learning_matrix", "learning_column"}},
       {{"learning.rule=matrix", "sample_time=0.5", "axes.0.learning_column=[1]",

@@ -1,0 +1,212 @@
+// axes.N.input_influence: identify in the learner: the reference and the probe repetition, the
+// estimate against the plant's own C_iB_i, learning from the reference afterwards, a held probe,
+// an input that does not reach the output, and the memory across a restart.
+#include "dlc/learning/input_influence_identification.h"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "dlc/learning/axis_learner.h"
+#include "dlc/learning/axis_memory.h"
+#include "dlc/scenario/process_config.h"
+#include "dlc/storage/record_format.h"
+#include "tests/support/test_support.h"
+
+namespace dlc {
+namespace {
+
+using ::testing::HasSubstr;
+
+// x(k+1) = a x(k) + b u(k) + w, y = c x, x(0) = x0: C B = c b, and a repetitive disturbance w
+// and a non-zero start, so that y(1) is not C B u(0) alone.
+struct ScalarPlant {
+  double a = 0.9, b = 1.0, c = 0.1, w = 0.03, x0 = 0.2;
+
+  void Run(AxisLearner& learner) const {
+    double x = x0;
+    learner.RecordOutput(0, c * x);
+    for (int k = 0; k < learner.steps(); ++k) {
+      x = a * x + b * learner.Input(k) + w;
+      learner.RecordOutput(k + 1, c * x);
+    }
+  }
+};
+
+AxisConfig Config(std::optional<double> input_influence, bool identify,
+                  std::optional<double> probe = std::nullopt) {
+  AxisConfig config;
+  config.axis = 1;
+  config.sample_time = 0.02;
+  config.duration = 0.4;  // p = 20
+  config.spec.trajectory = Trajectory::Shape("s1");
+  config.spec.input_influence = input_influence;
+  config.spec.identify_input_influence = identify;
+  config.spec.probe = probe;
+  config.learning.rule = LearningRule::kAlternating;
+  config.learning.initial_input = InitialInput::kDesired;
+  return config;
+}
+
+TEST(InputInfluenceIdentification, ProbesThenLearnsFromTheReference) {
+  const ScalarPlant plant;
+  AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true, 0.5));
+  const Eigen::VectorXd u1 = learner.memory().input;
+
+  plant.Run(learner);
+  const AxisRepetitionReport first = learner.FinishRepetition();
+  EXPECT_FALSE(learner.identified_last());
+  EXPECT_EQ(learner.IdentificationLine(), "");
+  // Repetition 2 plays u¹ with the probe on u(0) alone.
+  Eigen::VectorXd probed = u1;
+  probed(0) += 0.5;
+  EXPECT_EQ(learner.memory().input, probed);
+  ASSERT_TRUE(learner.memory().identification.has_value());
+  EXPECT_EQ(learner.memory().identification->repetitions(), 1);
+
+  plant.Run(learner);
+  learner.FinishRepetition();
+  ASSERT_TRUE(learner.identified_last());
+  const InputInfluenceIdentification& found = *learner.memory().identification;
+  ASSERT_TRUE(found.identified());
+  EXPECT_EQ(found.repetitions(), 2);
+  // The plant's C B = c b, found to the stated resolution (which is a few ulps).
+  EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
+  EXPECT_GT(found.uncertainty(), 0.0);
+  EXPECT_LT(found.uncertainty(), 1e-15);
+
+  // It learns from the reference: the input is u¹ + L e¹ with the law of the estimate, bit for
+  // bit what a learner given that C_iB_i has after repetition 1.
+  AxisLearner given = MakeAxisLearner(Config(found.estimate(), false));
+  plant.Run(given);
+  given.FinishRepetition();
+  EXPECT_EQ(learner.memory().input, given.memory().input);
+  EXPECT_EQ(learner.memory().completed_repetitions, 2);
+  EXPECT_EQ(first.input, u1);
+
+  // The gain the rule derives from it, printed once.
+  const std::string line = learner.IdentificationLine();
+  EXPECT_THAT(line, HasSubstr("axis 1: identified C_1B_1 = 0.1 ± "));
+  EXPECT_THAT(line, HasSubstr("in 2 repetitions (probe 0.5 on u(0)); gain 3.4 (rule "
+                              "alternating)"));
+  plant.Run(learner);
+  learner.FinishRepetition();
+  EXPECT_FALSE(learner.identified_last());
+}
+
+TEST(InputInfluenceIdentification, AHeldProbeIsPlayedAgain) {
+  const ScalarPlant plant;
+  AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true));
+  const Eigen::VectorXd u1 = learner.memory().input;
+  plant.Run(learner);
+  learner.FinishRepetition();
+  // The plant held u(0) (realtime): the applied input is the reference's; nothing was probed.
+  plant.Run(learner);
+  learner.RecordAppliedInput(u1);
+  learner.FinishRepetition();
+  EXPECT_FALSE(learner.memory().identification->identified());
+  EXPECT_EQ(learner.memory().input(0), u1(0) + AxisSpec::kDefaultProbe);
+  plant.Run(learner);
+  learner.FinishRepetition();
+  ASSERT_TRUE(learner.memory().identification->identified());
+  EXPECT_EQ(learner.memory().identification->repetitions(), 3);
+}
+
+TEST(InputInfluenceIdentification, AnInputThatDoesNotReachTheOutputIsNamed) {
+  ScalarPlant plant;
+  plant.b = 0.0;
+  AxisConfig config = Config(std::nullopt, true);
+  config.source = "s.yaml";
+  AxisLearner learner = MakeAxisLearner(config);
+  plant.Run(learner);
+  learner.FinishRepetition();
+  plant.Run(learner);
+  try {
+    learner.FinishRepetition();
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("s.yaml: axes.1.input_influence: identify found no "
+                                    "influence of u(0) on y(1)"));
+  }
+}
+
+TEST(InputInfluenceIdentification, ARestartedLearnerContinuesBitForBit) {
+  const ScalarPlant plant;
+  const AxisConfig config = Config(std::nullopt, true, 0.25);
+  AxisLearner uninterrupted = MakeAxisLearner(config);
+  std::vector<AxisMemory> memories;  // after each repetition
+  for (int j = 1; j <= 6; ++j) {
+    plant.Run(uninterrupted);
+    uninterrupted.FinishRepetition();
+    memories.push_back(uninterrupted.memory());
+  }
+  const test::FreshDir dir("identify_restart");
+  // Killed after the reference (mid-identification), after the probe, and later.
+  for (int killed_after : {1, 2, 4}) {
+    const std::string path = (dir / ("m" + std::to_string(killed_after))).string();
+    memories[killed_after - 1].Save(path);
+    const std::optional<AxisMemory> saved = AxisMemory::Load(path);
+    ASSERT_TRUE(saved.has_value());
+    EXPECT_TRUE(*saved == memories[killed_after - 1]);
+    AxisLearner restarted = MakeAxisLearner(config);
+    restarted.Restore(*saved);
+    for (int j = killed_after + 1; j <= 6; ++j) {
+      plant.Run(restarted);
+      restarted.FinishRepetition();
+      EXPECT_EQ(restarted.identified_last(), j == 2);
+      EXPECT_TRUE(restarted.memory() == memories[j - 1])
+          << "killed after " << killed_after << ", repetition " << j;
+    }
+    EXPECT_EQ(restarted.IdentificationLine(), uninterrupted.IdentificationLine());
+  }
+  // The reference is let go once identified: the memory holds the estimate, not 2p numbers.
+  EXPECT_TRUE(memories[1].identification->identified());
+}
+
+TEST(InputInfluenceIdentification, AMemoryOfTheOtherKindIsRefused) {
+  const ScalarPlant plant;
+  AxisLearner identifying = MakeAxisLearner(Config(std::nullopt, true));
+  AxisLearner given = MakeAxisLearner(Config(0.1, false));
+  plant.Run(identifying);
+  identifying.FinishRepetition();
+  plant.Run(given);
+  given.FinishRepetition();
+  try {
+    given.Restore(identifying.memory());
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("saved memory identifies C_iB_i, this learner is given it"));
+  }
+  EXPECT_THROW(identifying.Restore(given.memory()), std::invalid_argument);
+  EXPECT_FALSE(given.memory().identification.has_value());
+}
+
+TEST(InputInfluenceIdentification, ARecordOfAnotherLengthIsRefused) {
+  const ScalarPlant plant;
+  AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true));
+  plant.Run(learner);
+  learner.FinishRepetition();  // mid-identification: the reference (p = 20) is kept
+  RecordWriter writer;
+  learner.memory().identification->AppendTo(writer);
+  RecordReader fits(writer.text(), [](const std::string& problem) {
+    throw std::runtime_error(problem);
+  });
+  EXPECT_TRUE(InputInfluenceIdentification::ReadFrom(fits, 20) ==
+              *learner.memory().identification);
+  RecordReader other_p(writer.text(), [](const std::string& problem) {
+    throw std::runtime_error(problem);
+  });
+  try {
+    InputInfluenceIdentification::ReadFrom(other_p, 19);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("reference_input has 20 entries, expected 19"));
+  }
+}
+
+}  // namespace
+}  // namespace dlc
