@@ -49,10 +49,21 @@ agent1=$!
 coordinator=$!
 trap 'kill $plant $agent0 $agent1 $coordinator 2>/dev/null || true' EXIT
 
+# Waits until axis_agent 1 has saved repetition $1 learned (its memory slots say so), at most
+# 60 s: the kill then lands in repetition $1 + 1.
+wait_for_learned() {
+  i=0
+  until grep -qs "^completed_repetitions $1\$" "$out/memory/axis1.learned.a" "$out/memory/axis1.learned.b"; do
+    i=$((i + 1))
+    [ $i -lt 6000 ] || { echo "axis_agent 1 never learned repetition $1" >&2; exit 1; }
+    kill -0 $coordinator 2>/dev/null || { cat "$out/logs/coordinator.log"; exit 1; }
+    sleep 0.01
+  done
+}
+
 # After the reference repetition (its probe under way), then after the identification.
 for at in 1 5; do
-  wait_for_rep $at
-  sleep 0.02  # into the next repetition
+  wait_for_learned $at
   kill -KILL $agent1
   wait $agent1 2>/dev/null || true
   echo "killed axis_agent 1 after $(progress) repetitions"
