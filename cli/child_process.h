@@ -18,7 +18,7 @@ struct ChildProcess {
 };
 
 /// Forks and execs `argv` (argv[0] a path) with its output in child.log (stdout piped back if
-/// `pipe_stdout`). The child gets SIGTERM when dlc launch dies, and the default SIGINT/SIGTERM
+/// `pipe_stdout`); with an empty child.log it keeps this process's stdout and stderr. The child gets SIGTERM when dlc launch dies, and the default SIGINT/SIGTERM
 /// handling. With `ahead`, the program runs ahead of every normal process: the lowest real-time
 /// priority (SCHED_FIFO 1), set before exec so that every thread it starts inherits it (needs
 /// root; the caller checks that it took). Throws std::runtime_error when it cannot start.
@@ -30,7 +30,10 @@ std::string DescribeExitStatus(int status);
 /// A wait status as a shell would report it: the exit status, or 128 + the signal.
 int ExitCode(int status);
 
-/// The last `lines` lines of a log, each indented as "  | ...", for an error message.
+/// The last `lines` lines of a log, each indented as "  | ...", for an error message, led by
+/// the log's last error line ("PROGRAM: error: MESSAGE") and "..." when that line is older than
+/// the tail: libraries may write after a program's error (LCM's tcpq client retries its
+/// connection, a line at a time, while the program exits), and the error is what the reader needs.
 std::string Tail(const std::string& path, size_t lines);
 
 /// Sends `signal` to every running child.

@@ -14,9 +14,12 @@
 #include "cli/keys_command.h"
 #include "cli/launch_command.h"
 #include "cli/plot_command.h"
+#include "cli/replay_command.h"
 #include "cli/scenario_command.h"
 #include "cli/simulate_command.h"
+#include "cli/spy_command.h"
 #include "cli/split_command.h"
+#include "cli/watch_command.h"
 #include "dlc/records/run_record.h"
 #include "dlc/common/scenario_error.h"
 
@@ -44,7 +47,7 @@ void AddCommonArguments(CLI::App* command, CommonArguments* arguments) {
 
 int main(int argc, char** argv) {
   CLI::App app{"dlc: decentralized iterative learning control (simulate, analyze, split, launch, "
-               "plot, keys, scenario)"};
+               "replay, spy, plot, keys, scenario)"};
   dlc::ConfigureCommandLine(app, "dlc");
   app.require_subcommand(1);
 
@@ -102,6 +105,44 @@ int main(int argc, char** argv) {
   launch->add_option("--keys", launch_keys,
                      "a key set's folder (dlc keys): every process signs what it sends and "
                      "accepts only what its writer signed");
+  dlc::ReplayOptions replay_options;
+  CLI::App* replay = app.add_subcommand(
+      "replay", "rebuild a run's folder (errors.csv, history.csv, plant_stats.csv, plots) from "
+                "an LCM log of it (dlc launch --lcm-log, lcm-logger)");
+  replay->add_option("log", replay_options.log, "the LCM log")
+      ->required()
+      ->check(CLI::ExistingFile);
+  replay->add_option("--out", replay_options.out_dir, "the run folder to write")->required();
+  replay->add_option("--config", replay_options.config_path,
+                     "the run's coordinator file (dlc launch leaves it in OUT/config/"
+                     "coordinator.yaml; dlc split writes it)")
+      ->check(CLI::ExistingFile);
+  replay->add_option("--scenario", replay_options.scenario_path,
+                     "or the run's scenario (with the --set options it was launched with)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--config");
+  replay->add_option("--set", replay_options.overrides,
+                     "a --set of the launch, with --scenario (repeatable)")
+      ->default_str("")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  replay->add_option("--keys", replay_options.keys_dir,
+                     "the run's key set folder (dlc keys): every record's tag is checked, and "
+                     "what fails is named with its place in the log and left out");
+  replay->add_option("--session", replay_options.session,
+                     "the session to rebuild, for a log of several (without it such a log's "
+                     "sessions are named)");
+  bool replay_no_plots = false;
+  replay->add_flag("--no-plots", replay_no_plots, dlc::kNoPlotsHelp);
+  replay->add_flag("--force", replay_options.force,
+                   "delete an earlier run's results in --out first");
+  std::string spy_url;
+  bool spy_print_classpath = false;
+  CLI::App* spy = app.add_subcommand(
+      "spy", "start lcm-spy with dlc's types (its classpath and Java options set) to watch a run");
+  spy->add_option("--lcm-url", spy_url, "LCM provider URL of the run; default: LCM's own (udpm)");
+  spy->add_flag("--print-classpath", spy_print_classpath,
+                "print the classpath lcm-spy would get (lcm.jar, jchart2d, dlc's types) and exit");
   dlc::PlotOptions plot_options;
   std::string plot_format = dlc::ToString(plot_options.format);
   CLI::App* plot = app.add_subcommand(
@@ -129,6 +170,10 @@ int main(int argc, char** argv) {
   keys->add_option("--axes", keys_axes, "number of axes of the run")
       ->required()
       ->check(dlc::IntegerRange(1, 1000));
+  CLI::App* watch = app.add_subcommand(
+      "watch", "a live, read-only view of a running session (dlc watch --help for its options)");
+  watch->prefix_command();  // its options are dlc_watch's, which parses them
+  watch->set_help_flag();
   CLI::App* scenario = app.add_subcommand("scenario", "generate a scenario file");
   scenario->require_subcommand(1);
   dlc::ChainScenarioOptions chain_options;
@@ -173,8 +218,15 @@ int main(int argc, char** argv) {
     } else if (*plot) {
       plot_options.format = dlc::ParsePlotFormat(plot_format);
       dlc::RunPlot(plot_options);
+    } else if (*replay) {
+      replay_options.plots = !replay_no_plots;
+      dlc::RunReplay(replay_options);
+    } else if (*spy) {
+      return dlc::RunSpy(spy_url, spy_print_classpath);
     } else if (*keys) {
       dlc::RunKeys(keys_out, keys_axes);
+    } else if (*watch) {
+      dlc::RunWatch(watch->remaining());
     }
     return dlc::kExitOk;
   });

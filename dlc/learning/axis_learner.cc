@@ -15,16 +15,20 @@ std::string Count(Eigen::Index n) { return std::to_string(n); }
 }  // namespace
 
 AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law,
-                         Eigen::VectorXd initial_input)
-    : desired_(std::move(desired)), steps_(law.steps()), law_(std::move(law)) {
+                         Eigen::VectorXd initial_input, std::optional<ZeroPhaseFilter> q_filter)
+    : desired_(std::move(desired)),
+      steps_(law.steps()),
+      law_(std::move(law)),
+      q_filter_(std::move(q_filter)) {
   Initialize(axis, std::move(initial_input));
 }
 
 AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, Identifying identifying,
-                         Eigen::VectorXd initial_input)
+                         Eigen::VectorXd initial_input, std::optional<ZeroPhaseFilter> q_filter)
     : desired_(std::move(desired)),
       steps_(static_cast<int>(initial_input.size())),
-      identifying_(std::move(identifying)) {
+      identifying_(std::move(identifying)),
+      q_filter_(std::move(q_filter)) {
   if (!identifying_->law || identifying_->probe == 0.0 || !std::isfinite(identifying_->probe)) {
     throw std::invalid_argument("axis learner " + std::to_string(axis) +
                                 ": identifying needs a law and a finite non-zero probe");
@@ -48,6 +52,12 @@ void AxisLearner::Initialize(int axis, Eigen::VectorXd initial_input) {
     throw std::invalid_argument("axis learner " + std::to_string(axis) + ": initial input has " +
                                 Count(initial_input.size()) + " samples, expected p = " +
                                 Count(p) + " (u(k), k = 0..p-1)");
+  }
+  if (q_filter_ && p < q_filter_->min_length()) {
+    throw std::invalid_argument("axis learner " + std::to_string(axis) +
+                                ": the Q-filter needs p >= " +
+                                std::to_string(q_filter_->min_length()) +
+                                " (longer than its padlen), p = " + Count(p));
   }
   memory_.axis = axis;
   memory_.completed_repetitions = 0;
@@ -110,12 +120,15 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
       law_ = identifying_->law(identification.estimate());
       memory_.input = std::move(next.learn_input);
       memory_.input += law_->Correction(next.learn_error);
+      if (q_filter_) memory_.input = q_filter_->Apply(memory_.input);
       identified_last_ = true;
     } else {
-      memory_.input = std::move(next.probe_input);
+      memory_.input = std::move(next.probe_input);  // a probe, not an update: not filtered
     }
   } else {
     memory_.input += law_->Correction(error);
+    // Without a filter the update stays the bare sum above, bit for bit.
+    if (q_filter_) memory_.input = q_filter_->Apply(memory_.input);
   }
   memory_.last_error = error;
   ++memory_.completed_repetitions;
@@ -201,6 +214,8 @@ AxisLearner MakeAxisLearner(const AxisConfig& config) {
   Eigen::VectorXd initial = config.learning.initial_input == InitialInput::kDesired
                                 ? Eigen::VectorXd(desired.tail(p))
                                 : Eigen::VectorXd::Zero(p);
+  std::optional<ZeroPhaseFilter> q_filter;
+  if (config.spec.q_filter) q_filter.emplace(config.spec.q_filter->Filter());
   if (config.spec.identify_input_influence) {
     AxisLearner::Identifying identifying;
     identifying.law = law_of;
@@ -209,9 +224,10 @@ AxisLearner MakeAxisLearner(const AxisConfig& config) {
                       std::to_string(config.axis) + ".input_influence";
     identifying.rule = ToString(config.learning.rule);
     return AxisLearner(config.axis, std::move(desired), std::move(identifying),
-                       std::move(initial));
+                       std::move(initial), std::move(q_filter));
   }
-  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial));
+  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial),
+                     std::move(q_filter));
 }
 
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis) {

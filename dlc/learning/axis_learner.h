@@ -8,6 +8,7 @@
 
 #include "dlc/learning/axis_memory.h"
 #include "dlc/learning/learning_law.h"
+#include "dlc/analysis/zero_phase_filter.h"
 #include "dlc/common/axis_report.h"
 #include "dlc/scenario/scenario.h"
 
@@ -19,8 +20,11 @@ namespace dlc {
 /// C_iB_i from its own first repetitions (InputInfluenceIdentification), then learns as any.
 class AxisLearner {
  public:
-  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1.
-  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input);
+  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1. With `q_filter`, each
+  /// update is u ← Q(u + L e), Q the filter applied zero-phase over the p inputs; throws
+  /// std::invalid_argument when p is not longer than its padlen (ZeroPhaseFilter::min_length).
+  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input,
+              std::optional<ZeroPhaseFilter> q_filter = std::nullopt);
 
   /// How an identifying learner makes its law once it knows C_iB_i.
   struct Identifying {
@@ -33,7 +37,8 @@ class AxisLearner {
   /// An identifying learner: as above, its law made by `identifying.law` once identified.
   /// Throws std::invalid_argument unless `identifying.probe` is finite and non-zero.
   AxisLearner(int axis, Eigen::VectorXd desired, Identifying identifying,
-              Eigen::VectorXd initial_input);
+              Eigen::VectorXd initial_input,
+              std::optional<ZeroPhaseFilter> q_filter = std::nullopt);
 
   /// Which axis it learns, 0-based.
   int axis() const { return memory_.axis; }
@@ -56,10 +61,11 @@ class AxisLearner {
   /// std::invalid_argument unless it has p samples.
   void RecordAppliedInput(const Eigen::VectorXd& applied);
   /// Learns from the running repetition: reports its errors, sets u ← u + L e (u the applied
-  /// input) and clears the recorded outputs. Precondition: has_all_outputs(). While
-  /// identifying, the repetition goes to the identification instead (the next input is its
-  /// probe); the repetition that identifies C_iB_i makes the law and learns from the reference
-  /// repetition. Throws std::runtime_error when the identification finds no C_iB_i.
+  /// input), or u ← Q(u + L e) with a Q-filter, and clears the recorded outputs.
+  /// Precondition: has_all_outputs(). While identifying, the repetition goes to the
+  /// identification instead (the next input is its probe, unfiltered); the repetition that
+  /// identifies C_iB_i makes the law and learns from the reference repetition. Throws
+  /// std::runtime_error when the identification finds no C_iB_i.
   AxisRepetitionReport FinishRepetition();
 
   /// True when the repetition finished last identified C_iB_i.
@@ -85,6 +91,7 @@ class AxisLearner {
   std::optional<LearningLaw> law_;          // empty while identifying
   std::optional<Identifying> identifying_;  // set when the learner identifies
   bool identified_last_ = false;
+  std::optional<ZeroPhaseFilter> q_filter_;
   AxisMemory memory_;
   Eigen::VectorXd outputs_;                 // y(k) of the running repetition
   Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
@@ -92,7 +99,8 @@ class AxisLearner {
 };
 
 /// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity
-/// per learning.output), its law, and u^1 per learning.initial_input (zero or y*(k+1)).
+/// per learning.output), its law, its Q-filter (axes.N.q_filter) and u^1 per
+/// learning.initial_input (zero or y*(k+1)).
 /// Precondition: the axis's gain or input_influence is resolved, or it identifies. Throws
 /// ScenarioError.
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis);

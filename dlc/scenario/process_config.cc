@@ -215,6 +215,9 @@ AxisConfig LoadAxisConfig(const std::string& path) {
                      "axis_spec", reporter);
   config.spec = ReadAxis(axis, path, GenericAxisLabel(config.axis));
   CheckIdentification(axis, config.spec, config.learning);
+  if (config.spec.q_filter) {
+    RequireQFilterFits(*config.spec.q_filter, config.steps(), reporter, "axis_spec.q_filter");
+  }
   return config;
 }
 
