@@ -102,7 +102,11 @@ int RunLaunch(const LaunchOptions& options) {
               << run.plan().logs.string() << std::endl;
     if (!run.plan().lcm_log.empty() && recorded) {
       std::cout << "dlc launch: LCM log of every channel in " << run.plan().lcm_log.string()
-                << " (replay: lcm-logplayer " << run.plan().lcm_log.string() << ")" << std::endl;
+                << " (play it again: lcm-logplayer " << run.plan().lcm_log.string()
+                << "; rebuild the results from it: dlc replay " << run.plan().lcm_log.string()
+                << " --config " << split.coordinator
+                << (options.keys_dir.empty() ? "" : " --keys " + options.keys_dir)
+                << " --out DIR)" << std::endl;
     }
   }
   return outcome.exit_code == 0 && !recorded ? 1 : outcome.exit_code;
