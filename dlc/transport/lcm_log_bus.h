@@ -80,9 +80,12 @@ class LcmLogBus final : public Bus {
   /// True when, at the end, bytes are left that make no whole event: the log was cut short
   /// (e.g. its recorder killed); cut_at() is where the incomplete event begins.
   bool cut_short() const { return at_end_ && cut_at_ >= 0; }
+  /// When cut_short(): the byte offset where the bytes that make no whole event begin (the end
+  /// of the last whole event); -1 otherwise.
   std::int64_t cut_at() const { return cut_at_; }
   /// The file's size in bytes.
   std::int64_t file_size() const { return file_size_; }
+  /// The log file, as given.
   const std::string& path() const { return path_; }
 
  private:
