@@ -13,7 +13,7 @@ class RecordWriter;
 /// An axis's C_iB_i found from its own input and output only (axes.N.input_influence:
 /// identify), as its learner's memory holds it (AxisMemory::identification).
 ///
-/// The method (docs/cli.md#identifying-c_ib_i, with its bound): the first repetition is run
+/// The method (docs/cli.md, "Identifying C_iB_i", with its bound): the first repetition is run
 /// with the learner's initial input u¹ and is the reference; the next plays the reference's
 /// applied input with a probe δ added to u(0) alone. Both start from the same state, so for a
 /// plant linear in u over one sample
@@ -34,9 +34,11 @@ class InputInfluenceIdentification {
     /// Identification goes on: the input of the next repetition (the reference's, with the
     /// probe added to u(0)). Empty once identified.
     Eigen::VectorXd probe_input;
-    /// Identified: the repetition to learn from first, the reference's applied input and error
-    /// (their memory is let go).
-    Eigen::VectorXd learn_input, learn_error;
+    /// Identified: the input of the repetition to learn from first, the reference's as applied
+    /// (its memory is let go). Empty while identifying.
+    Eigen::VectorXd learn_input;
+    /// Identified: that repetition's error e(k+1), k = 0..p-1. Empty while identifying.
+    Eigen::VectorXd learn_error;
   };
 
   /// Takes a finished repetition: its applied input u~(k), k = 0..p-1, its error e(k+1), and
@@ -55,7 +57,7 @@ class InputInfluenceIdentification {
   /// The bound on |ĉ_i − C_iB_i| that the agent's own data give: the resolution of the
   /// difference, ε/2 (|y¹(1)| + |y²(1)|) / |Δu(0)| + 2ε |ĉ_i| (each sample known to half an
   /// ulp, three roundings), ε = 2⁻⁵². The cross-talk and a nonlinear plant's term are the
-  /// model's to bound (docs/cli.md#identifying-c_ib_i). Precondition: identified().
+  /// model's to bound (docs/cli.md, "Identifying C_iB_i"). Precondition: identified().
   double uncertainty() const { return uncertainty_; }
   /// The repetitions it has taken so far: 1 after the reference, 2 once identified (more when a
   /// probe was held).
