@@ -84,7 +84,8 @@ int Main(int argc, char** argv) {
         !config.spec.input_influence && !config.spec.identify_input_influence) {
       return ReportError(who, prefix + ".input_influence not given; dlc split writes it, or run "
                                        "dlc analyze to see it (then --set " + prefix +
-                                       ".input_influence=VALUE)",
+                                       ".input_influence=VALUE), or let the agent find it (--set " +
+                                       prefix + ".input_influence=identify)",
                          kExitBadUsage);
     }
     const std::string note = SparseTableNote(config.spec.trajectory, prefix + ".trajectory_csv",

@@ -103,7 +103,10 @@ std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_o
     RefuseOlderFiles({".memory", ".report", ".learned"});
     return std::nullopt;
   }
-  Learned learned;
+  // Filled in place and returned as is: moving a whole Learned into the optional made GCC warn,
+  // wrongly, that the memory's optional identification may be read uninitialized.
+  std::optional<Learned> loaded(std::in_place);
+  Learned& learned = *loaded;
   learned.memory = AxisMemory::ReadFrom(*file);
   AxisRepetitionReport& report = learned.report;
   report.rep = static_cast<int>(file->Count("rep"));
@@ -120,7 +123,7 @@ std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_o
                             ", its memory has learned " +
                             std::to_string(learned.memory.completed_repetitions));
   }
-  return learned;
+  return loaded;
 }
 
 void AgentStore::SaveLearned(const Learned& learned) const {

@@ -18,7 +18,8 @@ namespace dlc {
 /// resumes exactly where it was. Two records, each a SlottedFile (two slot files written in
 /// turn in place: one fdatasync a write once both slots exist, and a crash mid-write leaves the
 /// record before) holding a record (dlc/storage/record_format.h):
-///   axis<i>.learned.a/.b  the AxisMemory after the last repetition learned from, and that
+///   axis<i>.learned.a/.b  the AxisMemory after the last repetition learned from (with its
+///                         identification of C_iB_i, when it identifies), and that
 ///                         repetition's report, in one record: one durable write per repetition
 ///                         holds both, so neither can be on disk without the other, and a
 ///                         repeated END is answered with the same report after a restart;

@@ -4,7 +4,8 @@
 # coordinator, over udpm in this private network namespace): the agents' files hold no
 # model-derived number, axis_agent 1 is SIGKILLed in the middle of the identification and again
 # after it and restarted with its --memory, and errors.csv and history.csv equal `dlc
-# simulate`'s byte for byte; each agent prints the estimate and the gain simulate prints.
+# simulate`'s byte for byte; each agent prints the estimate and the gain simulate prints. Then
+# the same in protocol.mode batch, through dlc launch.
 # Example 1, a = 5, T = 0.004 (p = 250) so that a repetition takes long enough to be cut.
 set -eu
 . "$(dirname "$0")/common.sh"
@@ -101,3 +102,11 @@ grep -q 'identifying C_iB_i from its own input and output, 1 repetition done' "$
   { echo "the agent restarted after the identification did not restore it:" >&2; cat "$out/logs/agent1.log" >&2; exit 1; }
 grep 'restart requests.*identified' "$out/logs/agent1.log" | tail -n 1
 echo "identified over processes as in dlc simulate, across two restarts"
+
+# protocol.mode batch (the probe goes out in the agents' tables): simulate's errors.csv too.
+simulate "$out/batch" "$scenario" "$@" --no-plots
+launch "$out/batch" "$DLC_BIN/dlc" launch "$scenario" "$@" --set protocol.mode=batch \
+  --set protocol.time_scale=0
+expect_same_errors "$out/batch"
+grep -q "axis 1: identified C_1B_1 = .* (probe 0.5 on u(0))" "$out"/batch/launch/logs/*1*.log
+echo "batch: errors.csv equals dlc simulate's"
