@@ -133,8 +133,9 @@ if(TARGET nfqueue_delay)
   list(APPEND dlc_deb_depends "libnetfilter-queue1 (>= 1.0)")
 endif()
 list(JOIN dlc_deb_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
-# lcm-logger, for dlc launch --lcm-log; rsvg-convert, for plots.format: png.
+# lcm-logger, for dlc launch --lcm-log; rsvg-convert, for plots.format: png. dlc spy needs
+# default-jre, liblcm-java and libjchart2d-java (Suggests) and the jar installed here.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "liblcm-bin, librsvg2-bin")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "liblcm-dev, libglib2.0-dev, libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, libcli11-dev, libsodium-dev, libmujoco-dev, pkg-config, liblcm-java")
+    "liblcm-dev, libglib2.0-dev, libeigen3-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, libcli11-dev, libsodium-dev, libmujoco-dev, pkg-config, liblcm-java, default-jre, libjchart2d-java")
 include(CPack)

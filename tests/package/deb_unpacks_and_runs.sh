@@ -63,6 +63,13 @@ find "$root/usr" -path '*/cmake/dlc/dlcConfig.cmake' | grep -q . || fail "no dlc
 find "$root/usr" -name 'libdlc_study.a' | grep -q . || fail "no libdlc_study.a"
 if [ -f "$bin/lcmtypes.jar" ]; then
   [ -f "$root/usr/share/java/dlc-lcmtypes.jar" ] || fail "no /usr/share/java/dlc-lcmtypes.jar"
+  # dlc spy finds the jar installed beside it (with java and LCM's jars on this host).
+  if command -v java > /dev/null && [ -f /usr/share/java/lcm.jar ] && [ -f /usr/share/java/jchart2d.jar ]; then
+    classpath=$("$root/usr/bin/dlc" spy --print-classpath) || fail "unpacked dlc spy --print-classpath failed"
+    [ "${classpath##*:}" = "$root/usr/share/java/dlc-lcmtypes.jar" ] ||
+      fail "unpacked dlc spy's classpath $classpath does not end with the package's jar"
+    echo "dlc spy's classpath: $classpath"
+  fi
 fi
 
 echo "== every shared library the programs need comes from a package in Depends"
