@@ -83,6 +83,8 @@ dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches
 dlc_add_integration_test(NAME learning_laws_lockstep_match_simulate
                          COMMAND learning_laws_lockstep_match_simulate.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME identify_matches_simulate COMMAND identify_matches_simulate.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME q_filter_lockstep_matches_simulate
                          COMMAND q_filter_lockstep_matches_simulate.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
