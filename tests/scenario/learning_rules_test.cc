@@ -46,9 +46,10 @@ TEST(LearningRulesTest, OnlyTheMatrixAndNormOptimalRulesDoWithoutInputInfluence)
 
 TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryLabelAndRulesKeys) {
   // The trajectory's keys, the axis's label (name and unit on plots and progress lines), its
-  // own rule, then each rule's own keys.
+  // own rule, its Q-filter, then each rule's own, then the identification's probe
+  // (input_influence: identify).
   std::vector<std::string> expected = {"trajectory", "offset", "scale", "trajectory_csv",
-                                       "name", "unit", "rule"};
+                                       "name", "unit", "rule", "q_filter"};
   for (const LearningRuleDescriptor& rule : LearningRules()) {
     for (const std::string& key : rule.axis_keys) {
       if (std::find(expected.begin(), expected.end(), key) == expected.end()) {
@@ -56,15 +57,16 @@ TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryLabelAndRulesKeys)
       }
     }
   }
+  expected.push_back("probe");
   ASSERT_NE(MapKeys("axes.#"), nullptr);
   EXPECT_EQ(*MapKeys("axes.#"), expected);
   // The order "known keys here" lists them in, as before the rules owned them.
   EXPECT_EQ(expected,
             (std::vector<std::string>{"trajectory", "offset", "scale", "trajectory_csv", "name",
-                                      "unit", "rule", "input_influence", "gain",
+                                      "unit", "rule", "q_filter", "input_influence", "gain",
                                       "learning_matrix", "learning_column", "derivative_gain",
                                       "lead", "weight_q", "weight_r", "impulse_response",
-                                      "lifted_plant"}));
+                                      "lifted_plant", "probe"}));
 }
 
 TEST(LearningRulesTest, EveryRuleHasALawAndEveryLawARule) {
