@@ -41,10 +41,10 @@ TEST(LearningRulesTest, OnlyTheMatrixRuleDoesWithoutInputInfluence) {
 }
 
 TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryLabelAndRulesKeys) {
-  // The trajectory's keys, the axis's label (name and unit on plots and progress lines), then
-  // each rule's own.
+  // The trajectory's keys, the axis's label (name and unit on plots and progress lines), its
+  // Q-filter, then each rule's own, then the identification's probe (input_influence: identify).
   std::vector<std::string> expected = {"trajectory", "offset", "scale", "trajectory_csv",
-                                       "name", "unit"};
+                                       "name", "unit", "q_filter"};
   for (const LearningRuleDescriptor& rule : LearningRules()) {
     for (const std::string& key : rule.axis_keys) {
       if (std::find(expected.begin(), expected.end(), key) == expected.end()) {
@@ -52,12 +52,14 @@ TEST(LearningRulesTest, TheAxisKeysOfTheSchemaAreTheTrajectoryLabelAndRulesKeys)
       }
     }
   }
+  expected.push_back("probe");
   ASSERT_NE(MapKeys("axes.#"), nullptr);
   EXPECT_EQ(*MapKeys("axes.#"), expected);
   // The order "known keys here" lists them in, as before the rules owned them.
   EXPECT_EQ(expected, (std::vector<std::string>{"trajectory", "offset", "scale", "trajectory_csv",
-                                                "name", "unit", "input_influence", "gain",
-                                                "learning_matrix", "learning_column"}));
+                                                "name", "unit", "q_filter", "input_influence",
+                                                "gain", "learning_matrix", "learning_column",
+                                                "probe"}));
 }
 
 TEST(LearningRulesTest, EveryRuleHasALawAndEveryLawARule) {
