@@ -42,6 +42,11 @@ struct PlantTypeDescriptor {
   /// written there (relative to the scenario's folder unless absolute); `dlc split` copies each
   /// beside plant.yaml. nullptr: the type names none.
   std::vector<std::pair<std::string, std::string>> (*files)(const PlantSpec& spec);
+  /// The files the first of files() loads in turn (what a model file includes, its meshes), each
+  /// relative to that file's folder; `dlc split` copies each to the same place relative to the
+  /// copy, so the folder keeps the layout the model expects. Throws ScenarioError naming the
+  /// file for one it cannot read. nullptr: the type's files load none.
+  std::vector<std::string> (*dependencies)(const PlantSpec& spec);
 };
 
 /// Every plant type a scenario may name, in the order error messages list them.

@@ -86,6 +86,22 @@ std::string CopyBeside(fs::path source, const std::string& scenario_path, const 
   return source.filename().string();
 }
 
+// The files `dependencies` (relative to the folder of `named`, written as the scenario names
+// it) copied to the same place relative to `out`, where CopyBeside put the file itself.
+void CopyDependencies(fs::path named, const std::vector<std::string>& dependencies,
+                      const std::string& scenario_path, const fs::path& out) {
+  if (named.is_relative()) named = fs::path(scenario_path).parent_path() / named;
+  const fs::path folder = named.parent_path();
+  for (const std::string& dependency : dependencies) {
+    const fs::path source = folder / dependency, target = out / dependency;
+    if (fs::absolute(source).lexically_normal() == fs::absolute(target).lexically_normal()) {
+      continue;
+    }
+    fs::create_directories(target.parent_path());
+    fs::copy_file(source, target, fs::copy_options::overwrite_existing);
+  }
+}
+
 // A CSV trajectory copied beside the split files, `axis` pointed at the copy.
 void CopyTrajectoryCsv(YAML::Node axis, const std::string& scenario_path, const fs::path& out) {
   const std::optional<YAML::Node> csv = Find(axis, "trajectory_csv");
@@ -267,8 +283,11 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
   const PlantTypeDescriptor& plant_type = PlantTypeOf(resolved.plant);
   if (plant_type.files != nullptr) {
     YAML::Node plant = tree["plant"];
-    for (const auto& [key, path] : plant_type.files(resolved.plant)) {
-      plant[key] = CopyBeside(path, scenario_path, out);
+    const std::vector<std::pair<std::string, std::string>> named = plant_type.files(resolved.plant);
+    for (const auto& [key, path] : named) plant[key] = CopyBeside(path, scenario_path, out);
+    if (plant_type.dependencies != nullptr && !named.empty()) {
+      CopyDependencies(named.front().second, plant_type.dependencies(resolved.plant),
+                       scenario_path, out);
     }
   }
   if (!Find(tree, "name")) tree["name"] = resolved.name;

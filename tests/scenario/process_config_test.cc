@@ -4,12 +4,16 @@
 // one line naming the key and the fix.
 #include "dlc/scenario/process_config.h"
 
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "dlc/learning/axis_learner.h"
+#include "dlc/plants/plant.h"
 #include "dlc/study/study.h"
 #include "tests/support/test_support.h"
 
@@ -131,6 +135,64 @@ TEST(SplitTest, TheModelFileIsCopiedBesideThePlantsFile) {
   EXPECT_EQ(from_plant_file.plant.mujoco.model_path, (dir / "polar_robot.xml").string());
   for (const std::string& axis_file : split.files.axes) {
     EXPECT_EQ(Read(axis_file).find("polar_robot.xml"), std::string::npos) << Read(axis_file);
+  }
+}
+
+// A binary STL of one tetrahedron (MuJoCo reads binary STL): 80 bytes of header, the count,
+// then per triangle a normal, three vertices and two bytes.
+std::string TetrahedronStl() {
+  const float vertices[4][3] = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}, {0, 0, 0.1f}};
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string stl(80, ' ');
+  const uint32_t count = 4;
+  stl.append(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& face : faces) {
+    const float normal[3] = {0, 0, 0};
+    stl.append(reinterpret_cast<const char*>(normal), 12);
+    for (int v : face) stl.append(reinterpret_cast<const char*>(vertices[v]), 12);
+    stl.append(2, '\0');
+  }
+  return stl;
+}
+
+// A model that includes another file and loads a mesh under its meshdir: dlc split copies all
+// three with the model's layout, and plant.yaml's plant runs from the split folder alone, the
+// source folder gone, as it ran from the scenario.
+TEST(SplitTest, WhatTheModelIncludesAndLoadsIsCopiedWithItsLayout) {
+  const FreshDir source("split_model_source"), dir("split_model_included");
+  std::filesystem::create_directories(source / "parts");
+  std::filesystem::create_directories(source / "assets" / "meshes");
+  Write((source / "arm.xml").string(),
+        "<mujoco><compiler meshdir=\"assets/meshes\"/>"
+        "<option timestep=\"0.001\" integrator=\"RK4\" gravity=\"0 0 0\">"
+        "<flag contact=\"disable\"/></option>"
+        "<asset><mesh name=\"tip\" file=\"tetra.stl\"/></asset>"
+        "<!-- <include file=\"parts/unused.xml\"/>: a comment, not an include -->"
+        "<worldbody><body name=\"carriage\"><joint name=\"r\" type=\"slide\"/>"
+        "<geom size=\"0.1\" mass=\"1\"/><include file=\"parts/link.xml\"/></body>"
+        "</worldbody></mujoco>");
+  Write((source / "parts" / "link.xml").string(),
+        "<mujoco><body name=\"link\"><joint name=\"theta\" type=\"hinge\"/>"
+        "<geom size=\"0.3\" mass=\"10\"/><geom type=\"mesh\" mesh=\"tip\" mass=\"0.5\"/>"
+        "</body></mujoco>");
+  Write((source / "assets" / "meshes" / "tetra.stl").string(), TetrahedronStl());
+  const std::string scenario = std::string(DLC_SOURCE_DIR "/scenarios/mujoco_polar_robot.yaml");
+  const std::vector<std::string> overrides = {"plant.model=" + (source / "arm.xml").string()};
+  const Split split = SplitOf(scenario, overrides, dir);
+  for (const char* file : {"arm.xml", "parts/link.xml", "assets/meshes/tetra.stl"}) {
+    ASSERT_TRUE(std::filesystem::exists(dir / file)) << file;
+    EXPECT_EQ(Read((dir / file).string()), Read((source / file).string())) << file;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "parts" / "unused.xml"));
+
+  const std::unique_ptr<Plant> from_scenario = MakePlant(LoadScenario(scenario, overrides));
+  std::filesystem::remove_all(source.path());
+  const std::unique_ptr<Plant> from_split = MakePlant(LoadScenario(split.files.plant));
+  for (Plant* plant : {from_scenario.get(), from_split.get()}) {
+    for (int k = 0; k < plant->steps(); ++k) plant->Step(Eigen::Vector2d(1.0, 0.1 * k));
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(from_split->Measure()[i].position, from_scenario->Measure()[i].position) << i;
   }
 }
 

@@ -87,6 +87,7 @@ const PlantTypeDescriptor& CoupledLtiType() {
       // Subsystem outputs y_i of no physical unit (the paper's Example 1).
       [](const PlantSpec&, int axis, OutputKind) { return GenericAxisLabel(axis); },
       /*files=*/nullptr,
+      /*dependencies=*/nullptr,
   };
   return descriptor;
 }

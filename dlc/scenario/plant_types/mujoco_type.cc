@@ -7,6 +7,7 @@
 
 #include "dlc/common/axis_label.h"
 #include "dlc/common/text_format.h"
+#include "dlc/scenario/plant_types/mjcf_dependencies.h"
 #include "dlc/scenario/scenario_readers.h"
 
 namespace dlc {
@@ -126,10 +127,11 @@ const PlantTypeDescriptor& MujocoType() {
                                                                    : units[axis];
         return AxisLabel{AxisName(spec.mujoco, axis, output), unit};
       },
-      // Only the model file itself: what it includes or loads (meshes) is not copied.
       [](const PlantSpec& spec) {
         return std::vector<std::pair<std::string, std::string>>{{"model", spec.mujoco.model}};
       },
+      // What an MJCF model includes and loads; a URDF's meshes are not read.
+      [](const PlantSpec& spec) { return MjcfDependencies(spec.mujoco.model_path); },
   };
   return descriptor;
 }

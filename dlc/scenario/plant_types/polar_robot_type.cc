@@ -63,6 +63,7 @@ const PlantTypeDescriptor& PolarRobotType() {
                    : AxisLabel{radial ? "r" : "θ", radial ? "m" : "rad"};
       },
       /*files=*/nullptr,
+      /*dependencies=*/nullptr,
   };
   return descriptor;
 }
