@@ -195,14 +195,19 @@ int Main(int argc, char** argv) {
 
     record.repetitions = coordinator.repetitions();
     const PlantRunStats stats = PlantRunStatsOf(coordinator.plant_status(), config.protocol);
-    const bool finished = coordinator.phase() == RepetitionCoordinator::Phase::kFinished;
+    // A run the plant stopped is over too: resuming it would only repeat the failure, so its
+    // journal is completed (dlc launch --resume then says so) and the line says what to change.
+    const bool finished = coordinator.phase() == RepetitionCoordinator::Phase::kFinished ||
+                          coordinator.plant_failed();
     folder.End(stats, finished, exit_code);
     if (exit_code != 0) {
       // Interrupted or failed: keep what was done, said to be partial, and no plots.
       if (record.repetitions.empty()) return exit_code;
       std::cerr << "coordinator: partial results: " << record.repetitions.size() << " of "
                 << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
-                << (!finished ? "; " + folder.ResumeHint() : std::string())
+                << (coordinator.plant_failed() ? "; " + PlantFailureHint()
+                    : !finished                ? "; " + folder.ResumeHint()
+                                               : std::string())
                 << std::endl;
       return exit_code;
     }

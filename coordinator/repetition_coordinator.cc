@@ -99,6 +99,7 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
     return;
   }
   if (message.state == plant_status_t::FAILED) {
+    plant_failed_ = true;
     Refuse("plant_server stopped the run at repetition " + std::to_string(message.rep) +
            ", sample " + std::to_string(message.step) +
            ": its plant cannot go on (the simulation went unstable; plant_server's error names "
@@ -332,6 +333,13 @@ void RepetitionCoordinator::Fail(const std::string& why, TimePoint now) {
 void RepetitionCoordinator::Refuse(const std::string& why, TimePoint now) {
   Fail(why, now);
   for (int copy = 0; copy < kRefusalCopies; ++copy) Publish(repetition_t::ABORT);
+}
+
+std::string PlantFailureHint() {
+  return "the run is over: resuming it would repeat the failure (the same inputs reach the same "
+         "sample); lower the servo gains (plant.kp, plant.kd) or the model's timestep, or give "
+         "the learning a smaller gain or another learning.rule (dlc analyze predicts it), then "
+         "run it again with --force";
 }
 
 std::string RepetitionCoordinator::Summary() const {

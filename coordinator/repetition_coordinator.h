@@ -40,6 +40,10 @@ namespace dlc {
 /// AXIS<i>_REPORT without samples: dlc/protocol/refusal.h), in any phase, ends it at once
 /// (kFailed) with failure() naming the process and why, after publishing ABORT so that every
 /// other process ends too.
+/// What to do after the plant stopped a run (RepetitionCoordinator::plant_failed()), instead
+/// of resuming it: what makes a simulation go unstable, and running it afresh (--force).
+std::string PlantFailureHint();
+
 class RepetitionCoordinator {
  public:
   using TimePoint = ProtocolClock::time_point;
@@ -105,6 +109,9 @@ class RepetitionCoordinator {
   int rep() const { return rep_; }
   bool finished() const { return phase_ == Phase::kFinished || phase_ == Phase::kFailed; }
   const std::string& failure() const { return failure_; }
+  /// True when the plant stopped the run (PLANT_STATUS FAILED: its simulation went unstable).
+  /// Resuming would only repeat that: the same inputs reach the same sample (PlantFailureHint).
+  bool plant_failed() const { return plant_failed_; }
   /// Every completed repetition's reports, [rep-1][axis].
   /// Every recorded repetition's reports (see Options::whole_repetitions).
   const std::vector<std::vector<AxisRepetitionReport>>& repetitions() const { return done_; }
@@ -152,6 +159,7 @@ class RepetitionCoordinator {
   std::vector<std::vector<AxisRepetitionReport>> done_;
   plant_status_t plant_status_{};
   std::string failure_;
+  bool plant_failed_ = false;
   std::string stopped_by_;  // a limit: failure() once the STOPs are sent
   IgnoredMessages ignored_;
 };

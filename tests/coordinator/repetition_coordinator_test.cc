@@ -398,6 +398,7 @@ TEST_F(CoordinatorTest, ThePlantsFailureEndsTheRunAtOnceNamingWhereKeepingTheRep
       << c->failure();
   EXPECT_EQ(outbox_.sent.back().phase, kAbort);
   EXPECT_EQ(c->repetitions().size(), 1u);  // repetition 1 kept
+  EXPECT_TRUE(c->plant_failed());  // main() then says what to change, not --resume
 }
 
 // The coordinator's state machine (docs/architecture.md#the-coordinators-state-machine): the
@@ -445,6 +446,7 @@ TEST_F(CoordinatorTest, AFailedRunIsInPhaseFailedAndSaysNothingMore) {
   EXPECT_EQ(stopping->phase(), RepetitionCoordinator::Phase::kFailed);
   EXPECT_EQ(outbox_.sent.back().phase, kAbort);
   EXPECT_NE(stopping->failure().find("plant_server refused the run"), std::string::npos);
+  EXPECT_FALSE(stopping->plant_failed());  // a refusal is not the plant failing
 
   // A limit: STOPPING, then FINISHED with the failure said.
   RepetitionCoordinator::Run run{kSession, 2, 5, 10, 0.0, 0.02, ProtocolMode::kLockstep,

@@ -5,7 +5,9 @@
 # PlantFailure) and tells the coordinator (PLANT_STATUS FAILED), which ends the run at once
 # naming where and keeping the repetitions done, equal to dlc simulate's (which stops at the
 # same repetition and sample); the agents end naming the coordinator's abort. Before: the plant
-# died on the exception and the coordinator blamed a silent plant after --peer-timeout.
+# died on the exception and the coordinator blamed a silent plant after --peer-timeout. The
+# run is over, not interrupted: the coordinator says what to change instead of --resume (which
+# would repeat the failure), its journal is completed and dlc launch --resume says so.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -41,4 +43,12 @@ rows=$(($(wc -l < "$out/launch/errors.csv") - 1))
 [ $rows -eq $(((rep - 1) * 2)) ] ||
   { echo "errors.csv has $rows rows, expected $(((rep - 1) * 2))" >&2; exit 1; }
 "$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/launch/errors.csv"
+grep -q "^coordinator: partial results: .*; the run is over: resuming it would repeat the failure (the same inputs reach the same sample); lower the servo gains (plant.kp, plant.kd) or the model's timestep" \
+  "$out/launch/logs/coordinator.log" || { echo "the coordinator does not say what to change" >&2; show; exit 1; }
+! grep -q -- "--resume" "$out/launch.log" "$out/launch/logs/coordinator.log" ||
+  { echo "a resume was advised for a run that would fail again" >&2; show; exit 1; }
+[ -e "$out/launch/coordinator.completed" ] && [ ! -e "$out/launch/coordinator.journal" ] ||
+  { echo "the failed run's journal is not completed" >&2; ls "$out/launch" >&2; exit 1; }
+expect_exit resume_failed 0 "holds a completed run (coordinator.completed): nothing to resume" \
+  "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/launch" --resume
 echo "stopped at $where in $elapsed s, exit 1; $rows rows kept, equal to dlc simulate's"
