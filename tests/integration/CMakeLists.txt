@@ -80,6 +80,9 @@ dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME mujoco_modes_match_simulate COMMAND mujoco_modes_match_simulate.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME mujoco_keys_and_restarts_match_simulate
+                         COMMAND mujoco_keys_and_restarts_match_simulate.sh
+                         TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_program(NAME forger SOURCES forger.cc)
 dlc_add_integration_test(NAME forgeries_are_refused_with_keys COMMAND forgeries_are_refused.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator forger)
