@@ -66,6 +66,20 @@ void ValidateSampledModel(const SampledLinearModel& model) {
                                   Size(n, m));
     }
   }
+  if (!model.state_axis.empty()) {
+    if (static_cast<Index>(model.state_axis.size()) != n) {
+      throw std::invalid_argument("sampled model: state_axis has " +
+                                  std::to_string(model.state_axis.size()) + " entries, expected " +
+                                  std::to_string(n));
+    }
+    for (int axis : model.state_axis) {
+      if (axis < -1 || axis >= m) {
+        throw std::invalid_argument("sampled model: state_axis names axis " +
+                                    std::to_string(axis) + ", expected -1 .. " +
+                                    std::to_string(m - 1));
+      }
+    }
+  }
 }
 
 Eigen::VectorXd LiftedPlantTimes(const SampledLinearModel& model, const Eigen::VectorXd& u) {

@@ -23,8 +23,8 @@ struct AxisLearningOperator {
 /// A stored L_i as an operator: the dense cross-check, and tests independent of any rule.
 AxisLearningOperator DenseLearningOperator(Eigen::MatrixXd learning);
 
-/// Throws std::invalid_argument naming the mismatch unless the model has steps, a non-empty C
-/// and every A(k) n×n, B(k) n×m.
+/// Throws std::invalid_argument naming the mismatch unless the model has steps, a non-empty C,
+/// every A(k) n×n, B(k) n×m, and state_axis empty or n entries in -1 .. m-1.
 void ValidateSampledModel(const SampledLinearModel& model);
 
 /// P u by the state-space recursion x(k+1) = A(k) x(k) + B(k) u(k), x(0) = 0, whose outputs

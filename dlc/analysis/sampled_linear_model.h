@@ -14,6 +14,10 @@ struct SampledLinearModel {
   std::vector<Eigen::MatrixXd> A;  ///< A(k), n×n, k = 0 .. steps-1.
   std::vector<Eigen::MatrixXd> B;  ///< B(k), n×m.
   Eigen::MatrixXd C;               ///< m×n; row i is axis i's learned output.
+  /// The axis each state belongs to (n entries; -1 for a state of none, e.g. a joint no axis
+  /// drives or an actuator's activation). Empty: the states are grouped per axis in equal
+  /// consecutive blocks, as the built-in robot's [r, ṙ, θ, θ̇].
+  std::vector<int> state_axis;
 
   int steps() const { return static_cast<int>(A.size()); }      ///< p: the size of A
   int num_axes() const { return static_cast<int>(C.rows()); }   ///< m: C's rows

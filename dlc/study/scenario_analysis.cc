@@ -142,14 +142,22 @@ Eigen::VectorXd FirstRepetitionError(const Scenario& scenario) {
 
 std::vector<double> PredictedTransient(const Scenario& scenario, const Plant& plant,
                                        const LiftedAnalysis& analysis, LiftedMethod method) {
+  return PredictedTransient(scenario,
+                            method == LiftedMethod::kMatrixFree
+                                ? plant.Linearize(scenario.learning.output)
+                                : SampledLinearModel(),
+                            analysis, method);
+}
+
+std::vector<double> PredictedTransient(const Scenario& scenario, const SampledLinearModel& model,
+                                       const LiftedAnalysis& analysis, LiftedMethod method) {
   const Eigen::VectorXd first = FirstRepetitionError(scenario);
   if (method == LiftedMethod::kDense) {
     const Eigen::MatrixXd& E = analysis.E;
     return PredictedErrorNorms([&E](const Eigen::VectorXd& e) -> Eigen::VectorXd { return E * e; },
                                first, scenario.repetitions);
   }
-  const LiftedErrorOperator E(plant.Linearize(scenario.learning.output),
-                              LearningOperators(scenario));
+  const LiftedErrorOperator E(model, LearningOperators(scenario));
   return PredictedErrorNorms([&E](const Eigen::VectorXd& e) { return E.Times(e); }, first,
                              scenario.repetitions);
 }
@@ -158,17 +166,22 @@ std::vector<double> DefaultSweepSampleTimes() { return {0.1, 0.05, 0.04, 0.025, 
 
 double MaxCrossAxisCouplingRatio(const SampledLinearModel& model) {
   const int n = model.num_states(), m = model.num_axes();
-  if (m == 0 || n % m != 0) {
-    throw std::invalid_argument("MaxCrossAxisCouplingRatio: " + std::to_string(n) +
-                                " states do not split evenly over " + std::to_string(m) +
-                                " axes");
+  std::vector<int> state_axis = model.state_axis;
+  if (state_axis.empty()) {
+    if (m == 0 || n % m != 0) {
+      throw std::invalid_argument("MaxCrossAxisCouplingRatio: " + std::to_string(n) +
+                                  " states do not split evenly over " + std::to_string(m) +
+                                  " axes and the model does not say which axis each is");
+    }
+    for (int j = 0; j < n; ++j) state_axis.push_back(j / (n / m));
   }
-  const int states_per_axis = n / m;
-  const Eigen::MatrixXd ratios = CouplingRatios(model);
+  const Eigen::MatrixXd ratios = CouplingRatios(model);  // validates the model
   double largest = 0.0;
   for (int j = 0; j < n; ++j) {
+    // The axis's own states are not coupling, nor are states of no axis.
+    if (state_axis[j] < 0) continue;
     for (int i = 0; i < m; ++i) {
-      if (j / states_per_axis == i) continue;  // the axis's own states are not coupling
+      if (state_axis[j] == i) continue;
       largest = std::max(largest, ratios.col(j * m + i).cwiseAbs().maxCoeff());
     }
   }
@@ -185,15 +198,16 @@ std::vector<SampleTimeSweepRow> SweepSampleTimes(const Scenario& scenario,
     const PreparedStudy study = PrepareStudy(std::move(sampled), RefuseUnstable::kNever);
     const Scenario& at_t = study.scenario;
     const std::unique_ptr<Plant>& plant = study.plant;
+    // Linearized once: a MuJoCo plant's linearization is costly.
+    const SampledLinearModel model = plant->Linearize(at_t.learning.output);
     const LiftedAnalysis analysis = AnalyzeScenario(
-        at_t, *plant, ChooseLiftedMethod(method, at_t.steps(), at_t.num_axes()));
+        at_t, model, ChooseLiftedMethod(method, at_t.steps(), at_t.num_axes()));
     SampleTimeSweepRow row;
     row.sample_time = sample_time;
     row.steps = at_t.steps();
     row.spectral_radius = analysis.spectral_radius;
     row.max_singular_value = analysis.max_singular_value;
-    row.max_coupling_ratio =
-        MaxCrossAxisCouplingRatio(plant->Linearize(at_t.learning.output));
+    row.max_coupling_ratio = MaxCrossAxisCouplingRatio(model);
     rows.push_back(row);
   }
   return rows;
@@ -222,11 +236,12 @@ ScenarioAnalysis AnalyzeScenarioFile(const Scenario& loaded, const std::string& 
   for (const AxisSpec& axis : scenario.axes) {
     report.input_influence.push_back(axis.input_influence.value_or(0.0));
   }
-  report.lifted = AnalyzeScenario(scenario, *plant, report.method);
-  report.predicted_error_norm = PredictedTransient(scenario, *plant, report.lifted, report.method);
+  // Linearized once for all that follows: a MuJoCo plant's linearization is costly.
+  const SampledLinearModel model = plant->Linearize(scenario.learning.output);
+  report.lifted = AnalyzeScenario(scenario, model, report.method);
+  report.predicted_error_norm = PredictedTransient(scenario, model, report.lifted, report.method);
   report.sampled_continuous = PlantTypeOf(scenario.plant).sampled_continuous;
   if (report.sampled_continuous) {
-    const SampledLinearModel model = plant->Linearize(scenario.learning.output);
     report.input_matrix = model.B;
     report.step_eigenvalues = StepEigenvalues(model);
     report.max_coupling_ratio = MaxCrossAxisCouplingRatio(model);

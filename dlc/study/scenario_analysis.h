@@ -58,14 +58,19 @@ Eigen::VectorXd FirstRepetitionError(const Scenario& scenario);
 /// for this scenario and plant.
 std::vector<double> PredictedTransient(const Scenario& scenario, const Plant& plant,
                                        const LiftedAnalysis& analysis, LiftedMethod method);
+/// The same with the plant's sampled model given (kMatrixFree uses it; kDense, E, ignores it).
+std::vector<double> PredictedTransient(const Scenario& scenario, const SampledLinearModel& model,
+                                       const LiftedAnalysis& analysis, LiftedMethod method);
 
 /// The sample times of the default sweep (paper Result 2, Figs. 6-13).
 std::vector<double> DefaultSweepSampleTimes();
 
 /// The largest |B(k)_{ji}| / |B(k)_{main(i), i}| over steps and over states j that belong to an
 /// axis other than i: the input coupling the discretization introduces (paper Figs. 6-7: b12,
-/// b22, b31, b41 against b21, b42). Assumes the states are grouped per axis in equal consecutive
-/// blocks, as the robot's [r, ṙ, θ, θ̇]. Precondition: num_states() % num_axes() == 0.
+/// b22, b31, b41 against b21, b42). main(i) is column i's largest entry, whichever state it is
+/// (CouplingRatios). Which axis a state belongs to is model.state_axis; a state of no axis (a
+/// joint no axis drives, an activation) is not coupling between axes and is left out. Throws
+/// std::invalid_argument when state_axis is empty and num_states() % num_axes() != 0.
 double MaxCrossAxisCouplingRatio(const SampledLinearModel& model);
 
 /// Re-analyzes `scenario` at each sample time (steps = round(duration / T)), resolving the

@@ -54,7 +54,11 @@ std::vector<AxisLearningOperator> LearningOperators(const Scenario& scenario) {
 
 LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant,
                                LiftedMethod method) {
-  const SampledLinearModel model = plant.Linearize(scenario.learning.output);
+  return AnalyzeScenario(scenario, plant.Linearize(scenario.learning.output), method);
+}
+
+LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const SampledLinearModel& model,
+                               LiftedMethod method) {
   if (method == LiftedMethod::kMatrixFree) {
     return AnalyzeLiftedMatrixFree(model, LearningOperators(scenario));
   }

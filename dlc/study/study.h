@@ -36,6 +36,10 @@ std::vector<AxisLearningOperator> LearningOperators(const Scenario& scenario);
 /// Precondition: input influences resolved.
 LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const Plant& plant,
                                LiftedMethod method = LiftedMethod::kDense);
+/// The same from the plant's sampled model `model` (plant.Linearize(scenario.learning.output)),
+/// for a caller that needs the model too: a MuJoCo plant's linearization is costly.
+LiftedAnalysis AnalyzeScenario(const Scenario& scenario, const SampledLinearModel& model,
+                               LiftedMethod method = LiftedMethod::kDense);
 
 /// The scenario keys a forecast blames (LearningKeys): per axis the key that sets its L_i (its
 /// learning_matrix or learning_column, its gain, an input_influence unlike the plant's C_iB_i,

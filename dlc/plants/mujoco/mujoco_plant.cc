@@ -382,6 +382,9 @@ SampledLinearModel MujocoPlant::Linearize(OutputKind output) const {
   model.B.resize(steps());
   for (int k = 0; k < steps(); ++k) LinearizeSample(k, /*with_a=*/true, &model.A[k], &model.B[k]);
   model.C = OutputMatrix(output);
+  // Each axis's [q, q̇] first (state_order_), then the states of no axis.
+  model.state_axis.assign(tangent_size(), -1);
+  for (int i = 0; i < num_axes(); ++i) model.state_axis[2 * i] = model.state_axis[2 * i + 1] = i;
   return model;
 }
 

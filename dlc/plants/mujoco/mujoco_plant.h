@@ -55,7 +55,7 @@ class MujocoPlant final : public Plant {
   /// applied over the sample and the perturbation held; 2·(2nv + na + axes) sample runs per
   /// sample. The state is [q_0, q̇_0, q_1, q̇_1, ...] of the axes' joints in axis order (as
   /// the built-in plants group them), then the other degrees of freedom's [q, q̇] (in MuJoCo's
-  /// tangent space), then the actuator activations.
+  /// tangent space), then the actuator activations; state_axis says so (-1: no axis's).
   SampledLinearModel Linearize(OutputKind output) const override;
   /// C·B(0) from the first sample alone.
   Eigen::MatrixXd FirstStepInfluence(OutputKind output) const override;
