@@ -95,6 +95,7 @@ dlc_add_test(storage/folder_lock_test DEPS dlc_storage)
 dlc_add_test(storage/record_format_test DEPS dlc_storage)
 dlc_add_test(storage/slotted_file_test DEPS dlc_storage)
 dlc_add_test(study/chain_scenario_test DEPS dlc_study dlc_scenario dlc_plants)
+dlc_add_test(study/learning_requirement_test DEPS dlc_study dlc_analysis dlc_learning dlc_scenario)
 dlc_add_test(study/study_test DEPS dlc_study dlc_plants)
 dlc_add_test(system/crash_windows_test DEPS dlc_agent_endpoint dlc_learning dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)

@@ -283,7 +283,9 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
 
   // A copy: the tree (plant.yaml's) keeps its own learning map.
   YAML::Node learning = YAML::Clone(Find(tree, "learning").value_or(YAML::Node(YAML::NodeType::Map)));
-  learning.remove("refuse_unstable");  // a question for the whole study, not for one agent
+  // Questions for the whole study, not for one agent.
+  learning.remove("refuse_unstable");
+  learning.remove("require");
   for (int i = 0; i < resolved.num_axes(); ++i) {
     YAML::Node config(YAML::NodeType::Map);
     config["role"] = kAxisRole;

@@ -121,6 +121,10 @@ struct AxisSpec {
   std::optional<QFilterSpec> q_filter;
 };
 
+/// learning.require: what the lifted analysis must show before a run starts (dlc simulate, dlc
+/// launch): nothing, convergence (ρ < 1) or a monotonic decay in the 2-norm (σ_max < 1).
+enum class LearningRequirement { kNone, kAsymptotic, kMonotonic };
+
 /// What every axis learns by (learning.*).
 struct LearningSpec {
   LearningRule rule = LearningRule::kAlternating;  ///< the learning law
@@ -129,6 +133,8 @@ struct LearningSpec {
   OutputKind output = OutputKind::kPosition;  ///< the measured output learned from
   /// Refuse to run when the lifted analysis says learning diverges (spectral radius >= 1).
   bool refuse_unstable = false;
+  /// learning.require: refuse to run unless the analysis shows it.
+  LearningRequirement require = LearningRequirement::kNone;
 };
 
 /// A study, as LoadScenario read and validated it from a scenario file: the plant, one AxisSpec

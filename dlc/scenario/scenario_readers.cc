@@ -15,6 +15,7 @@ namespace {
 const std::vector<std::string> kInitialInputs = {"zero", "desired"};
 const std::vector<std::string> kOutputs = {"position", "velocity"};
 const std::vector<std::string> kShapes = {"s1", "s2"};
+const std::vector<std::string> kRequirements = {"none", "asymptotic", "monotonic"};
 
 }  // namespace
 
@@ -98,6 +99,10 @@ LearningSpec ReadLearning(const MapView& learning) {
                            : InitialInput::kDesired;
   spec.output = ParseOutputKind(learning.Choice("output", kOutputs, ToString(spec.output)));
   spec.refuse_unstable = learning.Bool("refuse_unstable", spec.refuse_unstable);
+  const std::string require = learning.Choice("require", kRequirements, "none");
+  spec.require = require == "monotonic"    ? LearningRequirement::kMonotonic
+                 : require == "asymptotic" ? LearningRequirement::kAsymptotic
+                                           : LearningRequirement::kNone;
   return spec;
 }
 

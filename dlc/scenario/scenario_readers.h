@@ -23,7 +23,7 @@ AxisSpec ReadAxis(const MapView& axis, const std::string& source_path,
 /// A name or unit key of `map` (AxisLabelProblem() refused, naming the key), or `fallback`.
 std::string ReadAxisLabelText(const MapView& map, const std::string& key, bool is_unit,
                               const std::string& fallback);
-/// The learning map (rule, eigenvalue, initial_input, output, refuse_unstable).
+/// The learning map (rule, eigenvalue, initial_input, output, refuse_unstable, require).
 LearningSpec ReadLearning(const MapView& learning);
 /// plots.repetitions' default for a run of `repetitions`: 1, 2, 3, 5, 10 and the last.
 std::vector<int> DefaultPlotRepetitions(int repetitions);

@@ -32,7 +32,7 @@ const std::vector<std::string> kAxisKeys = [] {
   return keys;
 }();
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
-                                                "refuse_unstable"};
+                                                "refuse_unstable", "require"};
 const std::vector<std::string> kPlotsKeys = {"repetitions", "format"};
 const std::vector<std::string> kProtocolKeys = {kProtocolModeKey, kTimeScaleKey};
 const std::vector<std::string> kLimitsKeys = {"max_error", "max_input"};

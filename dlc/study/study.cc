@@ -9,6 +9,7 @@
 #include "dlc/learning/learning_law.h"
 #include "dlc/analysis/matrix_free_lifted.h"
 #include "dlc/common/text_format.h"
+#include "dlc/study/learning_requirement.h"
 
 namespace dlc {
 
@@ -152,6 +153,7 @@ PreparedStudy PrepareStudy(Scenario scenario, RefuseUnstable refuse, StudyForeca
                           ", or set learning.refuse_unstable=false");
     }
   }
+  if (refuse == RefuseUnstable::kAsScenarioSays) CheckLearningRequirement(prepared, *study.plant);
   return study;
 }
 

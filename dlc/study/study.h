@@ -63,9 +63,11 @@ enum class StudyForecast {
   kCompute,  ///< PreparedStudy::forecast, for the runs that print it (simulate, launch, split)
 };
 
-/// Whether PrepareStudy() applies the scenario's learning.refuse_unstable.
+/// Whether PrepareStudy() applies the scenario's learning.refuse_unstable and learning.require.
 enum class RefuseUnstable {
-  kAsScenarioSays,  ///< refuse when learning.refuse_unstable is set and learning diverges
+  /// refuse when learning.refuse_unstable is set and learning diverges, and when the analysis
+  /// does not show what learning.require asks (CheckLearningRequirement)
+  kAsScenarioSays,
   kNever,           ///< e.g. for the analysis itself, which reports the divergence
 };
 
@@ -74,7 +76,9 @@ enum class RefuseUnstable {
 /// as `refuse` says, refuses diverging learning. Throws ScenarioError naming the scenario, the
 /// key and the fix when the axis count differs or learning diverges (spectral radius of the
 /// lifted E >= 1, from E's diagonal blocks in O(p)) and is refused; the latter names the key
-/// that causes it (ForecastDivergence). The plant is linearized at most once.
+/// that causes it (ForecastDivergence); and, as `refuse` says, when the analysis does not show
+/// what learning.require asks (CheckLearningRequirement). The plant is linearized at most once
+/// for the divergence (learning.require linearizes it again).
 PreparedStudy PrepareStudy(Scenario scenario,
                            RefuseUnstable refuse = RefuseUnstable::kAsScenarioSays,
                            StudyForecast forecast = StudyForecast::kSkip);
