@@ -5,9 +5,11 @@
 #   flipped   a byte of max|e| flipped in every AXIS0_REPORT of rep 2: each named "bad tag"
 #             with its event number and byte offset, and counted; rep 2 can then not be rebuilt,
 #             so the replay is partial (exit 3) and holds rep 1 exactly as the run's first rows;
+#             without keys the coordinator's own check refuses it, named and counted alike;
 #   forged    an unsigned AXIS1_REPORT of rep 2 (max|e| 0) inserted before the real one: named
 #             "unsigned"; the folder is the run's, byte for byte;
-#   replayed  a PLANT_STATUS recorded twice: the copy named "replayed"; the folder is the run's;
+#   replayed  a PLANT_STATUS recorded twice, and in another log a DLC_REPETITION: the copy named
+#             "replayed"; the folder is the run's;
 #   cut       the log cut inside rep 3's first AXIS0_REPORT: exit 3, said to be cut short at
 #             that event's byte, with reps 1 and 2 exactly as the run's first rows.
 # And a log of two sessions (lcm-logger recording two launches): without --session the replay
@@ -29,12 +31,13 @@ run_logged "$out/keys.log" "$DLC_BIN/dlc" keys --out "$out/keys" --axes 2
 launch "$out" "$DLC_BIN/dlc" launch "$scenario" "$@" --keys "$out/keys" --lcm-log "$out/run.lcm"
 config=$out/launch/config/coordinator.yaml
 
-# replay NAME LOG STATUS [ARGS...]: dlc replay LOG --keys into $out/NAME, which must exit STATUS.
+# replay NAME LOG STATUS [ARGS...]: dlc replay LOG --keys into $out/NAME, which must exit STATUS;
+# --keys is the key set's folder, or $keys.
 replay() {
   name=$1 log=$2 want=$3
   shift 3
   status=0
-  timeout 60 "$DLC_BIN/dlc" replay "$log" --config "$config" --keys "$out/keys" \
+  timeout 60 "$DLC_BIN/dlc" replay "$log" --config "$config" --keys "${keys:-$out/keys}" \
     --out "$out/$name" "$@" > "$out/$name.log" 2>&1 || status=$?
   [ "$status" -eq "$want" ] ||
     { cat "$out/$name.log"; echo "$name: dlc replay exited $status, not $want" >&2; exit 1; }
@@ -77,15 +80,31 @@ first_rows flipped 1
 grep -q "partial results: .* ends in repetition 2" "$out/flipped.log" ||
   { cat "$out/flipped.log"; echo "flipped: not said to be partial" >&2; exit 1; }
 
+# Without keys the coordinator's own check (a report's max|e| must be its samples') refuses it
+# when the flip changes max|e| by more than its margin (1e-10 relative: a bit of its second byte;
+# the last bit is within it, and errors.csv holds the coordinator's own norms anyway).
+edits=$(python3 "$edit" flip "$out/run.lcm" "$out/unkeyed.lcm" AXIS0_REPORT 2 1)
+status=0
+timeout 60 "$DLC_BIN/dlc" replay "$out/unkeyed.lcm" --config "$config" --out "$out/unkeyed" \
+  > "$out/unkeyed.log" 2>&1 || status=$?
+[ "$status" -eq 3 ] || { cat "$out/unkeyed.log"; echo "unkeyed: exit $status, not 3" >&2; exit 1; }
+names unkeyed "its figures are not those of its own samples or its inputs not those the plant applied" "$edits"
+first_rows unkeyed 1
+
 edits=$(python3 "$edit" forge "$out/run.lcm" "$out/forged.lcm" AXIS1_REPORT 2)
 replay forged "$out/forged.lcm" 0
 names forged "unsigned" "$edits"
 same_folder forged
 
 edits=$(python3 "$edit" duplicate "$out/run.lcm" "$out/replayed.lcm" PLANT_STATUS 3)
-replay replayed "$out/replayed.lcm" 0
+keys=$out/keys/coordinator.key replay replayed "$out/replayed.lcm" 0  # the file, not the folder
 names replayed "replayed" "$edits"
 same_folder replayed
+
+edits=$(python3 "$edit" duplicate "$out/run.lcm" "$out/repeated.lcm" DLC_REPETITION 2)
+replay repeated "$out/repeated.lcm" 0
+names repeated "replayed" "$edits"
+same_folder repeated
 
 edits=$(python3 "$edit" cut "$out/run.lcm" "$out/cut.lcm" AXIS0_REPORT 3)
 replay cut "$out/cut.lcm" 3
