@@ -11,9 +11,11 @@
 #include "dlc/analysis/eigenvalue_tracks.h"
 #include "dlc/analysis/matrix_free_lifted.h"
 #include "dlc/common/tracking_error.h"
+#include "dlc/learning/axis_learner.h"
 #include "dlc/records/run_record.h"
 #include "dlc/scenario/plant_types.h"
 #include "dlc/scenario/process_config.h"
+#include "dlc/study/learning_requirement.h"
 
 namespace dlc {
 namespace {
@@ -224,6 +226,20 @@ ScenarioAnalysis AnalyzeScenarioFile(const Scenario& loaded, const std::string& 
   }
   report.lifted = AnalyzeScenario(scenario, *plant, report.method);
   report.predicted_error_norm = PredictedTransient(scenario, *plant, report.lifted, report.method);
+  if (HasQFilter(scenario)) {
+    const QFilteredInputOperator q_filtered = QFilteredOperatorOf(scenario, *plant);
+    report.q_filtered = AnalyzeQFiltered(q_filtered);
+    const int p = scenario.steps(), m = scenario.num_axes();
+    Eigen::VectorXd first_input(static_cast<Eigen::Index>(p) * m);
+    for (int i = 0; i < m; ++i) {
+      const AxisLearner learner = MakeAxisLearner(scenario, i);
+      for (int k = 0; k < p; ++k) {
+        first_input(static_cast<Eigen::Index>(k) * m + i) = learner.Input(k);
+      }
+    }
+    report.q_filtered_error_norm = PredictedQFilteredErrorNorms(
+        q_filtered, first_input, FirstRepetitionError(scenario), scenario.repetitions);
+  }
   report.sampled_continuous = PlantTypeOf(scenario.plant).sampled_continuous;
   if (report.sampled_continuous) {
     const SampledLinearModel model = plant->Linearize(scenario.learning.output);
@@ -268,6 +284,13 @@ std::string ScenarioAnalysis::ToJson() const {
   out["max_singular_value"] = lifted.max_singular_value;
   out["max_singular_value_bound"] = lifted.max_singular_value_bound;
   out["predicted_error_norm"] = predicted_error_norm;
+  if (q_filtered) {
+    out["q_filtered"] = {{"spectral_radius", q_filtered->spectral_radius},
+                         {"spectral_radius_is_bound", q_filtered->spectral_radius_is_bound},
+                         {"max_singular_value", q_filtered->max_singular_value},
+                         {"max_singular_value_bound", q_filtered->max_singular_value_bound},
+                         {"predicted_error_norm", q_filtered_error_norm}};
+  }
   out["decoupled_condition_max"] = lifted.decoupled_condition_max;
   out["coupled_condition_max"] = lifted.coupled_condition_max;
   out["coupled_condition"] = ToStd(lifted.coupled_condition);
@@ -326,6 +349,26 @@ std::string ScenarioAnalysis::Summary() const {
         << Fixed("%.6g", transient.front()) << ", peak " << Fixed("%.6g", *peak) << " at rep "
         << (peak - transient.begin()) + 1 << ", rep " << transient.size() << " "
         << Fixed("%.6g", transient.back()) << "\n";
+  }
+  if (q_filtered) {
+    const QFilteredAnalysis& q = *q_filtered;
+    out << "with the Q-filters, on the inputs: spectral radius of Q(I - LP) "
+        << (q.spectral_radius_is_bound ? "<= " : "") << Fixed("%.6g", q.spectral_radius)
+        << (q.spectral_radius < 1.0 ? "  (< 1: learning converges, to an error e_inf != 0)"
+                                    : (q.spectral_radius_is_bound ? "  (a bound: σ_max)"
+                                                                  : "  (>= 1: learning diverges)"))
+        << "\n          max singular value of Q(I - LP)  " << Fixed("%.6g", q.max_singular_value)
+        << (q.max_singular_value < 1.0 ? "  (< 1: monotonic in the 2-norm, |u - u_inf| falls)"
+                                       : "")
+        << "\n";
+    const std::vector<double>& norms = q_filtered_error_norm;
+    if (!norms.empty()) {
+      const auto peak = std::max_element(norms.begin(), norms.end());
+      out << "predicted |e|_2 with the Q-filters (u^{j+1} = Q(u^j + L e^j)): rep 1 "
+          << Fixed("%.6g", norms.front()) << ", peak " << Fixed("%.6g", *peak) << " at rep "
+          << (peak - norms.begin()) + 1 << ", rep " << norms.size() << " "
+          << Fixed("%.6g", norms.back()) << "\n";
+    }
   }
   if (sampled_continuous) {
     out << "input coupling: max |B(k) cross-axis| / |B(k) main| = "

@@ -1,11 +1,13 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
 #include "dlc/analysis/lifted_analysis.h"
+#include "dlc/analysis/q_filtered_lifted.h"
 #include "dlc/analysis/sampled_linear_model.h"
 #include "dlc/common/plot_format.h"
 #include "dlc/plants/plant.h"
@@ -95,6 +97,11 @@ struct ScenarioAnalysis {
   std::vector<double> input_influence;  ///< C_iB_i per axis, as resolved
   LiftedAnalysis lifted;  ///< the lifted analysis (P, L, E empty from kMatrixFree)
   std::vector<double> predicted_error_norm;  ///< PredictedTransient()
+  /// With Q-filters (any axes.N.q_filter): ρ and σ_max of Q(I − L P), the map of learning on
+  /// the inputs (AnalyzeQFiltered), and ‖e^j‖₂ predicted under it (PredictedQFilteredErrorNorms
+  /// from the simulated u¹, e¹; the last is near the error learning converges to, e_∞ ≠ 0).
+  std::optional<QFilteredAnalysis> q_filtered;
+  std::vector<double> q_filtered_error_norm;  ///< empty without Q-filters
 
   /// The rest only for a plant sampled from a continuous one (PlantType::sampled_continuous).
   bool sampled_continuous = false;
