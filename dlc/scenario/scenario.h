@@ -165,6 +165,10 @@ inline constexpr double kDefaultWeightQ = 1.0;
 inline constexpr double kDefaultWeightR = 1.0;
 /// @}
 
+/// learning.require: what the lifted analysis must show before a run starts (dlc simulate, dlc
+/// launch): nothing, convergence (ρ < 1) or a monotonic decay in the 2-norm (σ_max < 1).
+enum class LearningRequirement { kNone, kAsymptotic, kMonotonic };
+
 /// What every axis learns by (learning.*).
 struct LearningSpec {
   LearningRule rule = LearningRule::kAlternating;  ///< the learning law
@@ -173,6 +177,8 @@ struct LearningSpec {
   OutputKind output = OutputKind::kPosition;  ///< the measured output learned from
   /// Refuse to run when the lifted analysis says learning diverges (spectral radius >= 1).
   bool refuse_unstable = false;
+  /// learning.require: refuse to run unless the analysis shows it.
+  LearningRequirement require = LearningRequirement::kNone;
 };
 
 /// The law axis `axis` learns by: its own axes.N.rule, else learning.rule.

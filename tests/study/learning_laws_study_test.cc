@@ -140,6 +140,12 @@ TEST(LearningLawsStudy, RefuseUnstableSeesANonCausalLaw) {
   Scenario scenario = LoadScenario(kExample1, {"learning.rule=lead", "axes.0.lead=1",
                                                "axes.0.gain=40", "learning.refuse_unstable=true"});
   EXPECT_THROW(PrepareStudy(scenario), ScenarioError);
+  // learning.require likewise: lead by m > 0 leaves e(1) uncorrected, ρ(E) = 1 exactly.
+  EXPECT_THROW(PrepareStudy(LoadScenario(kExample1, {"learning.rule=lead", "axes.0.lead=1",
+                                                     "learning.require=asymptotic"})),
+               ScenarioError);
+  EXPECT_NO_THROW(PrepareStudy(LoadScenario(kExample1, {"learning.rule=lead",
+                                                        "learning.require=asymptotic"})));
 }
 
 }  // namespace
