@@ -98,7 +98,7 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
     case Stage::kArming:
     case Stage::kCollecting:
       // Repetition rep_ from step 0: the plant at its start, an empty tape, y(0) measured.
-      plant_->Reset();
+      plant_->Reset(rep_);  // its noise is that of rep_, however often it runs
       std::fill(axis_heard_.begin(), axis_heard_.end(), now);
       tape_.Clear();
       tape_.Measured(0, plant_->Measure(), plant_->has_velocity());
@@ -182,6 +182,10 @@ void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
 }
 
 void PlantEndpoint::OnStart(const repetition_t& message, TimePoint now) {
+  if (message.rep < 1) {
+    ++ignored_.out_of_range;  // repetitions count from 1 (the plant's noise is that of rep_)
+    return;
+  }
   if (stage_ == Stage::kIdle || (stage_ == Stage::kDone && message.rep == rep_ + 1)) {
     rep_ = message.rep;
     restarts_this_rep_ = 0;
@@ -452,7 +456,9 @@ std::string PlantEndpoint::WaitDescription(int axis) const {
 
 void PlantEndpoint::PlayStep() {
   Eigen::VectorXd u;
-  total_misses_ += tape_.Apply(plant_->step(), &u);
+  // The tape records what the actuators apply (saturated), which the histories report.
+  total_misses_ += tape_.Apply(plant_->step(), &u,
+                               [this](Eigen::VectorXd& input) { input = plant_->Saturate(input); });
   try {
     plant_->Step(u);
   } catch (const PlantFailure& failure) {

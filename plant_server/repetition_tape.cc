@@ -54,23 +54,24 @@ void RepetitionTape::WriteRow(int axis, const Eigen::VectorXd& table) {
   row_count_[axis] = steps_;
 }
 
-int RepetitionTape::Apply(int k, Eigen::VectorXd* applied) {
+int RepetitionTape::Apply(int k, Eigen::VectorXd* applied, const Actuator& actuator) {
   applied->resize(num_axes_);
   int missed = 0;
   for (int i = 0; i < num_axes_; ++i) {
-    double u;
     if (Has(i, k)) {
-      u = u_[i](k);
+      (*applied)(i) = u_[i](k);
     } else {
       // Missed: the actuator keeps what it had, the previous sample's input.
-      u = applied_[i](k - 1);
+      (*applied)(i) = applied_[i](k - 1);
       held_[i][k] = 1;
       ++misses_[i];
       ++missed;
     }
-    applied_[i](k) = u;
-    digests_[i].Add(u);
-    (*applied)(i) = u;
+  }
+  if (actuator) actuator(*applied);
+  for (int i = 0; i < num_axes_; ++i) {
+    applied_[i](k) = (*applied)(i);
+    digests_[i].Add((*applied)(i));
   }
   return missed;
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -44,11 +45,16 @@ class RepetitionTape {
   /// on the tape yet.
   void WriteRow(int axis, const Eigen::VectorXd& table);
 
-  /// The inputs applied at sample `k`: each axis's own, or (missed) its input of sample k - 1
-  /// held, which counts as a miss of the axis. Records them (applied, held, digest). Returns
-  /// how many axes missed. Preconditions: samples 0..k-1 applied, and sample 0 complete
-  /// (HasSample(0): nothing to hold before it).
-  int Apply(int k, Eigen::VectorXd* applied);
+  /// What the plant's actuators make of the inputs of one sample (all axes), in place: the
+  /// plant's saturation (Plant::Saturate).
+  using Actuator = std::function<void(Eigen::VectorXd&)>;
+
+  /// The inputs applied at sample `k`: each axis's own, or (missed) its applied input of sample
+  /// k - 1 held, which counts as a miss of the axis, then as `actuator` applies them (none:
+  /// as they are). Records them (applied, held, digest). Returns how many axes missed.
+  /// Preconditions: samples 0..k-1 applied, and sample 0 complete (HasSample(0): nothing to
+  /// hold before it).
+  int Apply(int k, Eigen::VectorXd* applied, const Actuator& actuator = {});
 
   /// Records y(k) as `measured` (the plant's Measure() at sample k, 0 <= k <= p); the velocity
   /// is NaN when the plant has none.

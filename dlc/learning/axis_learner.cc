@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "dlc/common/input_saturation.h"
 #include "dlc/common/tracking_error.h"
 
 namespace dlc {
@@ -14,8 +15,8 @@ std::string Count(Eigen::Index n) { return std::to_string(n); }
 }  // namespace
 
 AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law,
-                         Eigen::VectorXd initial_input)
-    : desired_(std::move(desired)), law_(std::move(law)) {
+                         Eigen::VectorXd initial_input, double input_limit)
+    : desired_(std::move(desired)), law_(std::move(law)), input_limit_(input_limit) {
   const int p = law_.steps();
   if (axis < 0) throw std::invalid_argument("axis learner: axis must be >= 0");
   if (desired_.size() != p + 1) {
@@ -75,7 +76,13 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
   report.rms_error = norms.rms;
   report.desired = desired_;
   report.output = outputs_;
-  if (applied_) memory_.input = std::move(*applied_);
+  if (applied_) {
+    memory_.input = std::move(*applied_);
+  } else if (input_limit_ > 0.0) {
+    for (Eigen::Index k = 0; k < memory_.input.size(); ++k) {
+      memory_.input(k) = SaturateInput(memory_.input(k), input_limit_);
+    }
+  }
   applied_.reset();
   report.input = memory_.input;
 
@@ -133,7 +140,8 @@ AxisLearner MakeAxisLearner(const AxisConfig& config) {
   Eigen::VectorXd initial = config.learning.initial_input == InitialInput::kDesired
                                 ? Eigen::VectorXd(desired.tail(p))
                                 : Eigen::VectorXd::Zero(p);
-  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial));
+  return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial),
+                     config.saturate_input);
 }
 
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis) {

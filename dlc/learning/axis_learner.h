@@ -15,8 +15,10 @@ namespace dlc {
 /// and learning law, nothing of the plant or of other axes. Invariant: input().size() == p.
 class AxisLearner {
  public:
-  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1.
-  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input);
+  /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1; `input_limit` the
+  /// axis's actuator limit (limits.saturate_input; 0: none).
+  AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input,
+              double input_limit = 0.0);
 
   /// Which axis it learns, 0-based.
   int axis() const { return memory_.axis; }
@@ -39,7 +41,9 @@ class AxisLearner {
   /// std::invalid_argument unless it has p samples.
   void RecordAppliedInput(const Eigen::VectorXd& applied);
   /// Learns from the running repetition: reports its errors, sets u ← u + L e (u the applied
-  /// input) and clears the recorded outputs. Precondition: has_all_outputs().
+  /// input) and clears the recorded outputs. Precondition: has_all_outputs(). When no applied
+  /// input was recorded (lock-step, which sends no history) and the axis has an input limit,
+  /// the applied input is its own clipped to the limit (SaturateInput), what the plant applied.
   AxisRepetitionReport FinishRepetition();
 
   /// What it has learned so far: what Restore() takes back after a restart.
@@ -56,6 +60,7 @@ class AxisLearner {
   Eigen::VectorXd outputs_;                 // y(k) of the running repetition
   Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
   std::optional<Eigen::VectorXd> applied_;  // u~ of the running repetition, when recorded
+  double input_limit_;                      // |u~| <= it when > 0 (the actuator saturates)
 };
 
 /// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity

@@ -22,8 +22,17 @@ class PlantFailure : public std::runtime_error {
 
 /// A plant that repeats one maneuver of `steps` samples. It owns its dynamics and any joint
 /// servos; the learning inputs enter through Step(), one value per axis, held constant over the
-/// sample interval (zero-order hold). Deterministic: the same inputs after Reset() give the same
-/// measurements, bit for bit.
+/// sample interval (zero-order hold). Deterministic: the same inputs after Reset() of the same
+/// repetition give the same measurements, bit for bit.
+///
+/// What a real plant adds to its dynamics (PlantImperfections: measurement noise, a random
+/// disturbance, a repeating load, actuator saturation) is applied here, around the type's
+/// DoStep() and DoMeasure(), so that no plant type writes it: Step() clips each input to its
+/// axis's limit (applied_input()), adds the load and the disturbance of (repetition, sample,
+/// axis) and steps the dynamics with the sum; Measure() adds the measurement noise of
+/// (repetition, sample, axis) to what the dynamics measure. Every random number is a function
+/// of the seed, the repetition, the sample and the axis (dlc/plants/plant_noise.h). Without
+/// imperfections Step() and Measure() pass the values through untouched.
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -36,15 +45,30 @@ class Plant {
   int steps() const { return steps_; }
   /// Samples applied since the last Reset(); the measurement is at t = step() * sample_time().
   int step() const { return step_; }
+  /// The repetition (from 1) the last Reset() started: with step() it picks the noise.
+  int repetition() const { return repetition_; }
 
-  /// Back to the initial state at step 0.
-  void Reset();
-  /// Holds `input` (one value per axis) over [kT, (k+1)T] and advances to step k+1.
+  /// What this plant adds to its dynamics (none by default); MakePlant() sets the scenario's.
+  /// Precondition: each per-axis list empty or of num_axes() values.
+  void SetImperfections(PlantImperfections imperfections);
+  const PlantImperfections& imperfections() const { return imperfections_; }
+
+  /// Back to the initial state at step 0 of repetition `repetition` (>= 1), whose noise and
+  /// disturbances the following steps draw.
+  void Reset(int repetition = 1);
+  /// Holds `input` (one value per axis), clipped to each axis's limits.saturate_input, over
+  /// [kT, (k+1)T] and advances to step k+1.
   /// Preconditions: input.size() == num_axes(), step() < steps(). Throws PlantFailure when the
   /// plant cannot go on; it is then only good for Reset().
   void Step(const Eigen::VectorXd& input);
-  /// Each joint's measurement at the current step.
-  virtual std::vector<JointMeasurement> Measure() const = 0;
+  /// The input the last Step() applied, each axis's clipped to its limit: what the agents learn
+  /// from. Before any Step() since construction, empty.
+  const Eigen::VectorXd& applied_input() const { return applied_; }
+  /// `input` as the actuators apply it: each axis's clipped to its limits.saturate_input.
+  Eigen::VectorXd Saturate(const Eigen::VectorXd& input) const;
+  /// Each joint's measurement at the current step, with the measurement noise of this
+  /// repetition and step added to the learned output.
+  std::vector<JointMeasurement> Measure() const;
   /// True when Measure() reports joint velocities as well as positions.
   virtual bool has_velocity() const = 0;
 
@@ -65,13 +89,21 @@ class Plant {
   /// Resets the dynamics to the initial state (Reset() then sets step() to 0).
   virtual void DoReset() = 0;
   /// Advances the dynamics by one sample holding `input`; Step() has checked its
-  /// preconditions and then counts the step.
+  /// preconditions, applied the imperfections and then counts the step.
   virtual void DoStep(const Eigen::VectorXd& input) = 0;
+  /// Each joint's exact measurement at the current step (Measure() adds the noise).
+  virtual std::vector<JointMeasurement> DoMeasure() const = 0;
 
  private:
   double sample_time_;
   int steps_;
   int step_ = 0;
+  // Clips each axis of `input` to its limit (Saturate() without a copy).
+  void SaturateInPlace(Eigen::VectorXd& input) const;
+
+  int repetition_ = 1;
+  PlantImperfections imperfections_;
+  Eigen::VectorXd applied_;
 };
 
 /// Builds the plant a scenario describes. Throws ScenarioError for inconsistent specs.

@@ -87,7 +87,10 @@ std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const PlantFactories&
         type + " has no plant model in this build (no factory in dlc/plants/plant_registry.cc); "
         "use one of " + Join(buildable));
   }
-  return factory->second(scenario);
+  std::unique_ptr<Plant> plant = factory->second(scenario);
+  // Here, for every type: noise, loads and saturation are the Plant's, not the type's.
+  if (plant->num_axes() == scenario.num_axes()) plant->SetImperfections(scenario.plant.imperfections);
+  return plant;
 }
 
 std::unique_ptr<Plant> MakePlant(const Scenario& scenario) {

@@ -24,8 +24,9 @@ const PlantFactories& BuiltinPlantFactories();
 /// The plant types of PlantTypes() that `factories` cannot build, in PlantTypes() order.
 std::vector<std::string> PlantTypesWithoutFactory(const PlantFactories& factories);
 
-/// Builds the plant `scenario` describes with the factory of its type. Throws ScenarioError
-/// naming plant.type when `factories` has none for it.
+/// Builds the plant `scenario` describes with the factory of its type, with the scenario's
+/// plant.noise, plant.load and limits.saturate_input (Plant::SetImperfections: the same for
+/// every type). Throws ScenarioError naming plant.type when `factories` has none for it.
 std::unique_ptr<Plant> MakePlant(const Scenario& scenario, const PlantFactories& factories);
 
 }  // namespace dlc

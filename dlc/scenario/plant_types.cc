@@ -2,17 +2,31 @@
 
 #include <stdexcept>
 
+#include "dlc/scenario/plant_imperfections.h"
 #include "dlc/scenario/plant_types/coupled_lti_type.h"
 #include "dlc/scenario/plant_types/mujoco_type.h"
 #include "dlc/scenario/plant_types/polar_robot_type.h"
 
 namespace dlc {
+namespace {
+
+// Every plant type's map also holds the keys of what a real plant adds to its dynamics (noise,
+// load: dlc/scenario/plant_imperfections.h), which Plant applies for every type alike.
+PlantTypeDescriptor WithImperfections(PlantTypeDescriptor type) {
+  type.keys.insert(type.keys.end(), kPlantImperfectionKeys.begin(), kPlantImperfectionKeys.end());
+  type.nested_keys["noise"] = kPlantNoiseKeys;
+  type.nested_keys["load"] = kPlantLoadKeys;
+  return type;
+}
+
+}  // namespace
 
 const std::vector<PlantTypeDescriptor>& PlantTypes() {
   // A new plant type is one line here, one PlantSpec::Type, and one factory in
   // dlc/plants/plant_registry.cc (plant_registry_test fails until it exists).
-  static const std::vector<PlantTypeDescriptor> types = {CoupledLtiType(), PolarRobotType(),
-                                                            MujocoType()};
+  static const std::vector<PlantTypeDescriptor> types = {
+      WithImperfections(CoupledLtiType()), WithImperfections(PolarRobotType()),
+      WithImperfections(MujocoType())};
   return types;
 }
 

@@ -23,7 +23,8 @@ constexpr char kAxisRole[] = "axis_agent";
 constexpr char kCoordinatorRole[] = "coordinator";
 const std::vector<std::string> kAxisConfigKeys = {"role",        "name",     "axis",
                                                   "sample_time", "duration", "learning",
-                                                  "axis_spec",   kProtocolKey};
+                                                  "axis_spec",   kProtocolKey,
+                                                  "saturate_input"};
 const std::vector<std::string> kCoordinatorConfigKeys = {
     "role", "name", "title", "repetitions", "sample_time", "duration", "tolerance", "axes",
     "axis_labels", "plots", kProtocolKey, "limits", "forecast"};
@@ -159,6 +160,8 @@ AxisConfig AxisConfigOf(const Scenario& scenario, int axis) {
   config.spec = scenario.axes[axis];
   config.learning = scenario.learning;
   config.protocol = scenario.protocol;
+  const std::vector<double>& limits = scenario.plant.imperfections.saturate_input;
+  if (!limits.empty()) config.saturate_input = limits[axis];
   return config;
 }
 
@@ -206,6 +209,12 @@ AxisConfig LoadAxisConfig(const std::string& path) {
   config.protocol = ReadProtocol(top);
   if (std::optional<YAML::Node> learning = top.Get("learning")) {
     config.learning = ReadLearning(MapView(*learning, "learning", reporter));
+  }
+  config.saturate_input = top.Double("saturate_input", 0.0);
+  if (!(config.saturate_input >= 0.0)) {
+    reporter.Fail("saturate_input", "must be a finite number >= 0 (the largest |u| its actuator "
+                                    "applies; 0: no limit), got " +
+                                        FormatNumber(config.saturate_input, 12));
   }
   // The agent prints nothing per axis: its label is only carried, as given or generic.
   config.spec = ReadAxis(
@@ -291,6 +300,8 @@ SplitFiles WriteSplit(const std::string& scenario_path, const std::vector<std::s
     if (learning.size() > 0) config["learning"] = learning;
     config["axis_spec"] = axes[i];
     config[kProtocolKey] = ProtocolNode(resolved.protocol);
+    const std::vector<double>& limits = resolved.plant.imperfections.saturate_input;
+    if (!limits.empty() && limits[i] > 0.0) config["saturate_input"] = Exact(limits[i]);
     files.axes.push_back((out / ("axis" + std::to_string(i) + ".yaml")).string());
     WriteYaml(files.axes.back(),
               "axis_agent --config: axis " + std::to_string(i) + " of " + resolved.name +

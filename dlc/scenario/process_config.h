@@ -25,6 +25,9 @@ struct AxisConfig {
   LearningSpec learning;  ///< the learning rule and its parameters
   /// protocol: the mode, and time_scale (how long a batch agent waits for its history).
   ProtocolSpec protocol;
+  /// Its actuator's limit, limits.saturate_input of this axis (0: none): in lock-step, which
+  /// sends no history, the agent learns from its input clipped to it, as the plant applied it.
+  double saturate_input = 0.0;
 
   /// p, the samples of one repetition: duration / sample_time.
   int steps() const;

@@ -75,6 +75,9 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& path, const Rep
                               plant_type.describe_axes(scenario.plant) +
                               "; give one axis per plant input");
   }
+  scenario.plant.imperfections =
+      ReadPlantImperfections(top, MapView(*top.Get("plant"), "plant", reporter), plant_axes,
+                             scenario.learning.output);
   if (scenario.learning.output == OutputKind::kVelocity && !plant_type.has_velocity) {
     std::vector<std::string> with_velocity;
     for (const PlantTypeDescriptor& type : PlantTypes()) {

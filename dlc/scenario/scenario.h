@@ -13,6 +13,7 @@
 #include "dlc/common/protocol_mode.h"
 #include "dlc/common/run_limits.h"
 #include "dlc/common/scenario_error.h"
+#include "dlc/scenario/plant_imperfections.h"
 #include "dlc/scenario/trajectory.h"
 
 namespace dlc {
@@ -99,6 +100,9 @@ struct PlantSpec {
   CoupledLtiSpec lti;    ///< when type == kCoupledLti
   PolarRobotSpec robot;  ///< when type == kPolarRobot
   MujocoSpec mujoco;     ///< when type == kMujoco
+  /// plant.noise, plant.load and limits.saturate_input, of every type alike: what Plant adds to
+  /// the type's dynamics (none by default).
+  PlantImperfections imperfections;
 };
 
 /// What one axis knows: its desired trajectory and its own learning parameters.

@@ -34,7 +34,8 @@ const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_i
                                                 "refuse_unstable"};
 const std::vector<std::string> kPlotsKeys = {"repetitions", "format"};
 const std::vector<std::string> kProtocolKeys = {kProtocolModeKey, kTimeScaleKey};
-const std::vector<std::string> kLimitsKeys = {"max_error", "max_input"};
+// saturate_input is the plant's (PlantImperfections); the coordinator reads only the other two.
+const std::vector<std::string> kLimitsKeys = {"max_error", "max_input", "saturate_input"};
 
 const std::vector<std::string>* MapKeys(const std::string& pattern,
                                         const std::string& plant_type) {

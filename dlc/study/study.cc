@@ -186,13 +186,20 @@ RunRecord RunPreparedStudy(
     for (int i = 0; i < m; ++i) learners[i].RecordOutput(k, SelectOutput(measured[i], output));
   };
 
+  // With saturation each learner learns from the input the plant applied (clipped), as an
+  // agent does from its history.
+  const bool saturates = plant.imperfections().saturates();
+  Eigen::MatrixXd applied;
+  if (saturates) applied.resize(m, p);
+
   for (int rep = 1; rep <= scenario.repetitions; ++rep) {
-    plant.Reset();
+    plant.Reset(rep);
     for (int k = 0; k < p && record.stopped_by.empty(); ++k) {
       record_outputs(k);
       for (int i = 0; i < m; ++i) input(i) = learners[i].Input(k);
       try {
         plant.Step(input);
+        if (saturates) applied.col(k) = plant.applied_input();
       } catch (const PlantFailure& failure) {
         // The repetition cannot be finished: the run ends with those done.
         record.stopped_by = "repetition " + std::to_string(rep) + ", sample " +
@@ -201,6 +208,9 @@ RunRecord RunPreparedStudy(
     }
     if (!record.stopped_by.empty()) break;
     record_outputs(p);
+    if (saturates) {
+      for (int i = 0; i < m; ++i) learners[i].RecordAppliedInput(applied.row(i).transpose());
+    }
 
     std::vector<AxisRepetitionReport> reports;
     reports.reserve(m);

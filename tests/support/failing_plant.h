@@ -20,14 +20,14 @@ class FailingPlant : public Plant {
   FailingPlant(std::unique_ptr<Plant> inner, int fail_at)
       : Plant(inner->sample_time(), inner->steps()), inner_(std::move(inner)), fail_at_(fail_at) {}
   int num_axes() const override { return inner_->num_axes(); }
-  std::vector<JointMeasurement> Measure() const override { return inner_->Measure(); }
+  std::vector<JointMeasurement> DoMeasure() const override { return inner_->Measure(); }
   bool has_velocity() const override { return inner_->has_velocity(); }
   SampledLinearModel Linearize(OutputKind output) const override {
     return inner_->Linearize(output);
   }
 
  private:
-  void DoReset() override { inner_->Reset(); }
+  void DoReset() override { inner_->Reset(repetition()); }
   void DoStep(const Eigen::VectorXd& input) override {
     if (inner_->step() == fail_at_) throw PlantFailure(kWhat);
     inner_->Step(input);

@@ -73,7 +73,7 @@ CoupledLtiPlant::CoupledLtiPlant(const CoupledLtiSpec& spec, double sample_time,
   x_ = Eigen::VectorXd::Zero(n);
 }
 
-std::vector<JointMeasurement> CoupledLtiPlant::Measure() const {
+std::vector<JointMeasurement> CoupledLtiPlant::DoMeasure() const {
   const Eigen::VectorXd y = C_ * x_;
   std::vector<JointMeasurement> measurements(num_axes());
   for (int i = 0; i < num_axes(); ++i) {

@@ -32,8 +32,6 @@ class CoupledLtiPlant final : public Plant {
   /// blockdiag(C_i), num_axes() × N.
   const Eigen::MatrixXd& C() const { return C_; }
 
-  /// position = y_i, velocity = NaN.
-  std::vector<JointMeasurement> Measure() const override;
   bool has_velocity() const override { return false; }
   /// The exact model, the same A, B at every step. Only OutputKind::kPosition exists.
   SampledLinearModel Linearize(OutputKind output) const override;
@@ -41,6 +39,8 @@ class CoupledLtiPlant final : public Plant {
   Eigen::MatrixXd FirstStepInfluence(OutputKind output) const override;
 
  private:
+  /// position = y_i, velocity = NaN.
+  std::vector<JointMeasurement> DoMeasure() const override;
   void DoReset() override;
   void DoStep(const Eigen::VectorXd& input) override;
 

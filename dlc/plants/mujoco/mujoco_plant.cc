@@ -225,7 +225,7 @@ MujocoPlant::~MujocoPlant() = default;
 
 double MujocoPlant::timestep() const { return model_->opt.timestep; }
 
-std::vector<JointMeasurement> MujocoPlant::Measure() const {
+std::vector<JointMeasurement> MujocoPlant::DoMeasure() const {
   std::vector<JointMeasurement> measured;
   measured.reserve(joints_.size());
   for (const Joint& joint : joints_) {

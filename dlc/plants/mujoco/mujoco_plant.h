@@ -45,8 +45,6 @@ class MujocoPlant final : public Plant {
 
   /// One per joint of spec.joints.
   int num_axes() const override { return static_cast<int>(joints_.size()); }
-  /// Each axis's joint position (qpos) and velocity (qvel).
-  std::vector<JointMeasurement> Measure() const override;
   /// Every joint measures its velocity (qvel).
   bool has_velocity() const override { return true; }
   /// The sampled linearization along the trajectories x*(t), u*(t) (u*: what keeps the joints
@@ -66,6 +64,8 @@ class MujocoPlant final : public Plant {
   double timestep() const;
 
  private:
+  /// Each axis's joint position (qpos) and velocity (qvel).
+  std::vector<JointMeasurement> DoMeasure() const override;
   struct Joint {
     std::string name;
     int qpos_address, dof_address;

@@ -34,7 +34,7 @@ PolarRobotPlant::PolarRobotPlant(const PolarRobotSpec& spec, Trajectory r_desire
   DoReset();
 }
 
-std::vector<JointMeasurement> PolarRobotPlant::Measure() const {
+std::vector<JointMeasurement> PolarRobotPlant::DoMeasure() const {
   const Eigen::Vector4d x =
       model_ == PolarRobotSpec::Model::kNonlinear
           ? x_

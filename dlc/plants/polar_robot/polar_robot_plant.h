@@ -32,8 +32,6 @@ class PolarRobotPlant final : public Plant {
 
   /// Two: r (axis 0) and θ (axis 1).
   int num_axes() const override { return 2; }
-  /// Axis 0: r [m], ṙ [m/s]; axis 1: θ [rad], θ̇ [rad/s].
-  std::vector<JointMeasurement> Measure() const override;
   bool has_velocity() const override { return true; }
   /// A(k), B(k) of the sampled linearization; C picks r and θ (kPosition) or ṙ and θ̇
   /// (kVelocity) from δx = [r−r*, ṙ−ṙ*, θ−θ*, θ̇−θ̇*].
@@ -47,6 +45,8 @@ class PolarRobotPlant final : public Plant {
   const std::vector<AffineLinearMap>& sampled_linearization() const { return sampled_; }
 
  private:
+  /// Axis 0: r [m], ṙ [m/s]; axis 1: θ [rad], θ̇ [rad/s].
+  std::vector<JointMeasurement> DoMeasure() const override;
   void DoReset() override;
   void DoStep(const Eigen::VectorXd& input) override;
   // C of Linearize(output): r and θ, or ṙ and θ̇, from δx.
