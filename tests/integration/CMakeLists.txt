@@ -76,6 +76,9 @@ dlc_add_integration_test(NAME reordering_lockstep_matches_simulate
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 
 # --- protocol (plant_server, axis_agent, coordinator): add yours below -------------------------
+# Noise, a disturbance, a load and saturation over processes: simulate's bytes, lock-step and batch.
+dlc_add_integration_test(NAME noise_matches_simulate COMMAND noise_matches_simulate.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME mujoco_modes_match_simulate COMMAND mujoco_modes_match_simulate.sh
@@ -116,6 +119,10 @@ dlc_add_integration_test(NAME plant_restart_resumes COMMAND process_restart_resu
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME plant_restart_resumes_batch
                          COMMAND process_restart_resumes.sh plant batch
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# With noise, a disturbance, a load and saturation: the restarted plant draws the same numbers.
+dlc_add_integration_test(NAME plant_restart_resumes_noisy
+                         COMMAND process_restart_resumes.sh plant lockstep noisy
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME coordinator_restart_resumes
                          COMMAND process_restart_resumes.sh coordinator

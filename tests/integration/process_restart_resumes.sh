@@ -1,5 +1,5 @@
 #!/bin/sh
-# Usage: process_restart_resumes.sh plant|coordinator [lockstep|batch]
+# Usage: process_restart_resumes.sh plant|coordinator [lockstep|batch] [noisy]
 # SIGKILL the plant server or the coordinator in the middle of a run (twice, at different
 # repetitions) and start it again with the same arguments: the run completes, and errors.csv
 # equals `dlc simulate`'s to 1e-12 and history.csv equals it byte for byte.
@@ -9,12 +9,15 @@
 #     recorded; while it is dead its CSVs already hold every repetition it recorded (checked
 #     against simulate's first rows), and the journal is gone once the run has ended.
 # batch: protocol.mode batch on the plant's clock at a quarter of real time, so that a kill
-# lands while a table plays. Example 1, a = 5, T = 0.004 (p = 250), as agent_restart_resumes.sh.
+# lands while a table plays. noisy: measurement noise, a random disturbance, a load and
+# saturating actuators (plant.noise, plant.load, limits.saturate_input): the restarted plant
+# draws the same noise for the same repetition and sample, so the results are still simulate's. Example 1, a = 5, T = 0.004 (p = 250), as agent_restart_resumes.sh.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
 victim=${1:-}
 mode=${2:-lockstep}
+noisy=${3:-}
 case $victim in plant | coordinator) ;; *) echo "usage: $0 plant|coordinator [lockstep|batch]" >&2; exit 2 ;; esac
 case $mode in lockstep | batch) ;; *) echo "usage: $0 plant|coordinator [lockstep|batch]" >&2; exit 2 ;; esac
 fresh_out
@@ -25,6 +28,13 @@ set -- --set plant.coupling=5 --set sample_time=0.004 --set repetitions=30 \
   --set "plots.repetitions=[1,30]" \
   --set axes.0.input_influence=0.099 --set axes.1.input_influence=0.077
 [ "$mode" = lockstep ] || set -- "$@" --set protocol.mode=batch --set protocol.time_scale=0.25
+case $noisy in
+  '') ;;
+  noisy) set -- "$@" --set plant.noise.seed=31 --set "plant.noise.output_std=[0.003,0.002]" \
+    --set plant.noise.disturbance_std=0.05 --set plant.load.amplitude=0.2 \
+    --set plant.load.frequency=2 --set "limits.saturate_input=[1.2,0.9]" ;;
+  *) echo "usage: $0 plant|coordinator [lockstep|batch] [noisy]" >&2; exit 2 ;;
+esac
 simulate "$out" "$scenario" "$@"
 # Every process is given the run's session, as dlc launch does; the restarted one too.
 set -- "$@" --session 737373
@@ -98,4 +108,4 @@ fi
 cmp "$out/simulate/history.csv" "$out/distributed/history.csv"
 echo "history.csv: byte-identical to dlc simulate's"
 cat "$out/distributed/plant_stats.csv"
-echo "$mode: $victim killed $kills times and restarted: results unchanged"
+echo "$mode${noisy:+ $noisy}: $victim killed $kills times and restarted: results unchanged"
