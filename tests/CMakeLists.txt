@@ -52,6 +52,7 @@ dlc_add_test(cli/dlc_cli_test DEPS dlc_protocol)
 dlc_add_test(cli/lcm_url_test DEPS dlc_launch)
 dlc_add_test(cli/launch_plan_test DEPS dlc_launch dlc_records)
 dlc_add_test(cli/launched_processes_test DEPS dlc_launch dlc_storage)
+dlc_add_test(cli/watch_board_test DEPS dlc_watch_board)
 dlc_add_test(common/axis_label_test DEPS dlc_common dlc_study dlc_records dlc_scenario)
 dlc_add_test(common/lateness_stats_test DEPS dlc_common)
 dlc_add_test(common/run_limits_test DEPS dlc_common dlc_study dlc_scenario)
@@ -78,6 +79,7 @@ dlc_add_test(protocol/admission_test DEPS dlc_protocol)
 dlc_add_test(protocol/coordinator_census_test DEPS dlc_protocol)
 dlc_add_test(protocol/coordinator_watch_test DEPS dlc_protocol)
 dlc_add_test(protocol/key_set_test DEPS dlc_protocol)
+dlc_add_test(protocol/protocol_vectors_test DEPS dlc_protocol dlc_auth dlc_lcmtypes)
 dlc_add_test(records/run_folder_test DEPS dlc_records)
 dlc_add_test(records/run_journal_test DEPS dlc_records dlc_coordinator)
 dlc_add_test(records/run_record_test DEPS dlc_records dlc_storage dlc_plot)
@@ -97,12 +99,15 @@ dlc_add_test(study/saturation_test DEPS dlc_study dlc_learning dlc_scenario dlc_
 dlc_add_test(study/study_test DEPS dlc_study dlc_plants)
 dlc_add_test(system/crash_windows_test DEPS dlc_agent_endpoint dlc_learning dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)
+dlc_add_test(system/state_tables_test DEPS dlc_agent_endpoint dlc_plant_endpoint dlc_coordinator
+  dlc_learning dlc_plants dlc_protocol dlc_lcmtypes)
 dlc_add_test(system/protocol_modes_test DEPS dlc_learning dlc_common dlc_agent_endpoint dlc_study
   dlc_coordinator dlc_records dlc_storage dlc_plant_endpoint dlc_plants dlc_protocol dlc_bus)
 dlc_add_test(transport/authenticating_bus_test DEPS dlc_auth dlc_lcmtypes dlc_protocol dlc_bus
   dlc_lcm_bus dlc_agent_endpoint dlc_learning dlc_study dlc_coordinator dlc_records dlc_storage
   dlc_plant_endpoint dlc_plants)
 dlc_add_test(transport/in_memory_bus_test DEPS dlc_bus dlc_lcmtypes dlc_lcm_bus)
+dlc_add_test(transport/lcm_log_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_bus)
 dlc_add_test(transport/lcm_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_protocol dlc_bus dlc_netns)
 dlc_add_test(transport/wire_bounds_test DEPS dlc_lcm_bus dlc_protocol dlc_bus)
 
