@@ -1,4 +1,5 @@
-# dlc_plants: the Plant interface (plant.h: Step -> DoStep), the registry of plant factories,
+# dlc_plants: the Plant interface (plant.h: Step -> DoStep, Measure -> DoMeasure, with the noise,
+# loads and saturation of every type; plant_noise.h their random numbers), the registry of plant factories,
 # and one folder per plant type with its dynamics: coupled_lti/, polar_robot/, mujoco/ (the only
 # code that links MuJoCo).
 dlc_add_library(dlc_plants LAYER plants
