@@ -51,6 +51,7 @@ class Plant {
   /// What this plant adds to its dynamics (none by default); MakePlant() sets the scenario's.
   /// Precondition: each per-axis list empty or of num_axes() values.
   void SetImperfections(PlantImperfections imperfections);
+  /// What SetImperfections() set: the noise, loads and saturation Step() and Measure() apply.
   const PlantImperfections& imperfections() const { return imperfections_; }
 
   /// Back to the initial state at step 0 of repetition `repetition` (>= 1), whose noise and
