@@ -83,6 +83,9 @@ dlc_add_integration_test(NAME noise_matches_simulate COMMAND noise_matches_simul
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME lockstep_matches_simulate COMMAND lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+dlc_add_integration_test(NAME q_filter_lockstep_matches_simulate
+                         COMMAND q_filter_lockstep_matches_simulate.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_test(NAME mujoco_modes_match_simulate COMMAND mujoco_modes_match_simulate.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 dlc_add_integration_program(NAME forger SOURCES forger.cc)
@@ -222,7 +225,7 @@ foreach(conformance_role plant agent coordinator)
     COMMAND ${CMAKE_SOURCE_DIR}/scripts/conformance --bin ${CMAKE_BINARY_DIR}/bin
             --out ${CMAKE_BINARY_DIR}/integration/conformance_${conformance_role}
             ${conformance_role} ${CMAKE_BINARY_DIR}/bin/${conformance_program}
-    TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator)
+    TIMEOUT 180 DEPENDS dlc plant_server axis_agent coordinator rogue_publisher)
 endforeach()
 
 # A process that refuses the run (another run's --memory, another split) ends every other one
