@@ -218,7 +218,10 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
 
   record.repetitions = coordinator.repetitions();
   const PlantRunStats stats = PlantRunStatsOf(coordinator.plant_status(), config.protocol);
-  const bool finished = coordinator.phase() == RepetitionCoordinator::Phase::kFinished;
+  // A run the plant stopped is over too: resuming it would only repeat the failure, so its
+  // journal is completed (dlc launch --resume then says so) and the line says what to change.
+  const bool finished = coordinator.phase() == RepetitionCoordinator::Phase::kFinished ||
+                        coordinator.plant_failed();
   folder.End(stats, finished, exit_code);
   if (exit_code != 0) {
     // Interrupted or failed: keep what was done, said to be partial, and no plots.
@@ -237,7 +240,10 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
     if (record.repetitions.empty()) return exit_code;
     std::cerr << who << ": partial results: " << record.repetitions.size() << " of "
               << config.repetitions << " repetitions in " << errors_csv << ", " << history_csv
-              << (!finished ? "; " + folder.ResumeHint() : std::string()) << std::endl;
+              << (coordinator.plant_failed() ? "; " + PlantFailureHint()
+                  : !finished                ? "; " + folder.ResumeHint()
+                                             : std::string())
+              << std::endl;
     return exit_code;
   }
   const std::string early = record.repetitions.empty()
