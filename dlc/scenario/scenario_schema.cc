@@ -33,7 +33,7 @@ const std::vector<std::string> kAxisKeys = [] {
   return keys;
 }();
 const std::vector<std::string> kLearningKeys = {"rule", "eigenvalue", "initial_input", "output",
-                                                "refuse_unstable"};
+                                                "refuse_unstable", "require"};
 const std::vector<std::string> kPlotsKeys = {"repetitions", "format"};
 const std::vector<std::string> kProtocolKeys = {kProtocolModeKey, kTimeScaleKey};
 // saturate_input is the plant's (PlantImperfections); the coordinator reads only the other two.
