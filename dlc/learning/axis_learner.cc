@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "dlc/common/input_saturation.h"
 #include "dlc/common/tracking_error.h"
 
 namespace dlc {
@@ -15,20 +16,24 @@ std::string Count(Eigen::Index n) { return std::to_string(n); }
 }  // namespace
 
 AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law,
-                         Eigen::VectorXd initial_input, std::optional<ZeroPhaseFilter> q_filter)
+                         Eigen::VectorXd initial_input, std::optional<ZeroPhaseFilter> q_filter,
+                         double input_limit)
     : desired_(std::move(desired)),
       steps_(law.steps()),
       law_(std::move(law)),
-      q_filter_(std::move(q_filter)) {
+      q_filter_(std::move(q_filter)),
+      input_limit_(input_limit) {
   Initialize(axis, std::move(initial_input));
 }
 
 AxisLearner::AxisLearner(int axis, Eigen::VectorXd desired, Identifying identifying,
-                         Eigen::VectorXd initial_input, std::optional<ZeroPhaseFilter> q_filter)
+                         Eigen::VectorXd initial_input, std::optional<ZeroPhaseFilter> q_filter,
+                         double input_limit)
     : desired_(std::move(desired)),
       steps_(static_cast<int>(initial_input.size())),
       identifying_(std::move(identifying)),
-      q_filter_(std::move(q_filter)) {
+      q_filter_(std::move(q_filter)),
+      input_limit_(input_limit) {
   if (!identifying_->law || identifying_->probe == 0.0 || !std::isfinite(identifying_->probe)) {
     throw std::invalid_argument("axis learner " + std::to_string(axis) +
                                 ": identifying needs a law and a finite non-zero probe");
@@ -106,7 +111,13 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
   report.rms_error = norms.rms;
   report.desired = desired_;
   report.output = outputs_;
-  if (applied_) memory_.input = std::move(*applied_);
+  if (applied_) {
+    memory_.input = std::move(*applied_);
+  } else if (input_limit_ > 0.0) {
+    for (Eigen::Index k = 0; k < memory_.input.size(); ++k) {
+      memory_.input(k) = SaturateInput(memory_.input(k), input_limit_);
+    }
+  }
   applied_.reset();
   report.input = memory_.input;
 
@@ -224,10 +235,10 @@ AxisLearner MakeAxisLearner(const AxisConfig& config) {
                       std::to_string(config.axis) + ".input_influence";
     identifying.rule = ToString(AxisRule(config.learning, config.spec));
     return AxisLearner(config.axis, std::move(desired), std::move(identifying),
-                       std::move(initial), std::move(q_filter));
+                       std::move(initial), std::move(q_filter), config.saturate_input);
   }
   return AxisLearner(config.axis, std::move(desired), std::move(law), std::move(initial),
-                     std::move(q_filter));
+                     std::move(q_filter), config.saturate_input);
 }
 
 AxisLearner MakeAxisLearner(const Scenario& scenario, int axis) {

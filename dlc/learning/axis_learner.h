@@ -23,8 +23,9 @@ class AxisLearner {
   /// `desired` is y*(k), k = 0..p; `initial_input` u^1(k), k = 0..p-1. With `q_filter`, each
   /// update is u ← Q(u + L e), Q the filter applied zero-phase over the p inputs; throws
   /// std::invalid_argument when p is not longer than its padlen (ZeroPhaseFilter::min_length).
+  /// `input_limit` is the axis's actuator limit (limits.saturate_input; 0: none).
   AxisLearner(int axis, Eigen::VectorXd desired, LearningLaw law, Eigen::VectorXd initial_input,
-              std::optional<ZeroPhaseFilter> q_filter = std::nullopt);
+              std::optional<ZeroPhaseFilter> q_filter = std::nullopt, double input_limit = 0.0);
 
   /// How an identifying learner makes its law once it knows C_iB_i.
   struct Identifying {
@@ -38,7 +39,7 @@ class AxisLearner {
   /// Throws std::invalid_argument unless `identifying.probe` is finite and non-zero.
   AxisLearner(int axis, Eigen::VectorXd desired, Identifying identifying,
               Eigen::VectorXd initial_input,
-              std::optional<ZeroPhaseFilter> q_filter = std::nullopt);
+              std::optional<ZeroPhaseFilter> q_filter = std::nullopt, double input_limit = 0.0);
 
   /// Which axis it learns, 0-based.
   int axis() const { return memory_.axis; }
@@ -62,10 +63,12 @@ class AxisLearner {
   void RecordAppliedInput(const Eigen::VectorXd& applied);
   /// Learns from the running repetition: reports its errors, sets u ← u + L e (u the applied
   /// input), or u ← Q(u + L e) with a Q-filter, and clears the recorded outputs.
-  /// Precondition: has_all_outputs(). While identifying, the repetition goes to the
-  /// identification instead (the next input is its probe, unfiltered); the repetition that
-  /// identifies C_iB_i makes the law and learns from the reference repetition. Throws
-  /// std::runtime_error when the identification finds no C_iB_i.
+  /// Precondition: has_all_outputs(). When no applied input was recorded (lock-step, which
+  /// sends no history) and the axis has an input limit, the applied input is its own clipped
+  /// to the limit (SaturateInput), what the plant applied. While identifying, the repetition
+  /// goes to the identification instead (the next input is its probe, unfiltered); the
+  /// repetition that identifies C_iB_i makes the law and learns from the reference repetition.
+  /// Throws std::runtime_error when the identification finds no C_iB_i.
   AxisRepetitionReport FinishRepetition();
 
   /// True when the repetition finished last identified C_iB_i.
@@ -96,6 +99,7 @@ class AxisLearner {
   Eigen::VectorXd outputs_;                 // y(k) of the running repetition
   Eigen::Matrix<bool, Eigen::Dynamic, 1> recorded_;
   std::optional<Eigen::VectorXd> applied_;  // u~ of the running repetition, when recorded
+  double input_limit_;                      // |u~| <= it when > 0 (the actuator saturates)
 };
 
 /// The learner a scenario gives axis `axis`: its trajectory sampled at T (position or velocity
