@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "dlc/common/bit_identical.h"
 #include "dlc/storage/durable_file.h"
 #include "dlc/storage/record_format.h"
 
@@ -29,20 +30,6 @@ std::runtime_error Error(const std::string& path, const std::string& problem) {
 
 // The file is its own record: its header names it.
 constexpr const char* kWhat = "an axis memory file";
-
-uint64_t DoubleBits(double value) {
-  uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-
-bool BitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  if (a.size() != b.size()) return false;
-  for (Eigen::Index k = 0; k < a.size(); ++k) {
-    if (DoubleBits(a(k)) != DoubleBits(b(k))) return false;
-  }
-  return true;
-}
 
 }  // namespace
 

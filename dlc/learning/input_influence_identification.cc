@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "dlc/common/bit_identical.h"
 #include "dlc/common/text_format.h"
 #include "dlc/storage/record_format.h"
 
@@ -14,20 +15,6 @@ namespace dlc {
 namespace {
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();  // 2^-52
-
-uint64_t Bits(double value) {
-  uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-
-bool BitIdentical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  if (a.size() != b.size()) return false;
-  for (Eigen::Index k = 0; k < a.size(); ++k) {
-    if (Bits(a(k)) != Bits(b(k))) return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -131,9 +118,9 @@ InputInfluenceIdentification InputInfluenceIdentification::ReadFrom(RecordReader
 
 bool operator==(const InputInfluenceIdentification& a, const InputInfluenceIdentification& b) {
   return a.repetitions_ == b.repetitions_ && a.estimate_.has_value() == b.estimate_.has_value() &&
-         (!a.estimate_ || Bits(*a.estimate_) == Bits(*b.estimate_)) &&
-         Bits(a.uncertainty_) == Bits(b.uncertainty_) &&
-         Bits(a.reference_output_) == Bits(b.reference_output_) &&
+         (!a.estimate_ || DoubleBits(*a.estimate_) == DoubleBits(*b.estimate_)) &&
+         DoubleBits(a.uncertainty_) == DoubleBits(b.uncertainty_) &&
+         DoubleBits(a.reference_output_) == DoubleBits(b.reference_output_) &&
          BitIdentical(a.reference_input_, b.reference_input_) &&
          BitIdentical(a.reference_error_, b.reference_error_);
 }
