@@ -2,9 +2,10 @@
 // coordinator on loopback) side by side with a bare LCM ping-pong between two processes, in the
 // same run.
 //
-// 1. Example 1 (two axes, p = 1000) over udpm against the udpm ping-pong: samples per second,
-//    round trips per second and their ratio. One lock-step sample costs at least one round trip
-//    (the plant's outputs out, the agents' inputs back), so the ratio is at most about 1.
+// 1. Example 1 (two axes, p = 1000) over udpm and over mpudpm, each right after the same
+//    provider's ping-pong: samples per second, round trips per second and their ratio. One
+//    lock-step sample costs at least one round trip (the plant's outputs out, the agents' inputs
+//    back), so the ratio is at most about 1.
 // 2. Many axes, per LCM provider: a chain of N = 2, 4, 8, 16, 32 subsystems (`dlc scenario
 //    chain`, p = 100) over udpm (every process hears every datagram), mpudpm (one multicast port
 //    per channel: a process hears only the channels it subscribed to) and tcpq (LCM's Java relay,
@@ -16,6 +17,8 @@
 //
 // Lock-step rates are timed between the coordinator's first and last progress lines, so process
 // start-up and the first repetition are not counted. Enters a private network namespace itself.
+// Ends with the two figures docs/benchmarks.md quotes, per provider: the ratio of lock-step to
+// ping-pong, and the growth exponent of CPU per sample over N = 2…32.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,33 +34,6 @@
 
 namespace dlc {
 namespace {
-
-double g_samples_per_second = 0;
-double g_round_trips_per_second = 0;
-
-void BM_LockStepLoopTwoAxesUdpm(benchmark::State& state) {
-  long samples = 0;
-  double seconds = 0;
-  for (auto _ : state) {
-    const bench::LaunchTiming r = bench::TimeLaunch(static_cast<int>(state.range(0)), 1000);
-    state.SetIterationTime(r.seconds);
-    samples += r.samples;
-    seconds += r.seconds;
-  }
-  g_samples_per_second = samples / seconds;
-  state.counters["samples_per_s"] = g_samples_per_second;
-  state.counters["us_per_sample"] = 1e6 * seconds / samples;
-}
-BENCHMARK(BM_LockStepLoopTwoAxesUdpm)
-    ->Arg(6)
-    ->Iterations(2)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-
-void BM_LcmPingPongUdpm(benchmark::State& state) {
-  g_round_trips_per_second = bench::RunPingPong(state).round_trips_per_second();
-}
-BENCHMARK(BM_LcmPingPongUdpm)->Arg(5000)->Iterations(2)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // --- many axes, per provider -------------------------------------------------------------------
 
@@ -102,12 +78,49 @@ void BM_LcmPingPong(benchmark::State& state) {
   state.SetLabel(kProviderNames[provider]);
   g_ping_pong_us[provider] = 1e6 / bench::RunPingPong(state, url).round_trips_per_second();
 }
-BENCHMARK(BM_LcmPingPong)
-    ->ArgNames({"round_trips", "provider"})
-    ->ArgsProduct({{5000}, {kUdpm, kMpudpm, kTcpq}})
-    ->Iterations(1)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+
+// --- two axes: Example 1 at p = 1000 ------------------------------------------------------------
+
+double g_two_axes_us[kProviders] = {0, 0, 0};  // wall time per lock-step sample
+
+void BM_LockStepLoopTwoAxes(benchmark::State& state) {
+  const Provider provider = static_cast<Provider>(state.range(0));
+  state.SetLabel(kProviderNames[provider]);
+  const std::string extra = " --lcm-url '" + UrlOf(provider) + "'";
+  long samples = 0;
+  double seconds = 0;
+  for (auto _ : state) {
+    const bench::LaunchTiming r = bench::TimeLaunch(6, 1000, extra);
+    state.SetIterationTime(r.seconds);
+    samples += r.samples;
+    seconds += r.seconds;
+  }
+  g_two_axes_us[provider] = 1e6 * seconds / samples;
+  state.counters["samples_per_s"] = samples / seconds;
+  state.counters["us_per_sample"] = 1e6 * seconds / samples;
+}
+
+// Each provider's ping-pong right before its lock-step loop, so that a load coming and going on
+// a shared machine falls on both figures of a ratio alike; tcpq's ping-pong only for the table.
+#define DLC_PING_PONG_OF(provider)                                                              \
+  BENCHMARK(BM_LcmPingPong)                                                                   \
+      ->ArgNames({"round_trips", "provider"})                                                 \
+      ->Args({5000, provider})                                                                \
+      ->Iterations(1)                                                                         \
+      ->UseManualTime()                                                                       \
+      ->Unit(benchmark::kMillisecond)
+#define DLC_TWO_AXES_OF(provider)                                                               \
+  BENCHMARK(BM_LockStepLoopTwoAxes)                                                           \
+      ->ArgName("provider")                                                                   \
+      ->Arg(provider)                                                                         \
+      ->Iterations(2)                                                                         \
+      ->UseManualTime()                                                                       \
+      ->Unit(benchmark::kMillisecond)
+DLC_PING_PONG_OF(kUdpm);
+DLC_TWO_AXES_OF(kUdpm);
+DLC_PING_PONG_OF(kMpudpm);
+DLC_TWO_AXES_OF(kMpudpm);
+DLC_PING_PONG_OF(kTcpq);
 
 // The generated chain of N axes, written once per N.
 std::string ChainScenarioFile(int axes) {
@@ -160,6 +173,16 @@ BENCHMARK(BM_LockStepChain)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
+// The CPU growth exponent of `provider`'s chain; 0 with fewer than two N.
+double CpuGrowth(int provider) {
+  std::vector<double> n, cpu;
+  for (const auto& [axes, f] : g_chain[provider]) {
+    n.push_back(axes);
+    cpu.push_back(f.cpu_us_per_sample);
+  }
+  return n.size() >= 2 ? bench::LogLogSlope(n, cpu) : 0.0;
+}
+
 void PrintChainTable() {
   bool any = false;
   for (const auto& by_axes : g_chain) any = any || !by_axes.empty();
@@ -170,18 +193,38 @@ void PrintChainTable() {
     if (g_chain[provider].empty()) continue;
     std::printf("%-7s ping-pong %.1f us/round trip\n", kProviderNames[provider],
                 g_ping_pong_us[provider]);
-    std::vector<double> n, wall, cpu;
+    std::vector<double> n, wall;
     for (const auto& [axes, f] : g_chain[provider]) {
       std::printf("  N = %2d: %8.0f samples/s %9.1f us %9.1f us CPU\n", axes,
                   f.samples_per_second, f.wall_us_per_sample, f.cpu_us_per_sample);
       n.push_back(axes);
       wall.push_back(f.wall_us_per_sample);
-      cpu.push_back(f.cpu_us_per_sample);
     }
     if (n.size() >= 2) {
       std::printf("  growth (least squares on log-log): CPU per sample ~ N^%.2f, wall per sample ~ N^%.2f\n",
-                  bench::LogLogSlope(n, cpu), bench::LogLogSlope(n, wall));
+                  CpuGrowth(provider), bench::LogLogSlope(n, wall));
     }
+  }
+}
+
+// Per provider, what ran of: lock-step against ping-pong with two axes, and the chain's growth.
+void PrintSummary() {
+  std::printf("\nsummary (lock-step over processes against the same provider's bare LCM ping-pong):\n");
+  for (int provider = 0; provider < kProviders; ++provider) {
+    const bool two_axes = g_two_axes_us[provider] > 0 && g_ping_pong_us[provider] > 0;
+    if (!two_axes && g_chain[provider].size() < 2) continue;
+    std::printf("%-7s", kProviderNames[provider]);
+    if (two_axes) {
+      std::printf(" two axes (Example 1, p = 1000): %.0f samples/s, ping-pong %.0f round trips/s, "
+                  "ratio %.2f;",
+                  1e6 / g_two_axes_us[provider], 1e6 / g_ping_pong_us[provider],
+                  g_ping_pong_us[provider] / g_two_axes_us[provider]);
+    }
+    if (g_chain[provider].size() >= 2) {
+      std::printf(" CPU per sample ~ N^%.2f over N = %d..%d", CpuGrowth(provider),
+                  g_chain[provider].begin()->first, g_chain[provider].rbegin()->first);
+    }
+    std::printf("\n");
   }
 }
 
@@ -190,11 +233,9 @@ void PrintChainTable() {
 
 int main(int argc, char** argv) {
   const int exit_code = dlc::bench::RunBenchmarksInPrivateNetwork(argc, argv, "lockstep_bench");
-  if (exit_code == 0 && dlc::g_samples_per_second > 0 && dlc::g_round_trips_per_second > 0) {
-    std::printf("lock-step: %.0f samples/s, bare LCM ping-pong: %.0f round trips/s, ratio %.2f\n",
-                dlc::g_samples_per_second, dlc::g_round_trips_per_second,
-                dlc::g_samples_per_second / dlc::g_round_trips_per_second);
+  if (exit_code == 0) {
+    dlc::PrintChainTable();
+    dlc::PrintSummary();
   }
-  if (exit_code == 0) dlc::PrintChainTable();
   return exit_code;
 }

@@ -8,5 +8,5 @@ dlc_add_library(dlc_auth LAYER transport SOURCES message_auth.cc authenticating_
   DEPS dlc_bus PkgConfig::SODIUM)
 dlc_add_library(dlc_netns LAYER transport SOURCES private_netns.cc)
 dlc_add_library(dlc_lcm_bus LAYER transport
-  SOURCES lcm_bus.cc lcm_log_bus.cc ping_pong.cc process_bus.cc
+  SOURCES lcm_bus.cc lcm_log_bus.cc ping_pong.cc process_bus.cc timer_queue.cc
   DEPS dlc_bus dlc_auth dlc_lcmtypes PkgConfig::LCM Boost::headers Threads::Threads)

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 
 namespace dlc {
@@ -38,7 +39,8 @@ void LcmBus::AcknowledgeTcpAtOnce() {
   ::setsockopt(lcm_fd_->native_handle(), IPPROTO_TCP, TCP_QUICKACK, &on, sizeof on);
 }
 
-LcmBus::LcmBus(const std::string& url) : url_(EffectiveUrl(url)), signals_(io_, SIGINT, SIGTERM) {
+LcmBus::LcmBus(const std::string& url)
+    : url_(EffectiveUrl(url)), wakeup_(io_), signals_(io_, SIGINT, SIGTERM) {
   lcm_ = std::make_unique<lcm::LCM>(url_);
   if (!lcm_->good()) {
     std::string fix = "check the URL's syntax (e.g. udpm://239.255.76.67:7667?ttl=0 or memq://)";
@@ -68,7 +70,7 @@ LcmBus::LcmBus(const std::string& url) : url_(EffectiveUrl(url)), signals_(io_, 
 }
 
 LcmBus::~LcmBus() {
-  timers_.clear();  // cancels them while their io_context is still whole
+  wakeup_.cancel();  // while its io_context is still whole
   if (lcm_fd_) {
     boost::system::error_code ignored;
     lcm_fd_->cancel(ignored);
@@ -102,18 +104,33 @@ bool LcmBus::DoPublish(const std::string& channel, const void* data, std::size_t
 }
 
 Bus::TimerId LcmBus::ScheduleAt(TimePoint when, std::function<void()> callback) {
-  const TimerId id = next_timer_++;
-  auto& timer = timers_[id];
-  timer = std::make_unique<boost::asio::steady_timer>(io_, when);
-  timer->async_wait([this, id, callback = std::move(callback)](const boost::system::error_code& e) {
-    if (e) return;  // cancelled
-    timers_.erase(id);  // destroys the timer, not this handler (Asio moved it out)
-    callback();
-  });
+  const TimerId id = timers_.Schedule(when, std::move(callback));
+  WakeUpBy(when);
   return id;
 }
 
-void LcmBus::Cancel(TimerId id) { timers_.erase(id); }
+// Leaves wakeup_ armed even when it was armed for this timer: it then fires early and finds
+// nothing due, once, which costs less than re-arming the kernel's timer at every Cancel.
+void LcmBus::Cancel(TimerId id) { timers_.Cancel(id); }
+
+void LcmBus::WakeUpBy(TimePoint when) {
+  if (wakeup_armed_ && wakeup_at_ <= when) return;
+  wakeup_armed_ = true;
+  wakeup_at_ = when;
+  wakeup_.expires_at(when);  // cancels the wait for the later moment
+  wakeup_.async_wait([this](const boost::system::error_code& error) {
+    if (error) return;  // re-armed for an earlier moment, or the bus is going away
+    wakeup_armed_ = false;
+    RunDueTimers();
+  });
+}
+
+void LcmBus::RunDueTimers() {
+  for (const TimerId id : timers_.DueAt(Now())) {
+    if (std::optional<std::function<void()>> callback = timers_.Take(id)) (*callback)();
+  }
+  if (const std::optional<TimePoint> next = timers_.earliest()) WakeUpBy(*next);
+}
 
 void LcmBus::WaitForLcm() {
   lcm_fd_->async_wait(boost::asio::posix::stream_descriptor::wait_read,
@@ -123,25 +140,30 @@ void LcmBus::WaitForLcm() {
                       });
   // Asio's wait turns O_NONBLOCK on, but LCM reads its descriptor as it made it: tcpq reads a
   // whole message with blocking recv() and fails on EAGAIN mid-message. Asio only waits for
-  // readiness here, it never reads, so LCM gets its flags back.
-  if (lcm_fd_flags_ >= 0 && ::fcntl(lcm_fd_->native_handle(), F_GETFL) != lcm_fd_flags_) {
+  // readiness here, it never reads, so LCM gets its flags back. (udpm and mpudpm give a pipe,
+  // which Asio's wait leaves as it is: no syscall for it per message.)
+  if (stream_socket_ && ::fcntl(lcm_fd_->native_handle(), F_GETFL) != lcm_fd_flags_) {
     ::fcntl(lcm_fd_->native_handle(), F_SETFL, lcm_fd_flags_);
   }
 }
 
+void LcmBus::RethrowHandlerError() {
+  WaitForLcm();  // keep the loop consistent for a later Run(), then let the error leave Run()
+  std::exception_ptr error = handler_error_;
+  handler_error_ = nullptr;
+  std::rethrow_exception(error);
+}
+
 void LcmBus::HandleReadyMessages() {
+  // Asks select() before each message even when the wait just said the descriptor is
+  // readable: Asio's readiness may be stale (an event it kept from an earlier wait), and LCM's
+  // handle() would then block in read() with every timer waiting behind it.
   int handled = 0;
   while (handled < kMaxMessagesPerTurn) {
     AcknowledgeTcpAtOnce();
     if (lcm_->handleTimeout(0) <= 0) break;
     ++handled;
-    if (handler_error_) {
-      // Keep the loop consistent for a later Run(), then let the error leave Run().
-      WaitForLcm();
-      std::exception_ptr error = handler_error_;
-      handler_error_ = nullptr;
-      std::rethrow_exception(error);
-    }
+    if (handler_error_) RethrowHandlerError();
   }
   if (lcm_->getFileno() != lcm_fd_->native_handle()) {
     // tcpq closes its socket when the server goes away (and connects anew on a later publish):

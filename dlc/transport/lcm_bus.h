@@ -14,12 +14,19 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "dlc/transport/bus.h"
+#include "dlc/transport/timer_queue.h"
 
 namespace dlc {
 
 /// One process's LCM endpoint on a Boost.Asio event loop: LCM's file descriptor is watched by
 /// Asio, so message handlers, timers (retransmission, timeouts) and signals (SIGINT/SIGTERM for
 /// a clean shutdown) all run on one thread, one at a time.
+///
+/// Cheap per message, since a lock-step sample is a few messages: the bus's timers are one
+/// TimerQueue behind a single Asio timer, armed again only when a timer earlier than it is
+/// scheduled (a cancelled deadline leaves it armed: it wakes the loop once, early, for nothing),
+/// so moving a deadline later costs no syscall (docs/benchmarks.md counts the syscalls per
+/// sample).
 ///
 /// An exception thrown by a message handler leaves Run() (it is carried across LCM's C
 /// dispatch, never through it). Up to 1000 messages per subscription wait while the loop is
@@ -65,14 +72,22 @@ class LcmBus final : public Bus {
   void WaitForLcm();
   void AcknowledgeTcpAtOnce();
   void HandleReadyMessages();
+  // Rethrows a handler's exception (kept by Subscription::OnMessage), the loop left consistent.
+  void RethrowHandlerError();
   void WaitForSignal();
+  // Arms wakeup_ at `when` unless it is armed at or before it already.
+  void WakeUpBy(TimePoint when);
+  // wakeup_ fired: runs the timers due, then arms it for the earliest left.
+  void RunDueTimers();
 
   std::string url_;
   boost::asio::io_context io_;
   // Declared before lcm_ so that handlers outlive LCM's subscriptions that point at them.
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
-  std::map<TimerId, std::unique_ptr<boost::asio::steady_timer>> timers_;
-  TimerId next_timer_ = 1;
+  TimerQueue timers_;
+  boost::asio::steady_timer wakeup_;  // armed at wakeup_at_ while wakeup_armed_
+  TimePoint wakeup_at_{};
+  bool wakeup_armed_ = false;
   std::unique_ptr<lcm::LCM> lcm_;
   std::unique_ptr<boost::asio::posix::stream_descriptor> lcm_fd_;
   int lcm_fd_flags_ = -1;  // the descriptor's file status flags as LCM made them

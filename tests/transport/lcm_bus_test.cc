@@ -234,6 +234,32 @@ TEST(LcmBusTest, TimersAndMessagesShareOneLoopAndRunResumes) {
   EXPECT_EQ(events, (std::vector<std::string>{"timer", "tick", "second timer"}));
 }
 
+TEST(LcmBusTest, BusTimersFireInOrderNotBeforeTheirTimeAndCancelledOnesNever) {
+  LcmBus node(kMemq);
+  using std::chrono::milliseconds;
+  const Bus::TimePoint start = node.Now();
+  std::vector<std::string> events;
+  std::vector<Bus::TimePoint> fired_at;
+  auto record = [&](const std::string& name) {
+    events.push_back(name);
+    fired_at.push_back(node.Now());
+  };
+  // As an endpoint moves its deadline later at every message: cancel the armed one, schedule
+  // a later one. The cancelled moment wakes the loop for nothing; nothing runs early.
+  const Bus::TimerId moved = node.ScheduleAt(start + milliseconds(2), [&] { record("moved"); });
+  node.Cancel(moved);
+  node.ScheduleAt(start + milliseconds(20), [&] {
+    record("later");
+    node.Stop();
+  });
+  node.ScheduleAt(start + milliseconds(8), [&] { record("earlier, scheduled last"); });
+  EXPECT_FALSE(node.Run());
+  EXPECT_EQ(events, (std::vector<std::string>{"earlier, scheduled last", "later"}));
+  ASSERT_EQ(fired_at.size(), 2u);
+  EXPECT_GE(fired_at[0], start + milliseconds(8));
+  EXPECT_GE(fired_at[1], start + milliseconds(20));
+}
+
 TEST(LcmBusTest, StopBeforeRunEndsTheNextRunAtOnce) {
   LcmBus node(kMemq);
   bool fired = false;
