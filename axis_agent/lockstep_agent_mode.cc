@@ -26,7 +26,7 @@ LockstepAgentMode::LockstepAgentMode(AgentCore& core, Duration peer_timeout)
   y_ = saved->y;
   for (int k = 0; k <= p; ++k) {
     core.learner().RecordOutput(k, y_(k));
-    recorded_[k] = true;
+    Record(k);
   }
   saved_outputs_rep_ = saved->rep;
 }
@@ -53,7 +53,7 @@ void LockstepAgentMode::OnOutput(const axis_output_t& message) {
   } else {
     core().learner().RecordOutput(k, y);
     y_(k) = y;
-    recorded_[k] = true;
+    Record(k);
   }
   if (k < core().steps()) {
     core().SendInput(message.rep, k, core().learner().Input(k), false, message.nonce);
@@ -99,13 +99,19 @@ void LockstepAgentMode::OnEndOfRunning() {
   }
   core().Learn({});
   std::fill(recorded_.begin(), recorded_.end(), false);
+  recorded_prefix_ = 0;
   core().SendReport();
 }
 
 std::string LockstepAgentMode::PlantChannels() const { return AxisOutputChannel(core().axis()); }
 
-bool LockstepAgentMode::has_outputs_before(int k) const {
-  return std::all_of(recorded_.begin(), recorded_.begin() + k, [](bool r) { return r; });
+void LockstepAgentMode::Record(int k) {
+  recorded_[k] = true;
+  while (recorded_prefix_ < static_cast<int>(recorded_.size()) && recorded_[recorded_prefix_]) {
+    ++recorded_prefix_;
+  }
 }
+
+bool LockstepAgentMode::has_outputs_before(int k) const { return recorded_prefix_ >= k; }
 
 }  // namespace dlc

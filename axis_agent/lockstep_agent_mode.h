@@ -45,7 +45,10 @@ class LockstepAgentMode final : public AgentMode {
   std::string PlantChannels() const override;
 
  private:
+  // True when y(0..k-1) are all recorded: O(1), asked at every sample.
   bool has_outputs_before(int k) const;
+  // Marks y(k) recorded and moves recorded_prefix_ past every recorded sample from it on.
+  void Record(int k);
   // The plant runs the repetition learned last again: what it got the first time.
   void Replay(int rep, int k, double y, std::int64_t nonce);
   // y(0..p) of `rep` is on disk before its ack says so.
@@ -54,6 +57,7 @@ class LockstepAgentMode final : public AgentMode {
   Duration peer_timeout_;
   Eigen::VectorXd y_;  // y(k) of n, as recorded
   std::vector<bool> recorded_;
+  int recorded_prefix_ = 0;  // y(0..recorded_prefix_ - 1) are recorded; y(recorded_prefix_) is not
   int saved_outputs_rep_ = 0;  // the repetition whose y(0..p) is on disk
 };
 
