@@ -122,29 +122,38 @@ AxisRepetitionReport AxisLearner::FinishRepetition() {
   report.input = memory_.input;
 
   identified_last_ = false;
-  if (memory_.identification && !memory_.identification->identified()) {
+  if (memory_.identification && !memory_.identification->done()) {
     InputInfluenceIdentification& identification = *memory_.identification;
     InputInfluenceIdentification::Next next = identification.Observe(
-        memory_.input, error, outputs_(1), identifying_->probe, identifying_->key);
-    if (identification.identified()) {
-      // Learn from the reference: the probe leaves no trace in what is learned.
+        memory_.input, error, outputs_, identifying_->probe, identifying_->keys);
+    if (next.estimate_changed) {
       law_ = identifying_->law(identification.estimate());
-      memory_.input = std::move(next.learn_input);
-      memory_.input += law_->Correction(next.learn_error);
-      if (q_filter_) memory_.input = q_filter_->Apply(memory_.input);
       identified_last_ = true;
-    } else {
-      memory_.input = std::move(next.probe_input);  // a probe, not an update: not filtered
     }
+    if (next.replay_input.size() != 0) {
+      memory_.input = std::move(next.replay_input);  // a probe, not an update: not filtered
+    } else if (next.learn_input.size() != 0) {
+      // Learn from the reference: the probe leaves no trace in what is learned.
+      memory_.input = std::move(next.learn_input);
+      Learn(next.learn_error);
+    } else {
+      Learn(error);
+    }
+    // The refining probe takes the place of u(0)'s learning step (after the filter, exactly).
+    if (next.first_input) memory_.input(0) = *next.first_input;
   } else {
-    memory_.input += law_->Correction(error);
-    // Without a filter the update stays the bare sum above, bit for bit.
-    if (q_filter_) memory_.input = q_filter_->Apply(memory_.input);
+    Learn(error);
   }
   memory_.last_error = error;
   ++memory_.completed_repetitions;
   recorded_.setConstant(false);
   return report;
+}
+
+void AxisLearner::Learn(const Eigen::VectorXd& error) {
+  memory_.input += law_->Correction(error);
+  // Without a filter the update stays the bare sum above, bit for bit.
+  if (q_filter_) memory_.input = q_filter_->Apply(memory_.input);
 }
 
 void AxisLearner::Restore(const AxisMemory& memory) {
@@ -231,8 +240,10 @@ AxisLearner MakeAxisLearner(const AxisConfig& config) {
     AxisLearner::Identifying identifying;
     identifying.law = law_of;
     identifying.probe = config.spec.probe.value_or(AxisSpec::kDefaultProbe);
-    identifying.key = (config.source.empty() ? "" : config.source + ": ") + "axes." +
-                      std::to_string(config.axis) + ".input_influence";
+    const std::string axis_key = (config.source.empty() ? "" : config.source + ": ") +
+                                 "axes." + std::to_string(config.axis);
+    identifying.keys.input_influence = axis_key + ".input_influence";
+    identifying.keys.probe = axis_key + ".probe";
     identifying.rule = ToString(AxisRule(config.learning, config.spec));
     return AxisLearner(config.axis, std::move(desired), std::move(identifying),
                        std::move(initial), std::move(q_filter), config.saturate_input);

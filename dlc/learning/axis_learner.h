@@ -32,7 +32,8 @@ class AxisLearner {
     /// The rule's law for an estimated C_iB_i, with p steps. Throws like MakeLearningLaw.
     std::function<LearningLaw(double input_influence)> law;
     double probe = AxisSpec::kDefaultProbe;  ///< δ, added to u(0) in the probe repetition
-    std::string key;   ///< axes.N.input_influence, which a failed identification names
+    /// axes.N.input_influence and axes.N.probe, which a failed identification names
+    InputInfluenceIdentification::Keys keys;
     std::string rule;  ///< learning.rule, named in IdentificationLine()
   };
   /// An identifying learner: as above, its law made by `identifying.law` once identified.
@@ -66,16 +67,19 @@ class AxisLearner {
   /// Precondition: has_all_outputs(). When no applied input was recorded (lock-step, which
   /// sends no history) and the axis has an input limit, the applied input is its own clipped
   /// to the limit (SaturateInput), what the plant applied. While identifying, the repetition
-  /// goes to the identification instead (the next input is its probe, unfiltered); the
-  /// repetition that identifies C_iB_i makes the law and learns from the reference repetition.
-  /// Throws std::runtime_error when the identification finds no C_iB_i.
+  /// goes to the identification first (InputInfluenceIdentification::Observe): before the first
+  /// estimate the next input is its probe or the reference again (unfiltered); the repetition
+  /// that gives the first estimate makes the law and learns from the reference repetition; the
+  /// refining probe replaces the learning step of u(0), and the refined estimate makes the law
+  /// again before it learns. Throws std::runtime_error when the identification finds no C_iB_i
+  /// or cannot tell it from the noise.
   AxisRepetitionReport FinishRepetition();
 
-  /// True when the repetition finished last identified C_iB_i.
+  /// True when the repetition finished last estimated C_iB_i (the first estimate or the refined).
   bool identified_last() const { return identified_last_; }
-  /// Once identified: the line an agent and dlc simulate print (the estimate, its uncertainty,
+  /// Once estimated: the line an agent and dlc simulate print (the estimate, its uncertainty,
   /// its repetitions and the gain its law derives, InputInfluenceIdentification::Line()).
-  /// Empty for a learner that does not identify or has not yet.
+  /// Empty for a learner that does not identify or has no estimate yet.
   std::string IdentificationLine() const;
 
   /// What it has learned so far: what Restore() takes back after a restart.
@@ -88,6 +92,8 @@ class AxisLearner {
 
  private:
   void Initialize(int axis, Eigen::VectorXd initial_input);
+  // u ← u + L e, or u ← Q(u + L e) with a Q-filter.
+  void Learn(const Eigen::VectorXd& error);
 
   Eigen::VectorXd desired_;
   int steps_;

@@ -90,9 +90,9 @@ TEST(InputInfluenceIdentification, ProbesThenLearnsFromTheReference) {
 
   // The gain the rule derives from it, printed once.
   const std::string line = learner.IdentificationLine();
-  EXPECT_THAT(line, HasSubstr("axis 1: identified C_1B_1 = 0.1 ± "));
-  EXPECT_THAT(line, HasSubstr("in 2 repetitions (probe 0.5 on u(0)); gain 3.4 (rule "
-                              "alternating)"));
+  EXPECT_THAT(line, HasSubstr("axis 1: estimated C_1B_1 = 0.1 ± "));
+  EXPECT_THAT(line, HasSubstr("in 2 repetitions, 1 spent (probe 0.5 on u(0)), to be refined "
+                              "after 3 learning updates; gain 3.4 (rule alternating)"));
   plant.Run(learner);
   learner.FinishRepetition();
   EXPECT_FALSE(learner.identified_last());
@@ -145,8 +145,9 @@ TEST(InputInfluenceIdentification, ARestartedLearnerContinuesBitForBit) {
     memories.push_back(uninterrupted.memory());
   }
   const test::FreshDir dir("identify_restart");
-  // Killed after the reference (mid-identification), after the probe, and later.
-  for (int killed_after : {1, 2, 4}) {
+  // Killed after the reference (mid-identification), after the probe, while learning, and
+  // with the refining probe under way.
+  for (int killed_after : {1, 2, 4, 5}) {
     const std::string path = (dir / ("m" + std::to_string(killed_after))).string();
     memories[killed_after - 1].Save(path);
     const std::optional<AxisMemory> saved = AxisMemory::Load(path);
@@ -157,7 +158,7 @@ TEST(InputInfluenceIdentification, ARestartedLearnerContinuesBitForBit) {
     for (int j = killed_after + 1; j <= 6; ++j) {
       plant.Run(restarted);
       restarted.FinishRepetition();
-      EXPECT_EQ(restarted.identified_last(), j == 2);
+      EXPECT_EQ(restarted.identified_last(), j == 2 || j == 6);
       EXPECT_TRUE(restarted.memory() == memories[j - 1])
           << "killed after " << killed_after << ", repetition " << j;
     }
@@ -204,7 +205,7 @@ TEST(InputInfluenceIdentification, ARecordOfAnotherLengthIsRefused) {
     InputInfluenceIdentification::ReadFrom(other_p, 19);
     FAIL() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("reference_input has 20 entries, expected 19"));
+    EXPECT_THAT(e.what(), HasSubstr("reference_outputs has 21 entries, expected 20"));
   }
 }
 

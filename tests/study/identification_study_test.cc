@@ -1,7 +1,7 @@
 // Every axis identifying its C_iB_i at once (axes.N.input_influence: identify), in the study:
-// each estimate against the model's C_iB_i (what dlc analyze prints) and against the plant's own
-// one-sample response, the cross-talk against its documented bound, the repetitions it costs,
-// and the final error against the run given the model's values.
+// each refined estimate against the model's C_iB_i (what dlc analyze prints), the cross-talk
+// against its documented bound, the repetitions it spends, and the final error against the run
+// given the model's values.
 
 #include <cmath>
 #include <iostream>
@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "dlc/common/text_format.h"
+#include "dlc/learning/input_influence_identification.h"
 #include "dlc/plants/plant.h"
 #include "dlc/study/study.h"
 
@@ -32,8 +33,12 @@ struct IdentifiedRun {
   RunRecord record;
   std::vector<std::string> notes;
   std::vector<int> notes_after;  // the repetitions done when each note came
-  std::vector<double> estimates;  // ĉ_i recomputed from the record's repetitions 1 and 2
+  std::vector<double> estimates;  // ĉ_i recomputed from the record's refining repetitions
 };
+
+// The refining probe's reference and probe repetitions (1-based): the first estimate after
+// repetition 2, kUpdatesBeforeRefining updates, then one more.
+constexpr int kRefiningReference = 2 + InputInfluenceIdentification::kUpdatesBeforeRefining;
 
 IdentifiedRun RunIdentifying(const std::string& path, const std::vector<std::string>& overrides,
                              int axes) {
@@ -46,8 +51,9 @@ IdentifiedRun RunIdentifying(const std::string& path, const std::vector<std::str
         run.notes.push_back(note);
         run.notes_after.push_back(done);
       });
-  const std::vector<AxisRepetitionReport>& first = run.record.repetitions.at(0);
-  const std::vector<AxisRepetitionReport>& second = run.record.repetitions.at(1);
+  const std::vector<AxisRepetitionReport>& first =
+      run.record.repetitions.at(kRefiningReference - 1);
+  const std::vector<AxisRepetitionReport>& second = run.record.repetitions.at(kRefiningReference);
   for (int i = 0; i < axes; ++i) {
     // From what the record holds of the two repetitions alone: y(1) and the applied u(0).
     run.estimates.push_back((second[i].output(1) - first[i].output(1)) /
@@ -86,27 +92,37 @@ std::vector<double> FinalErrorRatios(const RunRecord& identified, const std::str
   return ratios;
 }
 
+// `linear`: y(1) is linear in u(0), so the estimate is off by the cross-talk alone.
 void ExpectIdentifiedLikeTheModel(const std::string& path,
-                                  const std::vector<std::string>& overrides) {
+                                  const std::vector<std::string>& overrides, bool linear = true) {
   const int m = 2;
   const IdentifiedRun run = RunIdentifying(path, overrides, m);
   const Model model = ModelOf(path, overrides);
-  ASSERT_EQ(run.notes.size(), static_cast<std::size_t>(m));
+  // The first estimate after repetition 2, the refined one after kRefiningReference + 1.
+  ASSERT_EQ(run.notes.size(), static_cast<std::size_t>(2 * m));
   for (int i = 0; i < m; ++i) {
     const double relative = std::abs(run.estimates[i] / model.input_influence(i) - 1.0);
     std::cout << "axis " << i << ": estimate " << run.estimates[i] << ", model "
               << model.input_influence(i) << ", relative error " << relative << "\n";
     EXPECT_LT(relative, 0.01) << "axis " << i;
-    // The cross-talk of the other axis's probe (both δ = 1) stays within its bound, the cross
-    // term of C·B(0), plus the learner's resolution.
-    const double bound = std::abs(model.first_step(i, 1 - i)) + 1e-15;
-    EXPECT_LE(std::abs(run.estimates[i] - model.input_influence(i)), bound) << "axis " << i;
-    // Identified after repetition 2 (at most 3 spent), and the printed line holds the estimate
-    // the record gives.
-    EXPECT_EQ(run.notes_after[i], 1) << run.notes[i];  // during repetition 2, before its report
-    EXPECT_NE(run.notes[i].find("= " + FormatNumber(run.estimates[i], 9) + " ±"),
-              std::string::npos)
-        << run.notes[i];
+    if (linear) {
+      // The cross-talk of the other axis's probe (both δ = 1) stays within its bound, the cross
+      // term of C·B(0), plus the learner's resolution.
+      const double bound = std::abs(model.first_step(i, 1 - i)) + 1e-15;
+      EXPECT_LE(std::abs(run.estimates[i] - model.input_influence(i)), bound) << "axis " << i;
+    }
+    const std::string& first = run.notes[i];
+    const std::string& refined = run.notes[m + i];
+    EXPECT_EQ(run.notes_after[i], 1) << first;  // during repetition 2, before its report
+    EXPECT_EQ(run.notes_after[m + i], kRefiningReference) << refined;
+    EXPECT_NE(first.find("estimated C_"), std::string::npos) << first;
+    // One repetition spent (the probe; the reference and the refining repetition are learned
+    // from), and the printed line holds the estimate the record gives.
+    EXPECT_NE(refined.find("identified C_"), std::string::npos) << refined;
+    EXPECT_NE(refined.find(" in 6 repetitions, 1 spent (probe 1 on u(0)), refined in repetition 6 by a probe 0.000977"), std::string::npos)
+        << refined;
+    EXPECT_NE(refined.find("= " + FormatNumber(run.estimates[i], 9) + " ±"), std::string::npos)
+        << refined;
   }
   for (double ratio : FinalErrorRatios(run.record, path, overrides)) {
     std::cout << "final max|e| identifying / modelled: " << ratio << "\n";
@@ -130,39 +146,11 @@ TEST(IdentificationStudy, Example2Linearized) {
   ExpectIdentifiedLikeTheModel(kExample2, {"plant.model=linearized"});
 }
 
-// The nonlinear robot's one-sample response along repetition 1 (feedback only, lagging the
-// desired path) is not the linearization along the desired path that dlc analyze prints: the
-// estimate is measured against the plant's own response, one axis probed at a time.
-TEST(IdentificationStudy, Example2NonlinearFindsThePlantsOwnResponse) {
-  const int m = 2;
-  const IdentifiedRun run = RunIdentifying(kExample2, {}, m);
-  const Model model = ModelOf(kExample2, {});
-  const PreparedStudy study = PrepareStudy(LoadScenario(kExample2));
-  Plant& plant = *study.plant;
-  const OutputKind output = study.scenario.learning.output;
-  const auto first_output = [&](const Eigen::VectorXd& u) {
-    plant.Reset();
-    plant.Step(u);
-    const std::vector<JointMeasurement> measured = plant.Measure();
-    Eigen::VectorXd y(m);
-    for (int i = 0; i < m; ++i) y(i) = SelectOutput(measured[i], output);
-    return y;
-  };
-  const Eigen::VectorXd reference = first_output(Eigen::VectorXd::Zero(m));  // u¹ = 0
-  for (int i = 0; i < m; ++i) {
-    const double own = (first_output(Eigen::VectorXd::Unit(m, i))(i) - reference(i)) / 1.0;
-    const double relative = std::abs(run.estimates[i] / own - 1.0);
-    std::cout << "axis " << i << ": estimate " << run.estimates[i] << ", own response " << own
-              << " (relative " << relative << "), linearized model " << model.input_influence(i)
-              << " (relative " << std::abs(run.estimates[i] / model.input_influence(i) - 1.0)
-              << ")\n";
-    EXPECT_LT(relative, 0.01) << "axis " << i;
-  }
-  ASSERT_EQ(run.notes.size(), static_cast<std::size_t>(m));
-  for (double ratio : FinalErrorRatios(run.record, kExample2, {})) {
-    std::cout << "final max|e| identifying / modelled: " << ratio << "\n";
-    EXPECT_LT(ratio, 2.0);
-  }
+// The nonlinear robot: the first estimate, along repetition 1 (feedback only, lagging the
+// desired path), is not the linearization along the desired path that dlc analyze prints; the
+// refined one, measured once learning has brought the run near that path, is.
+TEST(IdentificationStudy, Example2Nonlinear) {
+  ExpectIdentifiedLikeTheModel(kExample2, {}, false);
 }
 
 }  // namespace
