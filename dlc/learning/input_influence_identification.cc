@@ -158,7 +158,9 @@ std::string InputInfluenceIdentification::Line(int axis, double probe, double ga
   const std::string i = std::to_string(axis);
   std::string line = "axis " + i + ": " + (done() ? "identified" : "estimated") + " C_" + i +
                      "B_" + i + " = " + FormatNumber(estimate(), 9) + " ± " +
-                     FormatNumber(uncertainty(), 2) + " in " + std::to_string(repetitions()) +
+                     FormatNumber(uncertainty(), 2) + " in " +
+                     // the first estimate came after the reference and the repetitions spent
+                     std::to_string(done() ? repetitions() : spent() + 1) +
                      " repetitions, " + std::to_string(spent()) + " spent (probe " +
                      FormatNumber(probe) + " on u(0))";
   if (noise_ > 0.0) line += ", measurement noise σ = " + FormatNumber(noise_, 2);

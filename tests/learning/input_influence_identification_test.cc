@@ -3,7 +3,9 @@
 // an input that does not reach the output, and the memory across a restart.
 #include "dlc/learning/input_influence_identification.h"
 
+#include <cmath>
 #include <optional>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,15 +26,20 @@ using ::testing::HasSubstr;
 
 // x(k+1) = a x(k) + b u(k) + w, y = c x, x(0) = x0: C B = c b, and a repetitive disturbance w
 // and a non-zero start, so that y(1) is not C B u(0) alone.
+// With `noise` > 0, each measurement adds Gaussian noise of that standard deviation.
 struct ScalarPlant {
   double a = 0.9, b = 1.0, c = 0.1, w = 0.03, x0 = 0.2;
+  double noise = 0.0;
+  mutable std::mt19937_64 random{7};
 
   void Run(AxisLearner& learner) const {
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    const auto measure = [&](double x) { return c * x + (noise > 0.0 ? noise * gauss(random) : 0.0); };
     double x = x0;
-    learner.RecordOutput(0, c * x);
+    learner.RecordOutput(0, measure(x));
     for (int k = 0; k < learner.steps(); ++k) {
       x = a * x + b * learner.Input(k) + w;
-      learner.RecordOutput(k + 1, c * x);
+      learner.RecordOutput(k + 1, measure(x));
     }
   }
 };
@@ -96,6 +103,102 @@ TEST(InputInfluenceIdentification, ProbesThenLearnsFromTheReference) {
   plant.Run(learner);
   learner.FinishRepetition();
   EXPECT_FALSE(learner.identified_last());
+}
+
+// The refining probe: after 3 updates its u(0) is the reference's plus δ/1024 in place of its
+// learning step (every other sample learns), and the refined estimate makes the law again.
+TEST(InputInfluenceIdentification, RefinesWithASmallProbeAfterThreeUpdates) {
+  const ScalarPlant plant;
+  AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true, 0.5));
+  for (int j = 1; j <= 4; ++j) {
+    plant.Run(learner);
+    learner.FinishRepetition();
+    EXPECT_EQ(learner.identified_last(), j == 2) << j;
+  }
+  const double before = learner.memory().input(0);  // u⁵(0) as applied
+  plant.Run(learner);  // repetition 5, the refining reference
+  // What a learner given the first estimate learns from it.
+  AxisLearner given = MakeAxisLearner(Config(learner.memory().identification->estimate(), false));
+  given.Restore([&] {
+    AxisMemory memory = learner.memory();
+    memory.identification.reset();
+    return memory;
+  }());
+  plant.Run(given);
+  given.FinishRepetition();
+  learner.FinishRepetition();
+  EXPECT_EQ(learner.memory().input(0), before + 0.5 / 1024);
+  EXPECT_EQ(learner.memory().input.tail(19), given.memory().input.tail(19));
+  plant.Run(learner);  // repetition 6, the refining probe
+  learner.FinishRepetition();
+  ASSERT_TRUE(learner.identified_last());
+  const InputInfluenceIdentification& found = *learner.memory().identification;
+  EXPECT_TRUE(found.done());
+  EXPECT_EQ(found.repetitions(), 6);
+  EXPECT_EQ(found.spent(), 1);
+  EXPECT_EQ(found.noise(), 0.0);
+  EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
+  EXPECT_LT(found.uncertainty(), 1e-12);
+  EXPECT_THAT(learner.IdentificationLine(),
+              HasSubstr("axis 1: identified C_1B_1 = 0.1 ± "));
+  EXPECT_THAT(learner.IdentificationLine(),
+              HasSubstr(" in 6 repetitions, 1 spent (probe 0.5 on u(0)), refined in repetition 6 "
+                        "by a probe 0.000488; gain 3.4 (rule alternating)"));
+}
+
+// Under measurement noise the reference is played again; the noise it shows is in the
+// uncertainty, so that an estimate of the wrong sign cannot come out: the probe too small for
+// the noise stops the run naming axes.N.probe, one large enough gives C B within it.
+TEST(InputInfluenceIdentification, UnderNoiseTheWrongSignIsImpossible) {
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    ScalarPlant plant;
+    plant.noise = 0.01;  // the probe 0.05 moves y(1) by 0.005: half of σ
+    plant.random.seed(seed);
+    AxisConfig config = Config(std::nullopt, true, 0.05);
+    config.source = "s.yaml";
+    AxisLearner learner = MakeAxisLearner(config);
+    const Eigen::VectorXd u1 = learner.memory().input;
+    plant.Run(learner);
+    learner.FinishRepetition();
+    plant.Run(learner);
+    learner.FinishRepetition();  // the probe; y(0) differed: the reference again
+    EXPECT_EQ(learner.memory().input, u1);
+    plant.Run(learner);
+    try {
+      learner.FinishRepetition();
+      // Let through only when it is known to half its value: of the right sign.
+      ASSERT_TRUE(learner.memory().identification->identified());
+      EXPECT_GT(learner.memory().identification->estimate(), 0.0) << seed;
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("s.yaml: axes.1.probe: identify cannot tell C_iB_i from "
+                                      "the measurement noise: the probe 0.05 on u(0) moved "
+                                      "y(1) by "));
+      EXPECT_THAT(e.what(), HasSubstr("set it so that C_iB_i times the probe exceeds"));
+    }
+  }
+  ScalarPlant plant;
+  plant.noise = 0.01;
+  AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true, 5.0));
+  for (int j = 1; j <= 3; ++j) {
+    plant.Run(learner);
+    learner.FinishRepetition();
+  }
+  const InputInfluenceIdentification& found = *learner.memory().identification;
+  ASSERT_TRUE(found.identified());
+  EXPECT_EQ(found.spent(), 2);
+  EXPECT_GT(found.noise(), 0.005);  // σ from 21 samples
+  EXPECT_LT(found.noise(), 0.015);
+  EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
+  // 3σ √1.5 / δ, beside a resolution of ulps.
+  EXPECT_NEAR(found.uncertainty(), 3.0 * found.noise() * std::sqrt(1.5) / 5.0, 1e-12);
+  // The refining probe grows so that the noise leaves at most 2 % of the estimate.
+  for (int j = 4; j <= 7; ++j) {
+    plant.Run(learner);
+    learner.FinishRepetition();
+  }
+  ASSERT_TRUE(found.done());
+  EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
+  EXPECT_LT(found.uncertainty(), 0.03 * found.estimate());
 }
 
 TEST(InputInfluenceIdentification, AHeldProbeIsPlayedAgain) {
