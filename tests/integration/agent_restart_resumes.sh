@@ -57,13 +57,7 @@ for at in 5 17; do
   agent1=$!
 done
 
-status=0
-wait $coordinator || status=$?
-wait $plant || true
-wait $agent0 || true
-wait $agent1 || true
-trap - EXIT
-[ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
+finish_run
 
 # Each restart resumed from memory: its first line names a repetition after the first.
 resumed=$(grep -c 'next repetition [1-9][0-9]*' "$out/logs/agent1.log")

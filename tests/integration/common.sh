@@ -129,6 +129,17 @@ start_keyed_run() {
   coordinator=$!
 }
 
+# finish_run: the end of a run started by hand ($plant $agent0 $agent1 $coordinator, as
+# start_keyed_run sets them): the coordinator's exit decides, the others then end themselves.
+# Clears the EXIT trap; when the coordinator failed, shows each log's last lines and exits 1.
+finish_run() {
+  local status=0
+  wait "$coordinator" || status=$?
+  for pid in "$plant" "$agent0" "$agent1"; do wait "$pid" || true; done
+  trap - EXIT
+  [ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
+}
+
 # wait_for_launch LOG PATTERN: waits (at most 60 s) until `dlc launch` ($launch), writing LOG,
 # has printed a line matching PATTERN (e.g. '^rep  *5/40'); fails showing LOG if it ends first.
 wait_for_launch() {

@@ -73,13 +73,7 @@ for at in 1 5; do
   agent1=$!
 done
 
-status=0
-wait $coordinator || status=$?
-wait $plant || true
-wait $agent0 || true
-wait $agent1 || true
-trap - EXIT
-[ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
+finish_run
 
 "$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/distributed/errors.csv" 0
 cmp "$out/simulate/errors.csv" "$out/distributed/errors.csv"

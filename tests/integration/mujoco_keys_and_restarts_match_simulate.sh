@@ -57,13 +57,7 @@ echo "killed axis_agent 1 after $(progress) repetitions"
 sleep 0.3
 start_agent 1
 
-status=0
-wait $coordinator || status=$?
-wait $plant || true
-wait $agent0 || true
-wait $agent1 || true
-trap - EXIT
-[ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
+finish_run
 starts=$(grep -c '^plant_server: mujoco_polar_robot' "$out/logs/plant.log" || true)
 [ "$starts" -eq 2 ] || { echo "expected 2 plant starts, saw $starts" >&2; cat "$out/logs/plant.log" >&2; exit 1; }
 "$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/distributed/errors.csv"

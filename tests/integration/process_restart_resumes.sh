@@ -87,13 +87,7 @@ for at in 5 17; do
   if [ "$victim" = plant ]; then start_plant "$@"; else start_coordinator "$@"; fi
 done
 
-status=0
-wait $coordinator || status=$?
-wait $plant || true
-wait $agent0 || true
-wait $agent1 || true
-trap - EXIT
-[ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
+finish_run
 
 if [ "$victim" = plant ]; then
   starts=$(grep -c '^plant_server: example1' "$out/logs/plant.log" || true)

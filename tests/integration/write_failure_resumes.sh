@@ -82,11 +82,7 @@ echo "$what write failed after $recorded recorded repetitions; every process is 
 thaw
 
 start_all "$@"
-status=0
-wait $coordinator || status=$?
-for pid in $plant $agent0 $agent1; do wait "$pid" || true; done
-trap - EXIT
-[ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
+finish_run
 
 resumed=$(sed -n 's/^coordinator: resuming from .*: \([0-9]*\) of [0-9]* repetitions recorded$/\1/p' \
   "$out/logs/coordinator.log")

@@ -1,25 +1,19 @@
 #include "dlc/learning/learning_law.h"
 
 #include <chrono>
-#include <random>
 #include <stdexcept>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/random_vector.h"
+
 namespace dlc {
 namespace {
 
 using ::testing::HasSubstr;
-
-Eigen::VectorXd RandomVector(int size, unsigned seed) {
-  std::mt19937 engine(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  Eigen::VectorXd v(size);
-  for (int k = 0; k < size; ++k) v(k) = uniform(engine);
-  return v;
-}
+using test::RandomUniformVector;
 
 // The paper's eq. (2) with alternating signs, written out entry by entry.
 Eigen::MatrixXd AlternatingMatrixByHand(double gain, int p) {
@@ -50,7 +44,7 @@ TEST(LearningLaw, AlternatingRecursionEqualsMatrixProduct) {
   const double gain = 0.34 / 0.077;
   const LearningLaw law = LearningLaw::Alternating(gain, 50);
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    const Eigen::VectorXd e = RandomVector(50, seed);
+    const Eigen::VectorXd e = RandomUniformVector(50, seed);
     const Eigen::VectorXd recursive = law.Correction(e);
     EXPECT_LT((recursive - law.matrix() * e).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((recursive - AlternatingSum(gain, e)).cwiseAbs().maxCoeff(), 1e-12);
@@ -65,7 +59,7 @@ TEST(LearningLaw, FromColumnReproducesAlternating) {
   const LearningLaw toeplitz = LearningLaw::FromColumn(column);
   const LearningLaw alternating = LearningLaw::Alternating(gain, p);
   EXPECT_EQ(toeplitz.matrix(), alternating.matrix());
-  const Eigen::VectorXd e = RandomVector(p, 7);
+  const Eigen::VectorXd e = RandomUniformVector(p, 7);
   EXPECT_LT((toeplitz.Correction(e) - alternating.Correction(e)).cwiseAbs().maxCoeff(), 1e-12);
 }
 
@@ -83,7 +77,7 @@ TEST(LearningLaw, FromColumnBuildsGeneralToeplitz) {
 
 TEST(LearningLaw, IntegralIsGainTimesError) {
   const LearningLaw law = LearningLaw::Integral(3.0, 10);
-  const Eigen::VectorXd e = RandomVector(10, 3);
+  const Eigen::VectorXd e = RandomUniformVector(10, 3);
   EXPECT_TRUE(law.matrix().isApprox(3.0 * Eigen::MatrixXd::Identity(10, 10), 0.0));
   EXPECT_LT((law.Correction(e) - 3.0 * e).cwiseAbs().maxCoeff(), 1e-15);
 }
@@ -101,7 +95,7 @@ TEST(LearningLaw, AlternatingEigenvalueDiagonal) {
     // The defining property: the learning eigenvalue 1 − C_iB_i φ_k alternates ±λ.
     EXPECT_NEAR(1.0 - influence * L(k, k), k % 2 == 0 ? lambda : -lambda, 1e-13);
   }
-  const Eigen::VectorXd e = RandomVector(p, 11);
+  const Eigen::VectorXd e = RandomUniformVector(p, 11);
   EXPECT_LT((law.Correction(e) - L * e).cwiseAbs().maxCoeff(), 1e-14);
 }
 
@@ -157,7 +151,7 @@ TEST(LearningLaw, StructuredLawsBuildWithoutADenseMatrix) {
 TEST(LearningLaw, StructuredCorrectionsAtLargePMatchTheNaiveRule) {
   const int p = 100000, small = 60;
   const double gain = 0.34 / 0.077, lambda = 0.66, influence = 0.099;
-  const Eigen::VectorXd e = RandomVector(p, 13);
+  const Eigen::VectorXd e = RandomUniformVector(p, 13);
   const Eigen::VectorXd e_small = e.head(small);
 
   const auto start = std::chrono::steady_clock::now();
@@ -197,13 +191,13 @@ TEST(LearningLaw, StructuredCorrectionsAtLargePMatchTheNaiveRule) {
 // product of the matrix it stands for.
 TEST(LearningLaw, FromColumnCorrectionEqualsTheDenseProduct) {
   const int p = 40;
-  const Eigen::VectorXd column = RandomVector(p, 17);
+  const Eigen::VectorXd column = RandomUniformVector(p, 17);
   const LearningLaw law = LearningLaw::FromColumn(column);
   const Eigen::MatrixXd L = law.matrix();
   for (int k = 0; k < p; ++k) {
     for (int l = 0; l < p; ++l) EXPECT_EQ(L(k, l), l <= k ? column(k - l) : 0.0);
   }
-  const Eigen::VectorXd e = RandomVector(p, 19);
+  const Eigen::VectorXd e = RandomUniformVector(p, 19);
   EXPECT_LT((law.Correction(e) - L * e).cwiseAbs().maxCoeff(), 1e-14);
 }
 
@@ -308,12 +302,12 @@ TEST(LearningLaw, TransposedCorrectionAndDiagonalOfEveryForm) {
   // Lᵀ x and diag L against the matrix each law builds (the lifted analysis's Eᵀ needs them).
   const int p = 37;
   Eigen::MatrixXd lower = AlternatingMatrixByHand(0.7, p);
-  lower.diagonal() = RandomVector(p, 4);
+  lower.diagonal() = RandomUniformVector(p, 4);
   const std::vector<LearningLaw> laws = {
       LearningLaw::Integral(2.5, p), LearningLaw::Alternating(-1.25, p),
-      LearningLaw::AlternatingEigenvalue(0.66, 0.099, p), LearningLaw::FromColumn(RandomVector(p, 5)),
+      LearningLaw::AlternatingEigenvalue(0.66, 0.099, p), LearningLaw::FromColumn(RandomUniformVector(p, 5)),
       LearningLaw::FromMatrix(lower)};
-  const Eigen::VectorXd x = RandomVector(p, 6);
+  const Eigen::VectorXd x = RandomUniformVector(p, 6);
   for (const LearningLaw& law : laws) {
     const Eigen::MatrixXd L = law.matrix();
     EXPECT_LT((law.TransposedCorrection(x) - L.transpose() * x).cwiseAbs().maxCoeff(), 1e-13);

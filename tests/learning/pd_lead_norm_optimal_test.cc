@@ -1,32 +1,25 @@
 // The laws pd, lead and norm_optimal against matrices built by hand and an independent solve,
 // their products against their matrices, and the per-axis rule (axes.N.rule).
-#include <random>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "dlc/learning/learning_law.h"
+#include "tests/support/random_vector.h"
 
 namespace dlc {
 namespace {
 
 using ::testing::HasSubstr;
-
-Eigen::VectorXd RandomVector(int size, unsigned seed) {
-  std::mt19937 engine(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  Eigen::VectorXd v(size);
-  for (int k = 0; k < size; ++k) v(k) = uniform(engine);
-  return v;
-}
+using test::RandomUniformVector;
 
 // The law's products against its matrix, and the matrix against `expected`.
 void ExpectProductsOf(const LearningLaw& law, const Eigen::MatrixXd& expected) {
   EXPECT_EQ(law.matrix(), expected);
   EXPECT_EQ(law.diagonal(), Eigen::VectorXd(expected.diagonal()));
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    const Eigen::VectorXd x = RandomVector(law.steps(), seed);
+    const Eigen::VectorXd x = RandomUniformVector(law.steps(), seed);
     EXPECT_LT((law.Correction(x) - expected * x).cwiseAbs().maxCoeff(), 1e-14);
     EXPECT_LT((law.TransposedCorrection(x) - expected.transpose() * x).cwiseAbs().maxCoeff(),
               1e-14);
@@ -46,7 +39,7 @@ TEST(PdLaw, IsTheBidiagonalMatrixOfItsDefinition) {
   ExpectProductsOf(law, L);
   EXPECT_TRUE(law.causal());
   // Written out as the definition reads, the first sample's e(0) = 0.
-  const Eigen::VectorXd e = RandomVector(p, 9);
+  const Eigen::VectorXd e = RandomUniformVector(p, 9);
   const Eigen::VectorXd du = law.Correction(e);
   EXPECT_NEAR(du(0), gp * e(0) + gd * e(0), 1e-15);
   for (int k = 1; k < p; ++k) EXPECT_NEAR(du(k), gp * e(k) + gd * (e(k) - e(k - 1)), 1e-14);
@@ -93,7 +86,7 @@ TEST(NormOptimalLaw, EqualsAnIndependentSolveOfItsNormalEquations) {
   const Eigen::MatrixXd independent = stacked.colPivHouseholderQr().solve(rhs);
   EXPECT_LT((law.matrix() - independent).cwiseAbs().maxCoeff(), 1e-9 * independent.norm());
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    const Eigen::VectorXd x = RandomVector(p, seed);
+    const Eigen::VectorXd x = RandomUniformVector(p, seed);
     EXPECT_LT((law.Correction(x) - independent * x).norm(), 1e-9 * x.norm() * independent.norm());
     EXPECT_LT((law.TransposedCorrection(x) - independent.transpose() * x).norm(),
               1e-9 * x.norm() * independent.norm());
