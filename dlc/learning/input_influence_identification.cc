@@ -65,35 +65,48 @@ InputInfluenceIdentification::Next InputInfluenceIdentification::Observe(
         ++learning_updates_;
         return next;
       }
-      // This repetition, near the desired path, is the refining probe's reference. The probe is
-      // small (learning must then undo its transient); under noise it grows until 3σ̂ of it is
-      // at most kRefinedNoise of the first estimate.
+      // This repetition, near the desired path, is the refinement's base: the next two play its
+      // u(0) + δ₂, then − δ₂. δ₂ is small (learning must then undo its transient); under noise
+      // it grows until 3σ̂ of the central difference is at most kRefinedNoise of the first
+      // estimate.
       refining_probe_ = probe * kRefiningScale;
       if (noise_ > 0.0) {
-        const double needed =
-            kNoiseDeviations * noise_ * std::sqrt(2.0) / (kRefinedNoise * std::abs(*estimate_));
+        const double needed = kNoiseDeviations * noise_ * std::sqrt(2.0) /
+                              (2.0 * kRefinedNoise * std::abs(*estimate_));
         refining_probe_ = std::copysign(std::max(std::abs(refining_probe_), needed), probe);
       }
-      phase_ = Phase::kRefining;
-      break;
-    case Phase::kRefining: {
+      reference_first_input_ = applied(0);
+      phase_ = Phase::kRefiningUp;
+      next.first_input = reference_first_input_ + refining_probe_;
+      return next;
+    case Phase::kRefiningUp: {
       const double step = applied(0) - reference_first_input_;
-      if (step == 0.0) break;  // held: this repetition is the reference again
-      Estimate(outputs(1) - reference_output_, step, outputs(1), reference_output_, 1, keys);
+      if (step == 0.0) {  // held: nothing probed; again
+        next.first_input = reference_first_input_ + refining_probe_;
+        return next;
+      }
+      probe_output_ = outputs(1);
+      probe_step_ = step;
+      phase_ = Phase::kRefiningDown;
+      next.first_input = reference_first_input_ - refining_probe_;
+      return next;
+    }
+    case Phase::kRefiningDown: {
+      const double step = applied(0) - reference_first_input_;
+      if (step == probe_step_) {  // held at the upper probe: again
+        next.first_input = reference_first_input_ - refining_probe_;
+        return next;
+      }
+      // The central difference: a nonlinear plant's second-order terms, the cross ones between
+      // the axes probing at once included, cancel.
+      Estimate(probe_output_ - outputs(1), probe_step_ - step, outputs(1), probe_output_, 1,
+               keys);
       phase_ = Phase::kDone;
       next.estimate_changed = true;
       return next;
     }
     case Phase::kDone:
       break;
-  }
-  if (phase_ == Phase::kRefining) {
-    // The reference's u(0) plus the probe is the next u(0), in place of its learning step;
-    // every other sample learns.
-    reference_output_ = outputs(1);
-    reference_first_input_ = applied(0);
-    next.first_input = applied(0) + refining_probe_;
-    return next;
   }
   // The probe (again, when the plant held it): the reference with δ on u(0) alone.
   next.replay_input = reference_input_;
@@ -164,8 +177,9 @@ std::string InputInfluenceIdentification::Line(int axis, double probe, double ga
                      " repetitions, " + std::to_string(spent()) + " spent (probe " +
                      FormatNumber(probe) + " on u(0))";
   if (noise_ > 0.0) line += ", measurement noise σ = " + FormatNumber(noise_, 2);
-  line += done() ? ", refined in repetition " + std::to_string(repetitions()) + " by a probe " +
-                       FormatNumber(refining_probe_, 3)
+  line += done() ? ", refined in repetitions " + std::to_string(repetitions() - 1) + "-" +
+                       std::to_string(repetitions()) + " by probes ±" +
+                       FormatNumber(std::abs(refining_probe_), 3)
                  : ", to be refined after " + std::to_string(kUpdatesBeforeRefining) +
                        " learning updates";
   line += "; gain ";

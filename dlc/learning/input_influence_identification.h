@@ -25,11 +25,12 @@ class RecordWriter;
 ///     the repetition leave no trace in what it learns), unless the estimate is not known well
 ///     enough for the rule (its uncertainty above half of it: the run stops naming the probe);
 ///  5. after kUpdatesBeforeRefining updates, when learning has brought the repetition near the
-///     desired path (whose linearization is the C_iB_i to find), the repetition after the next is
-///     refined: its u(0) is the one before plus the probe (the learning step of u(0) waits, every
-///     later sample learns), which measures ĉ_i again there; the law is made again from it and
-///     learns from that repetition as applied. This probe is kRefiningScale times δ, or under
-///     noise as large as needed for the noise to leave at most kRefinedNoise of the estimate.
+///     desired path (whose linearization is the C_iB_i to find), the two repetitions after the
+///     next play its u(0) + δ₂, then u(0) − δ₂, in place of u(0)'s learning step (every other
+///     sample learns): their central difference measures ĉ_i again there, free of a nonlinear
+///     plant's second-order terms; the law is made again from it and learns from the second as
+///     applied. δ₂ is kRefiningScale times δ, or under noise as large as needed for the noise to
+///     leave at most kRefinedNoise of the estimate.
 /// Every axis doing the same in the same repetitions, its C_iB_i is off by the others' probes
 /// through C_iB_l(0) (the cross-talk of the bound) and, on a nonlinear plant, a term of order
 /// δ. A probe the plant held (protocol.mode realtime: u(0) late) measures nothing and is played
@@ -95,16 +96,17 @@ class InputInfluenceIdentification {
   /// σ̂, the measurement noise of y the repeated reference shows (0: y(0) repeated exactly).
   double noise() const { return noise_; }
   /// The repetitions it has observed so far (until done(); 2 for the first estimate without noise,
-  /// 3 with, then kUpdatesBeforeRefining + 2 more for the refined one; more when a probe was held).
+  /// 3 with, then kUpdatesBeforeRefining + 3 more for the refined one; more when a probe was held).
   int repetitions() const { return repetitions_; }
   /// The repetitions it spent: those the learner learned nothing from (the probe, the repeated
   /// reference, a held probe's).
   int spent() const { return spent_; }
 
   /// The line an agent and dlc simulate print when the estimate changes, e.g. "axis 0: estimated
-  /// C_0B_0 = 0.099 ± 2.8e-17 in 2 repetitions, 1 spent (probe 1 on u(0)), refined after 3
-  /// updates; gain 3.43434 (rule alternating)", then "axis 0: identified C_0B_0 = ... in 6
-  /// repetitions, 1 spent (probe 1 on u(0)), refined in repetition 6 by a probe 1; gain ...".
+  /// C_0B_0 = 0.099 ± 2.8e-17 in 2 repetitions, 1 spent (probe 1 on u(0)), to be refined after
+  /// 3 learning updates; gain 3.43434 (rule alternating)", then "axis 0: identified C_0B_0 = ...
+  /// in 7 repetitions, 1 spent (probe 1 on u(0)), refined in repetitions 6-7 by probes ±0.000977;
+  /// gain ...".
   /// `gain`: the derived law's L(0,0), `odd_gain` its L(1,1) when it differs.
   /// Precondition: identified().
   std::string Line(int axis, double probe, double gain, std::optional<double> odd_gain,
@@ -127,14 +129,15 @@ class InputInfluenceIdentification {
 
  private:
   enum class Phase {
-    kReference = 0,   // the next repetition is the reference
-    kProbe = 1,       // ... the probe
-    kRepeat = 2,      // ... the reference again (noise seen)
-    kLearning = 3,    // first estimate made; learning_updates_ counted
-    kRefining = 4,    // the next repetition is the refining probe
-    kDone = 5,
+    kReference = 0,     // the next repetition is the reference
+    kProbe = 1,         // ... the probe
+    kRepeat = 2,        // ... the reference again (noise seen)
+    kLearning = 3,      // first estimate made; learning_updates_ counted
+    kRefiningUp = 4,    // the next repetition is the refining probe + δ₂
+    kRefiningDown = 5,  // ... − δ₂
+    kDone = 6,
   };
-  static constexpr int kLastPhase = 5;
+  static constexpr int kLastPhase = 6;
 
   // The first estimate from the probe repetition and the reference(s); the learner's next step.
   Next FirstEstimate(const Keys& keys);

@@ -105,9 +105,10 @@ TEST(InputInfluenceIdentification, ProbesThenLearnsFromTheReference) {
   EXPECT_FALSE(learner.identified_last());
 }
 
-// The refining probe: after 3 updates its u(0) is the reference's plus δ/1024 in place of its
-// learning step (every other sample learns), and the refined estimate makes the law again.
-TEST(InputInfluenceIdentification, RefinesWithASmallProbeAfterThreeUpdates) {
+// The refinement: after 3 updates, the two repetitions after the next play its u(0) ± δ/1024
+// in place of u(0)'s learning step (every other sample learns), and their central difference
+// makes the law again.
+TEST(InputInfluenceIdentification, RefinesWithSmallProbesAfterThreeUpdates) {
   const ScalarPlant plant;
   AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true, 0.5));
   for (int j = 1; j <= 4; ++j) {
@@ -115,8 +116,8 @@ TEST(InputInfluenceIdentification, RefinesWithASmallProbeAfterThreeUpdates) {
     learner.FinishRepetition();
     EXPECT_EQ(learner.identified_last(), j == 2) << j;
   }
-  const double before = learner.memory().input(0);  // u⁵(0) as applied
-  plant.Run(learner);  // repetition 5, the refining reference
+  const double base = learner.memory().input(0);  // u⁵(0) as applied
+  plant.Run(learner);  // repetition 5, the refinement's base
   // What a learner given the first estimate learns from it.
   AxisLearner given = MakeAxisLearner(Config(learner.memory().identification->estimate(), false));
   given.Restore([&] {
@@ -127,23 +128,26 @@ TEST(InputInfluenceIdentification, RefinesWithASmallProbeAfterThreeUpdates) {
   plant.Run(given);
   given.FinishRepetition();
   learner.FinishRepetition();
-  EXPECT_EQ(learner.memory().input(0), before + 0.5 / 1024);
+  EXPECT_EQ(learner.memory().input(0), base + 0.5 / 1024);
   EXPECT_EQ(learner.memory().input.tail(19), given.memory().input.tail(19));
-  plant.Run(learner);  // repetition 6, the refining probe
+  plant.Run(learner);  // repetition 6: + δ₂
+  learner.FinishRepetition();
+  EXPECT_FALSE(learner.identified_last());
+  EXPECT_EQ(learner.memory().input(0), base - 0.5 / 1024);
+  plant.Run(learner);  // repetition 7: − δ₂
   learner.FinishRepetition();
   ASSERT_TRUE(learner.identified_last());
   const InputInfluenceIdentification& found = *learner.memory().identification;
   EXPECT_TRUE(found.done());
-  EXPECT_EQ(found.repetitions(), 6);
+  EXPECT_EQ(found.repetitions(), 7);
   EXPECT_EQ(found.spent(), 1);
   EXPECT_EQ(found.noise(), 0.0);
   EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
   EXPECT_LT(found.uncertainty(), 1e-12);
+  EXPECT_THAT(learner.IdentificationLine(), HasSubstr("axis 1: identified C_1B_1 = 0.1 ± "));
   EXPECT_THAT(learner.IdentificationLine(),
-              HasSubstr("axis 1: identified C_1B_1 = 0.1 ± "));
-  EXPECT_THAT(learner.IdentificationLine(),
-              HasSubstr(" in 6 repetitions, 1 spent (probe 0.5 on u(0)), refined in repetition 6 "
-                        "by a probe 0.000488; gain 3.4 (rule alternating)"));
+              HasSubstr(" in 7 repetitions, 1 spent (probe 0.5 on u(0)), refined in repetitions "
+                        "6-7 by probes ±0.000488; gain 3.4 (rule alternating)"));
 }
 
 // Under measurement noise the reference is played again; the noise it shows is in the
@@ -192,7 +196,7 @@ TEST(InputInfluenceIdentification, UnderNoiseTheWrongSignIsImpossible) {
   // 3σ √1.5 / δ, beside a resolution of ulps.
   EXPECT_NEAR(found.uncertainty(), 3.0 * found.noise() * std::sqrt(1.5) / 5.0, 1e-12);
   // The refining probe grows so that the noise leaves at most 2 % of the estimate.
-  for (int j = 4; j <= 7; ++j) {
+  for (int j = 4; j <= 8; ++j) {
     plant.Run(learner);
     learner.FinishRepetition();
   }
@@ -242,7 +246,7 @@ TEST(InputInfluenceIdentification, ARestartedLearnerContinuesBitForBit) {
   const AxisConfig config = Config(std::nullopt, true, 0.25);
   AxisLearner uninterrupted = MakeAxisLearner(config);
   std::vector<AxisMemory> memories;  // after each repetition
-  for (int j = 1; j <= 6; ++j) {
+  for (int j = 1; j <= 8; ++j) {
     plant.Run(uninterrupted);
     uninterrupted.FinishRepetition();
     memories.push_back(uninterrupted.memory());
@@ -250,7 +254,7 @@ TEST(InputInfluenceIdentification, ARestartedLearnerContinuesBitForBit) {
   const test::FreshDir dir("identify_restart");
   // Killed after the reference (mid-identification), after the probe, while learning, and
   // with the refining probe under way.
-  for (int killed_after : {1, 2, 4, 5}) {
+  for (int killed_after : {1, 2, 4, 5, 6, 7}) {
     const std::string path = (dir / ("m" + std::to_string(killed_after))).string();
     memories[killed_after - 1].Save(path);
     const std::optional<AxisMemory> saved = AxisMemory::Load(path);
@@ -258,10 +262,10 @@ TEST(InputInfluenceIdentification, ARestartedLearnerContinuesBitForBit) {
     EXPECT_TRUE(*saved == memories[killed_after - 1]);
     AxisLearner restarted = MakeAxisLearner(config);
     restarted.Restore(*saved);
-    for (int j = killed_after + 1; j <= 6; ++j) {
+    for (int j = killed_after + 1; j <= 8; ++j) {
       plant.Run(restarted);
       restarted.FinishRepetition();
-      EXPECT_EQ(restarted.identified_last(), j == 2 || j == 6);
+      EXPECT_EQ(restarted.identified_last(), j == 2 || j == 7);
       EXPECT_TRUE(restarted.memory() == memories[j - 1])
           << "killed after " << killed_after << ", repetition " << j;
     }
