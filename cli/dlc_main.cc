@@ -147,9 +147,11 @@ int main(int argc, char** argv) {
   dlc::PlotOptions plot_options;
   std::string plot_format = dlc::ToString(plot_options.format);
   CLI::App* plot = app.add_subcommand(
-      "plot", "draw a finished run's plots again from its errors.csv and history.csv");
-  plot->add_option("run", plot_options.run_dir,
-                   "the run's folder (the --out of dlc simulate or dlc launch)")
+      "plot", "draw a finished run's plots again from its errors.csv and history.csv, or "
+              "compare several runs' error per repetition");
+  plot->add_option("run", plot_options.run_dirs,
+                   "the run's folder (the --out of dlc simulate or dlc launch); several: one "
+                   "plot per axis comparing their errors.csv (needs --out)")
       ->required()
       ->check(CLI::ExistingDirectory);
   plot->add_option("--repetitions", plot_options.repetitions,
@@ -161,7 +163,8 @@ int main(int argc, char** argv) {
   plot->add_option("--format", plot_format, "svg (drawn here) or png (by rsvg-convert)")
       ->check(CLI::IsMember(dlc::PlotFormatNames()))
       ->capture_default_str();
-  plot->add_option("--title", plot_options.title, "the plots' title (default: the folder's name)");
+  plot->add_option("--title", plot_options.title,
+                   "the plots' title (default: the folder's name; comparing: \"comparison\")");
   plot->add_option("--out", plot_options.out_dir, "folder for the plots (default: the run's)");
   std::string keys_out;
   int keys_axes = 0;

@@ -89,6 +89,7 @@ dlc_add_test(protocol/protocol_vectors_test DEPS dlc_protocol dlc_auth dlc_lcmty
 dlc_add_test(records/run_folder_test DEPS dlc_records)
 dlc_add_test(records/run_journal_test DEPS dlc_records dlc_coordinator)
 dlc_add_test(records/run_record_test DEPS dlc_records dlc_storage dlc_plot)
+dlc_add_test(records/run_comparison_test DEPS dlc_records dlc_plot)
 dlc_add_test(scenario/learning_rules_test DEPS dlc_scenario dlc_learning)
 dlc_add_test(scenario/imperfection_keys_test DEPS dlc_scenario)
 dlc_add_test(scenario/mujoco_type_test DEPS dlc_scenario)

@@ -181,11 +181,29 @@ int CountRepetitions(const std::string& dir) {
   return static_cast<int>(ReadErrorsCsv(fs::path(dir) / "errors.csv", misses).size());
 }
 
-RunRecord ReadRunRecord(const std::string& dir, const std::vector<int>& whole) {
-  std::vector<std::vector<long>> misses;
+namespace {
+
+// A run's errors.csv and axes.csv (when the folder has one): the record without histories, and
+// each report's missed inputs for checking history.csv's held samples against.
+RunRecord ReadErrorsAndLabels(const std::string& dir, std::vector<std::vector<long>>& misses) {
   RunRecord record;
   record.repetitions = ReadErrorsCsv(fs::path(dir) / "errors.csv", misses);
   record.num_axes = static_cast<int>(record.repetitions.front().size());
+  const fs::path axes = fs::path(dir) / kAxesCsvName;
+  if (fs::exists(axes)) record.axis_labels = ReadAxesCsv(axes, record.num_axes);
+  return record;
+}
+
+}  // namespace
+
+RunRecord ReadRunErrors(const std::string& dir) {
+  std::vector<std::vector<long>> misses;
+  return ReadErrorsAndLabels(dir, misses);
+}
+
+RunRecord ReadRunRecord(const std::string& dir, const std::vector<int>& whole) {
+  std::vector<std::vector<long>> misses;
+  RunRecord record = ReadErrorsAndLabels(dir, misses);
   const long total = static_cast<long>(record.repetitions.size()) * record.num_axes;
 
   CsvRows rows(fs::path(dir) / "history.csv", kHistoryCsvHeader);
@@ -251,8 +269,6 @@ RunRecord ReadRunRecord(const std::string& dir, const std::vector<int>& whole) {
     rows.Fail("the file ends after " + std::to_string(group) + " whole histories; errors.csv has " +
               std::to_string(total));
   }
-  const fs::path axes = fs::path(dir) / kAxesCsvName;
-  if (fs::exists(axes)) record.axis_labels = ReadAxesCsv(axes, record.num_axes);
   return record;
 }
 

@@ -24,6 +24,13 @@ namespace dlc {
 /// disagree (a repetition in one but not the other, p different between histories).
 RunRecord ReadRunRecord(const std::string& dir, const std::vector<int>& whole);
 
+/// DIR/errors.csv and, when the folder has one, DIR/axes.csv, read and checked as
+/// ReadRunRecord() reads them, without the histories: every report's max_abs_error and
+/// rms_error, no sample (sample_time 0). Enough to compare runs by their error per repetition
+/// (`dlc plot RUN...`), and for a folder whose history.csv was left out. Throws as
+/// ReadRunRecord() does for errors.csv and axes.csv.
+RunRecord ReadRunErrors(const std::string& dir);
+
 /// The number of repetitions in DIR/errors.csv (its rows over its axes), checked as
 /// ReadRunRecord() checks it: for choosing `whole` (e.g. "last") before reading the histories.
 int CountRepetitions(const std::string& dir);

@@ -279,6 +279,61 @@ TEST(DlcCliTest, PlotRedrawsARunsPlotsFromItsCsvs) {
   EXPECT_FALSE(has(">rep 1<")) << "and no other";
 }
 
+// dlc plot of several runs compares them: one plot per axis, a line per run named by its
+// folder, from errors.csv alone (history.csv removed); without --out, or with --repetitions, or
+// with runs of other axes, one line says why.
+TEST(DlcCliTest, PlotOfSeveralRunsComparesThemPerAxis) {
+  const FreshDir dir("plot_compare");
+  const fs::path slow = dir / "slow", fast = dir / "fast", other = dir / "other";
+  ASSERT_EQ(RunProgram(kDlc, {"simulate", kExample2, "--set", "repetitions=4", "--no-plots",
+                              "--out", slow.string()}, dir).exit_code, 0);
+  ASSERT_EQ(RunProgram(kDlc, {"simulate", kExample2, "--set", "repetitions=6", "--set",
+                              "learning.eigenvalue=0.3", "--no-plots", "--out", fast.string()},
+                       dir).exit_code, 0);
+  fs::remove(slow / "history.csv");
+  fs::remove(fast / "history.csv");
+  const fs::path plots = dir / "compared";
+  const Outcome compared = RunProgram(
+      kDlc, {"plot", slow.string(), fast.string(), "--out", plots.string(), "--title", "two"}, dir);
+  ASSERT_EQ(compared.exit_code, 0) << (compared.err.empty() ? "" : compared.err.front());
+  EXPECT_EQ(compared.out, (std::vector<std::string>{
+                              "wrote " + (plots / "error_per_repetition_axis0.svg").string(),
+                              "wrote " + (plots / "error_per_repetition_axis1.svg").string()}));
+  for (const char* name : {"error_per_repetition_axis0.svg", "error_per_repetition_axis1.svg"}) {
+    const std::vector<std::string> svg = Lines(plots / name);
+    auto count = [&svg](const std::string& text) {
+      return std::count_if(svg.begin(), svg.end(), [&](const std::string& line) {
+        return line.find(text) != std::string::npos;
+      });
+    };
+    EXPECT_EQ(count(">slow<"), 2) << name << ": in the max|e| and the rms panel";
+    EXPECT_EQ(count(">fast<"), 2) << name;
+    EXPECT_EQ(count("<polyline "), 4) << name;
+  }
+  EXPECT_EQ(Lines(plots / "error_per_repetition_axis1.svg")[0].substr(0, 5), "<?xml");
+
+  const Outcome no_out = RunProgram(kDlc, {"plot", slow.string(), fast.string()}, dir);
+  EXPECT_EQ(no_out.exit_code, 2);
+  EXPECT_EQ(no_out.err, std::vector<std::string>{
+                            "dlc: error: comparing 2 runs needs --out DIR for the plots (no run's "
+                            "folder is theirs)"});
+  const Outcome chosen = RunProgram(
+      kDlc, {"plot", slow.string(), fast.string(), "--repetitions", "1", "--out", plots.string()},
+      dir);
+  EXPECT_EQ(chosen.exit_code, 2);
+  ASSERT_EQ(chosen.err.size(), 1u);
+  EXPECT_NE(chosen.err[0].find("--repetitions chooses a run's error histories"), std::string::npos)
+      << chosen.err[0];
+  ASSERT_EQ(RunProgram(kDlc, {"simulate", kExample1, "--set", "repetitions=2", "--no-plots",
+                              "--out", other.string()}, dir).exit_code, 0);
+  const Outcome mixed =
+      RunProgram(kDlc, {"plot", slow.string(), other.string(), "--out", plots.string()}, dir);
+  EXPECT_EQ(mixed.exit_code, 1);
+  EXPECT_EQ(mixed.err, std::vector<std::string>{
+                           "dlc: error: axis 0 is y0 in run other but r [m] in run slow: only runs "
+                           "of the same axes can be compared"});
+}
+
 TEST(DlcCliTest, PlotOfAFolderThatIsNoRunSaysWhatItNeeds) {
   const FreshDir dir("plot_no_run");
   const Outcome run = RunProgram(kDlc, {"plot", dir.string()}, dir);

@@ -184,6 +184,12 @@ dlc_add_integration_test(NAME latency_study_matches_simulate
                          TIMEOUT 300 NO_NETNS
                          DEPENDS dlc plant_server axis_agent coordinator ${dlc_nfqueue_delay_target})
 
+# scripts/noise_study at 150 repetitions: every variant's run, its table and the comparison plots
+# (dlc simulate, analyze and plot only: no LCM).
+dlc_add_integration_test(NAME noise_study_runs_every_variant
+                         COMMAND noise_study_runs_every_variant.sh
+                         TIMEOUT 120 NO_NETNS DEPENDS dlc)
+
 # protocol.mode realtime over emulated hosts: no latency, no miss and simulate's result; 25 ms
 # one-way (> T) in the kernel, misses counted and held inputs in history.csv.
 dlc_add_integration_test(NAME realtime_holds_late_inputs COMMAND realtime_holds_late_inputs.sh

@@ -24,11 +24,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::Bits;
+using test::Count;
 using test::Fields;
 using test::FreshDir;
 using test::IsPng;
 using test::IsSvg;
 using test::Lines;
+using test::Text;
 
 double Parse(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
 
@@ -172,21 +174,6 @@ TEST(RunRecordTest, CsvToAnUnwritablePathThrowsNamingIt) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
-}
-
-// The text of a file.
-std::string Text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// How often `needle` occurs in `text`.
-size_t Count(const std::string& text, const std::string& needle) {
-  size_t count = 0;
-  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
-    ++count;
-  }
-  return count;
 }
 
 TEST(RunRecordTest, PlotsAreSvgFilesPerAxisAndPerRepetition) {

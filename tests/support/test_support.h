@@ -75,6 +75,21 @@ inline std::vector<std::string> Lines(const std::filesystem::path& path) {
   return lines;
 }
 
+/// The whole text of a file, byte for byte; empty when it cannot be read.
+inline std::string Text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// How often `needle` occurs in `text` (overlapping occurrences too).
+inline size_t Count(const std::string& text, const std::string& needle) {
+  size_t count = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
 /// The comma-separated fields of one CSV line; a trailing comma gives a last, empty field.
 inline std::vector<std::string> Fields(const std::string& line) {
   std::vector<std::string> fields;
