@@ -16,7 +16,7 @@ struct ComparedRun {
 };
 
 /// Several runs of the same axes side by side (`dlc plot RUN_DIR RUN_DIR...`): for each axis i,
-/// `dir`/error_per_repetition_axis<i> with two panels, max_k |e(k)| and rms_k e(k) against the
+/// `dir/error_per_repetition_axis<i>` with two panels, max_k |e(k)| and rms_k e(k) against the
 /// repetition on a log scale, one line per run in the order given (a run shorter than another
 /// ends where it stopped; exact zeros, which have no logarithm, are left out). The y axes name
 /// the axis and its unit (LabelOf()), the title is `title` followed by the axis. Written as .svg
