@@ -1,11 +1,13 @@
 #!/bin/sh
 # scripts/noise_study at 150 repetitions (enough for the noise-free run to fall below the
-# noisiest floor; a second or two): every variant runs or, for `identified` only, is listed as
-# not available with dlc's error line; each run's folder holds errors.csv of 150 repetitions,
-# its plots and analysis.txt, and no history.csv; the table's rows hold finite numbers, equal to
-# the mean of the last 50 repetitions of errors.csv computed here; the noise-free floor is below
-# every noisy run's; the Q-filter and norm-optimal keys change the result (a key dlc ignored
-# would leave no_filter's errors.csv); and `dlc plot` drew the comparison per axis.
+# lowest noisy floor; a few seconds): every variant runs, identified too (its agents find C_iB_i
+# through the noise with the script's probe); each run's folder holds errors.csv of 150
+# repetitions, its plots and analysis.txt, and no history.csv; the table's rows hold finite
+# numbers, equal to the mean of the last 50 repetitions of errors.csv computed here; the
+# noise-free floor is below every noisy run's; the Q-filter and norm-optimal keys change the
+# result (a key dlc ignored would leave no_filter's errors.csv); the identification's lines,
+# its estimates against the model's and the default probe's outcome are in the notes; and
+# `dlc plot` drew the comparison per axis.
 set -eu
 # shellcheck source=SCRIPTDIR/common.sh disable=SC1091
 . "$(dirname "$0")/common.sh"
@@ -40,12 +42,7 @@ available=""
 for run in noise_free no_filter q_filter norm_optimal identified; do
   row=$(row_of "$run")
   [ -n "$row" ] || fail "no row for $run"
-  if echo "$row" | grep -q 'not available: `[a-z_]*: error: '; then
-    [ "$run" = identified ] || fail "$run is not available: $row"
-    [ ! -e "$study/$run" ] || fail "$run is not available, but its folder is left"
-    echo "$run: not available (dlc's line in the table)"
-    continue
-  fi
+  if echo "$row" | grep -q 'not available'; then fail "$run is not available: $row"; fi
   dir=$study/$run
   for file in errors.csv error_per_repetition.svg error_history_axis0.svg error_history_axis1.svg \
     analysis.txt; do
@@ -78,6 +75,13 @@ for run in $available; do
       fail "noise_free's column $column $(field "$free" $column) is not below $run's $(field "$row" $column)"
   done
 done
+# The identification: dlc's own lines, each estimate against the model's, the default probe.
+grep -q '^    dlc simulate: axis 0: identified C_0B_0 = ' "$table" || fail "no identification line of axis 0"
+grep -q '^    dlc simulate: axis 1: identified C_1B_1 = ' "$table" || fail "no identification line of axis 1"
+[ "$(grep -c '^- axis [01]: identified .*, modelled .*: off by ' "$table")" -eq 2 ] ||
+  fail "no comparison of the estimates with the modelled C_iB_i"
+grep -q '^identified with the default probe \(runs\|fails\): ' "$table" ||
+  fail "no line on the default probe"
 # The filter and the law took effect.
 for run in q_filter norm_optimal; do
   if cmp -s "$study/no_filter/errors.csv" "$study/$run/errors.csv"; then
