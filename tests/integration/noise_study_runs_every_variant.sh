@@ -51,13 +51,13 @@ for run in noise_free no_filter q_filter norm_optimal identified; do
   [ ! -e "$dir/history.csv" ] || fail "$run: history.csv left in the folder"
   lines=$(wc -l < "$dir/errors.csv")
   [ "$lines" -eq $((2 * reps + 1)) ] || fail "$run: errors.csv has $lines lines, not $((2 * reps + 1))"
-  column=3
-  for axis_column in "0 3" "1 3" "0 4" "1 4"; do
-    set -- $axis_column
+  column=3  # the table's max|e| r, max|e| θ, rms r, rms θ: errors.csv's axis and column
+  for source in "0 3" "1 3" "0 4" "1 4"; do
+    axis=${source% *} csv_column=${source#* }
     value=$(field "$row" $column)
+    want=$(last50 "$dir/errors.csv" "$axis" "$csv_column")
     is_finite "$value" || fail "$run: '$value' in column $column is not a finite number"
-    [ "$value" = "$(last50 "$dir/errors.csv" "$1" "$2")" ] ||
-      fail "$run: column $column is $value, errors.csv's last 50 give $(last50 "$dir/errors.csv" "$1" "$2")"
+    [ "$value" = "$want" ] || fail "$run: column $column is $value, errors.csv's last 50 give $want"
     column=$((column + 1))
   done
   [ "$(field "$row" 7)" = $reps ] || fail "$run: $(field "$row" 7) repetitions, not $reps"
