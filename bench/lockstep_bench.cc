@@ -2,8 +2,9 @@
 // coordinator on loopback) side by side with a bare LCM ping-pong between two processes, in the
 // same run.
 //
-// 1. Example 1 (two axes, p = 1000) over udpm and over mpudpm, each right after the same
-//    provider's ping-pong: samples per second, round trips per second and their ratio. One
+// 1. Example 1 (two axes, p = 1000) over udpm and over mpudpm, in three pairs of a ping-pong on
+//    the same provider and a lock-step run right after it: samples per second and the median
+//    of the pairs' ratios of lock-step samples to ping-pong round trips per second. One
 //    lock-step sample costs at least one round trip (the plant's outputs out, the agents' inputs
 //    back), so the ratio is at most about 1.
 // 2. Many axes, per LCM provider: a chain of N = 2, 4, 8, 16, 32 subsystems (`dlc scenario
@@ -19,6 +20,7 @@
 // start-up and the first repetition are not counted. Enters a private network namespace itself.
 // Ends with the two figures docs/benchmarks.md quotes, per provider: the ratio of lock-step to
 // ping-pong, and the growth exponent of CPU per sample over N = 2…32.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +70,7 @@ struct ChainFigures {
 std::map<int, ChainFigures> g_chain[kProviders];  // by N
 double g_ping_pong_us[kProviders] = {0, 0, 0};
 
+// Each provider's ping-pong, for the chain's table.
 void BM_LcmPingPong(benchmark::State& state) {
   const Provider provider = static_cast<Provider>(state.range(1));  // range(0): round trips
   const std::string url = UrlOf(provider);
@@ -78,49 +81,59 @@ void BM_LcmPingPong(benchmark::State& state) {
   state.SetLabel(kProviderNames[provider]);
   g_ping_pong_us[provider] = 1e6 / bench::RunPingPong(state, url).round_trips_per_second();
 }
+BENCHMARK(BM_LcmPingPong)
+    ->ArgNames({"round_trips", "provider"})
+    ->ArgsProduct({{5000}, {kUdpm, kMpudpm, kTcpq}})
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // --- two axes: Example 1 at p = 1000 ------------------------------------------------------------
 
+constexpr int kPairs = 3;  // of a ping-pong and a lock-step run, per provider
 double g_two_axes_us[kProviders] = {0, 0, 0};  // wall time per lock-step sample
+double g_two_axes_ratio[kProviders] = {0, 0, 0};  // median of the pairs' ratios
 
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Each iteration is a pair, a ping-pong of 2000 round trips and right after it a lock-step run on
+// the same provider, so that a load coming and going on a shared machine falls on both figures
+// of a ratio alike; the ratio printed is the median of the pairs'.
 void BM_LockStepLoopTwoAxes(benchmark::State& state) {
   const Provider provider = static_cast<Provider>(state.range(0));
   state.SetLabel(kProviderNames[provider]);
-  const std::string extra = " --lcm-url '" + UrlOf(provider) + "'";
+  PingPongOptions ping_pong;
+  ping_pong.url = UrlOf(provider);
+  ping_pong.round_trips = 2000;
+  const std::string extra = " --lcm-url '" + ping_pong.url + "'";
   long samples = 0;
   double seconds = 0;
+  std::vector<double> ratios;
   for (auto _ : state) {
+    const double round_trip_us = MeasureLcmPingPong(ping_pong).MeanRoundTripMicros();
     const bench::LaunchTiming r = bench::TimeLaunch(6, 1000, extra);
     state.SetIterationTime(r.seconds);
     samples += r.samples;
     seconds += r.seconds;
+    ratios.push_back(round_trip_us / (1e6 * r.seconds / r.samples));
   }
   g_two_axes_us[provider] = 1e6 * seconds / samples;
+  g_two_axes_ratio[provider] = Median(ratios);
   state.counters["samples_per_s"] = samples / seconds;
   state.counters["us_per_sample"] = 1e6 * seconds / samples;
+  state.counters["ratio_to_ping_pong"] = g_two_axes_ratio[provider];
 }
-
-// Each provider's ping-pong right before its lock-step loop, so that a load coming and going on
-// a shared machine falls on both figures of a ratio alike; tcpq's ping-pong only for the table.
-#define DLC_PING_PONG_OF(provider)                                                              \
-  BENCHMARK(BM_LcmPingPong)                                                                   \
-      ->ArgNames({"round_trips", "provider"})                                                 \
-      ->Args({5000, provider})                                                                \
-      ->Iterations(1)                                                                         \
-      ->UseManualTime()                                                                       \
-      ->Unit(benchmark::kMillisecond)
-#define DLC_TWO_AXES_OF(provider)                                                               \
-  BENCHMARK(BM_LockStepLoopTwoAxes)                                                           \
-      ->ArgName("provider")                                                                   \
-      ->Arg(provider)                                                                         \
-      ->Iterations(2)                                                                         \
-      ->UseManualTime()                                                                       \
-      ->Unit(benchmark::kMillisecond)
-DLC_PING_PONG_OF(kUdpm);
-DLC_TWO_AXES_OF(kUdpm);
-DLC_PING_PONG_OF(kMpudpm);
-DLC_TWO_AXES_OF(kMpudpm);
-DLC_PING_PONG_OF(kTcpq);
+BENCHMARK(BM_LockStepLoopTwoAxes)
+    ->ArgName("provider")
+    ->Arg(kUdpm)
+    ->Arg(kMpudpm)
+    ->Iterations(kPairs)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The generated chain of N axes, written once per N.
 std::string ChainScenarioFile(int axes) {
@@ -211,14 +224,13 @@ void PrintChainTable() {
 void PrintSummary() {
   std::printf("\nsummary (lock-step over processes against the same provider's bare LCM ping-pong):\n");
   for (int provider = 0; provider < kProviders; ++provider) {
-    const bool two_axes = g_two_axes_us[provider] > 0 && g_ping_pong_us[provider] > 0;
+    const bool two_axes = g_two_axes_ratio[provider] > 0;
     if (!two_axes && g_chain[provider].size() < 2) continue;
     std::printf("%-7s", kProviderNames[provider]);
     if (two_axes) {
-      std::printf(" two axes (Example 1, p = 1000): %.0f samples/s, ping-pong %.0f round trips/s, "
-                  "ratio %.2f;",
-                  1e6 / g_two_axes_us[provider], 1e6 / g_ping_pong_us[provider],
-                  g_ping_pong_us[provider] / g_two_axes_us[provider]);
+      std::printf(" two axes (Example 1, p = 1000): %.0f samples/s, %.2f x its ping-pong's round "
+                  "trips/s (median of %d pairs);",
+                  1e6 / g_two_axes_us[provider], g_two_axes_ratio[provider], kPairs);
     }
     if (g_chain[provider].size() >= 2) {
       std::printf(" CPU per sample ~ N^%.2f over N = %d..%d", CpuGrowth(provider),
