@@ -11,26 +11,34 @@ namespace dlc {
 
 AgentCore::AgentCore(AxisLearner learner, OutputKind output, AgentOutbox& outbox,
                      const AgentStore* store, const CoordinatorWatch& coordinator,
-                     std::function<void(const std::string&)> note)
+                     std::function<void(const std::string&)> note, bool keeps_report_before)
     : learner_(std::move(learner)),
       output_(output),
       outbox_(outbox),
       store_(store),
       coordinator_(coordinator),
-      note_(std::move(note)) {}
+      note_(std::move(note)),
+      keeps_report_before_(keeps_report_before) {}
+
+const AxisRepetitionReport* AgentCore::SavedReport(int rep) const {
+  if (rep == next() - 1 && last_report_ && last_report_->rep == rep) return &*last_report_;
+  if (rep == next() - 2 && previous_report_ && previous_report_->rep == rep) {
+    return &*previous_report_;
+  }
+  return nullptr;
+}
 
 bool AgentCore::Replays(int rep) const {
-  return rep == next() - 1 && last_report_ && last_report_->rep == rep &&
-         last_report_->input.size() == steps() && last_report_->output.size() == steps() + 1;
+  const AxisRepetitionReport* report = SavedReport(rep);
+  return report != nullptr && report->input.size() == steps() &&
+         report->output.size() == steps() + 1;
 }
 
-bool AgentCore::LearnedLast(int rep) const {
-  return rep == next() - 1 && last_report_ && last_report_->rep == rep;
-}
-
-void AgentCore::Restore(AgentStore::Learned learned) {
+void AgentCore::Restore(AgentStore::Learned learned,
+                        std::optional<AxisRepetitionReport> previous) {
   learner_.Restore(learned.memory);
   last_report_ = std::move(learned.report);
+  if (keeps_report_before_) previous_report_ = std::move(previous);
 }
 
 void AgentCore::Learn(const std::vector<std::int8_t>& held) {
@@ -46,6 +54,7 @@ void AgentCore::Learn(const std::vector<std::int8_t>& held) {
   if (diverged_.empty()) {
     diverged_ = NonFiniteNextInput(report.rep, report.axis, learner_.memory().input);
   }
+  if (keeps_report_before_) previous_report_ = std::move(last_report_);
   last_report_ = std::move(report);
 }
 
@@ -71,8 +80,8 @@ void AgentCore::SendTable(int rep, const Eigen::VectorXd& u) {
   outbox_.SendTable(table);
 }
 
-void AgentCore::SendReport() {
-  outbox_.SendReport(ToMessage(*last_report_, coordinator_.session()));
+void AgentCore::SendReport(int rep) {
+  outbox_.SendReport(ToMessage(*SavedReport(rep), coordinator_.session()));
 }
 
 void AgentCore::SendRefusal(int rep) {

@@ -28,9 +28,12 @@ class AgentCore {
   /// `store` may be null (nothing is saved); `coordinator` gives the session of every reply.
   /// Both must outlive this. `note` (may be empty) takes the lines the learner has to say (its
   /// identified C_iB_i and gain, AxisLearner::IdentificationLine()) when it says them.
+  /// `keeps_report_before`: the report of n - 2 is kept beside that of n - 1 (realtime and
+  /// batch, whose agents learn without the coordinator: docs/protocol.md §7.5); lock-step
+  /// keeps only n - 1.
   AgentCore(AxisLearner learner, OutputKind output, AgentOutbox& outbox, const AgentStore* store,
             const CoordinatorWatch& coordinator,
-            std::function<void(const std::string&)> note = {});
+            std::function<void(const std::string&)> note = {}, bool keeps_report_before = false);
 
   AxisLearner& learner() { return learner_; }
   const AxisLearner& learner() const { return learner_; }
@@ -42,16 +45,20 @@ class AgentCore {
   OutputKind output() const { return output_; }
   const AgentStore* store() const { return store_; }
 
-  /// The report of repetition n - 1 (saved with the memory), if the agent learned one.
-  const std::optional<AxisRepetitionReport>& last_report() const { return last_report_; }
-  /// True when `rep` is n - 1 and its report (with its input and samples, whole) is here: the
-  /// repetition learned last, run or played again, is answered from that report's input.
+  /// The saved report of `rep` when it is n - 1 (learned last) or n - 2 (the one before, kept
+  /// for a coordinator whose journal lost it to a power cut: docs/protocol.md §7.5); nullptr
+  /// otherwise.
+  const AxisRepetitionReport* SavedReport(int rep) const;
+  /// True when SavedReport(rep) is here with its input and samples whole: that repetition, run
+  /// or played again, is answered from the report's input.
   bool Replays(int rep) const;
-  /// True when `rep` is n - 1 and its report is here: a history of it is the one learned from.
-  bool LearnedLast(int rep) const;
+  /// True when SavedReport(rep) is here: a history of it is one already learned from.
+  bool HasSavedReport(int rep) const { return SavedReport(rep) != nullptr; }
 
   /// The memory and report an AgentStore held: the learner resumes after that repetition.
-  void Restore(AgentStore::Learned learned);
+  /// `previous`: the report of the repetition before, when the store held it too.
+  void Restore(AgentStore::Learned learned,
+               std::optional<AxisRepetitionReport> previous = std::nullopt);
   /// Learns from the recorded repetition n (n becomes n + 1); saves memory and report in one
   /// durable write. `held`: which inputs the plant held (realtime), or empty. Precondition:
   /// learner().has_all_outputs().
@@ -66,8 +73,8 @@ class AgentCore {
   void SendAck(int rep, std::int64_t answers) { SendInput(rep, steps(), 0.0, false, answers); }
   /// AXIS<i>_TABLE(rep): u(0..p-1).
   void SendTable(int rep, const Eigen::VectorXd& u);
-  /// AXIS<i>_REPORT of the repetition learned last. Precondition: last_report().
-  void SendReport();
+  /// AXIS<i>_REPORT of repetition `rep`. Precondition: SavedReport(rep).
+  void SendReport(int rep);
   /// The refusal of the run at repetition `rep` (dlc/protocol/refusal.h), to the plant and the
   /// coordinator, kRefusalCopies times.
   void SendRefusal(int rep);
@@ -86,6 +93,8 @@ class AgentCore {
   const CoordinatorWatch& coordinator_;
   std::function<void(const std::string&)> note_;
   std::optional<AxisRepetitionReport> last_report_;
+  bool keeps_report_before_;
+  std::optional<AxisRepetitionReport> previous_report_;  // of last_report_->rep - 1
   std::string diverged_;
   IgnoredMessages ignored_;
   std::int64_t restart_requests_ = 0;

@@ -44,7 +44,8 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
                              const AgentStore* store, Options options, TimePoint now)
     : options_(std::move(options)),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
-      core_(std::move(learner), output, outbox, store, coordinator_, options_.note),
+      core_(std::move(learner), output, outbox, store, coordinator_, options_.note,
+            /*keeps_report_before=*/options_.protocol.mode != ProtocolMode::kLockstep),
       plant_heard_(now) {
   if (!(options_.sample_time > 0.0)) {
     throw std::invalid_argument("agent endpoint: Options::sample_time must be > 0 (the T of "
@@ -52,9 +53,10 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
   }
   if (options_.session != 0) coordinator_.Pin(options_.session);
   if (store != nullptr) {
-    if (std::optional<AgentStore::Learned> learned = store->LoadLearned(&damaged_slot_)) {
+    std::optional<AxisRepetitionReport> previous;
+    if (std::optional<AgentStore::Learned> learned = store->LoadLearned(&damaged_slot_, &previous)) {
       const int n = learned->memory.completed_repetitions;
-      core_.Restore(std::move(*learned));
+      core_.Restore(std::move(*learned), std::move(previous));
       if (!damaged_slot_.path.empty()) {
         resume_note_ = damaged_slot_.path + " is damaged (" + damaged_slot_.problem +
                        "): resuming from the other memory slot, " + std::to_string(n) +
@@ -123,8 +125,8 @@ void AgentEndpoint::OnStart(const repetition_t& message, TimePoint now) {
 void AgentEndpoint::OnEnd(int rep, TimePoint now) {
   TransitionOn(Event::kEnd, now);
   const int next = core_.next();
-  if (rep == next - 1 && core_.last_report()) {
-    mode_->OnEndOfLearned();
+  if (core_.HasSavedReport(rep)) {
+    mode_->OnEndOfLearned(rep);
   } else if (AdmitRep(rep, next, core_.ignored())) {
     mode_->OnEndOfRunning();
   }
@@ -156,7 +158,7 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
 void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
   if (finished()) return;
   if (!AdmitSession(coordinator_, message.session, core_.ignored())) return;
-  if (message.rep < core_.next() && !core_.LearnedLast(message.rep)) {
+  if (message.rep < core_.next() && !core_.HasSavedReport(message.rep)) {
     ++core_.ignored().stale;
     return;
   }
@@ -198,10 +200,13 @@ AgentEndpoint::TimePoint AgentEndpoint::next_deadline() const {
 
 void AgentEndpoint::CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now) {
   // While the coordinator runs rep j, every agent has learned j - 1 or j (the coordinator moves
-  // on only with every report), so j is next or next - 1. Anything else, said again for longer
-  // than a delayed copy could explain, is a memory of another run (or one lost on a restart).
+  // on only with every report), so j is next or next - 1; or j + 1, when a power cut took j
+  // from the coordinator's journal after START(j + 1) was out: j is next - 2, answered from the
+  // report kept of it. Anything else, said again for longer than a delayed copy could explain,
+  // is a memory of another run (or one lost on a restart).
   const int next = core_.next();
-  const bool fits = coordinator_rep < 1 || coordinator_rep == next || coordinator_rep == next - 1;
+  const bool fits = coordinator_rep < 1 || coordinator_rep == next || coordinator_rep == next - 1 ||
+                    (coordinator_rep == next - 2 && core_.HasSavedReport(coordinator_rep));
   if (fits) {
     unfit_since_.reset();
     return;

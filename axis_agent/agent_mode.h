@@ -42,10 +42,11 @@ class AgentMode {
   /// AXIS<i>_OUTPUT(rep, k), admitted: rep = n or AnswersOutputsOf(rep), 0 <= k <= p, the
   /// measurement finite. The plant counts as heard.
   virtual void OnOutput(const axis_output_t& message) = 0;
-  /// AXIS<i>_HISTORY(rep) of the run's session, with rep >= n or AgentCore::LearnedLast(rep).
+  /// AXIS<i>_HISTORY(rep) of the run's session, with rep >= n or AgentCore::HasSavedReport(rep).
   virtual Heard OnHistory(const axis_history_t& message) = 0;
-  /// END(n - 1) while its report is here: the coordinator lacks it.
-  virtual void OnEndOfLearned() = 0;
+  /// END(rep) of n - 1 or n - 2 while its report is here (AgentCore::SavedReport): the
+  /// coordinator lacks it.
+  virtual void OnEndOfLearned(int rep) = 0;
   /// END(n) (the stage is kAwaitingStart already): lock-step learns n here.
   virtual void OnEndOfRunning() = 0;
 

@@ -8,7 +8,7 @@ namespace dlc {
 
 BatchAgentMode::BatchAgentMode(AgentCore& core, Duration peer_timeout, double sample_time,
                                double time_scale)
-    : PlayedAgentMode(core),
+    : PlayedAgentMode(core, /*reports_on_learning=*/true),
       plant_timeout_(peer_timeout +
                      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(
                          core.steps() * sample_time * time_scale))) {}
@@ -17,9 +17,10 @@ void BatchAgentMode::OnStart(int rep) {
   if (rep == core().next()) {
     core().SendTable(rep, core().learner().memory().input);
   } else if (core().Replays(rep)) {
-    // A plant restarted after we learned from its history, before every agent had: it plays
-    // the repetition again, with the table it played (our saved report's input).
-    core().SendTable(rep, core().last_report()->input);
+    // A plant restarted after we learned from its history, before every agent had (n - 1), or
+    // a coordinator resumed from a journal a power cut shortened (n - 2): the repetition is
+    // played again, with the table it played (our saved report's input).
+    core().SendTable(rep, core().SavedReport(rep)->input);
   }
 }
 

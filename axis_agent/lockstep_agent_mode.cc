@@ -66,7 +66,7 @@ void LockstepAgentMode::Replay(int rep, int k, double y, std::int64_t nonce) {
   // Every process was restarted after we learned `rep` but before the coordinator's journal
   // held it. The plant gets what it got the first time (the saved report's input, then the
   // ack), so that every agent can end it again.
-  const AxisRepetitionReport& learned = *core().last_report();
+  const AxisRepetitionReport& learned = *core().SavedReport(rep);
   IgnoredMessages& ignored = core().ignored();
   ++(y == learned.output(k) ? ignored.duplicate : ignored.conflicting);
   core().SendInput(rep, k, k < core().steps() ? learned.input(k) : 0.0, false, nonce);
@@ -87,9 +87,9 @@ AgentMode::Heard LockstepAgentMode::OnHistory(const axis_history_t&) {
   return Heard::kIgnored;
 }
 
-void LockstepAgentMode::OnEndOfLearned() {
+void LockstepAgentMode::OnEndOfLearned(int rep) {
   ++core().ignored().duplicate;  // the coordinator lacks our report: answered again
-  core().SendReport();
+  core().SendReport(rep);
 }
 
 void LockstepAgentMode::OnEndOfRunning() {
@@ -99,7 +99,7 @@ void LockstepAgentMode::OnEndOfRunning() {
   }
   core().Learn({});
   std::fill(recorded_.begin(), recorded_.end(), false);
-  core().SendReport();
+  core().SendReport(core().next() - 1);
 }
 
 std::string LockstepAgentMode::PlantChannels() const { return AxisOutputChannel(core().axis()); }

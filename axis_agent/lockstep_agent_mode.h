@@ -39,7 +39,7 @@ class LockstepAgentMode final : public AgentMode {
   bool AnswersOutputsOf(int rep) const override { return core().Replays(rep); }
   void OnOutput(const axis_output_t& message) override;
   Heard OnHistory(const axis_history_t&) override;
-  void OnEndOfLearned() override;
+  void OnEndOfLearned(int rep) override;
   void OnEndOfRunning() override;
   Duration plant_timeout() const override { return peer_timeout_; }
   std::string PlantChannels() const override;

@@ -30,10 +30,11 @@ AgentMode::Heard PlayedAgentMode::OnHistory(const axis_history_t& message) {
     ++ignored.rejected;
     return Heard::kIgnored;
   }
-  if (core().LearnedLast(message.rep)) {
-    // Our acknowledgement was lost (or we were restarted after learning): the same history
-    // again. Another one is a forgery or a broken plant, and what was learned stays.
-    const AxisRepetitionReport& r = *core().last_report();
+  if (const AxisRepetitionReport* saved = core().SavedReport(message.rep)) {
+    // Our acknowledgement was lost (or we were restarted after learning, or a resumed
+    // coordinator runs a repetition we learned again): the same history again. Another one is a
+    // forgery or a broken plant, and what was learned stays.
+    const AxisRepetitionReport& r = *saved;
     const std::vector<std::int8_t> none(message.held.size(), 0);
     const bool same = y == r.output && applied == r.input &&
                       message.held == (r.held.empty() ? none : r.held);
@@ -42,17 +43,23 @@ AgentMode::Heard PlayedAgentMode::OnHistory(const axis_history_t& message) {
     return Heard::kPlant;
   }
   // A played repetition is never run again, so the history is final: learn from it now, the
-  // learned memory on disk before the acknowledgement (the plant's DONE then means "every
-  // agent has learned"), and the report goes at END. No outputs file: one durable write.
+  // learned memory on disk before the acknowledgement (realtime: the plant's DONE then means
+  // "every agent has learned") and before the report, which goes at END, or at once in batch
+  // (what is reported is durable). No outputs file: one durable write.
   for (int k = 0; k <= p; ++k) core().learner().RecordOutput(k, y(k));
   core().learner().RecordAppliedInput(applied);
   core().Learn(message.held);
+  // Batch: the report first, on the critical path (the coordinator starts the next repetition
+  // once every report is in); the acknowledgement only stops the plant's resending.
+  if (reports_on_learning_) core().SendReport(message.rep);
   core().SendAck(message.rep, message.nonce);
   return Heard::kLearned;
 }
 
 void PlayedAgentMode::OnEndOfRunning() {
-  ++core().ignored().out_of_range;  // cannot happen in the protocol: DONE needs our history's ack
+  // Realtime: cannot happen, DONE needs our history's ack. Batch: the history was lost, and the
+  // report goes once it is learned from.
+  ++core().ignored().out_of_range;
 }
 
 }  // namespace dlc

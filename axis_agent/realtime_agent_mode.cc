@@ -9,7 +9,8 @@ void RealtimeAgentMode::OnOutput(const axis_output_t& message) {
   if (k >= core().steps()) return;  // y(p) asks for no input: the history acknowledges it
   const bool replayed = message.rep < core().next();
   core().SendInput(message.rep, k,
-                  replayed ? core().last_report()->input(k) : core().learner().Input(k), false,
+                  replayed ? core().SavedReport(message.rep)->input(k) : core().learner().Input(k),
+                  false,
                   message.nonce);
 }
 

@@ -7,17 +7,27 @@
 //               table as fast as it can): one table in and one history out per axis and
 //               repetition;
 // and the bare LCM ping-pong between two processes, so that a batch repetition can be read in
-// round trips. Prints the table and the ratios at the end. The process runs are timed between
+// round trips. Prints the table and the ratios at the end, and the batch floor measured in the
+// same run: what no batch repetition with the agents' memory on disk can go below, two bare
+// round trips (START and the table, the history and the report), one durable write of the
+// learned record (a slot written in place, one fdatasync, on the disk the runs' memory is on)
+// and the in-process repetition (the plant's simulation and the learning themselves); then
+// each mode's repetition time and its ratio to that floor. The process runs are timed between
 // the coordinator's first and last progress lines (bench::TimeLaunch). Enters a private network
 // namespace itself.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_support.h"
+#include "dlc/learning/agent_store.h"
+#include "dlc/storage/slotted_file.h"
 #include "dlc/study/study.h"
 #include "dlc/scenario/scenario.h"
 
@@ -27,6 +37,8 @@ namespace {
 // Repetitions per second by mode and p, and the ping-pong's round trip.
 std::map<std::string, std::map<int, double>> g_repetitions_per_second;
 double g_round_trip_seconds = 0;
+// One durable write of the learned record by p, on the disk of the runs' memory.
+std::map<int, double> g_durable_write_seconds;
 
 Scenario Example1(int steps, int repetitions) {
   return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml",
@@ -48,8 +60,15 @@ void BM_InProcessStudy(benchmark::State& state) {
 }
 BENCHMARK(BM_InProcessStudy)->Arg(50)->Arg(1000)->Unit(benchmark::kMillisecond);
 
+// The runs' folder (results, the agents' memory) on the disk: the temporary folder, as
+// BM_FloorDurableWrite's, under a name of this benchmark's own (another benchmark running
+// beside it on the machine keeps its own).
+std::string OnDisk() {
+  return (std::filesystem::temp_directory_path() / "dlc_protocol_modes_bench").string();
+}
+
 void RunLaunch(benchmark::State& state, const std::string& mode, int repetitions,
-               const std::string& extra, const std::string& out_dir = "") {
+               const std::string& extra, const std::string& out_dir = OnDisk()) {
   const int steps = static_cast<int>(state.range(0));
   long timed = 0;
   double seconds = 0;
@@ -70,9 +89,14 @@ void BM_LockStepProcesses(benchmark::State& state) {
 BENCHMARK(BM_LockStepProcesses)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-void BM_BatchProcesses(benchmark::State& state) {
-  RunLaunch(state, "batch", 30, " --set protocol.mode=batch --set protocol.time_scale=0");
-}
+// Batch, as fast as the plant plays (time_scale 0). Example 1's learning grows without bound at
+// p = 1000 (|u| passes its limits.max_input, 1e20, at repetition 28): the limits are raised
+// so that the 30 repetitions run (the time of a repetition does not depend on its numbers).
+const char kBatch[] =
+    " --set protocol.mode=batch --set protocol.time_scale=0 --set limits.max_input=1e300"
+    " --set limits.max_error=1e300";
+
+void BM_BatchProcesses(benchmark::State& state) { RunLaunch(state, "batch", 30, kBatch); }
 BENCHMARK(BM_BatchProcesses)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -85,11 +109,58 @@ void BM_BatchProcessesMemoryOnTmpfs(benchmark::State& state) {
     state.SkipWithError("no /dev/shm");
     return;
   }
-  RunLaunch(state, "batch, memory on tmpfs", 30,
-            " --set protocol.mode=batch --set protocol.time_scale=0", "/dev/shm/dlc_launch_bench");
+  RunLaunch(state, "batch, memory on tmpfs", 30, kBatch, "/dev/shm/dlc_launch_bench");
 }
 BENCHMARK(BM_BatchProcessesMemoryOnTmpfs)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
     ->Unit(benchmark::kMillisecond);
+
+// What an agent has learned after one repetition at p (the learned record's content does not
+// matter, only its size: every double is written the same way).
+AgentStore::Learned LearnedAt(int p) {
+  AxisRepetitionReport report;
+  report.rep = 1;
+  report.desired = Eigen::VectorXd::Random(p + 1);
+  report.output = Eigen::VectorXd::Random(p + 1);
+  report.input = Eigen::VectorXd::Random(p);
+  AxisMemory memory;
+  memory.completed_repetitions = 1;  // = report.rep
+  memory.input = Eigen::VectorXd::Random(p);
+  memory.last_error = Eigen::VectorXd::Random(p);
+  return {memory, report};
+}
+
+// The floor's durable write: the learned record's bytes at p written in place into a slot (one
+// fdatasync), in the folder where bench::TimeLaunch puts the runs' memory.
+void BM_FloorDurableWrite(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  const int p = static_cast<int>(state.range(0));
+  const fs::path dir = fs::temp_directory_path() / "dlc_floor_bench";
+  fs::remove_all(dir);
+  std::string body;
+  {
+    const AgentStore store(dir.string(), 0);
+    store.SaveLearned(LearnedAt(p));
+    body = SlottedFile((dir / "axis0.learned").string()).Load()->body;
+  }
+  SlottedFile file((dir / "record").string());
+  file.Write(body);
+  file.Write(body);  // both slots exist: every further write is one in place, one fdatasync
+  std::vector<double> seconds;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    file.Write(body);
+    seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  // The median: one write the disk's flush made slow is not what a repetition pays.
+  std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
+  g_durable_write_seconds[p] = seconds[seconds.size() / 2];
+  state.counters["bytes"] = static_cast<double>(fs::file_size(file.slot_paths()[0]));
+  state.counters["median_ms"] = 1e3 * g_durable_write_seconds[p];
+  state.SetLabel(dir.parent_path().string());
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_FloorDurableWrite)->Arg(50)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 void BM_LcmPingPongUdpm(benchmark::State& state) {
   g_round_trip_seconds = 1.0 / bench::RunPingPong(state).round_trips_per_second();
@@ -142,14 +213,42 @@ int main(int argc, char** argv) {
     const double lockstep = g_repetitions_per_second["lockstep"][steps];
     const double batch = g_repetitions_per_second["batch"][steps];
     const double tmpfs = g_repetitions_per_second["batch, memory on tmpfs"][steps];
-    if (in_process <= 0 || lockstep <= 0 || batch <= 0) continue;  // filtered out
+    if (in_process <= 0 || batch <= 0) continue;  // filtered out
     std::printf("%6d %12.1f %10.1f %10.1f %12.1f %15.1f %14.1f %12.1f %12.1f\n", steps,
-                in_process, lockstep, batch, tmpfs, batch / lockstep, in_process / batch,
-                round_trips(batch), round_trips(tmpfs));
+                in_process, lockstep, batch, tmpfs, lockstep > 0 ? batch / lockstep : 0.0,
+                in_process / batch, round_trips(batch), round_trips(tmpfs));
   }
   std::printf("(batch RTTs: one batch repetition in bare LCM round trips)\n");
   if (dlc::g_round_trip_seconds > 0) {
     std::printf("bare LCM round trip: %.1f us\n", 1e6 * dlc::g_round_trip_seconds);
   }
+  // The floor of a batch repetition with the memory on disk, and each mode against it.
+  std::printf("\nbatch floor (two bare round trips + one durable write of the learned record "
+              "+ the in-process repetition), ms, and each mode's repetition against it:\n");
+  std::printf("%6s %9s %9s %9s %9s | %12s %8s %12s %8s %12s %8s\n", "p", "2 RTT", "fdatasync",
+              "in-proc", "floor", "batch", "/floor", "batch tmpfs", "/floor", "lockstep",
+              "/floor");
+  for (int steps : {50, 1000}) {
+    const double in_process = g_repetitions_per_second["in-process"][steps];
+    const auto write = dlc::g_durable_write_seconds.find(steps);
+    if (in_process <= 0 || dlc::g_round_trip_seconds <= 0 ||
+        write == dlc::g_durable_write_seconds.end()) {
+      continue;  // filtered out
+    }
+    const double floor = 2 * dlc::g_round_trip_seconds + write->second + 1.0 / in_process;
+    const auto ms_and_ratio = [&](const char* mode) {
+      const double rate = g_repetitions_per_second[mode][steps];
+      return rate > 0 ? std::pair<double, double>{1e3 / rate, 1.0 / rate / floor}
+                      : std::pair<double, double>{0.0, 0.0};
+    };
+    const auto [batch_ms, batch_ratio] = ms_and_ratio("batch");
+    const auto [tmpfs_ms, tmpfs_ratio] = ms_and_ratio("batch, memory on tmpfs");
+    const auto [lockstep_ms, lockstep_ratio] = ms_and_ratio("lockstep");
+    std::printf("%6d %9.3f %9.3f %9.3f %9.3f | %12.3f %8.2f %12.3f %8.2f %12.3f %8.2f\n", steps,
+                2e3 * dlc::g_round_trip_seconds, 1e3 * write->second, 1e3 / in_process,
+                1e3 * floor, batch_ms, batch_ratio, tmpfs_ms, tmpfs_ratio, lockstep_ms,
+                lockstep_ratio);
+  }
+  std::printf("(ms per repetition; a ratio of 0: that mode was filtered out)\n");
   return 0;
 }

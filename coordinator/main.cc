@@ -169,15 +169,22 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
               << " of " << run.repetitions << " repetitions recorded" << std::endl;
   }
   MissWarning miss_warning;
+  RepetitionCoordinator::Options with_settling = options;
+  // Off the critical path: the journal's fdatasync and the CSVs' rows wait until the next START
+  // is out (docs/protocol.md §5.4: what a power cut takes from the journal meanwhile, the agents
+  // answer again).
+  with_settling.after_next_start = [&](const std::vector<AxisRepetitionReport>& reports) {
+    folder.Settle(reports);
+    std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
+    // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
+    if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
+      std::cout << who << ": " << warning << std::endl;
+    }
+  };
   RepetitionCoordinator coordinator(
-      run, outbox, options,
+      run, outbox, with_settling,
       [&](const std::vector<AxisRepetitionReport>& reports) {
-        folder.Record(reports);  // durable before the next repetition can start
-        std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
-        // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
-        if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
-          std::cout << who << ": " << warning << std::endl;
-        }
+        folder.Journal(reports);  // written before the next repetition can start
       },
       bus.Now(), std::move(record.repetitions));
   driver.Attach(&coordinator);

@@ -30,6 +30,7 @@ RepetitionCoordinator::RepetitionCoordinator(
       on_repetition_(std::move(on_repetition)),
       pending_(run.num_axes),
       reported_(run.num_axes, false),
+      early_(run.num_axes),
       done_misses_(run.num_axes, 0),
       done_digests_(run.num_axes, 0),
       unlike_plant_(run.num_axes, 0),
@@ -123,7 +124,18 @@ void RepetitionCoordinator::OnPlantStatus(const plant_status_t& message, TimePoi
     }
   }
   if (phase_ == Phase::kStarting && (running || done)) TransitionTo(Phase::kRunning, now);
-  if (phase_ == Phase::kRunning && done) TransitionTo(Phase::kEnding, now);
+  if (phase_ == Phase::kRunning && done) {
+    TransitionTo(Phase::kEnding, now);
+    TakeEarlyReports(now);
+  }
+}
+
+void RepetitionCoordinator::TakeEarlyReports(TimePoint now) {
+  std::vector<std::vector<axis_report_t>> early(run_.num_axes);
+  early.swap(early_);
+  for (int i = 0; i < run_.num_axes; ++i) {
+    for (const axis_report_t& message : early[i]) OnReport(i, message, now);
+  }
 }
 
 void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, TimePoint now) {
@@ -138,7 +150,16 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
     return;
   }
   if (phase_ != Phase::kEnding || message.rep != rep_) {
-    CountAfterEnd(message.rep, rep_, ignored_);
+    // Batch: an agent reports as soon as it has learned, which may be before the plant's DONE
+    // (with the digests the report is checked against) is heard.
+    const bool early = run_.mode == ProtocolMode::kBatch && message.rep == rep_ &&
+                       (phase_ == Phase::kStarting || phase_ == Phase::kRunning) && axis >= 0 &&
+                       axis < run_.num_axes && early_[axis].size() < kEarlyReportsPerAxis;
+    if (early) {
+      early_[axis].push_back(message);
+    } else {
+      CountAfterEnd(message.rep, rep_, ignored_);
+    }
     return;
   }
   const auto samples = static_cast<std::size_t>(run_.steps) + 1;
@@ -183,6 +204,7 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
   if (on_repetition_) on_repetition_(done_.back());
   if (done_.size() >= 2) KeepWholeOnlyWhatIsPlotted(done_[done_.size() - 2]);
   Advance(now);
+  if (options_.after_next_start) options_.after_next_start(done_.back());
 }
 
 void RepetitionCoordinator::KeepWholeOnlyWhatIsPlotted(
@@ -269,6 +291,10 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
           return;
         }
       }
+      // Batch said DONE before its histories were acknowledged: a plant restarted since may
+      // have lost one an agent still lacks, and START(j) has it play j again (the agents that
+      // learned j send the table they played).
+      if (run_.mode == ProtocolMode::kBatch) Publish(repetition_t::START);
       Publish(repetition_t::END);
       break;
     case Phase::kStopping:
@@ -293,12 +319,15 @@ void RepetitionCoordinator::Enter(Phase phase, TimePoint now) {
     case Phase::kStarting:
       plant_heard_ = now;
       std::fill(reported_.begin(), reported_.end(), false);
+      for (std::vector<axis_report_t>& early : early_) early.clear();
       Publish(repetition_t::START);
       break;
     case Phase::kRunning:
       break;  // the heartbeat keeps repeating START
     case Phase::kEnding:
-      Publish(repetition_t::END);
+      // Batch: the agents report as they learn (docs/protocol.md §7.4); END goes at the first
+      // heartbeat only for a report still missing (lost, or of an agent restarted).
+      if (run_.mode != ProtocolMode::kBatch) Publish(repetition_t::END);
       break;
     case Phase::kStopping:
       Publish(repetition_t::STOP);

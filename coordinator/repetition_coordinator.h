@@ -60,6 +60,11 @@ class RepetitionCoordinator {
     /// plots need. Once each repetition is persisted (OnRepetition), its samples need not stay
     /// in memory: a long run's memory then stays flat. Unset: every repetition whole.
     std::optional<std::vector<int>> whole_repetitions;
+    /// When set, called with each recorded repetition's reports right after on_repetition and
+    /// the START of the next repetition (or the first STOP) is published: for what may wait
+    /// until the next repetition is under way (the journal's fdatasync, the CSVs; a power cut
+    /// before it loses only what the agents can answer again, docs/protocol.md §5.4).
+    std::function<void(const std::vector<AxisRepetitionReport>&)> after_next_start;
   };
 
   /// What the coordinator runs (dlc/records/run_spec.h: the journal records it too).
@@ -70,7 +75,8 @@ class RepetitionCoordinator {
     kStarting,  ///< START(j) every heartbeat until PLANT_STATUS(j, RUNNING or DONE)
     kRunning,   ///< START(j) every heartbeat (the plant answers each with its status, so a
                 ///< lost DONE is recovered; restarted agents learn the session) until DONE(j)
-    kEnding,    ///< END(j) every heartbeat until every AXIS<i>_REPORT(j) is in
+    kEnding,    ///< END(j) every heartbeat until every AXIS<i>_REPORT(j) is in (batch: from
+                ///< the first heartbeat on, the agents report as they learn)
     kStopping,  ///< STOP, stop_repeats times one heartbeat apart
     kFinished,  ///< ended on its own terms (failure() set when a limit stopped it)
     kFailed,    ///< failure(): a silent peer or a refusal
@@ -125,6 +131,9 @@ class RepetitionCoordinator {
   /// finite or the reported errors are not those of the samples (to 1e-10, relative).
   /// Precondition: desired and output have run_.steps + 1 >= 2 samples.
   static std::optional<AxisRepetitionReport> Checked(AxisRepetitionReport report);
+  // Batch: the reports of rep_ heard before its DONE (kept in early_), checked now that DONE's
+  // digests are here, as if they came in kEnding.
+  void TakeEarlyReports(TimePoint now);
   // After repetition rep_ is recorded (done_.back()): kStopping when it ends the run, else
   // kStarting of rep_ + 1.
   void Advance(TimePoint now);
@@ -153,6 +162,9 @@ class RepetitionCoordinator {
   int stops_sent_ = 0;
   std::vector<AxisRepetitionReport> pending_;  // this repetition's reports, by axis
   std::vector<bool> reported_;
+  // Batch: reports of rep_ heard before DONE(rep_), by axis, at most kEarlyReportsPerAxis each.
+  std::vector<std::vector<axis_report_t>> early_;
+  static constexpr std::size_t kEarlyReportsPerAxis = 4;
   std::vector<int32_t> done_misses_;  // the plant's misses by axis, from its DONE(rep_)
   std::vector<int64_t> done_digests_;  // the plant's record of each axis's inputs, likewise
   std::vector<long> unlike_plant_;     // reports refused for inputs unlike that record, by axis

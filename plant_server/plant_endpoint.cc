@@ -58,8 +58,11 @@ bool PlantEndpoint::MayFollow(Stage from, Stage to) {
     case Stage::kStepping:
       return from == Stage::kIdle || from == Stage::kDone || from == Stage::kStepping;
     case Stage::kArming:
-    case Stage::kCollecting:
       return from == Stage::kIdle || from == Stage::kDone;
+    case Stage::kCollecting:
+      // Batch: also from kDelivering, on the next START before every acknowledgement is in (the
+      // coordinator starts it only once every agent has reported, so has learned).
+      return from == Stage::kIdle || from == Stage::kDone || from == Stage::kDelivering;
     case Stage::kPlayingLive:
       return from == Stage::kArming;
     case Stage::kPlayingTables:
@@ -122,6 +125,9 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
     case Stage::kDelivering:
       std::fill(answered_.begin(), answered_.end(), false);
       std::fill(axis_heard_.begin(), axis_heard_.end(), now);
+      // Batch: what was applied is final now, and the coordinator may check the reports the
+      // agents send as they learn. Said before the histories, so that DONE leads them.
+      if (SaysDoneWhileDelivering()) SendStatus();
       for (int i = 0; i < num_axes_; ++i) {
         history_nonces_[i] = NewNonce();
         SendHistory(i);
@@ -129,7 +135,7 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
       retransmit_at_ = now + options_.retransmit_interval;
       break;
     case Stage::kDone:
-      SendStatus();
+      if (!SaysDoneWhileDelivering()) SendStatus();  // batch said DONE when it delivered
       break;
     case Stage::kIdle:
       break;
@@ -186,7 +192,7 @@ void PlantEndpoint::OnStart(const repetition_t& message, TimePoint now) {
     ++ignored_.out_of_range;  // repetitions count from 1 (the plant's noise is that of rep_)
     return;
   }
-  if (stage_ == Stage::kIdle || (stage_ == Stage::kDone && message.rep == rep_ + 1)) {
+  if (stage_ == Stage::kIdle || (state() == plant_status_t::DONE && message.rep == rep_ + 1)) {
     rep_ = message.rep;
     restarts_this_rep_ = 0;
     std::fill(restarts_by_axis_.begin(), restarts_by_axis_.end(), 0);
@@ -545,14 +551,15 @@ plant_status_t PlantEndpoint::Status() const {
   status.session = coordinator_.session();
   status.rep = rep_;
   status.step = plant_->step();
-  status.state = StatusOf(stage_);
+  status.state = state();
+  const bool done = status.state == plant_status_t::DONE;
   status.ignored_messages = ignored_.total();
   status.retransmissions = retransmissions_;
   status.restarts = restarts_;
   status.num_axes = num_axes_;
   status.misses.assign(tape_.misses().begin(), tape_.misses().end());
   status.applied_digest.assign(num_axes_, 0);
-  if (stage_ == Stage::kDone) {
+  if (done) {
     for (int i = 0; i < num_axes_; ++i) {
       status.applied_digest[i] = static_cast<std::int64_t>(tape_.digest(i));
     }
@@ -564,6 +571,11 @@ plant_status_t PlantEndpoint::Status() const {
   status.lateness_max = lateness_.max();
   status.overruns = lateness_.overruns();
   return status;
+}
+
+int8_t PlantEndpoint::state() const {
+  return stage_ == Stage::kDelivering && SaysDoneWhileDelivering() ? plant_status_t::DONE
+                                                                   : StatusOf(stage_);
 }
 
 void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " + why; }

@@ -95,8 +95,9 @@ class PlantEndpoint {
   bool finished() const { return stopped_ || !failure_.empty(); }
 
   /// PLANT_STATUS's state: IDLE before the first repetition, DONE once the current one is
-  /// complete, RUNNING in between (StatusOf).
-  int8_t state() const { return StatusOf(stage_); }
+  /// complete (batch: once its histories are out, while their acknowledgements may still be
+  /// missing), RUNNING in between (StatusOf).
+  int8_t state() const;
   int rep() const { return rep_; }
   int step() const { return plant_->step(); }
   int64_t session() const { return coordinator_.session(); }
@@ -124,7 +125,8 @@ class PlantEndpoint {
     kPlayingLive,     ///< realtime: on the clock, with what arrives in time, outputs every step
     kCollecting,      ///< batch: waiting for every axis's table
     kPlayingTables,   ///< batch: the tables played, on the clock or at once
-    kDelivering,      ///< realtime, batch: the histories sent, waiting for their acks
+    kDelivering,      ///< realtime, batch: the histories sent, waiting for their acks (batch
+                      ///< says DONE here already, and the next START ends it too)
     kDone,            ///< the repetition complete: every agent has all of it
   };
   /// PLANT_STATUS's state of a stage: IDLE, DONE, or RUNNING for the stages in between.
@@ -140,6 +142,10 @@ class PlantEndpoint {
   void TransitionTo(Stage next, TimePoint now);
   bool Running() const { return stage_ != Stage::kIdle && stage_ != Stage::kDone; }
   bool Playing() const { return stage_ == Stage::kPlayingLive || stage_ == Stage::kPlayingTables; }
+  // Batch says DONE on entering kDelivering (docs/protocol.md §6.7): its agents report as they
+  // learn, and the coordinator's next START (every report of the repetition accepted) ends the
+  // delivering as the last acknowledgement would.
+  bool SaysDoneWhileDelivering() const { return options_.mode == ProtocolMode::kBatch; }
 
   // False, counting why, for a message of an axis the plant has not or of another session (or
   // when the endpoint has finished).

@@ -41,9 +41,11 @@ std::runtime_error Damaged(const std::string& path, const std::string& problem) 
 
 // The newest record of `file`, its header read: nullopt when there is none. Every problem names
 // the slot file and the fix. `passed_over` (when given): the record's damaged other slot.
+// `previous` (when given): the body of the record before, when the other slot holds it.
 std::optional<RecordReader> OpenRecord(SlottedFile& file, const char* format, int version,
                                        const char* what,
-                                       AgentStore::DamagedSlot* passed_over = nullptr) {
+                                       AgentStore::DamagedSlot* passed_over = nullptr,
+                                       std::optional<std::string>* previous = nullptr) {
   std::optional<SlottedFile::Record> record;
   try {
     record = file.Load();
@@ -54,6 +56,7 @@ std::optional<RecordReader> OpenRecord(SlottedFile& file, const char* format, in
   if (passed_over != nullptr) {
     *passed_over = {record->passed_over, record->passed_over_problem};
   }
+  if (previous != nullptr) *previous = std::move(record->previous_body);
   const std::string path = record->path;
   if (record->body.empty()) throw Damaged(path, "empty record");
   std::optional<RecordReader> reader(std::in_place, std::move(record->body),
@@ -95,9 +98,36 @@ void AgentStore::RefuseOlderFiles(const std::vector<std::string>& suffixes) cons
   }
 }
 
-std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_over) const {
-  std::optional<RecordReader> file = OpenRecord(learned_, kLearnedFormat, kLearnedVersion,
-                                                "an axis learned state", passed_over);
+namespace {
+
+// Reads a learned record's memory and report into `learned`. Throws as `file` refuses.
+void ReadLearned(RecordReader& file, const std::string& path, AgentStore::Learned& learned) {
+  learned.memory = AxisMemory::ReadFrom(file);
+  AxisRepetitionReport& report = learned.report;
+  report.rep = static_cast<int>(file.Count("rep"));
+  report.axis = static_cast<int>(file.Count("report_axis"));
+  report.max_abs_error = file.Real("max_abs_error");
+  report.rms_error = file.Real("rms_error");
+  report.desired = file.Vector("desired");
+  report.output = file.Vector("output");
+  report.input = file.Vector("reported_input");
+  report.held = HeldFlags(file.Vector("held"), file);
+  file.ExpectEnd();
+  if (report.rep != learned.memory.completed_repetitions) {
+    throw Damaged(path, "its report is of repetition " + std::to_string(report.rep) +
+                            ", its memory has learned " +
+                            std::to_string(learned.memory.completed_repetitions));
+  }
+}
+
+}  // namespace
+
+std::optional<AgentStore::Learned> AgentStore::LoadLearned(
+    DamagedSlot* passed_over, std::optional<AxisRepetitionReport>* previous) const {
+  std::optional<std::string> previous_body;
+  std::optional<RecordReader> file =
+      OpenRecord(learned_, kLearnedFormat, kLearnedVersion, "an axis learned state", passed_over,
+                 previous != nullptr ? &previous_body : nullptr);
   if (!file) {
     // Memory and report apart (.memory, .report), then in one file written whole (.learned).
     RefuseOlderFiles({".memory", ".report", ".learned"});
@@ -106,22 +136,26 @@ std::optional<AgentStore::Learned> AgentStore::LoadLearned(DamagedSlot* passed_o
   // Filled in place and returned as is: moving a whole Learned into the optional made GCC warn,
   // wrongly, that the memory's optional identification may be read uninitialized.
   std::optional<Learned> loaded(std::in_place);
-  Learned& learned = *loaded;
-  learned.memory = AxisMemory::ReadFrom(*file);
-  AxisRepetitionReport& report = learned.report;
-  report.rep = static_cast<int>(file->Count("rep"));
-  report.axis = static_cast<int>(file->Count("report_axis"));
-  report.max_abs_error = file->Real("max_abs_error");
-  report.rms_error = file->Real("rms_error");
-  report.desired = file->Vector("desired");
-  report.output = file->Vector("output");
-  report.input = file->Vector("reported_input");
-  report.held = HeldFlags(file->Vector("held"), *file);
-  file->ExpectEnd();
-  if (report.rep != learned.memory.completed_repetitions) {
-    throw Damaged(learned_.path(), "its report is of repetition " + std::to_string(report.rep) +
-                            ", its memory has learned " +
-                            std::to_string(learned.memory.completed_repetitions));
+  ReadLearned(*file, learned_.path(), *loaded);
+  if (previous != nullptr) {
+    previous->reset();
+    if (previous_body) {
+      // Only a use beside the newest record (a repetition to answer again): one that does not
+      // read, or is not of the repetition before, is not used, and costs nothing.
+      try {
+        RecordReader reader(
+            std::move(*previous_body), [](const std::string& problem) {
+              throw std::runtime_error(problem);
+            },
+            3);
+        reader.Header(kLearnedFormat, kLearnedVersion, "an axis learned state");
+        Learned before;
+        ReadLearned(reader, learned_.path(), before);
+        if (before.report.rep + 1 == loaded->report.rep) *previous = std::move(before.report);
+      } catch (const std::exception&) {
+        previous->reset();
+      }
+    }
   }
   return loaded;
 }

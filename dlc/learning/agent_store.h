@@ -61,7 +61,11 @@ class AgentStore {
   /// change the files, not what the store is (its records remember which slot is newest).
   /// `passed_over` (when given) is set to the other slot when it is damaged (SlottedFile::
   /// Record::passed_over): what was loaded is the older record if that slot held a newer one.
-  std::optional<Learned> LoadLearned(DamagedSlot* passed_over = nullptr) const;
+  /// `previous` (when given) is set to the report of the repetition before the loaded one when
+  /// the other slot holds it (a coordinator whose journal lost that repetition asks for it
+  /// again, docs/protocol.md §7.5), else reset.
+  std::optional<Learned> LoadLearned(DamagedSlot* passed_over = nullptr,
+                                     std::optional<AxisRepetitionReport>* previous = nullptr) const;
   /// Precondition: learned.report.rep == learned.memory.completed_repetitions (checked:
   /// std::invalid_argument).
   void SaveLearned(const Learned& learned) const;

@@ -124,8 +124,17 @@ const RunJournal& RunFolder::journal() const {
 }
 
 void RunFolder::Record(const std::vector<AxisRepetitionReport>& reports) {
+  Journal(reports);
+  Settle(reports);
+}
+
+void RunFolder::Journal(const std::vector<AxisRepetitionReport>& reports) {
+  journal().Write(reports);
+}
+
+void RunFolder::Settle(const std::vector<AxisRepetitionReport>& reports) {
   RunJournal& run_journal = journal();
-  run_journal.Append(reports);  // durable before the next repetition can start
+  run_journal.Sync();  // the journal ahead of the CSVs, durably
   AppendRepetitionCsvs(reports, run_journal.run().sample_time, errors_csv(), history_csv());
 }
 

@@ -118,6 +118,8 @@ std::optional<SlottedFile::Record> SlottedFile::Load() {
   if (scan.slots[other].exists && !scan.slots[other].complete) {
     record.passed_over = slot_paths_[other];
     record.passed_over_problem = scan.slots[other].problem;
+  } else if (scan.slots[other].complete && scan.slots[other].sequence + 1 == newest.sequence) {
+    record.previous_body = std::move(scan.slots[other].body);
   }
   return record;
 }

@@ -44,6 +44,9 @@ class SlottedFile {
     /// or corrupt), and what is wrong with it: it may have held a newer record. Empty otherwise.
     std::string passed_over;
     std::string passed_over_problem;  ///< what is wrong with `passed_over`
+    /// The record before (the other slot, complete, of sequence one less), when there is one:
+    /// what a reader may need should the newest one be ahead of what others recorded.
+    std::optional<std::string> previous_body;
   };
 
   /// `path` names the record; its slots are `path` + ".a" and ".b". Nothing is read yet.

@@ -2,8 +2,10 @@
 // START until the history is in, per-sample answers without recording, the history learned
 // from as applied (against a learner fed by hand), kept across a restart, a forged second
 // history refused.
+#include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -104,6 +106,79 @@ TEST_F(AgentModesTest, BatchSendsItsTableAtEveryStartAndAfterLearningTheOneAppli
   agent->OnHistory(history, t0_);
   EXPECT_EQ(agent->ignored().duplicate, 1) << "the replayed history is the one learned from";
   EXPECT_EQ(outbox.inputs.size(), 2u) << "and acknowledged again";
+}
+
+// Batch reports as soon as it has learned (its memory on disk), without waiting for END.
+TEST_F(AgentModesTest, BatchReportsWhatItLearnedAtOnceAndAgainAtEnd) {
+  RecordingOutbox outbox;
+  const AgentStore store(dir_.string(), kAxis);
+  auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store);
+  agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+  ASSERT_EQ(outbox.tables.size(), 1u);
+  EXPECT_TRUE(outbox.reports.empty()) << "nothing learned yet";
+  agent->OnHistory(History(1, outbox.tables[0].input), t0_);
+  ASSERT_EQ(outbox.inputs.size(), 1u);
+  EXPECT_EQ(outbox.inputs[0].step, p_) << "the acknowledgement";
+  ASSERT_EQ(outbox.reports.size(), 1u) << "the report beside it, before any END";
+  EXPECT_EQ(outbox.reports[0].rep, 1);
+  EXPECT_EQ(outbox.reports[0].input, outbox.tables[0].input);
+  std::optional<AgentStore::Learned> saved = store.LoadLearned();
+  ASSERT_TRUE(saved.has_value()) << "what is reported is on disk";
+  EXPECT_EQ(saved->report.rep, 1);
+  agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+  ASSERT_EQ(outbox.reports.size(), 2u) << "END asks again (the coordinator lacks it)";
+  EXPECT_EQ(outbox.reports[1].output, outbox.reports[0].output);
+}
+
+// A power cut after START(j + 1) went out may take j from the coordinator's journal (written,
+// not yet synced) while the agents learned j + 1 (docs/protocol.md §5.4, §7.5): resumed, the
+// coordinator runs j again. The agent answers it from the record before its newest one (the
+// other memory slot) and then j + 1 from its newest, without refusing.
+TEST_F(AgentModesTest, BatchAnswersTheRepetitionBeforeItsLastFromItsOlderRecord) {
+  std::vector<std::vector<double>> tables;
+  std::vector<axis_report_t> reports;
+  {
+    RecordingOutbox outbox;
+    const AgentStore store(dir_.string(), kAxis);
+    auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store);
+    for (int rep = 1; rep <= 2; ++rep) {
+      agent->OnRepetition(Repetition(rep, repetition_t::START), t0_);
+      tables.push_back(outbox.tables.back().input);
+      agent->OnHistory(History(rep, tables.back()), t0_);
+      reports.push_back(outbox.reports.back());
+    }
+    ASSERT_EQ(agent->learner().memory().completed_repetitions, 2);
+  }
+  // Started again from its memory (n = 3) under a coordinator resumed at 1.
+  RecordingOutbox outbox;
+  const AgentStore store(dir_.string(), kAxis);
+  auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store);
+  auto now = t0_;
+  for (int beat = 0; beat < 20; ++beat, now += std::chrono::milliseconds(50)) {
+    agent->OnRepetition(Repetition(1, repetition_t::START), now);  // 1 s of heartbeats
+  }
+  EXPECT_EQ(agent->failure(), "") << "repetition 1 fits: its record is kept";
+  ASSERT_FALSE(outbox.tables.empty());
+  EXPECT_EQ(outbox.tables.back().rep, 1);
+  EXPECT_EQ(outbox.tables.back().input, tables[0]) << "the table played the first time";
+  agent->OnHistory(History(1, tables[0]), now);
+  EXPECT_EQ(agent->ignored().duplicate, 1) << "the history learned from already";
+  EXPECT_EQ(outbox.inputs.back().step, p_) << "acknowledged";
+  agent->OnRepetition(Repetition(1, repetition_t::END), now);
+  ASSERT_FALSE(outbox.reports.empty());
+  EXPECT_EQ(outbox.reports.back().rep, 1);
+  EXPECT_EQ(outbox.reports.back().output, reports[0].output);
+  EXPECT_EQ(outbox.reports.back().input, reports[0].input);
+  // Then 2 from its newest record, and 3 is its own next table.
+  agent->OnRepetition(Repetition(2, repetition_t::START), now);
+  EXPECT_EQ(outbox.tables.back().input, tables[1]);
+  agent->OnRepetition(Repetition(2, repetition_t::END), now);
+  EXPECT_EQ(outbox.reports.back().rep, 2);
+  EXPECT_EQ(outbox.reports.back().output, reports[1].output);
+  agent->OnRepetition(Repetition(3, repetition_t::START), now);
+  EXPECT_EQ(outbox.tables.back().rep, 3);
+  EXPECT_EQ(agent->learner().memory().completed_repetitions, 2);
+  EXPECT_EQ(agent->failure(), "");
 }
 
 TEST_F(AgentModesTest, RealtimeAnswersARepetitionPlayedAgainWithTheInputAppliedTheFirstTime) {

@@ -198,7 +198,9 @@ TEST_F(AgentStateMachineTest, AHistoryLearnedLeavesRunningInBothPlayedModes) {
     EXPECT_EQ(agent->learner().next_repetition(), 2);
     ASSERT_EQ(outbox_.inputs.size(), 1u);
     EXPECT_EQ(outbox_.inputs[0].step, p_) << "the history is acknowledged";
-    EXPECT_TRUE(outbox_.reports.empty()) << "the report goes at END";
+    // Realtime reports at END; batch at once too, beside the acknowledgement (§7.4).
+    const std::size_t at_once = mode == ProtocolMode::kBatch ? 1 : 0;
+    EXPECT_EQ(outbox_.reports.size(), at_once);
     for (double s : {5.0, 10.0, 15.0, 20.0}) {
       agent->OnRepetition(Repetition(1, repetition_t::START), At(s));
       agent->OnTimer(At(s));
@@ -206,8 +208,8 @@ TEST_F(AgentStateMachineTest, AHistoryLearnedLeavesRunningInBothPlayedModes) {
     EXPECT_FALSE(agent->finished()) << agent->failure();
     EXPECT_EQ(agent->stage(), Stage::kAwaitingStart);
     agent->OnRepetition(Repetition(1, repetition_t::END), At(21));
-    ASSERT_EQ(outbox_.reports.size(), 1u);
-    EXPECT_EQ(outbox_.reports[0].rep, 1);
+    ASSERT_EQ(outbox_.reports.size(), at_once + 1);
+    EXPECT_EQ(outbox_.reports.back().rep, 1);
     agent->OnRepetition(Repetition(2, repetition_t::START), At(22));
     EXPECT_EQ(agent->stage(), Stage::kRunning);
   }

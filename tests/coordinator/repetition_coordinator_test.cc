@@ -106,6 +106,64 @@ class CoordinatorTest : public ::testing::Test {
   TimePoint t0_{};
 };
 
+// Batch (docs/protocol.md §5.1, §5.3, §5.4): the agents report as they learn, maybe before the
+// plant's DONE; no END is needed when every report comes; the journal's second half waits for
+// the next START; END (and START, for a restarted plant) goes only for a missing report.
+TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutEnd) {
+  RepetitionCoordinator::Run run;
+  run.session = kSession;
+  run.num_axes = 2;
+  run.steps = 5;
+  run.repetitions = 2;
+  run.mode = ProtocolMode::kBatch;
+  RepetitionCoordinator::Options options;
+  options.stop_repeats = 3;
+  std::vector<int8_t> last_sent_when_settled;
+  options.after_next_start = [&](const std::vector<AxisRepetitionReport>& reports) {
+    EXPECT_EQ(reports.size(), 2u);
+    EXPECT_EQ(progress_.size(), static_cast<std::size_t>(reports[0].rep))
+        << "on_repetition (the journal written) came first";
+    last_sent_when_settled.push_back(outbox_.sent.back().phase);
+  };
+  RepetitionCoordinator c(
+      run, outbox_, options,
+      [this](const std::vector<AxisRepetitionReport>& r) { progress_.push_back(r); }, t0_);
+  c.OnPlantStatus(Status(1, plant_status_t::RUNNING), t0_);
+  axis_report_t forged = Report(1, 1, 0.5, 5);
+  forged.input[0] += 1.0;  // not what the plant applied
+  c.OnReport(1, forged, t0_);
+  c.OnReport(0, Report(1, 0, 0.5, 5), t0_);
+  c.OnReport(1, Report(1, 1, 0.25, 5), t0_);
+  EXPECT_TRUE(progress_.empty()) << "checked only against DONE's digests";
+  EXPECT_EQ(c.phase(), RepetitionCoordinator::Phase::kRunning);
+  c.OnPlantStatus(Status(1, plant_status_t::DONE), t0_);
+  ASSERT_EQ(progress_.size(), 1u);
+  EXPECT_EQ(progress_[0][1].max_abs_error, 0.25);
+  EXPECT_EQ(c.ignored().rejected, 1) << "the forged one";
+  EXPECT_EQ(c.rep(), 2);
+  EXPECT_EQ(c.phase(), RepetitionCoordinator::Phase::kStarting);
+  for (const repetition_t& m : outbox_.sent) EXPECT_NE(m.phase, kEnd) << "no END needed";
+  EXPECT_EQ(outbox_.sent.back().phase, kStart);
+  EXPECT_EQ(outbox_.sent.back().rep, 2);
+  EXPECT_EQ(last_sent_when_settled, std::vector<int8_t>{kStart}) << "after START(2)";
+
+  // Repetition 2: DONE, one report lost. Nothing at once; at the heartbeat START(2) and END(2).
+  c.OnPlantStatus(Status(2, plant_status_t::DONE), t0_ + milliseconds(10));
+  c.OnReport(0, Report(2, 0, 0.1, 5), t0_ + milliseconds(11));
+  const std::size_t sent = outbox_.sent.size();
+  c.OnTimer(t0_ + milliseconds(45));
+  EXPECT_EQ(outbox_.sent.size(), sent);
+  c.OnTimer(t0_ + milliseconds(61));
+  ASSERT_EQ(outbox_.sent.size(), sent + 2);
+  EXPECT_EQ(outbox_.sent[sent].phase, kStart);
+  EXPECT_EQ(outbox_.sent[sent + 1].phase, kEnd);
+  EXPECT_EQ(outbox_.sent[sent + 1].rep, 2);
+  c.OnReport(1, Report(2, 1, 0.1, 5), t0_ + milliseconds(70));
+  ASSERT_EQ(progress_.size(), 2u);
+  EXPECT_EQ(c.phase(), RepetitionCoordinator::Phase::kStopping);
+  EXPECT_EQ(last_sent_when_settled, (std::vector<int8_t>{kStart, kStop}));
+}
+
 TEST_F(CoordinatorTest, StartsEndsAndStopsRepetitionsCollectingEveryReport) {
   auto c = Make(2);
   ASSERT_EQ(outbox_.sent.size(), 1u);

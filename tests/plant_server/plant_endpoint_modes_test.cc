@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "plant_server/plant_endpoint.h"
+#include "dlc/common/input_digest.h"
 #include "dlc/plants/plant_registry.h"
 #include "dlc/protocol/protocol_mode_wire.h"
 #include "tests/support/failing_plant.h"
@@ -119,11 +120,50 @@ TEST_F(PlantModesTest, BatchPlaysTheTablesAtOnceAndSendsWhatItApplied) {
     EXPECT_EQ(h.input, TableOf(i));
     EXPECT_EQ(h.held, std::vector<int8_t>(p_, 0));
   }
-  EXPECT_NE(endpoint_->state(), kDone) << "DONE before the histories were acknowledged";
+  // DONE as the histories go (docs/protocol.md §6.5), with what was applied: the agents report
+  // as they learn, and the coordinator checks their reports against it.
+  EXPECT_EQ(endpoint_->state(), kDone);
+  ASSERT_FALSE(outbox_.statuses.empty());
+  const plant_status_t& done = outbox_.statuses.back();
+  EXPECT_EQ(done.state, kDone);
+  ASSERT_EQ(done.applied_digest.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    const std::vector<double> table = TableOf(i);
+    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(table.data(), p_);
+    EXPECT_EQ(done.applied_digest[i], static_cast<int64_t>(InputDigest::Of(u)));
+  }
+  const std::size_t statuses = outbox_.statuses.size();
   endpoint_->OnInput(0, Bound(0, Input(1, p_, 0.0)), t0_);
   endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), t0_);
   EXPECT_EQ(endpoint_->state(), kDone);
+  EXPECT_EQ(outbox_.statuses.size(), statuses) << "DONE is said once";
   EXPECT_EQ(endpoint_->timing().count(), 0u);
+}
+
+// Batch's next START ends the delivering as the last acknowledgement would: the coordinator
+// sends it only with every report in, so every agent has learned. Until then the history of an
+// axis that has not acknowledged goes again.
+TEST_F(PlantModesTest, BatchTakesTheNextStartBeforeEveryAcknowledgement) {
+  Make(ProtocolMode::kBatch, 0.0);
+  endpoint_->OnRepetition(Start(1), t0_);
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_);
+  endpoint_->OnTable(1, Table(1, TableOf(1)), t0_);
+  ASSERT_EQ(outbox_.histories.size(), 2u);
+  endpoint_->OnInput(0, Bound(0, Input(1, p_, 0.0)), t0_);
+  endpoint_->OnTimer(t0_ + milliseconds(30));
+  ASSERT_EQ(outbox_.histories.size(), 3u) << "the unacknowledged history again";
+  EXPECT_EQ(outbox_.histories.back().first, 1);
+  endpoint_->OnRepetition(Start(2), t0_ + milliseconds(40));
+  EXPECT_EQ(endpoint_->rep(), 2);
+  EXPECT_NE(endpoint_->state(), kDone) << "collecting rep 2";
+  endpoint_->OnTimer(t0_ + milliseconds(80));
+  EXPECT_EQ(outbox_.histories.size(), 3u) << "rep 1's delivering is over";
+  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), t0_ + milliseconds(90));
+  EXPECT_EQ(endpoint_->ignored().stale, 1) << "a late acknowledgement of rep 1";
+  endpoint_->OnTable(0, Table(2, TableOf(0)), t0_ + milliseconds(90));
+  endpoint_->OnTable(1, Table(2, TableOf(1)), t0_ + milliseconds(90));
+  EXPECT_EQ(outbox_.histories.size(), 5u) << "rep 2 played";
+  EXPECT_EQ(outbox_.histories.back().second.rep, 2);
 }
 
 TEST_F(PlantModesTest, ATableIsKeptOnceInAndARepeatedOneAsksForTheHistoryAgain) {
@@ -260,8 +300,8 @@ TEST_F(PlantModesTest, ARunOfAnotherModeIsRefusedInOneLine) {
 }
 
 // Each stage takes only its own messages: a batch plant no per-sample input (collecting or
-// playing), a realtime one no restart request and no table, a delivering one no START of the
-// next repetition; each is counted and changes nothing that is played.
+// playing), a realtime one no restart request and no table; each is counted and changes nothing
+// that is played. (A batch plant delivering takes the next START: BatchTakesTheNextStart...)
 TEST_F(PlantModesTest, EachStageTakesOnlyItsOwnMessages) {
   Make(ProtocolMode::kBatch, 0.5);  // period 0.1 s
   endpoint_->OnRepetition(Start(1), t0_);
@@ -278,8 +318,8 @@ TEST_F(PlantModesTest, EachStageTakesOnlyItsOwnMessages) {
   ASSERT_EQ(outbox_.histories.size(), 2u);        // delivering
   EXPECT_EQ(LastHistory(0).input, TableOf(0));
   EXPECT_EQ(LastHistory(1).position, Truth({TableOf(0), TableOf(1)})[1]);
-  endpoint_->OnRepetition(Start(2), t0_ + milliseconds(410));
-  EXPECT_EQ(endpoint_->ignored().out_of_range, 3) << "START(2) before every ack of 1";
+  endpoint_->OnRepetition(Start(3), t0_ + milliseconds(410));
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 3) << "START(3) while 1 is delivered";
   EXPECT_EQ(endpoint_->rep(), 1);
 
   Make(ProtocolMode::kRealtime, 0.5);
