@@ -89,6 +89,7 @@ dlc_add_test(protocol/protocol_vectors_test DEPS dlc_protocol dlc_auth dlc_lcmty
 dlc_add_test(records/run_folder_test DEPS dlc_records)
 dlc_add_test(records/run_journal_test DEPS dlc_records dlc_coordinator)
 dlc_add_test(records/run_record_test DEPS dlc_records dlc_storage dlc_plot)
+dlc_add_test(records/run_comparison_test DEPS dlc_records dlc_plot)
 dlc_add_test(scenario/learning_rules_test DEPS dlc_scenario dlc_learning)
 dlc_add_test(scenario/imperfection_keys_test DEPS dlc_scenario)
 dlc_add_test(scenario/mujoco_type_test DEPS dlc_scenario)
@@ -119,6 +120,7 @@ dlc_add_test(transport/authenticating_bus_test DEPS dlc_auth dlc_lcmtypes dlc_pr
   dlc_plant_endpoint dlc_plants)
 dlc_add_test(transport/in_memory_bus_test DEPS dlc_bus dlc_lcmtypes dlc_lcm_bus)
 dlc_add_test(transport/lcm_log_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_bus)
+dlc_add_test(transport/timer_queue_test DEPS dlc_lcm_bus dlc_bus)
 dlc_add_test(transport/lcm_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_protocol dlc_bus dlc_netns)
 dlc_add_test(transport/wire_bounds_test DEPS dlc_lcm_bus dlc_protocol dlc_bus)
 
