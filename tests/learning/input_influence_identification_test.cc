@@ -13,6 +13,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "dlc/common/text_format.h"
 #include "dlc/learning/axis_learner.h"
 #include "dlc/learning/axis_memory.h"
 #include "dlc/scenario/process_config.h"
@@ -150,35 +151,75 @@ TEST(InputInfluenceIdentification, RefinesWithSmallProbesAfterThreeUpdates) {
                         "6-7 by probes ±0.000488; gain 3.4 (rule alternating)"));
 }
 
+// A refining probe the plant held (its u(0) is the base's) measured nothing: played again.
+TEST(InputInfluenceIdentification, AHeldRefiningProbeIsPlayedAgain) {
+  const ScalarPlant plant;
+  AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true, 0.5));
+  for (int j = 1; j <= 5; ++j) {
+    plant.Run(learner);
+    learner.FinishRepetition();
+  }
+  const double up = learner.memory().input(0);  // the base's u(0) + δ₂
+  const double base = up - 0.5 / 1024;
+  Eigen::VectorXd held = learner.memory().input;
+  held(0) = base;
+  plant.Run(learner);
+  learner.RecordAppliedInput(held);
+  learner.FinishRepetition();
+  EXPECT_EQ(learner.memory().input(0), up);
+  plant.Run(learner);
+  learner.FinishRepetition();
+  EXPECT_EQ(learner.memory().input(0), base - 0.5 / 1024);
+  plant.Run(learner);
+  learner.FinishRepetition();
+  const InputInfluenceIdentification& found = *learner.memory().identification;
+  ASSERT_TRUE(found.done());
+  EXPECT_EQ(found.repetitions(), 8);
+  EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
+}
+
 // Under measurement noise the reference is played again; the noise it shows is in the
 // uncertainty, so that an estimate of the wrong sign cannot come out: the probe too small for
 // the noise stops the run naming axes.N.probe, one large enough gives C B within it.
 TEST(InputInfluenceIdentification, UnderNoiseTheWrongSignIsImpossible) {
-  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    ScalarPlant plant;
-    plant.noise = 0.01;  // the probe 0.05 moves y(1) by 0.005: half of σ
-    plant.random.seed(seed);
-    AxisConfig config = Config(std::nullopt, true, 0.05);
-    config.source = "s.yaml";
-    AxisLearner learner = MakeAxisLearner(config);
-    const Eigen::VectorXd u1 = learner.memory().input;
-    plant.Run(learner);
-    learner.FinishRepetition();
-    plant.Run(learner);
-    learner.FinishRepetition();  // the probe; y(0) differed: the reference again
-    EXPECT_EQ(learner.memory().input, u1);
-    plant.Run(learner);
-    try {
-      learner.FinishRepetition();
-      // Let through only when it is known to half its value: of the right sign.
-      ASSERT_TRUE(learner.memory().identification->identified());
-      EXPECT_GT(learner.memory().identification->estimate(), 0.0) << seed;
-    } catch (const std::runtime_error& e) {
-      EXPECT_THAT(e.what(), HasSubstr("s.yaml: axes.1.probe: identify cannot tell C_iB_i from "
-                                      "the measurement noise: the probe 0.05 on u(0) moved "
-                                      "y(1) by "));
-      EXPECT_THAT(e.what(), HasSubstr("set it so that C_iB_i times the probe exceeds"));
+  // σ = 0.01; the probe 0.05 moves y(1) by 0.005 (half of σ: the bare ratio has the wrong sign
+  // about a third of the time), 0.7 by 0.07 (near the threshold: some pass, some stop).
+  for (double probe : {0.05, 0.7}) {
+    int refused = 0, passed = 0, raw_wrong_sign = 0;
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      ScalarPlant plant;
+      plant.noise = 0.01;
+      plant.random.seed(seed);
+      AxisConfig config = Config(std::nullopt, true, probe);
+      config.source = "s.yaml";
+      AxisLearner learner = MakeAxisLearner(config);
+      const Eigen::VectorXd u1 = learner.memory().input;
+      plant.Run(learner);
+      const AxisRepetitionReport first = learner.FinishRepetition();
+      plant.Run(learner);
+      const AxisRepetitionReport second = learner.FinishRepetition();
+      // y(0) differed: the reference again, not yet an estimate.
+      EXPECT_EQ(learner.memory().input, u1);
+      EXPECT_FALSE(learner.memory().identification->identified());
+      if ((second.output(1) - first.output(1)) / probe < 0.0) ++raw_wrong_sign;
+      plant.Run(learner);
+      try {
+        learner.FinishRepetition();
+        ++passed;
+        // Let through only when known to half its value: of the right sign.
+        ASSERT_TRUE(learner.memory().identification->identified());
+        EXPECT_GT(learner.memory().identification->estimate(), 0.0) << seed;
+      } catch (const std::runtime_error& e) {
+        ++refused;
+        EXPECT_THAT(e.what(), HasSubstr("s.yaml: axes.1.probe: identify cannot tell C_iB_i from "
+                                        "the measurement noise: the probe " +
+                                        FormatNumber(probe) + " on u(0) moved y(1) by "));
+        EXPECT_THAT(e.what(), HasSubstr("set it so that C_iB_i times the probe exceeds"));
+      }
     }
+    EXPECT_GT(refused, 0) << probe;
+    if (probe == 0.05) EXPECT_GT(raw_wrong_sign, 5);  // what the refusal prevents
+    if (probe == 0.7) EXPECT_GT(passed, 0);
   }
   ScalarPlant plant;
   plant.noise = 0.01;
