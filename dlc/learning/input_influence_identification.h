@@ -55,9 +55,10 @@ class InputInfluenceIdentification {
     /// Before the first estimate: the input of the next repetition as is (a probe or the
     /// reference again). Empty otherwise: the learner learns.
     Eigen::VectorXd replay_input;
-    /// The first estimate made: the repetition to learn from (the reference's input as applied
-    /// and its error e(k+1)) instead of the one just finished. Empty otherwise.
+    /// The first estimate made: the input of the repetition to learn from instead of the one
+    /// just finished, the reference's as applied. Empty otherwise.
     Eigen::VectorXd learn_input;
+    /// With learn_input: that repetition's error e(k+1), k = 0..p-1. Empty otherwise.
     Eigen::VectorXd learn_error;
     /// The refining probe: u(0) of the next input, replacing its learning step.
     std::optional<double> first_input;
