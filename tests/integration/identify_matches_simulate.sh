@@ -3,8 +3,8 @@
 # processes in lock-step (plant_server, two axis_agents from the files of `dlc split`, the
 # coordinator, over udpm in this private network namespace): the agents' files hold no
 # model-derived number, axis_agent 1 is SIGKILLed in the middle of the identification, in its
-# refinement and after it and restarted with its --memory, and errors.csv and history.csv equal `dlc
-# simulate`'s byte for byte; each agent prints the estimate and the gain simulate prints. Then
+# refinement and after it and restarted with its --memory, and errors.csv and history.csv equal
+# `dlc simulate`'s byte for byte; each agent prints the estimate and the gain simulate prints. Then
 # the same in protocol.mode batch, through dlc launch.
 # Example 1, a = 5, T = 0.004 (p = 250) so that a repetition takes long enough to be cut.
 set -eu
@@ -94,7 +94,8 @@ done
 grep -q 'identifying C_iB_i from its own input and output, 1 repetition done' "$out/logs/agent1.log" ||
   { echo "the agent restarted mid-identification did not resume it:" >&2; cat "$out/logs/agent1.log" >&2; exit 1; }
 grep -q '^axis_agent 1: axis 1: estimated C_1B_1 = .* to be refined' "$out/logs/agent1.log" ||
-  { echo "the agent restarted mid-refinement did not resume it:" >&2; cat "$out/logs/agent1.log" >&2; exit 1; }
+  { echo "the agent restarted mid-refinement did not resume it:" >&2
+    cat "$out/logs/agent1.log" >&2; exit 1; }
 [ "$(grep -c '^axis_agent 1: axis 1: identified' "$out/logs/agent1.log")" -ge 2 ] ||
   { echo "the agent restarted after the identification did not restore it:" >&2; cat "$out/logs/agent1.log" >&2; exit 1; }
 grep 'restart requests.*identified' "$out/logs/agent1.log" | tail -n 1

@@ -35,7 +35,9 @@ struct ScalarPlant {
 
   void Run(AxisLearner& learner) const {
     std::normal_distribution<double> gauss(0.0, 1.0);
-    const auto measure = [&](double x) { return c * x + (noise > 0.0 ? noise * gauss(random) : 0.0); };
+    const auto measure = [&](double x) {
+      return c * x + (noise > 0.0 ? noise * gauss(random) : 0.0);
+    };
     double x = x0;
     learner.RecordOutput(0, measure(x));
     for (int k = 0; k < learner.steps(); ++k) {
@@ -175,6 +177,33 @@ TEST(InputInfluenceIdentification, AHeldRefiningProbeIsPlayedAgain) {
   const InputInfluenceIdentification& found = *learner.memory().identification;
   ASSERT_TRUE(found.done());
   EXPECT_EQ(found.repetitions(), 8);
+  EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
+}
+
+// Under noise, a repeated reference whose u(0) the plant held is played again; the noise then
+// comes from the samples whose inputs so far were the reference's.
+TEST(InputInfluenceIdentification, AHeldRepeatedReferenceIsPlayedAgain) {
+  ScalarPlant plant;
+  plant.noise = 0.01;
+  AxisLearner learner = MakeAxisLearner(Config(std::nullopt, true, 5.0));
+  const Eigen::VectorXd u1 = learner.memory().input;
+  plant.Run(learner);
+  learner.FinishRepetition();
+  plant.Run(learner);
+  learner.FinishRepetition();  // the probe
+  Eigen::VectorXd held = u1;
+  held(0) += 5.0;  // u(0) held at the probe's
+  plant.Run(learner);
+  learner.RecordAppliedInput(held);
+  learner.FinishRepetition();
+  EXPECT_FALSE(learner.memory().identification->identified());
+  EXPECT_EQ(learner.memory().input, u1);
+  plant.Run(learner);
+  learner.FinishRepetition();
+  const InputInfluenceIdentification& found = *learner.memory().identification;
+  ASSERT_TRUE(found.identified());
+  EXPECT_EQ(found.repetitions(), 4);
+  EXPECT_EQ(found.spent(), 3);
   EXPECT_NEAR(found.estimate(), plant.c * plant.b, found.uncertainty());
 }
 

@@ -59,7 +59,9 @@ IdentifiedRun RunIdentifying(const std::string& path, const std::vector<std::str
         run.notes.push_back(note);
         run.notes_after.push_back(done);
       });
-  for (int i = 0; i < axes; ++i) run.estimates.push_back(RefinedEstimate(run.record, kRefiningBase, i));
+  for (int i = 0; i < axes; ++i) {
+    run.estimates.push_back(RefinedEstimate(run.record, kRefiningBase, i));
+  }
   return run;
 }
 
@@ -154,6 +156,14 @@ TEST(IdentificationStudy, Example2Linearized) {
 // refined one, measured once learning has brought the run near that path, is.
 TEST(IdentificationStudy, Example2Nonlinear) {
   ExpectIdentifiedLikeTheModel(kExample2, {}, false);
+  // The first estimate, from repetitions 1 and 2, is θ's 2.4 % off: what the refinement is for.
+  const RunRecord run = RunInProcessStudy(LoadScenario(kExample2, Identifying({}, 2)));
+  const Model model = ModelOf(kExample2, {});
+  const AxisRepetitionReport& reference = run.repetitions.at(0)[1];
+  const AxisRepetitionReport& probe = run.repetitions.at(1)[1];
+  const double first =
+      (probe.output(1) - reference.output(1)) / (probe.input(0) - reference.input(0));
+  EXPECT_GT(std::abs(first / model.input_influence(1) - 1.0), 0.02);
 }
 
 // The noise of scripts/noise_study (Example 2 at T = 0.05 s, σ = 1e-4 on both positions): the
