@@ -22,6 +22,7 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       tape_(num_axes_, plant_->steps()),
       outputs_(num_axes_),
       history_nonces_(num_axes_, 0),
+      overtaken_acks_(num_axes_, 0),
       nonces_(std::random_device{}()),
       answered_(num_axes_, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
@@ -193,6 +194,12 @@ void PlantEndpoint::OnStart(const repetition_t& message, TimePoint now) {
     return;
   }
   if (stage_ == Stage::kIdle || (state() == plant_status_t::DONE && message.rep == rep_ + 1)) {
+    for (int i = 0; i < num_axes_; ++i) {
+      // Batch: the START may overtake an acknowledgement on its way (the agent sends its report
+      // first, and the coordinator starts on the reports).
+      const bool overtaken = stage_ == Stage::kDelivering && !answered_[i];
+      overtaken_acks_[i] = overtaken ? history_nonces_[i] : 0;
+    }
     rep_ = message.rep;
     restarts_this_rep_ = 0;
     std::fill(restarts_by_axis_.begin(), restarts_by_axis_.end(), 0);
@@ -222,6 +229,13 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
     Fail("axis_agent " + std::to_string(axis) + " refused the run on " + AxisInputChannel(axis) +
          " and quit: its --memory folder is another run's or lost, or its file is of another "
          "split (its own error says which); fix that agent and start the run again");
+    return;
+  }
+  if (message.rep == rep_ - 1 && message.step == plant_->steps() && message.restart == 0 &&
+      overtaken_acks_[axis] != 0 && message.answers == overtaken_acks_[axis] &&
+      std::isfinite(message.u)) {
+    overtaken_acks_[axis] = 0;  // expected (§6.5): not counted; a copy of it is stale
+    axis_heard_[axis] = now;
     return;
   }
   if (!Running()) {

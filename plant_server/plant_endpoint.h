@@ -208,6 +208,9 @@ class PlantEndpoint {
   std::optional<ClockedPlayer> clock_;  // realtime; batch with time_scale > 0
   std::vector<axis_output_t> outputs_;  // this step's message per axis, for retransmission
   std::vector<std::int64_t> history_nonces_;  // this repetition's history per axis
+  // Batch: per axis, the nonce of the last repetition's history whose acknowledgement the next
+  // START overtook (0: none due); that acknowledgement is taken without being counted.
+  std::vector<std::int64_t> overtaken_acks_;
   std::mt19937_64 nonces_;              // never 0 (NewNonce): unpredictable to other hosts
   std::vector<bool> answered_;          // axis i answered what it was sent last
   TimePoint retransmit_at_;

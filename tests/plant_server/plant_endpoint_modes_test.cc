@@ -158,8 +158,11 @@ TEST_F(PlantModesTest, BatchTakesTheNextStartBeforeEveryAcknowledgement) {
   EXPECT_NE(endpoint_->state(), kDone) << "collecting rep 2";
   endpoint_->OnTimer(t0_ + milliseconds(80));
   EXPECT_EQ(outbox_.histories.size(), 3u) << "rep 1's delivering is over";
-  endpoint_->OnInput(1, Bound(1, Input(1, p_, 0.0)), t0_ + milliseconds(90));
-  EXPECT_EQ(endpoint_->ignored().stale, 1) << "a late acknowledgement of rep 1";
+  const axis_input_t overtaken = Bound(1, Input(1, p_, 0.0));
+  endpoint_->OnInput(1, overtaken, t0_ + milliseconds(90));
+  EXPECT_EQ(endpoint_->ignored().total(), 0) << "the acknowledgement START(2) overtook";
+  endpoint_->OnInput(1, overtaken, t0_ + milliseconds(91));
+  EXPECT_EQ(endpoint_->ignored().stale, 1) << "a copy of it";
   endpoint_->OnTable(0, Table(2, TableOf(0)), t0_ + milliseconds(90));
   endpoint_->OnTable(1, Table(2, TableOf(1)), t0_ + milliseconds(90));
   EXPECT_EQ(outbox_.histories.size(), 5u) << "rep 2 played";
