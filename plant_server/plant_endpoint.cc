@@ -22,6 +22,7 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       tape_(num_axes_, plant_->steps()),
       outputs_(num_axes_),
       history_nonces_(num_axes_, 0),
+      overtaken_acks_(num_axes_, 0),
       nonces_(std::random_device{}()),
       answered_(num_axes_, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
@@ -58,8 +59,11 @@ bool PlantEndpoint::MayFollow(Stage from, Stage to) {
     case Stage::kStepping:
       return from == Stage::kIdle || from == Stage::kDone || from == Stage::kStepping;
     case Stage::kArming:
-    case Stage::kCollecting:
       return from == Stage::kIdle || from == Stage::kDone;
+    case Stage::kCollecting:
+      // Batch: also from kDelivering, on the next START before every acknowledgement is in (the
+      // coordinator starts it only once every agent has reported, so has learned).
+      return from == Stage::kIdle || from == Stage::kDone || from == Stage::kDelivering;
     case Stage::kPlayingLive:
       return from == Stage::kArming;
     case Stage::kPlayingTables:
@@ -122,6 +126,9 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
     case Stage::kDelivering:
       std::fill(answered_.begin(), answered_.end(), false);
       std::fill(axis_heard_.begin(), axis_heard_.end(), now);
+      // Batch: what was applied is final now, and the coordinator may check the reports the
+      // agents send as they learn. Said before the histories, so that DONE leads them.
+      if (SaysDoneWhileDelivering()) SendStatus();
       for (int i = 0; i < num_axes_; ++i) {
         history_nonces_[i] = NewNonce();
         SendHistory(i);
@@ -129,7 +136,7 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
       retransmit_at_ = now + options_.retransmit_interval;
       break;
     case Stage::kDone:
-      SendStatus();
+      if (!SaysDoneWhileDelivering()) SendStatus();  // batch said DONE when it delivered
       break;
     case Stage::kIdle:
       break;
@@ -186,7 +193,13 @@ void PlantEndpoint::OnStart(const repetition_t& message, TimePoint now) {
     ++ignored_.out_of_range;  // repetitions count from 1 (the plant's noise is that of rep_)
     return;
   }
-  if (stage_ == Stage::kIdle || (stage_ == Stage::kDone && message.rep == rep_ + 1)) {
+  if (stage_ == Stage::kIdle || (state() == plant_status_t::DONE && message.rep == rep_ + 1)) {
+    for (int i = 0; i < num_axes_; ++i) {
+      // Batch: the START may overtake an acknowledgement on its way (the agent sends its report
+      // first, and the coordinator starts on the reports).
+      const bool overtaken = stage_ == Stage::kDelivering && !answered_[i];
+      overtaken_acks_[i] = overtaken ? history_nonces_[i] : 0;
+    }
     rep_ = message.rep;
     restarts_this_rep_ = 0;
     std::fill(restarts_by_axis_.begin(), restarts_by_axis_.end(), 0);
@@ -216,6 +229,13 @@ void PlantEndpoint::OnInput(int axis, const axis_input_t& message, TimePoint now
     Fail("axis_agent " + std::to_string(axis) + " refused the run on " + AxisInputChannel(axis) +
          " and quit: its --memory folder is another run's or lost, or its file is of another "
          "split (its own error says which); fix that agent and start the run again");
+    return;
+  }
+  if (message.rep == rep_ - 1 && message.step == plant_->steps() && message.restart == 0 &&
+      overtaken_acks_[axis] != 0 && message.answers == overtaken_acks_[axis] &&
+      std::isfinite(message.u)) {
+    overtaken_acks_[axis] = 0;  // expected (§6.5): not counted; a copy of it is stale
+    axis_heard_[axis] = now;
     return;
   }
   if (!Running()) {
@@ -545,14 +565,15 @@ plant_status_t PlantEndpoint::Status() const {
   status.session = coordinator_.session();
   status.rep = rep_;
   status.step = plant_->step();
-  status.state = StatusOf(stage_);
+  status.state = state();
+  const bool done = status.state == plant_status_t::DONE;
   status.ignored_messages = ignored_.total();
   status.retransmissions = retransmissions_;
   status.restarts = restarts_;
   status.num_axes = num_axes_;
   status.misses.assign(tape_.misses().begin(), tape_.misses().end());
   status.applied_digest.assign(num_axes_, 0);
-  if (stage_ == Stage::kDone) {
+  if (done) {
     for (int i = 0; i < num_axes_; ++i) {
       status.applied_digest[i] = static_cast<std::int64_t>(tape_.digest(i));
     }
@@ -564,6 +585,11 @@ plant_status_t PlantEndpoint::Status() const {
   status.lateness_max = lateness_.max();
   status.overruns = lateness_.overruns();
   return status;
+}
+
+int8_t PlantEndpoint::state() const {
+  return stage_ == Stage::kDelivering && SaysDoneWhileDelivering() ? plant_status_t::DONE
+                                                                   : StatusOf(stage_);
 }
 
 void PlantEndpoint::Fail(const std::string& why) { failure_ = "plant_server: " + why; }
