@@ -272,6 +272,11 @@ dlc_add_integration_test(NAME launch_resumes_after_sigkill COMMAND launch_resume
 dlc_add_integration_test(NAME many_axes_lockstep_matches_simulate
                          COMMAND many_axes_lockstep_matches_simulate.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# scripts/syscall_count under strace -f of a real lock-step run: about two sendmsg a sample for
+# the plant, one for each agent, and bytes that add up (SKIP without strace).
+dlc_add_integration_test(NAME syscall_count_counts_each_message
+                         COMMAND syscall_count_counts_each_message.sh
+                         TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
 # tcpq:// through LCM's Java relay, equal to dlc simulate; a stopped relay is named (SKIP
 # without java).
 dlc_add_integration_test(NAME tcpq_lockstep_matches_simulate
