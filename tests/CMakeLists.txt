@@ -120,7 +120,7 @@ dlc_add_test(transport/authenticating_bus_test DEPS dlc_auth dlc_lcmtypes dlc_pr
   dlc_plant_endpoint dlc_plants)
 dlc_add_test(transport/in_memory_bus_test DEPS dlc_bus dlc_lcmtypes dlc_lcm_bus)
 dlc_add_test(transport/lcm_log_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_bus)
-dlc_add_test(transport/timer_queue_test DEPS dlc_lcm_bus dlc_bus)
+dlc_add_test(transport/timer_queue_test DEPS dlc_bus)
 dlc_add_test(transport/lcm_bus_test DEPS dlc_lcm_bus dlc_lcmtypes dlc_protocol dlc_bus dlc_netns)
 dlc_add_test(transport/wire_bounds_test DEPS dlc_lcm_bus dlc_protocol dlc_bus)
 
