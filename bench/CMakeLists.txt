@@ -6,6 +6,6 @@ foreach(bench_source ${DLC_BENCHES})
   target_link_libraries(${bench_name} PRIVATE dlc_commands dlc_coordinator dlc_plant_endpoint
                         dlc_agent_endpoint dlc_lcm_bus dlc_netns dlc_process_main
                         benchmark::benchmark)
-  target_include_directories(${bench_name} PRIVATE ${PROJECT_SOURCE_DIR})  # bench/bench_support.h
+  target_include_directories(${bench_name} PRIVATE ${PROJECT_SOURCE_DIR})  # bench/*.h
   target_compile_definitions(${bench_name} PRIVATE DLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()

@@ -15,6 +15,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/learned_record.h"
 #include "dlc/learning/agent_store.h"
 #include "dlc/app/process_main.h"
 #include "dlc/storage/durable_file.h"
@@ -51,20 +52,6 @@ SyncCalls Counting(long& count) {
           [&count, &system](int fd) { ++count; return system.folder(fd); }};
 }
 
-// What an agent learned from repetition 1 at this p.
-AgentStore::Learned LearnedAt(int p) {
-  AxisRepetitionReport report;
-  report.rep = 1;
-  report.desired = Eigen::VectorXd::Random(p + 1);
-  report.output = Eigen::VectorXd::Random(p + 1);
-  report.input = Eigen::VectorXd::Random(p);
-  AxisMemory memory;
-  memory.completed_repetitions = 1;  // = report.rep
-  memory.input = Eigen::VectorXd::Random(p);
-  memory.last_error = Eigen::VectorXd::Random(p);
-  return {memory, report};
-}
-
 // One repetition's writes: a lock-step agent saves its outputs before the last acknowledgement,
 // then what it learned (memory and report, one file) at END; a realtime or batch agent learns
 // when the history comes and saves only what it learned.
@@ -76,7 +63,7 @@ void AgentWrites(benchmark::State& state, bool lockstep) {
   long syncs = 0;
   const AgentStore store(dir.string(), 0, Counting(syncs));
   const AgentStore::Outputs outputs{1, Eigen::VectorXd::Random(p + 1)};
-  const AgentStore::Learned learned = LearnedAt(p);
+  const AgentStore::Learned learned = bench::LearnedAt(p);
   for (auto _ : state) {
     if (lockstep) store.SaveOutputs(outputs);
     store.SaveLearned(learned);
@@ -96,7 +83,7 @@ void DurableWrite(benchmark::State& state, bool slotted) {
   std::string body;
   {
     AgentStore store(dir.string(), 0);
-    store.SaveLearned(LearnedAt(p));
+    store.SaveLearned(bench::LearnedAt(p));
     body = SlottedFile((dir / "axis0.learned").string()).Load()->body;
   }
   fs::remove_all(dir);

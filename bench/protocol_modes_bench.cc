@@ -26,6 +26,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_support.h"
+#include "bench/learned_record.h"
 #include "dlc/learning/agent_store.h"
 #include "dlc/storage/slotted_file.h"
 #include "dlc/study/study.h"
@@ -114,21 +115,6 @@ void BM_BatchProcessesMemoryOnTmpfs(benchmark::State& state) {
 BENCHMARK(BM_BatchProcessesMemoryOnTmpfs)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-// What an agent has learned after one repetition at p (the learned record's content does not
-// matter, only its size: every double is written the same way).
-AgentStore::Learned LearnedAt(int p) {
-  AxisRepetitionReport report;
-  report.rep = 1;
-  report.desired = Eigen::VectorXd::Random(p + 1);
-  report.output = Eigen::VectorXd::Random(p + 1);
-  report.input = Eigen::VectorXd::Random(p);
-  AxisMemory memory;
-  memory.completed_repetitions = 1;  // = report.rep
-  memory.input = Eigen::VectorXd::Random(p);
-  memory.last_error = Eigen::VectorXd::Random(p);
-  return {memory, report};
-}
-
 // The floor's durable write: the learned record's bytes at p written in place into a slot (one
 // fdatasync), in the folder where bench::TimeLaunch puts the runs' memory.
 void BM_FloorDurableWrite(benchmark::State& state) {
@@ -139,7 +125,7 @@ void BM_FloorDurableWrite(benchmark::State& state) {
   std::string body;
   {
     const AgentStore store(dir.string(), 0);
-    store.SaveLearned(LearnedAt(p));
+    store.SaveLearned(bench::LearnedAt(p));
     body = SlottedFile((dir / "axis0.learned").string()).Load()->body;
   }
   SlottedFile file((dir / "record").string());

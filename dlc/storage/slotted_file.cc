@@ -114,7 +114,7 @@ std::optional<SlottedFile::Record> SlottedFile::Load() {
   Slot& newest = scan.slots[scan.newest];
   const int other = 1 - scan.newest;
   // The body begins below the slot's two lines (its header and its sequence).
-  Record record{newest.sequence, std::move(newest.body), slot_paths_[scan.newest], 3, {}, {}};
+  Record record{newest.sequence, std::move(newest.body), slot_paths_[scan.newest], 3, {}, {}, {}};
   if (scan.slots[other].exists && !scan.slots[other].complete) {
     record.passed_over = slot_paths_[other];
     record.passed_over_problem = scan.slots[other].problem;
