@@ -20,8 +20,8 @@ namespace dlc {
 /// Timers due at the same moment run in the order they were scheduled.
 class TimerQueue {
  public:
-  using TimePoint = Bus::TimePoint;
-  using TimerId = Bus::TimerId;
+  using TimePoint = Bus::TimePoint;  ///< a moment on the bus's clock
+  using TimerId = Bus::TimerId;  ///< names a timer, as the bus's ScheduleAt() does
 
   /// Adds a timer; returns its id (never 0, never reused).
   TimerId Schedule(TimePoint when, std::function<void()> callback);
