@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -94,6 +95,15 @@ Figure StepEigenvaluesFigure(const Eigen::MatrixXcd& per_step, const std::string
     figure.panels.push_back(std::move(panel));
   }
   return figure;
+}
+
+// A predicted transient in one phrase: its first repetition, its peak and its last.
+// Precondition: `norms` is not empty.
+std::string TransientSummary(const std::vector<double>& norms) {
+  const auto peak = std::max_element(norms.begin(), norms.end());
+  return "rep 1 " + Fixed("%.6g", norms.front()) + ", peak " + Fixed("%.6g", *peak) +
+         " at rep " + std::to_string((peak - norms.begin()) + 1) + ", rep " +
+         std::to_string(norms.size()) + " " + Fixed("%.6g", norms.back());
 }
 
 }  // namespace
@@ -364,11 +374,8 @@ std::string ScenarioAnalysis::Summary() const {
       << Fixed("%.6g", lifted.coupled_condition_max) << "\n";
   const std::vector<double>& transient = predicted_error_norm;
   if (!transient.empty()) {
-    const auto peak = std::max_element(transient.begin(), transient.end());
-    out << "predicted |e|_2 (e^{j+1} = E e^j from the simulated e^1): rep 1 "
-        << Fixed("%.6g", transient.front()) << ", peak " << Fixed("%.6g", *peak) << " at rep "
-        << (peak - transient.begin()) + 1 << ", rep " << transient.size() << " "
-        << Fixed("%.6g", transient.back()) << "\n";
+    out << "predicted |e|_2 (e^{j+1} = E e^j from the simulated e^1): "
+        << TransientSummary(transient) << "\n";
   }
   if (q_filtered) {
     const QFilteredAnalysis& q = *q_filtered;
@@ -383,11 +390,8 @@ std::string ScenarioAnalysis::Summary() const {
         << "\n";
     const std::vector<double>& norms = q_filtered_error_norm;
     if (!norms.empty()) {
-      const auto peak = std::max_element(norms.begin(), norms.end());
-      out << "predicted |e|_2 with the Q-filters (u^{j+1} = Q(u^j + L e^j)): rep 1 "
-          << Fixed("%.6g", norms.front()) << ", peak " << Fixed("%.6g", *peak) << " at rep "
-          << (peak - norms.begin()) + 1 << ", rep " << norms.size() << " "
-          << Fixed("%.6g", norms.back()) << "\n";
+      out << "predicted |e|_2 with the Q-filters (u^{j+1} = Q(u^j + L e^j)): "
+          << TransientSummary(norms) << "\n";
     }
   }
   if (sampled_continuous) {

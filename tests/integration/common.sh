@@ -71,6 +71,15 @@ launch() {
   [ $status -eq 0 ] || { cat "$dir/launch.log"; tail -n 3 "$dir"/launch/logs/*.log; exit 1; }
 }
 
+# simulate_and_launch DIR ARGS...: the same run twice, `dlc simulate ARGS` into DIR/simulate and
+# `dlc launch ARGS` (lock-step over processes) into DIR/launch.
+simulate_and_launch() {
+  dir=$1
+  shift
+  simulate "$dir" "$@"
+  launch "$dir" "$DLC_BIN/dlc" launch "$@"
+}
+
 # launch_that_fails SCENARIO ARGS...: dlc launch SCENARIO ARGS --out $out/launch (60 s at most)
 # must exit 1 (77 is passed on as SKIP); sets $elapsed, the seconds it took. On another exit it
 # prints dlc launch's and every process's log.

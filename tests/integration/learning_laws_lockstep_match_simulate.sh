@@ -12,8 +12,7 @@ fresh_out
 check() {
   name=$1
   shift
-  simulate "$out/$name" "$@"
-  launch "$out/$name" "$DLC_BIN/dlc" launch "$@"
+  simulate_and_launch "$out/$name" "$@"
   cmp "$out/$name/simulate/errors.csv" "$out/$name/launch/errors.csv" ||
     { echo "$name: lock-step errors.csv differs from dlc simulate's" >&2; exit 1; }
   echo "$name: lock-step errors.csv equals dlc simulate's byte for byte ($(($(wc -l < "$out/$name/launch/errors.csv") - 1)) rows)"

@@ -14,8 +14,7 @@ fresh_out
 check() {
   name=$1
   shift
-  simulate "$out/$name" "$@"
-  launch "$out/$name" "$DLC_BIN/dlc" launch "$@"
+  simulate_and_launch "$out/$name" "$@"
   expect_same_errors "$out/$name"
   # The coordinator draws its plots as simulate does, from the same numbers: the same files.
   for plot in "$out/$name/simulate"/*.svg; do

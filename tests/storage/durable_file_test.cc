@@ -465,14 +465,14 @@ TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteFor
   EXPECT_EQ(read->report.axis, report.axis);
   EXPECT_EQ(Bits(read->report.max_abs_error), Bits(report.max_abs_error));
   EXPECT_EQ(Bits(read->report.rms_error), Bits(report.rms_error));
-  EXPECT_TRUE(test::SameBits(read->report.desired, report.desired));
-  EXPECT_TRUE(test::SameBits(read->report.output, report.output));
-  EXPECT_TRUE(test::SameBits(read->report.input, report.input));
+  EXPECT_TRUE(BitIdentical(read->report.desired, report.desired));
+  EXPECT_TRUE(BitIdentical(read->report.output, report.output));
+  EXPECT_TRUE(BitIdentical(read->report.input, report.input));
   EXPECT_EQ(read->report.held, report.held);
   const std::optional<AgentStore::Outputs> read_outputs = reader.LoadOutputs();
   ASSERT_TRUE(read_outputs.has_value());
   EXPECT_EQ(read_outputs->rep, 3);
-  EXPECT_TRUE(test::SameBits(read_outputs->y, outputs.y));
+  EXPECT_TRUE(BitIdentical(read_outputs->y, outputs.y));
 
   store_.SaveLearned(learned);
   store_.SaveOutputs(outputs);

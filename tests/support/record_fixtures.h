@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "dlc/common/bit_identical.h"
 #include "tests/support/test_support.h"
 
 namespace dlc {
@@ -48,15 +49,6 @@ inline std::string FixtureBytes(const std::string& name) {
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();
-}
-
-/// True when `a` and `b` hold the same doubles bit for bit (-0.0, NaN payloads).
-inline bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  if (a.size() != b.size()) return false;
-  for (Eigen::Index k = 0; k < a.size(); ++k) {
-    if (Bits(a(k)) != Bits(b(k))) return false;
-  }
-  return true;
 }
 
 }  // namespace test
