@@ -96,8 +96,10 @@ void WatchBoard::OnRepetition(const repetition_t& message, bool verified,
   if (message.phase == repetition_t::STOP || message.phase == repetition_t::ABORT) {
     ended_ = true;
     WriteFinishedLines();
+    // The message names the run's last repetition: a listener that missed its START still
+    // says where the run ended.
     lines_.push_back("session " + std::to_string(session_) + " " + PhaseName(message.phase) +
-                     " after repetition " + std::to_string(rep_));
+                     " after repetition " + std::to_string(message.rep > 0 ? message.rep : rep_));
   }
   WriteFinishedLines();
 }

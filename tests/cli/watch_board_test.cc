@@ -94,6 +94,15 @@ TEST(WatchBoardTest, AReportNotHeardIsSaidOnceTheRepetitionAfterTheNextStarted) 
   EXPECT_EQ(last[1], "session 42 stopped after repetition 3");
 }
 
+TEST(WatchBoardTest, TheEndNamesTheRunsLastRepetitionEvenWhenItsStartWasMissed) {
+  WatchBoard board({0, 0, 12});
+  board.OnRepetition(Repetition(kSession, 1, repetition_t::START), true, kT0);
+  board.OnRepetition(Repetition(kSession, 2, repetition_t::STOP), true, kT0);  // START 2 lost
+  const std::vector<std::string> lines = board.TakeLines();
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back(), "session 42 stopped after repetition 2");
+}
+
 TEST(WatchBoardTest, OtherSessionsAreCountedNeverShownAndANewRunIsFollowed) {
   WatchBoard board({0, 0, 12});
   board.OnRepetition(Repetition(kSession, 1, repetition_t::START), true, kT0);

@@ -77,7 +77,9 @@ sends=$(grep -c 'send' "$out/watch.strace") || true
 foreign=$(grep 'send' "$out/watch.strace" | grep -vc 'LCM_SELF_TEST') || true
 [ "$foreign" -eq 0 ] ||
   { echo "dlc watch sent $foreign datagrams besides LCM's self test:" >&2; grep send "$out/watch.strace" | grep -v LCM_SELF_TEST | head -n 5 >&2; exit 1; }
-[ "$(grep -c '^rep [0-9]*/4 ' "$out/traced.out")" -eq 4 ] ||
+# It listened through the whole traced run: it heard the run start and its STOP (a listener on
+# UDP, slowed by the tracer, may miss a repetition's datagrams; line mode above counts those).
+{ grep -q '^rep [0-9]*/4 ' "$out/traced.out" && grep -q "stopped after repetition 4" "$out/traced.out"; } ||
   { echo "traced, dlc watch did not follow the run:" >&2; cat "$out/traced.out" >&2; exit 1; }
 echo "traced through a run: $sends datagrams sent (LCM's own self test), none of dlc's"
 
