@@ -170,9 +170,9 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
   }
   MissWarning miss_warning;
   RepetitionCoordinator::Options with_settling = options;
-  // Off the critical path: the journal's fdatasync and the CSVs' rows wait until the next START
-  // is out (docs/protocol.md §5.4: what a power cut takes from the journal meanwhile, the agents
-  // answer again).
+  // Off the critical path: the journal, its fdatasync and the CSVs' rows wait until the next
+  // START is out (docs/protocol.md §5.4: what a crash or a power cut takes from the journal
+  // meanwhile, the agents answer again).
   with_settling.after_next_start = [&](const std::vector<AxisRepetitionReport>& reports) {
     folder.Settle(reports);
     std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
@@ -184,7 +184,7 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
   RepetitionCoordinator coordinator(
       run, outbox, with_settling,
       [&](const std::vector<AxisRepetitionReport>& reports) {
-        folder.Journal(reports);  // written before the next repetition can start
+        folder.Journal(reports);  // right after the next START is out
       },
       bus.Now(), std::move(record.repetitions));
   driver.Attach(&coordinator);

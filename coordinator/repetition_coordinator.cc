@@ -201,9 +201,11 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
   if (!std::all_of(reported_.begin(), reported_.end(), [](bool r) { return r; })) return;
 
   done_.push_back(pending_);
-  if (on_repetition_) on_repetition_(done_.back());
   if (done_.size() >= 2) KeepWholeOnlyWhatIsPlotted(done_[done_.size() - 2]);
+  // The next START first: recording j is off the critical path. Whatever a crash or a power
+  // cut takes of j meanwhile, the agents answer again (docs/protocol.md §5.4, §7.5).
   Advance(now);
+  if (on_repetition_) on_repetition_(done_.back());
   if (options_.after_next_start) options_.after_next_start(done_.back());
 }
 

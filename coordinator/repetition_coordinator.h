@@ -23,7 +23,7 @@ namespace dlc {
 /// by TransitionTo along the table MayFollow, drawn with its triggers in
 /// docs/architecture.md#the-coordinators-state-machine. In short, for j = 1, 2, ...: START(j)
 /// until the plant runs j (kStarting) and says DONE (kRunning), END(j) until every axis's
-/// report is in (kEnding), then on_repetition(reports) and START(j+1), or STOP `stop_repeats`
+/// report is in (kEnding), then START(j+1) and on_repetition(reports), or STOP `stop_repeats`
 /// times (kStopping) after `repetitions` repetitions, when every axis's max_abs_error <
 /// tolerance (tolerance > 0), or beyond Run::limits; then kFinished.
 ///
@@ -60,10 +60,9 @@ class RepetitionCoordinator {
     /// plots need. Once each repetition is persisted (OnRepetition), its samples need not stay
     /// in memory: a long run's memory then stays flat. Unset: every repetition whole.
     std::optional<std::vector<int>> whole_repetitions;
-    /// When set, called with each recorded repetition's reports right after on_repetition and
-    /// the START of the next repetition (or the first STOP) is published: for what may wait
-    /// until the next repetition is under way (the journal's fdatasync, the CSVs; a power cut
-    /// before it loses only what the agents can answer again, docs/protocol.md §5.4).
+    /// When set, called with each recorded repetition's reports right after on_repetition
+    /// (which follows the START of the next repetition, or the first STOP): for what comes
+    /// after the record (the journal's fdatasync, the CSVs).
     std::function<void(const std::vector<AxisRepetitionReport>&)> after_next_start;
   };
 
@@ -85,9 +84,11 @@ class RepetitionCoordinator {
   /// transitions (kFinished and kFailed lead nowhere).
   static bool MayFollow(Phase from, Phase to);
 
-  /// Called with each repetition's reports once every axis's is in, before anything of the
-  /// next repetition is published: what it persists (RunJournal) is on disk before the plant
-  /// can start the next one.
+  /// Called with each repetition's reports once every axis's is in, right after the START of
+  /// the next repetition (or the first STOP) is published, so that recording it (RunJournal)
+  /// overlaps the plant's next repetition. A crash or a power cut before the record is on
+  /// disk takes only what the agents answer again from their saved reports (docs/protocol.md
+  /// §5.4, §7.5).
   using OnRepetition = std::function<void(const std::vector<AxisRepetitionReport>&)>;
 
   /// Publishes START(1) at once.

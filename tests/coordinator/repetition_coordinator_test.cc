@@ -12,6 +12,7 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -107,8 +108,8 @@ class CoordinatorTest : public ::testing::Test {
 };
 
 // Batch (docs/protocol.md §5.1, §5.3, §5.4): the agents report as they learn, maybe before the
-// plant's DONE; no END is needed when every report comes; the journal's second half waits for
-// the next START; END (and START, for a restarted plant) goes only for a missing report.
+// plant's DONE; no END is needed when every report comes; the journal waits for the next
+// START; END (and START, for a restarted plant) goes only for a missing report.
 TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutEnd) {
   RepetitionCoordinator::Run run;
   run.session = kSession;
@@ -119,6 +120,7 @@ TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutE
   RepetitionCoordinator::Options options;
   options.stop_repeats = 3;
   std::vector<int8_t> last_sent_when_settled;
+  std::vector<std::pair<int8_t, int>> last_sent_when_recorded;  // phase, rep
   options.after_next_start = [&](const std::vector<AxisRepetitionReport>& reports) {
     EXPECT_EQ(reports.size(), 2u);
     EXPECT_EQ(progress_.size(), static_cast<std::size_t>(reports[0].rep))
@@ -127,7 +129,11 @@ TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutE
   };
   RepetitionCoordinator c(
       run, outbox_, options,
-      [this](const std::vector<AxisRepetitionReport>& r) { progress_.push_back(r); }, t0_);
+      [&](const std::vector<AxisRepetitionReport>& r) {
+        progress_.push_back(r);
+        last_sent_when_recorded.emplace_back(outbox_.sent.back().phase, outbox_.sent.back().rep);
+      },
+      t0_);
   c.OnPlantStatus(Status(1, plant_status_t::RUNNING), t0_);
   axis_report_t forged = Report(1, 1, 0.5, 5);
   forged.input[0] += 1.0;  // not what the plant applied
@@ -146,6 +152,8 @@ TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutE
   EXPECT_EQ(outbox_.sent.back().phase, kStart);
   EXPECT_EQ(outbox_.sent.back().rep, 2);
   EXPECT_EQ(last_sent_when_settled, std::vector<int8_t>{kStart}) << "after START(2)";
+  // Recording 1 (the journal's write) is off the critical path too: START(2) went first.
+  EXPECT_EQ(last_sent_when_recorded, (std::vector<std::pair<int8_t, int>>{{kStart, 2}}));
 
   // Repetition 2: DONE, one report lost. Nothing at once; at the heartbeat START(2) and END(2).
   c.OnPlantStatus(Status(2, plant_status_t::DONE), t0_ + milliseconds(10));
@@ -162,6 +170,8 @@ TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutE
   ASSERT_EQ(progress_.size(), 2u);
   EXPECT_EQ(c.phase(), RepetitionCoordinator::Phase::kStopping);
   EXPECT_EQ(last_sent_when_settled, (std::vector<int8_t>{kStart, kStop}));
+  EXPECT_EQ(last_sent_when_recorded,
+            (std::vector<std::pair<int8_t, int>>{{kStart, 2}, {kStop, 2}}));
 }
 
 TEST_F(CoordinatorTest, StartsEndsAndStopsRepetitionsCollectingEveryReport) {
