@@ -17,10 +17,6 @@ namespace {
 // LCM 1.3.1's default when neither a URL nor $LCM_DEFAULT_URL is given.
 constexpr char kLcmBuiltinDefaultUrl[] = "udpm://239.255.76.67:7667?ttl=0";
 
-// At most this many messages are dispatched before timers and signals get their turn, so a
-// flood on one channel cannot starve retransmission timers.
-constexpr int kMaxMessagesPerTurn = 64;
-
 // LCM's default (30 per subscription) drops messages when the process is descheduled for a
 // few tens of milliseconds; the protocol survives losses, but needless ones slow it down.
 constexpr int kSubscriptionQueueCapacity = 1000;
@@ -63,6 +59,11 @@ LcmBus::LcmBus(const std::string& url)
     const int on = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
     stream_socket_ = true;
+  } else {
+    // udpm, mpudpm, memq: a pipe holding one byte while messages are queued. HandleReadyMessage
+    // calls handle() only when the pipe is readable; should that ever be wrong, LCM's read then
+    // fails (and LCM says so) instead of blocking the loop, every timer behind it.
+    ::fcntl(fd, F_SETFL, lcm_fd_flags_ | O_NONBLOCK);
   }
   lcm_fd_ = std::make_unique<boost::asio::posix::stream_descriptor>(io_, fd);
   WaitForLcm();
@@ -136,7 +137,7 @@ void LcmBus::WaitForLcm() {
   lcm_fd_->async_wait(boost::asio::posix::stream_descriptor::wait_read,
                       [this](const boost::system::error_code& error) {
                         if (error) return;  // cancelled: the bus is going away
-                        HandleReadyMessages();
+                        HandleReadyMessage();
                       });
   // Asio's wait turns O_NONBLOCK on, but LCM reads its descriptor as it made it: tcpq reads a
   // whole message with blocking recv() and fails on EAGAIN mid-message. Asio only waits for
@@ -154,29 +155,23 @@ void LcmBus::RethrowHandlerError() {
   std::rethrow_exception(error);
 }
 
-void LcmBus::HandleReadyMessages() {
-  // Asks select() before each message even when the wait just said the descriptor is
-  // readable: Asio's readiness may be stale (an event it kept from an earlier wait), and LCM's
-  // handle() would then block in read() with every timer waiting behind it.
-  int handled = 0;
-  while (handled < kMaxMessagesPerTurn) {
-    AcknowledgeTcpAtOnce();
-    if (lcm_->handleTimeout(0) <= 0) break;
-    ++handled;
-    if (handler_error_) RethrowHandlerError();
-  }
+void LcmBus::HandleReadyMessage() {
+  // The wait completed, so LCM's descriptor holds data now: every wait registers it again
+  // (Asio's EPOLL_CTL_MOD), epoll reports a descriptor only if it is still readable when
+  // epoll_wait returns, and nothing but this loop reads it. handle() then reads LCM's one
+  // notification byte and dispatches one message without blocking, and no select() is needed
+  // before it nor after it: when more messages are queued, LCM writes the byte back and the
+  // next wait completes at once (timers and signals get their turn between messages).
+  AcknowledgeTcpAtOnce();
+  lcm_->handle();
+  if (handler_error_) RethrowHandlerError();
   if (lcm_->getFileno() != lcm_fd_->native_handle()) {
     // tcpq closes its socket when the server goes away (and connects anew on a later publish):
     // the descriptor waited on is gone, so no message would ever arrive again.
     throw std::runtime_error("LCM at '" + url_ + "' lost its connection (the tcpq server "
                              "stopped?); restart the server, then the run");
   }
-  if (handled == kMaxMessagesPerTurn) {
-    // Maybe more are queued; come back after whatever else is ready.
-    boost::asio::post(io_, [this] { HandleReadyMessages(); });
-  } else {
-    WaitForLcm();
-  }
+  WaitForLcm();
 }
 
 void LcmBus::WaitForSignal() {

@@ -25,7 +25,9 @@ namespace dlc {
 /// TimerQueue behind a single Asio timer, armed again only when a timer earlier than it is
 /// scheduled (a cancelled deadline leaves it armed: it wakes the loop once, early, for nothing),
 /// so moving a deadline later costs no syscall (docs/benchmarks.md counts the syscalls per
-/// sample).
+/// sample). Each wake-up of LCM's descriptor dispatches one message with LCM's handle() and no
+/// select() before or after it: a message costs the loop an epoll_wait, Asio's epoll_ctl and
+/// the read of LCM's notification byte, and a flood on one channel cannot starve the timers.
 ///
 /// An exception thrown by a message handler leaves Run() (it is carried across LCM's C
 /// dispatch, never through it). Up to 1000 messages per subscription wait while the loop is
@@ -70,7 +72,8 @@ class LcmBus final : public Bus {
   void DoSubscribe(const std::string& channel, RawHandler handler) override;
   void WaitForLcm();
   void AcknowledgeTcpAtOnce();
-  void HandleReadyMessages();
+  // Dispatches the one message LCM has ready, then waits for the next (no select per message).
+  void HandleReadyMessage();
   // Rethrows a handler's exception (kept by Subscription::OnMessage), the loop left consistent.
   void RethrowHandlerError();
   void WaitForSignal();

@@ -1,7 +1,8 @@
 // LcmBus over memq:// (in-process, no network): round trips, exact channels, decode-failure
-// counting, timers and signals on the same loop; FaultyBus's injected faults over it. The udpm parts (no-route error, ping-pong
-// between two processes) run in a forked child inside a private network namespace and are
-// skipped when namespaces are unavailable.
+// counting, timers and signals on the same loop, a burst delivered whole; FaultyBus's injected
+// faults over it. The udpm parts (no-route error, ping-pong between two processes, a burst over
+// udpm and mpudpm) run in a forked child inside a private network namespace and are skipped
+// when namespaces are unavailable.
 #include "dlc/transport/lcm_bus.h"
 
 #include <sched.h>
@@ -260,6 +261,47 @@ TEST(LcmBusTest, BusTimersFireInOrderNotBeforeTheirTimeAndCancelledOnesNever) {
   EXPECT_GE(fired_at[1], start + milliseconds(20));
 }
 
+// Messages published from `sender` on channel "BURST" all at once, received on `receiver`
+// (the same bus or another one): the steps delivered, in order, once `n` have arrived or 10 s
+// have passed, and whether a timer due at the start ran before the burst's last message.
+struct BurstResult {
+  std::vector<int> steps;
+  bool timer_ran_before_last = false;
+};
+
+BurstResult DeliverBurst(Bus& sender, Bus& receiver, int n) {
+  BurstResult result;
+  bool timer_ran = false;
+  receiver.Subscribe<axis_output_t>("BURST", [&](const axis_output_t& m) {
+    result.steps.push_back(m.step);
+    if (static_cast<int>(result.steps.size()) == n) {
+      result.timer_ran_before_last = timer_ran;
+      receiver.Stop();
+    }
+  });
+  for (int k = 0; k < n; ++k) sender.Publish("BURST", MakeOutput(k));
+  receiver.ScheduleAt(receiver.Now(), [&] { timer_ran = true; });
+  RunBounded(receiver, std::chrono::seconds(10));
+  return result;
+}
+
+std::vector<int> Steps(int n) {
+  std::vector<int> steps(n);
+  for (int k = 0; k < n; ++k) steps[k] = k;
+  return steps;
+}
+
+// LCM signals queued messages with one byte in a pipe, not one per message, and LcmBus handles
+// one message per wake-up: a burst queued before the loop runs must still come out whole (a
+// message left queued with no wake-up to come would hang here), and a due timer gets its turn
+// before the burst is through.
+TEST(LcmBusTest, BurstQueuedBeforeRunIsDeliveredWholeInOrderAndTimersInterleave) {
+  LcmBus node(kMemq);
+  const BurstResult burst = DeliverBurst(node, node, 500);
+  EXPECT_EQ(burst.steps, Steps(500));
+  EXPECT_TRUE(burst.timer_ran_before_last);
+}
+
 TEST(LcmBusTest, StopBeforeRunEndsTheNextRunAtOnce) {
   LcmBus node(kMemq);
   bool fired = false;
@@ -488,6 +530,35 @@ TEST(LcmBusUdpmTest, PingPongBetweenTwoProcessesCompletes) {
         ::_exit(r.round_trips == 300 && r.seconds > 0 ? 0 : 1);
       },
       ::testing::ExitedWithCode(0), "round trips 300 in");
+}
+
+// The burst of BurstQueuedBeforeRun... over multicast, where LCM's own receive thread queues
+// the datagrams as they come while the loop is not running: another bus (its own LCM, sockets
+// and receive thread) publishes 100 messages (well inside a socket's receive buffer), the
+// receiver gets every one, in order, once its loop runs.
+TEST(LcmBusUdpmTest, BurstFromAnotherBusIsDeliveredWholeOverUdpmAndMpudpm) {
+  if (!CanCreateNetworkNamespaces()) GTEST_SKIP() << "no network namespaces here";
+  EXPECT_EXIT(
+      {
+        const std::string error = EnterPrivateNetworkNamespace();
+        if (!error.empty()) {
+          std::fprintf(stderr, "%s\n", error.c_str());
+          ::_exit(2);
+        }
+        for (const char* url : {"udpm://239.255.76.67:7667?ttl=0",
+                                "mpudpm://239.255.76.67:7667?ttl=0"}) {
+          LcmBus sender(url);
+          LcmBus receiver(url);
+          const BurstResult burst = DeliverBurst(sender, receiver, 100);
+          if (burst.steps != Steps(100)) {
+            std::fprintf(stderr, "%s: %zu of 100 delivered\n", url, burst.steps.size());
+            ::_exit(1);
+          }
+        }
+        std::fprintf(stderr, "both bursts whole\n");
+        ::_exit(0);
+      },
+      ::testing::ExitedWithCode(0), "both bursts whole");
 }
 
 }  // namespace
