@@ -45,7 +45,8 @@ class LcmBus final : public Bus {
   /// Runs the loop until Stop() or SIGINT/SIGTERM. Returns true when stopped by a signal.
   /// May be called again after it returned; it then resumes (pending timers are kept).
   bool Run() override;
-  /// Callable from any thread or handler.
+  /// Callable from any thread or handler. Called from a message handler, it takes effect after
+  /// that message: the messages queued behind it wait for the next Run().
   void Stop() override;
   /// The URL LCM was opened with (the effective default when constructed with "").
   std::string url() const override { return url_; }

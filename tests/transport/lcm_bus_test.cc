@@ -302,6 +302,20 @@ TEST(LcmBusTest, BurstQueuedBeforeRunIsDeliveredWholeInOrderAndTimersInterleave)
   EXPECT_TRUE(burst.timer_ran_before_last);
 }
 
+TEST(LcmBusTest, StopInAHandlerLeavesTheQueuedMessagesToTheNextRun) {
+  LcmBus node(kMemq);
+  std::vector<int> steps;
+  node.Subscribe<axis_output_t>("X", [&](const axis_output_t& m) {
+    steps.push_back(m.step);
+    if (m.step == 0 || m.step == 2) node.Stop();
+  });
+  for (int k = 0; k < 3; ++k) node.Publish("X", MakeOutput(k));
+  EXPECT_TRUE(RunBounded(node));
+  EXPECT_EQ(steps, (std::vector<int>{0}));
+  EXPECT_TRUE(RunBounded(node));
+  EXPECT_EQ(steps, (std::vector<int>{0, 1, 2}));
+}
+
 TEST(LcmBusTest, StopBeforeRunEndsTheNextRunAtOnce) {
   LcmBus node(kMemq);
   bool fired = false;
