@@ -49,9 +49,8 @@ AgentMode::Heard PlayedAgentMode::OnHistory(const axis_history_t& message) {
   for (int k = 0; k <= p; ++k) core().learner().RecordOutput(k, y(k));
   core().learner().RecordAppliedInput(applied);
   core().Learn(message.held);
-  // Batch: the report first, on the critical path (the coordinator starts the next repetition
-  // once every report is in); the acknowledgement only stops the plant's resending.
-  if (reports_on_learning_) core().SendReport(message.rep);
+  // The acknowledgement last: it only stops the plant's resending.
+  OnLearned(message.rep);
   core().SendAck(message.rep, message.nonce);
   return Heard::kLearned;
 }

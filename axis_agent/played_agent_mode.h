@@ -9,8 +9,8 @@ namespace dlc {
 /// played repetition is never run again): y(0..p) and the inputs really applied
 /// (AxisLearner::RecordAppliedInput). The report and the memory are saved, then the history is
 /// acknowledged with AXIS<i>_INPUT(n, p), and END(n) is answered with the saved report; in
-/// batch the report goes at once too, just before the acknowledgement (docs/protocol.md §7.4):
-/// the coordinator needs no END then. A repeated history of n - 1 is acknowledged again (the same:
+/// batch the report goes at once too, with the next table, just before the acknowledgement
+/// (OnLearned; docs/protocol.md §7.4): the coordinator needs no END then. A repeated history of n - 1 is acknowledged again (the same:
 /// duplicate; another: conflicting, what was learned stays). In realtime the plant's DONE(n)
 /// comes only after every agent acknowledged its history, so it means "every agent has learned
 /// n"; in batch the coordinator's next START means it (it has every report).
@@ -22,12 +22,11 @@ class PlayedAgentMode : public AgentMode {
   void OnEndOfRunning() final;
 
  protected:
-  /// `reports_on_learning`: the report is sent as soon as n is learned (batch), not only at END.
-  PlayedAgentMode(AgentCore& core, bool reports_on_learning)
-      : AgentMode(core), reports_on_learning_(reports_on_learning) {}
+  explicit PlayedAgentMode(AgentCore& core) : AgentMode(core) {}
 
- private:
-  bool reports_on_learning_;
+  /// Once n is learned (its memory on disk), before its history is acknowledged: what goes on
+  /// the critical path of the next repetition. Realtime: nothing (the report waits for END).
+  virtual void OnLearned(int /*rep*/) {}
 };
 
 }  // namespace dlc

@@ -15,7 +15,7 @@ namespace dlc {
 class RealtimeAgentMode final : public PlayedAgentMode {
  public:
   RealtimeAgentMode(AgentCore& core, Duration peer_timeout)
-      : PlayedAgentMode(core, /*reports_on_learning=*/false), peer_timeout_(peer_timeout) {}
+      : PlayedAgentMode(core), peer_timeout_(peer_timeout) {}
 
   void OnStart(int) override {}
   bool AnswersOutputsOf(int rep) const override { return core().Replays(rep); }

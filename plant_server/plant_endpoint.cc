@@ -23,6 +23,7 @@ PlantEndpoint::PlantEndpoint(std::unique_ptr<Plant> plant, Outbox& outbox, Optio
       outputs_(num_axes_),
       history_nonces_(num_axes_, 0),
       overtaken_acks_(num_axes_, 0),
+      tables_ahead_(num_axes_),
       nonces_(std::random_device{}()),
       answered_(num_axes_, false),
       coordinator_(RepetitionChannel(), options_.peer_timeout, now),
@@ -106,9 +107,11 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
       std::fill(axis_heard_.begin(), axis_heard_.end(), now);
       tape_.Clear();
       tape_.Measured(0, plant_->Measure(), plant_->has_velocity());
-      // Lock-step and realtime ask every axis for u(0); batch waits for the tables.
+      // Lock-step and realtime ask every axis for u(0); batch waits for the tables, unless
+      // they came ahead of the START.
       if (next != Stage::kCollecting) PublishStep(now);
       SendStatus();
+      if (next == Stage::kCollecting) TakeTablesAhead(now);
       break;
     case Stage::kPlayingLive:
       clock_->Start(now);  // step 0 now, step k at now + k P
@@ -363,37 +366,68 @@ bool PlantEndpoint::AllAnswered() const {
 
 void PlantEndpoint::OnTable(int axis, const axis_table_t& message, TimePoint now) {
   if (!IsForUs(axis, message.session)) return;
-  if (options_.mode != ProtocolMode::kBatch || message.rep > rep_ ||
+  const bool ahead = message.rep == rep_ + 1 && state() == plant_status_t::DONE;
+  if (options_.mode != ProtocolMode::kBatch || (message.rep > rep_ && !ahead) ||
       (message.rep == rep_ && stage_ == Stage::kIdle)) {
     ++ignored_.out_of_range;
     return;
   }
-  if (message.rep < rep_ || stage_ == Stage::kDone) {
+  if (!ahead && (message.rep < rep_ || stage_ == Stage::kDone)) {
     ++ignored_.stale;  // a repeated table of a repetition every agent has the history of
     return;
   }
-  const auto p = static_cast<std::size_t>(plant_->steps());
-  if (message.num_inputs != plant_->steps() || message.input.size() != p) {
-    ++ignored_.out_of_range;
-    return;
-  }
-  const Eigen::Map<const Eigen::VectorXd> table(message.input.data(), plant_->steps());
-  if (!table.allFinite()) {
-    ++ignored_.rejected;  // before the axis counts as heard, as for a lock-step input
-    return;
-  }
+  const std::optional<Eigen::Map<const Eigen::VectorXd>> table = CheckedTable(message);
+  if (!table) return;
   axis_heard_[axis] = now;
+  if (ahead) {
+    KeepTableAhead(axis, *table);
+    return;
+  }
   if (tape_.HasRow(axis)) {
     // The agent sends its table at every repeated START until it has the history; the first
     // table stays, so that no message can change a repetition once it is in.
-    ++(table == tape_.Row(axis) ? ignored_.duplicate : ignored_.conflicting);
+    ++(*table == tape_.Row(axis) ? ignored_.duplicate : ignored_.conflicting);
     if (stage_ == Stage::kDelivering && !answered_[axis]) {
       SendHistory(axis);  // it asks again: it lacks the history (lost, or it was restarted)
       ++retransmissions_;
     }
     return;
   }
-  tape_.WriteRow(axis, table);
+  tape_.WriteRow(axis, *table);
+  if (tape_.IsFull()) TransitionTo(Stage::kPlayingTables, now);
+}
+
+std::optional<Eigen::Map<const Eigen::VectorXd>> PlantEndpoint::CheckedTable(
+    const axis_table_t& message) {
+  const auto p = static_cast<std::size_t>(plant_->steps());
+  if (message.num_inputs != plant_->steps() || message.input.size() != p) {
+    ++ignored_.out_of_range;
+    return std::nullopt;
+  }
+  const Eigen::Map<const Eigen::VectorXd> table(message.input.data(), plant_->steps());
+  if (!table.allFinite()) {
+    ++ignored_.rejected;  // before the axis counts as heard, as for a lock-step input
+    return std::nullopt;
+  }
+  return table;
+}
+
+void PlantEndpoint::KeepTableAhead(int axis, const Eigen::VectorXd& table) {
+  Eigen::VectorXd& kept = tables_ahead_[axis];
+  if (kept.size() == 0) {
+    kept = table;
+  } else {
+    // As in the tape: the first table stays.
+    ++(table == kept ? ignored_.duplicate : ignored_.conflicting);
+  }
+}
+
+void PlantEndpoint::TakeTablesAhead(TimePoint now) {
+  for (int i = 0; i < num_axes_; ++i) {
+    if (tables_ahead_[i].size() == 0) continue;
+    tape_.WriteRow(i, tables_ahead_[i]);
+    tables_ahead_[i].resize(0);
+  }
   if (tape_.IsFull()) TransitionTo(Stage::kPlayingTables, now);
 }
 

@@ -193,6 +193,11 @@ class PlantEndpoint {
   // Whether `message` answers the output (or, for a history's ack, the history) this plant
   // sent `axis` last; counts it as unbound if not.
   bool AnswersOurs(int axis, const axis_input_t& message, bool history_ack);
+  // A table of p finite inputs, or nullopt with the reason counted.
+  std::optional<Eigen::Map<const Eigen::VectorXd>> CheckedTable(const axis_table_t& message);
+  void KeepTableAhead(int axis, const Eigen::VectorXd& table);
+  // Into the tape of a repetition just started: the tables heard ahead of its START.
+  void TakeTablesAhead(TimePoint now);
   void Fail(const std::string& why);
   // This plant's p, T and mode, which every START must fit (dlc/protocol/admission.h).
   RunShape Shape() const;
@@ -211,6 +216,9 @@ class PlantEndpoint {
   // Batch: per axis, the nonce of the last repetition's history whose acknowledgement the next
   // START overtook (0: none due); that acknowledgement is taken without being counted.
   std::vector<std::int64_t> overtaken_acks_;
+  // Batch: the tables of rep_ + 1 heard while rep_ is delivered or done (each agent sends its
+  // next table right after its report), by axis, kept for the next START; empty: none heard.
+  std::vector<Eigen::VectorXd> tables_ahead_;
   std::mt19937_64 nonces_;              // never 0 (NewNonce): unpredictable to other hosts
   std::vector<bool> answered_;          // axis i answered what it was sent last
   TimePoint retransmit_at_;

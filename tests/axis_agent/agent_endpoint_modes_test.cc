@@ -82,7 +82,9 @@ class AgentModesTest : public ::testing::Test {
   const test::FreshDir dir_{test::CurrentTestName()};
 };
 
-TEST_F(AgentModesTest, BatchSendsItsTableAtEveryStartAndAfterLearningTheOneApplied) {
+// Batch (docs/protocol.md §7.3): a table at START, again at every repeated START until the
+// history is in, and the next one ahead, right after the report.
+TEST_F(AgentModesTest, BatchSendsItsTableAheadWithTheReportAndAtEveryRepeatedStart) {
   RecordingOutbox outbox;
   auto agent = NewAgent(ProtocolMode::kBatch, outbox);
   agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
@@ -98,14 +100,26 @@ TEST_F(AgentModesTest, BatchSendsItsTableAtEveryStartAndAfterLearningTheOneAppli
   ASSERT_EQ(outbox.inputs.size(), 1u);
   EXPECT_EQ(outbox.inputs[0].step, p_) << "acknowledged";
   ASSERT_NE(agent->learner().Input(0), table[0]) << "it learned: its next table differs";
+  // The next table goes ahead of START(2), right after the report.
+  ASSERT_EQ(outbox.tables.size(), 3u);
+  EXPECT_EQ(outbox.tables[2].rep, 2);
+  for (int k = 0; k < p_; ++k) EXPECT_EQ(outbox.tables[2].input[k], agent->learner().Input(k));
   // A plant restarted before every agent had its history plays rep 1 again: the same table.
   agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
-  ASSERT_EQ(outbox.tables.size(), 3u);
-  EXPECT_EQ(outbox.tables[2].rep, 1);
-  EXPECT_EQ(outbox.tables[2].input, table);
+  ASSERT_EQ(outbox.tables.size(), 4u);
+  EXPECT_EQ(outbox.tables[3].rep, 1);
+  EXPECT_EQ(outbox.tables[3].input, table);
   agent->OnHistory(history, t0_);
   EXPECT_EQ(agent->ignored().duplicate, 1) << "the replayed history is the one learned from";
   EXPECT_EQ(outbox.inputs.size(), 2u) << "and acknowledged again";
+  // START(2): the plant holds the table sent ahead, so the first START is not answered; its
+  // repetition (the coordinator's heartbeat: that table may have been lost) is.
+  agent->OnRepetition(Repetition(2, repetition_t::START), t0_);
+  EXPECT_EQ(outbox.tables.size(), 4u);
+  agent->OnRepetition(Repetition(2, repetition_t::START), t0_);
+  ASSERT_EQ(outbox.tables.size(), 5u);
+  EXPECT_EQ(outbox.tables[4].rep, 2);
+  EXPECT_EQ(outbox.tables[4].input, outbox.tables[2].input);
 }
 
 // Batch reports as soon as it has learned (its memory on disk), without waiting for END.

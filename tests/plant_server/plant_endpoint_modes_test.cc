@@ -169,6 +169,49 @@ TEST_F(PlantModesTest, BatchTakesTheNextStartBeforeEveryAcknowledgement) {
   EXPECT_EQ(outbox_.histories.back().second.rep, 2);
 }
 
+// Each agent sends its next table right after its report (docs/protocol.md §6.4): the plant
+// keeps the tables of rep + 1 heard while rep is delivered or done, the first of each axis, and
+// plays them as soon as START(rep + 1) comes. Not a table two ahead, nor one before rep is
+// played.
+TEST_F(PlantModesTest, BatchKeepsTheTablesSentAheadAndPlaysThemAtTheNextStart) {
+  Make(ProtocolMode::kBatch, 0.0);
+  endpoint_->OnRepetition(Start(1), t0_);
+  endpoint_->OnTable(0, Table(2, TableOf(0)), t0_);
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 1) << "rep 1 is not played yet";
+  endpoint_->OnTable(0, Table(1, TableOf(0)), t0_);
+  endpoint_->OnTable(1, Table(1, TableOf(1)), t0_);
+  ASSERT_EQ(outbox_.histories.size(), 2u);
+  // Rep 1 delivered (axis 1 not acknowledged yet): the tables of rep 2 come ahead of START(2).
+  endpoint_->OnInput(0, Bound(0, Input(1, p_, 0.0)), t0_);
+  const std::vector<double> next0 = TableOf(1), next1 = TableOf(0);
+  endpoint_->OnTable(0, Table(2, next0), t0_);
+  endpoint_->OnTable(1, Table(3, next1), t0_);
+  EXPECT_EQ(endpoint_->ignored().out_of_range, 2) << "two ahead";
+  endpoint_->OnTable(1, Table(2, next1), t0_);
+  std::vector<double> forged = next0;
+  forged[1] = 99.0;
+  endpoint_->OnTable(0, Table(2, forged), t0_);
+  EXPECT_EQ(endpoint_->ignored().conflicting, 1) << "the first table ahead stays";
+  endpoint_->OnTable(0, Table(2, next0), t0_);
+  EXPECT_EQ(endpoint_->ignored().duplicate, 1);
+  EXPECT_EQ(outbox_.histories.size(), 2u) << "nothing played before START(2)";
+  endpoint_->OnRepetition(Start(2), t0_ + milliseconds(1));
+  ASSERT_EQ(outbox_.histories.size(), 4u) << "rep 2 played at its START";
+  const auto truth = Truth({next0, next1});
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(LastHistory(i).rep, 2);
+    EXPECT_EQ(LastHistory(i).position, truth[i]);  // bit for bit
+  }
+  // The tables ahead were used up: START(3) collects afresh.
+  endpoint_->OnInput(0, Bound(0, Input(2, p_, 0.0)), t0_ + milliseconds(2));
+  endpoint_->OnInput(1, Bound(1, Input(2, p_, 0.0)), t0_ + milliseconds(2));
+  endpoint_->OnRepetition(Start(3), t0_ + milliseconds(3));
+  EXPECT_EQ(outbox_.histories.size(), 4u) << "rep 3 waits for its tables";
+  endpoint_->OnTable(0, Table(3, TableOf(0)), t0_ + milliseconds(4));
+  endpoint_->OnTable(1, Table(3, TableOf(1)), t0_ + milliseconds(4));
+  EXPECT_EQ(outbox_.histories.size(), 6u);
+}
+
 TEST_F(PlantModesTest, ATableIsKeptOnceInAndARepeatedOneAsksForTheHistoryAgain) {
   Make(ProtocolMode::kBatch, 0.0);
   endpoint_->OnRepetition(Start(1), t0_);

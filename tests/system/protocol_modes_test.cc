@@ -86,7 +86,7 @@ TEST(BatchProtocolTest, ThePlantKilledAnywhereOnTheClockGivesTheSameResult) {
 TEST(BatchProtocolTest, TheCoordinatorKilledAnywhereGivesTheSameResult) {
   const Scenario scenario =
       test::Example1Study(8, {"protocol.mode=batch", "protocol.time_scale=0.1"});
-  const int kills = test::ExpectSameRecordUnderKills(scenario, {51u, 52u, 53u}, 0.01,
+  const int kills = test::ExpectSameRecordUnderKills(scenario, {51u, 52u, 53u}, 0.02,
                                                      test::Victim::kCoordinator);
   EXPECT_GT(kills, 10) << "too few restarts to mean anything";
 }
