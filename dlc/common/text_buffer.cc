@@ -10,10 +10,13 @@ namespace {
 constexpr int kNumberCapacity = 32;
 }  // namespace
 
+char* WriteShortest(double value, char* out) {
+  return std::to_chars(out, out + kNumberCapacity, value).ptr;
+}
+
 TextBuffer& TextBuffer::operator<<(double value) {
   char digits[kNumberCapacity];
-  const std::to_chars_result result = std::to_chars(digits, digits + kNumberCapacity, value);
-  text_.append(digits, result.ptr);
+  text_.append(digits, WriteShortest(value, digits));
   return *this;
 }
 

@@ -7,6 +7,11 @@
 
 namespace dlc {
 
+/// Writes the shortest text that reads back as exactly `value` (TextBuffer's form) from `out`
+/// on, and returns its end; `out` has room for 32 characters (kNumberTextCapacity). A
+/// NumberFormat (formatted_vector_cache.h), for the texts history.csv writes again unchanged.
+char* WriteShortest(double value, char* out);
+
 /// Text built by appending, every number written in place by std::to_chars: no std::string, no
 /// stream and no locale per number. For files of many numbers (history.csv has a million at
 /// p = 10,000), where formatting, not the study, would otherwise be most of a run's cost.

@@ -168,6 +168,10 @@ void AgentStore::SaveLearned(const Learned& learned) const {
                                 std::to_string(learned.memory.completed_repetitions));
   }
   RecordWriter file(kLearnedFormat, kLearnedVersion);
+  file.ReuseTexts("input", input_texts_);
+  file.ReuseTexts("reported_input", input_texts_);
+  file.ReuseTexts("desired", desired_texts_);
+  file.ReuseTexts("held", held_texts_);
   learned.memory.AppendTo(file);
   file.Field("rep", report.rep);
   file.Field("report_axis", report.axis);

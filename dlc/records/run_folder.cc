@@ -95,6 +95,7 @@ RunFolder::Beginning RunFolder::Begin(const RunSpec& run, const std::vector<Axis
     }
   }
   journal_.emplace(journal_file, run);
+  history_rows_.emplace(run.sample_time);
   // The axes' names and units, for `dlc plot` to label the plots as this run does.
   WriteAxesCsv(labels, run.num_axes, (fs::path(dir_) / kAxesCsvName).string());
   RunRecord& record = beginning.record;
@@ -135,7 +136,7 @@ void RunFolder::Journal(const std::vector<AxisRepetitionReport>& reports) {
 void RunFolder::Settle(const std::vector<AxisRepetitionReport>& reports) {
   RunJournal& run_journal = journal();
   run_journal.Sync();  // the journal ahead of the CSVs, durably
-  AppendRepetitionCsvs(reports, run_journal.run().sample_time, errors_csv(), history_csv());
+  AppendRepetitionCsvs(reports, *history_rows_, errors_csv(), history_csv());
 }
 
 void RunFolder::End(const PlantRunStats& stats, bool finished, int exit_code) {

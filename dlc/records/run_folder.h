@@ -6,6 +6,7 @@
 
 #include "dlc/common/axis_label.h"
 #include "dlc/common/axis_report.h"
+#include "dlc/records/history_rows.h"
 #include "dlc/records/run_journal.h"
 #include "dlc/records/run_record.h"
 #include "dlc/records/run_spec.h"
@@ -116,6 +117,7 @@ class RunFolder {
   FolderLock lock_;  // first: claimed before anything of the folder is touched
   std::string dir_;
   std::optional<RunJournal> journal_;  // from Begin(), unless the run was completed
+  std::optional<HistoryRowWriter> history_rows_;  // from Begin(), like journal_
 };
 
 }  // namespace dlc

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -257,7 +258,12 @@ std::string CompletedPath(const std::string& journal_path) {
 
 }  // namespace
 
-RunJournal::RunJournal(std::string path, Run run) : path_(std::move(path)), run_(run) {
+RunJournal::RunJournal(std::string path, Run run)
+    : path_(std::move(path)),
+      run_(run),
+      desired_texts_(static_cast<std::size_t>(std::max(run.num_axes, 0)),
+                     FormattedVectorCache(&WriteHexFloat, ' ')),
+      held_texts_(desired_texts_) {
   const std::optional<std::string> text = ReadFileIfExists(path_);
   if (!text) {
     if (run_.session == 0) run_.session = NewSessionId();
@@ -346,6 +352,8 @@ void RunJournal::Write(const std::vector<AxisRepetitionReport>& reports) {
   block.Reserve(bytes);
   block.Field("rep", rep);
   for (const AxisRepetitionReport& r : reports) {
+    block.ReuseTexts("desired", desired_texts_[r.axis]);
+    block.ReuseTexts("held", held_texts_[r.axis]);
     block.Field("axis", r.axis, r.max_abs_error, r.rms_error);
     block.Row("desired", r.desired, r.desired.size());
     block.Row("output", r.output, r.output.size());

@@ -16,6 +16,7 @@
 
 #include "dlc/storage/durable_file.h"
 #include "dlc/common/text_buffer.h"
+#include "dlc/records/history_rows.h"
 #include "dlc/plot/figure.h"
 #include "dlc/plot/figure_file.h"
 
@@ -134,25 +135,6 @@ std::size_t HistoryRows(const std::vector<AxisRepetitionReport>& reports) {
   return rows;
 }
 
-// history.csv's rows of one repetition. Precondition: CheckHistories(reports).
-void AppendHistoryRows(const std::vector<AxisRepetitionReport>& reports, double sample_time,
-                       TextBuffer& out) {
-  for (const AxisRepetitionReport& report : reports) {
-    const int p = static_cast<int>(report.input.size());
-    for (int k = 0; k <= p; ++k) {
-      out << report.rep << ',' << report.axis << ',' << k << ',' << k * sample_time << ','
-          << report.desired(k) << ',' << report.output(k) << ','
-          << report.desired(k) - report.output(k) << ',';
-      if (k < p) {
-        out << report.input(k) << ',' << (report.held.empty() ? 0 : int{report.held[k]});
-      } else {
-        out << ',';
-      }
-      out << '\n';
-    }
-  }
-}
-
 // Appends `text` to `path`, first `header` when the file does not exist or is empty. Every
 // failure names the file and errno (a full disk, a read-only folder).
 void AppendText(const std::string& path, const char* header, const std::string& text) {
@@ -195,21 +177,29 @@ std::string HistoryCsv(const RunRecord& record) {
   // Reserved once: at p = 10,000 the text is over 100 MB, and regrowing it would copy it all.
   TextBuffer out(64 + rows * 100);
   out << kHistoryCsvHeader;
+  HistoryRowWriter history(record.sample_time);
   for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
-    AppendHistoryRows(reports, record.sample_time, out);
+    history.Append(reports, out);
   }
   return out.Release();
 }
 
 void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports, double sample_time,
                           const std::string& errors_path, const std::string& history_path) {
+  HistoryRowWriter history(sample_time);
+  AppendRepetitionCsvs(reports, history, errors_path, history_path);
+}
+
+void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports,
+                          HistoryRowWriter& history, const std::string& errors_path,
+                          const std::string& history_path) {
   CheckHistories(reports);
   TextBuffer errors(reports.size() * 56);
   AppendErrorsRows(reports, errors);
-  TextBuffer history(HistoryRows(reports) * 100);
-  AppendHistoryRows(reports, sample_time, history);
+  TextBuffer rows(HistoryRows(reports) * 100);
+  history.Append(reports, rows);
   AppendText(errors_path, kErrorsCsvHeader, errors.str());
-  AppendText(history_path, kHistoryCsvHeader, history.str());
+  AppendText(history_path, kHistoryCsvHeader, rows.str());
 }
 
 void SyncFiles(const std::vector<std::string>& paths) {

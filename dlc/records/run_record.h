@@ -9,6 +9,8 @@
 
 namespace dlc {
 
+class HistoryRowWriter;
+
 /// Everything a study records: one report per axis per repetition, in repetition order.
 struct RunRecord {
   double sample_time = 0.0;  ///< T [s]
@@ -60,6 +62,11 @@ std::string HistoryCsv(const RunRecord& record);
 /// Throws as WriteHistoryCsv does, writing nothing, when a report's sample counts disagree.
 void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports, double sample_time,
                           const std::string& errors_path, const std::string& history_path);
+/// The same, history.csv's rows written by `history` (of the run's sample time), which keeps
+/// the texts that repeat from one repetition to the next: for a writer of every repetition.
+void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports,
+                          HistoryRowWriter& history, const std::string& errors_path,
+                          const std::string& history_path);
 /// Makes files written by AppendRepetitionCsvs() durable (fsync), e.g. before the journal they
 /// could be rebuilt from is deleted. Throws std::runtime_error naming a file that cannot be.
 void SyncFiles(const std::vector<std::string>& paths);

@@ -135,22 +135,65 @@ std::optional<std::string> ReadFileIfExists(const std::string& path) {
   return contents.str();
 }
 
-std::string_view FormatHexFloat(double value, std::array<char, 48>& buffer) {
-  if (std::isnan(value)) {
-    // %a prints every NaN as "nan" or "-nan": the payload needs the raw bits.
-    const int n = std::snprintf(buffer.data(), buffer.size(), "nan %016" PRIx64, DoubleBits(value));
-    return std::string_view(buffer.data(), static_cast<std::size_t>(n));
+char* WriteHexFloat(double value, char* out) {
+  static constexpr char kHexDigits[] = "0123456789abcdef";
+  const uint64_t bits = DoubleBits(value);
+  const int biased_exponent = static_cast<int>((bits >> 52) & 0x7ff);
+  uint64_t mantissa = bits & ((uint64_t{1} << 52) - 1);
+  const auto hex = [&](uint64_t digits, int count) {
+    for (int shift = 4 * (count - 1); shift >= 0; shift -= 4) {
+      *out++ = kHexDigits[(digits >> shift) & 0xf];
+    }
+  };
+  if (biased_exponent == 0x7ff) {
+    if (mantissa != 0) {
+      // %a prints every NaN as "nan" or "-nan": the payload needs the raw bits.
+      std::memcpy(out, "nan ", 4);
+      out += 4;
+      hex(bits, 16);
+      return out;
+    }
+    if (bits >> 63) *out++ = '-';
+    std::memcpy(out, "inf", 3);
+    return out + 3;
   }
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  // std::to_chars's hex form is %a's without the "0x" (and with the shortest mantissa, which
-  // is as exact): several times faster than snprintf, and an agent writes p numbers a file.
-  char* at = buffer.data();
-  if (std::signbit(value)) *at++ = '-';
-  *at++ = '0';
-  *at++ = 'x';
-  const std::to_chars_result end = std::to_chars(at, buffer.data() + buffer.size(),
-                                                 std::fabs(value), std::chars_format::hex);
-  return std::string_view(buffer.data(), static_cast<std::size_t>(end.ptr - buffer.data()));
+  // What std::to_chars(chars_format::hex) writes for |value|, after the sign and "0x": the
+  // leading digit (0 only for zero and subnormals), the 13 hex digits of the fraction without
+  // their trailing zeros (and no point when none is left), "p", the exponent's sign and its
+  // decimal digits; -1022 for a subnormal, 0 for zero. Written by hand, since this is most of
+  // the cost of an agent's record (p numbers a repetition); hex_float_test compares it with
+  // std::to_chars over millions of bit patterns and every edge.
+  if (bits >> 63) *out++ = '-';
+  *out++ = '0';
+  *out++ = 'x';
+  *out++ = biased_exponent == 0 ? '0' : '1';
+  int exponent = 0;
+  if (biased_exponent != 0) {
+    exponent = biased_exponent - 1023;
+  } else if (mantissa != 0) {
+    exponent = -1022;
+  }
+  if (mantissa != 0) {
+    *out++ = '.';
+    const int trailing_zero_digits = __builtin_ctzll(mantissa) / 4;
+    hex(mantissa >> (4 * trailing_zero_digits), 13 - trailing_zero_digits);
+  }
+  *out++ = 'p';
+  *out++ = exponent < 0 ? '-' : '+';
+  unsigned magnitude = static_cast<unsigned>(exponent < 0 ? -exponent : exponent);
+  char digits[4];
+  int count = 0;
+  do {
+    digits[count++] = static_cast<char>('0' + magnitude % 10);
+    magnitude /= 10;
+  } while (magnitude != 0);
+  while (count > 0) *out++ = digits[--count];
+  return out;
+}
+
+std::string_view FormatHexFloat(double value, std::array<char, 48>& buffer) {
+  const char* end = WriteHexFloat(value, buffer.data());
+  return std::string_view(buffer.data(), static_cast<std::size_t>(end - buffer.data()));
 }
 
 std::string FormatHexFloat(double value) {

@@ -65,6 +65,12 @@ std::optional<std::string> ReadFileIfExists(const std::string& path);
 std::string FormatHexFloat(double value);
 /// The same text, written into `buffer` (no allocation): a view of it.
 std::string_view FormatHexFloat(double value, std::array<char, 48>& buffer);
+/// The same text, written from `out` on (room for kHexFloatCapacity characters, the longest
+/// being "-0x1.fffffffffffffp+1023" and "nan " with 16 digits): returns its end. A NumberFormat
+/// (dlc/common/formatted_vector_cache.h), for the texts an agent writes again unchanged.
+char* WriteHexFloat(double value, char* out);
+/// Room enough for any WriteHexFloat() text.
+inline constexpr int kHexFloatCapacity = 32;
 
 /// Parses FormatHexFloat()'s text (or any number strtod reads). Returns nullopt unless `text`
 /// is exactly one number, without surrounding spaces.

@@ -42,9 +42,43 @@ void RecordWriter::Comment(std::string_view text) {
 
 void RecordWriter::Vector(std::string_view name, const Eigen::VectorXd& values) {
   Field(name, static_cast<long>(values.size()));
-  text_.reserve(text_.size() + 26 * static_cast<std::size_t>(values.size()));  // "-0x1.<13>p-1022\n"
-  std::array<char, 48> buffer;
-  for (const double value : values) text_.append(FormatHexFloat(value, buffer)).push_back('\n');
+  if (FormattedVectorCache* cache = CacheFor(name, '\n')) {
+    text_.append(cache->Of(values).text());
+    return;
+  }
+  // Written in place: room for the longest text a value, then cut to what was written.
+  const std::size_t at = text_.size();
+  text_.resize(at + (kHexFloatCapacity + 1) * static_cast<std::size_t>(values.size()));
+  char* const begin = text_.data();
+  char* end = begin + at;
+  for (const double value : values) {
+    end = WriteHexFloat(value, end);
+    *end++ = '\n';
+  }
+  text_.resize(static_cast<std::size_t>(end - begin));
+}
+
+void RecordWriter::ReuseTexts(std::string_view name, FormattedVectorCache& cache) {
+  for (auto& [kept_name, kept_cache] : caches_) {
+    if (kept_name == name) {
+      kept_cache = &cache;
+      return;
+    }
+  }
+  caches_.emplace_back(name, &cache);
+}
+
+FormattedVectorCache* RecordWriter::CacheFor(std::string_view name, char separator) const {
+  for (const auto& [kept_name, cache] : caches_) {
+    if (kept_name != name) continue;
+    if (cache->format() != &WriteHexFloat || cache->separator() != separator) {
+      throw std::invalid_argument("RecordWriter: the cache for '" + std::string(name) +
+                                  "' does not write WriteHexFloat() texts each followed by " +
+                                  (separator == '\n' ? "a newline" : "a space"));
+    }
+    return cache;
+  }
+  return nullptr;
 }
 
 std::string RecordWriter::Checksummed() const {

@@ -8,9 +8,11 @@
 #include <string_view>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
+#include "dlc/common/formatted_vector_cache.h"
 #include "dlc/storage/durable_file.h"
 
 namespace dlc {
@@ -30,7 +32,8 @@ namespace dlc {
 
 /// Builds a record's text line by line (RecordReader reads it back). Appends in place: no stream
 /// and no allocation per number, for records of many numbers (an agent writes p of them a
-/// repetition).
+/// repetition). A vector written again unchanged in every record (the desired trajectory) can
+/// take its text from a FormattedVectorCache the writer's owner keeps (ReuseTexts()).
 class RecordWriter {
  public:
   /// A record without a header (e.g. a journal's repetition block).
@@ -62,9 +65,24 @@ class RecordWriter {
   void Row(std::string_view name, const Values& values, long size) {
     text_.append(name);
     AppendField(size);
-    for (long k = 0; k < size; ++k) AppendField(static_cast<double>(values[k]));
+    if (FormattedVectorCache* cache = CacheFor(name, ' ')) {
+      scratch_.resize(static_cast<std::size_t>(size));
+      for (long k = 0; k < size; ++k) scratch_[k] = static_cast<double>(values[k]);
+      const std::string_view text = cache->Of(scratch_.data(), scratch_.size()).text();
+      if (!text.empty()) text_.append(" ").append(text.substr(0, text.size() - 1));
+    } else {
+      for (long k = 0; k < size; ++k) AppendField(static_cast<double>(values[k]));
+    }
     text_.push_back('\n');
   }
+
+  /// From now on, the values of every Vector() (or Row()) named `name` are written by `cache`:
+  /// the same text, formatted only when they differ from the values it kept (for a vector
+  /// written unchanged record after record, by an owner that outlives the records). A later
+  /// call for the same name replaces the cache. Preconditions: `cache` writes WriteHexFloat()
+  /// with the separator '\n' for a Vector(), ' ' for a Row() (checked when used:
+  /// std::invalid_argument); `name` (e.g. a literal) and `cache` outlive the writer.
+  void ReuseTexts(std::string_view name, FormattedVectorCache& cache);
 
   /// Room for `bytes` characters in all, e.g. before a block of known size.
   void Reserve(std::size_t bytes) { text_.reserve(bytes); }
@@ -81,8 +99,8 @@ class RecordWriter {
   void AppendField(const T& value) {
     text_.push_back(' ');
     if constexpr (std::is_floating_point_v<T>) {
-      std::array<char, 48> buffer;
-      text_.append(FormatHexFloat(static_cast<double>(value), buffer));
+      char buffer[kHexFloatCapacity];
+      text_.append(buffer, WriteHexFloat(static_cast<double>(value), buffer));
     } else if constexpr (std::is_integral_v<T>) {
       static_assert(!std::is_same_v<T, bool>, "write a flag as 0 or 1");
       std::array<char, 24> buffer;
@@ -94,7 +112,13 @@ class RecordWriter {
     }
   }
 
+  // The cache ReuseTexts() gave for `name`, or null; refuses one of another format or of a
+  // separator other than `separator`.
+  FormattedVectorCache* CacheFor(std::string_view name, char separator) const;
+
   std::string text_;
+  std::vector<std::pair<std::string_view, FormattedVectorCache*>> caches_;  // ReuseTexts()
+  std::vector<double> scratch_;  // a Row()'s values as doubles, for its cache
 };
 
 class RecordReader;

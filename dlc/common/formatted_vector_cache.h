@@ -1,0 +1,86 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace dlc {
+
+/// Writes the text of `value` from `out` on and returns its end; `out` has room for
+/// kNumberTextCapacity characters. E.g. WriteShortest (text_buffer.h), WriteHexFloat
+/// (dlc/storage/durable_file.h).
+using NumberFormat = char* (*)(double value, char* out);
+/// Room for one number's text, in any NumberFormat.
+inline constexpr int kNumberTextCapacity = 32;
+
+/// The text of one vector as a FormattedVectorCache keeps it: each value's text followed by the
+/// separator, e.g. "0x1p+0 0x1.8p+1 " (separator ' ') or "0x1p+0\n0x1.8p+1\n" ('\n').
+class FormattedVector {
+ public:
+  /// How many values.
+  std::size_t size() const { return ends_.size(); }
+  /// Every value's text, each followed by separator().
+  std::string_view text() const { return text_; }
+  /// The text of value `k` alone (no separator). Precondition: k < size().
+  std::string_view value(std::size_t k) const {
+    const std::size_t begin = k == 0 ? 0 : ends_[k - 1] + 1;
+    return std::string_view(text_).substr(begin, ends_[k] - begin);
+  }
+  /// What follows every value's text.
+  char separator() const { return separator_; }
+
+ private:
+  friend class FormattedVectorCache;
+  std::vector<std::uint64_t> bits_;  // the values' bits: what the text is of
+  std::string text_;
+  std::vector<std::uint32_t> ends_;  // where value k's text ends (at its separator)
+  char separator_ = ' ';
+};
+
+/// The texts of vectors written again and again unchanged (the desired trajectory y* in every
+/// agent record, journal block and history.csv row; history.csv's time column): each is
+/// formatted once and its text reused for as long as it is asked for with values of the very
+/// same bits. Reuse is never assumed: every Of() compares the values' bits with those of the
+/// texts kept (0.0 and -0.0 differ, a NaN matches only its own payload), and formats anew on
+/// any difference, so its text is always the formatting of the values given.
+///
+/// It keeps the texts of up to `capacity` vectors; a new one replaces the oldest kept (first
+/// in, first out: a vector written in turn with the next one, like the input an agent learns
+/// and then reports, is still there with a capacity of 2).
+class FormattedVectorCache {
+ public:
+  /// Texts written by `format`, each value followed by `separator`. Precondition:
+  /// capacity >= 1.
+  FormattedVectorCache(NumberFormat format, char separator, std::size_t capacity = 1);
+
+  /// The text of `values`: the kept one when it is of the very same bits, else formatted now
+  /// (and kept, in place of the oldest when full). Valid until the next Of().
+  const FormattedVector& Of(const double* values, std::size_t size);
+  /// The same for an Eigen vector.
+  const FormattedVector& Of(const Eigen::VectorXd& values) {
+    return Of(values.data(), static_cast<std::size_t>(values.size()));
+  }
+
+  /// What each Of() did so far: texts reused, and texts formatted.
+  long hits() const { return hits_; }
+  long misses() const { return misses_; }  ///< texts formatted
+  /// What follows every value's text.
+  char separator() const { return separator_; }
+  /// What writes each value's text.
+  NumberFormat format() const { return format_; }
+
+ private:
+  NumberFormat format_;
+  char separator_;
+  std::size_t capacity_;
+  std::vector<FormattedVector> kept_;
+  std::size_t oldest_ = 0;  // the entry the next new text replaces, once kept_ is full
+  long hits_ = 0;
+  long misses_ = 0;
+};
+
+}  // namespace dlc
