@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -63,10 +64,14 @@ void AgentWrites(benchmark::State& state, bool lockstep) {
   long syncs = 0;
   const AgentStore store(dir.string(), 0, Counting(syncs));
   const AgentStore::Outputs outputs{1, Eigen::VectorXd::Random(p + 1)};
-  const AgentStore::Learned learned = bench::LearnedAt(p);
+  // A run's records (y* the same, each input reported the repetition after it is learned), as
+  // an agent writes them: what its store formats once and reuses is what a run lets it.
+  const std::vector<AgentStore::Learned> run = bench::LearnedInARun(p, 64);
+  std::size_t j = 0;
   for (auto _ : state) {
     if (lockstep) store.SaveOutputs(outputs);
-    store.SaveLearned(learned);
+    store.SaveLearned(run[j]);
+    if (++j == run.size()) j = 0;
   }
   state.counters["syncs_per_repetition"] =
       benchmark::Counter(static_cast<double>(syncs), benchmark::Counter::kAvgIterations);

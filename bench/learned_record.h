@@ -2,6 +2,8 @@
 
 // What the benchmarks that write an agent's learned record write.
 
+#include <vector>
+
 #include <Eigen/Dense>
 
 #include "dlc/learning/agent_store.h"
@@ -22,6 +24,24 @@ inline AgentStore::Learned LearnedAt(int p) {
   memory.input = Eigen::VectorXd::Random(p);
   memory.last_error = Eigen::VectorXd::Random(p);
   return {memory, report};
+}
+
+/// What an agent learns in `repetitions` repetitions of a run at p, as its store saves them: y*
+/// the same in every one, each report's input the one learned the repetition before, the rest
+/// new. A benchmark cycling through them writes what a run writes (the last record's input is
+/// not the first's: one repetition in `repetitions` reuses no input).
+inline std::vector<AgentStore::Learned> LearnedInARun(int p, int repetitions) {
+  std::vector<AgentStore::Learned> run;
+  AgentStore::Learned learned = LearnedAt(p);
+  for (int j = 1; j <= repetitions; ++j) {
+    learned.report.rep = learned.memory.completed_repetitions = j;
+    learned.report.input = learned.memory.input;
+    learned.report.output = Eigen::VectorXd::Random(p + 1);
+    learned.memory.input = Eigen::VectorXd::Random(p);
+    learned.memory.last_error = Eigen::VectorXd::Random(p);
+    run.push_back(learned);
+  }
+  return run;
 }
 
 }  // namespace bench

@@ -60,14 +60,14 @@ TEST(FormattedVectorCacheTest, ReusedOnlyForTheVerySameBits) {
   EXPECT_EQ(cache.misses(), 1);
 
   Eigen::VectorXd changed = values;
+  changed(1000) = std::nextafter(1.0, 0.0);  // only the last value, one ulp off
+  EXPECT_EQ(cache.Of(changed).text(), Expected(changed, '\n'));
+  EXPECT_EQ(cache.misses(), 2);
+  changed(1000) = 1.0;
   changed(0) = -0.0;  // equal to 0.0, not the same bits
   EXPECT_EQ(cache.Of(changed).value(0), "-0");
-  EXPECT_EQ(cache.misses(), 2);
-  changed(0) = 0.0;
-  changed(1000) = std::nextafter(1.0, 0.0);  // the last value, one ulp off
-  EXPECT_EQ(cache.Of(changed).text(), Expected(changed, '\n'));
   EXPECT_EQ(cache.misses(), 3);
-  changed(1000) = 1.0;
+  changed(0) = 0.0;
   changed(3) = FromBits(0x7ff8000000000001ull);  // another NaN payload
   cache.Of(changed);
   EXPECT_EQ(cache.misses(), 4);

@@ -4,6 +4,7 @@
 #include "dlc/records/run_journal.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -18,6 +19,7 @@
 #include "dlc/storage/durable_file.h"
 #include "dlc/common/tracking_error.h"
 #include "tests/support/record_fixtures.h"
+#include "tests/support/standard_number_text.h"
 #include "tests/support/test_support.h"
 
 namespace dlc {
@@ -329,6 +331,44 @@ TEST_F(RunJournalTest, AJournalOfTheFormerFormatCodeIsResumedAndWrittenAgainByte
   ASSERT_TRUE(completed);
   EXPECT_EQ(completed->repetitions, 2);
   EXPECT_EQ(completed->exit_code, 3);
+}
+
+// A repetition's block as the journal's documentation lays it out, every number formatted by
+// the standard library (test::StandardHexFloat): the text the journal must write, whatever it
+// formats once and reuses.
+std::string ExpectedBlock(const std::vector<AxisRepetitionReport>& reports) {
+  std::string text = "rep " + std::to_string(reports.front().rep) + "\n";
+  const auto row = [&text](const char* name, const auto& values, long size) {
+    text += name + (" " + std::to_string(size));
+    for (long k = 0; k < size; ++k) text += " " + test::StandardHexFloat(values[k]);
+    text += "\n";
+  };
+  for (const AxisRepetitionReport& r : reports) {
+    text += "axis " + std::to_string(r.axis) + " " + test::StandardHexFloat(r.max_abs_error) +
+            " " + test::StandardHexFloat(r.rms_error) + "\n";
+    row("desired", r.desired, r.desired.size());
+    row("output", r.output, r.output.size());
+    row("input", r.input, r.input.size());
+    row("held", r.held, static_cast<long>(r.held.size()));
+  }
+  return WithChecksum(text);
+}
+
+// y* and the held flags are formatted once and reused while their bits stay: the file is the
+// same text as every number formatted anew, also when y* changes by a sign (-0.0) or an ulp
+// and the held flags come and go.
+TEST_F(RunJournalTest, TextsReusedFromBlockToBlockAreTheNumbersFormattedAnew) {
+  RunJournal journal(path_, TheRun());
+  const std::string run_block = ReadAll(path_);
+  std::string expected = run_block;
+  for (int j = 1; j <= 5; ++j) {
+    std::vector<AxisRepetitionReport> reports = Repetition(j);  // y* alike, held on and off
+    if (j == 4) reports[0].desired(0) = -0.0;
+    if (j == 5) reports[1].desired(kSteps) = std::nextafter(reports[1].desired(kSteps), 1.0);
+    journal.Append(reports);
+    expected += ExpectedBlock(reports);
+    ASSERT_EQ(ReadAll(path_), expected) << "after repetition " << j;
+  }
 }
 
 TEST_F(RunJournalTest, ADamagedItemIsRefusedNamingItsLineInTheFile) {

@@ -7,6 +7,7 @@
 
 
 #include <cfloat>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -17,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dlc/records/history_rows.h"
+#include "tests/support/standard_number_text.h"
 #include "tests/support/test_support.h"
 
 namespace dlc {
@@ -149,6 +152,58 @@ TEST(RunRecordTest, CsvsAppendedARepetitionAtATimeAreTheWholeRecordsCsvs) {
   bad[1].output.conservativeResize(3);
   EXPECT_THROW(AppendRepetitionCsvs(bad, record.sample_time, errors, history),
                std::invalid_argument);
+  EXPECT_EQ(ReadFileIfExists(errors).value(), ErrorsCsv(record));
+}
+
+// history.csv as its header line documents it, every number formatted by the standard library:
+// the text HistoryCsv must write, whatever it formats once and reuses.
+std::string ExpectedHistoryCsv(const RunRecord& record) {
+  std::string text = kHistoryCsvHeader;
+  for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
+    for (const AxisRepetitionReport& r : reports) {
+      const int p = static_cast<int>(r.input.size());
+      for (int k = 0; k <= p; ++k) {
+        text += std::to_string(r.rep) + "," + std::to_string(r.axis) + "," + std::to_string(k) +
+                "," + test::StandardShortest(k * record.sample_time) + "," +
+                test::StandardShortest(r.desired(k)) + "," + test::StandardShortest(r.output(k)) +
+                "," + test::StandardShortest(r.desired(k) - r.output(k)) + ",";
+        if (k < p) {
+          text += test::StandardShortest(r.input(k)) + "," +
+                  std::to_string(r.held.empty() ? 0 : r.held[k]);
+        } else {
+          text += ",";
+        }
+        text += "\n";
+      }
+    }
+  }
+  return text;
+}
+
+// The time column and each axis's y* are formatted once and reused while their bits stay
+// (HistoryRowWriter): the rows are the numbers formatted anew, also when y* changes by a sign
+// (-0.0) or an ulp, or p does, and appended repetition by repetition.
+TEST(RunRecordTest, HistoryRowsReusedFromRepetitionToRepetitionAreTheNumbersFormattedAnew) {
+  RunRecord record = MakeRecord(6, 2, 7);  // y* alike in every repetition
+  record.repetitions[2][0].desired(0) = -0.0;
+  record.repetitions[3][1].desired(7) = std::nextafter(record.repetitions[3][1].desired(7), 9.0);
+  for (AxisRepetitionReport& r : record.repetitions[4]) {  // another p
+    r.desired.conservativeResize(5);
+    r.output.conservativeResize(5);
+    r.input.conservativeResize(4);
+    if (!r.held.empty()) r.held.resize(4);
+  }
+  const std::string expected = ExpectedHistoryCsv(record);
+  EXPECT_EQ(HistoryCsv(record), expected);
+
+  const FreshDir dir("reused_history_rows");
+  const std::string errors = (dir / "errors.csv").string();
+  const std::string history = (dir / "history.csv").string();
+  HistoryRowWriter rows(record.sample_time);
+  for (const std::vector<AxisRepetitionReport>& reports : record.repetitions) {
+    AppendRepetitionCsvs(reports, rows, errors, history);
+  }
+  EXPECT_EQ(ReadFileIfExists(history).value(), expected);
   EXPECT_EQ(ReadFileIfExists(errors).value(), ErrorsCsv(record));
 }
 

@@ -4,12 +4,9 @@
 // of random bit patterns drawn so that every exponent, subnormals and short mantissas (trailing
 // zero digits) are all hit often.
 
-#include <charconv>
-#include <cinttypes>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -18,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "dlc/storage/durable_file.h"
+#include "tests/support/standard_number_text.h"
 
 namespace dlc {
 namespace {
@@ -29,20 +27,7 @@ double FromBits(std::uint64_t bits) {
 }
 
 // The text FormatHexFloat wrote before WriteHexFloat, from the standard library.
-std::string Truth(double value) {
-  char buffer[64];
-  if (std::isnan(value)) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &value, sizeof bits);
-    std::snprintf(buffer, sizeof buffer, "nan %016" PRIx64, bits);
-    return buffer;
-  }
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::string text = std::signbit(value) ? "-0x" : "0x";
-  const std::to_chars_result end =
-      std::to_chars(buffer, buffer + sizeof buffer, std::fabs(value), std::chars_format::hex);
-  return text.append(buffer, end.ptr);
-}
+std::string Truth(double value) { return test::StandardHexFloat(value); }
 
 std::string Written(double value) {
   char buffer[kHexFloatCapacity];

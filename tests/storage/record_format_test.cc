@@ -4,6 +4,7 @@
 #include "dlc/storage/record_format.h"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -73,6 +74,39 @@ TEST(RecordWriterTest, WritesOneItemALineWithLosslessNumbers) {
   const std::string checksummed = out.Checksummed();
   EXPECT_EQ(checksummed, WithChecksum(out.text()));
   EXPECT_EQ(VerifyChecksum(checksummed).body, out.text());
+}
+
+// A vector whose texts a FormattedVectorCache keeps (ReuseTexts()) is written as every other:
+// the same record, line for line, whether its text was formatted now or reused.
+TEST(RecordWriterTest, ReusedTextsAreTheRecordWrittenWithout) {
+  FormattedVectorCache lines(&WriteHexFloat, '\n');
+  FormattedVectorCache words(&WriteHexFloat, ' ');
+  Eigen::VectorXd values(4);
+  values << 1.0 / 3.0, -0.0, std::numeric_limits<double>::denorm_min(), FromBits(0xfff8000000000123ull);
+  const std::vector<std::int8_t> flags = {0, 1, 1, 0};
+  for (int round = 0; round < 3; ++round) {
+    if (round == 2) values(1) = 0.0;  // other bits: formatted anew
+    RecordWriter plain;
+    plain.Vector("desired", values);
+    plain.Row("row", values, values.size());
+    plain.Row("held", flags, 4);
+    plain.Row("none", flags, 0);
+    RecordWriter reusing;
+    reusing.ReuseTexts("desired", lines);
+    reusing.ReuseTexts("row", words);
+    reusing.ReuseTexts("held", words);
+    reusing.ReuseTexts("none", words);
+    reusing.Vector("desired", values);
+    reusing.Row("row", values, values.size());
+    reusing.Row("held", flags, 4);
+    reusing.Row("none", flags, 0);
+    EXPECT_EQ(reusing.text(), plain.text()) << "round " << round;
+  }
+  EXPECT_EQ(lines.hits(), 1);  // the second round's
+  EXPECT_EQ(lines.misses(), 2);
+  RecordWriter wrong;
+  wrong.ReuseTexts("desired", words);
+  EXPECT_THROW(wrong.Vector("desired", values), std::invalid_argument);  // a row's cache
 }
 
 TEST(RecordReaderTest, EveryDoubleComesBackBitForBitWhereverItStands) {
