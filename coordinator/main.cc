@@ -31,6 +31,7 @@
 
 #include "coordinator/repetition_coordinator.h"
 #include "coordinator/replay_bus.h"
+#include "coordinator/serial_worker.h"
 #include "dlc/protocol/channels.h"
 #include "dlc/protocol/protocol_mode_wire.h"
 #include "dlc/records/run_folder.h"
@@ -169,22 +170,25 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
               << " of " << run.repetitions << " repetitions recorded" << std::endl;
   }
   MissWarning miss_warning;
-  RepetitionCoordinator::Options with_settling = options;
-  // Off the critical path: the journal, its fdatasync and the CSVs' rows wait until the next
-  // START is out (docs/protocol.md §5.4: what a crash or a power cut takes from the journal
-  // meanwhile, the agents answer again).
-  with_settling.after_next_start = [&](const std::vector<AxisRepetitionReport>& reports) {
-    folder.Settle(reports);
-    std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
-    // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
-    if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
-      std::cout << who << ": " << warning << std::endl;
-    }
-  };
+  // Off the critical path: repetition j is recorded (its journal block, the block's fdatasync,
+  // the CSV rows, the progress line) on a thread of its own once START(j + 1) is out, while
+  // the event loop goes on with j + 1, and it is complete before START(j + 2)
+  // (docs/protocol.md §5.4: what a crash or a power cut takes of it meanwhile, the agents
+  // answer again).
+  SerialWorker recorder;
+  RepetitionCoordinator::Options recording = options;
+  recording.before_end_or_next_start = [&recorder] { recorder.Wait(); };
   RepetitionCoordinator coordinator(
-      run, outbox, with_settling,
-      [&](const std::vector<AxisRepetitionReport>& reports) {
-        folder.Journal(reports);  // right after the next START is out
+      run, outbox, recording,
+      [&](const std::vector<AxisRepetitionReport>& done) {
+        recorder.Post([&, reports = done] {
+          folder.Record(reports);
+          std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
+          // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
+          if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
+            std::cout << who << ": " << warning << std::endl;
+          }
+        });
       },
       bus.Now(), std::move(record.repetitions));
   driver.Attach(&coordinator);
@@ -200,7 +204,9 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
   bool interrupted = false;
   try {
     interrupted = driver.Run();
+    recorder.Wait();  // the last repetition recorded
   } catch (const std::exception& e) {
+    recorder.WaitQuietly();  // what it holds is the journal's, counted below
     // A write that failed mid-run (a full disk, a folder made read-only: the error names its
     // errno) or a lost LCM connection: say where the repetitions done are. The journal is
     // ahead of the CSVs or level.

@@ -204,9 +204,9 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
   if (done_.size() >= 2) KeepWholeOnlyWhatIsPlotted(done_[done_.size() - 2]);
   // The next START first: recording j is off the critical path. Whatever a crash or a power
   // cut takes of j meanwhile, the agents answer again (docs/protocol.md §5.4, §7.5).
+  AwaitRecord();
   Advance(now);
   if (on_repetition_) on_repetition_(done_.back());
-  if (options_.after_next_start) options_.after_next_start(done_.back());
 }
 
 void RepetitionCoordinator::KeepWholeOnlyWhatIsPlotted(
@@ -297,6 +297,7 @@ void RepetitionCoordinator::OnTimer(TimePoint now) {
       // have lost one an agent still lacks, and START(j) has it play j again (the agents that
       // learned j send the table they played).
       if (run_.mode == ProtocolMode::kBatch) Publish(repetition_t::START);
+      AwaitRecord();
       Publish(repetition_t::END);
       break;
     case Phase::kStopping:
@@ -329,7 +330,10 @@ void RepetitionCoordinator::Enter(Phase phase, TimePoint now) {
     case Phase::kEnding:
       // Batch: the agents report as they learn (docs/protocol.md §7.4); END goes at the first
       // heartbeat only for a report still missing (lost, or of an agent restarted).
-      if (run_.mode != ProtocolMode::kBatch) Publish(repetition_t::END);
+      if (run_.mode != ProtocolMode::kBatch) {
+        AwaitRecord();
+        Publish(repetition_t::END);
+      }
       break;
     case Phase::kStopping:
       Publish(repetition_t::STOP);
@@ -342,6 +346,10 @@ void RepetitionCoordinator::Enter(Phase phase, TimePoint now) {
       break;  // failure_ says why (Fail)
   }
   next_deadline_ = now + options_.heartbeat;
+}
+
+void RepetitionCoordinator::AwaitRecord() {
+  if (options_.before_end_or_next_start) options_.before_end_or_next_start();
 }
 
 void RepetitionCoordinator::Publish(int8_t phase) {

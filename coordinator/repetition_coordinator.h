@@ -23,9 +23,9 @@ namespace dlc {
 /// by TransitionTo along the table MayFollow, drawn with its triggers in
 /// docs/architecture.md#the-coordinators-state-machine. In short, for j = 1, 2, ...: START(j)
 /// until the plant runs j (kStarting) and says DONE (kRunning), END(j) until every axis's
-/// report is in (kEnding), then START(j+1) and on_repetition(reports), or STOP `stop_repeats`
-/// times (kStopping) after `repetitions` repetitions, when every axis's max_abs_error <
-/// tolerance (tolerance > 0), or beyond Run::limits; then kFinished.
+/// report is in (kEnding), then START(j+1) and on_repetition(reports), or STOP
+/// `stop_repeats` times (kStopping) after `repetitions` repetitions, when every axis's
+/// max_abs_error < tolerance (tolerance > 0), or beyond Run::limits; then kFinished.
 ///
 /// Messages of another session, another repetition, duplicates and malformed reports are
 /// ignored and counted. A report is checked before it is recorded: one holding a number that
@@ -60,10 +60,12 @@ class RepetitionCoordinator {
     /// plots need. Once each repetition is persisted (OnRepetition), its samples need not stay
     /// in memory: a long run's memory then stays flat. Unset: every repetition whole.
     std::optional<std::vector<int>> whole_repetitions;
-    /// When set, called with each recorded repetition's reports right after on_repetition
-    /// (which follows the START of the next repetition, or the first STOP): for what comes
-    /// after the record (the journal's fdatasync, the CSVs).
-    std::function<void(const std::vector<AxisRepetitionReport>&)> after_next_start;
+    /// When set, called just before every END and before the START of the next repetition (or
+    /// the first STOP) is published: what must be complete before an agent may learn beyond
+    /// the repetition before this one (its record, when on_repetition hands it to another
+    /// thread: docs/protocol.md §5.4; lock-step agents learn at END). What it throws ends the
+    /// call that published.
+    std::function<void()> before_end_or_next_start;
   };
 
   /// What the coordinator runs (dlc/records/run_spec.h: the journal records it too).
@@ -141,6 +143,8 @@ class RepetitionCoordinator {
   // Options::whole_repetitions: drops a no longer latest repetition's samples unless plotted.
   void KeepWholeOnlyWhatIsPlotted(std::vector<AxisRepetitionReport>& reports) const;
   void Publish(int8_t phase);
+  // Options::before_end_or_next_start, when set.
+  void AwaitRecord();
   // Every change of phase: checks MayFollow (std::logic_error otherwise, a bug), then Enter.
   void TransitionTo(Phase phase, TimePoint now);
   // The phase's entry action (what it publishes at once); also the constructor's first phase.

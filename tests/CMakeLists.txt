@@ -63,6 +63,7 @@ dlc_add_test(common/text_buffer_test DEPS dlc_common)
 dlc_add_test(coordinator/repetition_coordinator_test DEPS dlc_coordinator dlc_agent_endpoint
   dlc_learning dlc_study dlc_common dlc_plant_endpoint dlc_protocol dlc_bus dlc_records dlc_storage
   dlc_plants)
+dlc_add_test(coordinator/serial_worker_test DEPS dlc_coordinator)
 dlc_add_test(learning/axis_learner_test DEPS dlc_learning)
 dlc_add_test(learning/axis_memory_test DEPS dlc_learning)
 dlc_add_test(learning/input_influence_identification_test DEPS dlc_learning)

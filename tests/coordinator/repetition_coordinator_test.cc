@@ -119,13 +119,10 @@ TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutE
   run.mode = ProtocolMode::kBatch;
   RepetitionCoordinator::Options options;
   options.stop_repeats = 3;
-  std::vector<int8_t> last_sent_when_settled;
-  std::vector<std::pair<int8_t, int>> last_sent_when_recorded;  // phase, rep
-  options.after_next_start = [&](const std::vector<AxisRepetitionReport>& reports) {
-    EXPECT_EQ(reports.size(), 2u);
-    EXPECT_EQ(progress_.size(), static_cast<std::size_t>(reports[0].rep))
-        << "on_repetition (the journal written) came first";
-    last_sent_when_settled.push_back(outbox_.sent.back().phase);
+  // What was last published when each hook ran: (phase, rep).
+  std::vector<std::pair<int8_t, int>> last_sent_before_next, last_sent_when_recorded;
+  options.before_end_or_next_start = [&] {
+    last_sent_before_next.emplace_back(outbox_.sent.back().phase, outbox_.sent.back().rep);
   };
   RepetitionCoordinator c(
       run, outbox_, options,
@@ -151,8 +148,9 @@ TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutE
   for (const repetition_t& m : outbox_.sent) EXPECT_NE(m.phase, kEnd) << "no END needed";
   EXPECT_EQ(outbox_.sent.back().phase, kStart);
   EXPECT_EQ(outbox_.sent.back().rep, 2);
-  EXPECT_EQ(last_sent_when_settled, std::vector<int8_t>{kStart}) << "after START(2)";
-  // Recording 1 (the journal's write) is off the critical path too: START(2) went first.
+  // Recording 1 (the journal) is off the critical path: START(2) went first, and just
+  // before it what must be complete by then (the coordinator's record of the one before).
+  EXPECT_EQ(last_sent_before_next, (std::vector<std::pair<int8_t, int>>{{kStart, 1}}));
   EXPECT_EQ(last_sent_when_recorded, (std::vector<std::pair<int8_t, int>>{{kStart, 2}}));
 
   // Repetition 2: DONE, one report lost. Nothing at once; at the heartbeat START(2) and END(2).
@@ -169,9 +167,46 @@ TEST_F(CoordinatorTest, BatchTakesReportsHeardBeforeDoneAndStartsTheNextWithoutE
   c.OnReport(1, Report(2, 1, 0.1, 5), t0_ + milliseconds(70));
   ASSERT_EQ(progress_.size(), 2u);
   EXPECT_EQ(c.phase(), RepetitionCoordinator::Phase::kStopping);
-  EXPECT_EQ(last_sent_when_settled, (std::vector<int8_t>{kStart, kStop}));
+  EXPECT_EQ(last_sent_before_next,
+            (std::vector<std::pair<int8_t, int>>{{kStart, 1}, {kStart, 2}, {kEnd, 2}}))
+      << "before END(2) and before STOP";
   EXPECT_EQ(last_sent_when_recorded,
             (std::vector<std::pair<int8_t, int>>{{kStart, 2}, {kStop, 2}}));
+}
+
+// Lock-step agents learn at END: the record of the repetition before (on the coordinator's
+// recording thread) is awaited before every END, as before every next START and the STOP, so
+// that no agent learns two repetitions past the journal (docs/protocol.md §5.4).
+TEST_F(CoordinatorTest, TheRecordIsAwaitedBeforeEveryEndAndEveryNextStart) {
+  RepetitionCoordinator::Run run{kSession, 2, 5, 2, 0.0};
+  RepetitionCoordinator::Options options;
+  options.stop_repeats = 3;
+  std::size_t awaited_at = 0;  // outbox_.sent.size() at the last await
+  int awaits = 0;
+  options.before_end_or_next_start = [&] {
+    awaited_at = outbox_.sent.size();
+    ++awaits;
+  };
+  const auto awaited_just_before_last_sent = [&] { return awaited_at + 1 == outbox_.sent.size(); };
+  RepetitionCoordinator c(run, outbox_, options,
+                          [this](const std::vector<AxisRepetitionReport>& r) {
+                            progress_.push_back(r);
+                          },
+                          t0_);
+  EXPECT_EQ(awaits, 0) << "START(1) follows no repetition";
+  for (int rep = 1; rep <= 2; ++rep) {
+    c.OnPlantStatus(Status(rep, plant_status_t::DONE), t0_);
+    ASSERT_EQ(outbox_.sent.back().phase, kEnd);
+    EXPECT_TRUE(awaited_just_before_last_sent()) << "END(" << rep << ")";
+    c.OnTimer(t0_ + milliseconds(60 * rep));
+    ASSERT_EQ(outbox_.sent.back().phase, kEnd) << "the heartbeat's END";
+    EXPECT_TRUE(awaited_just_before_last_sent());
+    c.OnReport(0, Report(rep, 0, 0.5, 5), t0_);
+    c.OnReport(1, Report(rep, 1, 0.5, 5), t0_);
+    ASSERT_EQ(outbox_.sent.back().phase, rep == 1 ? kStart : kStop);
+    EXPECT_TRUE(awaited_just_before_last_sent()) << "the next START or the STOP";
+  }
+  EXPECT_EQ(awaits, 6);
 }
 
 TEST_F(CoordinatorTest, StartsEndsAndStopsRepetitionsCollectingEveryReport) {

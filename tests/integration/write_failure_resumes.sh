@@ -4,10 +4,12 @@
 # run completes, errors.csv equals `dlc simulate`'s to 1e-12 and history.csv byte for byte.
 #   journal: the coordinator's journal made unwritable (chattr +i, as a full disk refuses the
 #     append) after repetition 5. The coordinator appends a repetition only once every agent
-#     has learned it, so it dies with the agents one repetition ahead of its journal; the
-#     others are SIGKILLed. Restarted, it resumes at that repetition and the agents answer its
-#     re-run with what they applied (the startup lines show the window: the agents' next
-#     repetition is one beyond the coordinator's).
+#     has learned it, and after the next START (docs/protocol.md §5.4), so it dies with the
+#     agents one repetition ahead of its journal (lock-step: END waits for the record), or two
+#     (batch: they learn the next from its history without the coordinator); the others are
+#     SIGKILLed. Restarted, it resumes at that repetition and the agents answer its re-run with
+#     what they applied (the startup lines show the window: the agents' next repetition is one
+#     or two beyond the coordinator's).
 #   memory: axis 1's --memory slot files made unwritable likewise: the agent dies at its next
 #     write (outputs or learned memory), the others give up (--peer-timeout 2) or are killed.
 # Needs chattr on the build folder's file system (exit 77, skip, without it).
@@ -89,13 +91,22 @@ resumed=$(sed -n 's/^coordinator: resuming from .*: \([0-9]*\) of [0-9]* repetit
 echo "coordinator resumed from $resumed recorded repetitions"
 [ "$resumed" = "$recorded" ] || { echo "expected a resume from $recorded, saw '$resumed'" >&2; exit 1; }
 if [ "$what" = journal ]; then
-  # The window of issue 15: every agent restarted one repetition beyond the journal.
+  # The window of issue 15: every agent restarted one repetition beyond the journal, or in
+  # batch two (it learned the repetition started before the journal had the one before).
+  ahead=1
   for a in 0 1; do
     next=$(grep 'next repetition' "$out/logs/agent$a.log" | tail -n 1 | sed -n 's/.*next repetition \([0-9]*\).*/\1/p')
-    [ "$next" -eq $((recorded + 2)) ] ||
-      { echo "agent $a restarted at repetition $next, expected $((recorded + 2))" >&2; exit 1; }
+    if [ "$next" -eq $((recorded + 2)) ]; then
+      :
+    elif [ "$mode" = batch ] && [ "$next" -eq $((recorded + 3)) ]; then
+      ahead=2
+    else
+      echo "agent $a restarted at repetition $next, expected $((recorded + 2))" \
+        "$([ "$mode" = batch ] && echo "or $((recorded + 3))")" >&2
+      exit 1
+    fi
   done
-  echo "both agents restarted at repetition $((recorded + 2)), the journal at $((recorded + 1))"
+  echo "the agents restarted up to $ahead repetition(s) beyond the journal (at $((recorded + 1)))"
 fi
 "$here/compare_errors.sh" "$out/simulate/errors.csv" "$out/distributed/errors.csv"
 cmp "$out/simulate/history.csv" "$out/distributed/history.csv"
