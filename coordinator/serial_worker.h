@@ -16,7 +16,10 @@ namespace dlc {
 /// START(j + 2)). Not copyable; the destructor waits for the pending job and ends the thread.
 class SerialWorker {
  public:
-  SerialWorker();
+  /// `nice_increment` > 0 lowers the thread's scheduling priority by that much (Linux: nice is
+  /// per thread): what it runs is off the critical path, so on a busy machine the processes
+  /// that are on it get the CPU first. 0 leaves it as the caller's.
+  explicit SerialWorker(int nice_increment = 0);
   ~SerialWorker();
   SerialWorker(const SerialWorker&) = delete;
   SerialWorker& operator=(const SerialWorker&) = delete;
@@ -31,7 +34,7 @@ class SerialWorker {
   void WaitQuietly() noexcept;
 
  private:
-  void Loop();
+  void Loop(int nice_increment);
 
   std::mutex mutex_;
   std::condition_variable changed_;
