@@ -37,6 +37,7 @@ bool AgentCore::Replays(int rep) const {
 void AgentCore::Restore(AgentStore::Learned learned,
                         std::optional<AxisRepetitionReport> previous) {
   learner_.Restore(learned.memory);
+  restored_session_ = learned.session;
   last_report_ = std::move(learned.report);
   if (keeps_report_before_) previous_report_ = std::move(previous);
 }
@@ -46,7 +47,7 @@ void AgentCore::Learn(const std::vector<std::int8_t>& held) {
   if (std::find(held.begin(), held.end(), 1) != held.end()) report.held = held;
   // Memory and report in one durable write: a memory that says "learned from j" always has
   // j's report beside it.
-  if (store_ != nullptr) store_->SaveLearned({learner_.memory(), report});
+  if (store_ != nullptr) store_->SaveLearned({learner_.memory(), report, session()});
   if (learner_.identified_last() && note_) note_(learner_.IdentificationLine());
   // Learning that ran past what a double holds: said at once in the report (the coordinator
   // stops the run on it) or, when only the next input overflowed, when the run goes on.
@@ -84,11 +85,10 @@ void AgentCore::SendReport(int rep) {
   outbox_.SendReport(ToMessage(*SavedReport(rep), coordinator_.session()));
 }
 
-void AgentCore::SendRefusal(int rep) {
-  const int64_t session = coordinator_.session();
+void AgentCore::SendRefusal(std::int64_t session, int rep, std::int64_t memory_session) {
   const axis_input_t input = RefusalInput(session, rep);
-  const axis_report_t report =
-      RefusalReport(session, axis(), learner_.memory().completed_repetitions);
+  const axis_report_t report = RefusalReport(
+      session, axis(), learner_.memory().completed_repetitions, memory_session);
   for (int copy = 0; copy < kRefusalCopies; ++copy) {
     outbox_.SendInput(input);
     outbox_.SendReport(report);

@@ -59,6 +59,15 @@ class AgentCore {
   /// `previous`: the report of the repetition before, when the store held it too.
   void Restore(AgentStore::Learned learned,
                std::optional<AxisRepetitionReport> previous = std::nullopt);
+  /// Something of the run of `session` was restored from the store besides Restore()'s (a
+  /// lock-step agent's saved outputs).
+  void RestoredFrom(std::int64_t session) { restored_session_ = session; }
+  /// The session of the run what was restored from the store was written in (Restore(),
+  /// RestoredFrom()); nullopt when nothing was. Of another session than the run's, the folder is
+  /// another run's memory (AgentEndpoint refuses the run).
+  const std::optional<std::int64_t>& restored_session() const { return restored_session_; }
+  /// The run's session (0 before it is known): the one every reply and every saved record is of.
+  std::int64_t session() const { return coordinator_.session(); }
   /// Learns from the recorded repetition n (n becomes n + 1); saves memory and report in one
   /// durable write. `held`: which inputs the plant held (realtime), or empty. Precondition:
   /// learner().has_all_outputs().
@@ -75,9 +84,10 @@ class AgentCore {
   void SendTable(int rep, const Eigen::VectorXd& u);
   /// AXIS<i>_REPORT of repetition `rep`. Precondition: SavedReport(rep).
   void SendReport(int rep);
-  /// The refusal of the run at repetition `rep` (dlc/protocol/refusal.h), to the plant and the
-  /// coordinator, kRefusalCopies times.
-  void SendRefusal(int rep);
+  /// The refusal of the run of `session` at repetition `rep` (dlc/protocol/refusal.h), to the
+  /// plant and the coordinator, kRefusalCopies times; `memory_session` (RefusalReport): the
+  /// session of another run whose memory this agent holds, or 0.
+  void SendRefusal(std::int64_t session, int rep, std::int64_t memory_session = 0);
 
   IgnoredMessages& ignored() { return ignored_; }
   const IgnoredMessages& ignored() const { return ignored_; }
@@ -95,6 +105,7 @@ class AgentCore {
   std::optional<AxisRepetitionReport> last_report_;
   bool keeps_report_before_;
   std::optional<AxisRepetitionReport> previous_report_;  // of last_report_->rep - 1
+  std::optional<std::int64_t> restored_session_;
   std::string diverged_;
   IgnoredMessages ignored_;
   std::int64_t restart_requests_ = 0;

@@ -66,6 +66,9 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
     }
   }
   mode_ = MakeAgentMode(options_.protocol, core_, options_.peer_timeout, options_.sample_time);
+  // Given the session up front, the agent knows before any message whether its memory is of
+  // this run: refused at once (the processes already listening end at once too).
+  if (options_.session != 0) RefuseAnotherRunsMemory(core_.next(), now);
 }
 
 RunShape AgentEndpoint::Shape() const {
@@ -83,7 +86,9 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
     ++core_.ignored().out_of_range;
     return;
   }
+  const bool was_bound = coordinator_.bound();
   if (!AdmitRepetition(coordinator_, message, opens, now, core_.ignored())) return;
+  if (!was_bound && RefuseAnotherRunsMemory(message.rep, now)) return;  // just adopted
   TransitionOn(Event::kCoordinatorHeard, now);
   switch (message.phase) {
     case repetition_t::START:
@@ -231,14 +236,35 @@ void AgentEndpoint::CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now) {
          coordinator_rep, now);
 }
 
+bool AgentEndpoint::RefuseAnotherRunsMemory(int rep, TimePoint now) {
+  const std::optional<int64_t>& memory = core_.restored_session();
+  const int64_t run = RunSession();
+  if (!memory || *memory == run) return false;
+  const int learned = core_.learner().memory().completed_repetitions;
+  const std::string dir = core_.store()->dir();  // something was restored: there is a store
+  Refuse("the run is session " + std::to_string(run) + " but this agent's memory " + dir +
+             " was written in session " + std::to_string(*memory) + " (" +
+             std::to_string(learned) + " repetition" + (learned == 1 ? "" : "s") +
+             " learned): it is another run's memory; give a fresh --memory folder (or delete " +
+             dir + "), or continue that run (dlc launch --resume, or every process with "
+             "--session " + std::to_string(*memory) + ")",
+         rep, now, *memory);
+  return true;
+}
+
+int64_t AgentEndpoint::RunSession() const {
+  return coordinator_.bound() ? coordinator_.session() : options_.session;
+}
+
 void AgentEndpoint::Fail(const std::string& why, TimePoint now) {
   failure_ = "axis_agent " + std::to_string(core_.axis()) + ": " + why;
   TransitionOn(Event::kFailure, now);
 }
 
-void AgentEndpoint::Refuse(const std::string& why, int rep, TimePoint now) {
+void AgentEndpoint::Refuse(const std::string& why, int rep, TimePoint now,
+                           int64_t memory_session) {
   Fail(why, now);
-  core_.SendRefusal(rep);
+  core_.SendRefusal(RunSession(), rep, memory_session);
 }
 
 std::string AgentEndpoint::Summary() const {

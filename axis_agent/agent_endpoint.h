@@ -37,7 +37,9 @@ namespace dlc {
 /// plant). All are counted. A START of the run's session this agent cannot run (another p, T or
 /// mode; a repetition its memory cannot be at, see CheckMemoryFitsTheRun) ends it with failure(), and it refuses
 /// the run to the plant and the coordinator (dlc/protocol/refusal.h), which then end at once
-/// naming it. STOP ends it with stopped(), ABORT (another process refused the run) with
+/// naming it. So does a memory written in another session than the run's (another run's,
+/// whatever it learned): refused when the session is adopted, or at construction when it was
+/// given up front (Options::session). STOP ends it with stopped(), ABORT (another process refused the run) with
 /// failure().
 class AgentEndpoint {
  public:
@@ -131,13 +133,20 @@ class AgentEndpoint {
   void TransitionOn(Event event, TimePoint now);
   // Fails when the coordinator keeps running a repetition this agent's memory cannot be at.
   void CheckMemoryFitsTheRun(int coordinator_rep, TimePoint now);
+  // Refuses the run (at repetition `rep`) when what was restored from the memory folder was
+  // written in another session than the run's: another run's memory, however much it learned
+  // (docs/protocol.md §7.5). True when it refused.
+  bool RefuseAnotherRunsMemory(int rep, TimePoint now);
+  // The run's session: the adopted one, else the one given up front (0: neither yet).
+  int64_t RunSession() const;
   // How long a START that does not fit the memory may go on before it is refused: longer than
   // any delayed or reordered copy, shorter than the peer timeout.
   static constexpr Duration kUnfitMemoryGrace = std::chrono::milliseconds(500);
   void Fail(const std::string& why, TimePoint now);
   // Fail, and tell the plant and the coordinator (dlc/protocol/refusal.h): this agent cannot take
-  // part in the run it hears (at repetition `rep`). Precondition: the session is bound.
-  void Refuse(const std::string& why, int rep, TimePoint now);
+  // part in the run it hears (at repetition `rep`); `memory_session`: RefusalReport's.
+  // Precondition: RunSession() != 0.
+  void Refuse(const std::string& why, int rep, TimePoint now, int64_t memory_session = 0);
 
   Options options_;
   CoordinatorWatch coordinator_;  // the run's session; is the coordinator alive?

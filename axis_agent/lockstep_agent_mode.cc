@@ -24,6 +24,7 @@ LockstepAgentMode::LockstepAgentMode(AgentCore& core, Duration peer_timeout)
                              std::to_string(p + 1) + "; use a fresh --memory folder");
   }
   y_ = saved->y;
+  core.RestoredFrom(saved->session);
   for (int k = 0; k <= p; ++k) {
     core.learner().RecordOutput(k, y_(k));
     Record(k);
@@ -76,7 +77,7 @@ void LockstepAgentMode::SaveOutputsThenAck(int rep, std::int64_t answers) {
   // The ack of the last sample tells the plant "I can learn from this repetition": make that
   // true across a restart before saying it.
   if (core().store() != nullptr && saved_outputs_rep_ != rep) {
-    core().store()->SaveOutputs(AgentStore::Outputs{rep, y_});
+    core().store()->SaveOutputs(AgentStore::Outputs{rep, y_, core().session()});
   }
   saved_outputs_rep_ = rep;
   core().SendAck(rep, answers);

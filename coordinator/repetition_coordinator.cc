@@ -143,7 +143,9 @@ void RepetitionCoordinator::OnReport(int axis, const axis_report_t& message, Tim
   if (!AdmitSession(run_.session, message.session, ignored_)) return;
   if (IsRefusal(message)) {
     if (axis >= 0 && axis < run_.num_axes && message.axis == axis) {
-      Refuse(DescribeAgentRefusal(axis, message.rep, rep_), now);
+      Refuse(DescribeAgentRefusal(axis, message.rep, rep_, RefusedMemorySession(message),
+                                  run_.session),
+             now);
     } else {
       ++ignored_.out_of_range;
     }

@@ -9,13 +9,19 @@ namespace dlc {
 
 namespace {
 
-// Outputs format 2: the record format (dlc/storage/record_format.h), checksummed (format 1
-// had none). The learned
-// file: the memory's lines, then the report's (with its held inputs).
+// Outputs format 3: the record format (dlc/storage/record_format.h), checksummed (format 1
+// had none), with the session (format 2 had none). The learned file (format 2; format 1 had no
+// session): the session, the memory's lines, then the report's (with its held inputs).
 constexpr const char* kOutputsFormat = "dlc-axis-outputs";
-constexpr int kOutputsVersion = 2;
+constexpr int kOutputsVersion = 3;
 constexpr const char* kLearnedFormat = "dlc-axis-learned";
-constexpr int kLearnedVersion = 1;
+constexpr int kLearnedVersion = 2;
+
+// A record of the version before the session was kept: refused naming what it lacks (a run is
+// not resumed across dlc versions), not as an unknown format.
+constexpr const char* kWithoutSession =
+    "without the session it was written in, by which this dlc tells another run's memory "
+    "from this run's";
 
 // Held flags as a vector of 0/1 numbers (the file layout's one array type).
 Eigen::VectorXd HeldVector(const std::vector<std::int8_t>& held) {
@@ -43,7 +49,7 @@ std::runtime_error Damaged(const std::string& path, const std::string& problem) 
 // the slot file and the fix. `passed_over` (when given): the record's damaged other slot.
 // `previous` (when given): the body of the record before, when the other slot holds it.
 std::optional<RecordReader> OpenRecord(SlottedFile& file, const char* format, int version,
-                                       const char* what,
+                                       const char* what, const char* older_lacks,
                                        AgentStore::DamagedSlot* passed_over = nullptr,
                                        std::optional<std::string>* previous = nullptr) {
   std::optional<SlottedFile::Record> record;
@@ -59,6 +65,11 @@ std::optional<RecordReader> OpenRecord(SlottedFile& file, const char* format, in
   if (previous != nullptr) *previous = std::move(record->previous_body);
   const std::string path = record->path;
   if (record->body.empty()) throw Damaged(path, "empty record");
+  const std::string older = std::string(format) + " " + std::to_string(version - 1);
+  if (record->body.compare(0, older.size() + 1, older + "\n") == 0) {
+    throw std::runtime_error(path + ": written by an older dlc ('" + older + "', " + older_lacks +
+                             "); delete the --memory folder to start afresh");
+  }
   std::optional<RecordReader> reader(std::in_place, std::move(record->body),
                                      [path](const std::string& problem) {
                                        throw Damaged(path, problem);
@@ -102,6 +113,7 @@ namespace {
 
 // Reads a learned record's memory and report into `learned`. Throws as `file` refuses.
 void ReadLearned(RecordReader& file, const std::string& path, AgentStore::Learned& learned) {
+  learned.session = file.Integer("session");
   learned.memory = AxisMemory::ReadFrom(file);
   AxisRepetitionReport& report = learned.report;
   report.rep = static_cast<int>(file.Count("rep"));
@@ -126,7 +138,8 @@ std::optional<AgentStore::Learned> AgentStore::LoadLearned(
     DamagedSlot* passed_over, std::optional<AxisRepetitionReport>* previous) const {
   std::optional<std::string> previous_body;
   std::optional<RecordReader> file =
-      OpenRecord(learned_, kLearnedFormat, kLearnedVersion, "an axis learned state", passed_over,
+      OpenRecord(learned_, kLearnedFormat, kLearnedVersion, "an axis learned state",
+                 kWithoutSession, passed_over,
                  previous != nullptr ? &previous_body : nullptr);
   if (!file) {
     // Memory and report apart (.memory, .report), then in one file written whole (.learned).
@@ -168,6 +181,7 @@ void AgentStore::SaveLearned(const Learned& learned) const {
                                 std::to_string(learned.memory.completed_repetitions));
   }
   RecordWriter file(kLearnedFormat, kLearnedVersion);
+  file.Field("session", learned.session);
   learned.memory.AppendTo(file);
   file.Field("rep", report.rep);
   file.Field("report_axis", report.axis);
@@ -182,12 +196,14 @@ void AgentStore::SaveLearned(const Learned& learned) const {
 
 std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
   std::optional<RecordReader> file =
-      OpenRecord(outputs_, kOutputsFormat, kOutputsVersion, "an axis outputs file");
+      OpenRecord(outputs_, kOutputsFormat, kOutputsVersion, "an axis outputs file",
+                 kWithoutSession);
   if (!file) {
     RefuseOlderFiles({".outputs"});  // written whole
     return std::nullopt;
   }
   Outputs outputs;
+  outputs.session = file->Integer("session");
   outputs.rep = static_cast<int>(file->Count("rep"));
   outputs.y = file->Vector("y");
   file->ExpectEnd();
@@ -196,6 +212,7 @@ std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
 
 void AgentStore::SaveOutputs(const Outputs& outputs) const {
   RecordWriter file(kOutputsFormat, kOutputsVersion);
+  file.Field("session", outputs.session);
   file.Field("rep", outputs.rep);
   file.Vector("y", outputs.y);
   outputs_.Write(file.text());

@@ -27,10 +27,12 @@ namespace dlc {
 ///                         acknowledges the last sample (so the plant's DONE means "every agent
 ///                         can learn from this repetition, even after a restart"); lock-step
 ///                         only (a realtime or batch agent learns when the history comes).
+/// Each record holds the session of the run it was written in, so that a folder of another run
+/// is told from this run's own (AgentEndpoint refuses it, docs/protocol.md §7.5).
 /// Every double is stored losslessly (FormatHexFloat). A record with no complete slot (corrupt,
 /// truncated, of another format) is refused on load with std::runtime_error naming the files
 /// and the fix: delete the --memory folder. So is a folder of an older dlc (axis<i>.learned or
-/// .outputs written whole, or axis<i>.memory and .report).
+/// .outputs written whole, axis<i>.memory and .report, or slots without the session).
 /// One AgentStore per folder and axis at a time (each record has one writer: SlottedFile);
 /// axis_agent claims its part of the folder first (FolderLock on axis<i>.lock).
 class AgentStore {
@@ -39,6 +41,7 @@ class AgentStore {
   struct Outputs {
     int rep = 0;  ///< the repetition, from 1
     Eigen::VectorXd y;  ///< y(k), k = 0..p
+    std::int64_t session = 0;  ///< the run's session they were measured in (0: none)
   };
 
   /// Creates `dir` if needed. Throws std::runtime_error naming the folder when it can't.
@@ -55,6 +58,7 @@ class AgentStore {
   struct Learned {
     AxisMemory memory;           ///< after repetition j
     AxisRepetitionReport report;  ///< repetition j's report
+    std::int64_t session = 0;    ///< the run's session repetition j was learned in (0: none)
   };
 
   /// Nothing when the agent has learned nothing yet (no file). Load and Save are const: they

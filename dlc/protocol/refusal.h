@@ -23,14 +23,22 @@ inline constexpr int kRefusalCopies = 3;
 /// Agent -> plant: the refusal of `session` (no output answered).
 axis_input_t RefusalInput(int64_t session, int rep);
 /// Agent `axis` -> coordinator: the refusal of an agent whose memory has learned `learned`
-/// repetitions.
-axis_report_t RefusalReport(int64_t session, int axis, int learned);
+/// repetitions; `memory_session`: the session of another run that memory was written in (the
+/// reason, then), or 0. It travels in the fields a refusal has no use for, losslessly: its high
+/// and low 32 bits as max_abs_error and rms_error (0 and 0 for none: a session is never 0).
+axis_report_t RefusalReport(int64_t session, int axis, int learned, int64_t memory_session = 0);
 /// True for RefusalReport's form: no samples, no inputs.
 bool IsRefusal(const axis_report_t& message);
+/// RefusalReport's `memory_session` of `refusal` (0: none, or a number that is not one).
+/// Precondition: IsRefusal(refusal).
+int64_t RefusedMemorySession(const axis_report_t& refusal);
 
 /// The coordinator's line for agent `axis`'s refusal (RefusalReport) heard while it runs
-/// repetition `rep`: why, from how much the agent's memory has learned, and the fix.
-std::string DescribeAgentRefusal(int axis, int learned, int rep);
+/// repetition `rep` of session `run_session`: why, from the session the agent's memory was
+/// written in when it is another run's (`memory_session`, 0 when not), else from how much it
+/// has learned, and the fix.
+std::string DescribeAgentRefusal(int axis, int learned, int rep, int64_t memory_session = 0,
+                                 int64_t run_session = 0);
 /// The line of a process that heard the coordinator's ABORT of repetition `rep`.
 std::string DescribeAbort(int rep);
 

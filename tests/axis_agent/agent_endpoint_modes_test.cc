@@ -4,6 +4,8 @@
 // history refused.
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <string>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -14,6 +16,7 @@
 #include "dlc/learning/agent_store.h"
 #include "dlc/study/study.h"
 #include "dlc/protocol/protocol_mode_wire.h"
+#include "dlc/protocol/refusal.h"
 #include "tests/support/recording_outboxes.h"
 #include "tests/support/repetition_message.h"
 #include "tests/support/test_support.h"
@@ -27,6 +30,8 @@ using RecordingOutbox = test::RecordingAgentOutbox;
 
 constexpr int64_t kSession = 99;
 constexpr int kAxis = 0;
+// lcm-gen's constants have no out-of-line definition: copy them before gtest binds references.
+constexpr int8_t kRefuse = axis_input_t::REFUSE;
 
 class AgentModesTest : public ::testing::Test {
  protected:
@@ -47,8 +52,8 @@ class AgentModesTest : public ::testing::Test {
     return std::make_unique<AgentEndpoint>(MakeAxisLearner(scenario_, kAxis),
                                            OutputKind::kPosition, outbox, store, options, t0_);
   }
-  repetition_t Repetition(int rep, int8_t phase) const {
-    repetition_t m = test::RepetitionMessage(kSession, rep, p_, phase, scenario_.sample_time);
+  repetition_t Repetition(int rep, int8_t phase, int64_t session = kSession) const {
+    repetition_t m = test::RepetitionMessage(session, rep, p_, phase, scenario_.sample_time);
     m.mode = WireMode(mode_);
     return m;
   }
@@ -179,6 +184,93 @@ TEST_F(AgentModesTest, BatchAnswersTheRepetitionBeforeItsLastFromItsOlderRecord)
   EXPECT_EQ(outbox.tables.back().rep, 3);
   EXPECT_EQ(agent->learner().memory().completed_repetitions, 2);
   EXPECT_EQ(agent->failure(), "");
+}
+
+// A memory written in another session is another run's, however much it learned: exactly 1
+// (START(1) = n - 1, a repetition replayed) and exactly 2 (START(1) = n - 2, the power cut's
+// case) fit a fresh run by their count, and used to be taken. Refused at once naming the folder
+// and both sessions, the peers told which session, and nothing in the folder touched; the same
+// memory heard in its own session is answered.
+TEST_F(AgentModesTest, BatchRefusesAMemoryOfAnotherSessionWhateverItLearned) {
+  constexpr int64_t kOther = kSession + 1;
+  for (int learned = 1; learned <= 2; ++learned) {
+    const test::FreshDir dir(test::CurrentTestName() + "_" + std::to_string(learned));
+    const AgentStore store(dir.string(), kAxis);
+    {
+      RecordingOutbox outbox;
+      auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store);
+      for (int rep = 1; rep <= learned; ++rep) {
+        agent->OnRepetition(Repetition(rep, repetition_t::START), t0_);
+        agent->OnHistory(History(rep, outbox.tables.back().input), t0_);
+      }
+      ASSERT_EQ(agent->learner().memory().completed_repetitions, learned);
+    }
+    const std::map<std::string, std::string> before = test::FolderBytes(dir.path());
+
+    RecordingOutbox outbox;
+    auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store);
+    agent->OnRepetition(Repetition(1, repetition_t::START, kOther), t0_);
+    EXPECT_EQ(agent->failure(),
+              "axis_agent 0: the run is session " + std::to_string(kOther) +
+                  " but this agent's memory " + dir.string() + " was written in session " +
+                  std::to_string(kSession) + " (" + std::to_string(learned) + " repetition" +
+                  (learned == 1 ? "" : "s") + " learned): it is another run's memory; give a "
+                  "fresh --memory folder (or delete " + dir.string() + "), or continue that "
+                  "run (dlc launch --resume, or every process with --session " +
+                  std::to_string(kSession) + ")")
+        << learned;
+    EXPECT_TRUE(outbox.tables.empty()) << "nothing of the run answered";
+    ASSERT_EQ(outbox.reports.size(), static_cast<std::size_t>(kRefusalCopies));
+    ASSERT_EQ(outbox.inputs.size(), static_cast<std::size_t>(kRefusalCopies));
+    for (const axis_report_t& report : outbox.reports) {
+      EXPECT_TRUE(IsRefusal(report));
+      EXPECT_EQ(report.session, kOther) << "to the run it hears";
+      EXPECT_EQ(report.rep, learned);
+      EXPECT_EQ(RefusedMemorySession(report), kSession) << "the memory's session, for its line";
+    }
+    for (const axis_input_t& input : outbox.inputs) {
+      EXPECT_EQ(input.restart, kRefuse);
+      EXPECT_EQ(input.session, kOther);
+    }
+    EXPECT_EQ(test::FolderBytes(dir.path()), before) << "nothing lost or overwritten";
+
+    // The same memory in its own session: repetition 1 is answered, not refused.
+    RecordingOutbox own_outbox;
+    auto own = NewAgent(ProtocolMode::kBatch, own_outbox, &store);
+    own->OnRepetition(Repetition(1, repetition_t::START), t0_);
+    own->OnRepetition(Repetition(1, repetition_t::START), t0_ + std::chrono::seconds(1));
+    EXPECT_EQ(own->failure(), "") << learned;
+    ASSERT_FALSE(own_outbox.tables.empty()) << learned;
+    EXPECT_EQ(own_outbox.tables.back().rep, 1);
+  }
+}
+
+// Given the run's session up front (--session, as dlc launch gives it), the agent knows at
+// start that its memory is another run's: it refuses before any message, to the session given.
+TEST_F(AgentModesTest, AnAgentGivenTheSessionRefusesAnotherRunsMemoryAtStart) {
+  const AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store);
+    agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+    agent->OnHistory(History(1, outbox.tables.back().input), t0_);
+  }
+  RecordingOutbox outbox;
+  auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store, kSession + 7);
+  EXPECT_TRUE(agent->finished());
+  EXPECT_NE(agent->failure().find("the run is session " + std::to_string(kSession + 7) +
+                                  " but this agent's memory " + dir_.string() +
+                                  " was written in session " + std::to_string(kSession)),
+            std::string::npos)
+      << agent->failure();
+  ASSERT_EQ(outbox.reports.size(), static_cast<std::size_t>(kRefusalCopies));
+  EXPECT_EQ(outbox.reports.front().session, kSession + 7);
+  EXPECT_EQ(RefusedMemorySession(outbox.reports.front()), kSession);
+
+  RecordingOutbox own_outbox;
+  auto own = NewAgent(ProtocolMode::kBatch, own_outbox, &store, kSession);
+  EXPECT_FALSE(own->finished()) << own->failure();
+  EXPECT_TRUE(own_outbox.reports.empty());
 }
 
 TEST_F(AgentModesTest, RealtimeAnswersARepetitionPlayedAgainWithTheInputAppliedTheFirstTime) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -529,6 +530,43 @@ TEST_F(AgentEndpointTest, ARefusedRunIsToldToThePlantAndTheCoordinator) {
     EXPECT_EQ(report.rep, 2) << "repetitions learned";
   }
   EXPECT_NE(DescribeAgentRefusal(kAxis, 2, 1).find("another run's memory"), std::string::npos);
+}
+
+// Lock-step too: a memory of another session that learned exactly 1 is at START(1) a
+// repetition to replay by its count, and was taken; refused now at once, naming both sessions.
+// So is a folder holding only another session's outputs of repetition 1 (acknowledged, not yet
+// learned from): learned from, they would make this run's repetition 1 another run's.
+TEST_F(AgentEndpointTest, AMemoryOfAnotherSessionIsRefusedEvenWhenItsCountFits) {
+  constexpr int64_t kOther = kSession + 1;
+  for (const bool learned_one : {true, false}) {
+    const test::FreshDir dir(test::CurrentTestName() + (learned_one ? "_learned" : "_outputs"));
+    AgentStore store(dir.string(), kAxis);
+    {
+      RecordingOutbox outbox;
+      auto agent = NewAgent(outbox, &store);
+      agent->OnRepetition(Repetition(1, repetition_t::START), t0_);
+      Feed(*agent, 1, 0, p_);  // acknowledged: the outputs are saved
+      if (learned_one) agent->OnRepetition(Repetition(1, repetition_t::END), t0_);
+      ASSERT_EQ(agent->learner().memory().completed_repetitions, learned_one ? 1 : 0);
+    }
+    const std::map<std::string, std::string> before = test::FolderBytes(dir.path());
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);
+    agent->OnRepetition(Repetition(1, repetition_t::START, kOther), t0_);
+    EXPECT_NE(agent->failure().find(
+                  "the run is session " + std::to_string(kOther) + " but this agent's memory " +
+                  dir.string() + " was written in session " + std::to_string(kSession) + " (" +
+                  (learned_one ? "1 repetition" : "0 repetitions") + " learned): it is another "
+                  "run's memory"),
+              std::string::npos)
+        << agent->failure();
+    ASSERT_EQ(outbox.reports.size(), static_cast<std::size_t>(kRefusalCopies)) << learned_one;
+    EXPECT_EQ(RefusedMemorySession(outbox.reports.front()), kSession);
+    agent->OnOutput(Output(1, 0, kOther), t0_);
+    EXPECT_EQ(outbox.inputs.size(), static_cast<std::size_t>(kRefusalCopies))
+        << "only the refusals: no output answered";
+    EXPECT_EQ(test::FolderBytes(dir.path()), before) << "nothing lost or overwritten";
+  }
 }
 
 TEST_F(AgentEndpointTest, AStartOfAnotherSplitIsRefusedToThePeersAtOnce) {

@@ -429,6 +429,25 @@ TEST_F(CoordinatorTest, AnAgentsRefusalEndsTheRunAtOnceNamingItAndAbortsEveryPro
   EXPECT_NE(DescribeAgentRefusal(0, 4, 3).find("another run's memory"), std::string::npos);
 }
 
+// An agent whose memory was written in another session says so: the coordinator names that
+// session whatever the count (1 learned at repetition 1 fits the run by count alone).
+TEST_F(CoordinatorTest, AnAgentsRefusalOfAnotherRunsMemoryNamesBothSessions) {
+  constexpr int64_t kOther = std::numeric_limits<int64_t>::max() - 6;  // its 64 bits all kept
+  auto c = Make(3);
+  c->OnPlantStatus(Status(1, plant_status_t::RUNNING), t0_);
+  c->OnReport(1, RefusalReport(kSession, 1, 1, kOther), t0_);
+  EXPECT_EQ(c->failure(),
+            "coordinator: axis_agent 1 refused the run at repetition 1 and quit: its --memory "
+            "folder has learned 1 repetition: it is another run's memory (session " +
+                std::to_string(kOther) + ", this run is session " + std::to_string(kSession) +
+                "); give that agent a fresh --memory folder, or continue that run (dlc launch "
+                "--resume, or every process with --session " + std::to_string(kOther) + ")");
+  for (const int64_t session : {int64_t{1}, int64_t{0x100000000}, kOther}) {
+    EXPECT_EQ(RefusedMemorySession(RefusalReport(kSession, 0, 2, session)), session);
+  }
+  EXPECT_EQ(RefusedMemorySession(RefusalReport(kSession, 0, 2)), 0) << "no session: none";
+}
+
 TEST_F(CoordinatorTest, ThePlantsRefusalEndsTheRunAtOnceNamingIt) {
   auto c = Make(3);
   c->OnPlantStatus(Status(1, plant_status_t::REFUSED), t0_ + milliseconds(500));

@@ -433,10 +433,14 @@ TEST_F(AgentFilesTest, AFolderOfAnOlderDlcIsRefusedNotTakenForAFreshOne) {
 }
 
 // An agent's two records as dlc wrote them before the shared record format (tests/learning/
-// data/axis1.learned.a and .outputs.a, written from these values by dlc at cb256b0): read back
-// bit for bit, and written again byte for byte.
+// data/axis1.learned.v1.a and .outputs.v2.a, written from these values by dlc at cb256b0), given
+// the session by hand (axis1.learned.a and .outputs.a: the header's version one more, the line
+// "session 9223372036854775807" after it, the slot's checksum computed again): read back bit for
+// bit, and written again byte for byte.
 TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteForByte) {
+  constexpr std::int64_t kLargestSession = std::numeric_limits<std::int64_t>::max();
   AgentStore::Learned learned;
+  learned.session = kLargestSession;
   learned.memory.axis = 1;
   learned.memory.completed_repetitions = 3;
   learned.memory.input = test::AwkwardNumbers(8, 1.0);
@@ -450,7 +454,7 @@ TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteFor
   report.output = test::AwkwardNumbers(9, 3.0).reverse();
   report.input = test::AwkwardNumbers(8, 5.0);
   report.held = {0, 1, 0, 0, 1, 1, 0, 0};
-  const AgentStore::Outputs outputs{3, test::AwkwardNumbers(9, 7.0)};
+  const AgentStore::Outputs outputs{3, test::AwkwardNumbers(9, 7.0), kLargestSession};
 
   const test::FreshDir former("former_records");
   for (const char* slot : {"axis1.learned.a", "axis1.outputs.a"}) {
@@ -460,6 +464,7 @@ TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteFor
   const AgentStore reader(former.string(), 1);
   const std::optional<AgentStore::Learned> read = reader.LoadLearned();
   ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(read->session, kLargestSession);
   EXPECT_EQ(read->memory, learned.memory);
   EXPECT_EQ(read->report.rep, report.rep);
   EXPECT_EQ(read->report.axis, report.axis);
@@ -472,12 +477,46 @@ TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteFor
   const std::optional<AgentStore::Outputs> read_outputs = reader.LoadOutputs();
   ASSERT_TRUE(read_outputs.has_value());
   EXPECT_EQ(read_outputs->rep, 3);
+  EXPECT_EQ(read_outputs->session, kLargestSession);
   EXPECT_TRUE(BitIdentical(read_outputs->y, outputs.y));
 
   store_.SaveLearned(learned);
   store_.SaveOutputs(outputs);
   EXPECT_EQ(Read(Path(".learned.a")), test::FixtureBytes("learning/data/axis1.learned.a"));
   EXPECT_EQ(Read(Path(".outputs.a")), test::FixtureBytes("learning/data/axis1.outputs.a"));
+}
+
+// The records of the dlc before the session was kept (the fixtures above, as that dlc wrote
+// them): refused naming what they lack and the fix, not taken for this run's memory nor called
+// corrupt.
+TEST_F(AgentFilesTest, RecordsWithoutTheSessionAreRefusedNamingIt) {
+  for (const char* slot : {"axis1.learned.v1.a", "axis1.outputs.v2.a"}) {
+    const std::string name(slot);
+    const std::string record = name.substr(0, name.find(".v"));  // axis1.learned, axis1.outputs
+    const test::FreshDir dir(std::string("without_session_") + (record.c_str() + 6));
+    const std::string path = (dir / (record + ".a")).string();
+    std::filesystem::copy_file(test::FixturePath("learning/data/" + name), path);
+    const std::string bytes = Read(path);
+    const AgentStore store(dir.string(), 1);
+    std::string message;
+    try {
+      if (record == "axis1.learned") {
+        store.LoadLearned();
+      } else {
+        store.LoadOutputs();
+      }
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+    const std::string header =
+        record == "axis1.learned" ? "dlc-axis-learned 1" : "dlc-axis-outputs 2";
+    EXPECT_EQ(message, path + ": written by an older dlc ('" + header + "', without the session "
+                       "it was written in, by which this dlc tells another run's memory from "
+                       "this run's); delete the --memory folder to start afresh")
+        << slot;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line";
+    EXPECT_EQ(Read(path), bytes) << "the refused file is left as it was";
+  }
 }
 
 }  // namespace

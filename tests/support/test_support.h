@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -79,6 +80,17 @@ inline std::vector<std::string> Lines(const std::filesystem::path& path) {
 inline std::string Text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Every file directly in `folder`, by name, with its bytes (Text()): compared before and after,
+/// it shows that nothing in the folder was lost, added or overwritten.
+inline std::map<std::string, std::string> FolderBytes(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const std::filesystem::directory_entry& entry :
+       std::filesystem::directory_iterator(folder)) {
+    files[entry.path().filename().string()] = Text(entry.path());
+  }
+  return files;
 }
 
 /// How often `needle` occurs in `text` (overlapping occurrences too).
