@@ -246,6 +246,11 @@ endforeach()
 # at once, each naming the one that refused, not after its peer timeout.
 dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_every_process.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+# A fresh run given another run's --memory (batch, 2 repetitions learned: START(1) = n - 2) is
+# refused naming both sessions, and nothing in the folder changes.
+dlc_add_integration_test(NAME another_sessions_memory_is_refused
+                         COMMAND another_sessions_memory_is_refused.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 # A plant whose simulation goes unstable ends every process at once, keeping the repetitions done.
 dlc_add_integration_test(NAME unstable_plant_ends_every_process
                          COMMAND unstable_plant_ends_every_process.sh

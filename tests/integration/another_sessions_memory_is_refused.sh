@@ -1,0 +1,131 @@
+#!/bin/sh
+# An agent's --memory folder records the session it learned in (docs/protocol.md §7.5): a fresh
+# run (a new session) given the folder of another run is refused, whatever that run learned.
+# Batch keeps the report of n - 2 beside that of n - 1 for a coordinator resumed from a journal a
+# power cut shortened, so a memory of exactly 2 repetitions fits a fresh START(1) by its count
+# alone, and used to be taken. Real processes over udpm in this private namespace:
+#  - first: 2 batch repetitions, agents with --memory, no --session (each adopts the
+#    coordinator's); every process ends 0.
+#  - second: the same processes, a new coordinator (a new session), the same --memory: every
+#    process ends within 3 s, the agents and the coordinator naming both sessions and the fix;
+#    not a byte of the memory folders changed (the lock files, which hold their holder's PID
+#    for people to read, aside).
+#  - pinned: every process given --session: the agents refuse as they start, before any message.
+set -eu
+. "$(dirname "$0")/common.sh"
+require_programs dlc plant_server axis_agent coordinator
+fresh_out
+scenario="$DLC_SOURCE_DIR/scenarios/example1.yaml"
+run_logged "$out/split.log" "$DLC_BIN/dlc" split "$scenario" --set repetitions=2 \
+  --set protocol.mode=batch --set protocol.time_scale=0 --out "$out/split"
+
+now_ms() { date +%s%3N; }
+
+# run NAME [--session S]: the four processes started by hand, agents with --memory
+# $out/memory<i>; coordinator and plant first, then the agents. Waits for all; records each
+# one's exit status in $out/NAME/<process>.status, the milliseconds all took ($elapsed, from the
+# agents' start) and the coordinator's session ($session).
+run() {
+  name=$1
+  shift
+  dir="$out/$name"
+  mkdir -p "$dir"
+  "$DLC_BIN/coordinator" --config "$out/split/coordinator.yaml" "$@" --out "$dir/results" \
+    --no-plots > "$dir/coordinator.log" 2>&1 &
+  coordinator=$!
+  "$DLC_BIN/plant_server" --config "$out/split/plant.yaml" "$@" > "$dir/plant.log" 2>&1 &
+  plant=$!
+  # The coordinator listening (it names its session once subscribed): an agent given --session
+  # refuses as it starts.
+  tries=0
+  until grep -q "^coordinator: .*, session [0-9]*," "$dir/coordinator.log"; do
+    tries=$((tries + 1))
+    [ "$tries" -le 100 ] || { echo "$name: the coordinator did not start" >&2; cat "$dir/coordinator.log" >&2; exit 1; }
+    sleep 0.05
+  done
+  session=$(sed -n 's/^coordinator: .*, session \([0-9]*\),.*/\1/p' "$dir/coordinator.log")
+  start=$(now_ms)
+  "$DLC_BIN/axis_agent" --config "$out/split/axis0.yaml" "$@" --memory "$out/memory0" \
+    > "$dir/axis0.log" 2>&1 &
+  agent0=$!
+  "$DLC_BIN/axis_agent" --config "$out/split/axis1.yaml" "$@" --memory "$out/memory1" \
+    > "$dir/axis1.log" 2>&1 &
+  agent1=$!
+  for process in plant:$plant axis0:$agent0 axis1:$agent1 coordinator:$coordinator; do
+    status=0
+    wait "${process#*:}" || status=$?
+    echo "$status" > "$dir/${process%%:*}.status"
+  done
+  elapsed=$(( $(now_ms) - start ))
+  echo "$name: all four ended after ${elapsed} ms"
+}
+
+# expect NAME PROCESS STATUS TEXT: PROCESS of run NAME exited STATUS and its log says TEXT.
+expect() {
+  log="$out/$1/$2.log"
+  status=$(cat "$out/$1/$2.status")
+  [ "$status" -eq "$3" ] && grep -qF -- "$4" "$log" ||
+    { echo "$1: $2 should exit $3 saying '$4'; exit $status:" >&2; cat "$log" >&2; exit 1; }
+  echo "  $2: exit $status, $(grep -F -- "$4" "$log" | tail -n 1)"
+}
+
+# The memory folders' bytes: every file but the lock files.
+memory_bytes() {
+  (cd "$out" && find memory0 memory1 -type f ! -name '*.lock' | sort | xargs sha256sum)
+}
+
+within_3s() {
+  [ "$elapsed" -lt 3000 ] || { echo "$1 took $elapsed ms: waited for a timeout" >&2; exit 1; }
+}
+
+# refused NAME S: run NAME (session S) refused the memory of session $first: each agent names its
+# folder and both sessions, unless the other's refusal ended the run first (an agent that starts
+# late hears the coordinator's abort); at least one refuses; the coordinator names both sessions
+# and the fix; nothing blames a peer's silence; not a byte of the memory changed.
+refused() {
+  name=$1 session=$2
+  within_3s "$name"
+  refusers=0
+  for axis in 0 1; do
+    line="the run is session $session but this agent's memory $out/memory$axis was written in session $first (2 repetitions learned): it is another run's memory; give a fresh --memory folder (or delete $out/memory$axis), or continue that run (dlc launch --resume, or every process with --session $first)"
+    if grep -qF -- "$line" "$out/$name/axis$axis.log"; then
+      expect "$name" "axis$axis" 1 "$line"; refusers=$((refusers + 1))
+    else
+      expect "$name" "axis$axis" 1 "the coordinator ended the run at repetition 1"
+    fi
+  done
+  [ "$refusers" -ge 1 ] || { echo "$name: no agent refused another run's memory" >&2; exit 1; }
+  expect "$name" coordinator 1 "its --memory folder has learned 2 repetitions: it is another run's memory (session $first, this run is session $session); give that agent a fresh --memory folder, or continue that run (dlc launch --resume, or every process with --session $first)"
+  expect "$name" plant 1 "refused"
+  ! grep -q "no reply\|is plant_server running\|is axis_agent" "$out/$name"/*.log ||
+    { echo "$name: a process still blames a peer's silence" >&2; exit 1; }
+  memory_bytes > "$out/$name.memory"
+  cmp -s "$out/first.memory" "$out/$name.memory" ||
+    { echo "$name: the memory folders changed:" >&2; diff "$out/first.memory" "$out/$name.memory" >&2; exit 1; }
+  echo "  memory: every byte as the first run left it"
+}
+
+run first
+for process in plant axis0 axis1 coordinator; do expect first "$process" 0 ""; done
+# The session the first run learned in, as its agents say at the end.
+first=$(sed -n 's/^axis_agent 0: session \([0-9]*\), repetitions learned 2,.*/\1/p' "$out/first/axis0.log")
+[ -n "$first" ] || { echo "first: axis_agent 0 did not learn 2 repetitions:" >&2; cat "$out/first/axis0.log" >&2; exit 1; }
+grep -qF "axis_agent 1: session $first, repetitions learned 2," "$out/first/axis1.log" ||
+  { cat "$out/first/axis1.log" >&2; exit 1; }
+memory_bytes > "$out/first.memory"
+[ "$(wc -l < "$out/first.memory")" -ge 2 ] || { cat "$out/first.memory" >&2; exit 1; }
+
+run second
+[ "$session" != "$first" ] || { echo "second: the coordinator chose the first run's session" >&2; exit 1; }
+refused second "$session"
+
+pinned=4242
+[ "$pinned" != "$first" ]
+run pinned --session "$pinned"
+[ "$session" = "$pinned" ]
+refused pinned "$pinned"
+for axis in 0 1; do
+  grep -qF "the run is session $pinned" "$out/pinned/axis$axis.log" ||
+    { echo "pinned: axis_agent $axis did not refuse as it started" >&2; cat "$out/pinned/axis$axis.log" >&2; exit 1; }
+done
+echo "another run's memory: refused naming both sessions, nothing in it touched"
