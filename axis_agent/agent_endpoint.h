@@ -39,8 +39,8 @@ namespace dlc {
 /// the run to the plant and the coordinator (dlc/protocol/refusal.h), which then end at once
 /// naming it. So does a memory written in another session than the run's (another run's,
 /// whatever it learned): refused when the session is adopted, or at construction when it was
-/// given up front (Options::session). STOP ends it with stopped(), ABORT (another process refused the run) with
-/// failure().
+/// given up front (Options::session). STOP ends it with stopped(), ABORT (another process
+/// refused the run) with failure().
 class AgentEndpoint {
  public:
   using TimePoint = ProtocolClock::time_point;

@@ -14,6 +14,6 @@ dlc_add_library(dlc_launch LAYER cli
 dlc_add_program(dlc LAYER cli SOURCES dlc_main.cc DEPS dlc_commands dlc_launch)
 # `dlc watch`: its view (watch_board.h, no LCM) and its program, dlc_watch, which `dlc watch`
 # runs: the one program of this folder that links LCM.
-dlc_add_library(dlc_watch_board LAYER cli SOURCES watch_board.cc DEPS dlc_lcmtypes)
+dlc_add_library(dlc_watch_board LAYER cli SOURCES watch_board.cc DEPS dlc_lcmtypes dlc_protocol)
 dlc_add_program(dlc_watch LAYER cli SOURCES watch_main.cc
   DEPS dlc_watch_board dlc_launch dlc_netns dlc_lcm_bus dlc_auth dlc_command_line)

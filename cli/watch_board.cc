@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "dlc/protocol/refusal.h"
+
 namespace dlc {
 namespace {
 
@@ -106,6 +108,9 @@ void WatchBoard::OnRepetition(const repetition_t& message, bool verified,
 
 void WatchBoard::OnReport(const axis_report_t& message, bool verified) {
   if (!Watches(message.session) || message.axis < 0) return;
+  // An agent's refusal carries no errors (its fields say why, dlc/protocol/refusal.h); the
+  // coordinator's ABORT that follows says the run ended.
+  if (IsRefusal(message)) return;
   Axis& axis = axes_[message.axis];
   axis.unverified = axis.unverified || !verified;
   if (message.rep == axis.rep) return;  // a report repeated: already counted

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dlc/protocol/refusal.h"
+
 namespace dlc {
 namespace {
 
@@ -66,6 +68,23 @@ TEST(WatchBoardTest, OneLinePerRepetitionOnceEveryAxisReportedIt) {
             "1.250e-01, 2 missed  plant: 0 missed, 3 retransmitted, 1 restarts, 5 ignored");
   board.OnReport(Report(kSession, 1, 1, 0.25), true);  // repeated: nothing new
   EXPECT_TRUE(board.TakeLines().empty());
+}
+
+// An agent's refusal (no samples, no inputs; its error fields carry the session of the memory
+// it refused) is no report: nothing of it is shown as an axis's errors.
+TEST(WatchBoardTest, AnAgentsRefusalIsNotShownAsAReport) {
+  WatchBoard board({0, 3, 12});
+  board.OnRepetition(Repetition(kSession, 1, repetition_t::START), true, kT0);
+  board.OnPlantStatus(Status(kSession, 2), true);
+  const std::string before = board.Screen(kT0, "none");
+  board.OnReport(RefusalReport(kSession, 0, 2, 0x7000000012345678), true);
+  EXPECT_EQ(board.Screen(kT0, "none"), before) << "nothing of it shown";
+  board.OnReport(Report(kSession, 1, 1, 0.25), true);
+  board.OnReport(Report(kSession, 1, 0, 0.5), true);
+  const std::vector<std::string> lines = board.TakeLines();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].rfind("rep 1/3  axis0 max|e| 5.000e-01 rms 2.500e-01  axis1", 0), 0u)
+      << lines[0];
 }
 
 TEST(WatchBoardTest, AReportNotHeardIsSaidOnceTheRepetitionAfterTheNextStarted) {
