@@ -2,6 +2,8 @@
 
 // What the benchmarks that write an agent's learned record write.
 
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -23,7 +25,8 @@ inline AgentStore::Learned LearnedAt(int p) {
   memory.completed_repetitions = 1;  // = report.rep
   memory.input = Eigen::VectorXd::Random(p);
   memory.last_error = Eigen::VectorXd::Random(p);
-  return {memory, report};
+  // A session of as many digits as a run's (NewSessionId(): most have 19): the record's size.
+  return {memory, report, std::numeric_limits<std::int64_t>::max()};
 }
 
 /// What an agent learns in `repetitions` repetitions of a run at p, as its store saves them: y*
