@@ -5,6 +5,22 @@
 
 namespace dlc {
 
+void AppendFormatted(const double* values, std::size_t size, NumberFormat format, char separator,
+                     std::string& text, std::uint32_t* ends) {
+  char chunk[4096];
+  char* at = chunk;
+  for (std::size_t k = 0; k < size; ++k) {
+    if (at > chunk + sizeof chunk - (kNumberTextCapacity + 1)) {
+      text.append(chunk, static_cast<std::size_t>(at - chunk));
+      at = chunk;
+    }
+    at = format(values[k], at);
+    if (ends != nullptr) ends[k] = static_cast<std::uint32_t>(text.size() + (at - chunk));
+    *at++ = separator;
+  }
+  text.append(chunk, static_cast<std::size_t>(at - chunk));
+}
+
 FormattedVectorCache::FormattedVectorCache(NumberFormat format, char separator,
                                            std::size_t capacity)
     : format_(format), separator_(separator), capacity_(capacity) {
@@ -33,16 +49,8 @@ const FormattedVector& FormattedVectorCache::Of(const double* values, std::size_
   entry->bits_.resize(size);
   if (size > 0) std::memcpy(entry->bits_.data(), values, bytes);
   entry->ends_.resize(size);
-  std::string& text = entry->text_;
-  text.resize(size * (kNumberTextCapacity + 1));
-  char* const begin = text.data();
-  char* at = begin;
-  for (std::size_t k = 0; k < size; ++k) {
-    at = format_(values[k], at);
-    entry->ends_[k] = static_cast<std::uint32_t>(at - begin);
-    *at++ = separator_;
-  }
-  text.resize(static_cast<std::size_t>(at - begin));
+  entry->text_.clear();
+  AppendFormatted(values, size, format_, separator_, entry->text_, entry->ends_.data());
   return *entry;
 }
 

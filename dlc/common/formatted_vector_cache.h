@@ -17,6 +17,13 @@ using NumberFormat = char* (*)(double value, char* out);
 /// Room for one number's text, in any NumberFormat.
 inline constexpr int kNumberTextCapacity = 32;
 
+/// Appends to `text` each of the `size` values as `format` writes it, followed by `separator`
+/// (formatted a few kilobytes at a time on the stack: no per-number append, no zero-filled room).
+/// When `ends` is not null, ends[k] is set to where value k's text ends in `text` (at its
+/// separator). Precondition: `ends` (when given) has room for `size`; `text` stays under 4 GB.
+void AppendFormatted(const double* values, std::size_t size, NumberFormat format, char separator,
+                     std::string& text, std::uint32_t* ends = nullptr);
+
 /// The text of one vector as a FormattedVectorCache keeps it: each value's text followed by the
 /// separator, e.g. "0x1p+0 0x1.8p+1 " (separator ' ') or "0x1p+0\n0x1.8p+1\n" ('\n').
 class FormattedVector {

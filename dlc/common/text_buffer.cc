@@ -14,9 +14,12 @@ char* WriteShortest(double value, char* out) {
   return std::to_chars(out, out + kNumberCapacity, value).ptr;
 }
 
+// Every number is appended as (pointer, length): append(first, last) is the iterator-range
+// overload, which goes through std::string's general replace (_M_replace, a tenth of the rows'
+// cost).
 TextBuffer& TextBuffer::operator<<(double value) {
   char digits[kNumberCapacity];
-  text_.append(digits, WriteShortest(value, digits));
+  text_.append(digits, static_cast<std::size_t>(WriteShortest(value, digits) - digits));
   return *this;
 }
 
@@ -24,7 +27,7 @@ template <typename Integer>
 TextBuffer& TextBuffer::AppendInteger(Integer value) {
   char digits[kNumberCapacity];
   const std::to_chars_result result = std::to_chars(digits, digits + kNumberCapacity, value);
-  text_.append(digits, result.ptr);
+  text_.append(digits, static_cast<std::size_t>(result.ptr - digits));
   return *this;
 }
 

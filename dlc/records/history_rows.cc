@@ -1,6 +1,9 @@
 #include "dlc/records/history_rows.h"
 
+#include <charconv>
 #include <cstddef>
+#include <cstring>
+#include <string_view>
 
 namespace dlc {
 
@@ -21,15 +24,36 @@ void HistoryRowWriter::Append(const std::vector<AxisRepetitionReport>& reports,
     TextBuffer prefix(32);
     prefix << report.rep << ',' << report.axis << ',';
     const std::string_view rep_axis = prefix.str();
+    // Each row is put together on the stack and appended whole: one append a row, not one a
+    // field. Room for its widest: "rep,axis," and k (two ints and one), five numbers, the flag
+    // and the commas.
+    char row[64 + 7 * kNumberTextCapacity];
     for (int k = 0; k <= p; ++k) {
-      out << rep_axis << k << ',' << times.value(k) << ',' << desired.value(k) << ','
-          << report.output(k) << ',' << report.desired(k) - report.output(k) << ',';
+      char* at = row;
+      const auto put = [&at](std::string_view text) {
+        std::memcpy(at, text.data(), text.size());
+        at += text.size();
+      };
+      put(rep_axis);
+      at = std::to_chars(at, at + 12, k).ptr;
+      *at++ = ',';
+      put(times.value(k));
+      *at++ = ',';
+      put(desired.value(k));
+      *at++ = ',';
+      at = WriteShortest(report.output(k), at);
+      *at++ = ',';
+      at = WriteShortest(report.desired(k) - report.output(k), at);
+      *at++ = ',';
       if (k < p) {
-        out << report.input(k) << ',' << (report.held.empty() ? 0 : int{report.held[k]});
+        at = WriteShortest(report.input(k), at);
+        *at++ = ',';
+        at = std::to_chars(at, at + 4, report.held.empty() ? 0 : int{report.held[k]}).ptr;
       } else {
-        out << ',';
+        *at++ = ',';
       }
-      out << '\n';
+      *at++ = '\n';
+      out << std::string_view(row, static_cast<std::size_t>(at - row));
     }
   }
 }

@@ -46,16 +46,22 @@ void RecordWriter::Vector(std::string_view name, const Eigen::VectorXd& values) 
     text_.append(cache->Of(values).text());
     return;
   }
-  // Written in place: room for the longest text a value, then cut to what was written.
-  const std::size_t at = text_.size();
-  text_.resize(at + (kHexFloatCapacity + 1) * static_cast<std::size_t>(values.size()));
-  char* const begin = text_.data();
-  char* end = begin + at;
-  for (const double value : values) {
-    end = WriteHexFloat(value, end);
-    *end++ = '\n';
+  AppendFormatted(values.data(), static_cast<std::size_t>(values.size()), &WriteHexFloat, '\n',
+                  text_);
+}
+
+void RecordWriter::AppendRowValues(std::string_view name) {
+  if (scratch_.empty()) {
+    text_.push_back('\n');
+    return;
   }
-  text_.resize(static_cast<std::size_t>(end - begin));
+  text_.push_back(' ');
+  if (FormattedVectorCache* cache = CacheFor(name, ' ')) {
+    text_.append(cache->Of(scratch_.data(), scratch_.size()).text());
+  } else {
+    AppendFormatted(scratch_.data(), scratch_.size(), &WriteHexFloat, ' ', text_);
+  }
+  text_.back() = '\n';  // for the space after the last value
 }
 
 void RecordWriter::ReuseTexts(std::string_view name, FormattedVectorCache& cache) {

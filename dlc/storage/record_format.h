@@ -65,15 +65,9 @@ class RecordWriter {
   void Row(std::string_view name, const Values& values, long size) {
     text_.append(name);
     AppendField(size);
-    if (FormattedVectorCache* cache = CacheFor(name, ' ')) {
-      scratch_.resize(static_cast<std::size_t>(size));
-      for (long k = 0; k < size; ++k) scratch_[k] = static_cast<double>(values[k]);
-      const std::string_view text = cache->Of(scratch_.data(), scratch_.size()).text();
-      if (!text.empty()) text_.append(" ").append(text.substr(0, text.size() - 1));
-    } else {
-      for (long k = 0; k < size; ++k) AppendField(static_cast<double>(values[k]));
-    }
-    text_.push_back('\n');
+    scratch_.resize(static_cast<std::size_t>(size));
+    for (long k = 0; k < size; ++k) scratch_[k] = static_cast<double>(values[k]);
+    AppendRowValues(name);
   }
 
   /// From now on, the values of every Vector() (or Row()) named `name` are written by `cache`:
@@ -100,25 +94,29 @@ class RecordWriter {
     text_.push_back(' ');
     if constexpr (std::is_floating_point_v<T>) {
       char buffer[kHexFloatCapacity];
-      text_.append(buffer, WriteHexFloat(static_cast<double>(value), buffer));
+      // (pointer, length): append(first, last) would go through std::string's replace.
+      const char* end = WriteHexFloat(static_cast<double>(value), buffer);
+      text_.append(buffer, static_cast<std::size_t>(end - buffer));
     } else if constexpr (std::is_integral_v<T>) {
       static_assert(!std::is_same_v<T, bool>, "write a flag as 0 or 1");
       std::array<char, 24> buffer;
       const std::to_chars_result end =
           std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-      text_.append(buffer.data(), end.ptr);
+      text_.append(buffer.data(), static_cast<std::size_t>(end.ptr - buffer.data()));
     } else {
       text_.append(std::string_view(value));
     }
   }
 
+  // Row()'s values (in scratch_), each after a space, and the newline.
+  void AppendRowValues(std::string_view name);
   // The cache ReuseTexts() gave for `name`, or null; refuses one of another format or of a
   // separator other than `separator`.
   FormattedVectorCache* CacheFor(std::string_view name, char separator) const;
 
   std::string text_;
   std::vector<std::pair<std::string_view, FormattedVectorCache*>> caches_;  // ReuseTexts()
-  std::vector<double> scratch_;  // a Row()'s values as doubles, for its cache
+  std::vector<double> scratch_;  // a Row()'s values as doubles
 };
 
 class RecordReader;
