@@ -196,7 +196,7 @@ void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports,
   CheckHistories(reports);
   TextBuffer errors(reports.size() * 56);
   AppendErrorsRows(reports, errors);
-  TextBuffer rows(HistoryRows(reports) * 100);
+  TextBuffer rows(HistoryRows(reports) * 128);  // about the widest row: no regrowing
   history.Append(reports, rows);
   AppendText(errors_path, kErrorsCsvHeader, errors.str());
   AppendText(history_path, kHistoryCsvHeader, rows.str());
