@@ -82,7 +82,8 @@ TEST(RecordWriterTest, ReusedTextsAreTheRecordWrittenWithout) {
   FormattedVectorCache lines(&WriteHexFloat, '\n');
   FormattedVectorCache words(&WriteHexFloat, ' ');
   Eigen::VectorXd values(4);
-  values << 1.0 / 3.0, -0.0, std::numeric_limits<double>::denorm_min(), FromBits(0xfff8000000000123ull);
+  values << 1.0 / 3.0, -0.0, std::numeric_limits<double>::denorm_min(),
+      FromBits(0xfff8000000000123ull);
   const std::vector<std::int8_t> flags = {0, 1, 1, 0};
   for (int round = 0; round < 3; ++round) {
     if (round == 2) values(1) = 0.0;  // other bits: formatted anew
