@@ -21,43 +21,59 @@ run_logged "$out/split.log" "$DLC_BIN/dlc" split "$scenario" --set repetitions=2
 
 now_ms() { date +%s%3N; }
 
+# listening LOG PATTERN: waits (at most 5 s) for a line of LOG matching PATTERN, which each
+# program prints once it is subscribed.
+listening() {
+  tries=0
+  until grep -q "$2" "$1"; do
+    tries=$((tries + 1))
+    [ "$tries" -le 100 ] || { echo "$1: not started" >&2; cat "$1" >&2; exit 1; }
+    sleep 0.05
+  done
+}
+
 # run NAME [--session S]: the four processes started by hand, agents with --memory
-# $out/memory<i>; coordinator and plant first, then the agents. Waits for all; records each
-# one's exit status in $out/NAME/<process>.status, the milliseconds all took ($elapsed, from the
-# agents' start) and the coordinator's session ($session).
+# $out/memory<i>, each listening before the one that sets the refusal off starts: the plant
+# first; without --session the agents, then the coordinator (whose first START they refuse);
+# with it the coordinator, then the agents (which refuse as they start). Waits for all; records
+# each one's exit status in $out/NAME/<process>.status, the milliseconds from that last start to
+# the end of all ($elapsed) and the coordinator's session ($session).
 run() {
   name=$1
   shift
   dir="$out/$name"
   mkdir -p "$dir"
-  "$DLC_BIN/coordinator" --config "$out/split/coordinator.yaml" "$@" --out "$dir/results" \
-    --no-plots > "$dir/coordinator.log" 2>&1 &
-  coordinator=$!
   "$DLC_BIN/plant_server" --config "$out/split/plant.yaml" "$@" > "$dir/plant.log" 2>&1 &
   plant=$!
-  # The coordinator listening (it names its session once subscribed): an agent given --session
-  # refuses as it starts.
-  tries=0
-  until grep -q "^coordinator: .*, session [0-9]*," "$dir/coordinator.log"; do
-    tries=$((tries + 1))
-    [ "$tries" -le 100 ] || { echo "$name: the coordinator did not start" >&2; cat "$dir/coordinator.log" >&2; exit 1; }
-    sleep 0.05
+  listening "$dir/plant.log" "^plant_server: example1,"
+  [ $# -eq 0 ] || start_coordinator "$@"
+  [ $# -eq 0 ] || start=$(now_ms)
+  for axis in 0 1; do
+    "$DLC_BIN/axis_agent" --config "$out/split/axis$axis.yaml" "$@" --memory "$out/memory$axis" \
+      > "$dir/axis$axis.log" 2>&1 &
+    eval "agent$axis=\$!"
   done
-  session=$(sed -n 's/^coordinator: .*, session \([0-9]*\),.*/\1/p' "$dir/coordinator.log")
-  start=$(now_ms)
-  "$DLC_BIN/axis_agent" --config "$out/split/axis0.yaml" "$@" --memory "$out/memory0" \
-    > "$dir/axis0.log" 2>&1 &
-  agent0=$!
-  "$DLC_BIN/axis_agent" --config "$out/split/axis1.yaml" "$@" --memory "$out/memory1" \
-    > "$dir/axis1.log" 2>&1 &
-  agent1=$!
+  if [ $# -eq 0 ]; then
+    for axis in 0 1; do listening "$dir/axis$axis.log" "^axis_agent $axis: example1,"; done
+    start=$(now_ms)
+    start_coordinator
+  fi
   for process in plant:$plant axis0:$agent0 axis1:$agent1 coordinator:$coordinator; do
     status=0
     wait "${process#*:}" || status=$?
     echo "$status" > "$dir/${process%%:*}.status"
   done
   elapsed=$(( $(now_ms) - start ))
-  echo "$name: all four ended after ${elapsed} ms"
+  echo "$name: all four ended ${elapsed} ms after the last started"
+}
+
+# start_coordinator [--session S]: run's coordinator, listening; sets $coordinator, $session.
+start_coordinator() {
+  "$DLC_BIN/coordinator" --config "$out/split/coordinator.yaml" "$@" --out "$dir/results" \
+    --no-plots > "$dir/coordinator.log" 2>&1 &
+  coordinator=$!
+  listening "$dir/coordinator.log" "^coordinator: .*, session [0-9]*,"
+  session=$(sed -n 's/^coordinator: .*, session \([0-9]*\),.*/\1/p' "$dir/coordinator.log")
 }
 
 # expect NAME PROCESS STATUS TEXT: PROCESS of run NAME exited STATUS and its log says TEXT.
@@ -79,22 +95,14 @@ within_3s() {
 }
 
 # refused NAME S: run NAME (session S) refused the memory of session $first: each agent names its
-# folder and both sessions, unless the other's refusal ended the run first (an agent that starts
-# late hears the coordinator's abort); at least one refuses; the coordinator names both sessions
-# and the fix; nothing blames a peer's silence; not a byte of the memory changed.
+# folder and both sessions, the coordinator both sessions and the fix; nothing blames a peer's
+# silence; not a byte of the memory changed.
 refused() {
   name=$1 session=$2
   within_3s "$name"
-  refusers=0
   for axis in 0 1; do
-    line="the run is session $session but this agent's memory $out/memory$axis was written in session $first (2 repetitions learned): it is another run's memory; give a fresh --memory folder (or delete $out/memory$axis), or continue that run (dlc launch --resume, or every process with --session $first)"
-    if grep -qF -- "$line" "$out/$name/axis$axis.log"; then
-      expect "$name" "axis$axis" 1 "$line"; refusers=$((refusers + 1))
-    else
-      expect "$name" "axis$axis" 1 "the coordinator ended the run at repetition 1"
-    fi
+    expect "$name" "axis$axis" 1 "the run is session $session but this agent's memory $out/memory$axis was written in session $first (2 repetitions learned): it is another run's memory; give a fresh --memory folder (or delete $out/memory$axis), or continue that run (dlc launch --resume, or every process with --session $first)"
   done
-  [ "$refusers" -ge 1 ] || { echo "$name: no agent refused another run's memory" >&2; exit 1; }
   expect "$name" coordinator 1 "its --memory folder has learned 2 repetitions: it is another run's memory (session $first, this run is session $session); give that agent a fresh --memory folder, or continue that run (dlc launch --resume, or every process with --session $first)"
   expect "$name" plant 1 "refused"
   ! grep -q "no reply\|is plant_server running\|is axis_agent" "$out/$name"/*.log ||
@@ -124,8 +132,4 @@ pinned=4242
 run pinned --session "$pinned"
 [ "$session" = "$pinned" ]
 refused pinned "$pinned"
-for axis in 0 1; do
-  grep -qF "the run is session $pinned" "$out/pinned/axis$axis.log" ||
-    { echo "pinned: axis_agent $axis did not refuse as it started" >&2; cat "$out/pinned/axis$axis.log" >&2; exit 1; }
-done
 echo "another run's memory: refused naming both sessions, nothing in it touched"
