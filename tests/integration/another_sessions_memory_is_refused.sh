@@ -58,11 +58,7 @@ run() {
     start=$(now_ms)
     start_coordinator
   fi
-  for process in plant:$plant axis0:$agent0 axis1:$agent1 coordinator:$coordinator; do
-    status=0
-    wait "${process#*:}" || status=$?
-    echo "$status" > "$dir/${process%%:*}.status"
-  done
+  record_exits "$dir"
   elapsed=$(( $(now_ms) - start ))
   echo "$name: all four ended ${elapsed} ms after the last started"
 }

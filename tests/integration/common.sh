@@ -149,6 +149,17 @@ finish_run() {
   [ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
 }
 
+# record_exits DIR: waits for the four processes started by hand ($plant $agent0 $agent1
+# $coordinator) and writes each one's exit status to DIR/plant.status, DIR/axis0.status,
+# DIR/axis1.status and DIR/coordinator.status.
+record_exits() {
+  for process in plant:$plant axis0:$agent0 axis1:$agent1 coordinator:$coordinator; do
+    status=0
+    wait "${process#*:}" || status=$?
+    echo "$status" > "$1/${process%%:*}.status"
+  done
+}
+
 # wait_for_launch LOG PATTERN: waits (at most 60 s) until `dlc launch` ($launch), writing LOG,
 # has printed a line matching PATTERN (e.g. '^rep  *5/40'); fails showing LOG if it ends first.
 wait_for_launch() {

@@ -39,11 +39,7 @@ run() {
   "$DLC_BIN/coordinator" --config "$out/$coordinator_split/coordinator.yaml" \
     --out "$dir/results" --no-plots > "$dir/coordinator.log" 2>&1 &
   coordinator=$!
-  for process in plant:$plant axis0:$agent0 axis1:$agent1 coordinator:$coordinator; do
-    status=0
-    wait "${process#*:}" || status=$?
-    echo "$status" > "$dir/${process%%:*}.status"
-  done
+  record_exits "$dir"
   elapsed=$(( $(now_ms) - start ))
   echo "$name: all four ended after ${elapsed} ms"
 }
