@@ -171,11 +171,11 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
   }
   MissWarning miss_warning;
   // Off the critical path: repetition j is recorded (its journal block, the block's fdatasync,
-  // the CSV rows, the progress line) on a thread of its own, at a lower priority, once
-  // START(j + 1) is out, while the event loop goes on with j + 1, and it is complete before
-  // END(j + 1) and START(j + 2) (docs/protocol.md §5.4: what a crash or a power cut takes of
-  // it meanwhile, the agents answer again).
-  SerialWorker recorder(/*nice_increment=*/10);
+  // the CSV rows, the progress line) on a thread of its own once START(j + 1) is out, while
+  // the event loop goes on with j + 1, and it is complete before START(j + 2)
+  // (docs/protocol.md §5.4: what a crash or a power cut takes of it meanwhile, the agents
+  // answer again).
+  SerialWorker recorder;
   RepetitionCoordinator::Options recording = options;
   recording.before_end_or_next_start = [&recorder] { recorder.Wait(); };
   RepetitionCoordinator coordinator(

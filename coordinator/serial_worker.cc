@@ -1,17 +1,11 @@
 #include "coordinator/serial_worker.h"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <stdexcept>
 #include <utility>
 
 namespace dlc {
 
-SerialWorker::SerialWorker(int nice_increment)
-    : thread_([this, nice_increment] { Loop(nice_increment); }) {}
+SerialWorker::SerialWorker() : thread_([this] { Loop(); }) {}
 
 SerialWorker::~SerialWorker() {
   {
@@ -45,14 +39,7 @@ void SerialWorker::WaitQuietly() noexcept {
   failure_ = nullptr;
 }
 
-void SerialWorker::Loop(int nice_increment) {
-  if (nice_increment > 0) {
-    // This thread only (PRIO_PROCESS with a thread id). Best effort: a failure costs speed only.
-    const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
-    errno = 0;
-    const int nice = ::getpriority(PRIO_PROCESS, tid);
-    if (errno == 0) ::setpriority(PRIO_PROCESS, tid, nice + nice_increment);
-  }
+void SerialWorker::Loop() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     changed_.wait(lock, [this] { return pending_ || stopping_; });

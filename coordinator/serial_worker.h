@@ -16,10 +16,7 @@ namespace dlc {
 /// START(j + 2)). Not copyable; the destructor waits for the pending job and ends the thread.
 class SerialWorker {
  public:
-  /// `nice_increment` > 0 lowers the thread's scheduling priority by that much (Linux: nice is
-  /// per thread): what it runs is off the critical path, so on a busy machine the processes
-  /// that are on it get the CPU first. 0 leaves it as the caller's.
-  explicit SerialWorker(int nice_increment = 0);
+  SerialWorker();
   ~SerialWorker();
   SerialWorker(const SerialWorker&) = delete;
   SerialWorker& operator=(const SerialWorker&) = delete;
@@ -34,7 +31,7 @@ class SerialWorker {
   void WaitQuietly() noexcept;
 
  private:
-  void Loop(int nice_increment);
+  void Loop();
 
   std::mutex mutex_;
   std::condition_variable changed_;

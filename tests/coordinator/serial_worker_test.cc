@@ -1,10 +1,6 @@
 // SerialWorker: the coordinator's recording thread (coordinator/serial_worker.h).
 #include "coordinator/serial_worker.h"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
@@ -33,25 +29,6 @@ TEST(SerialWorkerTest, RunsEachJobOnItsOwnThreadAndWaitReturnsOnceItIsDone) {
     worker.Wait();
   }
   EXPECT_EQ(runs, 100);
-}
-
-int ThisThreadsNice() {
-  return ::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)));
-}
-
-TEST(SerialWorkerTest, ANiceIncrementLowersTheWorkersPriorityOnly) {
-  const int ours = ThisThreadsNice();
-  if (ours + 5 > 19) GTEST_SKIP() << "already at nice " << ours;
-  int theirs = ours;
-  SerialWorker worker(5);
-  worker.Post([&theirs] { theirs = ThisThreadsNice(); });
-  worker.Wait();
-  EXPECT_EQ(theirs, ours + 5);
-  EXPECT_EQ(ThisThreadsNice(), ours) << "the caller's thread keeps its priority";
-  SerialWorker plain;
-  plain.Post([&theirs] { theirs = ThisThreadsNice(); });
-  plain.Wait();
-  EXPECT_EQ(theirs, ours);
 }
 
 TEST(SerialWorkerTest, WaitRethrowsWhatTheJobThrewOnce) {
