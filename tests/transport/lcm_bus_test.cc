@@ -509,6 +509,16 @@ bool CanCreateNetworkNamespaces() {
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
+// In the forked child: a private namespace with lo and its multicast route, or exit 2 saying
+// why.
+void EnterPrivateNetworkNamespaceOrExit() {
+  const std::string error = EnterPrivateNetworkNamespace();
+  if (!error.empty()) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    ::_exit(2);
+  }
+}
+
 TEST(LcmBusUdpmTest, NoMulticastRouteNamesTheFix) {
   if (!CanCreateNetworkNamespaces()) GTEST_SKIP() << "no network namespaces here";
   EXPECT_EXIT(
@@ -530,11 +540,7 @@ TEST(LcmBusUdpmTest, PingPongBetweenTwoProcessesCompletes) {
   if (!CanCreateNetworkNamespaces()) GTEST_SKIP() << "no network namespaces here";
   EXPECT_EXIT(
       {
-        const std::string error = EnterPrivateNetworkNamespace();
-        if (!error.empty()) {
-          std::fprintf(stderr, "%s\n", error.c_str());
-          ::_exit(2);
-        }
+        EnterPrivateNetworkNamespaceOrExit();
         PingPongOptions options;
         options.round_trips = 300;
         options.warmup = 20;
@@ -554,11 +560,7 @@ TEST(LcmBusUdpmTest, BurstFromAnotherBusIsDeliveredWholeOverUdpmAndMpudpm) {
   if (!CanCreateNetworkNamespaces()) GTEST_SKIP() << "no network namespaces here";
   EXPECT_EXIT(
       {
-        const std::string error = EnterPrivateNetworkNamespace();
-        if (!error.empty()) {
-          std::fprintf(stderr, "%s\n", error.c_str());
-          ::_exit(2);
-        }
+        EnterPrivateNetworkNamespaceOrExit();
         for (const char* url : {"udpm://239.255.76.67:7667?ttl=0",
                                 "mpudpm://239.255.76.67:7667?ttl=0"}) {
           LcmBus sender(url);
