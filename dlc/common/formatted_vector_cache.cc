@@ -31,7 +31,9 @@ FormattedVectorCache::FormattedVectorCache(NumberFormat format, char separator,
 const FormattedVector& FormattedVectorCache::Of(const double* values, std::size_t size) {
   const std::size_t bytes = size * sizeof(double);
   for (const FormattedVector& kept : kept_) {
-    if (kept.bits_.size() == size && std::memcmp(kept.bits_.data(), values, bytes) == 0) {
+    // An empty vector may have no storage at all: memcmp must not see its null pointer.
+    if (kept.bits_.size() == size &&
+        (bytes == 0 || std::memcmp(kept.bits_.data(), values, bytes) == 0)) {
       ++hits_;
       return kept;
     }

@@ -76,6 +76,19 @@ TEST(FormattedVectorCacheTest, ReusedOnlyForTheVerySameBits) {
   EXPECT_EQ(cache.hits(), 1);
 }
 
+// A lock-step report's held flags are empty (no storage: a null data()); under UBSan a memcmp
+// of it is an error (fuzz_and_sanitize's run).
+TEST(FormattedVectorCacheTest, AnEmptyVectorIsTheEmptyTextAndReused) {
+  FormattedVectorCache cache(&WriteShortest, '\n');
+  const Eigen::VectorXd none;
+  ASSERT_EQ(none.data(), nullptr);
+  EXPECT_EQ(cache.Of(none).text(), "");
+  EXPECT_EQ(cache.Of(none).text(), "");
+  EXPECT_EQ(cache.hits(), 1);
+  EXPECT_EQ(cache.Of(Eigen::VectorXd::Zero(1)).text(), "0\n");
+  EXPECT_EQ(cache.misses(), 2);
+}
+
 TEST(FormattedVectorCacheTest, KeepsItsCapacityFirstInFirstOut) {
   FormattedVectorCache cache(&WriteShortest, ' ', 2);
   const Eigen::VectorXd a = Eigen::VectorXd::Constant(3, 1.0);
