@@ -125,17 +125,7 @@ const RunJournal& RunFolder::journal() const {
 }
 
 void RunFolder::Record(const std::vector<AxisRepetitionReport>& reports) {
-  Journal(reports);
-  Settle(reports);
-}
-
-void RunFolder::Journal(const std::vector<AxisRepetitionReport>& reports) {
-  journal().Write(reports);
-}
-
-void RunFolder::Settle(const std::vector<AxisRepetitionReport>& reports) {
-  RunJournal& run_journal = journal();
-  run_journal.Sync();  // the journal ahead of the CSVs, durably
+  journal().Append(reports);  // the journal ahead of the CSVs, durably
   AppendRepetitionCsvs(reports, *history_rows_, errors_csv(), history_csv());
 }
 

@@ -78,15 +78,8 @@ class RunFolder {
   int recorded() const { return journal().size(); }
 
   /// Records one repetition's reports (by axis): durably in the journal, then as rows of the
-  /// CSVs: Journal(), then Settle(). Precondition: as run(), and as RunJournal::Append().
+  /// CSVs. Precondition: as run(), and as RunJournal::Append().
   void Record(const std::vector<AxisRepetitionReport>& reports);
-  /// The first half of Record(): the journal's block written, not yet made durable (what the
-  /// coordinator does before the next START). Precondition: as Record().
-  void Journal(const std::vector<AxisRepetitionReport>& reports);
-  /// The second half of Record(), for the reports Journal() last wrote: the journal made
-  /// durable (fdatasync), then the CSVs' rows (what the coordinator does once the next START is
-  /// out).
-  void Settle(const std::vector<AxisRepetitionReport>& reports);
 
   /// Ends the run with `exit_code`: plant_stats.csv (`stats`) when any repetition was
   /// recorded, the CSVs synced; and when it ended on its own terms (`finished`: all

@@ -175,10 +175,9 @@ DurableFileError SystemError(const std::string& path, const std::string& what) {
   return DurableFileError(path, what + ": " + std::strerror(errno));
 }
 
-// Appends `bytes` to `path` and, when `durably`, makes them durable (fdatasync) before
-// returning; `truncate_to` >= 0 first cuts the file to that length (a cut-off block).
-void AppendDurably(const std::string& path, const std::string& bytes, long truncate_to = -1,
-                   bool durably = true) {
+// Appends `bytes` to `path` and makes them durable (fdatasync) before returning;
+// `truncate_to` >= 0 first cuts the file to that length (a cut-off block).
+void AppendDurably(const std::string& path, const std::string& bytes, long truncate_to = -1) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd < 0) throw SystemError(path, "cannot open for appending");
   const auto fail = [&](const std::string& what) {
@@ -188,7 +187,7 @@ void AppendDurably(const std::string& path, const std::string& bytes, long trunc
   };
   if (truncate_to >= 0 && ::ftruncate(fd, truncate_to) != 0) throw fail("cannot truncate");
   if (!WriteAll(fd, bytes)) throw fail("write failed");
-  if (durably && ::fdatasync(fd) != 0) throw fail("fdatasync failed");
+  if (::fdatasync(fd) != 0) throw fail("fdatasync failed");
   if (::close(fd) != 0) throw SystemError(path, "close failed");
 }
 
@@ -314,24 +313,6 @@ RunJournal::Run RunJournal::RecordedRun(const std::string& path) {
 }
 
 void RunJournal::Append(const std::vector<AxisRepetitionReport>& reports) {
-  Write(reports);
-  Sync();
-}
-
-void RunJournal::Sync() {
-  if (!unsynced_) return;
-  const int fd = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd < 0) throw SystemError(path_, "cannot open for fdatasync");
-  if (::fdatasync(fd) != 0) {
-    const DurableFileError error = SystemError(path_, "fdatasync failed");
-    ::close(fd);
-    throw error;
-  }
-  if (::close(fd) != 0) throw SystemError(path_, "close failed");
-  unsynced_ = false;
-}
-
-void RunJournal::Write(const std::vector<AxisRepetitionReport>& reports) {
   const int rep = size_ + 1;
   if (static_cast<int>(reports.size()) != run_.num_axes) {
     throw std::invalid_argument("RunJournal::Append: " + std::to_string(reports.size()) +
@@ -362,8 +343,7 @@ void RunJournal::Write(const std::vector<AxisRepetitionReport>& reports) {
   }
   std::string body = block.Release();
   AppendChecksum(body);
-  AppendDurably(path_, body, -1, /*durably=*/false);
-  unsynced_ = true;
+  AppendDurably(path_, body);
   ++size_;
 }
 

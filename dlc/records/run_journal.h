@@ -26,10 +26,10 @@ inline constexpr char kRunCompletedFileName[] = "coordinator.completed";
 ///   the run's block   session, axes, p, T, mode, repetitions, tolerance and limits; written
 ///                     atomically (WriteFileAtomically) when the journal is created;
 ///   one per repetition every axis's report (rep, axis, max|e|, rms, y*, y, u as applied, held),
-///                     appended once the repetition's last report is in, before the coordinator
-///                     publishes anything of the next repetition, and made durable (fdatasync)
-///                     by Append() before it returns, or by Sync() (the coordinator: once the
-///                     next START is out; docs/protocol.md §5.4 says why a crash loses nothing).
+///                     appended once the repetition's last report is in (the coordinator: once
+///                     the next START is out, on its recording thread; docs/protocol.md §5.4
+///                     says why a crash loses nothing) and made durable (fdatasync) by Append()
+///                     before it returns.
 /// Every double is stored losslessly (FormatHexFloat, a NaN's payload too). A kill while a block
 /// is appended leaves a block without its "end" line: it was never recorded, so it is cut off
 /// when the journal is opened again (that repetition is run or reported again). A complete
@@ -66,14 +66,10 @@ class RunJournal {
   int size() const { return size_; }
   const std::string& path() const { return path_; }  ///< the journal file
 
-  /// Appends one repetition's reports, durably: Write(), then Sync().
+  /// Appends one repetition's reports, durably (written, then fdatasync). Precondition:
+  /// reports.size() == num_axes, by axis, all of repetition size() + 1 (std::invalid_argument
+  /// otherwise, nothing written).
   void Append(const std::vector<AxisRepetitionReport>& reports);
-  /// Appends one repetition's reports (written: a killed process leaves them recorded; a
-  /// power cut may not, until Sync()). Precondition: reports.size() == num_axes, by axis, all
-  /// of repetition size() + 1 (std::invalid_argument otherwise, nothing written).
-  void Write(const std::vector<AxisRepetitionReport>& reports);
-  /// Makes what Write() appended durable (fdatasync); nothing when it is already.
-  void Sync();
 
   /// The run has ended on its own terms (all repetitions, the tolerance or a limit) with
   /// `exit_code` and its results are written: records so in `<folder>/coordinator.completed`
@@ -108,7 +104,6 @@ class RunJournal {
   Run run_;
   Repetitions recorded_;
   int size_ = 0;
-  bool unsynced_ = false;  // Write() appended what no fdatasync has made durable yet
   // Each axis's y* and held flags, the same in every block of a run: formatted once.
   std::vector<FormattedVectorCache> desired_texts_;
   std::vector<FormattedVectorCache> held_texts_;

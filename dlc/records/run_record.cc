@@ -184,12 +184,6 @@ std::string HistoryCsv(const RunRecord& record) {
   return out.Release();
 }
 
-void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports, double sample_time,
-                          const std::string& errors_path, const std::string& history_path) {
-  HistoryRowWriter history(sample_time);
-  AppendRepetitionCsvs(reports, history, errors_path, history_path);
-}
-
 void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports,
                           HistoryRowWriter& history, const std::string& errors_path,
                           const std::string& history_path) {

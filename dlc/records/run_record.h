@@ -60,10 +60,8 @@ std::string HistoryCsv(const RunRecord& record);
 /// record, from which a restarted coordinator writes both files again. After the rows of
 /// repetitions 1..n the files are the texts of WriteErrorsCsv and WriteHistoryCsv of those n.
 /// Throws as WriteHistoryCsv does, writing nothing, when a report's sample counts disagree.
-void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports, double sample_time,
-                          const std::string& errors_path, const std::string& history_path);
-/// The same, history.csv's rows written by `history` (of the run's sample time), which keeps
-/// the texts that repeat from one repetition to the next: for a writer of every repetition.
+/// history.csv's rows are written by `history` (HistoryRowWriter of the run's sample time, kept
+/// from one repetition to the next for the texts that repeat).
 void AppendRepetitionCsvs(const std::vector<AxisRepetitionReport>& reports,
                           HistoryRowWriter& history, const std::string& errors_path,
                           const std::string& history_path);

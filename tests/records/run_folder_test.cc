@@ -4,6 +4,7 @@
 // of it or behind), a completed run left alone, --force, results without a journal refused.
 // The truth each resumed folder is held to: the files of the same repetitions recorded in one
 // go, in a folder of its own.
+#include "dlc/records/history_rows.h"
 #include "dlc/records/run_folder.h"
 
 #include <filesystem>
@@ -171,7 +172,8 @@ TEST(RunFolderTest, AResumedJournalsCsvsLoseRowsItNeverRecorded) {
   test::FreshDir dir("run_folder_ahead");
   RecordAndDie(dir, 2);
   // Rows the journal does not hold: a whole repetition and a row cut off by a kill.
-  AppendRepetitionCsvs(Repetition(3), 0.25, (dir / "errors.csv").string(),
+  HistoryRowWriter rows(0.25);
+  AppendRepetitionCsvs(Repetition(3), rows, (dir / "errors.csv").string(),
                        (dir / "history.csv").string());
   std::ofstream(dir / "errors.csv", std::ios::app) << "4,0,0x1.";
   std::ofstream(dir / "history.csv", std::ios::app) << "4,0,0,0,";

@@ -139,8 +139,9 @@ TEST(RunRecordTest, CsvsAppendedARepetitionAtATimeAreTheWholeRecordsCsvs) {
   const std::string errors = (dir / "errors.csv").string();
   const std::string history = (dir / "history.csv").string();
   RunRecord so_far = record;
+  HistoryRowWriter rows(record.sample_time);
   for (size_t j = 0; j < record.repetitions.size(); ++j) {
-    AppendRepetitionCsvs(record.repetitions[j], record.sample_time, errors, history);
+    AppendRepetitionCsvs(record.repetitions[j], rows, errors, history);
     so_far.repetitions.assign(record.repetitions.begin(), record.repetitions.begin() + j + 1);
     EXPECT_EQ(ReadFileIfExists(errors).value(), ErrorsCsv(so_far)) << "after rep " << j + 1;
     EXPECT_EQ(ReadFileIfExists(history).value(), HistoryCsv(so_far)) << "after rep " << j + 1;
@@ -150,7 +151,7 @@ TEST(RunRecordTest, CsvsAppendedARepetitionAtATimeAreTheWholeRecordsCsvs) {
   // A report of wrong sample counts appends nothing to either file.
   std::vector<AxisRepetitionReport> bad = record.repetitions[0];
   bad[1].output.conservativeResize(3);
-  EXPECT_THROW(AppendRepetitionCsvs(bad, record.sample_time, errors, history),
+  EXPECT_THROW(AppendRepetitionCsvs(bad, rows, errors, history),
                std::invalid_argument);
   EXPECT_EQ(ReadFileIfExists(errors).value(), ErrorsCsv(record));
 }

@@ -92,9 +92,10 @@ struct PlantProcess {
   PlantEndpoint endpoint;
 };
 
-/// The coordinator process on the in-memory network, wired as coordinator's main wires it and,
-/// like it, recording each repetition in its RunJournal at `journal_path` before the next one
-/// starts. Destroying it is a SIGKILL; a new one resumes from the journal.
+/// The coordinator process on the in-memory network, wired as coordinator's main wires it,
+/// recording each repetition in its RunJournal at `journal_path` once the next one is started
+/// (at once, where coordinator's main records on a thread awaited before END and the START
+/// after). Destroying it is a SIGKILL; a new one resumes from the journal.
 struct CoordinatorProcess {
   /// While `*journal_disk_full` (when given) holds, appending to the journal throws
   /// DurableFileError as RunJournal::Append does on a full disk, and nothing is appended; the
