@@ -9,10 +9,6 @@ require_programs dlc plant_server axis_agent coordinator
 command -v strace > /dev/null || { echo "SKIP: no strace (scripts/install_deps)"; exit 77; }
 fresh_out
 
-DLC_BUILD_DIR="$DLC_BINARY_DIR" "$DLC_SOURCE_DIR/scripts/syscall_count" --steps 50 \
-  > "$out/counts.txt" 2>&1 || { cat "$out/counts.txt" >&2; exit 1; }
-cat "$out/counts.txt"
-
 # The per-sample count of `call` in the main thread of `program` (its line's first part).
 count() {
   grep "^$1 " "$out/counts.txt" | sed 's/|.*//' | tr ',' '\n' |
@@ -21,15 +17,31 @@ count() {
 within() {  # value low high: low <= value <= high
   awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v != "" && v >= lo && v <= hi) }'
 }
-plant=$(count plant_server sendmsg)
-within "$plant" 2.0 3.0 || { echo "plant_server: $plant sendmsg a sample, expected about 2" >&2; exit 1; }
-for axis in 0 1; do
-  agent=$(count "axis_agent $axis" sendmsg)
-  within "$agent" 1.0 1.5 || { echo "axis_agent $axis: $agent sendmsg a sample, expected about 1" >&2; exit 1; }
+# The counts are a difference of two runs (3 repetitions less 2), which a run whose start-up
+# waited longer, or whose plant resent an output, can skew by a few calls (a negative count, an
+# agent at 0.98 sendmsg a sample). Measured up to three times: a send too many or too few in
+# the code fails every time.
+check() {
+  plant=$(count plant_server sendmsg)
+  within "$plant" 2.0 3.0 || { echo "plant_server: $plant sendmsg a sample, expected about 2" >&2; return 1; }
+  for axis in 0 1; do
+    agent=$(count "axis_agent $axis" sendmsg)
+    within "$agent" 1.0 1.5 || { echo "axis_agent $axis: $agent sendmsg a sample, expected about 1" >&2; return 1; }
+  done
+  bytes=$(grep '^bytes copied per sample' "$out/counts.txt")
+  sent=$(echo "$bytes" | sed 's/.*sent \([0-9]*\).*/\1/')
+  encoded=$(echo "$bytes" | sed 's/.*encoded \([0-9]*\).*/\1/')
+  [ "$encoded" -ge 578 ] && [ "$encoded" -lt "$sent" ] ||
+    { echo "bytes: encoded $encoded, sent $sent: expected 578 <= encoded < sent" >&2; return 1; }
+}
+attempt=1
+while :; do
+  DLC_BUILD_DIR="$DLC_BINARY_DIR" "$DLC_SOURCE_DIR/scripts/syscall_count" --steps 50 \
+    > "$out/counts.txt" 2>&1 || { cat "$out/counts.txt" >&2; exit 1; }
+  cat "$out/counts.txt"
+  if check; then break; fi
+  [ $attempt -lt 3 ] || exit 1
+  attempt=$((attempt + 1))
+  echo "syscall_count: measuring again (attempt $attempt of 3)"
 done
-bytes=$(grep '^bytes copied per sample' "$out/counts.txt")
-sent=$(echo "$bytes" | sed 's/.*sent \([0-9]*\).*/\1/')
-encoded=$(echo "$bytes" | sed 's/.*encoded \([0-9]*\).*/\1/')
-[ "$encoded" -ge 578 ] && [ "$encoded" -lt "$sent" ] ||
-  { echo "bytes: encoded $encoded, sent $sent: expected 578 <= encoded < sent" >&2; exit 1; }
 echo "syscall_count: plant $plant and agents about 1 sendmsg a sample, $encoded bytes encoded of $sent sent"
