@@ -43,16 +43,17 @@ class CoordinatorWatch {
   void Pin(int64_t session) { pinned_ = session; }
 
   /// The check every DLC_REPETITION message passes first: true, and Heard(now), for a message of
-  /// our session from the coordinator we follow, or for the first message when `may_open` (it
-  /// opens the session: Bind); false (another session's, or one that may not open it)
-  /// otherwise. `writer` is the message's auth_t.instance (0 without keys). A message of our
+  /// our session from the coordinator we follow, or for the first message when `may_open` or
+  /// when it is of the pinned session (it opens the session: Bind; a pinned session's ABORT
+  /// heard before its first START is still the run's); false (another session's, or one that
+  /// may not open it) otherwise. `writer` is the message's auth_t.instance (0 without keys). A message of our
   /// session from another writer is a coordinator restarted (its new instance) once the one we
   /// followed has been silent for kWriterSilence, and is followed from then on; before that it
   /// is a second coordinator given the same key and --session, and is refused, so that it
   /// cannot steer the run (CoordinatorCensus names it).
   bool Admit(int64_t session, int64_t writer, bool may_open, TimePoint now) {
     if (!bound_) {
-      if (!may_open || (pinned_ != 0 && session != pinned_)) return false;
+      if (pinned_ != 0 ? session != pinned_ : !may_open) return false;
       Bind(session);
     } else if (!IsOurs(session)) {
       return false;

@@ -650,6 +650,23 @@ TEST_F(AgentEndpointTest, TheCoordinatorsAbortEndsTheAgentAtOnce) {
   EXPECT_TRUE(outbox.reports.empty()) << "an abort is not refused back";
 }
 
+TEST_F(AgentEndpointTest, AnAbortOfThePinnedSessionEndsTheAgentBeforeAnyStart) {
+  // Subscribed after the coordinator's START, the agent hears the ABORT first: given the
+  // session, it is the run's and ends the agent now, not at its peer timeout.
+  RecordingOutbox outbox;
+  auto pinned = NewAgent(outbox, nullptr, kSession);
+  pinned->OnRepetition(Repetition(1, repetition_t::ABORT, kSession + 1), t0_);
+  EXPECT_TRUE(pinned->failure().empty()) << "another session's abort is not ours";
+  pinned->OnRepetition(Repetition(1, repetition_t::ABORT), t0_ + milliseconds(1));
+  EXPECT_NE(pinned->failure().find("the coordinator ended the run at repetition 1"),
+            std::string::npos)
+      << pinned->failure();
+  auto unpinned = NewAgent(outbox, nullptr);
+  unpinned->OnRepetition(Repetition(1, repetition_t::ABORT), t0_);
+  EXPECT_TRUE(unpinned->failure().empty()) << "without --session an ABORT may be a stranger's";
+  EXPECT_TRUE(outbox.reports.empty());
+}
+
 TEST_F(AgentEndpointTest, ADelayedStartOfAnEarlierRepetitionIsNoReasonToFail) {
   AgentStore store(dir_.string(), kAxis);
   RecordingOutbox outbox;

@@ -37,8 +37,22 @@ TEST(CoordinatorWatchTest, WithoutKeysEveryWriterIsOneAndAPinnedSessionOpensAlon
   CoordinatorWatch watch("DLC_REPETITION", std::chrono::seconds(10), t0);
   watch.Pin(7);
   EXPECT_FALSE(watch.Admit(5, 0, true, t0));
+  EXPECT_FALSE(watch.Admit(5, 0, false, t0));
+  EXPECT_FALSE(watch.bound());
   EXPECT_TRUE(watch.Admit(7, 0, true, t0));
   EXPECT_TRUE(watch.Admit(7, 0, true, t0 + milliseconds(1)));
+}
+
+TEST(CoordinatorWatchTest, APinnedSessionIsOpenedByAnyOfItsMessages) {
+  // An ABORT of the pinned session heard before its START (the receiver subscribed in between)
+  // is the run's: it must reach the endpoint, which then ends at once.
+  const CoordinatorWatch::TimePoint t0{};
+  CoordinatorWatch watch("DLC_REPETITION", std::chrono::seconds(10), t0);
+  watch.Pin(7);
+  EXPECT_TRUE(watch.Admit(7, 0, /*may_open=*/false, t0 + milliseconds(3)));
+  EXPECT_TRUE(watch.bound());
+  EXPECT_EQ(watch.session(), 7);
+  EXPECT_EQ(watch.deadline(), t0 + milliseconds(3) + std::chrono::seconds(10));
 }
 
 }  // namespace
