@@ -45,11 +45,13 @@ struct PingPongTotals {
 
 /// The body of a ping-pong benchmark with manual time: each iteration measures
 /// state.range(0) round trips. Sets the counters round_trips_per_s and us_per_round_trip.
-/// `url`: the LCM provider both processes open (default: udpm on loopback).
+/// `url`: the LCM provider every process opens (default: udpm on loopback); `echoes`: the
+/// processes that answer each round (PingPongOptions::echoes).
 inline PingPongTotals RunPingPong(benchmark::State& state,
-                                  const std::string& url = PingPongOptions().url) {
+                                  const std::string& url = PingPongOptions().url, int echoes = 1) {
   PingPongOptions options;
   options.url = url;
+  options.echoes = echoes;
   options.round_trips = static_cast<int>(state.range(0));
   PingPongTotals totals;
   for (auto _ : state) {

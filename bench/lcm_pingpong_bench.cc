@@ -20,6 +20,23 @@ BENCHMARK(BM_LcmPingPongUdpmLoopback)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
+// One process pinging N echo processes, each on its own channels, a round ending when all have
+// answered: the bare transport's cost of a lock-step sample of N axes (the plant's outputs to N
+// agents, their inputs back), per provider: range(1) = N, range(2) = 0 for udpm, 1 for mpudpm.
+void BM_LcmFanOutPingPong(benchmark::State& state) {
+  const std::string url = state.range(2) == 0 ? "udpm://239.255.76.67:7667?ttl=0"
+                                              : "mpudpm://239.255.76.67:7667?ttl=0";
+  const bench::PingPongTotals totals =
+      bench::RunPingPong(state, url, static_cast<int>(state.range(1)));
+  state.counters["retransmissions"] = static_cast<double>(totals.retransmissions);
+}
+BENCHMARK(BM_LcmFanOutPingPong)
+    ->ArgNames({"round_trips", "echoes", "mpudpm"})
+    ->ArgsProduct({{5000}, {1, 2, 4}, {0, 1}})
+    ->Iterations(3)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace dlc
 

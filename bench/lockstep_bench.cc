@@ -6,7 +6,10 @@
 //    the same provider and a lock-step run right after it: samples per second and the median
 //    of the pairs' ratios of lock-step samples to ping-pong round trips per second. One
 //    lock-step sample costs at least one round trip (the plant's outputs out, the agents' inputs
-//    back), so the ratio is at most about 1.
+//    back), so the ratio is at most about 1. Each pair also measures the bare fan-out to two
+//    echo processes (a ping to each, both answers: a two-axis sample with nothing computed),
+//    which is the transport's own ceiling for two axes: its ratio to the ping-pong, and the
+//    lock-step's to it.
 // 2. Many axes, per LCM provider: a chain of N = 2, 4, 8, 16, 32 subsystems (`dlc scenario
 //    chain`, p = 100) over udpm (every process hears every datagram), mpudpm (one multicast port
 //    per channel: a process hears only the channels it subscribed to) and tcpq (LCM's Java relay,
@@ -93,6 +96,11 @@ BENCHMARK(BM_LcmPingPong)
 constexpr int kPairs = 3;  // of a ping-pong and a lock-step run, per provider
 double g_two_axes_us[kProviders] = {0, 0, 0};  // wall time per lock-step sample
 double g_two_axes_ratio[kProviders] = {0, 0, 0};  // median of the pairs' ratios
+// The bare transport's own two-axis sample: a ping to each of two echo processes and both
+// answers (PingPongOptions::echoes = 2), as medians of the pairs' ratios: its round trips per
+// second to the ping-pong's, and the lock-step's samples per second to its rounds.
+double g_fan_out_ratio[kProviders] = {0, 0, 0};
+double g_two_axes_to_fan_out[kProviders] = {0, 0, 0};
 
 double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -100,9 +108,10 @@ double Median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-// Each iteration is a pair, a ping-pong of 2000 round trips and right after it a lock-step run on
-// the same provider, so that a load coming and going on a shared machine falls on both figures
-// of a ratio alike; the ratio printed is the median of the pairs'.
+// Each iteration is a pair, a ping-pong of 2000 round trips (and a fan-out of 2000 rounds to two
+// echo processes) and right after it a lock-step run on the same provider, so that a load coming
+// and going on a shared machine falls on all figures of a ratio alike; the ratios printed are
+// the medians of the pairs'.
 void BM_LockStepLoopTwoAxes(benchmark::State& state) {
   const Provider provider = static_cast<Provider>(state.range(0));
   state.SetLabel(kProviderNames[provider]);
@@ -110,19 +119,29 @@ void BM_LockStepLoopTwoAxes(benchmark::State& state) {
   ping_pong.url = UrlOf(provider);
   ping_pong.round_trips = 2000;
   const std::string extra = " --lcm-url '" + ping_pong.url + "'";
+  PingPongOptions fan_out = ping_pong;
+  fan_out.echoes = 2;
   long samples = 0;
   double seconds = 0;
-  std::vector<double> ratios;
+  std::vector<double> ratios, fan_out_ratios, to_fan_out;
   for (auto _ : state) {
     const double round_trip_us = MeasureLcmPingPong(ping_pong).MeanRoundTripMicros();
+    const double fan_out_us = MeasureLcmPingPong(fan_out).MeanRoundTripMicros();
     const bench::LaunchTiming r = bench::TimeLaunch(6, 1000, extra);
     state.SetIterationTime(r.seconds);
     samples += r.samples;
     seconds += r.seconds;
-    ratios.push_back(round_trip_us / (1e6 * r.seconds / r.samples));
+    const double sample_us = 1e6 * r.seconds / r.samples;
+    ratios.push_back(round_trip_us / sample_us);
+    fan_out_ratios.push_back(round_trip_us / fan_out_us);
+    to_fan_out.push_back(fan_out_us / sample_us);
   }
   g_two_axes_us[provider] = 1e6 * seconds / samples;
   g_two_axes_ratio[provider] = Median(ratios);
+  g_fan_out_ratio[provider] = Median(fan_out_ratios);
+  g_two_axes_to_fan_out[provider] = Median(to_fan_out);
+  state.counters["fan_out_to_ping_pong"] = g_fan_out_ratio[provider];
+  state.counters["ratio_to_fan_out"] = g_two_axes_to_fan_out[provider];
   state.counters["samples_per_s"] = samples / seconds;
   state.counters["us_per_sample"] = 1e6 * seconds / samples;
   state.counters["ratio_to_ping_pong"] = g_two_axes_ratio[provider];
@@ -229,8 +248,10 @@ void PrintSummary() {
     std::printf("%-7s", kProviderNames[provider]);
     if (two_axes) {
       std::printf(" two axes (Example 1, p = 1000): %.0f samples/s, %.2f x its ping-pong's round "
-                  "trips/s (median of %d pairs);",
-                  1e6 / g_two_axes_us[provider], g_two_axes_ratio[provider], kPairs);
+                  "trips/s (median of %d pairs); the bare fan-out to two echoes: %.2f x the "
+                  "ping-pong, lock-step %.2f x the fan-out;",
+                  1e6 / g_two_axes_us[provider], g_two_axes_ratio[provider], kPairs,
+                  g_fan_out_ratio[provider], g_two_axes_to_fan_out[provider]);
     }
     if (g_chain[provider].size() >= 2) {
       std::printf(" CPU per sample ~ N^%.2f over N = %d..%d", CpuGrowth(provider),

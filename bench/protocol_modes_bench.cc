@@ -101,6 +101,16 @@ void BM_BatchProcesses(benchmark::State& state) { RunLaunch(state, "batch", 30, 
 BENCHMARK(BM_BatchProcesses)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
+// The same over mpudpm, where each channel has its own multicast port: a process receives only
+// the channels it subscribed to (over udpm every process receives every table, history and
+// report of the run and drops those it did not ask for).
+void BM_BatchProcessesMpudpm(benchmark::State& state) {
+  RunLaunch(state, "batch, mpudpm", 30,
+            std::string(kBatch) + " --lcm-url 'mpudpm://239.255.76.67:7667?ttl=0'");
+}
+BENCHMARK(BM_BatchProcessesMpudpm)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
 // The same with the agents' memory (and the results) in /dev/shm: a tmpfs, where fsync costs
 // nothing. The difference to BM_BatchProcesses is what the durable writes per repetition (each
 // agent's learned record, one fdatasync; the coordinator's journal, one fdatasync) cost on this

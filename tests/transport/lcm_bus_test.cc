@@ -552,6 +552,31 @@ TEST(LcmBusUdpmTest, PingPongBetweenTwoProcessesCompletes) {
       ::testing::ExitedWithCode(0), "round trips 300 in");
 }
 
+// Three echo processes, each on its own channels: every round takes all three answers (a round
+// ended on fewer would count fewer; an echo answering on another's channel would never end it).
+TEST(LcmBusUdpmTest, FanOutPingPongToThreeEchoesCompletes) {
+  if (!CanCreateNetworkNamespaces()) GTEST_SKIP() << "no network namespaces here";
+  EXPECT_EXIT(
+      {
+        EnterPrivateNetworkNamespaceOrExit();
+        EXPECT_EQ(PingChannel(2, 3), "DLC_PING2");
+        EXPECT_EQ(PongChannel(0, 1), "DLC_PONG");
+        PingPongOptions options;
+        options.echoes = 3;
+        options.round_trips = 300;
+        options.warmup = 20;
+        options.timeout = std::chrono::seconds(20);
+        const PingPongResult r = MeasureLcmPingPong(options);
+        std::fprintf(stderr, "rounds %ld in %.6f s, %ld answers\n", r.round_trips, r.seconds,
+                     r.pongs);
+        ::_exit(r.round_trips == 300 && r.pongs == 3 * 300 && r.seconds > 0 &&
+                        !::testing::Test::HasFailure()
+                    ? 0
+                    : 1);
+      },
+      ::testing::ExitedWithCode(0), "rounds 300 in");
+}
+
 // The burst of BurstQueuedBeforeRun... over multicast, where LCM's own receive thread queues
 // the datagrams as they come while the loop is not running: another bus (its own LCM, sockets
 // and receive thread) publishes 100 messages (well inside a socket's receive buffer), the
