@@ -16,11 +16,13 @@
 // the coordinator's first and last progress lines (bench::TimeLaunch). Enters a private network
 // namespace itself.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -38,8 +40,10 @@ namespace {
 // Repetitions per second by mode and p, and the ping-pong's round trip.
 std::map<std::string, std::map<int, double>> g_repetitions_per_second;
 double g_round_trip_seconds = 0;
-// One durable write of the learned record by p, on the disk of the runs' memory.
+// One durable write of the learned record by p, on the disk of the runs' memory; and two at
+// once (two agents on one host, one disk), until both are durable.
 std::map<int, double> g_durable_write_seconds;
+std::map<int, double> g_two_durable_writes_seconds;
 
 Scenario Example1(int steps, int repetitions) {
   return LoadScenario(DLC_SOURCE_DIR "/scenarios/example1.yaml",
@@ -126,10 +130,13 @@ BENCHMARK(BM_BatchProcessesMemoryOnTmpfs)->Arg(50)->Arg(1000)->Iterations(2)->Us
     ->Unit(benchmark::kMillisecond);
 
 // The floor's durable write: the learned record's bytes at p written in place into a slot (one
-// fdatasync), in the folder where bench::TimeLaunch puts the runs' memory.
+// fdatasync), in the folder where bench::TimeLaunch puts the runs' memory; range(1) = 2: two
+// such records, each in its own file, written at once by two threads (the two agents of a run
+// on one host share its disk), timed until both are durable.
 void BM_FloorDurableWrite(benchmark::State& state) {
   namespace fs = std::filesystem;
   const int p = static_cast<int>(state.range(0));
+  const bool two = state.range(1) == 2;
   const fs::path dir = fs::temp_directory_path() / "dlc_floor_bench";
   fs::remove_all(dir);
   std::string body;
@@ -139,24 +146,51 @@ void BM_FloorDurableWrite(benchmark::State& state) {
     body = SlottedFile((dir / "axis0.learned").string()).Load()->body;
   }
   SlottedFile file((dir / "record").string());
-  file.Write(body);
-  file.Write(body);  // both slots exist: every further write is one in place, one fdatasync
+  SlottedFile other((dir / "other").string());
+  for (SlottedFile* f : {&file, &other}) {
+    f->Write(body);
+    f->Write(body);  // both slots exist: every further write is one in place, one fdatasync
+  }
+  // The second writer: waits for a round's number (-1: the end), writes, says it is done.
+  std::atomic<int> round{0}, done{0};
+  std::thread second;
+  if (two) {
+    second = std::thread([&] {
+      for (int r = 1;; ++r) {
+        int now;
+        while ((now = round.load()) >= 0 && now < r) std::this_thread::yield();
+        if (now < 0) return;
+        other.Write(body);
+        done.store(r);
+      }
+    });
+  }
   std::vector<double> seconds;
+  int r = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
+    if (two) round.store(++r);
     file.Write(body);
+    while (two && done.load() < r) std::this_thread::yield();
     seconds.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
+  if (two) {
+    round.store(-1);
+    second.join();
+  }
   // The median: one write the disk's flush made slow is not what a repetition pays.
   std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
-  g_durable_write_seconds[p] = seconds[seconds.size() / 2];
+  (two ? g_two_durable_writes_seconds : g_durable_write_seconds)[p] = seconds[seconds.size() / 2];
   state.counters["bytes"] = static_cast<double>(fs::file_size(file.slot_paths()[0]));
-  state.counters["median_ms"] = 1e3 * g_durable_write_seconds[p];
+  state.counters["median_ms"] = 1e3 * seconds[seconds.size() / 2];
   state.SetLabel(dir.parent_path().string());
   fs::remove_all(dir);
 }
-BENCHMARK(BM_FloorDurableWrite)->Arg(50)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FloorDurableWrite)
+    ->ArgNames({"p", "writers"})
+    ->ArgsProduct({{50, 1000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_LcmPingPongUdpm(benchmark::State& state) {
   g_round_trip_seconds = 1.0 / bench::RunPingPong(state).round_trips_per_second();
@@ -246,5 +280,29 @@ int main(int argc, char** argv) {
                 lockstep_ratio);
   }
   std::printf("(ms per repetition; a ratio of 0: that mode was filtered out)\n");
+  // The same floor with the two agents' durable writes at once on this host's one disk, as they
+  // are in a run on one machine (on separate machines each agent has a disk of its own).
+  std::printf("\none-host floor (the same, with the two agents' records written at once on one "
+              "disk), ms, and batch against it:\n");
+  std::printf("%6s %12s %9s | %12s %8s %14s %8s\n", "p", "2 fdatasyncs", "floor", "batch",
+              "/floor", "batch mpudpm", "/floor");
+  for (int steps : {50, 1000}) {
+    const double in_process = g_repetitions_per_second["in-process"][steps];
+    const auto writes = dlc::g_two_durable_writes_seconds.find(steps);
+    if (in_process <= 0 || dlc::g_round_trip_seconds <= 0 ||
+        writes == dlc::g_two_durable_writes_seconds.end()) {
+      continue;  // filtered out
+    }
+    const double floor = 2 * dlc::g_round_trip_seconds + writes->second + 1.0 / in_process;
+    const auto ms_and_ratio = [&](const char* mode) {
+      const double rate = g_repetitions_per_second[mode][steps];
+      return rate > 0 ? std::pair<double, double>{1e3 / rate, 1.0 / rate / floor}
+                      : std::pair<double, double>{0.0, 0.0};
+    };
+    const auto [batch_ms, batch_ratio] = ms_and_ratio("batch");
+    const auto [mpudpm_ms, mpudpm_ratio] = ms_and_ratio("batch, mpudpm");
+    std::printf("%6d %12.3f %9.3f | %12.3f %8.2f %14.3f %8.2f\n", steps, 1e3 * writes->second,
+                1e3 * floor, batch_ms, batch_ratio, mpudpm_ms, mpudpm_ratio);
+  }
   return 0;
 }
