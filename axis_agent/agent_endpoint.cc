@@ -14,9 +14,18 @@ namespace dlc {
 
 AgentEndpoint::Stage AgentEndpoint::After(Stage stage, Event event) {
   if (stage == Stage::kStopped || stage == Stage::kFailed) return stage;
+  if (stage == Stage::kRefusing) {
+    // Refused already: it ends once its coordinator is heard (and hears the refusal again), or
+    // when none was for the peer timeout.
+    return event == Event::kCoordinatorHeard || event == Event::kFailure ? Stage::kFailed : stage;
+  }
   switch (event) {
     case Event::kFailure:
       return Stage::kFailed;
+    case Event::kRefusal:
+      // Refused before any message of the coordinator (at construction, given the session up
+      // front): a coordinator started after this agent has not heard it yet.
+      return stage == Stage::kAwaitingSession ? Stage::kRefusing : Stage::kFailed;
     case Event::kStop:
       return Stage::kStopped;
     case Event::kCoordinatorHeard:
@@ -67,7 +76,8 @@ AgentEndpoint::AgentEndpoint(AxisLearner learner, OutputKind output, Outbox& out
   }
   mode_ = MakeAgentMode(options_.protocol, core_, options_.peer_timeout, options_.sample_time);
   // Given the session up front, the agent knows before any message whether its memory is of
-  // this run: refused at once (the processes already listening end at once too).
+  // this run: refused at once (the processes already listening end at once too), and again to
+  // the coordinator's first message (kRefusing), for one started after this agent.
   if (options_.session != 0) RefuseAnotherRunsMemory(core_.next(), now);
 }
 
@@ -76,6 +86,10 @@ RunShape AgentEndpoint::Shape() const {
 }
 
 void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
+  if (stage_ == Stage::kRefusing) {
+    OnRepetitionWhileRefusing(message, now);
+    return;
+  }
   if (finished()) return;
   const bool opens = message.phase == repetition_t::START || message.phase == repetition_t::END;
   if (opens && !coordinator_.bound() && !coordinator_.pinned() && !FitsRun(message, Shape())) {
@@ -88,8 +102,8 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   }
   const bool was_bound = coordinator_.bound();
   if (!AdmitRepetition(coordinator_, message, opens, now, core_.ignored())) return;
-  if (!was_bound && RefuseAnotherRunsMemory(message.rep, now)) return;  // just adopted
   TransitionOn(Event::kCoordinatorHeard, now);
+  if (!was_bound && RefuseAnotherRunsMemory(message.rep, now)) return;  // just adopted
   switch (message.phase) {
     case repetition_t::START:
       OnStart(message, now);
@@ -106,6 +120,14 @@ void AgentEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
     default:
       ++core_.ignored().out_of_range;
   }
+}
+
+void AgentEndpoint::OnRepetitionWhileRefusing(const repetition_t& message, TimePoint now) {
+  // Any message of the run's (pinned) session: its coordinator listens now, perhaps started
+  // after the refusal went out; it hears it this time and ABORTs the run for the plant.
+  if (!AdmitRepetition(coordinator_, message, /*may_open=*/true, now, core_.ignored())) return;
+  core_.SendRefusal(RunSession(), refusal_.rep, refusal_.memory_session);
+  TransitionOn(Event::kCoordinatorHeard, now);
 }
 
 void AgentEndpoint::OnStart(const repetition_t& message, TimePoint now) {
@@ -138,7 +160,7 @@ void AgentEndpoint::OnEnd(int rep, TimePoint now) {
 }
 
 void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
-  if (finished()) return;
+  if (!TakesPart()) return;
   if (!AdmitSession(coordinator_, message.session, core_.ignored())) return;
   const int next = core_.next();
   if (message.rep < next && !mode_->AnswersOutputsOf(message.rep)) {
@@ -161,7 +183,7 @@ void AgentEndpoint::OnOutput(const axis_output_t& message, TimePoint now) {
 }
 
 void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
-  if (finished()) return;
+  if (!TakesPart()) return;
   if (!AdmitSession(coordinator_, message.session, core_.ignored())) return;
   if (message.rep < core_.next() && !core_.HasSavedReport(message.rep)) {
     ++core_.ignored().stale;
@@ -183,6 +205,11 @@ void AgentEndpoint::OnHistory(const axis_history_t& message, TimePoint now) {
 void AgentEndpoint::OnTimer(TimePoint now) {
   if (finished()) return;
   const std::string silence = coordinator_.Silence(now);
+  if (stage_ == Stage::kRefusing) {
+    // No coordinator came: the refusal (failure()) is why this agent ends, not its silence.
+    if (!silence.empty()) TransitionOn(Event::kFailure, now);
+    return;
+  }
   if (!silence.empty()) {
     Fail(unfit_start_.empty() || coordinator_.bound() ? silence
                                                       : silence + " (heard only: " + unfit_start_ + ")",
@@ -256,15 +283,25 @@ int64_t AgentEndpoint::RunSession() const {
   return coordinator_.bound() ? coordinator_.session() : options_.session;
 }
 
-void AgentEndpoint::Fail(const std::string& why, TimePoint now) {
-  failure_ = "axis_agent " + std::to_string(core_.axis()) + ": " + why;
-  TransitionOn(Event::kFailure, now);
-}
+void AgentEndpoint::Fail(const std::string& why, TimePoint now) { FailOn(why, Event::kFailure, now); }
 
 void AgentEndpoint::Refuse(const std::string& why, int rep, TimePoint now,
                            int64_t memory_session) {
-  Fail(why, now);
   core_.SendRefusal(RunSession(), rep, memory_session);
+  refusal_ = Refusal{rep, memory_session};
+  FailOn(why, Event::kRefusal, now);
+}
+
+void AgentEndpoint::FailOn(const std::string& why, Event event, TimePoint now) {
+  failure_ = "axis_agent " + std::to_string(core_.axis()) + ": " + why;
+  TransitionOn(event, now);
+}
+
+std::string AgentEndpoint::RefusingNote() const {
+  if (stage_ != Stage::kRefusing) return "";
+  return failure_ + " (refusing: it tells the coordinator of session " +
+         std::to_string(RunSession()) + " again as soon as it hears it, within --peer-timeout " +
+         FormatSeconds(options_.peer_timeout) + ", then exits)";
 }
 
 std::string AgentEndpoint::Summary() const {

@@ -39,8 +39,12 @@ namespace dlc {
 /// the run to the plant and the coordinator (dlc/protocol/refusal.h), which then end at once
 /// naming it. So does a memory written in another session than the run's (another run's,
 /// whatever it learned): refused when the session is adopted, or at construction when it was
-/// given up front (Options::session). STOP ends it with stopped(), ABORT (another process
-/// refused the run) with failure().
+/// given up front (Options::session). Refused at construction, before any coordinator was
+/// heard, the agent is kRefusing, not yet finished: a coordinator started after it would
+/// never hear that refusal, so it answers the first message of the run's coordinator with its
+/// refusal again and only then fails (or at its peer timeout with no coordinator), with the
+/// same failure() either way. STOP ends it with stopped(), ABORT (another process refused the
+/// run) with failure().
 class AgentEndpoint {
  public:
   using TimePoint = ProtocolClock::time_point;
@@ -68,6 +72,8 @@ class AgentEndpoint {
     kAwaitingSession,  ///< no START or END of the run heard yet
     kAwaitingStart,    ///< the coordinator does not run n (before START(n), after an END)
     kRunning,          ///< the coordinator runs n: the plant is due within the mode's timeout
+    kRefusing,         ///< the run refused before its coordinator was heard (failure() says
+                       ///< why): the refusal is sent again to its first message
     kStopped,          ///< STOP heard (stopped())
     kFailed,           ///< failure(): a refusal, ABORT, a silent peer, a diverged learning
   };
@@ -79,6 +85,7 @@ class AgentEndpoint {
     kEnd,               ///< END(j), any j
     kLearned,           ///< n learned from a history (n is now n + 1)
     kStop,              ///< STOP
+    kRefusal,           ///< the run refused (failure() set, the refusal sent to the peers)
     kFailure,           ///< failure() set
   };
   /// The stage after `event` in `stage`: the one table of the agent's transitions. An event
@@ -123,6 +130,9 @@ class AgentEndpoint {
   /// memory slot was damaged and the agent resumed from the older one (AgentStore::Learned::
   /// passed_over). A memory that then does not fit the run fails naming that slot.
   const std::string& resume_note() const { return resume_note_; }
+  /// One line for the log while kRefusing (empty otherwise): the refusal, and that the agent
+  /// waits for the run's coordinator to hear it.
+  std::string RefusingNote() const;
 
  private:
   // p, T and protocol.mode of this agent's configuration.
@@ -143,10 +153,16 @@ class AgentEndpoint {
   // any delayed or reordered copy, shorter than the peer timeout.
   static constexpr Duration kUnfitMemoryGrace = std::chrono::milliseconds(500);
   void Fail(const std::string& why, TimePoint now);
+  // failure() = `why`, named; then TransitionOn(event): kFailure, or kRefusal (Refuse).
+  void FailOn(const std::string& why, Event event, TimePoint now);
   // Fail, and tell the plant and the coordinator (dlc/protocol/refusal.h): this agent cannot take
   // part in the run it hears (at repetition `rep`); `memory_session`: RefusalReport's.
   // Precondition: RunSession() != 0.
   void Refuse(const std::string& why, int rep, TimePoint now, int64_t memory_session = 0);
+  // kRefusing: the coordinator's first admitted message is answered with the refusal again.
+  void OnRepetitionWhileRefusing(const repetition_t& message, TimePoint now);
+  // True while the agent takes part in the run: neither refusing nor finished.
+  bool TakesPart() const { return stage_ != Stage::kRefusing && !finished(); }
 
   Options options_;
   CoordinatorWatch coordinator_;  // the run's session; is the coordinator alive?
@@ -160,6 +176,12 @@ class AgentEndpoint {
   AgentStore::DamagedSlot damaged_slot_;  // passed over on load (path empty: none)
   std::string resume_note_;
   std::string failure_;
+  // What Refuse() sent (SendRefusal's rep and memory_session), sent again from kRefusing.
+  struct Refusal {
+    int rep = 0;
+    int64_t memory_session = 0;
+  };
+  Refusal refusal_;
 };
 
 }  // namespace dlc

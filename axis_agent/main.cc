@@ -125,6 +125,9 @@ int Main(int argc, char** argv) {
     if (!endpoint.resume_note().empty()) {
       std::cerr << who << ": " << endpoint.resume_note() << '\n';
     }
+    if (const std::string refusing = endpoint.RefusingNote(); !refusing.empty()) {
+      std::cerr << refusing << '\n';
+    }
     if (const std::string identification = endpoint.IdentificationSummary();
         !identification.empty()) {
       std::cerr << who << ": " << identification << '\n';

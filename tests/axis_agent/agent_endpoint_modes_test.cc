@@ -260,7 +260,9 @@ TEST_F(AgentModesTest, BatchRefusesAMemoryOfAnotherSessionWhateverItLearned) {
 }
 
 // Given the run's session up front (--session, as dlc launch gives it), the agent knows at
-// start that its memory is another run's: it refuses before any message, to the session given.
+// start that its memory is another run's: it refuses before any message, to the session given,
+// and keeps refusing (not finished) for a coordinator started after it
+// (AgentEndpointTest.AnAgentRefusingAtStartIsHeardByACoordinatorStartedAfterIt).
 TEST_F(AgentModesTest, AnAgentGivenTheSessionRefusesAnotherRunsMemoryAtStart) {
   const AgentStore store(dir_.string(), kAxis);
   {
@@ -271,7 +273,8 @@ TEST_F(AgentModesTest, AnAgentGivenTheSessionRefusesAnotherRunsMemoryAtStart) {
   }
   RecordingOutbox outbox;
   auto agent = NewAgent(ProtocolMode::kBatch, outbox, &store, kSession + 7);
-  EXPECT_TRUE(agent->finished());
+  EXPECT_EQ(agent->stage(), AgentEndpoint::Stage::kRefusing);
+  EXPECT_FALSE(agent->finished());
   EXPECT_NE(agent->failure().find("the run is session " + std::to_string(kSession + 7) +
                                   " but this agent's memory " + dir_.string() +
                                   " was written in session " + std::to_string(kSession)),

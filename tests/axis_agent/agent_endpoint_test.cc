@@ -569,6 +569,85 @@ TEST_F(AgentEndpointTest, AMemoryOfAnotherSessionIsRefusedEvenWhenItsCountFits) 
   }
 }
 
+// Given --session, an agent refuses another session's memory as it starts, heard only by the
+// peers listening then. A coordinator started after it (processes are started by hand, in any
+// order) must hear it too, not time out blaming a silent agent: the agent keeps refusing until
+// the first message of the run's coordinator, which it answers with its refusal again, or until
+// its peer timeout; it ends with the same refusal line either way.
+TEST_F(AgentEndpointTest, AnAgentRefusingAtStartIsHeardByACoordinatorStartedAfterIt) {
+  constexpr int64_t kRun = kSession + 5;
+  AgentStore store(dir_.string(), kAxis);
+  {
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store);  // adopts kSession: its memory is kSession's
+    LearnRepetitions(*agent, 2);
+  }
+  const std::string refusal =
+      "axis_agent 1: the run is session " + std::to_string(kRun) + " but this agent's memory " +
+      dir_.string() + " was written in session " + std::to_string(kSession) +
+      " (2 repetitions learned): it is another run's memory; give a fresh --memory folder (or "
+      "delete " + dir_.string() + "), or continue that run (dlc launch --resume, or every "
+      "process with --session " + std::to_string(kSession) + ")";
+  // All `outbox` holds is `copies` refusals of kRun by this agent, to the plant and the coordinator.
+  const auto expect_refusals = [&](const RecordingOutbox& outbox, std::size_t copies) {
+    ASSERT_EQ(outbox.inputs.size(), copies);
+    ASSERT_EQ(outbox.reports.size(), copies);
+    for (const axis_input_t& input : outbox.inputs) {
+      EXPECT_EQ(input.restart, kRefuse);
+      EXPECT_EQ(input.session, kRun);
+    }
+    for (const axis_report_t& report : outbox.reports) {
+      EXPECT_TRUE(IsRefusal(report));
+      EXPECT_EQ(report.session, kRun);
+      EXPECT_EQ(report.rep, 2) << "repetitions learned";
+      EXPECT_EQ(RefusedMemorySession(report), kSession);
+    }
+  };
+  const auto copies = static_cast<std::size_t>(kRefusalCopies);
+  for (const int8_t phase : {repetition_t::START, repetition_t::END, repetition_t::STOP,
+                             repetition_t::ABORT}) {
+    SCOPED_TRACE("the coordinator's first message: phase " + std::to_string(phase));
+    RecordingOutbox outbox;
+    auto agent = NewAgent(outbox, &store, kRun);
+    // Refused at construction, for the peers listening now.
+    EXPECT_EQ(agent->stage(), AgentEndpoint::Stage::kRefusing);
+    EXPECT_FALSE(agent->finished());
+    EXPECT_EQ(agent->failure(), refusal);
+    EXPECT_EQ(agent->RefusingNote(),
+              refusal + " (refusing: it tells the coordinator of session " +
+                  std::to_string(kRun) + " again as soon as it hears it, within --peer-timeout "
+                  "10 s, then exits)");
+    expect_refusals(outbox, copies);
+    // Nothing else is answered meanwhile: another session's coordinator, the plant's outputs.
+    agent->OnRepetition(Repetition(1, repetition_t::START, kSession), t0_ + seconds(1));
+    agent->OnOutput(Output(1, 0, kRun), t0_ + seconds(1));
+    agent->OnTimer(t0_ + seconds(6));
+    EXPECT_EQ(agent->stage(), AgentEndpoint::Stage::kRefusing);
+    expect_refusals(outbox, copies);
+    // The run's coordinator, started 6 s after the agent: it hears the refusal now.
+    agent->OnRepetition(Repetition(1, phase, kRun), t0_ + seconds(6));
+    EXPECT_TRUE(agent->finished());
+    EXPECT_EQ(agent->stage(), AgentEndpoint::Stage::kFailed) << "refused, not stopped";
+    EXPECT_EQ(agent->failure(), refusal);
+    EXPECT_EQ(agent->RefusingNote(), "");
+    expect_refusals(outbox, 2 * copies);
+    agent->OnRepetition(Repetition(1, repetition_t::START, kRun), t0_ + seconds(7));
+    expect_refusals(outbox, 2 * copies);
+  }
+
+  // No coordinator within the peer timeout: it ends then, naming its refusal (not the
+  // coordinator's silence).
+  RecordingOutbox outbox;
+  auto lonely = NewAgent(outbox, &store, kRun);
+  lonely->OnTimer(t0_ + milliseconds(9999));
+  EXPECT_EQ(lonely->stage(), AgentEndpoint::Stage::kRefusing);
+  EXPECT_EQ(lonely->next_deadline(), t0_ + seconds(10));
+  lonely->OnTimer(t0_ + seconds(10));
+  EXPECT_EQ(lonely->stage(), AgentEndpoint::Stage::kFailed);
+  EXPECT_EQ(lonely->failure(), refusal);
+  expect_refusals(outbox, copies);
+}
+
 TEST_F(AgentEndpointTest, AStartOfAnotherSplitIsRefusedToThePeersAtOnce) {
   RecordingOutbox outbox;
   auto agent = NewAgent(outbox, nullptr, kSession);

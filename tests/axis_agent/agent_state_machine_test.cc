@@ -45,11 +45,18 @@ TEST(AgentStageTableTest, IsTheOneDrawnInTheArchitecture) {
       {{Stage::kAwaitingSession, Event::kFailure}, Stage::kFailed},
       {{Stage::kAwaitingStart, Event::kFailure}, Stage::kFailed},
       {{Stage::kRunning, Event::kFailure}, Stage::kFailed},
+      // Refused before the coordinator was heard: refusing until it is, or until its timeout.
+      {{Stage::kAwaitingSession, Event::kRefusal}, Stage::kRefusing},
+      {{Stage::kAwaitingStart, Event::kRefusal}, Stage::kFailed},
+      {{Stage::kRunning, Event::kRefusal}, Stage::kFailed},
+      {{Stage::kRefusing, Event::kCoordinatorHeard}, Stage::kFailed},
+      {{Stage::kRefusing, Event::kFailure}, Stage::kFailed},
   };
   const Stage stages[] = {Stage::kAwaitingSession, Stage::kAwaitingStart, Stage::kRunning,
-                          Stage::kStopped, Stage::kFailed};
+                          Stage::kRefusing,        Stage::kStopped,       Stage::kFailed};
   const Event events[] = {Event::kCoordinatorHeard, Event::kStartOfNext, Event::kStartOfOther,
-                          Event::kEnd, Event::kLearned, Event::kStop, Event::kFailure};
+                          Event::kEnd,     Event::kLearned,       Event::kStop,
+                          Event::kRefusal, Event::kFailure};
   for (Stage stage : stages) {
     for (Event event : events) {
       const auto it = drawn.find({stage, event});

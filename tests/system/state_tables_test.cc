@@ -30,6 +30,7 @@ const Names<AgentEndpoint::Stage>& AgentStages() {
   static const Names<S> names = {{S::kAwaitingSession, "AWAITING_SESSION"},
                                  {S::kAwaitingStart, "AWAITING_START"},
                                  {S::kRunning, "RUNNING"},
+                                 {S::kRefusing, "REFUSING"},
                                  {S::kStopped, "STOPPED"},
                                  {S::kFailed, "FAILED"}};
   return names;
@@ -43,6 +44,7 @@ const Names<AgentEndpoint::Event>& AgentEvents() {
                                  {E::kEnd, "END"},
                                  {E::kLearned, "LEARNED"},
                                  {E::kStop, "STOP"},
+                                 {E::kRefusal, "REFUSAL"},
                                  {E::kFailure, "FAILURE"}};
   return names;
 }
