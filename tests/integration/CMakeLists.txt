@@ -251,6 +251,11 @@ dlc_add_integration_test(NAME refusal_ends_every_process COMMAND refusal_ends_ev
 dlc_add_integration_test(NAME another_sessions_memory_is_refused
                          COMMAND another_sessions_memory_is_refused.sh
                          TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
+# An agent refusing another session's memory as it starts (given --session) is heard by a
+# coordinator started after it: every process ends at once naming it, not at its peer timeout.
+dlc_add_integration_test(NAME startup_refusal_reaches_a_later_coordinator
+                         COMMAND startup_refusal_reaches_a_later_coordinator.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 # A plant whose simulation goes unstable ends every process at once, keeping the repetitions done.
 dlc_add_integration_test(NAME unstable_plant_ends_every_process
                          COMMAND unstable_plant_ends_every_process.sh

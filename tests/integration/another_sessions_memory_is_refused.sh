@@ -10,7 +10,8 @@
 #    process ends within 3 s, the agents and the coordinator naming both sessions and the fix;
 #    not a byte of the memory folders changed (the lock files, which hold their holder's PID
 #    for people to read, aside).
-#  - pinned: every process given --session: the agents refuse as they start, before any message.
+#  - pinned: every process given --session: the agents refuse as they start, before any message,
+#    and keep refusing until the coordinator, started after them, hears it.
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
@@ -33,9 +34,11 @@ listening() {
 }
 
 # run NAME [--session S]: the four processes started by hand, agents with --memory
-# $out/memory<i>, each listening before the one that sets the refusal off starts: the plant
-# first; without --session the agents, then the coordinator (whose first START they refuse);
-# with it the coordinator, then the agents (which refuse as they start). Waits for all; records
+# $out/memory<i>, each listening before the next starts: the plant, the agents, then the
+# coordinator; without --session the agents refuse its first START, with it they refused as
+# they started and refuse again to its first message (with the coordinator started before them
+# only the agents listening when the first refusal ends the run would hear it: one started just
+# after would wait its peer timeout). Waits for all; records
 # each one's exit status in $out/NAME/<process>.status, the milliseconds from that last start to
 # the end of all ($elapsed) and the coordinator's session ($session).
 run() {
@@ -46,18 +49,14 @@ run() {
   "$DLC_BIN/plant_server" --config "$out/split/plant.yaml" "$@" > "$dir/plant.log" 2>&1 &
   plant=$!
   listening "$dir/plant.log" "^plant_server: example1,"
-  [ $# -eq 0 ] || start_coordinator "$@"
-  [ $# -eq 0 ] || start=$(now_ms)
   for axis in 0 1; do
     "$DLC_BIN/axis_agent" --config "$out/split/axis$axis.yaml" "$@" --memory "$out/memory$axis" \
       > "$dir/axis$axis.log" 2>&1 &
     eval "agent$axis=\$!"
   done
-  if [ $# -eq 0 ]; then
-    for axis in 0 1; do listening "$dir/axis$axis.log" "^axis_agent $axis: example1,"; done
-    start=$(now_ms)
-    start_coordinator
-  fi
+  for axis in 0 1; do listening "$dir/axis$axis.log" "^axis_agent $axis: example1,"; done
+  start=$(now_ms)
+  start_coordinator "$@"
   record_exits "$dir"
   elapsed=$(( $(now_ms) - start ))
   echo "$name: all four ended ${elapsed} ms after the last started"
