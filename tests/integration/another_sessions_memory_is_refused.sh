@@ -43,6 +43,7 @@ run() {
   shift
   dir="$out/$name"
   mkdir -p "$dir"
+  rm -f "$dir"/*.log  # an earlier run's lines would pass for this one's while the new ones open
   "$DLC_BIN/plant_server" --config "$out/split/plant.yaml" "$@" > "$dir/plant.log" 2>&1 &
   plant=$!
   listening "$dir/plant.log" "^plant_server: example1,"

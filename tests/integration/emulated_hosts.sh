@@ -88,6 +88,7 @@ emulated_hosts_run() {
   host=$1
   log=$2
   shift 2
+  : > "$log"  # emptied first: an earlier run's "ready" would pass for this one's
   timeout -k 5 "$emulated_hosts_budget" ip netns exec "$emulated_hosts_prefix-$host" "$@" > "$log" 2>&1 &
   last_pid=$!
   emulated_hosts_pids="$emulated_hosts_pids $last_pid"

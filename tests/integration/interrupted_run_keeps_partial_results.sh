@@ -11,6 +11,7 @@ scenario=$DLC_SOURCE_DIR/scenarios/example1.yaml
 set -- --set plant.coupling=5 --set sample_time=0.002 --set repetitions=400 --no-plots
 
 mkdir -p "$out/launch"
+: > "$out/launch.log"  # emptied first: an earlier run's log would pass for this one's
 "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$out/launch" > "$out/launch.log" 2>&1 &
 launch=$!
 # Interrupt once a few repetitions are done (bounded: 60 s).

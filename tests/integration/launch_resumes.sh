@@ -18,6 +18,7 @@ set -- --set plant.coupling=5 --set sample_time=0.004 --set repetitions=40 --no-
 simulate "$out" "$scenario" "$@"
 run=$out/launch
 
+: > "$out/first.log"  # emptied first: an earlier run's log would pass for this one's
 "$DLC_BIN/dlc" launch "$scenario" "$@" --out "$run" > "$out/first.log" 2>&1 &
 launch=$!
 wait_for_launch "$out/first.log" '^rep  *5/40'

@@ -12,12 +12,18 @@ command -v iptables >/dev/null 2>&1 || { echo "iptables not installed: skipping"
 out="${DLC_TEST_OUT:-$(mktemp -d)}"
 mkdir -p "$out"
 rounds=400
+# The kernel's count of UDP datagrams dropped for a full receive buffer, in this namespace.
+rcvbuf_errors() { awk '$1 == "Udp:" && $2 ~ /^[0-9]/ { print $6 }' /proc/net/snmp; }
 
 # run_case NAME LOSSY_ARGS...: counts per channel into $out/NAME.txt
 run_case() {
   name=$1
   shift
+  before=$(rcvbuf_errors)
   "$lossy" "$@" -- sh -c '
+    # A counts file of an earlier run says "ready" too: gone before the counter starts, so
+    # that the rounds go out only once this counter listens.
+    rm -f "$2"
     "$1" count --axes 2 --timeout-s 60 > "$2" &
     counter=$!
     i=0
@@ -27,6 +33,7 @@ run_case() {
     done
     "$1" publish --axes 2 --rounds "$3" --interval-ms 1 || exit 1  # fails on a send failure
     wait "$counter"' sh "$probe" "$out/$name.txt" "$rounds"
+  echo $(( $(rcvbuf_errors) - before )) > "$out/$name.overflows"
   # lossy_link rules stay in this namespace; flush them for the next case.
   iptables -F INPUT
   iptables -t mangle -F POSTROUTING
@@ -37,7 +44,7 @@ failures=0
 expect_between() {
   n=$(count_of "$1" "$2")
   if [ -z "$n" ] || [ "$n" -lt "$3" ] || [ "$n" -gt "$4" ]; then
-    echo "FAIL $1: $2 received ${n:-nothing}, expected $3..$4" >&2
+    echo "FAIL $1: $2 received ${n:-nothing}, expected $3..$4 (the kernel dropped $(cat "$out/$1.overflows") datagrams for a full receive buffer; all counts: $(tr '\n' ' ' < "$out/$1.txt"))" >&2
     failures=$((failures + 1))
   else
     echo "ok   $1: $2 received $n (expected $3..$4)"

@@ -66,6 +66,7 @@ echo "split files and keys, plant and agent killed and restarted: equal to dlc s
 
 # --- 2. dlc launch --keys, SIGKILLed, then --resume ---------------------------------------------
 run=$out/launch
+: > "$out/first.log"  # emptied first: an earlier run's log would pass for this one's
 "$DLC_BIN/dlc" launch "$scenario" "$@" --no-plots --keys "$keys" --out "$run" > "$out/first.log" 2>&1 &
 launch=$!
 wait_for_launch "$out/first.log" '^rep  *5/16'

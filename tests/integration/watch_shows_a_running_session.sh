@@ -24,6 +24,7 @@ run_logged "$out/keys.log" "$DLC_BIN/dlc" keys --out "$out/keys" --axes 2
 watch_run() {
   name=$1 reps=$2
   shift 2
+  : > "$out/$name.out"  # emptied first: an earlier run's lines would pass for this one's
   "$@" "$DLC_BIN/dlc" watch --repetitions "$reps" --keys "$out/keys/coordinator.key" \
     > "$out/$name.out" 2>&1 &
   watch=$!
@@ -92,6 +93,7 @@ stop_all() {
 trap stop_all EXIT
 tmux_ new-session -d -s watch -x 150 -y 30 sh
 tmux_ send-keys -t watch "$DLC_BIN/dlc watch --repetitions 400 --keys $out/keys/axis0.key" Enter
+: > "$out/screen_launch.log"  # emptied first, as above
 "$DLC_BIN/dlc" launch "$scenario" --set repetitions=400 --keys "$out/keys" --no-plots \
   --out "$out/screen_run" > "$out/screen_launch.log" 2>&1 &
 launch=$!
