@@ -283,7 +283,9 @@ int64_t AgentEndpoint::RunSession() const {
   return coordinator_.bound() ? coordinator_.session() : options_.session;
 }
 
-void AgentEndpoint::Fail(const std::string& why, TimePoint now) { FailOn(why, Event::kFailure, now); }
+void AgentEndpoint::Fail(const std::string& why, TimePoint now) {
+  FailOn(why, Event::kFailure, now);
+}
 
 void AgentEndpoint::Refuse(const std::string& why, int rep, TimePoint now,
                            int64_t memory_session) {

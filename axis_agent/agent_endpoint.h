@@ -155,8 +155,9 @@ class AgentEndpoint {
   void Fail(const std::string& why, TimePoint now);
   // failure() = `why`, named; then TransitionOn(event): kFailure, or kRefusal (Refuse).
   void FailOn(const std::string& why, Event event, TimePoint now);
-  // Fail, and tell the plant and the coordinator (dlc/protocol/refusal.h): this agent cannot take
-  // part in the run it hears (at repetition `rep`); `memory_session`: RefusalReport's.
+  // Fail (kRefusing, when no coordinator was heard yet), and tell the plant and the coordinator
+  // (dlc/protocol/refusal.h): this agent cannot take part in the run it hears (at repetition
+  // `rep`); `memory_session`: RefusalReport's.
   // Precondition: RunSession() != 0.
   void Refuse(const std::string& why, int rep, TimePoint now, int64_t memory_session = 0);
   // kRefusing: the coordinator's first admitted message is answered with the refusal again.

@@ -588,7 +588,7 @@ TEST_F(AgentEndpointTest, AnAgentRefusingAtStartIsHeardByACoordinatorStartedAfte
       " (2 repetitions learned): it is another run's memory; give a fresh --memory folder (or "
       "delete " + dir_.string() + "), or continue that run (dlc launch --resume, or every "
       "process with --session " + std::to_string(kSession) + ")";
-  // All `outbox` holds is `copies` refusals of kRun by this agent, to the plant and the coordinator.
+  // All `outbox` holds: `copies` refusals of kRun by this agent, to the plant and the coordinator.
   const auto expect_refusals = [&](const RecordingOutbox& outbox, std::size_t copies) {
     ASSERT_EQ(outbox.inputs.size(), copies);
     ASSERT_EQ(outbox.reports.size(), copies);
