@@ -23,6 +23,7 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -212,6 +213,23 @@ class InProcessRates : public benchmark::ConsoleReporter {
   }
 };
 
+// The batch floor at p = `steps`: two bare round trips, `writes`' durable write at p and the
+// in-process repetition, in seconds; 0 when a part of it was filtered out.
+double FloorSeconds(int steps, const std::map<int, double>& writes) {
+  const double in_process = g_repetitions_per_second["in-process"][steps];
+  const auto write = writes.find(steps);
+  if (in_process <= 0 || g_round_trip_seconds <= 0 || write == writes.end()) return 0.0;
+  return 2 * g_round_trip_seconds + write->second + 1.0 / in_process;
+}
+
+// `mode`'s time per repetition at p = `steps` [ms] and its ratio to `floor` [s]; zeros when it
+// was filtered out.
+std::pair<double, double> MsAndRatio(const char* mode, int steps, double floor) {
+  const double rate = g_repetitions_per_second[mode][steps];
+  return rate > 0 ? std::pair<double, double>{1e3 / rate, 1.0 / rate / floor}
+                  : std::pair<double, double>{0.0, 0.0};
+}
+
 }  // namespace
 }  // namespace dlc
 
@@ -259,25 +277,15 @@ int main(int argc, char** argv) {
               "in-proc", "floor", "batch", "/floor", "batch tmpfs", "/floor", "lockstep",
               "/floor");
   for (int steps : {50, 1000}) {
-    const double in_process = g_repetitions_per_second["in-process"][steps];
-    const auto write = dlc::g_durable_write_seconds.find(steps);
-    if (in_process <= 0 || dlc::g_round_trip_seconds <= 0 ||
-        write == dlc::g_durable_write_seconds.end()) {
-      continue;  // filtered out
-    }
-    const double floor = 2 * dlc::g_round_trip_seconds + write->second + 1.0 / in_process;
-    const auto ms_and_ratio = [&](const char* mode) {
-      const double rate = g_repetitions_per_second[mode][steps];
-      return rate > 0 ? std::pair<double, double>{1e3 / rate, 1.0 / rate / floor}
-                      : std::pair<double, double>{0.0, 0.0};
-    };
-    const auto [batch_ms, batch_ratio] = ms_and_ratio("batch");
-    const auto [tmpfs_ms, tmpfs_ratio] = ms_and_ratio("batch, memory on tmpfs");
-    const auto [lockstep_ms, lockstep_ratio] = ms_and_ratio("lockstep");
+    const double floor = dlc::FloorSeconds(steps, dlc::g_durable_write_seconds);
+    if (floor <= 0) continue;  // filtered out
+    const auto [batch_ms, batch_ratio] = dlc::MsAndRatio("batch", steps, floor);
+    const auto [tmpfs_ms, tmpfs_ratio] = dlc::MsAndRatio("batch, memory on tmpfs", steps, floor);
+    const auto [lockstep_ms, lockstep_ratio] = dlc::MsAndRatio("lockstep", steps, floor);
     std::printf("%6d %9.3f %9.3f %9.3f %9.3f | %12.3f %8.2f %12.3f %8.2f %12.3f %8.2f\n", steps,
-                2e3 * dlc::g_round_trip_seconds, 1e3 * write->second, 1e3 / in_process,
-                1e3 * floor, batch_ms, batch_ratio, tmpfs_ms, tmpfs_ratio, lockstep_ms,
-                lockstep_ratio);
+                2e3 * dlc::g_round_trip_seconds, 1e3 * dlc::g_durable_write_seconds[steps],
+                1e3 / g_repetitions_per_second["in-process"][steps], 1e3 * floor, batch_ms,
+                batch_ratio, tmpfs_ms, tmpfs_ratio, lockstep_ms, lockstep_ratio);
   }
   std::printf("(ms per repetition; a ratio of 0: that mode was filtered out)\n");
   // The same floor with the two agents' durable writes at once on this host's one disk, as they
@@ -287,22 +295,13 @@ int main(int argc, char** argv) {
   std::printf("%6s %12s %9s | %12s %8s %14s %8s\n", "p", "2 fdatasyncs", "floor", "batch",
               "/floor", "batch mpudpm", "/floor");
   for (int steps : {50, 1000}) {
-    const double in_process = g_repetitions_per_second["in-process"][steps];
-    const auto writes = dlc::g_two_durable_writes_seconds.find(steps);
-    if (in_process <= 0 || dlc::g_round_trip_seconds <= 0 ||
-        writes == dlc::g_two_durable_writes_seconds.end()) {
-      continue;  // filtered out
-    }
-    const double floor = 2 * dlc::g_round_trip_seconds + writes->second + 1.0 / in_process;
-    const auto ms_and_ratio = [&](const char* mode) {
-      const double rate = g_repetitions_per_second[mode][steps];
-      return rate > 0 ? std::pair<double, double>{1e3 / rate, 1.0 / rate / floor}
-                      : std::pair<double, double>{0.0, 0.0};
-    };
-    const auto [batch_ms, batch_ratio] = ms_and_ratio("batch");
-    const auto [mpudpm_ms, mpudpm_ratio] = ms_and_ratio("batch, mpudpm");
-    std::printf("%6d %12.3f %9.3f | %12.3f %8.2f %14.3f %8.2f\n", steps, 1e3 * writes->second,
-                1e3 * floor, batch_ms, batch_ratio, mpudpm_ms, mpudpm_ratio);
+    const double floor = dlc::FloorSeconds(steps, dlc::g_two_durable_writes_seconds);
+    if (floor <= 0) continue;  // filtered out
+    const auto [batch_ms, batch_ratio] = dlc::MsAndRatio("batch", steps, floor);
+    const auto [mpudpm_ms, mpudpm_ratio] = dlc::MsAndRatio("batch, mpudpm", steps, floor);
+    std::printf("%6d %12.3f %9.3f | %12.3f %8.2f %14.3f %8.2f\n", steps,
+                1e3 * dlc::g_two_durable_writes_seconds[steps], 1e3 * floor, batch_ms,
+                batch_ratio, mpudpm_ms, mpudpm_ratio);
   }
   return 0;
 }
