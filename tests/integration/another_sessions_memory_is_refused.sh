@@ -20,19 +20,6 @@ scenario="$DLC_SOURCE_DIR/scenarios/example1.yaml"
 run_logged "$out/split.log" "$DLC_BIN/dlc" split "$scenario" --set repetitions=2 \
   --set protocol.mode=batch --set protocol.time_scale=0 --out "$out/split"
 
-now_ms() { date +%s%3N; }
-
-# listening LOG PATTERN: waits (at most 5 s) for a line of LOG matching PATTERN, which each
-# program prints once it is subscribed.
-listening() {
-  tries=0
-  until grep -q "$2" "$1"; do
-    tries=$((tries + 1))
-    [ "$tries" -le 100 ] || { echo "$1: not started" >&2; cat "$1" >&2; exit 1; }
-    sleep 0.05
-  done
-}
-
 # run NAME [--session S]: the four processes started by hand, agents with --memory
 # $out/memory<i>, each listening before the next starts: the plant, the agents, then the
 # coordinator; without --session the agents refuse its first START, with it they refused as

@@ -149,6 +149,21 @@ finish_run() {
   [ $status -eq 0 ] || { tail -n 5 "$out"/logs/*.log; exit 1; }
 }
 
+# now_ms: the time in milliseconds (for how long processes took to end).
+now_ms() { date +%s%3N; }
+
+# listening LOG PATTERN: waits (at most 5 s) for a line of LOG matching PATTERN (a program's
+# first line, which it prints once subscribed: a process that is to hear a message sent once,
+# such as a refusal or an ABORT, must listen before that message is sent); fails showing LOG.
+listening() {
+  tries=0
+  until grep -q "$2" "$1" 2>/dev/null; do
+    tries=$((tries + 1))
+    [ "$tries" -le 100 ] || { echo "$1: not started" >&2; cat "$1" >&2; exit 1; }
+    sleep 0.05
+  done
+}
+
 # record_exits DIR: waits for the four processes started by hand ($plant $agent0 $agent1
 # $coordinator) and writes each one's exit status to DIR/plant.status, DIR/axis0.status,
 # DIR/axis1.status and DIR/coordinator.status.

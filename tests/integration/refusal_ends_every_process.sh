@@ -18,30 +18,34 @@ run_logged "$out/split_lockstep.log" "$DLC_BIN/dlc" split "$scenario" --out "$ou
 run_logged "$out/split_realtime.log" "$DLC_BIN/dlc" split "$scenario" \
   --set protocol.mode=realtime --set protocol.time_scale=0.1 --out "$out/realtime"
 
-now_ms() { date +%s%3N; }
-
 # run NAME PLANT_SPLIT AGENT_SPLIT COORDINATOR_SPLIT: the four processes of the recipe started
-# by hand, agents with --memory $out/memory<i>; waits for all and records each one's exit
-# status and last line in $out/NAME/<process>.{status,log} and the seconds all took.
+# by hand, agents with --memory $out/memory<i>, each listening before the next starts (the
+# plant, the agents, the coordinator last): without --session one started after the refusal
+# ended the run would hear only refusals and ABORTs, which open no session, and wait its peer
+# timeout. Waits for all and records each one's exit status and last line in
+# $out/NAME/<process>.{status,log} and the milliseconds from the coordinator's start to the end
+# of all.
 run() {
   name=$1 plant_split=$2 agent_split=$3 coordinator_split=$4
   dir="$out/$name"
   mkdir -p "$dir"
-  start=$(now_ms)
   "$DLC_BIN/plant_server" --config "$out/$plant_split/plant.yaml" > "$dir/plant.log" 2>&1 &
   plant=$!
+  listening "$dir/plant.log" "^plant_server: example1,"
   "$DLC_BIN/axis_agent" --config "$out/$agent_split/axis0.yaml" --memory "$out/memory0" \
     > "$dir/axis0.log" 2>&1 &
   agent0=$!
   "$DLC_BIN/axis_agent" --config "$out/$agent_split/axis1.yaml" --memory "$out/memory1" \
     > "$dir/axis1.log" 2>&1 &
   agent1=$!
+  for axis in 0 1; do listening "$dir/axis$axis.log" "^axis_agent $axis: example1,"; done
+  start=$(now_ms)
   "$DLC_BIN/coordinator" --config "$out/$coordinator_split/coordinator.yaml" \
     --out "$dir/results" --no-plots > "$dir/coordinator.log" 2>&1 &
   coordinator=$!
   record_exits "$dir"
   elapsed=$(( $(now_ms) - start ))
-  echo "$name: all four ended after ${elapsed} ms"
+  echo "$name: all four ended ${elapsed} ms after the coordinator started"
 }
 
 # expect NAME PROCESS STATUS TEXT: PROCESS of run NAME exited STATUS and its last line says TEXT.

@@ -22,18 +22,6 @@ run_logged "$out/split.log" "$DLC_BIN/dlc" split "$scenario" --set repetitions=2
 timeout=10
 bound_ms=6000
 
-now_ms() { date +%s%3N; }
-
-# listening LOG PATTERN: waits (at most 5 s) for a line of LOG matching PATTERN.
-listening() {
-  tries=0
-  until grep -q "$2" "$1" 2>/dev/null; do
-    tries=$((tries + 1))
-    [ "$tries" -le 100 ] || { echo "$1: not started" >&2; cat "$1" >&2; exit 1; }
-    sleep 0.05
-  done
-}
-
 # start_plant / start_agent AXIS MEMORY / start_coordinator: one process of run $dir, session
 # $session, with its log in $dir; each sets its pid ($plant, $agent<AXIS>, $coordinator).
 start_plant() {
