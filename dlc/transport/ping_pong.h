@@ -36,7 +36,8 @@ struct PingPongResult {
 
 /// @{
 /// Channels of the measurement (not part of a dlc run): echo i of PingPongOptions::echoes hears
-/// DLC_PING<i> and answers on DLC_PONG<i>; with one echo, DLC_PING and DLC_PONG.
+/// DLC_PING followed by i (DLC_PING0, DLC_PING1, ...) and answers on DLC_PONG followed by i;
+/// with one echo, DLC_PING and DLC_PONG.
 std::string PingChannel(int echo, int echoes);
 std::string PongChannel(int echo, int echoes);
 /// @}
