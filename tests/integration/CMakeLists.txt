@@ -287,6 +287,11 @@ dlc_add_integration_test(NAME many_axes_lockstep_matches_simulate
 dlc_add_integration_test(NAME syscall_count_counts_each_message
                          COMMAND syscall_count_counts_each_message.sh
                          TIMEOUT 300 DEPENDS dlc plant_server axis_agent coordinator)
+# scripts/batch_timeline reads a real batch run's LCM log: every repetition whole, each step
+# within it.
+dlc_add_integration_test(NAME batch_timeline_reads_a_launch_log
+                         COMMAND batch_timeline_reads_a_launch_log.sh
+                         TIMEOUT 120 DEPENDS dlc plant_server axis_agent coordinator)
 # tcpq:// through LCM's Java relay, equal to dlc simulate; a stopped relay is named (SKIP
 # without java).
 dlc_add_integration_test(NAME tcpq_lockstep_matches_simulate
