@@ -6,10 +6,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
-command -v lcm-logger >/dev/null 2>&1 ||
-  { echo "lcm-logger is not installed (apt-get install liblcm-bin)" >&2; exit 77; }
-chrt -f 1 true 2>/dev/null ||
-  { echo "cannot raise lcm-logger's priority here (needs root): skipped" >&2; exit 77; }
+require_lcm_logger
 fresh_out
 
 repetitions=12 skip=2

@@ -27,6 +27,28 @@ require_programs() {
   done
 }
 
+# require_lcm_logger: skips (exit 77) unless the real lcm-logger can record a whole run here:
+# installed, and at the real-time priority dlc launch --lcm-log gives it (lcm-logger 1.3.1 queues
+# at most 30 messages per subscription and drops the rest when it is starved of CPU; without the
+# privilege, e.g. in a user namespace, a complete log is not promised: skip, don't guess).
+require_lcm_logger() {
+  command -v lcm-logger >/dev/null 2>&1 ||
+    { echo "lcm-logger is not installed (apt-get install liblcm-bin)" >&2; exit 77; }
+  chrt -f 1 true 2>/dev/null ||
+    { echo "cannot raise lcm-logger's priority here (needs root): skipped" >&2; exit 77; }
+}
+
+# expect_last_line NAME PROCESS STATUS TEXT: PROCESS of run NAME exited STATUS
+# ($out/NAME/PROCESS.status, as record_exits writes it) and the last line of its log
+# ($out/NAME/PROCESS.log) says TEXT; else fails showing the log.
+expect_last_line() {
+  log="$out/$1/$2.log"
+  status=$(cat "$out/$1/$2.status")
+  [ "$status" -eq "$3" ] && tail -n 1 "$log" | grep -qF -- "$4" ||
+    { echo "$1: $2 should exit $3 saying '$4'; exit $status:" >&2; cat "$log" >&2; exit 1; }
+  echo "  $2: exit $status, $(tail -n 1 "$log")"
+}
+
 fresh_out() {
   out=$DLC_TEST_OUT
   rm -rf "$out"

@@ -7,14 +7,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator lcm_log_reader
-command -v lcm-logger >/dev/null 2>&1 ||
-  { echo "lcm-logger is not installed (apt-get install liblcm-bin)" >&2; exit 77; }
-# lcm-logger 1.3.1 queues at most 30 messages per subscription and drops the rest when it is
-# starved of CPU; dlc launch runs it at real-time priority so that it keeps up on a loaded
-# machine. Without that privilege (e.g. in a user namespace) a complete log is not promised:
-# skip, don't guess.
-chrt -f 1 true 2>/dev/null ||
-  { echo "cannot raise lcm-logger's priority here (needs root): skipped" >&2; exit 77; }
+require_lcm_logger
 fresh_out
 
 repetitions=3

@@ -48,14 +48,6 @@ run() {
   echo "$name: all four ended ${elapsed} ms after the coordinator started"
 }
 
-# expect NAME PROCESS STATUS TEXT: PROCESS of run NAME exited STATUS and its last line says TEXT.
-expect() {
-  log="$out/$1/$2.log"
-  status=$(cat "$out/$1/$2.status")
-  [ "$status" -eq "$3" ] && tail -n 1 "$log" | grep -qF -- "$4" ||
-    { echo "$1: $2 should exit $3 saying '$4'; exit $status:" >&2; cat "$log" >&2; exit 1; }
-  echo "  $2: exit $status, $(tail -n 1 "$log")"
-}
 
 # The two peer timeouts the processes would have waited: the run must end well before.
 within_3s() {
@@ -63,7 +55,7 @@ within_3s() {
 }
 
 run first lockstep lockstep lockstep
-for process in plant axis0 axis1 coordinator; do expect first "$process" 0 ""; done
+for process in plant axis0 axis1 coordinator; do expect_last_line first "$process" 0 ""; done
 
 run second lockstep lockstep lockstep
 within_3s second
@@ -75,24 +67,24 @@ abort_line="the coordinator ended the run at repetition 1: another process refus
 refusers=0
 for agent in axis0 axis1; do
   if tail -n 1 "$out/second/$agent.log" | grep -qF -- "$memory_line"; then
-    expect second "$agent" 1 "$memory_line"; refusers=$((refusers + 1))
+    expect_last_line second "$agent" 1 "$memory_line"; refusers=$((refusers + 1))
   else
-    expect second "$agent" 1 "$abort_line"
+    expect_last_line second "$agent" 1 "$abort_line"
   fi
 done
 [ "$refusers" -ge 1 ] || { echo "second: no agent refused its memory" >&2; exit 1; }
-expect second coordinator 1 "refused the run at repetition 1 and quit: its --memory folder has learned 51 repetitions: it is another run's memory"
+expect_last_line second coordinator 1 "refused the run at repetition 1 and quit: its --memory folder has learned 51 repetitions: it is another run's memory"
 grep -q "refused the run\|ended the run at repetition 1" "$out/second/plant.log" ||
   { cat "$out/second/plant.log" >&2; exit 1; }
-expect second plant 1 "refused"
+expect_last_line second plant 1 "refused"
 grep -q "no reply\|is plant_server running\|is axis_agent" "$out"/second/*.log &&
   { echo "second: a process still blames a peer's silence" >&2; exit 1; }
 
 rm -rf "$out/memory0" "$out/memory1"
 run modes lockstep realtime realtime
 within_3s modes
-expect modes plant 1 "the coordinator runs p = 50 samples of T = 0.02 s in realtime mode, this plant p = 50 of T = 0.02 s in lockstep mode"
-expect modes coordinator 1 "plant_server refused the run at repetition 1 and quit: its file is of another split"
-expect modes axis0 1 "the coordinator ended the run at repetition 1: another process refused it"
-expect modes axis1 1 "the coordinator ended the run at repetition 1: another process refused it"
+expect_last_line modes plant 1 "the coordinator runs p = 50 samples of T = 0.02 s in realtime mode, this plant p = 50 of T = 0.02 s in lockstep mode"
+expect_last_line modes coordinator 1 "plant_server refused the run at repetition 1 and quit: its file is of another split"
+expect_last_line modes axis0 1 "the coordinator ended the run at repetition 1: another process refused it"
+expect_last_line modes axis1 1 "the coordinator ended the run at repetition 1: another process refused it"
 echo "refusals: every process ends at once naming the one that refused"

@@ -8,11 +8,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 require_programs dlc plant_server axis_agent coordinator
-command -v lcm-logger >/dev/null 2>&1 ||
-  { echo "lcm-logger is not installed (apt-get install liblcm-bin)" >&2; exit 77; }
-# A complete log needs lcm-logger ahead of the run (lcm_log_records_the_run.sh says why).
-chrt -f 1 true 2>/dev/null ||
-  { echo "cannot raise lcm-logger's priority here (needs root): skipped" >&2; exit 77; }
+require_lcm_logger
 mode=${1:?usage: $0 lockstep|realtime|batch}
 fresh_out
 set -- "$DLC_SOURCE_DIR/scenarios/example1.yaml" --set plant.coupling=5 --set repetitions=4

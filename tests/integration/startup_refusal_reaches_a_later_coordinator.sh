@@ -45,14 +45,6 @@ run() {
   mkdir -p "$dir"
 }
 
-# expect NAME PROCESS STATUS TEXT: PROCESS of run NAME exited STATUS and its last line says TEXT.
-expect() {
-  log="$out/$1/$2.log"
-  status=$(cat "$out/$1/$2.status")
-  [ "$status" -eq "$3" ] && tail -n 1 "$log" | grep -qF -- "$4" ||
-    { echo "$1: $2 should exit $3 saying '$4'; exit $status:" >&2; cat "$log" >&2; exit 1; }
-  echo "  $2: exit $status, $(tail -n 1 "$log")"
-}
 # ended_at_once NAME: all four of run NAME ended within $bound_ms of $start, and no log blames
 # a peer's silence.
 ended_at_once() {
@@ -78,7 +70,7 @@ start_agent 0 "$out/memory0"
 start_agent 1 "$out/memory1"
 start_coordinator
 record_exits "$dir"
-for process in plant axis0 axis1 coordinator; do expect first "$process" 0 ""; done
+for process in plant axis0 axis1 coordinator; do expect_last_line first "$process" 0 ""; done
 
 run later 2222
 for axis in 0 1; do
@@ -91,9 +83,9 @@ start=$(now_ms)
 start_coordinator
 record_exits "$dir"
 ended_at_once later
-expect later coordinator 1 "$(named 2222 1111)"
-for axis in 0 1; do expect later "axis$axis" 1 "axis_agent $axis: error: $(refusal $axis 2222 1111)"; done
-expect later plant 1 "refused"
+expect_last_line later coordinator 1 "$(named 2222 1111)"
+for axis in 0 1; do expect_last_line later "axis$axis" 1 "axis_agent $axis: error: $(refusal $axis 2222 1111)"; done
+expect_last_line later plant 1 "refused"
 
 run listening 3333
 start_plant
@@ -106,8 +98,8 @@ start=$(now_ms)
 start_agent 0 "$out/memory0"
 record_exits "$dir"
 ended_at_once listening
-expect listening coordinator 1 "axis_agent 0 $(named 3333 1111)"
-expect listening axis0 1 "axis_agent 0: error: $(refusal 0 3333 1111)"
-expect listening axis1 1 "the coordinator ended the run at repetition 1: another process refused it"
-expect listening plant 1 "refused"
+expect_last_line listening coordinator 1 "axis_agent 0 $(named 3333 1111)"
+expect_last_line listening axis0 1 "axis_agent 0: error: $(refusal 0 3333 1111)"
+expect_last_line listening axis1 1 "the coordinator ended the run at repetition 1: another process refused it"
+expect_last_line listening plant 1 "refused"
 echo "a refusal as an agent starts: heard by the coordinator started after it, and by one listening"
