@@ -12,7 +12,10 @@
 // round trips (START and the table, the history and the report), one durable write of the
 // learned record (a slot written in place, one fdatasync, on the disk the runs' memory is on)
 // and the in-process repetition (the plant's simulation and the learning themselves); then
-// each mode's repetition time and its ratio to that floor. The process runs are timed between
+// each mode's repetition time and its ratio to that floor. Then the one-host floor: the same
+// with the two agents' records written at once on the one disk (as they are when both agents
+// run on this machine), against batch, batch over mpudpm and a batch run of 300 repetitions
+// (the steady state of a longer run). The process runs are timed between
 // the coordinator's first and last progress lines (bench::TimeLaunch). Enters a private network
 // namespace itself.
 #include <algorithm>
@@ -104,6 +107,14 @@ const char kBatch[] =
 
 void BM_BatchProcesses(benchmark::State& state) { RunLaunch(state, "batch", 30, kBatch); }
 BENCHMARK(BM_BatchProcesses)->Arg(50)->Arg(1000)->Iterations(2)->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The same for 300 repetitions (p = 1000 only): the steady state of a longer run, whose
+// history.csv grows by 195 KB a repetition while the agents sync.
+void BM_BatchProcessesLongRun(benchmark::State& state) {
+  RunLaunch(state, "batch, 300 repetitions", 300, kBatch);
+}
+BENCHMARK(BM_BatchProcessesLongRun)->Arg(1000)->Iterations(1)->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
 // The same over mpudpm, where each channel has its own multicast port: a process receives only
@@ -292,16 +303,17 @@ int main(int argc, char** argv) {
   // are in a run on one machine (on separate machines each agent has a disk of its own).
   std::printf("\none-host floor (the same, with the two agents' records written at once on one "
               "disk), ms, and batch against it:\n");
-  std::printf("%6s %12s %9s | %12s %8s %14s %8s\n", "p", "2 fdatasyncs", "floor", "batch",
-              "/floor", "batch mpudpm", "/floor");
+  std::printf("%6s %12s %9s | %12s %8s %14s %8s %14s %8s\n", "p", "2 fdatasyncs", "floor",
+              "batch", "/floor", "batch mpudpm", "/floor", "batch 300 reps", "/floor");
   for (int steps : {50, 1000}) {
     const double floor = dlc::FloorSeconds(steps, dlc::g_two_durable_writes_seconds);
     if (floor <= 0) continue;  // filtered out
     const auto [batch_ms, batch_ratio] = dlc::MsAndRatio("batch", steps, floor);
     const auto [mpudpm_ms, mpudpm_ratio] = dlc::MsAndRatio("batch, mpudpm", steps, floor);
-    std::printf("%6d %12.3f %9.3f | %12.3f %8.2f %14.3f %8.2f\n", steps,
+    const auto [long_ms, long_ratio] = dlc::MsAndRatio("batch, 300 repetitions", steps, floor);
+    std::printf("%6d %12.3f %9.3f | %12.3f %8.2f %14.3f %8.2f %14.3f %8.2f\n", steps,
                 1e3 * dlc::g_two_durable_writes_seconds[steps], 1e3 * floor, batch_ms,
-                batch_ratio, mpudpm_ms, mpudpm_ratio);
+                batch_ratio, mpudpm_ms, mpudpm_ratio, long_ms, long_ratio);
   }
   return 0;
 }
