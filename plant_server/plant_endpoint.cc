@@ -150,8 +150,9 @@ void PlantEndpoint::TransitionTo(Stage next, TimePoint now) {
 
 void PlantEndpoint::OnRepetition(const repetition_t& message, TimePoint now) {
   if (finished()) return;
-  // Only a START can open a session (an END or STOP of a run we never saw is not ours), and
-  // only one this plant can run: before the session is known, a START of another p or T may be
+  // Without --session only a START can open a session (an END or STOP of a run we never saw is
+  // not ours; given --session, any message of it is: CoordinatorWatch::Admit), and only one
+  // this plant can run: before the session is known, a START of another p or T may be
   // anybody's (it is remembered for the failure message); in our session it is a wrong setup.
   const bool opens = message.phase == repetition_t::START;
   const bool fits = FitsRun(message, Shape());
