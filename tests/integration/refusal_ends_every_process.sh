@@ -48,7 +48,6 @@ run() {
   echo "$name: all four ended ${elapsed} ms after the coordinator started"
 }
 
-
 # The two peer timeouts the processes would have waited: the run must end well before.
 within_3s() {
   [ "$elapsed" -lt 3000 ] || { echo "$1 took $elapsed ms: waited for a timeout" >&2; exit 1; }
