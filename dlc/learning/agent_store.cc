@@ -9,34 +9,24 @@ namespace dlc {
 
 namespace {
 
-// Outputs format 3: the record format (dlc/storage/record_format.h), checksummed (format 1
-// had none), with the session (format 2 had none). The learned file (format 2; format 1 had no
-// session): the session, the memory's lines, then the report's (with its held inputs).
+// Outputs format 4: the record format (dlc/storage/record_format.h), checksummed (format 1
+// had none), with the session (format 2 had none), its vector as bytes (format 3 as text). The
+// learned file (format 3; format 1 had no session, format 2 its vectors as text): the session,
+// the memory's lines, then the report's (with its held inputs).
 constexpr const char* kOutputsFormat = "dlc-axis-outputs";
-constexpr int kOutputsVersion = 3;
+constexpr int kOutputsVersion = 4;
+constexpr int kOutputsSessionSince = 3;
 constexpr const char* kLearnedFormat = "dlc-axis-learned";
-constexpr int kLearnedVersion = 2;
+constexpr int kLearnedVersion = 3;
+constexpr int kLearnedSessionSince = 2;
 
-// A record of the version before the session was kept: refused naming what it lacks (a run is
-// not resumed across dlc versions), not as an unknown format.
-constexpr const char* kWithoutSession =
-    "without the session it was written in, by which this dlc tells another run's memory "
-    "from this run's";
-
-// Held flags as a vector of 0/1 numbers (the file layout's one array type).
-Eigen::VectorXd HeldVector(const std::vector<std::int8_t>& held) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(held.size()));
-  for (std::size_t k = 0; k < held.size(); ++k) v(static_cast<Eigen::Index>(k)) = held[k];
-  return v;
-}
-
-std::vector<std::int8_t> HeldFlags(const Eigen::VectorXd& v, const RecordReader& file) {
-  std::vector<std::int8_t> held;
-  for (Eigen::Index k = 0; k < v.size(); ++k) {
-    if (v(k) != 0.0 && v(k) != 1.0) file.Fail("held flags are 0 or 1");
-    held.push_back(static_cast<std::int8_t>(v(k)));
-  }
-  return held;
+// What a record of an older version lacks: refused naming it (a run is not resumed across dlc
+// versions), not as an unknown format.
+std::string OlderLacks(int version, int session_since) {
+  return version < session_since
+             ? "without the session it was written in, by which this dlc tells another run's "
+               "memory from this run's"
+             : "its vectors as text, which this dlc keeps as bytes";
 }
 
 // The one way out of a damaged agent file: start afresh.
@@ -49,7 +39,7 @@ std::runtime_error Damaged(const std::string& path, const std::string& problem) 
 // the slot file and the fix. `passed_over` (when given): the record's damaged other slot.
 // `previous` (when given): the body of the record before, when the other slot holds it.
 std::optional<RecordReader> OpenRecord(SlottedFile& file, const char* format, int version,
-                                       const char* what, const char* older_lacks,
+                                       const char* what, int session_since,
                                        AgentStore::DamagedSlot* passed_over = nullptr,
                                        std::optional<std::string>* previous = nullptr) {
   std::optional<SlottedFile::Record> record;
@@ -65,10 +55,13 @@ std::optional<RecordReader> OpenRecord(SlottedFile& file, const char* format, in
   if (previous != nullptr) *previous = std::move(record->previous_body);
   const std::string path = record->path;
   if (record->body.empty()) throw Damaged(path, "empty record");
-  const std::string older = std::string(format) + " " + std::to_string(version - 1);
-  if (record->body.compare(0, older.size() + 1, older + "\n") == 0) {
-    throw std::runtime_error(path + ": written by an older dlc ('" + older + "', " + older_lacks +
-                             "); delete the --memory folder to start afresh");
+  for (int older_version = 1; older_version < version; ++older_version) {
+    const std::string older = std::string(format) + " " + std::to_string(older_version);
+    if (record->body.compare(0, older.size() + 1, older + "\n") == 0) {
+      throw std::runtime_error(path + ": written by an older dlc ('" + older + "', " +
+                               OlderLacks(older_version, session_since) +
+                               "); delete the --memory folder to start afresh");
+    }
   }
   std::optional<RecordReader> reader(std::in_place, std::move(record->body),
                                      [path](const std::string& problem) {
@@ -123,7 +116,7 @@ void ReadLearned(RecordReader& file, const std::string& path, AgentStore::Learne
   report.desired = file.Vector("desired");
   report.output = file.Vector("output");
   report.input = file.Vector("reported_input");
-  report.held = HeldFlags(file.Vector("held"), file);
+  report.held = file.Flags("held");
   file.ExpectEnd();
   if (report.rep != learned.memory.completed_repetitions) {
     throw Damaged(path, "its report is of repetition " + std::to_string(report.rep) +
@@ -139,7 +132,7 @@ std::optional<AgentStore::Learned> AgentStore::LoadLearned(
   std::optional<std::string> previous_body;
   std::optional<RecordReader> file =
       OpenRecord(learned_, kLearnedFormat, kLearnedVersion, "an axis learned state",
-                 kWithoutSession, passed_over,
+                 kLearnedSessionSince, passed_over,
                  previous != nullptr ? &previous_body : nullptr);
   if (!file) {
     // Memory and report apart (.memory, .report), then in one file written whole (.learned).
@@ -181,10 +174,6 @@ void AgentStore::SaveLearned(const Learned& learned) const {
                                 std::to_string(learned.memory.completed_repetitions));
   }
   RecordWriter file(kLearnedFormat, kLearnedVersion);
-  file.ReuseTexts("input", input_texts_);
-  file.ReuseTexts("reported_input", input_texts_);
-  file.ReuseTexts("desired", desired_texts_);
-  file.ReuseTexts("held", held_texts_);
   file.Field("session", learned.session);
   learned.memory.AppendTo(file);
   file.Field("rep", report.rep);
@@ -194,14 +183,14 @@ void AgentStore::SaveLearned(const Learned& learned) const {
   file.Vector("desired", report.desired);
   file.Vector("output", report.output);
   file.Vector("reported_input", report.input);
-  file.Vector("held", HeldVector(report.held));
+  file.Flags("held", report.held);
   learned_.Write(file.text());
 }
 
 std::optional<AgentStore::Outputs> AgentStore::LoadOutputs() const {
   std::optional<RecordReader> file =
       OpenRecord(outputs_, kOutputsFormat, kOutputsVersion, "an axis outputs file",
-                 kWithoutSession);
+                 kOutputsSessionSince);
   if (!file) {
     RefuseOlderFiles({".outputs"});  // written whole
     return std::nullopt;

@@ -8,7 +8,6 @@
 #include <Eigen/Dense>
 
 #include "dlc/learning/axis_learner.h"
-#include "dlc/common/formatted_vector_cache.h"
 #include "dlc/learning/axis_memory.h"
 #include "dlc/storage/durable_file.h"
 #include "dlc/storage/slotted_file.h"
@@ -91,14 +90,6 @@ class AgentStore {
   int axis_;
   mutable SlottedFile learned_;
   mutable SlottedFile outputs_;
-  // Texts that recur from one learned record to the next, formatted once (RecordWriter::
-  // ReuseTexts(), reused only for the very same bits): y* and the held flags, the same every
-  // repetition, and the input, learned in one record and reported as applied in the next (3
-  // kept: one survives the two kept after it, so whatever the first record kept, the input
-  // learned is still there when it is reported).
-  mutable FormattedVectorCache desired_texts_{&WriteHexFloat, '\n'};
-  mutable FormattedVectorCache held_texts_{&WriteHexFloat, '\n'};
-  mutable FormattedVectorCache input_texts_{&WriteHexFloat, '\n', 3};
 };
 
 }  // namespace dlc

@@ -12,17 +12,17 @@ namespace dlc {
 namespace {
 
 // File format (the record format, dlc/storage/record_format.h):
-//   dlc-axis-memory 1
+//   dlc-axis-memory 2             (1: its vectors as text, a number a line)
 //   axis <i>
 //   completed_repetitions <j>
 //   steps <p>
-//   input <p>            followed by p lossless number lines
-//   last_error <0 or p>  followed by that many number lines
+//   input <p> binary64            followed by the p values' bytes
+//   last_error <0 or p> binary64  followed by that many values' bytes
 //   identification_...   only when identifying (InputInfluenceIdentification::AppendTo)
 //   checksum <16 hex digits: FNV-1a 64 of every byte above this line>
 //   end
 constexpr const char* kFormat = "dlc-axis-memory";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
 
 std::runtime_error Error(const std::string& path, const std::string& problem) {
   return std::runtime_error("axis memory " + path + ": " + problem);
@@ -52,14 +52,13 @@ AxisMemory AxisMemory::ReadFrom(RecordReader& file) {
   memory.axis = static_cast<int>(file.Count("axis"));
   memory.completed_repetitions = static_cast<int>(file.Count("completed_repetitions"));
   const long steps = file.Count("steps");
-  if (file.Count("input") != steps) file.Fail("input size differs from steps");
-  memory.input = file.Values("input", steps);
-  const long error_size = file.Count("last_error");
-  if (error_size != 0 && error_size != steps) {
-    file.Fail("last_error has " + std::to_string(error_size) + " entries, expected 0 or " +
-                    std::to_string(steps));
+  memory.input = file.Vector("input");
+  if (memory.input.size() != steps) file.Fail("input size differs from steps");
+  memory.last_error = file.Vector("last_error");
+  if (memory.last_error.size() != 0 && memory.last_error.size() != steps) {
+    file.Fail("last_error has " + std::to_string(memory.last_error.size()) +
+              " entries, expected 0 or " + std::to_string(steps));
   }
-  memory.last_error = file.Values("last_error", error_size);
   if (file.NextIs(InputInfluenceIdentification::kFirstItem)) {
     memory.identification = InputInfluenceIdentification::ReadFrom(file, steps);
   }

@@ -250,12 +250,11 @@ InputInfluenceIdentification InputInfluenceIdentification::ReadFrom(RecordReader
               {"reference_input", &identification.reference_input_, keeps ? steps : 0},
               {"reference_error", &identification.reference_error_, keeps ? steps : 0}};
   for (const auto& item : kept) {
-    const long size = file.Count(item.name);
-    if (size != item.size) {
-      file.Fail(std::string(item.name) + " has " + std::to_string(size) + " entries, expected " +
-                std::to_string(item.size));
+    *item.vector = file.Vector(item.name);
+    if (item.vector->size() != item.size) {
+      file.Fail(std::string(item.name) + " has " + std::to_string(item.vector->size()) +
+                " entries, expected " + std::to_string(item.size));
     }
-    *item.vector = file.Values(item.name, size);
   }
   return identification;
 }

@@ -20,8 +20,9 @@ namespace dlc {
 namespace {
 
 // The header of the journal and of the completed record (their first block's first line).
+// Version 2 keeps a repetition's vectors as bytes (1: as text, each on its line).
 constexpr const char* kFormat = "dlc-coordinator-journal";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
 constexpr const char* kWhat = "a coordinator journal";
 
 // The ways on, said at the end of every refusal: from another run's journal, and from a
@@ -124,14 +125,10 @@ std::string Difference(const RunJournal::Run& there, const RunJournal::Run& here
   return "";
 }
 
-// A vector on its line: "<name> <size> <v0> ... <v(size-1)>".
-Eigen::VectorXd ReadRow(RecordReader& in, const char* name, long size) {
-  RecordLine line = in.Item(name);
-  if (line.Count() != size) {
-    line.Fail(std::string(name) + " has not " + std::to_string(size) + " values");
-  }
-  Eigen::VectorXd values = line.Reals(size);
-  line.ExpectEnd();
+// A vector of `size` values (RecordWriter::Vector()).
+Eigen::VectorXd ReadVector(RecordReader& in, const char* name, long size) {
+  Eigen::VectorXd values = in.Vector(name);
+  if (values.size() != size) in.Fail(std::string(name) + " has not " + std::to_string(size) + " values");
   return values;
 }
 
@@ -155,17 +152,13 @@ std::vector<AxisRepetitionReport> ReadRepetition(const std::string& body, int fi
     r.max_abs_error = axis.Real();
     r.rms_error = axis.Real();
     axis.ExpectEnd();
-    r.desired = ReadRow(in, "desired", run.steps + 1);
-    r.output = ReadRow(in, "output", run.steps + 1);
-    r.input = ReadRow(in, "input", run.steps);
-    RecordLine held = in.Item("held");
-    const long count = held.Count();
-    if (count != 0 && count != run.steps) held.Fail("held has neither 0 nor p values");
-    for (const double flag : held.Reals(count)) {
-      if (flag != 0.0 && flag != 1.0) held.Fail("held flags are 0 or 1");
-      r.held.push_back(static_cast<std::int8_t>(flag));
+    r.desired = ReadVector(in, "desired", run.steps + 1);
+    r.output = ReadVector(in, "output", run.steps + 1);
+    r.input = ReadVector(in, "input", run.steps);
+    r.held = in.Flags("held");
+    if (!r.held.empty() && static_cast<long>(r.held.size()) != run.steps) {
+      in.Fail("held has neither 0 nor p values");
     }
-    held.ExpectEnd();
   }
   in.ExpectEnd();
   return reports;
@@ -200,35 +193,28 @@ void CheckFormat(const std::string& text, const std::string& path) {
 }
 
 // Calls on_block(i, body, first_line) for each complete block of `text` (one ending with a line
-// "end") in order, once its checksum is checked (a wrong one is refused naming name(i));
-// first_line: the file's line on which the block begins. Returns the length of the complete
-// blocks: what follows them is a block cut off by a kill.
+// "end": FindRecordEnd) in order, once its checksum is checked (a wrong one is refused naming
+// name(i)); first_line: the file's line on which the block begins. Returns the length of the
+// complete blocks: what follows them is a block cut off by a kill.
 template <typename Name, typename OnBlock>
 std::size_t ForEachBlock(const std::string& text, const std::string& path, const Name& name,
                          const OnBlock& on_block) {
   std::size_t start = 0;
-  std::size_t good = 0;
-  int block = 0;
-  int number = 0;       // of the line at `line`, less one
-  int first_line = 1;   // of the block at `start`
-  for (std::size_t line = 0; line < text.size();) {
-    const std::size_t newline = text.find('\n', line);
-    if (newline == std::string::npos) break;
-    ++number;
-    if (text.compare(line, newline - line, "end") == 0) {
-      const ChecksumVerdict verdict = VerifyChecksum(text.substr(start, newline + 1 - start));
-      if (!verdict.problem.empty()) {
-        throw Refused(path,
-                      "damaged coordinator journal (" + name(block) + ": " + verdict.problem + ")");
-      }
-      on_block(block, verdict.body, first_line);
-      ++block;
-      start = good = newline + 1;
-      first_line = number + 1;
+  int first_line = 1;  // of the block at `start`
+  for (int block = 0; start < text.size(); ++block) {
+    const std::optional<RecordExtent> extent =
+        FindRecordEnd(std::string_view(text).substr(start));
+    if (!extent) break;
+    const ChecksumVerdict verdict = VerifyChecksum(text.substr(start, extent->bytes));
+    if (!verdict.problem.empty()) {
+      throw Refused(path,
+                    "damaged coordinator journal (" + name(block) + ": " + verdict.problem + ")");
     }
-    line = newline + 1;
+    on_block(block, verdict.body, first_line);
+    start += extent->bytes;
+    first_line += extent->lines;
   }
-  return good;
+  return start;
 }
 
 // "" when `there` (a recorded run) is the run `here` (sessions aside when here has none); else
@@ -257,12 +243,7 @@ std::string CompletedPath(const std::string& journal_path) {
 
 }  // namespace
 
-RunJournal::RunJournal(std::string path, Run run)
-    : path_(std::move(path)),
-      run_(run),
-      desired_texts_(static_cast<std::size_t>(std::max(run.num_axes, 0)),
-                     FormattedVectorCache(&WriteHexFloat, ' ')),
-      held_texts_(desired_texts_) {
+RunJournal::RunJournal(std::string path, Run run) : path_(std::move(path)), run_(run) {
   const std::optional<std::string> text = ReadFileIfExists(path_);
   if (!text) {
     if (run_.session == 0) run_.session = NewSessionId();
@@ -327,19 +308,17 @@ void RunJournal::Append(const std::vector<AxisRepetitionReport>& reports) {
                                   std::to_string(rep) + " axis " + std::to_string(i) +
                                   " is next");
     }
-    bytes += 64 + 24 * (r.desired.size() + r.output.size() + r.input.size()) + 4 * r.held.size();
+    bytes += 160 + 8 * (r.desired.size() + r.output.size() + r.input.size() + r.held.size());
   }
   RecordWriter block;
   block.Reserve(bytes);
   block.Field("rep", rep);
   for (const AxisRepetitionReport& r : reports) {
-    block.ReuseTexts("desired", desired_texts_[r.axis]);
-    block.ReuseTexts("held", held_texts_[r.axis]);
     block.Field("axis", r.axis, r.max_abs_error, r.rms_error);
-    block.Row("desired", r.desired, r.desired.size());
-    block.Row("output", r.output, r.output.size());
-    block.Row("input", r.input, r.input.size());
-    block.Row("held", r.held, static_cast<long>(r.held.size()));
+    block.Vector("desired", r.desired);
+    block.Vector("output", r.output);
+    block.Vector("input", r.input);
+    block.Flags("held", r.held);
   }
   std::string body = block.Release();
   AppendChecksum(body);

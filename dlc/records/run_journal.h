@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "dlc/common/axis_report.h"
-#include "dlc/common/formatted_vector_cache.h"
 #include "dlc/records/run_spec.h"
 
 namespace dlc {
@@ -104,9 +103,6 @@ class RunJournal {
   Run run_;
   Repetitions recorded_;
   int size_ = 0;
-  // Each axis's y* and held flags, the same in every block of a run: formatted once.
-  std::vector<FormattedVectorCache> desired_texts_;
-  std::vector<FormattedVectorCache> held_texts_;
 };
 
 /// A journal that is not this run's, or damaged: what() says which file, what is wrong and how

@@ -2,7 +2,10 @@
 
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -20,6 +23,37 @@ std::string Shorten(std::string_view text) {
 [[noreturn]] void RefuseWith(const RecordReader::Refusal& refuse, const std::string& problem) {
   refuse(problem);
   throw std::logic_error("RecordReader: the refusal returned for: " + problem);
+}
+
+// A vector's line ends with this word (RecordWriter::Vector()).
+constexpr const char* kBinary64 = "binary64";
+
+static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8,
+              "a vector's values are stored as IEEE 754 binary64");
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "a vector's values are stored little-endian, as this machine's doubles must be"
+#endif
+
+// The count of a vector's line "<name> <n> binary64" (the three words, one space apart), or
+// nullopt when `line` is not one.
+std::optional<long> BinaryVectorCount(std::string_view line) {
+  const std::string_view suffix = " binary64";
+  if (line.size() <= suffix.size() ||
+      line.compare(line.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return std::nullopt;
+  }
+  const std::string_view head = line.substr(0, line.size() - suffix.size());
+  const std::size_t space = head.rfind(' ');
+  if (space == std::string_view::npos || space == 0) return std::nullopt;
+  const std::string_view digits = head.substr(space + 1);
+  long count = 0;
+  const std::from_chars_result parsed =
+      std::from_chars(digits.data(), digits.data() + digits.size(), count);
+  if (parsed.ec != std::errc() || parsed.ptr != digits.data() + digits.size() || count < 0 ||
+      count > RecordLine::kMaxCount) {
+    return std::nullopt;
+  }
+  return count;
 }
 
 bool IsHexWord(std::string_view word) {
@@ -41,50 +75,16 @@ void RecordWriter::Comment(std::string_view text) {
 }
 
 void RecordWriter::Vector(std::string_view name, const Eigen::VectorXd& values) {
-  Field(name, static_cast<long>(values.size()));
-  if (FormattedVectorCache* cache = CacheFor(name, '\n')) {
-    text_.append(cache->Of(values).text());
-    return;
-  }
-  AppendFormatted(values.data(), static_cast<std::size_t>(values.size()), &WriteHexFloat, '\n',
-                  text_);
+  Field(name, static_cast<long>(values.size()), kBinary64);
+  text_.append(reinterpret_cast<const char*>(values.data()),
+               sizeof(double) * static_cast<std::size_t>(values.size()));
+  text_.push_back('\n');
 }
 
-void RecordWriter::AppendRowValues(std::string_view name) {
-  if (scratch_.empty()) {
-    text_.push_back('\n');
-    return;
-  }
-  text_.push_back(' ');
-  if (FormattedVectorCache* cache = CacheFor(name, ' ')) {
-    text_.append(cache->Of(scratch_.data(), scratch_.size()).text());
-  } else {
-    AppendFormatted(scratch_.data(), scratch_.size(), &WriteHexFloat, ' ', text_);
-  }
-  text_.back() = '\n';  // for the space after the last value
-}
-
-void RecordWriter::ReuseTexts(std::string_view name, FormattedVectorCache& cache) {
-  for (auto& [kept_name, kept_cache] : caches_) {
-    if (kept_name == name) {
-      kept_cache = &cache;
-      return;
-    }
-  }
-  caches_.emplace_back(name, &cache);
-}
-
-FormattedVectorCache* RecordWriter::CacheFor(std::string_view name, char separator) const {
-  for (const auto& [kept_name, cache] : caches_) {
-    if (kept_name != name) continue;
-    if (cache->format() != &WriteHexFloat || cache->separator() != separator) {
-      throw std::invalid_argument("RecordWriter: the cache for '" + std::string(name) +
-                                  "' does not write WriteHexFloat() texts each followed by " +
-                                  (separator == '\n' ? "a newline" : "a space"));
-    }
-    return cache;
-  }
-  return nullptr;
+void RecordWriter::Flags(std::string_view name, const std::vector<std::int8_t>& flags) {
+  Eigen::VectorXd values(static_cast<Eigen::Index>(flags.size()));
+  for (std::size_t k = 0; k < flags.size(); ++k) values(static_cast<Eigen::Index>(k)) = flags[k];
+  Vector(name, values);
 }
 
 std::string RecordWriter::Checksummed() const {
@@ -168,12 +168,6 @@ double RecordLine::Real() {
   const std::optional<double> value = ParseHexFloat(word);
   if (!value) Fail("bad number '" + Shorten(word) + "' in '" + Shorten(text_) + "'");
   return *value;
-}
-
-Eigen::VectorXd RecordLine::Reals(long size) {
-  Eigen::VectorXd values(size);
-  for (long k = 0; k < size; ++k) values(k) = Real();
-  return values;
 }
 
 void RecordLine::ExpectEnd() {
@@ -297,18 +291,36 @@ double RecordReader::Real(std::string_view name) {
   return value;
 }
 
-Eigen::VectorXd RecordReader::Vector(std::string_view name) { return Values(name, Count(name)); }
-
-Eigen::VectorXd RecordReader::Values(std::string_view name, long size) {
-  Eigen::VectorXd values(size);
-  for (long k = 0; k < size; ++k) {
-    RecordLine line = NextOrFail("value " + std::to_string(k + 1) + " of " + std::string(name));
-    // A value line has no name: its one word (two for a NaN) is the number.
-    line.at_ = 0;
-    values(k) = line.Real();
-    line.ExpectEnd();
+Eigen::VectorXd RecordReader::Vector(std::string_view name) {
+  RecordLine line = Item(name, "<n> binary64");
+  const long size = line.Count();
+  line.ExpectWord(kBinary64);
+  line.ExpectEnd();
+  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(size);
+  ++line_;  // the values: one line
+  if (at_ > text_.size() || text_.size() - at_ < bytes + 1) {
+    Fail("truncated: " + std::string(name) + "'s " + std::to_string(size) +
+         " values are cut off");
   }
+  if (text_[at_ + bytes] != '\n') {
+    Fail(std::string(name) + "'s " + std::to_string(size) +
+         " values are not followed by a newline (not as many as it says?)");
+  }
+  Eigen::VectorXd values(size);
+  std::memcpy(values.data(), text_.data() + at_, bytes);
+  at_ += bytes + 1;
   return values;
+}
+
+std::vector<std::int8_t> RecordReader::Flags(std::string_view name) {
+  const Eigen::VectorXd values = Vector(name);
+  std::vector<std::int8_t> flags;
+  flags.reserve(static_cast<std::size_t>(values.size()));
+  for (const double value : values) {
+    if (value != 0.0 && value != 1.0) Fail(std::string(name) + " flags are 0 or 1");
+    flags.push_back(static_cast<std::int8_t>(value));
+  }
+  return flags;
 }
 
 void RecordReader::ExpectEnd() {
@@ -322,5 +334,24 @@ void RecordReader::Fail(const std::string& problem) const {
 }
 
 void RecordReader::Refuse(const std::string& problem) const { RefuseWith(refuse_, problem); }
+
+std::optional<RecordExtent> FindRecordEnd(std::string_view text) {
+  RecordExtent extent;
+  while (extent.bytes < text.size()) {
+    const std::size_t newline = text.find('\n', extent.bytes);
+    if (newline == std::string_view::npos) return std::nullopt;
+    const std::string_view line = text.substr(extent.bytes, newline - extent.bytes);
+    extent.bytes = newline + 1;
+    ++extent.lines;
+    if (line == "end") return extent;
+    if (const std::optional<long> count = BinaryVectorCount(line)) {
+      const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(*count) + 1;
+      if (text.size() - extent.bytes < bytes) return std::nullopt;
+      extent.bytes += bytes;
+      ++extent.lines;
+    }
+  }
+  return std::nullopt;
+}
 
 }  // namespace dlc

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <charconv>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -12,28 +13,29 @@
 
 #include <Eigen/Dense>
 
-#include "dlc/common/formatted_vector_cache.h"
 #include "dlc/storage/durable_file.h"
 
 namespace dlc {
 
-/// The one text layout of dlc's record files: an agent's files (its memory, what it learned, its
+/// The one layout of dlc's record files: an agent's files (its memory, what it learned, its
 /// outputs), the coordinator's journal blocks and its record of a completed run, and a key set's
-/// files. One item a line, so that a human can read a file and a diff shows what changed:
+/// files. One item a line, so that a human can read the items (and a diff shows which changed);
+/// a vector's values, p of them in every record of a repetition, are bytes as they are in memory,
+/// so that writing and reading them costs a copy, not a text each:
 ///   # TEXT                 a comment (where the reader allows them: AllowComments())
-///   FORMAT VERSION         the header, e.g. "dlc-axis-memory 1"
+///   FORMAT VERSION         the header, e.g. "dlc-axis-memory 2"
 ///   NAME FIELD ...         an item: its name, then its fields, each after one space
-///   NAME N                 a vector over lines (Vector()): followed by N lines of one real each
-///   NAME N V ...           a vector on its line (Row())
+///   NAME N binary64        a vector (Vector()): the line, then its N values as IEEE 754 binary64,
+///                          little-endian (8 N bytes), then a newline
 ///   checksum <16 hex>      when checksummed (WithChecksum(): FNV-1a 64 of every byte above)
 ///   end
 /// A field is an integer (decimal), a real (FormatHexFloat: every double reads back bit for bit,
 /// a NaN's sign and payload included, as the two words "nan" and its 16 hex digits) or a word.
+/// A vector's values read back bit for bit too; they count as one line in the line numbers the
+/// reader's refusals give.
 
-/// Builds a record's text line by line (RecordReader reads it back). Appends in place: no stream
-/// and no allocation per number, for records of many numbers (an agent writes p of them a
-/// repetition). A vector written again unchanged in every record (the desired trajectory) can
-/// take its text from a FormattedVectorCache the writer's owner keeps (ReuseTexts()).
+/// Builds a record line by line (RecordReader reads it back). Appends in place: no stream and no
+/// allocation per number.
 class RecordWriter {
  public:
   /// A record without a header (e.g. a journal's repetition block).
@@ -57,26 +59,11 @@ class RecordWriter {
     text_.push_back('\n');
   }
 
-  /// The line "<name> <n>", then each of the n values on a line of its own.
+  /// The line "<name> <n> binary64", then the n values' bytes (IEEE 754 binary64,
+  /// little-endian), then a newline. Precondition: `name` is a word.
   void Vector(std::string_view name, const Eigen::VectorXd& values);
-  /// The line "<name> <n> <v0> ... <vn-1>": `size` values, each written as a double (so that a
-  /// vector of flags reads back as RecordLine::Reals()).
-  template <typename Values>
-  void Row(std::string_view name, const Values& values, long size) {
-    text_.append(name);
-    AppendField(size);
-    scratch_.resize(static_cast<std::size_t>(size));
-    for (long k = 0; k < size; ++k) scratch_[k] = static_cast<double>(values[k]);
-    AppendRowValues(name);
-  }
-
-  /// From now on, the values of every Vector() (or Row()) named `name` are written by `cache`:
-  /// the same text, formatted only when they differ from the values it kept (for a vector
-  /// written unchanged record after record, by an owner that outlives the records). A later
-  /// call for the same name replaces the cache. Preconditions: `cache` writes WriteHexFloat()
-  /// with the separator '\n' for a Vector(), ' ' for a Row() (checked when used:
-  /// std::invalid_argument); `name` (e.g. a literal) and `cache` outlive the writer.
-  void ReuseTexts(std::string_view name, FormattedVectorCache& cache);
+  /// Flags (each 0 or 1) as a Vector() of their values (RecordReader::Flags() reads them).
+  void Flags(std::string_view name, const std::vector<std::int8_t>& flags);
 
   /// Room for `bytes` characters in all, e.g. before a block of known size.
   void Reserve(std::size_t bytes) { text_.reserve(bytes); }
@@ -108,15 +95,7 @@ class RecordWriter {
     }
   }
 
-  // Row()'s values (in scratch_), each after a space, and the newline.
-  void AppendRowValues(std::string_view name);
-  // The cache ReuseTexts() gave for `name`, or null; refuses one of another format or of a
-  // separator other than `separator`.
-  FormattedVectorCache* CacheFor(std::string_view name, char separator) const;
-
   std::string text_;
-  std::vector<std::pair<std::string_view, FormattedVectorCache*>> caches_;  // ReuseTexts()
-  std::vector<double> scratch_;  // a Row()'s values as doubles
 };
 
 class RecordReader;
@@ -146,8 +125,6 @@ class RecordLine {
   long Count();
   /// The next field: a real (FormatHexFloat's text; a NaN is its two words).
   double Real();
-  /// The next `size` fields: reals. Precondition: 0 <= size <= kMaxCount.
-  Eigen::VectorXd Reals(long size);
   /// Refuses the line when a field is left unread.
   void ExpectEnd();
 
@@ -220,10 +197,12 @@ class RecordReader {
   long Count(std::string_view name);
   /// The line "<name> <real>".
   double Real(std::string_view name);
-  /// A vector over lines (RecordWriter::Vector()): "<name> <n>", then n lines of one real each.
+  /// A vector (RecordWriter::Vector()): the line "<name> <n> binary64", then its values' 8 n
+  /// bytes and a newline. Refuses a vector cut off, or whose bytes are not followed by the
+  /// newline. A vector must be read with Vector(): Next() would take its bytes for lines.
   Eigen::VectorXd Vector(std::string_view name);
-  /// The n lines of one real of a vector whose line "<name> <n>" was read with Count().
-  Eigen::VectorXd Values(std::string_view name, long size);
+  /// Flags written by RecordWriter::Flags(): refuses a value other than 0 or 1.
+  std::vector<std::int8_t> Flags(std::string_view name);
   /// Refuses the record when a line is left.
   void ExpectEnd();
 
@@ -245,5 +224,16 @@ class RecordReader {
   int line_;
   bool comments_ = false;
 };
+
+/// Where a record ends in text holding records one after the other (the journal's blocks).
+struct RecordExtent {
+  std::size_t bytes = 0;  ///< the record's length, through its line "end"
+  int lines = 0;          ///< its lines, a vector's values counted as one
+};
+/// The extent of the record at the start of `text` (RecordWriter::Checksummed()'s, or any that
+/// ends with the line "end"), a vector's values skipped whole by their count; nullopt when
+/// `text` ends before the record's line "end" (a record cut off). Checks nothing else: the
+/// record's checksum and its reader do.
+std::optional<RecordExtent> FindRecordEnd(std::string_view text);
 
 }  // namespace dlc

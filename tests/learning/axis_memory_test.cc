@@ -168,10 +168,11 @@ TEST_F(AxisMemoryTest, CorruptionIsDetected) {
   const std::string path = Path("axis1.mem");
   Sample().Save(path);
   const std::string bytes = Read(path);
-  // Change one hex digit of the first input value.
+  // Change one bit of the first input value.
   std::string corrupt = bytes;
-  const size_t value = corrupt.find("\ninput 12\n") + std::strlen("\ninput 12\n") + 4;
-  corrupt[value] = corrupt[value] == '9' ? '8' : '9';
+  const size_t line = corrupt.find("\ninput 12 binary64\n");
+  ASSERT_NE(line, std::string::npos);
+  corrupt[line + std::strlen("\ninput 12 binary64\n") + 4] ^= 0x10;
   Write(path, corrupt);
   EXPECT_THAT(LoadError(path), HasSubstr(path));
   EXPECT_THAT(LoadError(path), HasSubstr("checksum"));
@@ -190,7 +191,7 @@ TEST_F(AxisMemoryTest, ForeignFilesAreRejected) {
   const std::string future = Path("future");
   Sample().Save(future);
   std::string bytes = Read(future);
-  bytes.replace(0, bytes.find('\n'), "dlc-axis-memory 2");
+  bytes.replace(0, bytes.find('\n'), "dlc-axis-memory 3");
   Write(future, bytes);
   EXPECT_THAT(LoadError(future), HasSubstr("unsupported"));
 
@@ -215,10 +216,11 @@ TEST_F(AxisMemoryTest, SaveFailuresNameThePath) {
   EXPECT_TRUE(Listing().empty());
 }
 
-// A memory file as dlc wrote it before the shared record format (tests/learning/data/
-// axis1.memory, written from this memory by dlc at cb256b0): read back bit for bit, and written
-// again byte for byte.
-TEST_F(AxisMemoryTest, AFileOfTheFormerFormatCodeIsReadAndWrittenAgainByteForByte) {
+// A memory file of this format (tests/learning/data/axis1.memory, written from this memory by
+// dlc when it began to keep vectors as bytes): read back bit for bit, and written again byte for
+// byte. The former format's file (axis1.memory.v1, written from it by dlc at cb256b0, its
+// vectors as text) is refused naming its version.
+TEST_F(AxisMemoryTest, AFileOfThisFormatIsReadAndWrittenAgainByteForByteAndTheFormerRefused) {
   AxisMemory memory;
   memory.axis = 1;
   memory.completed_repetitions = 3;
@@ -230,6 +232,9 @@ TEST_F(AxisMemoryTest, AFileOfTheFormerFormatCodeIsReadAndWrittenAgainByteForByt
   EXPECT_TRUE(*loaded == memory);
   memory.Save(Path("axis1.memory"));
   EXPECT_EQ(Read(Path("axis1.memory")), test::FixtureBytes("learning/data/axis1.memory"));
+  EXPECT_THAT(LoadError(test::FixturePath("learning/data/axis1.memory.v1")),
+              HasSubstr("line 1: unsupported format 'dlc-axis-memory 1' (this build reads "
+                        "'dlc-axis-memory 2')"));
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 
 #include "coordinator/repetition_coordinator.h"
 #include "dlc/storage/durable_file.h"
+#include "dlc/storage/record_format.h"
 #include "dlc/common/tracking_error.h"
 #include "tests/support/record_fixtures.h"
 #include "tests/support/standard_number_text.h"
@@ -174,10 +175,10 @@ TEST_F(RunJournalTest, ABlockCutOffByAKillIsDroppedAndTheFileMended) {
 TEST_F(RunJournalTest, ADamagedJournalIsRefusedNamingTheFileAndTheFix) {
   Record(2);
   const std::string text = ReadAll(path_);
-  // One character changed in a number of repetition 2's block.
+  // One bit changed in a value of repetition 2's block.
   std::string changed = text;
-  const size_t at = changed.rfind("output");
-  changed[changed.find("0x", at) + 2] ^= 1;
+  const size_t at = changed.rfind("\noutput ");
+  changed[changed.find('\n', at + 1) + 3] ^= 1;
   Overwrite(path_, changed);
   const std::string refusal = Refusal(path_, TheRun());
   EXPECT_NE(refusal.find(path_), std::string::npos) << refusal;
@@ -273,11 +274,13 @@ TEST_F(RunJournalTest, RecordedRunReadsTheSessionForALauncherThatResumes) {
   EXPECT_THROW(RunJournal::RecordedRun((dir_ / "none").string()), RunJournalError);
 }
 
-// --- files of the format's former code --------------------------------------------------------
+// --- files of this format and the former ------------------------------------------------------
 
-// The run and repetitions that dlc at cb256b0 (before the shared record format) recorded in
-// tests/records/data/: a session beyond a double's 53 bits, an infinite limit, NaNs with
-// payloads (one as an rms, the reader of that code could not read them back), held flags.
+// The run and repetitions recorded in tests/records/data/ (coordinator.journal.v1 and
+// .completed.v1 by dlc at cb256b0, before the shared record format; coordinator.journal and
+// .completed by dlc when it began to keep a repetition's vectors as bytes): a session beyond a
+// double's 53 bits, an infinite limit, NaNs with payloads (one as an rms, the reader of the
+// oldest code could not read them back), held flags.
 RunJournal::Run FormerRun() {
   RunJournal::Run run;
   run.session = 4611686018427387905;  // 2^62 + 1
@@ -308,9 +311,9 @@ std::vector<AxisRepetitionReport> FormerRepetition(int rep) {
   return reports;
 }
 
-TEST_F(RunJournalTest, AJournalOfTheFormerFormatCodeIsResumedAndWrittenAgainByteForByte) {
-  const std::string former = test::FixtureBytes("records/data/coordinator.journal");
-  Overwrite(path_, former);
+TEST_F(RunJournalTest, AJournalOfThisFormatIsResumedAndWrittenAgainByteForByte) {
+  const std::string fixture = test::FixtureBytes("records/data/coordinator.journal");
+  Overwrite(path_, fixture);
   {
     RunJournal resumed(path_, FormerRun());
     ExpectSameRepetitions(resumed.recorded(), {FormerRepetition(1), FormerRepetition(2)});
@@ -322,7 +325,7 @@ TEST_F(RunJournalTest, AJournalOfTheFormerFormatCodeIsResumedAndWrittenAgainByte
   RunJournal journal(path_, FormerRun());
   journal.Append(FormerRepetition(1));
   journal.Append(FormerRepetition(2));
-  EXPECT_EQ(ReadAll(path_), former);
+  EXPECT_EQ(ReadAll(path_), fixture);
   journal.Complete(3);
   const std::string record = (dir_ / kRunCompletedFileName).string();
   EXPECT_EQ(ReadAll(record), test::FixtureBytes("records/data/coordinator.completed"));
@@ -333,31 +336,55 @@ TEST_F(RunJournalTest, AJournalOfTheFormerFormatCodeIsResumedAndWrittenAgainByte
   EXPECT_EQ(completed->exit_code, 3);
 }
 
-// A repetition's block as the journal's documentation lays it out, every number formatted by
-// the standard library (test::StandardHexFloat): the text the journal must write, whatever it
-// formats once and reuses.
+// A journal, and a completed record, of the format that kept vectors as text: refused naming its
+// version and the ways on, and left as they were.
+TEST_F(RunJournalTest, AJournalOfTheFormerFormatIsRefusedNamingItsVersion) {
+  const std::string former = test::FixtureBytes("records/data/coordinator.journal.v1");
+  Overwrite(path_, former);
+  const std::string refusal = Refusal(path_, FormerRun());
+  EXPECT_NE(refusal.find(path_ + ": line 1: unsupported format 'dlc-coordinator-journal 1' (this "
+                         "build reads 'dlc-coordinator-journal 2')"),
+            std::string::npos)
+      << refusal;
+  EXPECT_NE(refusal.find("delete the file"), std::string::npos) << refusal;
+  EXPECT_EQ(ReadAll(path_), former);
+  std::filesystem::remove(path_);
+  const std::string record = (dir_ / kRunCompletedFileName).string();
+  Overwrite(record, test::FixtureBytes("records/data/coordinator.completed.v1"));
+  try {
+    RunJournal::FindCompleted(path_, FormerRun());
+    ADD_FAILURE() << "a completed record of the former format was taken";
+  } catch (const RunJournalError& e) {
+    EXPECT_NE(std::string(e.what()).find("unsupported format 'dlc-coordinator-journal 1'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// A repetition's block as the journal's documentation lays it out, each vector's values as the
+// bytes of their bits (test::LittleEndianBytes): the bytes the journal must write.
 std::string ExpectedBlock(const std::vector<AxisRepetitionReport>& reports) {
   std::string text = "rep " + std::to_string(reports.front().rep) + "\n";
-  const auto row = [&text](const char* name, const auto& values, long size) {
-    text += name + (" " + std::to_string(size));
-    for (long k = 0; k < size; ++k) text += " " + test::StandardHexFloat(values[k]);
-    text += "\n";
+  const auto vector = [&text](const char* name, const Eigen::VectorXd& values) {
+    text += name + (" " + std::to_string(values.size())) + " binary64\n";
+    text += test::LittleEndianBytes(values) + "\n";
   };
   for (const AxisRepetitionReport& r : reports) {
     text += "axis " + std::to_string(r.axis) + " " + test::StandardHexFloat(r.max_abs_error) +
             " " + test::StandardHexFloat(r.rms_error) + "\n";
-    row("desired", r.desired, r.desired.size());
-    row("output", r.output, r.output.size());
-    row("input", r.input, r.input.size());
-    row("held", r.held, static_cast<long>(r.held.size()));
+    vector("desired", r.desired);
+    vector("output", r.output);
+    vector("input", r.input);
+    Eigen::VectorXd held(static_cast<Eigen::Index>(r.held.size()));
+    for (std::size_t k = 0; k < r.held.size(); ++k) held(static_cast<Eigen::Index>(k)) = r.held[k];
+    vector("held", held);
   }
   return WithChecksum(text);
 }
 
-// y* and the held flags are formatted once and reused while their bits stay: the file is the
-// same text as every number formatted anew, also when y* changes by a sign (-0.0) or an ulp
-// and the held flags come and go.
-TEST_F(RunJournalTest, TextsReusedFromBlockToBlockAreTheNumbersFormattedAnew) {
+// Every block is the bytes its documentation lays out, also when y* changes by a sign (-0.0) or
+// an ulp and the held flags come and go.
+TEST_F(RunJournalTest, EveryBlockIsLaidOutAsDocumented) {
   RunJournal journal(path_, TheRun());
   const std::string run_block = ReadAll(path_);
   std::string expected = run_block;
@@ -379,8 +406,15 @@ TEST_F(RunJournalTest, ADamagedItemIsRefusedNamingItsLineInTheFile) {
   std::string body = text.substr(block, text.rfind("checksum ") - block);
   body.replace(body.find("axis 1 "), 7, "axis 3 ");
   Overwrite(path_, text.substr(0, block) + WithChecksum(body));
-  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + block, '\n')) +
-                   static_cast<int>(std::count(body.begin(), body.begin() + body.find("axis 3"), '\n'));
+  // The line of "axis 3": after the blocks before, "rep 2", and axis 0's line and its four
+  // vectors (each its line and its values, one line).
+  int line = 1 + 1 + 1 + 2 * 4;
+  for (std::size_t at = 0; at < block;) {
+    const std::optional<RecordExtent> before = FindRecordEnd(std::string_view(text).substr(at));
+    ASSERT_TRUE(before);
+    at += before->bytes;
+    line += before->lines;
+  }
   const std::string refusal = Refusal(path_, TheRun());
   EXPECT_NE(refusal.find("damaged coordinator journal (the block of repetition 2: line " +
                          std::to_string(line) + ": axes out of order)"),

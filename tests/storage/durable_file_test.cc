@@ -278,23 +278,24 @@ TEST_F(AgentFilesTest, EveryFileIsChecksummed) {
   SaveAll();
   for (const AgentFile& file : Files()) {
     const std::string text = Read(Path(file.suffix));
-    EXPECT_THAT(text, ::testing::MatchesRegex("(.|\n)*\nchecksum [0-9a-f]{16}\nend\n"))
+    // The tail only: a regex stops at the first NUL byte of a vector's values.
+    const std::size_t checksum = text.rfind("\nchecksum ");
+    ASSERT_NE(checksum, std::string::npos) << file.suffix;
+    EXPECT_THAT(text.substr(checksum), ::testing::MatchesRegex("\nchecksum [0-9a-f]{16}\nend\n"))
         << file.suffix;
   }
 }
 
-TEST_F(AgentFilesTest, AChangedDigitIsDetected) {
+TEST_F(AgentFilesTest, AChangedValueIsDetected) {
   SaveAll();
   for (const AgentFile& file : Files()) {
     const std::string path = Path(file.suffix);
     const std::string text = Read(path);
-    // The last digit of the first number line (a hexfloat "0x1.…p…" or "-0x1.…p…").
-    const size_t number = text.find("\n0x") != std::string::npos ? text.find("\n0x")
-                                                                  : text.find("\n-0x");
-    ASSERT_NE(number, std::string::npos) << file.suffix;
-    const size_t digit = text.find('p', number) - 1;
+    // The lowest bit of the first vector's first value (its first byte after the line).
+    const size_t line = text.find(" binary64\n");
+    ASSERT_NE(line, std::string::npos) << file.suffix;
     std::string corrupt = text;
-    corrupt[digit] = corrupt[digit] == '1' ? '2' : '1';
+    corrupt[line + std::strlen(" binary64\n")] ^= 0x01;
     Write(path, corrupt);
     const std::string message = LoadError(file);
     EXPECT_THAT(message, HasSubstr(path)) << file.suffix;
@@ -339,7 +340,7 @@ TEST_F(AgentFilesTest, AnOlderFormatIsRefused) {
         WithChecksum("dlc-slot 1\nsequence 1\ndlc-axis-outputs 1\nrep 1\ny 1\n0x1p+0\n"));
   const std::string message = LoadError(Files()[1]);
   EXPECT_THAT(message, HasSubstr(Path(".outputs.a")));
-  EXPECT_THAT(message, HasSubstr("unsupported format 'dlc-axis-outputs 1'"));
+  EXPECT_THAT(message, HasSubstr("written by an older dlc ('dlc-axis-outputs 1'"));
   EXPECT_THAT(message, HasSubstr("delete the --memory folder"));
 }
 
@@ -463,12 +464,11 @@ TEST_F(AgentFilesTest, AFolderOfAnOlderDlcIsRefusedNotTakenForAFreshOne) {
   EXPECT_THAT(message, HasSubstr("delete the --memory folder"));
 }
 
-// An agent's two records as dlc wrote them before the shared record format (tests/learning/
-// data/axis1.learned.v1.a and .outputs.v2.a, written from these values by dlc at cb256b0), given
-// the session by hand (axis1.learned.a and .outputs.a: the header's version one more, the line
-// "session 9223372036854775807" after it, the slot's checksum computed again): read back bit for
-// bit, and written again byte for byte.
-TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteForByte) {
+// An agent's two records of this format (tests/learning/data/axis1.learned.a and .outputs.a,
+// written from these values by dlc when it began to keep vectors as bytes): read back bit for
+// bit, and written again byte for byte. The formats before (from the same values) are refused
+// by RecordsOfAnOlderFormatAreRefusedNamingWhatTheyLack below.
+TEST_F(AgentFilesTest, RecordsOfThisFormatAreReadAndWrittenAgainByteForByte) {
   constexpr std::int64_t kLargestSession = std::numeric_limits<std::int64_t>::max();
   AgentStore::Learned learned;
   learned.session = kLargestSession;
@@ -487,12 +487,12 @@ TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteFor
   report.held = {0, 1, 0, 0, 1, 1, 0, 0};
   const AgentStore::Outputs outputs{3, test::AwkwardNumbers(9, 7.0), kLargestSession};
 
-  const test::FreshDir former("former_records");
+  const test::FreshDir fixtures("fixture_records");
   for (const char* slot : {"axis1.learned.a", "axis1.outputs.a"}) {
     std::filesystem::copy_file(test::FixturePath(std::string("learning/data/") + slot),
-                               former / slot);
+                               fixtures / slot);
   }
-  const AgentStore reader(former.string(), 1);
+  const AgentStore reader(fixtures.string(), 1);
   const std::optional<AgentStore::Learned> read = reader.LoadLearned();
   ASSERT_TRUE(read.has_value());
   EXPECT_EQ(read->session, kLargestSession);
@@ -517,14 +517,29 @@ TEST_F(AgentFilesTest, RecordsOfTheFormerFormatCodeAreReadAndWrittenAgainByteFor
   EXPECT_EQ(Read(Path(".outputs.a")), test::FixtureBytes("learning/data/axis1.outputs.a"));
 }
 
-// The records of the dlc before the session was kept (the fixtures above, as that dlc wrote
-// them): refused naming what they lack and the fix, not taken for this run's memory nor called
+// The records of the dlc before the session was kept (axis1.learned.v1.a and .outputs.v2.a,
+// written from the values above by dlc at cb256b0) and of the dlc that kept vectors as text
+// (axis1.learned.v2.a and .outputs.v3.a, those given the session by hand: the header's version
+// one more, the line "session 9223372036854775807" after it, the slot's checksum computed
+// again): refused naming what they lack and the fix, not taken for this run's memory nor called
 // corrupt.
-TEST_F(AgentFilesTest, RecordsWithoutTheSessionAreRefusedNamingIt) {
-  for (const char* slot : {"axis1.learned.v1.a", "axis1.outputs.v2.a"}) {
+TEST_F(AgentFilesTest, RecordsOfAnOlderFormatAreRefusedNamingWhatTheyLack) {
+  const std::string without_session =
+      "without the session it was written in, by which this dlc tells another run's memory "
+      "from this run's";
+  const std::string as_text = "its vectors as text, which this dlc keeps as bytes";
+  const struct {
+    const char* slot;
+    const char* header;
+    const std::string& lacks;
+  } older[] = {{"axis1.learned.v1.a", "dlc-axis-learned 1", without_session},
+               {"axis1.outputs.v2.a", "dlc-axis-outputs 2", without_session},
+               {"axis1.learned.v2.a", "dlc-axis-learned 2", as_text},
+               {"axis1.outputs.v3.a", "dlc-axis-outputs 3", as_text}};
+  for (const auto& [slot, header, lacks] : older) {
     const std::string name(slot);
     const std::string record = name.substr(0, name.find(".v"));  // axis1.learned, axis1.outputs
-    const test::FreshDir dir(std::string("without_session_") + (record.c_str() + 6));
+    const test::FreshDir dir("older_" + name.substr(6, name.find(".a") - 6));
     const std::string path = (dir / (record + ".a")).string();
     std::filesystem::copy_file(test::FixturePath("learning/data/" + name), path);
     const std::string bytes = Read(path);
@@ -539,11 +554,8 @@ TEST_F(AgentFilesTest, RecordsWithoutTheSessionAreRefusedNamingIt) {
     } catch (const std::runtime_error& e) {
       message = e.what();
     }
-    const std::string header =
-        record == "axis1.learned" ? "dlc-axis-learned 1" : "dlc-axis-outputs 2";
-    EXPECT_EQ(message, path + ": written by an older dlc ('" + header + "', without the session "
-                       "it was written in, by which this dlc tells another run's memory from "
-                       "this run's); delete the --memory folder to start afresh")
+    EXPECT_EQ(message, path + ": written by an older dlc ('" + header + "', " + lacks +
+                           "); delete the --memory folder to start afresh")
         << slot;
     EXPECT_EQ(message.find('\n'), std::string::npos) << "one line";
     EXPECT_EQ(Read(path), bytes) << "the refused file is left as it was";

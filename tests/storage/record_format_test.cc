@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/record_fixtures.h"
 #include "tests/support/test_support.h"
 
 namespace dlc {
@@ -46,7 +47,13 @@ std::string Refusal(const std::string& text, const Read& read, int first_line = 
   return "";
 }
 
-TEST(RecordWriterTest, WritesOneItemALineWithLosslessNumbers) {
+// The values' bytes as the layout says (tests/support/record_fixtures.h).
+std::string LittleEndianBytes(const std::vector<double>& values) {
+  return test::LittleEndianBytes(
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+}
+
+TEST(RecordWriterTest, WritesOneItemALineWithLosslessNumbersAndVectorsAsTheirBytes) {
   RecordWriter out;
   out.Comment("for a human");
   out.Header("demo", 3);
@@ -56,8 +63,8 @@ TEST(RecordWriterTest, WritesOneItemALineWithLosslessNumbers) {
   out.Field("word", std::string("lockstep"));
   out.Field("mixed", 0, "exit", -7, -0.0);
   out.Vector("column", (Eigen::VectorXd(2) << 1.0, 1.0 / 3.0).finished());
-  out.Row("row", std::vector<std::int8_t>{0, 1}, 2);
-  out.Row("empty", Eigen::VectorXd(), 0);
+  out.Flags("held", {0, 1});
+  out.Vector("empty", Eigen::VectorXd());
   EXPECT_EQ(out.text(),
             "# for a human\n"
             "demo 3\n"
@@ -66,60 +73,30 @@ TEST(RecordWriterTest, WritesOneItemALineWithLosslessNumbers) {
             "real 0x1.999999999999ap-4\n"
             "word lockstep\n"
             "mixed 0 exit -7 -0x0p+0\n"
-            "column 2\n"
-            "0x1p+0\n"
-            "0x1.5555555555555p-2\n"
-            "row 2 0x0p+0 0x1p+0\n"
-            "empty 0\n");
+            "column 2 binary64\n" +
+                LittleEndianBytes({1.0, 1.0 / 3.0}) +
+                "\n"
+                "held 2 binary64\n" +
+                LittleEndianBytes({0.0, 1.0}) +
+                "\n"
+                "empty 0 binary64\n"
+                "\n");
   const std::string checksummed = out.Checksummed();
   EXPECT_EQ(checksummed, WithChecksum(out.text()));
   EXPECT_EQ(VerifyChecksum(checksummed).body, out.text());
 }
 
-// A vector whose texts a FormattedVectorCache keeps (ReuseTexts()) is written as every other:
-// the same record, line for line, whether its text was formatted now or reused.
-TEST(RecordWriterTest, ReusedTextsAreTheRecordWrittenWithout) {
-  FormattedVectorCache lines(&WriteHexFloat, '\n');
-  FormattedVectorCache words(&WriteHexFloat, ' ');
-  Eigen::VectorXd values(4);
-  values << 1.0 / 3.0, -0.0, std::numeric_limits<double>::denorm_min(),
-      FromBits(0xfff8000000000123ull);
-  const std::vector<std::int8_t> flags = {0, 1, 1, 0};
-  for (int round = 0; round < 3; ++round) {
-    if (round == 2) values(1) = 0.0;  // other bits: formatted anew
-    RecordWriter plain;
-    plain.Vector("desired", values);
-    plain.Row("row", values, values.size());
-    plain.Row("held", flags, 4);
-    plain.Row("none", flags, 0);
-    RecordWriter reusing;
-    reusing.ReuseTexts("desired", lines);
-    reusing.ReuseTexts("row", words);
-    reusing.ReuseTexts("held", words);
-    reusing.ReuseTexts("none", words);
-    reusing.Vector("desired", values);
-    reusing.Row("row", values, values.size());
-    reusing.Row("held", flags, 4);
-    reusing.Row("none", flags, 0);
-    EXPECT_EQ(reusing.text(), plain.text()) << "round " << round;
-  }
-  EXPECT_EQ(lines.hits(), 1);  // the second round's
-  EXPECT_EQ(lines.misses(), 2);
-  RecordWriter wrong;
-  wrong.ReuseTexts("desired", words);
-  EXPECT_THROW(wrong.Vector("desired", values), std::invalid_argument);  // a row's cache
-}
-
 TEST(RecordReaderTest, EveryDoubleComesBackBitForBitWhereverItStands) {
   const Eigen::VectorXd awkward =
-      (Eigen::VectorXd(7) << -0.0, std::numeric_limits<double>::denorm_min(),
+      (Eigen::VectorXd(8) << -0.0, std::numeric_limits<double>::denorm_min(),
        std::numeric_limits<double>::infinity(), FromBits(0xfff0000000000123ull),
-       FromBits(0x7ff8000000000001ull), 1e300, 1.0 / 3.0)
+       FromBits(0x7ff8000000000001ull), 1e300, 1.0 / 3.0,
+       FromBits(0x3ff00000000a0a0aull))  // bytes that are newlines
           .finished();
   RecordWriter out("demo", 1);
   out.Field("nan_then_more", FromBits(0x7ff0000000000abcull), 5, "tail");
   out.Vector("column", awkward);
-  out.Row("row", awkward, awkward.size());
+  out.Flags("held", {1, 0, 1});
   for (Eigen::Index k = 0; k < awkward.size(); ++k) out.Field("real", awkward(k));
   RecordReader in(out.text(), Demo());
   in.Header("demo", 1, "a demo file");
@@ -129,13 +106,11 @@ TEST(RecordReaderTest, EveryDoubleComesBackBitForBitWhereverItStands) {
   first.ExpectWord("tail");
   first.ExpectEnd();
   const Eigen::VectorXd column = in.Vector("column");
-  RecordLine row = in.Item("row");
-  ASSERT_EQ(row.Count(), awkward.size());
-  const Eigen::VectorXd on_a_line = row.Reals(awkward.size());
-  row.ExpectEnd();
+  ASSERT_EQ(column.size(), awkward.size());
+  EXPECT_EQ(in.Flags("held"), (std::vector<std::int8_t>{1, 0, 1}));
+  EXPECT_EQ(in.line(), 6);  // header, nan_then_more, column and its values, held and its values
   for (Eigen::Index k = 0; k < awkward.size(); ++k) {
     EXPECT_EQ(Bits(column(k)), Bits(awkward(k))) << k;
-    EXPECT_EQ(Bits(on_a_line(k)), Bits(awkward(k))) << k;
     EXPECT_EQ(Bits(in.Real("real")), Bits(awkward(k))) << k;
   }
   in.ExpectEnd();
@@ -143,21 +118,35 @@ TEST(RecordReaderTest, EveryDoubleComesBackBitForBitWhereverItStands) {
 }
 
 TEST(RecordReaderTest, EveryRefusalNamesTheLineThroughTheCallersException) {
-  const std::string text = "demo 1\nsteps 4\ninput 2\n0x1p+0\n0x1.g\n";
+  const std::string text = "demo 1\nsteps 4\ninput 2 binary64\n" + LittleEndianBytes({1.0, 2.0}) +
+                           "\nend\n";
   EXPECT_EQ(Refusal(text,
                     [](RecordReader& in) {
                       in.Header("demo", 1, "a demo file");
                       in.Count("steps");
                       in.Count("steps");
                     }),
-            "demo.rec: line 3: expected 'steps <n>', got 'input 2'; write it again");
-  EXPECT_EQ(Refusal(text,
+            "demo.rec: line 3: expected 'steps <n>', got 'input 2 binary64'; write it again");
+  const auto steps_then_input = [](RecordReader& in) {
+    in.Count("steps");
+    in.Vector("input");
+  };
+  // A vector as the former layout wrote it (its values as text lines after "input <n>").
+  EXPECT_EQ(Refusal("steps 4\ninput 1\n0x1p+0\n", steps_then_input),
+            "demo.rec: line 2: 'input 1' ends before 'binary64'; write it again");
+  // Values cut off, or fewer than the line says (the newline after them missing).
+  const std::string values = LittleEndianBytes({1.0, 2.0});
+  EXPECT_EQ(Refusal("steps 4\ninput 2 binary64\n" + values.substr(0, 12), steps_then_input),
+            "demo.rec: line 3: truncated: input's 2 values are cut off; write it again");
+  EXPECT_EQ(Refusal("steps 4\ninput 1 binary64\n" + values + "\n", steps_then_input),
+            "demo.rec: line 3: input's 1 values are not followed by a newline (not as many as "
+            "it says?); write it again");
+  EXPECT_EQ(Refusal("steps 4\nheld 1 binary64\n" + LittleEndianBytes({0.5}) + "\n",
                     [](RecordReader& in) {
-                      in.Header("demo", 1, "a demo file");
                       in.Count("steps");
-                      in.Vector("input");
+                      in.Flags("held");
                     }),
-            "demo.rec: line 5: bad number '0x1.g' in '0x1.g'; write it again");
+            "demo.rec: line 3: held flags are 0 or 1; write it again");
   // A record that is one block of a larger file numbers its lines as the file does.
   EXPECT_THAT(Refusal(
                   "steps -1\n", [](RecordReader& in) { in.Count("steps"); }, 12),
@@ -169,7 +158,7 @@ TEST(RecordReaderTest, EveryRefusalNamesTheLineThroughTheCallersException) {
                         in.Count("steps");
                         in.Vector("input");
                       }),
-              HasSubstr("line 2: truncated: the record ends before 'input <n>'"));
+              HasSubstr("line 2: truncated: the record ends before 'input <n> binary64'"));
   EXPECT_THAT(Refusal("steps 4\nextra\n",
                       [](RecordReader& in) {
                         in.Count("steps");
@@ -186,6 +175,33 @@ TEST(RecordReaderTest, EveryRefusalNamesTheLineThroughTheCallersException) {
                         line.ExpectWord("exit");
                       }),
               HasSubstr("line 1: expected 'exit', got 'exits'"));
+}
+
+// Records one after the other (a journal's blocks): each one's end found through values that
+// hold the bytes "\nend\n", and a record cut anywhere found to have none.
+TEST(FindRecordEndTest, FindsEachRecordsEndThroughItsVectorsBytes) {
+  RecordWriter first;
+  first.Field("rep", 1);
+  // 0x0a = newline, 0x65 0x6e 0x64 = "end": the values hold the line "end".
+  first.Vector("output", (Eigen::VectorXd(2) << FromBits(0x0a646e650a000000ull), 2.0).finished());
+  first.Vector("none", Eigen::VectorXd());
+  RecordWriter second;
+  second.Field("rep", 2);
+  const std::string a = first.Checksummed();
+  const std::string b = second.Checksummed();
+  ASSERT_NE(a.find("\nend\n"), a.size() - 5);  // the values hold one before the last
+  const std::string text = a + b;
+  const std::optional<RecordExtent> one = FindRecordEnd(text);
+  ASSERT_TRUE(one);
+  EXPECT_EQ(one->bytes, a.size());
+  EXPECT_EQ(one->lines, 7);  // rep, output and its values, none and its values, checksum, end
+  const std::optional<RecordExtent> two = FindRecordEnd(std::string_view(text).substr(one->bytes));
+  ASSERT_TRUE(two);
+  EXPECT_EQ(two->bytes, b.size());
+  EXPECT_EQ(two->lines, 3);
+  for (std::size_t cut = 0; cut < a.size(); ++cut) {
+    EXPECT_FALSE(FindRecordEnd(std::string_view(a).substr(0, cut))) << "cut at " << cut;
+  }
 }
 
 TEST(RecordReaderTest, AHeaderOfAnotherVersionOrFormatIsNamedAsSuch) {

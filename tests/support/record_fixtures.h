@@ -1,8 +1,10 @@
 #pragma once
 
 // What the record files under tests/<layer>/data/ were written from: dlc at cb256b0 (before the
-// shared record format, dlc/storage/record_format.h) wrote them from these very numbers, so a
-// test can show that today's code reads those files and writes the same bytes.
+// shared record format, dlc/storage/record_format.h) wrote the oldest of them from these very
+// numbers, and each later format's files are written from them too, so a test can show that
+// today's code reads those files and writes the same bytes, or refuses a former format naming
+// it.
 
 #include <cstdint>
 #include <fstream>
@@ -35,6 +37,17 @@ inline Eigen::VectorXd AwkwardNumbers(int n, double scale) {
   Eigen::VectorXd v(n);
   for (int k = 0; k < n; ++k) v(k) = values[k % 8] * (k < 8 ? 1.0 : scale);
   return v;
+}
+
+/// The bytes of `values` as the record format stores a vector's values: each double's IEEE 754
+/// binary64 bits, least significant byte first, built from the bits (not copied from memory).
+inline std::string LittleEndianBytes(const Eigen::VectorXd& values) {
+  std::string bytes;
+  for (const double value : values) {
+    const std::uint64_t bits = Bits(value);
+    for (int b = 0; b < 8; ++b) bytes.push_back(static_cast<char>((bits >> (8 * b)) & 0xff));
+  }
+  return bytes;
 }
 
 /// The path of the fixture `name` in the source tree, e.g. "records/data/coordinator.journal".
