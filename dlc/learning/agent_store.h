@@ -29,10 +29,11 @@ namespace dlc {
 ///                         only (a realtime or batch agent learns when the history comes).
 /// Each record holds the session of the run it was written in, so that a folder of another run
 /// is told from this run's own (AgentEndpoint refuses it, docs/protocol.md §7.5).
-/// Every double is stored losslessly (FormatHexFloat). A record with no complete slot (corrupt,
-/// truncated, of another format) is refused on load with std::runtime_error naming the files
-/// and the fix: delete the --memory folder. So is a folder of an older dlc (axis<i>.learned or
-/// .outputs written whole, axis<i>.memory and .report, or slots without the session).
+/// Every double is stored losslessly (a scalar as FormatHexFloat's text, a vector's values as
+/// their bytes). A record with no complete slot (corrupt, truncated, of another format) is
+/// refused on load with std::runtime_error naming the files and the fix: delete the --memory
+/// folder. So is a folder of an older dlc (axis<i>.learned or .outputs written whole,
+/// axis<i>.memory and .report, slots without the session, or vectors as text).
 /// One AgentStore per folder and axis at a time (each record has one writer: SlottedFile);
 /// axis_agent claims its part of the folder first (FolderLock on axis<i>.lock).
 class AgentStore {

@@ -29,8 +29,9 @@ inline constexpr char kRunCompletedFileName[] = "coordinator.completed";
 ///                     the next START is out, on its recording thread; docs/protocol.md §5.4
 ///                     says why a crash loses nothing) and made durable (fdatasync) by Append()
 ///                     before it returns.
-/// Every double is stored losslessly (FormatHexFloat, a NaN's payload too). A kill while a block
-/// is appended leaves a block without its "end" line: it was never recorded, so it is cut off
+/// Every double is stored losslessly (a scalar as FormatHexFloat's text, a vector's values as
+/// their bytes; a NaN's payload too). A kill while a block is appended leaves a block without
+/// its "end" line (FindRecordEnd finds none): it was never recorded, so it is cut off
 /// when the journal is opened again (that repetition is run or reported again). A complete
 /// block whose checksum or contents are wrong, a header that is not this format's, or a run
 /// block of another run (another session, p, T, mode, ...) is refused: RunJournalError naming

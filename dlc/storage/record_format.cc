@@ -307,7 +307,7 @@ Eigen::VectorXd RecordReader::Vector(std::string_view name) {
          " values are not followed by a newline (not as many as it says?)");
   }
   Eigen::VectorXd values(size);
-  std::memcpy(values.data(), text_.data() + at_, bytes);
+  if (bytes > 0) std::memcpy(values.data(), text_.data() + at_, bytes);  // an empty one has no data()
   at_ += bytes + 1;
   return values;
 }
