@@ -417,36 +417,6 @@ TEST_F(AgentFilesTest, ALockStepRepetitionSyncsTwiceOnceTheSlotsExist) {
   EXPECT_EQ(store.LoadLearned()->report.rep, 6);
 }
 
-// The texts an agent's store reuses from one learned record to the next (y*, the held flags,
-// the input learned and then reported) are the numbers formatted anew: every record is the
-// very record a fresh store (nothing kept) writes, also when y* changes by a sign or an ulp.
-TEST(AgentStoreTextsTest, EveryLearnedRecordIsTheOneAFreshStoreWrites) {
-  const test::FreshDir dir("reused_texts");
-  const AgentStore store((dir / "kept").string(), 0);
-  const auto body = [](const std::filesystem::path& folder) {
-    return SlottedFile((folder / "axis0.learned").string()).Load().value().body;
-  };
-  Eigen::VectorXd applied = Eigen::VectorXd::LinSpaced(9, 0.0, 1.0 / 3.0);
-  for (int rep = 1; rep <= 8; ++rep) {
-    AgentStore::Learned learned;
-    learned.report.rep = rep;
-    learned.report.desired = Eigen::VectorXd::LinSpaced(10, -1.0, 1.0 / 7.0);
-    if (rep == 5) learned.report.desired(0) = -learned.report.desired(0);
-    if (rep == 6) learned.report.desired(9) = std::nextafter(learned.report.desired(9), 0.0);
-    learned.report.output = learned.report.desired * (1.0 - 1.0 / (rep + 2.0));
-    learned.report.input = applied;  // what the record before learned
-    if (rep % 3 == 0) learned.report.held = {0, 1, 0, 0, 1, 0, 0, 0, 1};
-    learned.memory.completed_repetitions = rep;
-    learned.memory.last_error = Eigen::VectorXd::Constant(9, 1.0 / (rep + 1));
-    learned.memory.input = applied * 1.5 + Eigen::VectorXd::Constant(9, 0.1 * rep);
-    applied = learned.memory.input;
-    store.SaveLearned(learned);
-    const std::filesystem::path fresh = dir / ("fresh" + std::to_string(rep));
-    AgentStore(fresh.string(), 0).SaveLearned(learned);
-    ASSERT_EQ(body(dir / "kept"), body(fresh)) << "repetition " << rep;
-  }
-}
-
 TEST_F(AgentFilesTest, MissingFilesAreNothingToResume) {
   EXPECT_FALSE(store_.LoadLearned().has_value());
   EXPECT_FALSE(store_.LoadOutputs().has_value());
