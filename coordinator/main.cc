@@ -170,24 +170,32 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
               << " of " << run.repetitions << " repetitions recorded" << std::endl;
   }
   MissWarning miss_warning;
-  // Off the critical path: repetition j is recorded (its journal block, the block's fdatasync,
-  // the CSV rows, the progress line) on a thread of its own once START(j + 1) is out, while
-  // the event loop goes on with j + 1, and it is complete before START(j + 2)
-  // (docs/protocol.md §5.4: what a crash or a power cut takes of it meanwhile, the agents
-  // answer again).
-  SerialWorker recorder;
+  // Off the critical path: repetition j is recorded in the journal (its block and the block's
+  // fdatasync) on a thread of its own once START(j + 1) is out, while the event loop goes on
+  // with j + 1, and it is durable before START(j + 2) (docs/protocol.md §5.4: what a crash or a
+  // power cut takes of it meanwhile, the agents answer again). Its CSV rows and progress line
+  // follow on a second thread, which the journal's waits for only before handing it j + 1's:
+  // the rows need not be durable (a resumed coordinator writes them again from the journal),
+  // so formatting them holds up no START.
+  SerialWorker row_writer;      // first: the journal's jobs hand it theirs
+  SerialWorker journal_writer;
   RepetitionCoordinator::Options recording = options;
-  recording.before_end_or_next_start = [&recorder] { recorder.Wait(); };
+  recording.before_end_or_next_start = [&journal_writer] { journal_writer.Wait(); };
   RepetitionCoordinator coordinator(
       run, outbox, recording,
       [&](const std::vector<AxisRepetitionReport>& done) {
-        recorder.Post([&, reports = done] {
-          folder.Record(reports);
-          std::cout << ProgressLine(reports, config.repetitions, config.axis_labels) << std::endl;
-          // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
-          if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
-            std::cout << who << ": " << warning << std::endl;
-          }
+        journal_writer.Post([&, reports = done]() mutable {
+          folder.RecordInJournal(reports);
+          row_writer.Wait();  // j - 1's rows: at most one repetition's rows behind
+          row_writer.Post([&, reports = std::move(reports)] {
+            folder.AppendRows(reports);
+            std::cout << ProgressLine(reports, config.repetitions, config.axis_labels)
+                      << std::endl;
+            // On stdout, beside the progress lines: dlc launch shows the coordinator's stdout.
+            if (const std::string warning = miss_warning.Check(reports); !warning.empty()) {
+              std::cout << who << ": " << warning << std::endl;
+            }
+          });
         });
       },
       bus.Now(), std::move(record.repetitions));
@@ -204,9 +212,12 @@ int Coordinate(const CoordinatorConfig& config, Bus& bus, RunFolder& folder, con
   bool interrupted = false;
   try {
     interrupted = driver.Run();
-    recorder.Wait();  // the last repetition recorded
+    journal_writer.Wait();  // the last repetition recorded
+    row_writer.Wait();      // and its rows appended
   } catch (const std::exception& e) {
-    recorder.WaitQuietly();  // what it holds is the journal's, counted below
+    // What they hold is the journal's, counted below (the rows may be behind it).
+    journal_writer.WaitQuietly();
+    row_writer.WaitQuietly();
     // A write that failed mid-run (a full disk, a folder made read-only: the error names its
     // errno) or a lost LCM connection: say where the repetitions done are. The journal is
     // ahead of the CSVs or level.

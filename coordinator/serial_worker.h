@@ -8,12 +8,13 @@
 
 namespace dlc {
 
-/// One job at a time on a thread of its own: the coordinator records repetition j (its journal
-/// block, the block's fdatasync, the CSV rows) there while its event loop goes on with j + 1,
-/// so that neither the disk's latency nor the formatting holds up the next repetition's
-/// messages. Post() hands over a job, Wait() waits for it and rethrows what it threw; at most one
-/// job is pending, which is the bound docs/protocol.md §5.4 sets (the record of j durable before
-/// START(j + 2)). Not copyable; the destructor waits for the pending job and ends the thread.
+/// One job at a time on a thread of its own: the coordinator records repetition j in its
+/// journal (the block and its fdatasync) on one while its event loop goes on with j + 1, and
+/// appends j's CSV rows on another, so that neither the disk's latency nor the formatting holds
+/// up the next repetition's messages. Post() hands over a job, Wait() waits for it and rethrows
+/// what it threw; at most one job is pending, which is the bound docs/protocol.md §5.4 sets
+/// (the journal's record of j durable before START(j + 2)). Not copyable; the destructor waits
+/// for the pending job and ends the thread.
 class SerialWorker {
  public:
   SerialWorker();

@@ -103,6 +103,7 @@ RunFolder::Beginning RunFolder::Begin(const RunSpec& run, const std::vector<Axis
   record.num_axes = run.num_axes;
   record.axis_labels = labels;
   record.repetitions = journal_->TakeRecorded();
+  rows_appended_ = static_cast<int>(record.repetitions.size());
   // The CSVs begin as the journal says: a cut-off row of a killed coordinator goes.
   if (record.repetitions.empty()) {
     fs::remove(errors_csv());
@@ -124,9 +125,26 @@ const RunJournal& RunFolder::journal() const {
   return *journal_;
 }
 
-void RunFolder::Record(const std::vector<AxisRepetitionReport>& reports) {
-  journal().Append(reports);  // the journal ahead of the CSVs, durably
+void RunFolder::RecordInJournal(const std::vector<AxisRepetitionReport>& reports) {
+  journal().Append(reports);
+}
+
+void RunFolder::AppendRows(const std::vector<AxisRepetitionReport>& reports) {
+  // Not journal(): the journal may be appending the next repetition on another thread.
+  if (!history_rows_) throw std::logic_error("RunFolder: no run begun in " + dir_);
+  const int rep = reports.empty() ? 0 : reports.front().rep;
+  if (rep != rows_appended_ + 1) {
+    throw std::logic_error("RunFolder::AppendRows: rows of repetition " + std::to_string(rep) +
+                           " where repetition " + std::to_string(rows_appended_ + 1) +
+                           " is next");
+  }
   AppendRepetitionCsvs(reports, *history_rows_, errors_csv(), history_csv());
+  ++rows_appended_;
+}
+
+void RunFolder::Record(const std::vector<AxisRepetitionReport>& reports) {
+  RecordInJournal(reports);  // the journal ahead of the CSVs, durably
+  AppendRows(reports);
 }
 
 void RunFolder::End(const PlantRunStats& stats, bool finished, int exit_code) {

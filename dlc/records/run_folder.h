@@ -41,8 +41,8 @@ std::vector<std::string> DeleteRunResults(const std::string& dir);
 ///   - a journal is resumed (RunJournal), and errors.csv and history.csv are rewritten to hold
 ///     exactly its repetitions: rows of a killed coordinator's cut-off write, or of a
 ///     repetition the journal never recorded, go; rows the CSVs missed come back.
-/// Each repetition goes to the journal (durably) and then to the CSVs (Record()): the journal
-/// is ahead of the CSVs or level, never behind.
+/// Each repetition goes to the journal (durably: RecordInJournal()) and then to the CSVs
+/// (AppendRows(); Record() does both): the journal is ahead of the CSVs or level, never behind.
 class RunFolder {
  public:
   /// Claims `dir` (FolderLock, named "--out" in its messages), creating it if needed; nothing
@@ -77,8 +77,15 @@ class RunFolder {
   /// How many repetitions are recorded. Precondition: as run().
   int recorded() const { return journal().size(); }
 
-  /// Records one repetition's reports (by axis): durably in the journal, then as rows of the
-  /// CSVs. Precondition: as run(), and as RunJournal::Append().
+  /// Records one repetition's reports (by axis) durably in the journal: all a resumed
+  /// coordinator needs of it. Precondition: as run(), and as RunJournal::Append().
+  void RecordInJournal(const std::vector<AxisRepetitionReport>& reports);
+  /// Appends one repetition's rows to errors.csv and history.csv. Preconditions: as run(); the
+  /// repetition is the one after the last appended (std::logic_error otherwise, nothing
+  /// appended) and RecordInJournal() has returned for it. May run on another thread than
+  /// RecordInJournal() (of a later repetition), never at the same time as another AppendRows().
+  void AppendRows(const std::vector<AxisRepetitionReport>& reports);
+  /// RecordInJournal(), then AppendRows().
   void Record(const std::vector<AxisRepetitionReport>& reports);
 
   /// Ends the run with `exit_code`: plant_stats.csv (`stats`) when any repetition was
@@ -111,6 +118,7 @@ class RunFolder {
   std::string dir_;
   std::optional<RunJournal> journal_;  // from Begin(), unless the run was completed
   std::optional<HistoryRowWriter> history_rows_;  // from Begin(), like journal_
+  int rows_appended_ = 0;  // repetitions the CSVs hold: AppendRows()'s alone, not the journal's
 };
 
 }  // namespace dlc

@@ -26,7 +26,7 @@ inline constexpr char kRunCompletedFileName[] = "coordinator.completed";
 ///                     atomically (WriteFileAtomically) when the journal is created;
 ///   one per repetition every axis's report (rep, axis, max|e|, rms, y*, y, u as applied, held),
 ///                     appended once the repetition's last report is in (the coordinator: once
-///                     the next START is out, on its recording thread; docs/protocol.md §5.4
+///                     the next START is out, on its journal's thread; docs/protocol.md §5.4
 ///                     says why a crash loses nothing) and made durable (fdatasync) by Append()
 ///                     before it returns.
 /// Every double is stored losslessly (a scalar as FormatHexFloat's text, a vector's values as

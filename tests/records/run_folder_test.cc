@@ -157,6 +157,42 @@ TEST(RunFolderTest, ANewRunBeginsWithAJournalAndNoResults) {
   EXPECT_THROW(folder.Begin(asked, kLabels), std::logic_error) << "begun once";
 }
 
+// The journal and the rows apart (the coordinator's two recording threads): the rows may lag
+// the journal, come in order or not at all, and end as the rows recorded in one go.
+TEST(RunFolderTest, RowsAppendedBehindTheJournalAreTheRowsRecordedInOneGo) {
+  test::FreshDir dir("run_folder_rows_behind");
+  RunFolder folder(dir.string());
+  folder.Begin(TheRun(), kLabels);
+  folder.RecordInJournal(Repetition(1));
+  folder.RecordInJournal(Repetition(2));
+  EXPECT_EQ(folder.recorded(), 2);
+  EXPECT_FALSE(fs::exists(dir / "errors.csv")) << "no rows yet";
+  EXPECT_THROW(folder.AppendRows(Repetition(2)), std::logic_error) << "repetition 1's first";
+  EXPECT_FALSE(fs::exists(dir / "errors.csv")) << "nothing appended by the refused call";
+  folder.AppendRows(Repetition(1));
+  folder.RecordInJournal(Repetition(3));
+  folder.AppendRows(Repetition(2));
+  folder.AppendRows(Repetition(3));
+  EXPECT_THROW(folder.AppendRows(Repetition(3)), std::logic_error) << "once";
+  const Straight straight = RecordedStraight(3);
+  EXPECT_EQ(Contents(dir / "errors.csv"), straight.errors);
+  EXPECT_EQ(Contents(dir / "history.csv"), straight.history);
+}
+
+// Rows a resumed folder's CSVs hold already (the journal's, written again at Begin()) are not
+// appended again: the next are the journal's next.
+TEST(RunFolderTest, AResumedFolderAppendsTheRowsAfterTheJournals) {
+  test::FreshDir dir("run_folder_rows_resumed");
+  RecordAndDie(dir, 2);
+  RunFolder folder(dir.string());
+  ASSERT_EQ(folder.Begin(TheRun(), kLabels).record.repetitions.size(), 2u);
+  EXPECT_THROW(folder.AppendRows(Repetition(2)), std::logic_error);
+  folder.Record(Repetition(3));
+  const Straight straight = RecordedStraight(3);
+  EXPECT_EQ(Contents(dir / "errors.csv"), straight.errors);
+  EXPECT_EQ(Contents(dir / "history.csv"), straight.history);
+}
+
 TEST(RunFolderTest, TheFolderIsClaimed) {
   test::FreshDir dir("run_folder_claimed");
   const RunFolder first(dir.string());
