@@ -26,7 +26,7 @@ std::string Shorten(std::string_view text) {
 }
 
 // A vector's line ends with this word (RecordWriter::Vector()).
-constexpr const char* kBinary64 = "binary64";
+constexpr std::string_view kBinary64 = "binary64";
 
 static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8,
               "a vector's values are stored as IEEE 754 binary64");
@@ -37,12 +37,10 @@ static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8,
 // The count of a vector's line "<name> <n> binary64" (the three words, one space apart), or
 // nullopt when `line` is not one.
 std::optional<long> BinaryVectorCount(std::string_view line) {
-  const std::string_view suffix = " binary64";
-  if (line.size() <= suffix.size() ||
-      line.compare(line.size() - suffix.size(), suffix.size(), suffix) != 0) {
-    return std::nullopt;
-  }
-  const std::string_view head = line.substr(0, line.size() - suffix.size());
+  if (line.size() <= kBinary64.size() + 1) return std::nullopt;
+  const std::size_t words = line.size() - kBinary64.size();  // the name and the count, a space
+  if (line.substr(words) != kBinary64 || line[words - 1] != ' ') return std::nullopt;
+  const std::string_view head = line.substr(0, words - 1);
   const std::size_t space = head.rfind(' ');
   if (space == std::string_view::npos || space == 0) return std::nullopt;
   const std::string_view digits = head.substr(space + 1);
