@@ -179,20 +179,6 @@ TEST(RunFolderTest, RowsAppendedBehindTheJournalAreTheRowsRecordedInOneGo) {
   EXPECT_EQ(Contents(dir / "history.csv"), straight.history);
 }
 
-// Rows a resumed folder's CSVs hold already (the journal's, written again at Begin()) are not
-// appended again: the next are the journal's next.
-TEST(RunFolderTest, AResumedFolderAppendsTheRowsAfterTheJournals) {
-  test::FreshDir dir("run_folder_rows_resumed");
-  RecordAndDie(dir, 2);
-  RunFolder folder(dir.string());
-  ASSERT_EQ(folder.Begin(TheRun(), kLabels).record.repetitions.size(), 2u);
-  EXPECT_THROW(folder.AppendRows(Repetition(2)), std::logic_error);
-  folder.Record(Repetition(3));
-  const Straight straight = RecordedStraight(3);
-  EXPECT_EQ(Contents(dir / "errors.csv"), straight.errors);
-  EXPECT_EQ(Contents(dir / "history.csv"), straight.history);
-}
-
 TEST(RunFolderTest, TheFolderIsClaimed) {
   test::FreshDir dir("run_folder_claimed");
   const RunFolder first(dir.string());
@@ -223,7 +209,9 @@ TEST(RunFolderTest, AResumedJournalsCsvsLoseRowsItNeverRecorded) {
   EXPECT_EQ(Contents(dir / "errors.csv"), truth.errors);
   EXPECT_EQ(Contents(dir / "history.csv"), truth.history);
 
-  // Going on from there gives what a run never interrupted gives.
+  // Going on from there gives what a run never interrupted gives; the rows the CSVs hold
+  // already are not appended again.
+  EXPECT_THROW(folder.AppendRows(Repetition(2)), std::logic_error);
   folder.Record(Repetition(3));
   const Straight three = RecordedStraight(3);
   EXPECT_EQ(Contents(dir / "errors.csv"), three.errors);
