@@ -1,7 +1,6 @@
 #include "dlc/common/formatted_vector_cache.h"
 
 #include <cstring>
-#include <stdexcept>
 
 namespace dlc {
 
@@ -21,39 +20,24 @@ void AppendFormatted(const double* values, std::size_t size, NumberFormat format
   text.append(chunk, static_cast<std::size_t>(at - chunk));
 }
 
-FormattedVectorCache::FormattedVectorCache(NumberFormat format, char separator,
-                                           std::size_t capacity)
-    : format_(format), separator_(separator), capacity_(capacity) {
-  if (capacity_ == 0) throw std::invalid_argument("FormattedVectorCache: capacity 0");
-  kept_.reserve(capacity_);
-}
-
 const FormattedVector& FormattedVectorCache::Of(const double* values, std::size_t size) {
   const std::size_t bytes = size * sizeof(double);
-  for (const FormattedVector& kept : kept_) {
-    // An empty vector may have no storage at all: memcmp must not see its null pointer.
-    if (kept.bits_.size() == size &&
-        (bytes == 0 || std::memcmp(kept.bits_.data(), values, bytes) == 0)) {
-      ++hits_;
-      return kept;
-    }
+  // An empty vector may have no storage at all: memcmp must not see its null pointer.
+  if (keeps_ && kept_.bits_.size() == size &&
+      (bytes == 0 || std::memcmp(kept_.bits_.data(), values, bytes) == 0)) {
+    ++hits_;
+    return kept_;
   }
   ++misses_;
-  FormattedVector* entry;
-  if (kept_.size() < capacity_) {
-    entry = &kept_.emplace_back();
-  } else {
-    entry = &kept_[oldest_];
-    oldest_ = (oldest_ + 1) % capacity_;
-  }
-  // Refilled in place: the replaced entry's buffers are reused, not reallocated.
-  entry->separator_ = separator_;
-  entry->bits_.resize(size);
-  if (size > 0) std::memcpy(entry->bits_.data(), values, bytes);
-  entry->ends_.resize(size);
-  entry->text_.clear();
-  AppendFormatted(values, size, format_, separator_, entry->text_, entry->ends_.data());
-  return *entry;
+  keeps_ = true;
+  // Refilled in place: the kept text's buffers are reused, not reallocated.
+  kept_.separator_ = separator_;
+  kept_.bits_.resize(size);
+  if (size > 0) std::memcpy(kept_.bits_.data(), values, bytes);
+  kept_.ends_.resize(size);
+  kept_.text_.clear();
+  AppendFormatted(values, size, format_, separator_, kept_.text_, kept_.ends_.data());
+  return kept_;
 }
 
 }  // namespace dlc

@@ -48,24 +48,20 @@ class FormattedVector {
   char separator_ = ' ';
 };
 
-/// The texts of vectors written again and again unchanged (the desired trajectory y* in every
-/// agent record, journal block and history.csv row; history.csv's time column): each is
-/// formatted once and its text reused for as long as it is asked for with values of the very
-/// same bits. Reuse is never assumed: every Of() compares the values' bits with those of the
-/// texts kept (0.0 and -0.0 differ, a NaN matches only its own payload), and formats anew on
-/// any difference, so its text is always the formatting of the values given.
-///
-/// It keeps the texts of up to `capacity` vectors; a new one replaces the oldest kept (first
-/// in, first out: a vector written in turn with the next one, like the input an agent learns
-/// and then reports, is still there with a capacity of 2).
+/// The text of a vector written again and again unchanged (history.csv's y* and time columns,
+/// the same in every repetition of a run): formatted once and reused for as long as it is asked
+/// for with values of the very same bits. Reuse is never assumed: every Of() compares the
+/// values' bits with those of the text kept (0.0 and -0.0 differ, a NaN matches only its own
+/// payload), and formats anew on any difference, so its text is always the formatting of the
+/// values given.
 class FormattedVectorCache {
  public:
-  /// Texts written by `format`, each value followed by `separator`. Precondition:
-  /// capacity >= 1.
-  FormattedVectorCache(NumberFormat format, char separator, std::size_t capacity = 1);
+  /// Texts written by `format`, each value followed by `separator`.
+  FormattedVectorCache(NumberFormat format, char separator)
+      : format_(format), separator_(separator) {}
 
   /// The text of `values`: the kept one when it is of the very same bits, else formatted now
-  /// (and kept, in place of the oldest when full). Valid until the next Of().
+  /// (and kept in its place). Valid until the next Of().
   const FormattedVector& Of(const double* values, std::size_t size);
   /// The same for an Eigen vector.
   const FormattedVector& Of(const Eigen::VectorXd& values) {
@@ -75,17 +71,12 @@ class FormattedVectorCache {
   /// What each Of() did so far: texts reused, and texts formatted.
   long hits() const { return hits_; }
   long misses() const { return misses_; }  ///< texts formatted
-  /// What follows every value's text.
-  char separator() const { return separator_; }
-  /// What writes each value's text.
-  NumberFormat format() const { return format_; }
 
  private:
   NumberFormat format_;
   char separator_;
-  std::size_t capacity_;
-  std::vector<FormattedVector> kept_;
-  std::size_t oldest_ = 0;  // the entry the next new text replaces, once kept_ is full
+  FormattedVector kept_;
+  bool keeps_ = false;  // kept_ holds a text (of no values, possibly)
   long hits_ = 0;
   long misses_ = 0;
 };

@@ -1,6 +1,5 @@
 // FormattedVectorCache: its text is always the formatting of the values asked for (the
-// independent truth: each value formatted alone), reused only for values of the very same bits,
-// and kept first in, first out.
+// independent truth: each value formatted alone), reused only for values of the very same bits.
 
 #include "dlc/common/formatted_vector_cache.h"
 
@@ -8,7 +7,6 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,8 +74,8 @@ TEST(FormattedVectorCacheTest, ReusedOnlyForTheVerySameBits) {
   EXPECT_EQ(cache.hits(), 1);
 }
 
-// A lock-step report's held flags are empty (no storage: a null data()); under UBSan a memcmp
-// of it is an error (fuzz_and_sanitize's run).
+// An empty vector has no storage (a null data()); under UBSan a memcmp of it is an error
+// (fuzz_and_sanitize's run).
 TEST(FormattedVectorCacheTest, AnEmptyVectorIsTheEmptyTextAndReused) {
   FormattedVectorCache cache(&WriteShortest, '\n');
   const Eigen::VectorXd none;
@@ -87,37 +85,6 @@ TEST(FormattedVectorCacheTest, AnEmptyVectorIsTheEmptyTextAndReused) {
   EXPECT_EQ(cache.hits(), 1);
   EXPECT_EQ(cache.Of(Eigen::VectorXd::Zero(1)).text(), "0\n");
   EXPECT_EQ(cache.misses(), 2);
-}
-
-TEST(FormattedVectorCacheTest, KeepsItsCapacityFirstInFirstOut) {
-  FormattedVectorCache cache(&WriteShortest, ' ', 2);
-  const Eigen::VectorXd a = Eigen::VectorXd::Constant(3, 1.0);
-  const Eigen::VectorXd b = Eigen::VectorXd::Constant(3, 2.0);
-  const Eigen::VectorXd c = Eigen::VectorXd::Constant(3, 3.0);
-  cache.Of(a);
-  cache.Of(b);
-  cache.Of(a);  // a hit: still the oldest kept
-  EXPECT_EQ(cache.hits(), 1);
-  EXPECT_EQ(cache.Of(c).text(), "3 3 3 ");  // replaces a
-  cache.Of(b);
-  EXPECT_EQ(cache.hits(), 2);
-  EXPECT_EQ(cache.Of(a).text(), "1 1 1 ");  // formatted again, replacing b
-  EXPECT_EQ(cache.misses(), 4);
-  EXPECT_THROW(FormattedVectorCache(&WriteShortest, ' ', 0), std::invalid_argument);
-}
-
-// An agent's learned record writes the input it learned (u_{j+1}) and then the one it applied
-// and reports (u_j, learned in the record before): with 3 kept, every reported input is reused.
-TEST(FormattedVectorCacheTest, AnInputLearnedIsReusedWhenReportedNextTime) {
-  FormattedVectorCache cache(&WriteShortest, '\n', 3);
-  std::vector<Eigen::VectorXd> inputs;
-  for (int j = 0; j < 12; ++j) inputs.push_back(Eigen::VectorXd::Random(50));
-  for (int j = 0; j + 1 < 12; ++j) {
-    cache.Of(inputs[j + 1]);                                          // learned
-    EXPECT_EQ(cache.Of(inputs[j]).text(), Expected(inputs[j], '\n'));  // reported
-  }
-  EXPECT_EQ(cache.misses(), 12);  // each input formatted once
-  EXPECT_EQ(cache.hits(), 10);    // every report but the first's
 }
 
 }  // namespace
