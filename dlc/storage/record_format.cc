@@ -34,6 +34,9 @@ static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8,
 #error "a vector's values are stored little-endian, as this machine's doubles must be"
 #endif
 
+// The bytes of a vector's `count` values (its line's newline after them not counted).
+std::size_t ValuesBytes(long count) { return sizeof(double) * static_cast<std::size_t>(count); }
+
 // The count of a vector's line "<name> <n> binary64" (the three words, one space apart), or
 // nullopt when `line` is not one.
 std::optional<long> BinaryVectorCount(std::string_view line) {
@@ -74,8 +77,7 @@ void RecordWriter::Comment(std::string_view text) {
 
 void RecordWriter::Vector(std::string_view name, const Eigen::VectorXd& values) {
   Field(name, static_cast<long>(values.size()), kBinary64);
-  text_.append(reinterpret_cast<const char*>(values.data()),
-               sizeof(double) * static_cast<std::size_t>(values.size()));
+  text_.append(reinterpret_cast<const char*>(values.data()), ValuesBytes(values.size()));
   text_.push_back('\n');
 }
 
@@ -294,7 +296,7 @@ Eigen::VectorXd RecordReader::Vector(std::string_view name) {
   const long size = line.Count();
   line.ExpectWord(kBinary64);
   line.ExpectEnd();
-  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(size);
+  const std::size_t bytes = ValuesBytes(size);
   ++line_;  // the values: one line
   if (at_ > text_.size() || text_.size() - at_ < bytes + 1) {
     Fail("truncated: " + std::string(name) + "'s " + std::to_string(size) +
@@ -343,7 +345,7 @@ std::optional<RecordExtent> FindRecordEnd(std::string_view text) {
     ++extent.lines;
     if (line == "end") return extent;
     if (const std::optional<long> count = BinaryVectorCount(line)) {
-      const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(*count) + 1;
+      const std::size_t bytes = ValuesBytes(*count) + 1;  // and the newline
       if (text.size() - extent.bytes < bytes) return std::nullopt;
       extent.bytes += bytes;
       ++extent.lines;
