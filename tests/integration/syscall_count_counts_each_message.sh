@@ -18,15 +18,16 @@ within() {  # value low high: low <= value <= high
   awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v != "" && v >= lo && v <= hi) }'
 }
 # The counts are a difference of two runs (3 repetitions less 2), which a run whose start-up
-# waited longer, or whose plant resent an output, can skew by a few calls (a negative count, an
-# agent at 0.98 sendmsg a sample). Measured up to three times: a send too many or too few in
-# the code fails every time.
+# waited longer, or whose plant resent an output, skews by a few calls either way (a plant at
+# 1.86 sendmsg a sample under a loaded ctest -j2, an agent at 0.98): each count must lie within
+# half a call a sample of what it should be. A send too many or too few in the code is a whole
+# call a sample (51 over the difference), beyond that in every run; measured up to three times.
 check() {
   plant=$(count plant_server sendmsg)
-  within "$plant" 2.0 3.0 || { echo "plant_server: $plant sendmsg a sample, expected about 2" >&2; return 1; }
+  within "$plant" 1.5 2.5 || { echo "plant_server: $plant sendmsg a sample, expected about 2" >&2; return 1; }
   for axis in 0 1; do
     agent=$(count "axis_agent $axis" sendmsg)
-    within "$agent" 1.0 1.5 || { echo "axis_agent $axis: $agent sendmsg a sample, expected about 1" >&2; return 1; }
+    within "$agent" 0.5 1.5 || { echo "axis_agent $axis: $agent sendmsg a sample, expected about 1" >&2; return 1; }
   done
   bytes=$(grep '^bytes copied per sample' "$out/counts.txt")
   sent=$(echo "$bytes" | sed 's/.*sent \([0-9]*\).*/\1/')
